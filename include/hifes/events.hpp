@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief The event extractors of the paper's Sec. IV-B: Eq. 1 (start, stop), Eq. 2 (LOAD, put on)
+/// and Eq. 3 (BOX, put into).
+
+#include <hifes/knowledge.hpp>
+#include <hifes/state_variables.hpp>
+
+#include <algorithm>
+#include <cstddef>
+#include <optional>
+#include <tuple>
+#include <vector>
+
+namespace hifes {
+
+/// @brief The kind of an event.
+enum class EventType : std::uint8_t { Start, Stop, Load, Box };
+
+[[nodiscard]] constexpr const char* to_string(EventType t) noexcept {
+  switch (t) {
+    case EventType::Start: return "start";
+    case EventType::Stop: return "stop";
+    case EventType::Load: return "load";
+    case EventType::Box: return "box";
+  }
+  return "?";
+}
+
+/// @brief An event at a frame: @c object starts, stops, is put on (Load) or into (Box) @c other.
+struct Event {
+  EventType type = EventType::Start;
+  ObjectIndex object = 0;
+  std::optional<ObjectIndex> other;  ///< the object below (Load) or around (Box); none for start/stop
+  std::size_t frame = 0;
+  double time = 0.0;
+
+  friend bool operator==(const Event& a, const Event& b) {
+    return a.type == b.type && a.object == b.object && a.other == b.other && a.frame == b.frame;
+  }
+};
+
+/// @brief Eq. 1: T_start = { T_n | s_M(T_{n-1}) = No, s_M(T_n) = Yes }.
+[[nodiscard]] inline std::vector<std::size_t> start_frames(const Timeline<Movement>& m) {
+  std::vector<std::size_t> out;
+  for (std::size_t n = 1; n < m.size(); ++n) {
+    if (m[n - 1] == Movement::No && m[n] == Movement::Yes) out.push_back(n);
+  }
+  return out;
+}
+
+/// @brief Eq. 1 for stops: T_stop = { T_n | s_M(T_{n-1}) = Yes, s_M(T_n) = No }.
+[[nodiscard]] inline std::vector<std::size_t> stop_frames(const Timeline<Movement>& m) {
+  std::vector<std::size_t> out;
+  for (std::size_t n = 1; n < m.size(); ++n) {
+    if (m[n - 1] == Movement::Yes && m[n] == Movement::No) out.push_back(n);
+  }
+  return out;
+}
+
+/// @brief Eq. 2 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(k) and
+/// S_C(n-1) != Yes (k put ON j).
+[[nodiscard]] inline bool is_load(const PairStates& p, ObjectIndex k, std::size_t n) {
+  return n >= 1 && p.distance[n] == Distance::Near && p.hierarchy[n].is_one_way(k) &&
+         p.co_movement[n - 1] != CoMovement::Yes;
+}
+
+/// @brief Eq. 3 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(the other)
+/// and S_C(n-1) != Yes (k put INTO the other).
+[[nodiscard]] inline bool is_box(const PairStates& p, ObjectIndex k, std::size_t n) {
+  return n >= 1 && p.distance[n] == Distance::Near && p.hierarchy[n].is_one_way(p.pair.other(k)) &&
+         p.co_movement[n - 1] != CoMovement::Yes;
+}
+
+/// @brief All events of a state after the knowledge passes, sorted by frame, then type, then object.
+///
+/// For N objects a stop of k is a LOAD onto the nearest j (by estimate) that satisfies Eq. 2, and
+/// a BOX into the j that hides k and satisfies Eq. 3 (an object has at most one occluder). A stop
+/// that is a LOAD or a BOX is reported both as the stop and as that event.
+/// @pre estimate_positions() has run on @p s (run_knowledge() does it).
+[[nodiscard]] inline std::vector<Event> extract_events(const InferenceState& s) {
+  std::vector<Event> out;
+  const std::size_t no = s.object_count();
+  for (ObjectIndex k = 0; k < no; ++k) {
+    const auto& m = s.states.object(k).movement;
+    for (std::size_t n : start_frames(m)) out.push_back({EventType::Start, k, std::nullopt, n, s.states.time(n)});
+    for (std::size_t n : stop_frames(m)) {
+      out.push_back({EventType::Stop, k, std::nullopt, n, s.states.time(n)});
+      std::optional<ObjectIndex> load;
+      double best = 0.0;
+      for (ObjectIndex j = 0; j < no; ++j) {
+        if (j == k || !is_load(s.states.pair(k, j), k, n)) continue;
+        const double d = s.estimate.empty() ? 0.0 : (s.estimate[k][n] - s.estimate[j][n]).norm();
+        if (!load || d < best) load = j, best = d;
+      }
+      if (load) out.push_back({EventType::Load, k, load, n, s.states.time(n)});
+      const std::uint32_t o = s.occluder[k][n];
+      if (o != no_object && is_box(s.states.pair(k, o), k, n)) {
+        out.push_back({EventType::Box, k, static_cast<ObjectIndex>(o), n, s.states.time(n)});
+      }
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Event& a, const Event& b) {
+    return std::tie(a.frame, a.type, a.object) < std::tie(b.frame, b.type, b.object);
+  });
+  return out;
+}
+
+}  // namespace hifes

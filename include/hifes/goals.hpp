@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief Task goals (at, on, in) and object usages (as-mat?, as-storage?, as-tray?, as-container?)
+/// from the events, the final state and the place regions (paper Sec. III-A, V-B).
+
+#include <hifes/events.hpp>
+#include <hifes/knowledge.hpp>
+#include <hifes/track_sequence.hpp>
+
+#include <algorithm>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hifes {
+
+/// @brief on (put on, Eq. 2) or in (put into, Eq. 3).
+enum class RelationKind : std::uint8_t { On, In };
+
+/// @brief "object is on/in carrier" from start_frame until end_frame (exclusive; none = the end).
+struct Relation {
+  RelationKind kind = RelationKind::On;
+  ObjectIndex object = 0;
+  ObjectIndex carrier = 0;
+  std::size_t start_frame = 0;  ///< the frame of the LOAD or BOX event
+  std::optional<std::size_t> end_frame;
+  /// First frame at which the carrier moved with the object riding (S_C = Yes), if any.
+  std::optional<std::size_t> carried_frame;
+  /// Ended within gap_max of its start: a missed detection (A2), not a state change. It shows
+  /// no usage.
+  bool transient = false;
+};
+
+/// @brief The four usages; PDDL spells them without '?': as-mat, as-storage, as-tray, as-container.
+enum class UsageKind : std::uint8_t { Mat, Storage, Tray, Container };
+
+[[nodiscard]] constexpr const char* to_string(UsageKind u) noexcept {
+  switch (u) {
+    case UsageKind::Mat: return "as-mat";
+    case UsageKind::Storage: return "as-storage";
+    case UsageKind::Tray: return "as-tray";
+    case UsageKind::Container: return "as-container";
+  }
+  return "?";
+}
+
+/// @brief A learned usage of an object, with the relation that showed it.
+struct Usage {
+  UsageKind kind = UsageKind::Mat;
+  ObjectIndex object = 0;
+  std::size_t relation = 0;  ///< index into LearnedTask::relations
+  std::size_t frame = 0;     ///< the frame that showed it (the event, or the first carried frame)
+};
+
+/// @brief at / on / in.
+enum class GoalKind : std::uint8_t { At, On, In };
+
+/// @brief A goal fact: (at object place), (on object other) or (in object other).
+struct Goal {
+  GoalKind kind = GoalKind::At;
+  ObjectIndex object = 0;
+  std::optional<ObjectIndex> other;  ///< for on / in
+  std::string place;                 ///< for at
+  std::optional<std::size_t> relation;  ///< for on / in: index into LearnedTask::relations
+};
+
+/// @brief What a demonstration teaches: relations over time, the goal, and the usages.
+struct LearnedTask {
+  std::vector<Relation> relations;
+  std::vector<Goal> goals;
+  std::vector<Usage> usages;
+  /// Objects at the end that no place contains and nothing carries (no at goal for them).
+  std::vector<ObjectIndex> unplaced;
+};
+
+/// @brief Builds relations, goals and usages.
+///
+/// A LOAD of k onto j starts (on k j) and shows (as-mat? j); a BOX of k into j starts (in k j)
+/// and shows (as-storage? j). A new relation of k replaces its old one. A relation that ends
+/// within gap_max of its start is transient (a missed detection, A2) and shows no usage. A relation ends at the
+/// first later frame where k moves while S_C(k, j) != Yes (k moves away on its own). While it
+/// holds, the carrier moving with S_C = Yes to more than a_disp from where it was at the start
+/// shows (as-tray? j) / (as-container? j). The goal is the relations that hold at the end plus
+/// (at o place) for each object that nothing carries, from its final estimated position.
+template <typename Scalar>
+[[nodiscard]] LearnedTask learn_task(const InferenceState& s, const std::vector<Event>& events,
+                                     const std::vector<Place<Scalar>>& places) {
+  LearnedTask t;
+  const std::size_t nf = s.frame_count(), no = s.object_count();
+  std::vector<std::optional<std::size_t>> current(no);  // the relation of each object
+  const auto end_relation = [&](ObjectIndex k, std::size_t frame) {
+    if (current[k]) {
+      t.relations[*current[k]].end_frame = frame;
+      current[k].reset();
+    }
+  };
+  // Relations in event order; each relation ends on the first own move of its object.
+  for (const auto& e : events) {
+    if (e.type != EventType::Load && e.type != EventType::Box) continue;
+    const ObjectIndex k = e.object, j = *e.other;
+    // Close relations that ended before this event.
+    for (ObjectIndex o = 0; o < no; ++o) {
+      if (!current[o]) continue;
+      const Relation& r = t.relations[*current[o]];
+      const auto& mk = s.states.object(o).movement;
+      const auto& pc = s.states.pair(o, r.carrier).co_movement;
+      for (std::size_t n = r.start_frame + 1; n < e.frame; ++n) {
+        if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
+          end_relation(o, n);
+          break;
+        }
+      }
+    }
+    end_relation(k, e.frame);
+    // A new relation must not close a cycle: if j rides (transitively) on k, that link ends.
+    for (ObjectIndex c = j, guard = 0; current[c] && guard < no; ++guard) {
+      const ObjectIndex up = t.relations[*current[c]].carrier;
+      if (up == k) {
+        end_relation(c, e.frame);
+        break;
+      }
+      c = up;
+    }
+    Relation r;
+    r.kind = e.type == EventType::Load ? RelationKind::On : RelationKind::In;
+    r.object = k;
+    r.carrier = j;
+    r.start_frame = e.frame;
+    current[k] = t.relations.size();
+    t.relations.push_back(r);
+  }
+  // Close the relations still open, then find the carrying evidence of each.
+  for (ObjectIndex o = 0; o < no; ++o) {
+    if (!current[o]) continue;
+    const Relation& r = t.relations[*current[o]];
+    const auto& mk = s.states.object(o).movement;
+    const auto& pc = s.states.pair(o, r.carrier).co_movement;
+    for (std::size_t n = r.start_frame + 1; n < nf; ++n) {
+      if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
+        end_relation(o, n);
+        break;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < t.relations.size(); ++i) {
+    Relation& r = t.relations[i];
+    const std::size_t end = r.end_frame ? *r.end_frame : nf;
+    r.transient = r.end_frame && s.states.time(end) - s.states.time(r.start_frame) < s.params.gap_max;
+    if (r.transient) continue;
+    t.usages.push_back({r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, i, r.start_frame});
+    const auto& mj = s.states.object(r.carrier).movement;
+    const auto& pc = s.states.pair(r.object, r.carrier).co_movement;
+    bool moved_with = false;
+    double moved = 0.0;
+    for (std::size_t n = r.start_frame; n < end; ++n) {
+      if (mj[n] == Movement::Yes && pc[n] == CoMovement::Yes) {
+        if (!moved_with) r.carried_frame = n;
+        moved_with = true;
+      }
+      moved = std::max(moved, (s.estimate[r.carrier][n] - s.estimate[r.carrier][r.start_frame]).norm());
+    }
+    if (moved_with && moved > s.params.a_disp) {
+      t.usages.push_back({r.kind == RelationKind::On ? UsageKind::Tray : UsageKind::Container, r.carrier, i,
+                          *r.carried_frame});
+    } else {
+      r.carried_frame.reset();
+    }
+  }
+  // Goals at the end.
+  for (ObjectIndex o = 0; o < no; ++o) {
+    if (current[o]) {
+      const Relation& r = t.relations[*current[o]];
+      t.goals.push_back({r.kind == RelationKind::On ? GoalKind::On : GoalKind::In, o, r.carrier, {}, *current[o]});
+      continue;
+    }
+    const Eigen::Vector3d p = s.estimate[o][nf - 1];
+    const Place<Scalar>* place = nullptr;
+    for (const auto& pl : places) {
+      const Eigen::Vector3d lo = pl.min.template cast<double>(), hi = pl.max.template cast<double>();
+      if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) {
+        place = &pl;
+        break;
+      }
+    }
+    if (place != nullptr) {
+      t.goals.push_back({GoalKind::At, o, std::nullopt, place->name, std::nullopt});
+    } else {
+      t.unplaced.push_back(o);
+    }
+  }
+  return t;
+}
+
+}  // namespace hifes

@@ -1,0 +1,442 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief The knowledge K1..K5 (paper Sec. IV-D) as separate passes, and the fixpoint driver.
+
+#include <hifes/parameters.hpp>
+#include <hifes/raw_state.hpp>
+#include <hifes/state_variables.hpp>
+#include <hifes/track_sequence.hpp>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+namespace hifes {
+
+/// @brief "No object" in an occluder table.
+inline constexpr std::uint32_t no_object = std::numeric_limits<std::uint32_t>::max();
+
+/// @brief Which knowledge rules run. All on is the paper's Hi-Fes; switching one off is an ablation.
+struct KnowledgeSwitches {
+  bool k1 = true;
+  bool k2 = true;
+  bool k3 = true;
+  bool k4 = true;
+  bool k5 = true;
+};
+
+/// @brief Everything the passes read and write: the state variables plus the track's positions.
+///
+/// Invariants: occluder[k][n] is the front object f of the one pair (f, k) whose S_H is
+/// One-way(f) at frame n, or no_object; at most one such pair exists per hidden object per frame
+/// (the N-object consistency rule); every vector has frame_count() entries.
+struct InferenceState {
+  StateSet states;
+  Parameters params;
+  /// Observed positions (m), NaN where unrecognized: position[k][n].
+  std::vector<std::vector<Eigen::Vector3d>> position;
+  /// Velocity estimates (m/s), NaN where unknown.
+  VelocityTable velocity;
+  /// The object hiding k at frame n, or no_object.
+  std::vector<std::vector<std::uint32_t>> occluder;
+  /// Estimated positions, valid after estimate_positions(): observed where recognized; the
+  /// occluder's estimate plus the offset at the start of the hiding where hidden (A3); the last
+  /// estimate (or the first, before any) where unrecognized and not hidden.
+  std::vector<std::vector<Eigen::Vector3d>> estimate;
+
+  [[nodiscard]] std::size_t frame_count() const noexcept { return states.frame_count(); }
+  [[nodiscard]] std::size_t object_count() const noexcept { return states.object_count(); }
+  [[nodiscard]] bool rec(ObjectIndex k, std::size_t n) const {
+    return states.object(k).recognizability[n] == Recognizability::Rec;
+  }
+};
+
+/// @brief Builds the raw state of @p seq: compute_raw_states() plus the positions and velocities.
+template <typename Scalar>
+[[nodiscard]] InferenceState make_inference_state(const TrackSequence<Scalar>& seq, const Parameters& params) {
+  InferenceState s;
+  s.params = params;
+  s.states = compute_raw_states(seq, params, &s.velocity);
+  const std::size_t nf = seq.frame_count(), no = seq.object_count();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s.position.assign(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
+  for (std::size_t n = 0; n < nf; ++n) {
+    for (std::size_t k = 0; k < no; ++k) {
+      const auto& o = seq.at(n, k);
+      if (o.recognized) s.position[k][n] = o.position.template cast<double>();
+    }
+  }
+  s.occluder.assign(no, std::vector<std::uint32_t>(nf, no_object));
+  return s;
+}
+
+namespace detail {
+
+/// Sets S_H(front, hidden) = One-way(front) at n, if it is Unknown and the hidden object has no
+/// other occluder at n and the front object is not itself hidden by the hidden one.
+inline bool set_one_way(InferenceState& s, ObjectIndex front, ObjectIndex hidden, std::size_t n, Source rule) {
+  const std::uint32_t cur = s.occluder[hidden][n];
+  if (cur != no_object && cur != front) return false;
+  if (s.occluder[front][n] == hidden) return false;
+  auto& h = s.states.pair(front, hidden).hierarchy;
+  if (!h.fill(n, Hierarchy::one_way(front), rule)) return false;
+  s.occluder[hidden][n] = static_cast<std::uint32_t>(front);
+  return true;
+}
+
+inline double distance_at(const InferenceState& s, ObjectIndex a, ObjectIndex b, std::size_t n) {
+  const Eigen::Vector3d d = s.position[a][n] - s.position[b][n];
+  return d.allFinite() ? d.norm() : 0.0;  // Near by K3 alone: the continuing occluder comes first
+}
+
+/// True when the (a Rec, b Unrec) run starting at n ends, within gap_max, with b seen and a not
+/// (possibly after frames where neither is seen): b was missed, not hidden, and it is a that
+/// vanishes (into b). K1 then leaves the run to the swapped reading.
+inline bool swaps_soon(const InferenceState& s, ObjectIndex a, ObjectIndex b, std::size_t n) {
+  const auto& times = s.states.times();
+  const std::size_t nf = s.frame_count();
+  std::size_t m = n;
+  while (m < nf && s.rec(a, m) && !s.rec(b, m) && times[m] - times[n] <= s.params.gap_max) ++m;
+  while (m < nf && !s.rec(a, m) && !s.rec(b, m) && times[m] - times[n] <= s.params.gap_max) ++m;
+  return m < nf && s.rec(b, m) && !s.rec(a, m) && times[m] - times[n] <= s.params.gap_max;
+}
+
+/// The last seen position of b, if b is unrecognized at n, was last seen at most gap_max before
+/// n, was not moving then, and nothing hid it since.
+inline std::optional<Eigen::Vector3d> held_position(const InferenceState& s, ObjectIndex b, std::size_t n) {
+  const auto& times = s.states.times();
+  std::size_t r = n;
+  while (r > 0 && !s.rec(b, r - 1)) {
+    if (s.occluder[b][r - 1] != no_object || times[n] - times[r - 1] > s.params.gap_max) return std::nullopt;
+    --r;
+  }
+  if (r == 0 || times[n] - times[r - 1] > s.params.gap_max) return std::nullopt;
+  if (s.states.object(b).movement[r - 1] != Movement::No) return std::nullopt;
+  return s.position[b][r - 1];
+}
+
+}  // namespace detail
+
+/// @brief K1 at frame n: "when only one target is detected after two targets get close, One-way
+/// visual hierarchy occurs and continues until the occluded target appears again."
+///
+/// For each object b unrecognized at n with no occluder:
+/// - continuation: if the occluder f of b at n-1 is recognized at n, and the pair is in the same
+///   (f Rec, b Unrec) run or was Near at n-1, S_H(f, b)(n) = One-way(f);
+/// - start: among the objects a recognized at n that start an (a Rec, b Unrec) run at n and were
+///   Near b at the frame r before it, the nearest at r hides b. Frames where both a and b are
+///   missed (a missed detection, at most gap_max seconds: A2's "nearby time") may lie between r
+///   and n; they get S_D = Near, and those where b is unrecognized One-way(a) too. A run that, within gap_max, ends
+///   with b seen and a not (a swap) does not start: b was missed while a went into it. If b was merely missed first (unrecognized,
+///   unhidden, last seen still at most gap_max before n), "near" is judged between a at n-1 and
+///   b's last seen position: b has not moved while unseen (A4); S_D at n-1 is then filled Near.
+/// @return whether anything was filled.
+inline bool apply_k1_at(InferenceState& s, std::size_t n) {
+  if (n == 0) return false;
+  bool changed = false;
+  const std::size_t no = s.object_count();
+  const auto& times = s.states.times();
+  for (ObjectIndex b = 0; b < no; ++b) {
+    if (s.rec(b, n) || s.occluder[b][n] != no_object) continue;
+    const std::uint32_t prev = s.occluder[b][n - 1];
+    if (prev != no_object && s.rec(prev, n)) {
+      const auto& ps = s.states.pair(prev, b);
+      const bool same_run = s.rec(prev, n - 1) && !s.rec(b, n - 1);
+      if (ps.hierarchy[n - 1].is_one_way(prev) && (same_run || ps.distance[n - 1] == Distance::Near)) {
+        changed |= detail::set_one_way(s, prev, b, n, Source::K1);
+        continue;
+      }
+    }
+    ObjectIndex best = no;
+    std::size_t best_r = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (ObjectIndex a = 0; a < no; ++a) {
+      if (a == b || !s.rec(a, n) || detail::swaps_soon(s, a, b, n)) continue;
+      std::size_t r = n - 1;
+      double d = std::numeric_limits<double>::infinity();
+      if (!(s.rec(a, n - 1) && !s.rec(b, n - 1))) {
+        // an (a Rec, b Unrec) run starts at n; look back over frames where a was missed
+        while (r > 0 && !s.rec(a, r) && times[n] - times[r - 1] <= s.params.gap_max &&
+               !s.states.pair(a, b).hierarchy[r].is_one_way()) {
+          --r;
+        }
+        if (s.states.pair(a, b).distance[r] == Distance::Near) d = detail::distance_at(s, a, b, r);
+      }
+      if (d == std::numeric_limits<double>::infinity() && s.rec(a, n - 1)) {
+        // b was merely missed first (unrecognized, unhidden, last seen still within gap_max): it
+        // is where it was (A4), so "close" is judged against that position.
+        if (const auto held = detail::held_position(s, b, n)) {
+          const double dh = (s.position[a][n - 1] - *held).norm();
+          if (dh < s.params.d_near) d = dh, r = n - 1;
+        }
+      }
+      if (d == std::numeric_limits<double>::infinity()) continue;
+      if (best == no || d < best_d) best = a, best_d = d, best_r = r;
+    }
+    if (best != no) {
+      // With b's held position the pair was judged Near at best_r; record it, so that K3 carries it.
+      changed |= s.states.pair(best, b).distance.fill(best_r, Distance::Near, Source::K1);
+      for (std::size_t g = best_r + 1; g < n; ++g) {
+        // the pair stayed close while the front object was missed (A2)
+        changed |= s.states.pair(best, b).distance.fill(g, Distance::Near, Source::K1);
+        if (!s.rec(b, g)) changed |= detail::set_one_way(s, best, b, g, Source::K1);
+      }
+      changed |= detail::set_one_way(s, best, b, n, Source::K1);
+    }
+  }
+  return changed;
+}
+
+/// @brief K2 at frame n: "if both targets become unrecognizable after One-way visual hierarchy is
+/// detected, the detection of the target in front failed": S_H(n-1) = One-way(f) and both
+/// unrecognized at n give S_H(n) = One-way(f).
+inline bool apply_k2_at(InferenceState& s, std::size_t n) {
+  if (n == 0) return false;
+  bool changed = false;
+  for (auto& ps : s.states.pairs()) {
+    const Hierarchy h = ps.hierarchy[n - 1];
+    if (!h.is_one_way()) continue;
+    const ObjectIndex f = h.front, b = ps.pair.other(h.front);
+    if (s.rec(f, n) || s.rec(b, n)) continue;
+    changed |= detail::set_one_way(s, f, b, n, Source::K2);
+  }
+  return changed;
+}
+
+/// @brief K3 at frame n: "if One-way visual hierarchy continues after both targets become close,
+/// both continue to be close" (A3): S_H(n) One-way and S_D(n-1) = Near give S_D(n) = Near.
+///
+/// Applied frame after frame this fills a whole One-way run whose frame before was Near.
+inline bool apply_k3_at(InferenceState& s, std::size_t n) {
+  if (n == 0) return false;
+  bool changed = false;
+  for (auto& ps : s.states.pairs()) {
+    if (ps.hierarchy[n].is_one_way() && ps.distance[n - 1] == Distance::Near) {
+      changed |= ps.distance.fill(n, Distance::Near, Source::K3);
+    }
+  }
+  return changed;
+}
+
+namespace detail {
+template <typename F>
+bool sweep(InferenceState& s, F&& at) {
+  bool changed = false;
+  for (std::size_t n = 1; n < s.frame_count(); ++n) changed |= at(s, n);
+  return changed;
+}
+}  // namespace detail
+
+/// @brief K1 over the whole sequence (frame by frame, forward). @return whether anything changed.
+inline bool apply_k1(InferenceState& s) { return detail::sweep(s, apply_k1_at); }
+/// @brief K2 over the whole sequence.
+inline bool apply_k2(InferenceState& s) { return detail::sweep(s, apply_k2_at); }
+/// @brief K3 over the whole sequence.
+inline bool apply_k3(InferenceState& s) { return detail::sweep(s, apply_k3_at); }
+
+/// @brief Computes InferenceState::estimate from the positions, the occluders and the movement.
+///
+/// A hidden object stays where it was last estimated while its occluder comes to rest on it and
+/// rests there (a dish coming down onto another); the offset to the occluder is re-anchored at
+/// each frame the occluder's s_M is No. Once the occluder has moved more than a_disp / 2 from that
+/// anchor, the hidden object keeps the offset (assumption A3) and moves with it, recursively
+/// down a stack. An
+/// unrecognized object that nothing hides keeps its last estimate; before its first sighting it
+/// takes its first one. The driver recomputes it each round, as K4/K5 fill movement.
+inline void estimate_positions(InferenceState& s) {
+  const std::size_t nf = s.frame_count(), no = s.object_count();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s.estimate.assign(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
+  std::vector<Eigen::Vector3d> offset(no, Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> held(no, Eigen::Vector3d::Constant(nan));  // where the hiding began
+  std::vector<std::uint8_t> phase(no, 0);  // 0 occluder arriving, 1 resting, 2 carrying
+  std::vector<std::uint8_t> done(no), active(no);
+  // The recursion follows occluder chains; `active` cuts a cycle should one ever appear, so the
+  // depth is at most the number of objects.
+  struct Visit {
+    InferenceState& s;
+    std::vector<Eigen::Vector3d>& offset;
+    std::vector<Eigen::Vector3d>& held;
+    std::vector<std::uint8_t>& phase;
+    std::vector<std::uint8_t>& done;
+    std::vector<std::uint8_t>& active;
+    std::size_t n;
+    void operator()(ObjectIndex k) {
+      if (done[k]) return;
+      active[k] = 1;
+      Eigen::Vector3d e = s.position[k][n];
+      const std::uint32_t o = s.occluder[k][n];
+      if (!s.rec(k, n) && o != no_object && !active[o]) {
+        (*this)(o);
+        if (n == 0 || s.occluder[k][n - 1] != o) {  // the hiding begins
+          held[k] = n > 0 ? s.estimate[k][n - 1] : s.estimate[o][n];
+          phase[k] = 0;
+        }
+        e = held[k];
+        if (phase[k] == 1 && (s.estimate[o][n] + offset[k] - held[k]).norm() > 0.5 * s.params.a_disp) {
+          phase[k] = 2;  // the occluder left its resting place: it carries k
+        } else if (phase[k] < 2 && s.states.object(o).movement[n] == Movement::No && held[k].allFinite()) {
+          offset[k] = held[k] - s.estimate[o][n];
+          phase[k] = 1;
+        }
+        if (phase[k] == 2) e = s.estimate[o][n] + offset[k];
+      } else if (!s.rec(k, n) && n > 0) {
+        e = s.estimate[k][n - 1];
+      }
+      s.estimate[k][n] = e;
+      done[k] = 1;
+      active[k] = 0;
+    }
+  };
+  for (std::size_t n = 0; n < nf; ++n) {
+    std::fill(done.begin(), done.end(), 0);
+    Visit visit{s, offset, held, phase, done, active, n};
+    for (ObjectIndex k = 0; k < no; ++k) visit(k);
+  }
+  for (ObjectIndex k = 0; k < no; ++k) {
+    std::size_t first = 0;
+    while (first < nf && !s.estimate[k][first].allFinite()) ++first;
+    for (std::size_t n = 0; n < first && first < nf; ++n) s.estimate[k][n] = s.estimate[k][first];
+  }
+}
+
+/// @brief K4 (tunnel effect): an object unrecognized over a run, seen before and after, that
+/// nothing hides anywhere in the run, moved (s_M = Yes over the run) if its positions before and
+/// after differ by more than a_disp, or if it moved both at the frame before and at the frame
+/// after (a short miss in mid-motion: it did not stop unseen, A4); else it did not (No).
+inline bool apply_k4(InferenceState& s) {
+  bool changed = false;
+  const std::size_t nf = s.frame_count();
+  for (ObjectIndex k = 0; k < s.object_count(); ++k) {
+    std::size_t n = 1;
+    while (n < nf) {
+      if (s.rec(k, n) || !s.rec(k, n - 1)) {
+        ++n;
+        continue;
+      }
+      std::size_t e = n;
+      bool hidden = false;
+      while (e < nf && !s.rec(k, e)) hidden |= s.occluder[k][e] != no_object, ++e;
+      if (e < nf && !hidden) {  // seen again at e
+        const double d = (s.position[k][e] - s.position[k][n - 1]).norm();
+        const auto& mk = s.states.object(k).movement;
+        const bool moving_through = mk[n - 1] == Movement::Yes && mk[e] == Movement::Yes;
+        const Movement m = d > s.params.a_disp || moving_through ? Movement::Yes : Movement::No;
+        for (std::size_t t = n; t < e; ++t) changed |= s.states.object(k).movement.fill(t, m, Source::K4);
+      }
+      n = e + 1;
+    }
+  }
+  return changed;
+}
+
+/// @brief K5 (object permanence): while B is hidden by A, B keeps its offset to A (A3) once the
+/// hiding has settled, from the first frame m of the One-way(A) run at which s_M^A = No.
+///
+/// From m on: if A's estimate moves more than a_disp away from where it was at m at any frame of
+/// the run, s_M^B = s_M^A and S_C = Yes wherever A moves; otherwise s_M^B = No.
+/// Needs estimate_positions() to have run. Reading: docs/algorithm.md.
+inline bool apply_k5(InferenceState& s) {
+  bool changed = false;
+  const std::size_t nf = s.frame_count();
+  for (auto& ps : s.states.pairs()) {
+    std::size_t n = 0;
+    while (n < nf) {
+      const Hierarchy h = ps.hierarchy[n];
+      if (!h.is_one_way()) {
+        ++n;
+        continue;
+      }
+      const ObjectIndex a = h.front, b = ps.pair.other(h.front);
+      std::size_t e = n;
+      while (e < nf && ps.hierarchy[e].is_one_way(a)) ++e;
+      const auto& ma = s.states.object(a).movement;
+      std::size_t m = n;
+      while (m < e && ma[m] != Movement::No) ++m;
+      if (m < e) {
+        double moved = 0.0;
+        for (std::size_t t = m; t < e; ++t) {
+          const double d = (s.estimate[a][t] - s.estimate[a][m]).norm();
+          if (d > moved) moved = d;
+        }
+        auto& mb = s.states.object(b).movement;
+        for (std::size_t t = m; t < e; ++t) {
+          if (moved > s.params.a_disp) {
+            if (ma[t] != Movement::Unknown) changed |= mb.fill(t, ma[t], Source::K5);
+            if (ma[t] == Movement::Yes) changed |= ps.co_movement.fill(t, CoMovement::Yes, Source::K5);
+          } else {
+            changed |= mb.fill(t, Movement::No, Source::K5);
+          }
+        }
+      }
+      n = e;
+    }
+  }
+  return changed;
+}
+
+/// @brief What the fixpoint driver did.
+struct KnowledgeReport {
+  /// Rounds of the driver, the last of which changed nothing (1 when nothing was Unknown-fillable).
+  int rounds = 0;
+  /// Values filled by each rule, K1..K5.
+  std::array<std::size_t, 5> filled{};
+};
+
+/// @brief Runs K1..K5 until nothing changes.
+///
+/// Each round sweeps K1, K2 and K3 forward frame by frame, each frame to its own fixpoint, then
+/// applies K4 and K5 over the whole sequence. Why it ends: a pass only fills Unknown values and
+/// never changes a known one, so every round but the last fills at least one of the finitely many
+/// values (objects x frames x 2 + pairs x frames x 3), and the iteration is monotone.
+/// Why the order does not change the answer: K1..K3 read only s_V, S_D and S_H, depend only on the
+/// same and earlier frames, and K4/K5 never write S_D or S_H; so the forward sweep leaves K1..K3 at
+/// their fixpoint before K4 and K5 read the hierarchy. K4 -> K5 (a frame-out while carrying) and
+/// K5 -> K5 (a stack) chains are what later rounds resolve; rounds <= stack depth + 2.
+/// Positions are re-estimated each round (they follow the movement K4/K5 fill).
+/// Cost: O(rounds x frames x pairs).
+inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches& on = {}) {
+  KnowledgeReport r;
+  for (;;) {
+    ++r.rounds;
+    bool changed = false;
+    for (std::size_t n = 1; n < s.frame_count(); ++n) {
+      for (;;) {
+        bool c = false;
+        if (on.k1) c |= apply_k1_at(s, n);
+        if (on.k2) c |= apply_k2_at(s, n);
+        if (on.k3) c |= apply_k3_at(s, n);
+        if (!c) break;
+        changed = true;
+      }
+    }
+    estimate_positions(s);
+    if (on.k4) changed |= apply_k4(s);
+    if (on.k5) changed |= apply_k5(s);
+    if (!changed) break;
+  }
+  estimate_positions(s);
+  // Provenance counts, for reports and tests.
+  for (const auto& o : s.states.objects()) {
+    for (std::size_t n = 0; n < s.frame_count(); ++n) {
+      const Source src = o.movement.source(n);
+      if (src != Source::Observed) ++r.filled[static_cast<std::size_t>(src) - 1];
+    }
+  }
+  for (const auto& p : s.states.pairs()) {
+    for (std::size_t n = 0; n < s.frame_count(); ++n) {
+      for (Source src : {p.distance.source(n), p.co_movement.source(n), p.hierarchy.source(n)}) {
+        if (src != Source::Observed && src != Source::K6) ++r.filled[static_cast<std::size_t>(src) - 1];
+      }
+    }
+  }
+  return r;
+}
+
+}  // namespace hifes

@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief The whole observation phase: track sequence -> state variables -> K1..K5 -> events ->
+/// goals and usages, and their PDDL fact strings.
+
+#include <hifes/events.hpp>
+#include <hifes/goals.hpp>
+#include <hifes/knowledge.hpp>
+#include <hifes/parameters.hpp>
+#include <hifes/track_sequence.hpp>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+namespace hifes {
+
+/// @brief Options of observe(): parameters and rule switches.
+struct ObserveOptions {
+  Parameters params;
+  KnowledgeSwitches rules;
+};
+
+/// @brief Everything observe() found, including the full state for timelines and explanations.
+struct ObserveResult {
+  std::vector<std::string> objects;
+  InferenceState state;
+  KnowledgeReport knowledge;
+  std::vector<Event> events;
+  LearnedTask task;
+
+  /// @brief The goal facts as sorted, lower-case PDDL: "(at dish-green shelf)", "(on a b)".
+  [[nodiscard]] std::vector<std::string> goal_strings() const {
+    std::vector<std::string> out;
+    for (const auto& g : task.goals) {
+      switch (g.kind) {
+        case GoalKind::At: out.push_back("(at " + objects[g.object] + " " + g.place + ")"); break;
+        case GoalKind::On: out.push_back("(on " + objects[g.object] + " " + objects[*g.other] + ")"); break;
+        case GoalKind::In: out.push_back("(in " + objects[g.object] + " " + objects[*g.other] + ")"); break;
+      }
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  /// @brief The usage facts, sorted and distinct: "(as-mat dish-green)". With @p question_mark,
+  /// the paper's spelling "(as-mat? dish-green)" (for people; PDDL tools reject it).
+  [[nodiscard]] std::vector<std::string> usage_strings(bool question_mark = false) const {
+    std::vector<std::string> out;
+    for (const auto& u : task.usages) {
+      out.push_back(std::string("(") + to_string(u.kind) + (question_mark ? "? " : " ") + objects[u.object] + ")");
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+};
+
+/// @brief The parameters for @p seq: @p base with the track's `# param` lines applied.
+/// @throws InvalidArgument on an unknown parameter name or an out-of-range value.
+template <typename Scalar>
+[[nodiscard]] Parameters parameters_for(const TrackSequence<Scalar>& seq, Parameters base = {}) {
+  base.apply(seq.params());
+  return base;
+}
+
+/// @brief Runs Hi-Fes on @p seq with exactly @p options (see parameters_for() for file params).
+/// @throws InvalidArgument if the sequence is empty or the parameters are invalid.
+template <typename Scalar>
+[[nodiscard]] ObserveResult observe(const TrackSequence<Scalar>& seq, const ObserveOptions& options = {}) {
+  ObserveResult r;
+  r.objects = seq.object_names();
+  r.state = make_inference_state(seq, options.params);
+  r.knowledge = run_knowledge(r.state, options.rules);
+  r.events = extract_events(r.state);
+  r.task = learn_task(r.state, r.events, seq.places());
+  return r;
+}
+
+}  // namespace hifes

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief The inference parameters (d_near, v_thr, e_a, a_disp, ...) with their documented defaults.
+
+#include <hifes/errors.hpp>
+
+#include <cmath>
+#include <map>
+#include <string>
+
+namespace hifes {
+
+/// @brief Parameters of the raw state computation and of the knowledge rules (docs/algorithm.md).
+///
+/// The defaults are the paper's D_near and values that hold on 10-30 Hz tracks with 2-3 mm noise
+/// (tests/test_raw_state.cpp pins them). A track file may set any of them with `# param NAME VALUE`.
+struct Parameters {
+  /// D_near: a pair closer than this (metres, centre to centre) is Near. Paper: 120 mm.
+  double d_near = 0.12;
+  /// v_thr: an object whose speed is at least this (m/s) moves.
+  double v_thr = 0.08;
+  /// E_a: two moving objects whose velocity difference is at least this (m/s) do not co-move.
+  double e_a = 0.10;
+  /// A (here a_disp): K4/K5 count an object as moved across a gap when it moved more than this (m).
+  double a_disp = 0.08;
+  /// Half-width (s) of the window of the least-squares velocity estimate.
+  double v_window = 0.3;
+  /// Mutual hierarchy hint: two Near recognized objects that both report a visible fraction below
+  /// this are Mutual (partial two-way overlap). Only used when the track has visible_fraction.
+  double mutual_below = 0.9;
+  /// A2's "nearby time" (s): K1 looks back over frames where both objects of the pair are
+  /// unrecognized (a missed detection of both) for at most this long to find the Near frame.
+  double gap_max = 0.5;
+
+  /// @brief The parameter names a track file or a flag may set.
+  static constexpr const char* names = "d_near, v_thr, e_a, a_disp (or a), v_window, mutual_below, gap_max";
+
+  /// @brief Sets the parameter @p name. @throws InvalidArgument on an unknown name or a bad value.
+  void set(const std::string& name, double value) {
+    double* slot = nullptr;
+    if (name == "d_near") slot = &d_near;
+    else if (name == "v_thr") slot = &v_thr;
+    else if (name == "e_a") slot = &e_a;
+    else if (name == "a_disp" || name == "a") slot = &a_disp;
+    else if (name == "v_window") slot = &v_window;
+    else if (name == "mutual_below") slot = &mutual_below;
+    else if (name == "gap_max") slot = &gap_max;
+    if (slot == nullptr) {
+      detail::fail_precondition("Parameters::set", "unknown parameter '" + name.substr(0, 64) +
+                                                       "' (known: " + names + ")");
+    }
+    *slot = value;
+    validate();
+  }
+
+  /// @brief Applies every (name, value) of @p params, as read from a track file.
+  void apply(const std::map<std::string, double>& params) {
+    for (const auto& [k, v] : params) set(k, v);
+  }
+
+  /// @brief @throws InvalidArgument unless every parameter is finite and in its range.
+  void validate() const {
+    const auto pos = [](double v, double hi) { return std::isfinite(v) && v > 0.0 && v <= hi; };
+    HIFES_REQUIRE(pos(d_near, 100.0), "d_near must be in (0, 100] m, got " + std::to_string(d_near));
+    HIFES_REQUIRE(pos(v_thr, 100.0), "v_thr must be in (0, 100] m/s, got " + std::to_string(v_thr));
+    HIFES_REQUIRE(pos(e_a, 100.0), "e_a must be in (0, 100] m/s, got " + std::to_string(e_a));
+    HIFES_REQUIRE(pos(a_disp, 100.0), "a_disp must be in (0, 100] m, got " + std::to_string(a_disp));
+    HIFES_REQUIRE(pos(v_window, 60.0), "v_window must be in (0, 60] s, got " + std::to_string(v_window));
+    HIFES_REQUIRE(std::isfinite(mutual_below) && mutual_below >= 0.0 && mutual_below <= 1.0,
+                  "mutual_below must be in [0, 1], got " + std::to_string(mutual_below));
+    HIFES_REQUIRE(std::isfinite(gap_max) && gap_max >= 0.0 && gap_max <= 60.0,
+                  "gap_max must be in [0, 60] s, got " + std::to_string(gap_max));
+  }
+};
+
+}  // namespace hifes

@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief The raw (observed) state variables of a track sequence, before any knowledge rule.
+
+#include <hifes/parameters.hpp>
+#include <hifes/state_variables.hpp>
+#include <hifes/track_sequence.hpp>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+namespace hifes {
+
+/// @brief Per object per frame: the velocity estimate (m/s), or NaN where it cannot be estimated.
+using VelocityTable = std::vector<std::vector<Eigen::Vector3d>>;
+
+/// @brief Estimates the velocity of every object at every frame.
+///
+/// The estimate at frame n is the least-squares slope of position over time through the
+/// recognized frames of the object with |t - t_n| <= params.v_window. It uses the timestamps (no
+/// fixed frame period), and it is one-sided at the first and last frame of a visible run. An
+/// isolated detection (no other in the window) uses its nearest recognized neighbours within
+/// twice the window. It is NaN when frame n is unrecognized or no other recognized frame lies
+/// within twice the window.
+/// Cost: O(frames x objects x frames-per-window).
+template <typename Scalar>
+[[nodiscard]] VelocityTable estimate_velocities(const TrackSequence<Scalar>& seq, const Parameters& params) {
+  params.validate();
+  const std::size_t nf = seq.frame_count();
+  const std::size_t no = seq.object_count();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  VelocityTable vel(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
+  std::vector<std::size_t> rec;  // recognized frames of one object
+  rec.reserve(nf);
+  for (std::size_t k = 0; k < no; ++k) {
+    rec.clear();
+    for (std::size_t n = 0; n < nf; ++n) {
+      if (seq.at(n, k).recognized) rec.push_back(n);
+    }
+    std::size_t lo = 0, hi = 0;  // window [lo, hi) in rec
+    for (std::size_t i = 0; i < rec.size(); ++i) {
+      const double tn = static_cast<double>(seq.times()[rec[i]]);
+      while (static_cast<double>(seq.times()[rec[lo]]) < tn - params.v_window) ++lo;
+      if (hi < i + 1) hi = i + 1;
+      while (hi < rec.size() && static_cast<double>(seq.times()[rec[hi]]) <= tn + params.v_window) ++hi;
+      std::size_t a = lo, b = hi;
+      if (b - a < 2) {
+        // An isolated detection: take the nearest recognized neighbours within twice the window.
+        if (a > 0 && static_cast<double>(seq.times()[rec[a - 1]]) >= tn - 2.0 * params.v_window) --a;
+        if (b < rec.size() && static_cast<double>(seq.times()[rec[b]]) <= tn + 2.0 * params.v_window) ++b;
+      }
+      const std::size_t lo_i = a, hi_i = b;
+      const std::size_t m = hi_i - lo_i;
+      if (m < 2) continue;
+      // Centre times and positions on frame n for conditioning.
+      double st = 0.0;
+      Eigen::Vector3d sp = Eigen::Vector3d::Zero();
+      const Eigen::Vector3d pn = seq.at(rec[i], k).position.template cast<double>();
+      for (std::size_t j = lo_i; j < hi_i; ++j) {
+        st += static_cast<double>(seq.times()[rec[j]]) - tn;
+        sp += seq.at(rec[j], k).position.template cast<double>() - pn;
+      }
+      const double tm = st / static_cast<double>(m);
+      const Eigen::Vector3d pm = sp / static_cast<double>(m);
+      double stt = 0.0;
+      Eigen::Vector3d stp = Eigen::Vector3d::Zero();
+      for (std::size_t j = lo_i; j < hi_i; ++j) {
+        const double dt = static_cast<double>(seq.times()[rec[j]]) - tn - tm;
+        stt += dt * dt;
+        stp += dt * (seq.at(rec[j], k).position.template cast<double>() - pn - pm);
+      }
+      if (stt > 0.0) vel[k][rec[i]] = stp / stt;
+    }
+  }
+  return vel;
+}
+
+/// @brief The paper's co-movement formula (Sec. IV-D-1) for two velocities (NaN = unknown).
+///
+/// Unknown when a velocity is missing or neither object moves; No when exactly one moves, or both
+/// move with ||v0 - v1|| >= e_a; Yes otherwise.
+[[nodiscard]] inline CoMovement co_movement_of(const Eigen::Vector3d& v0, const Eigen::Vector3d& v1,
+                                               const Parameters& params) {
+  if (!v0.allFinite() || !v1.allFinite()) return CoMovement::Unknown;
+  const bool m0 = v0.norm() >= params.v_thr;
+  const bool m1 = v1.norm() >= params.v_thr;
+  if (!m0 && !m1) return CoMovement::Unknown;
+  if (m0 != m1) return CoMovement::No;
+  return (v0 - v1).norm() >= params.e_a ? CoMovement::No : CoMovement::Yes;
+}
+
+/// @brief Computes the five state variables as observed, with every value's Source = Observed.
+///
+/// - s_V: Rec where recognized.
+/// - s_M: Yes where the speed >= v_thr, No below, Unknown where there is no velocity.
+/// - S_D: Near where both are recognized and closer than d_near, Far where farther, else Unknown.
+/// - S_C: co_movement_of() of the two velocities.
+/// - S_H: Independent where both are recognized, Mutual instead where both are Near and both report
+///   a visible fraction below mutual_below, Unknown otherwise. One-way comes only from knowledge.
+/// @param velocities if not null, receives the velocity table used.
+/// @throws InvalidArgument if the sequence has no frames or the parameters are invalid.
+template <typename Scalar>
+[[nodiscard]] StateSet compute_raw_states(const TrackSequence<Scalar>& seq, const Parameters& params,
+                                          VelocityTable* velocities = nullptr) {
+  HIFES_REQUIRE(seq.frame_count() > 0, "expected a sequence with at least one frame, got none");
+  HIFES_REQUIRE(seq.object_count() > 0, "expected a sequence with at least one object, got none");
+  params.validate();
+  const std::size_t nf = seq.frame_count();
+  const std::size_t no = seq.object_count();
+  std::vector<double> times(nf);
+  for (std::size_t n = 0; n < nf; ++n) times[n] = static_cast<double>(seq.times()[n]);
+  StateSet s(no, std::move(times));
+  VelocityTable vel = estimate_velocities(seq, params);
+  for (std::size_t k = 0; k < no; ++k) {
+    auto& ok = s.object(k);
+    for (std::size_t n = 0; n < nf; ++n) {
+      const bool r = seq.at(n, k).recognized;
+      ok.recognizability.observe(n, r ? Recognizability::Rec : Recognizability::Unrec);
+      const auto& v = vel[k][n];
+      ok.movement.observe(n, !v.allFinite()              ? Movement::Unknown
+                             : v.norm() >= params.v_thr ? Movement::Yes
+                                                        : Movement::No);
+    }
+  }
+  const double dn2 = params.d_near * params.d_near;
+  for (auto& ps : s.pairs()) {
+    const ObjectIndex a = ps.pair.first, b = ps.pair.second;
+    for (std::size_t n = 0; n < nf; ++n) {
+      const auto& oa = seq.at(n, a);
+      const auto& ob = seq.at(n, b);
+      ps.co_movement.observe(n, co_movement_of(vel[a][n], vel[b][n], params));
+      if (oa.recognized && ob.recognized) {
+        const double d2 = (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm();
+        const bool near = d2 < dn2;
+        ps.distance.observe(n, near ? Distance::Near : Distance::Far);
+        const bool mutual = near && oa.visible_fraction && ob.visible_fraction &&
+                            static_cast<double>(*oa.visible_fraction) < params.mutual_below &&
+                            static_cast<double>(*ob.visible_fraction) < params.mutual_below;
+        ps.hierarchy.observe(n, mutual ? Hierarchy::mutual() : Hierarchy::independent());
+      }
+    }
+  }
+  if (velocities != nullptr) *velocities = std::move(vel);
+  return s;
+}
+
+}  // namespace hifes

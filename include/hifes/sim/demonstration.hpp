@@ -1,0 +1,356 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief A demonstration generator: scripts of pick-carry-place, put-on and put-into actions on
+/// rigid objects, played with physically sensible visibility, tracker noise and frame-time jitter.
+///
+/// It writes a TrackSequence and the ground truth (goals and usages derived from the script's own
+/// semantics, never from the inference). Visibility: an object is unseen while the camera looks
+/// away (a frame-out interval), while outside the camera's view region, while inside an open box
+/// below its rim, while covered by an object resting on it (a stacked dish), and on random
+/// tracker drop-outs. Noise: Gaussian per axis. Time: a nominal rate with uniform jitter and
+/// dropped frames. Everything random comes from one seed through a portable generator, so a seed
+/// gives the same demonstration on every platform.
+
+#include <hifes/errors.hpp>
+#include <hifes/names.hpp>
+#include <hifes/track_sequence.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hifes::sim {
+
+/// @brief Simple solids; a Box is open at the top and hides what is inside it.
+enum class Shape : std::uint8_t { Dish, Box, Toy, Cup };
+
+[[nodiscard]] inline const char* to_string(Shape s) noexcept {
+  switch (s) {
+    case Shape::Dish: return "dish";
+    case Shape::Box: return "box";
+    case Shape::Toy: return "toy";
+    case Shape::Cup: return "cup";
+  }
+  return "?";
+}
+
+/// @brief A rigid object: a solid of the given radius (half-width for a box) and height (m),
+/// whose tracked position is its centre.
+struct SimObject {
+  std::string name;
+  Shape shape = Shape::Dish;
+  double radius = 0.09;
+  double height = 0.02;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+/// @brief Move: pick, carry and place at @c to. PutOn: onto @c target. PutInto: into @c target.
+enum class ActionKind : std::uint8_t { Move, PutOn, PutInto };
+
+/// @brief One hand action, from @c start for @c duration seconds. Objects resting on or in the
+/// moved object ride along.
+struct Action {
+  ActionKind kind = ActionKind::Move;
+  std::string object;
+  std::string target;                          ///< for PutOn / PutInto
+  Eigen::Vector3d to = Eigen::Vector3d::Zero();  ///< for Move: the final centre
+  double start = 0.0;
+  double duration = 2.0;
+  double clearance = 0.15;  ///< lift height above the higher end point (m)
+};
+
+/// @brief The tracker and camera model.
+struct TrackerModel {
+  double rate_hz = 15.0;         ///< nominal frame rate
+  double time_jitter = 0.2;      ///< each period varies by up to this fraction
+  double frame_drop = 0.02;      ///< probability that a frame is skipped
+  double position_sigma = 0.002; ///< Gaussian noise per axis (m)
+  double dropout = 0.02;         ///< probability per object per frame of a missed detection
+  /// Camera view region (world AABB): objects outside are not seen.
+  Eigen::Vector3d view_min = Eigen::Vector3d(-10, -10, -10);
+  Eigen::Vector3d view_max = Eigen::Vector3d(10, 10, 10);
+  /// Intervals [from, to) in seconds where the camera sees nothing (it looks away).
+  std::vector<std::pair<double, double>> frame_outs;
+};
+
+/// @brief A whole demonstration to play.
+struct Script {
+  std::vector<SimObject> objects;
+  std::vector<Place<double>> places;
+  std::vector<Action> actions;
+  double duration = 10.0;
+  TrackerModel tracker;
+};
+
+/// @brief Why an object was unseen in a frame.
+enum class Visibility : std::uint8_t { Visible, FrameOut, OutOfView, InsideBox, Covered, Dropout };
+
+/// @brief The truth of a generated demonstration.
+struct GroundTruth {
+  std::vector<std::string> goals;   ///< sorted PDDL facts, as ObserveResult::goal_strings()
+  std::vector<std::string> usages;  ///< sorted PDDL facts, as ObserveResult::usage_strings()
+  std::vector<std::vector<Eigen::Vector3d>> position;  ///< true centre [object][frame]
+  std::vector<std::vector<Visibility>> visibility;     ///< [object][frame]
+  /// The object that hides [object][frame] (InsideBox or Covered), or -1.
+  std::vector<std::vector<int>> hidden_by;
+};
+
+/// @brief A generated demonstration: what the tracker reported and what really happened.
+struct Demonstration {
+  TrackSequence<double> track;
+  GroundTruth truth;
+};
+
+namespace detail {
+
+/// SplitMix64: tiny, portable, and the same sequence everywhere (std distributions are not).
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : s_(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  /// Uniform in [0, 1).
+  double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
+  /// Standard normal (Box-Muller).
+  double normal() {
+    const double u1 = 1.0 - uniform(), u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
+
+ private:
+  std::uint64_t s_;
+};
+
+inline double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+}
+
+/// Pick-carry-place path: rise, traverse and descend overlap, so the speed never drops to zero
+/// inside the motion; the ends are vertical (into a box, onto a stack).
+inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double clearance, double tau) {
+  const double s = smoothstep(tau);
+  const double top = std::max(p0.z(), p1.z()) + clearance;
+  const double h = smoothstep((s - 0.2) / 0.6);
+  Eigen::Vector3d p = p0 + h * (p1 - p0);
+  const double up = smoothstep(s / 0.35), down = smoothstep((s - 0.65) / 0.35);
+  p.z() = s < 0.5 ? p0.z() + (top - p0.z()) * up : top + (p1.z() - top) * down;
+  return p;
+}
+
+}  // namespace detail
+
+/// @brief Plays @p script with the randomness of @p seed.
+/// @throws InvalidArgument on an unknown object, a bad shape size, a non-positive duration or rate,
+///         or a script that would make more than SequenceLimits::max_observations observations.
+[[nodiscard]] inline Demonstration generate(const Script& script, std::uint64_t seed) {
+  const auto& tm = script.tracker;
+  HIFES_REQUIRE(!script.objects.empty(), "a script needs at least one object");
+  HIFES_REQUIRE(std::isfinite(script.duration) && script.duration > 0.0 && script.duration <= 1e5,
+                "duration must be in (0, 1e5] s");
+  HIFES_REQUIRE(std::isfinite(tm.rate_hz) && tm.rate_hz > 0.0 && tm.rate_hz <= 1000.0, "rate must be in (0, 1000] Hz");
+  HIFES_REQUIRE(tm.time_jitter >= 0.0 && tm.time_jitter < 1.0, "time jitter must be in [0, 1)");
+  HIFES_REQUIRE(tm.frame_drop >= 0.0 && tm.frame_drop < 1.0, "frame drop must be in [0, 1)");
+  HIFES_REQUIRE(tm.dropout >= 0.0 && tm.dropout <= 1.0, "dropout must be in [0, 1]");
+  HIFES_REQUIRE(tm.position_sigma >= 0.0 && tm.position_sigma < 1.0, "position sigma must be in [0, 1) m");
+  const std::size_t no = script.objects.size();
+  std::vector<std::string> names;
+  std::map<std::string, std::size_t> index;
+  for (const auto& o : script.objects) {
+    HIFES_REQUIRE(o.radius > 0.0 && o.height > 0.0 && o.position.allFinite(), "object '" + o.name + "' has a bad size or position");
+    names.push_back(canonical_name(o.name));
+    index[names.back()] = names.size() - 1;
+  }
+  const auto find = [&](const std::string& n) {
+    const auto it = index.find(to_lower_name(n));
+    if (it == index.end()) ::hifes::detail::fail_precondition("generate", "unknown object '" + n + "' in an action");
+    return it->second;
+  };
+  struct Active {
+    std::size_t action;
+    std::size_t object;
+    Eigen::Vector3d p0, p1;
+    std::vector<std::pair<std::size_t, Eigen::Vector3d>> riders;  // object, offset to the mover
+  };
+  std::vector<std::size_t> order(script.actions.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return script.actions[a].start < script.actions[b].start; });
+  for (const auto& a : script.actions) {
+    HIFES_REQUIRE(std::isfinite(a.start) && a.start >= 0.0 && std::isfinite(a.duration) && a.duration > 0.0,
+                  "action on '" + a.object + "' has a bad start or duration");
+    (void)find(a.object);
+    if (a.kind != ActionKind::Move) (void)find(a.target);
+    HIFES_REQUIRE(a.kind != ActionKind::Move || a.to.allFinite(), "move of '" + a.object + "' has a bad target");
+  }
+  const double period = 1.0 / tm.rate_hz;
+  HIFES_REQUIRE(script.duration / period * static_cast<double>(no) < static_cast<double>(SequenceLimits::max_observations),
+                "the script would make more than " + std::to_string(SequenceLimits::max_observations) + " observations");
+
+  detail::Rng rng(seed);
+  Demonstration demo{TrackSequence<double>(names), {}};
+  for (const auto& p : script.places) demo.track.add_place(p.name, p.min, p.max);
+  auto& truth = demo.truth;
+  truth.position.assign(no, {});
+  truth.visibility.assign(no, {});
+  truth.hidden_by.assign(no, {});
+
+  std::vector<Eigen::Vector3d> pos(no);
+  for (std::size_t k = 0; k < no; ++k) pos[k] = script.objects[k].position;
+  std::vector<int> parent(no, -1);                 // what each object rests on / in
+  std::vector<ActionKind> parent_kind(no, ActionKind::Move);
+  std::vector<Active> active;
+  std::size_t next = 0;
+  std::vector<int> dropout_left(no, 0);
+
+  const auto subtree = [&](std::size_t root) {
+    std::vector<std::size_t> out;
+    std::vector<std::size_t> stack{root};
+    while (!stack.empty()) {
+      const std::size_t c = stack.back();
+      stack.pop_back();
+      for (std::size_t k = 0; k < no; ++k) {
+        if (parent[k] == static_cast<int>(c)) out.push_back(k), stack.push_back(k);
+      }
+    }
+    return out;
+  };
+  const auto target_of = [&](const Action& a, std::size_t k) -> Eigen::Vector3d {
+    const auto& o = script.objects[k];
+    if (a.kind == ActionKind::Move) return a.to;
+    const std::size_t t = find(a.target);
+    const auto& to = script.objects[t];
+    if (a.kind == ActionKind::PutOn) return pos[t] + Eigen::Vector3d(0, 0, 0.5 * (to.height + o.height));
+    return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height + 0.005);
+  };
+
+  double t = 0.0;
+  std::vector<Observation<double>> obs(no);
+  while (t <= script.duration) {
+    // Start actions due, finish actions done.
+    while (next < order.size() && script.actions[order[next]].start <= t) {
+      const Action& a = script.actions[order[next]];
+      const std::size_t k = find(a.object);
+      Active act{order[next], k, pos[k], target_of(a, k), {}};
+      parent[k] = -1;
+      for (std::size_t r : subtree(k)) act.riders.emplace_back(r, pos[r] - pos[k]);
+      active.push_back(act);
+      ++next;
+    }
+    for (auto it = active.begin(); it != active.end();) {
+      const Action& a = script.actions[it->action];
+      const double tau = (t - a.start) / a.duration;
+      pos[it->object] = detail::path(it->p0, it->p1, a.clearance, std::min(tau, 1.0));
+      for (const auto& [r, off] : it->riders) pos[r] = pos[it->object] + off;
+      if (tau >= 1.0) {
+        if (a.kind != ActionKind::Move) {
+          parent[it->object] = static_cast<int>(find(a.target));
+          parent_kind[it->object] = a.kind;
+        }
+        it = active.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    // Visibility.
+    bool frame_out = false;
+    for (const auto& [a, b] : tm.frame_outs) frame_out |= t >= a && t < b;
+    for (std::size_t k = 0; k < no; ++k) {
+      const auto& o = script.objects[k];
+      Visibility v = Visibility::Visible;
+      int by = -1;
+      if (frame_out) v = Visibility::FrameOut;
+      else if ((pos[k].array() < tm.view_min.array()).any() || (pos[k].array() > tm.view_max.array()).any())
+        v = Visibility::OutOfView;
+      else {
+        for (std::size_t j = 0; j < no && by < 0; ++j) {
+          if (j == k) continue;
+          const auto& c = script.objects[j];
+          const double horiz = (pos[k] - pos[j]).head<2>().norm();
+          const double top = pos[k].z() + 0.5 * o.height, bottom = pos[k].z() - 0.5 * o.height;
+          const double c_top = pos[j].z() + 0.5 * c.height, c_bottom = pos[j].z() - 0.5 * c.height;
+          if (c.shape == Shape::Box && horiz + o.radius <= c.radius + 0.01 && top <= c_top && bottom >= c_bottom - 0.01) {
+            v = Visibility::InsideBox, by = static_cast<int>(j);
+          } else if (c_bottom - top >= -0.01 && c_bottom - top <= 0.03 && horiz + o.radius <= c.radius + 0.01) {
+            v = Visibility::Covered, by = static_cast<int>(j);
+          }
+        }
+      }
+      if (v == Visibility::Visible && dropout_left[k] > 0) v = Visibility::Dropout;
+      if (v == Visibility::Visible && rng.uniform() < tm.dropout) {
+        v = Visibility::Dropout;
+        dropout_left[k] = static_cast<int>(rng.uniform() * 3.0);  // bursts of 1-3 frames
+      } else if (dropout_left[k] > 0) {
+        --dropout_left[k];
+      }
+      truth.position[k].push_back(pos[k]);
+      truth.visibility[k].push_back(v);
+      truth.hidden_by[k].push_back(by);
+      if (v == Visibility::Visible) {
+        const Eigen::Vector3d noise(rng.normal(), rng.normal(), rng.normal());
+        obs[k] = Observation<double>::seen(pos[k] + tm.position_sigma * noise);
+      } else {
+        obs[k] = Observation<double>::unseen();
+      }
+    }
+    demo.track.append_frame(t, obs);
+    double dt = period * (1.0 + tm.time_jitter * (2.0 * rng.uniform() - 1.0));
+    while (rng.uniform() < tm.frame_drop) dt += period;
+    t += dt;
+  }
+  // Ground truth from the script's semantics.
+  for (std::size_t k = 0; k < no; ++k) {
+    if (parent[k] >= 0) {
+      const char* rel = parent_kind[k] == ActionKind::PutOn ? "(on " : "(in ";
+      truth.goals.push_back(rel + names[k] + " " + names[static_cast<std::size_t>(parent[k])] + ")");
+    } else {
+      for (const auto& p : script.places) {
+        if (p.contains(pos[k])) {
+          truth.goals.push_back("(at " + names[k] + " " + p.name + ")");
+          break;
+        }
+      }
+    }
+  }
+  {
+    // Replay attachments to find usages: put-on -> as-mat, put-into -> as-storage, a move of a
+    // carrier with something resting on / in it -> as-tray / as-container.
+    std::vector<int> par(no, -1);
+    std::vector<ActionKind> kind(no, ActionKind::Move);
+    for (std::size_t i : order) {
+      const Action& a = script.actions[i];
+      const std::size_t k = find(a.object);
+      if (a.kind == ActionKind::Move || a.kind == ActionKind::PutOn || a.kind == ActionKind::PutInto) {
+        for (std::size_t r = 0; r < no; ++r) {
+          if (par[r] == static_cast<int>(k)) {
+            truth.usages.push_back(std::string(kind[r] == ActionKind::PutOn ? "(as-tray " : "(as-container ") + names[k] + ")");
+          }
+        }
+      }
+      par[k] = -1;
+      if (a.kind != ActionKind::Move) {
+        const std::size_t tgt = find(a.target);
+        par[k] = static_cast<int>(tgt);
+        kind[k] = a.kind;
+        truth.usages.push_back(std::string(a.kind == ActionKind::PutOn ? "(as-mat " : "(as-storage ") + names[tgt] + ")");
+      }
+    }
+  }
+  std::sort(truth.goals.begin(), truth.goals.end());
+  std::sort(truth.usages.begin(), truth.usages.end());
+  truth.usages.erase(std::unique(truth.usages.begin(), truth.usages.end()), truth.usages.end());
+  return demo;
+}
+
+}  // namespace hifes::sim

@@ -1,0 +1,398 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief Reader and writer of the track file format, version 1 (docs/track-format.md).
+
+#include <hifes/detail/text.hpp>
+#include <hifes/errors.hpp>
+#include <hifes/names.hpp>
+#include <hifes/track_sequence.hpp>
+
+#include <cstddef>
+#include <fstream>
+#include <istream>
+#include <limits>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace hifes {
+
+/// @brief Limits of the reader; a line longer than this is refused, not buffered.
+inline constexpr std::size_t max_track_line_bytes = std::size_t{1} << 16;
+
+namespace detail {
+
+template <typename Scalar>
+class TrackReader {
+ public:
+  TrackReader(std::istream& in, std::string source) : in_(in), source_(std::move(source)) {}
+
+  TrackSequence<Scalar> read() {
+    read_first_line();
+    read_directives_and_header();
+    read_rows();
+    return std::move(seq_);
+  }
+
+ private:
+  [[noreturn]] void fail(std::size_t column, const std::string& what) const {
+    fail_parse(source_, line_no_, column, what);
+  }
+
+  // Reads the next line into line_; false at end of input. Strips a trailing CR.
+  bool next_line() {
+    line_.clear();
+    if (!in_.good()) return false;
+    std::streambuf* sb = in_.rdbuf();
+    bool any = false;
+    for (;;) {
+      const int c = sb->sbumpc();
+      if (c == std::char_traits<char>::eof()) {
+        in_.setstate(std::ios::eofbit);
+        break;
+      }
+      any = true;
+      if (c == '\n') break;
+      if (line_.size() >= max_track_line_bytes) {
+        ++line_no_;
+        fail(line_.size() + 1, "expected a line of at most " + std::to_string(max_track_line_bytes) +
+                                   " bytes, found a longer one");
+      }
+      line_.push_back(static_cast<char>(c));
+    }
+    if (!any) return false;
+    ++line_no_;
+    if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+    return true;
+  }
+
+  static bool blank(std::string_view s) { return trim(s).empty(); }
+
+  void read_first_line() {
+    if (!next_line()) {
+      line_no_ = 1;
+      fail(1, "expected '# hifes-track 1', found an empty file");
+    }
+    if (line_ != "# hifes-track 1") {
+      if (line_.rfind("# hifes-track", 0) == 0) {
+        fail(15, "expected format version 1 ('# hifes-track 1'), found " + quote(line_));
+      }
+      fail(1, "expected '# hifes-track 1' as the first line, found " + quote(line_));
+    }
+  }
+
+  void read_directives_and_header() {
+    for (;;) {
+      if (!next_line()) fail(1, "expected the header row 'time,object,recognized,x,y,z', found end of file");
+      if (blank(line_)) continue;
+      if (line_[0] == '#') {
+        directive();
+        continue;
+      }
+      header();
+      return;
+    }
+  }
+
+  void directive() {
+    // "# KEYWORD ..." with a known keyword is a directive; any other '#' line is a comment.
+    if (line_.size() < 2 || line_[1] != ' ') return;
+    const auto words = split_words(std::string_view(line_).substr(2), 3);
+    if (words.empty()) return;
+    const std::string_view kw = words[0].text;
+    const std::size_t end_col = line_.size() + 1;
+    if (kw == "frame") {
+      if (words.size() != 2) fail(words.size() < 2 ? end_col : words[2].column,
+                                  "expected '# frame NAME', found " + quote(line_));
+      if (!is_valid_name(words[1].text)) fail(words[1].column, "expected a frame name, found " + quote(words[1].text));
+      seq_.set_frame_name(std::string(words[1].text));
+    } else if (kw == "place") {
+      if (words.size() < 2) fail(end_col, "expected '# place NAME xmin ymin zmin xmax ymax zmax', found end of line");
+      if (!is_valid_name(words[1].text)) fail(words[1].column, "expected a place name, found " + quote(words[1].text));
+      if (words.size() < 8) fail(end_col, "expected 6 numbers after the place name, found " + std::to_string(words.size() - 2));
+      if (words.size() > 8) fail(words[8].column, "expected end of line after 6 numbers, found " + quote(words[8].text));
+      double v[6];
+      for (int i = 0; i < 6; ++i) {
+        const auto& w = words[static_cast<std::size_t>(i) + 2];
+        const auto d = parse_decimal(w.text);
+        if (!d) fail(w.column, "expected a finite decimal number, found " + quote(w.text));
+        v[i] = *d;
+      }
+      for (int i = 0; i < 3; ++i) {
+        if (v[i] > v[i + 3]) fail(words[static_cast<std::size_t>(i) + 5].column,
+                                  "expected max >= min on each axis, found " + format_number(v[i + 3]) + " < " + format_number(v[i]));
+      }
+      const std::string name = to_lower_name(words[1].text);
+      for (const auto& p : seq_.places()) {
+        if (p.name == name) fail(words[1].column, "expected a new place name, found '" + name + "' again");
+      }
+      seq_.add_place(name, Eigen::Matrix<Scalar, 3, 1>(cast(v[0], words[2]), cast(v[1], words[3]), cast(v[2], words[4])),
+                     Eigen::Matrix<Scalar, 3, 1>(cast(v[3], words[5]), cast(v[4], words[6]), cast(v[5], words[7])));
+    } else if (kw == "param") {
+      if (words.size() < 3) fail(end_col, "expected '# param NAME VALUE', found " + quote(line_));
+      if (words.size() > 3) fail(words[3].column, "expected end of line after the value, found " + quote(words[3].text));
+      if (!is_valid_name(words[1].text)) fail(words[1].column, "expected a parameter name, found " + quote(words[1].text));
+      const auto d = parse_decimal(words[2].text);
+      if (!d) fail(words[2].column, "expected a finite decimal number, found " + quote(words[2].text));
+      seq_.set_param(std::string(words[1].text), *d);
+    }
+  }
+
+  Scalar cast(double v, const Field& f) const {
+    if (std::abs(v) > static_cast<double>(std::numeric_limits<Scalar>::max())) {
+      fail(f.column, "expected a number within the range of the scalar type, found " + quote(f.text));
+    }
+    return static_cast<Scalar>(v);
+  }
+
+  void header() {
+    const auto fields = split_fields(line_);
+    col_count_ = fields.size();
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      const auto& f = fields[i];
+      if (f.text.empty()) fail(f.column, "expected a column name, found an empty one");
+      for (std::size_t j = 0; j < i; ++j) {
+        if (fields[j].text == f.text) fail(f.column, "expected distinct column names, found " + quote(f.text) + " twice");
+      }
+      const std::string_view t = f.text;
+      if (t == "time") c_time_ = i;
+      else if (t == "object") c_object_ = i;
+      else if (t == "recognized") c_rec_ = i;
+      else if (t == "x") c_x_ = i;
+      else if (t == "y") c_y_ = i;
+      else if (t == "z") c_z_ = i;
+      else if (t == "visible_fraction") c_vis_ = i;
+    }
+    const char* names[] = {"time", "object", "recognized", "x", "y", "z"};
+    const std::size_t* cols[] = {&c_time_, &c_object_, &c_rec_, &c_x_, &c_y_, &c_z_};
+    for (int i = 0; i < 6; ++i) {
+      if (*cols[i] == npos) {
+        fail(1, std::string("expected a header with the column '") + names[i] +
+                    "' (required: time,object,recognized,x,y,z), found " + quote(line_));
+      }
+    }
+  }
+
+  void read_rows() {
+    bool any_row = false;
+    while (next_line()) {
+      if (blank(line_)) continue;
+      if (line_[0] == '#') fail(1, "expected a data row, found a '#' line after the header");
+      any_row = true;
+      row();
+    }
+    if (!any_row) {
+      ++line_no_;
+      fail(1, "expected at least one data row after the header, found end of file");
+    }
+    ++line_no_;
+    close_frame(1);
+  }
+
+  void row() {
+    const auto fields = split_fields(line_);
+    if (fields.size() != col_count_) {
+      const std::size_t col = fields.size() < col_count_ ? line_.size() + 1 : fields[col_count_].column;
+      fail(col, "expected " + std::to_string(col_count_) + " fields (as the header), found " +
+                    std::to_string(fields.size()));
+    }
+    // time
+    const Field& ft = fields[c_time_];
+    const auto t = parse_decimal(ft.text);
+    if (!t) fail(ft.column, "expected a time in seconds (a finite decimal number), found " + quote(ft.text));
+    const Scalar time = cast(*t, ft);
+    if (have_frame_) {
+      if (time < frame_time_) {
+        fail(ft.column, "expected a time >= " + format_number(frame_time_) +
+                            " (frames in increasing time), found " + quote(ft.text) + ": time goes back");
+      }
+      if (time > frame_time_) close_frame(ft.column);
+    }
+    if (!have_frame_) {
+      have_frame_ = true;
+      frame_time_ = time;
+      frame_line_ = line_no_;
+      if (in_first_) {
+        // objects of the first frame define the set
+      } else {
+        current_.assign(seq_.object_count(), std::nullopt);
+      }
+    }
+    // object
+    const Field& fo = fields[c_object_];
+    if (!is_valid_name(fo.text)) {
+      fail(fo.column, "expected an object name (a letter, then letters, digits, '-' or '_'), found " + quote(fo.text));
+    }
+    const std::string name = to_lower_name(fo.text);
+    std::size_t index = 0;
+    if (in_first_) {
+      for (std::size_t i = 0; i < first_names_.size(); ++i) {
+        if (first_names_[i] == name) fail(fo.column, "expected each object once per frame, found '" + name +
+                                                         "' twice in the frame at time " + format_number(frame_time_));
+      }
+      if (first_names_.size() >= SequenceLimits::max_objects) {
+        fail(fo.column, "expected at most " + std::to_string(SequenceLimits::max_objects) + " objects, found more");
+      }
+      index = first_names_.size();
+      first_names_.push_back(name);
+      current_.emplace_back();
+    } else {
+      const auto found = seq_.find_object(name);
+      if (!found) fail(fo.column, "expected an object of the first frame, found unknown object '" + name + "'");
+      index = *found;
+      if (current_[index]) fail(fo.column, "expected each object once per frame, found '" + name +
+                                               "' twice in the frame at time " + format_number(frame_time_));
+    }
+    // recognized
+    const Field& fr = fields[c_rec_];
+    if (fr.text != "0" && fr.text != "1") fail(fr.column, "expected recognized 0 or 1, found " + quote(fr.text));
+    Observation<Scalar> o;
+    o.recognized = fr.text == "1";
+    if (o.recognized) {
+      const std::size_t pc[3] = {c_x_, c_y_, c_z_};
+      for (int a = 0; a < 3; ++a) {
+        const Field& f = fields[pc[a]];
+        if (f.text.empty()) fail(f.column, std::string("expected coordinate ") + "xyz"[a] +
+                                               " (recognized is 1), found an empty field");
+        const auto d = parse_decimal(f.text);
+        if (!d) fail(f.column, std::string("expected coordinate ") + "xyz"[a] +
+                                   " as a finite decimal number in metres, found " + quote(f.text));
+        o.position[a] = cast(*d, f);
+      }
+      if (c_vis_ != npos && !fields[c_vis_].text.empty()) {
+        const Field& f = fields[c_vis_];
+        const auto d = parse_decimal(f.text);
+        if (!d || *d < 0.0 || *d > 1.0) fail(f.column, "expected visible_fraction in [0, 1], found " + quote(f.text));
+        o.visible_fraction = static_cast<Scalar>(*d);
+      }
+    }
+    current_[index] = o;
+  }
+
+  void close_frame(std::size_t column) {
+    if (!have_frame_) return;
+    if (in_first_) {
+      seq_ = rebuild_with_objects(first_names_);
+      in_first_ = false;
+    }
+    std::vector<Observation<Scalar>> obs(seq_.object_count());
+    for (std::size_t k = 0; k < obs.size(); ++k) {
+      if (!current_[k]) {
+        fail(column, "expected a row for object '" + seq_.object_names()[k] + "' in the frame at time " +
+                         format_number(frame_time_) + " (from line " + std::to_string(frame_line_) +
+                         "), found none");
+      }
+      obs[k] = *current_[k];
+    }
+    if ((seq_.frame_count() + 1) * seq_.object_count() > SequenceLimits::max_observations) {
+      fail(column, "expected at most " + std::to_string(SequenceLimits::max_observations) +
+                       " observations (frames x objects), found more");
+    }
+    seq_.append_frame(frame_time_, obs);
+    have_frame_ = false;
+  }
+
+  // The sequence's places/params/frame were read before the object names were known.
+  TrackSequence<Scalar> rebuild_with_objects(const std::vector<std::string>& names) const {
+    TrackSequence<Scalar> s(names);
+    for (const auto& p : seq_.places()) s.add_place(p.name, p.min, p.max);
+    for (const auto& [k, v] : seq_.params()) s.set_param(k, v);
+    s.set_frame_name(seq_.frame_name());
+    return s;
+  }
+
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  std::istream& in_;
+  std::string source_;
+  std::string line_;
+  std::size_t line_no_ = 0;
+  std::size_t col_count_ = 0;
+  std::size_t c_time_ = npos, c_object_ = npos, c_rec_ = npos, c_x_ = npos, c_y_ = npos, c_z_ = npos,
+              c_vis_ = npos;
+  TrackSequence<Scalar> seq_;
+  bool in_first_ = true;
+  bool have_frame_ = false;
+  Scalar frame_time_ = 0;
+  std::size_t frame_line_ = 0;
+  std::vector<std::string> first_names_;
+  std::vector<std::optional<Observation<Scalar>>> current_;
+};
+
+}  // namespace detail
+
+/// @brief Reads a track file (format version 1) from @p in.
+/// @param source the name used in error messages (a file name, or "<stdin>").
+/// @throws ParseError naming source:line:column, what was expected and what was found.
+template <typename Scalar = double>
+[[nodiscard]] TrackSequence<Scalar> read_track(std::istream& in, const std::string& source = "<stream>") {
+  return detail::TrackReader<Scalar>(in, source).read();
+}
+
+/// @brief Reads the track file at @p path. @throws ParseError, or InvalidArgument if it cannot be opened.
+template <typename Scalar = double>
+[[nodiscard]] TrackSequence<Scalar> read_track_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) detail::fail_precondition("read_track_file", "cannot open '" + path + "' for reading");
+  return read_track<Scalar>(in, path);
+}
+
+/// @brief Writes @p seq in track format version 1; read_track gives back an equal sequence.
+///
+/// The column visible_fraction (an extension, docs/track-format.md) is written only when some
+/// observation has one. Numbers are written in their shortest round-trip form.
+template <typename Scalar>
+void write_track(std::ostream& out, const TrackSequence<Scalar>& seq) {
+  using detail::format_number;
+  out << "# hifes-track 1\n";
+  if (!seq.frame_name().empty()) out << "# frame " << seq.frame_name() << "\n";
+  for (const auto& p : seq.places()) {
+    out << "# place " << p.name;
+    for (int i = 0; i < 3; ++i) out << ' ' << format_number(p.min[i]);
+    for (int i = 0; i < 3; ++i) out << ' ' << format_number(p.max[i]);
+    out << "\n";
+  }
+  for (const auto& [k, v] : seq.params()) out << "# param " << k << ' ' << format_number(v) << "\n";
+  const bool vis = seq.has_visible_fraction();
+  out << (vis ? "time,object,recognized,x,y,z,visible_fraction\n" : "time,object,recognized,x,y,z\n");
+  std::string line;
+  for (const auto frame : seq) {
+    const std::string t = format_number(frame.time());
+    for (std::size_t k = 0; k < frame.size(); ++k) {
+      const auto& o = frame[k];
+      line = t;
+      line += ',';
+      line += seq.object_names()[k];
+      if (o.recognized) {
+        line += ",1,";
+        line += format_number(o.position.x());
+        line += ',';
+        line += format_number(o.position.y());
+        line += ',';
+        line += format_number(o.position.z());
+        if (vis) {
+          line += ',';
+          if (o.visible_fraction) line += format_number(*o.visible_fraction);
+        }
+      } else {
+        line += vis ? ",0,,,," : ",0,,,";
+      }
+      line += '\n';
+      out << line;
+    }
+  }
+}
+
+/// @brief Writes @p seq to the file at @p path. @throws InvalidArgument if it cannot be written.
+template <typename Scalar>
+void write_track_file(const std::string& path, const TrackSequence<Scalar>& seq) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) detail::fail_precondition("write_track_file", "cannot open '" + path + "' for writing");
+  write_track(out, seq);
+  out.flush();
+  if (!out) detail::fail_precondition("write_track_file", "failed writing '" + path + "'");
+}
+
+}  // namespace hifes

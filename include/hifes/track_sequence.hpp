@@ -1,0 +1,301 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief TrackSequence: what an object tracker saw, frame by frame, plus the places and parameters.
+
+#include <hifes/errors.hpp>
+#include <hifes/names.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace hifes {
+
+/// @brief One object in one frame: recognized or not, and where (metres, in the sequence's frame).
+///
+/// Invariant (kept by TrackSequence): when not recognized, position is zero and visible_fraction
+/// empty; neither carries meaning.
+template <typename Scalar>
+struct Observation {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  Vector3 position = Vector3::Zero();
+  /// Fraction of the object the tracker saw (0..1), where the tracker reports it (an extension).
+  std::optional<Scalar> visible_fraction;
+  bool recognized = false;
+
+  /// @brief A detection at @p p.
+  [[nodiscard]] static Observation seen(const Vector3& p) { return Observation{p, std::nullopt, true}; }
+  /// @brief No detection.
+  [[nodiscard]] static Observation unseen() { return Observation{}; }
+
+  friend bool operator==(const Observation& a, const Observation& b) {
+    return a.recognized == b.recognized && a.position == b.position &&
+           a.visible_fraction == b.visible_fraction;
+  }
+  friend bool operator!=(const Observation& a, const Observation& b) { return !(a == b); }
+};
+
+/// @brief An axis-aligned region known in advance (a table, a shelf): the `at` places.
+template <typename Scalar>
+struct Place {
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  std::string name;
+  Vector3 min = Vector3::Zero();
+  Vector3 max = Vector3::Zero();
+
+  /// @brief True when @p p lies inside the closed box [min, max].
+  [[nodiscard]] bool contains(const Vector3& p) const {
+    return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
+  }
+  friend bool operator==(const Place& a, const Place& b) {
+    return a.name == b.name && a.min == b.min && a.max == b.max;
+  }
+  friend bool operator!=(const Place& a, const Place& b) { return !(a == b); }
+};
+
+/// @brief Upper bounds that keep a sequence within memory; a larger input is refused, not tried.
+struct SequenceLimits {
+  /// Most objects in one sequence.
+  static constexpr std::size_t max_objects = 10000;
+  /// Most stored observations (frames x objects): 2^27, about 3 GiB of double observations.
+  static constexpr std::size_t max_observations = std::size_t{1} << 27;
+};
+
+/// @brief The tracker's output: named objects, timed frames, and per object per frame an Observation.
+///
+/// Class invariant: object names are valid, lower case and distinct; frame times are finite and
+/// strictly increasing; every frame holds exactly one observation per object; a recognized
+/// observation has a finite position; a visible fraction lies in [0, 1]; places have min <= max.
+/// Every mutator checks its arguments and throws InvalidArgument, leaving the sequence unchanged.
+///
+/// Frames can be appended one at a time (a tracker running live) or read from a file (track_io.hpp).
+template <typename Scalar = double>
+class TrackSequence {
+ public:
+  using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  using ObservationType = Observation<Scalar>;
+  using PlaceType = Place<Scalar>;
+
+  /// @brief A read-only view of one frame: its time and one observation per object.
+  class FrameView {
+   public:
+    FrameView(const TrackSequence* seq, std::size_t index) : seq_(seq), index_(index) {}
+    [[nodiscard]] std::size_t index() const noexcept { return index_; }
+    [[nodiscard]] Scalar time() const { return seq_->times_[index_]; }
+    [[nodiscard]] std::size_t size() const noexcept { return seq_->names_.size(); }
+    [[nodiscard]] const ObservationType& operator[](std::size_t object) const {
+      return seq_->at(index_, object);
+    }
+    [[nodiscard]] const ObservationType* begin() const { return data(); }
+    [[nodiscard]] const ObservationType* end() const { return data() + size(); }
+
+   private:
+    [[nodiscard]] const ObservationType* data() const {
+      return seq_->obs_.data() + index_ * seq_->names_.size();
+    }
+    const TrackSequence* seq_;
+    std::size_t index_;
+  };
+
+  /// @brief Iterates over the frames of a sequence.
+  class FrameIterator {
+   public:
+    using value_type = FrameView;
+    using difference_type = std::ptrdiff_t;
+    FrameIterator(const TrackSequence* seq, std::size_t i) : seq_(seq), i_(i) {}
+    FrameView operator*() const { return FrameView(seq_, i_); }
+    FrameIterator& operator++() {
+      ++i_;
+      return *this;
+    }
+    bool operator==(const FrameIterator& o) const { return i_ == o.i_ && seq_ == o.seq_; }
+    bool operator!=(const FrameIterator& o) const { return !(*this == o); }
+
+   private:
+    const TrackSequence* seq_;
+    std::size_t i_;
+  };
+
+  TrackSequence() = default;
+
+  /// @brief A sequence of the named objects with no frames yet.
+  /// @throws InvalidArgument on an invalid or repeated name, or more than SequenceLimits::max_objects.
+  explicit TrackSequence(const std::vector<std::string>& object_names) {
+    HIFES_REQUIRE(object_names.size() <= SequenceLimits::max_objects,
+                  "expected at most " + std::to_string(SequenceLimits::max_objects) +
+                      " objects, got " + std::to_string(object_names.size()));
+    std::vector<std::string> names;
+    names.reserve(object_names.size());
+    for (const auto& n : object_names) {
+      std::string c = canonical_name(n);
+      HIFES_REQUIRE(std::find(names.begin(), names.end(), c) == names.end(),
+                    "object name '" + c + "' is given twice");
+      names.push_back(std::move(c));
+    }
+    names_ = std::move(names);
+  }
+
+  // --- objects -------------------------------------------------------------------------------
+  [[nodiscard]] std::size_t object_count() const noexcept { return names_.size(); }
+  [[nodiscard]] const std::vector<std::string>& object_names() const noexcept { return names_; }
+  [[nodiscard]] const std::string& object_name(std::size_t object) const {
+    HIFES_REQUIRE(object < names_.size(), "object index " + std::to_string(object) +
+                                              " out of range (" + std::to_string(names_.size()) +
+                                              " objects)");
+    return names_[object];
+  }
+  /// @brief The index of the object named @p name (case-insensitive), or nullopt.
+  [[nodiscard]] std::optional<std::size_t> find_object(std::string_view name) const {
+    const std::string c = to_lower_name(name);
+    for (std::size_t i = 0; i < names_.size(); ++i) {
+      if (names_[i] == c) return i;
+    }
+    return std::nullopt;
+  }
+  /// @brief The index of the object named @p name. @throws InvalidArgument if there is none.
+  [[nodiscard]] std::size_t object_index(std::string_view name) const {
+    const auto i = find_object(name);
+    if (!i) detail::fail_precondition("object_index", "unknown object '" + std::string(name) + "'");
+    return *i;
+  }
+
+  // --- frames --------------------------------------------------------------------------------
+  [[nodiscard]] std::size_t frame_count() const noexcept { return times_.size(); }
+  [[nodiscard]] bool empty() const noexcept { return times_.empty(); }
+  [[nodiscard]] Scalar time(std::size_t frame) const {
+    check_frame(frame, "time");
+    return times_[frame];
+  }
+  [[nodiscard]] const std::vector<Scalar>& times() const noexcept { return times_; }
+  /// @brief The observation of @p object in @p frame. @throws InvalidArgument when out of range.
+  [[nodiscard]] const ObservationType& at(std::size_t frame, std::size_t object) const {
+    check_frame(frame, "at");
+    HIFES_REQUIRE(object < names_.size(), "object index " + std::to_string(object) +
+                                              " out of range (" + std::to_string(names_.size()) +
+                                              " objects)");
+    return obs_[frame * names_.size() + object];
+  }
+  [[nodiscard]] FrameView frame(std::size_t index) const {
+    check_frame(index, "frame");
+    return FrameView(this, index);
+  }
+  [[nodiscard]] FrameIterator begin() const { return FrameIterator(this, 0); }
+  [[nodiscard]] FrameIterator end() const { return FrameIterator(this, times_.size()); }
+
+  /// @brief Appends one frame: @p observations holds one entry per object, in object order.
+  /// @throws InvalidArgument if the time is not finite or not after the last frame's, the count is
+  ///         not object_count(), a recognized position is not finite, or a visible fraction is
+  ///         outside [0, 1]. The sequence is unchanged then.
+  void append_frame(Scalar time, const std::vector<ObservationType>& observations) {
+    HIFES_REQUIRE(!names_.empty(), "the sequence has no objects; construct it with object names");
+    HIFES_REQUIRE(std::isfinite(time), "expected a finite time, got " + std::to_string(time));
+    HIFES_REQUIRE(times_.empty() || time > times_.back(),
+                  "expected time after " + std::to_string(times_.back()) + ", got " +
+                      std::to_string(time) + " (frame " + std::to_string(times_.size()) + ")");
+    HIFES_REQUIRE(observations.size() == names_.size(),
+                  "expected " + std::to_string(names_.size()) + " observations (one per object), got " +
+                      std::to_string(observations.size()));
+    HIFES_REQUIRE((times_.size() + 1) * names_.size() <= SequenceLimits::max_observations,
+                  "sequence would exceed " + std::to_string(SequenceLimits::max_observations) +
+                      " observations");
+    for (std::size_t k = 0; k < observations.size(); ++k) {
+      const auto& o = observations[k];
+      HIFES_REQUIRE(!o.recognized || o.position.allFinite(),
+                    "object '" + names_[k] + "' is recognized with a non-finite position");
+      HIFES_REQUIRE(!o.visible_fraction || (*o.visible_fraction >= Scalar(0) &&
+                                            *o.visible_fraction <= Scalar(1)),
+                    "object '" + names_[k] + "' has a visible fraction outside [0, 1]");
+    }
+    times_.push_back(time);
+    for (const auto& o : observations) {
+      ObservationType c = o;
+      if (!c.recognized) {
+        c.position.setZero();
+        c.visible_fraction.reset();
+      }
+      obs_.push_back(c);
+    }
+  }
+
+  /// @brief Reserves storage for @p frames frames (a hint, as std::vector::reserve).
+  void reserve_frames(std::size_t frames) {
+    if (names_.empty() || frames > SequenceLimits::max_observations / names_.size()) return;
+    times_.reserve(frames);
+    obs_.reserve(frames * names_.size());
+  }
+
+  // --- places, parameters, frame name --------------------------------------------------------
+  [[nodiscard]] const std::vector<PlaceType>& places() const noexcept { return places_; }
+  /// @brief Adds a place. @throws InvalidArgument on a bad or repeated name, non-finite or min > max.
+  void add_place(const std::string& name, const Vector3& min, const Vector3& max) {
+    std::string c = canonical_name(name);
+    for (const auto& p : places_) HIFES_REQUIRE(p.name != c, "place '" + c + "' is given twice");
+    HIFES_REQUIRE(min.allFinite() && max.allFinite(), "place '" + c + "' has a non-finite bound");
+    HIFES_REQUIRE((min.array() <= max.array()).all(), "place '" + c + "' has min > max");
+    places_.push_back(PlaceType{std::move(c), min, max});
+  }
+  /// @brief The first place that contains @p p, or nullptr.
+  [[nodiscard]] const PlaceType* place_containing(const Vector3& p) const {
+    for (const auto& pl : places_) {
+      if (pl.contains(p)) return &pl;
+    }
+    return nullptr;
+  }
+
+  /// @brief Inference parameters declared by the track (name -> value), sorted by name.
+  [[nodiscard]] const std::map<std::string, double>& params() const noexcept { return params_; }
+  /// @brief Sets a parameter. @throws InvalidArgument on an invalid name or a non-finite value.
+  void set_param(const std::string& name, double value) {
+    HIFES_REQUIRE(is_valid_name(name), "invalid parameter name '" + name.substr(0, 64) + "'");
+    HIFES_REQUIRE(std::isfinite(value), "parameter '" + name + "' must be finite");
+    params_[to_lower_name(name)] = value;
+  }
+
+  /// @brief The coordinate frame the positions are given in ("" when not declared).
+  [[nodiscard]] const std::string& frame_name() const noexcept { return frame_; }
+  void set_frame_name(const std::string& name) {
+    HIFES_REQUIRE(name.empty() || is_valid_name(name), "invalid frame name '" + name.substr(0, 64) + "'");
+    frame_ = name;
+  }
+
+  /// @brief True when any observation reports a visible fraction.
+  [[nodiscard]] bool has_visible_fraction() const {
+    return std::any_of(obs_.begin(), obs_.end(),
+                       [](const ObservationType& o) { return o.visible_fraction.has_value(); });
+  }
+
+  friend bool operator==(const TrackSequence& a, const TrackSequence& b) {
+    return a.names_ == b.names_ && a.times_ == b.times_ && a.obs_ == b.obs_ &&
+           a.places_ == b.places_ && a.params_ == b.params_ && a.frame_ == b.frame_;
+  }
+  friend bool operator!=(const TrackSequence& a, const TrackSequence& b) { return !(a == b); }
+
+ private:
+  void check_frame(std::size_t frame, const char* where) const {
+    if (frame >= times_.size()) {
+      detail::fail_precondition(where, "frame index " + std::to_string(frame) + " out of range (" +
+                                           std::to_string(times_.size()) + " frames)");
+    }
+  }
+
+  std::vector<std::string> names_;
+  std::vector<Scalar> times_;
+  std::vector<ObservationType> obs_;  // frame-major: obs_[frame * object_count() + object]
+  std::vector<PlaceType> places_;
+  std::map<std::string, double> params_;
+  std::string frame_;
+};
+
+using TrackSequenced = TrackSequence<double>;
+using TrackSequencef = TrackSequence<float>;
+
+}  // namespace hifes

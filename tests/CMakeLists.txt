@@ -1,0 +1,81 @@
+# SPDX-License-Identifier: BSD-3-Clause
+find_package(Catch2 REQUIRED)
+list(APPEND CMAKE_MODULE_PATH "${Catch2_DIR}")  # Catch2 2.x keeps Catch.cmake beside its config
+if(EXISTS "${Catch2_DIR}/../../../share/Catch2")
+  list(APPEND CMAKE_MODULE_PATH "${Catch2_DIR}/../../../share/Catch2")
+endif()
+include(Catch)
+
+option(HIFES_SANITIZE "Build the tests with address and undefined-behaviour sanitizers" OFF)
+
+# Strict flags and sanitizers belong to our own translation units, never to hifes::hifes.
+add_library(hifes_test_options INTERFACE)
+target_compile_options(hifes_test_options INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Werror>)
+if(HIFES_SANITIZE)
+  target_compile_options(hifes_test_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+                         -fno-omit-frame-pointer)
+  target_link_options(hifes_test_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
+# Every public header compiles on its own: one translation unit per header.
+file(GLOB_RECURSE _hdrs RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/include/hifes/*.hpp)
+set(_tus)
+foreach(h IN LISTS _hdrs)
+  if(h MATCHES "/detail/")
+    continue()
+  endif()
+  string(MAKE_C_IDENTIFIER "${h}" id)
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp CONTENT "#include <${h}>\n")
+  list(APPEND _tus ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
+endforeach()
+add_library(hifes_header_check OBJECT ${_tus})
+target_link_libraries(hifes_header_check PRIVATE hifes::hifes hifes_test_options)
+
+# The README's usage example is compiled and run, so the README cannot drift from the API.
+file(READ ${PROJECT_SOURCE_DIR}/README.md _readme)
+string(REGEX MATCH "<!-- example:begin -->[^`]*```cpp\n(.*)```[^`]*<!-- example:end -->" _ "${_readme}")
+if(NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "README.md has no ```cpp block between <!-- example:begin --> and <!-- example:end -->")
+endif()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp CONTENT "${CMAKE_MATCH_1}" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/README.md)
+add_executable(hifes_readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
+target_link_libraries(hifes_readme_example PRIVATE hifes::hifes hifes_test_options)
+add_test(NAME readme_example COMMAND hifes_readme_example)
+set_tests_properties(readme_example PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(hifes_tests ${_test_sources})
+target_link_libraries(hifes_tests PRIVATE hifes::hifes hifes_test_options Catch2::Catch2WithMain)
+target_compile_definitions(hifes_tests PRIVATE
+  HIFES_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HIFES_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+catch_discover_tests(hifes_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The three ways to consume hifes, each a small project built by ctest.
+set(_stage ${CMAKE_CURRENT_BINARY_DIR}/stage)
+add_test(NAME package_install
+         COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${_stage})
+set_tests_properties(package_install PROPERTIES FIXTURES_SETUP hifes_stage)
+set(_common_opts -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release)
+add_test(NAME consumer_find_package
+  COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/cmake/find_package
+          ${CMAKE_CURRENT_BINARY_DIR}/consumer_find_package --build-generator ${CMAKE_GENERATOR}
+          --build-options ${_common_opts} -DCMAKE_PREFIX_PATH=${_stage}
+          --test-command consumer ${PROJECT_SOURCE_DIR}/examples/data/t4.csv)
+set_tests_properties(consumer_find_package PROPERTIES FIXTURES_REQUIRED hifes_stage)
+add_test(NAME consumer_find_package_refuses_other_minor
+  COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/cmake/find_package
+          -B ${CMAKE_CURRENT_BINARY_DIR}/consumer_wrong_version -DCMAKE_PREFIX_PATH=${_stage}
+          -DHIFES_WANTED_VERSION=${PROJECT_VERSION_MAJOR}.99)
+set_tests_properties(consumer_find_package_refuses_other_minor PROPERTIES
+  FIXTURES_REQUIRED hifes_stage WILL_FAIL TRUE)
+foreach(mode add_subdirectory fetch_content)
+  add_test(NAME consumer_${mode}
+    COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${mode}
+            ${CMAKE_CURRENT_BINARY_DIR}/consumer_${mode} --build-generator ${CMAKE_GENERATOR}
+            --build-options ${_common_opts} -DHIFES_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+            --test-command consumer ${PROJECT_SOURCE_DIR}/examples/data/t4.csv)
+endforeach()

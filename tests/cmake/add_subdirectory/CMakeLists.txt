@@ -1,0 +1,8 @@
+cmake_minimum_required(VERSION 3.16)
+project(hifes_consumer_add_subdirectory LANGUAGES CXX)
+add_subdirectory(${HIFES_SOURCE_DIR} hifes)
+if(TARGET hifes_tests OR TARGET hifes-cli)
+  message(FATAL_ERROR "hifes as a subproject must not build its tests or examples")
+endif()
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE hifes::hifes)

@@ -1,0 +1,8 @@
+cmake_minimum_required(VERSION 3.16)
+project(hifes_consumer_find_package LANGUAGES CXX)
+if(NOT DEFINED HIFES_WANTED_VERSION)
+  set(HIFES_WANTED_VERSION 0.1)
+endif()
+find_package(hifes ${HIFES_WANTED_VERSION} CONFIG REQUIRED)
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE hifes::hifes)
