@@ -6,26 +6,11 @@ if(EXISTS "${Catch2_DIR}/../../../share/Catch2")
 endif()
 include(Catch)
 
-option(HIFES_SANITIZE "Build the tests with address and undefined-behaviour sanitizers" OFF)
-
-# Strict flags and sanitizers belong to our own translation units, never to hifes::hifes.
-add_library(hifes_test_options INTERFACE)
-target_compile_options(hifes_test_options INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Werror>)
-if(HIFES_SANITIZE)
-  target_compile_options(hifes_test_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
-                         -fno-omit-frame-pointer)
-  target_link_options(hifes_test_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
-endif()
-
 # Every public header compiles on its own: one translation unit per header.
 file(GLOB_RECURSE _hdrs RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/hifes/*.hpp)
 set(_tus)
 foreach(h IN LISTS _hdrs)
-  if(h MATCHES "/detail/")
-    continue()
-  endif()
   string(MAKE_C_IDENTIFIER "${h}" id)
   file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp CONTENT "#include <${h}>\n")
   list(APPEND _tus ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)

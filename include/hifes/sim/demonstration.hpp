@@ -299,12 +299,14 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
       truth.hidden_by[k].push_back(by);
       if (v == Visibility::Visible) {
         const Eigen::Vector3d noise(rng.normal(), rng.normal(), rng.normal());
-        obs[k] = Observation<double>::seen(pos[k] + tm.position_sigma * noise);
+        // A tracker prints a tenth of a millimetre; so do we, so files stay readable.
+        const Eigen::Vector3d p = (1e4 * (pos[k] + tm.position_sigma * noise)).array().round() / 1e4;
+        obs[k] = Observation<double>::seen(p);
       } else {
         obs[k] = Observation<double>::unseen();
       }
     }
-    demo.track.append_frame(t, obs);
+    demo.track.append_frame(std::round(t * 1e4) / 1e4, obs);  // times to 0.1 ms
     double dt = period * (1.0 + tm.time_jitter * (2.0 * rng.uniform() - 1.0));
     while (rng.uniform() < tm.frame_drop) dt += period;
     t += dt;

@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief The demonstration script file format (docs/simulation.md): a line per setting, object,
+/// place or action, read with errors that name the line and the column.
+
+#include <hifes/detail/text.hpp>
+#include <hifes/errors.hpp>
+#include <hifes/names.hpp>
+#include <hifes/sim/demonstration.hpp>
+
+#include <fstream>
+#include <istream>
+#include <string>
+#include <vector>
+
+namespace hifes::sim {
+
+/// @brief Reads a script. @throws ParseError naming source:line:column.
+///
+/// ```
+/// # hifes-script 1
+/// duration 10
+/// rate 15                # Hz; also: jitter F, frame-drop P, noise SIGMA_M, dropout P
+/// view XMIN YMIN ZMIN XMAX YMAX ZMAX
+/// place NAME XMIN YMIN ZMIN XMAX YMAX ZMAX
+/// object NAME dish|box|toy|cup RADIUS HEIGHT X Y Z
+/// move START DURATION OBJECT X Y Z
+/// put-on START DURATION OBJECT TARGET
+/// put-into START DURATION OBJECT TARGET
+/// frame-out FROM TO
+/// ```
+inline Script read_script(std::istream& in, const std::string& source = "<stream>") {
+  Script s;
+  std::string line;
+  std::size_t no = 0;
+  bool header = false;
+  const auto fail = [&](std::size_t col, const std::string& what) { ::hifes::detail::fail_parse(source, no, col, what); };
+  while (std::getline(in, line)) {
+    ++no;
+    if (line.size() > 4096) fail(4097, "expected a line of at most 4096 bytes, found a longer one");
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!header) {
+      if (line != "# hifes-script 1") fail(1, "expected '# hifes-script 1' as the first line, found " + ::hifes::detail::quote(line));
+      header = true;
+      continue;
+    }
+    const auto hash = line.find('#');
+    const std::string body = line.substr(0, hash);
+    const auto w = ::hifes::detail::split_words(body);
+    if (w.empty()) continue;
+    const std::string kw(w[0].text);
+    const std::size_t end_col = body.size() + 1;
+    const auto num = [&](std::size_t i) {
+      if (i >= w.size()) fail(end_col, "expected a number, found end of line");
+      const auto d = ::hifes::detail::parse_decimal(w[i].text);
+      if (!d) fail(w[i].column, "expected a finite decimal number, found " + ::hifes::detail::quote(w[i].text));
+      return *d;
+    };
+    const auto name = [&](std::size_t i) {
+      if (i >= w.size()) fail(end_col, "expected a name, found end of line");
+      if (!is_valid_name(w[i].text)) fail(w[i].column, "expected a name (a letter, then letters, digits, '-' or '_'), found " + ::hifes::detail::quote(w[i].text));
+      return to_lower_name(w[i].text);
+    };
+    const auto arity = [&](std::size_t n) {
+      if (w.size() > n) fail(w[n].column, "expected end of line, found " + ::hifes::detail::quote(w[n].text));
+      if (w.size() < n) fail(end_col, "expected " + std::to_string(n - 1) + " values after '" + kw + "', found " + std::to_string(w.size() - 1));
+    };
+    const auto vec = [&](std::size_t i) { return Eigen::Vector3d(num(i), num(i + 1), num(i + 2)); };
+    auto& tm = s.tracker;
+    if (kw == "duration") { arity(2); s.duration = num(1); }
+    else if (kw == "rate") { arity(2); tm.rate_hz = num(1); }
+    else if (kw == "jitter") { arity(2); tm.time_jitter = num(1); }
+    else if (kw == "frame-drop") { arity(2); tm.frame_drop = num(1); }
+    else if (kw == "noise") { arity(2); tm.position_sigma = num(1); }
+    else if (kw == "dropout") { arity(2); tm.dropout = num(1); }
+    else if (kw == "view") { arity(7); tm.view_min = vec(1); tm.view_max = vec(4); }
+    else if (kw == "place") {
+      arity(8);
+      s.places.push_back({name(1), vec(2), vec(5)});
+      if ((s.places.back().min.array() > s.places.back().max.array()).any()) fail(w[5].column, "expected max >= min on each axis");
+    } else if (kw == "object") {
+      arity(8);
+      SimObject o;
+      o.name = name(1);
+      const std::string shape(w[2].text);
+      if (shape == "dish") o.shape = Shape::Dish;
+      else if (shape == "box") o.shape = Shape::Box;
+      else if (shape == "toy") o.shape = Shape::Toy;
+      else if (shape == "cup") o.shape = Shape::Cup;
+      else fail(w[2].column, "expected a shape dish, box, toy or cup, found " + ::hifes::detail::quote(shape));
+      o.radius = num(3);
+      o.height = num(4);
+      if (!(o.radius > 0.0 && o.height > 0.0)) fail(w[3].column, "expected a positive radius and height");
+      o.position = vec(5);
+      s.objects.push_back(o);
+    } else if (kw == "move") {
+      arity(7);
+      s.actions.push_back({ActionKind::Move, name(3), "", vec(4), num(1), num(2), 0.15});
+    } else if (kw == "put-on" || kw == "put-into") {
+      arity(5);
+      s.actions.push_back({kw == "put-on" ? ActionKind::PutOn : ActionKind::PutInto, name(3), name(4), {}, num(1), num(2), 0.15});
+    } else if (kw == "frame-out") {
+      arity(3);
+      tm.frame_outs.emplace_back(num(1), num(2));
+    } else {
+      fail(w[0].column, "expected duration, rate, jitter, frame-drop, noise, dropout, view, place, object, move, put-on, put-into or frame-out, found " + ::hifes::detail::quote(kw));
+    }
+    if (kw == "move" || kw == "put-on" || kw == "put-into") {
+      const auto& a = s.actions.back();
+      if (!(a.start >= 0.0 && a.duration > 0.0)) fail(w[1].column, "expected a start >= 0 and a duration > 0");
+    }
+  }
+  if (!header) { no = 1; fail(1, "expected '# hifes-script 1', found an empty file"); }
+  if (s.objects.empty()) fail(1, "expected at least one 'object' line, found none");
+  return s;
+}
+
+/// @brief Reads the script file at @p path. @throws ParseError, or InvalidArgument if unreadable.
+inline Script read_script_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) ::hifes::detail::fail_precondition("read_script_file", "cannot open '" + path + "' for reading");
+  return read_script(in, path);
+}
+
+}  // namespace hifes::sim

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// Small builders for hand-made sequences in tests.
+#include <hifes/hifes.hpp>
+
+#include "catch.hpp"
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace test {
+
+using Seq = hifes::TrackSequence<double>;
+using Obs = hifes::Observation<double>;
+using V3 = Eigen::Vector3d;
+
+inline Seq parse(const std::string& text, const std::string& name = "t.csv") {
+  std::istringstream in(text);
+  return hifes::read_track<double>(in, name);
+}
+
+/// The what() of the ParseError that reading @p text throws ("" if none is thrown).
+inline std::string parse_error(const std::string& text) {
+  try {
+    (void)parse(text);
+  } catch (const hifes::ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// A frame builder: rec(p) or gone.
+inline Obs at(double x, double y, double z) { return Obs::seen(V3(x, y, z)); }
+inline Obs gone() { return Obs::unseen(); }
+
+/// Evenly timed frames at @p hz from a per-frame function.
+template <typename F>
+Seq frames(std::vector<std::string> names, int count, double hz, F&& f) {
+  Seq s(names);
+  for (int i = 0; i < count; ++i) s.append_frame(i / hz, f(i, i / hz));
+  return s;
+}
+
+inline std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : " ") + s;
+  return out;
+}
+
+}  // namespace test

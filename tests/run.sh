@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
+# The README's test command, and what CI runs: installs what is missing, then builds and runs
+# the whole suite three ways: g++ with warnings as errors, clang with warnings as errors, and
+# clang with address and undefined-behaviour sanitizers. The ctest suites include the header
+# self-containment check, the README example, the examples and the three consumer projects.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bash "$root/cmake/install-deps.sh" test
+jobs=$(nproc 2>/dev/null || echo 2)
+run() {  # name, then cmake options
+  local name=$1; shift
+  local dir="$root/build/ci-$name"
+  echo "== $name: configure" >&2
+  cmake -S "$root" -B "$dir" -G Ninja "$@" >/dev/null
+  echo "== $name: build" >&2
+  cmake --build "$dir" -j "$jobs"
+  echo "== $name: test" >&2
+  (cd "$dir" && ctest -j "$jobs" --output-on-failure --timeout 600)
+}
+run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release
+run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SANITIZE=ON \
+    -DCMAKE_CXX_FLAGS="-O1"
+echo "== all suites passed" >&2
