@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # The README's test command, and what CI runs: installs what is missing, then builds and runs
-# the whole suite three ways: g++ with warnings as errors, clang with warnings as errors, and
-# clang with address and undefined-behaviour sanitizers. The ctest suites include the header
+# the whole suite twice: g++ with warnings as errors, and clang with warnings as errors plus the
+# address and undefined-behaviour sanitizers. The ctest suites include the header
 # self-containment check, the README example, the examples and the three consumer projects.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

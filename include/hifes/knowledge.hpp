@@ -168,11 +168,12 @@ inline bool apply_k1_at(InferenceState& s, std::size_t n) {
         }
         if (s.states.pair(a, b).distance[r] == Distance::Near) d = detail::distance_at(s, a, b, r);
       }
-      if (d == std::numeric_limits<double>::infinity() && s.rec(a, n - 1)) {
+      if (d == std::numeric_limits<double>::infinity()) {
         // b was merely missed first (unrecognized, unhidden, last seen still within gap_max): it
-        // is where it was (A4), so "close" is judged against that position.
+        // is where it was (A4), so "close" is judged between a (at n-1, or at n) and that position.
         if (const auto held = detail::held_position(s, b, n)) {
-          const double dh = (s.position[a][n - 1] - *held).norm();
+          const double dh = std::min(s.rec(a, n - 1) ? (s.position[a][n - 1] - *held).norm() : d,
+                                     (s.position[a][n] - *held).norm());
           if (dh < s.params.d_near) d = dh, r = n - 1;
         }
       }

@@ -333,10 +333,14 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
     for (std::size_t i : order) {
       const Action& a = script.actions[i];
       const std::size_t k = find(a.object);
-      if (a.kind == ActionKind::Move || a.kind == ActionKind::PutOn || a.kind == ActionKind::PutInto) {
+      // Every carrier that this action moves (k and all that rests on or in it) carries its riders.
+      std::vector<std::size_t> moved{k};
+      for (std::size_t i2 = 0; i2 < moved.size(); ++i2) {
         for (std::size_t r = 0; r < no; ++r) {
-          if (par[r] == static_cast<int>(k)) {
-            truth.usages.push_back(std::string(kind[r] == ActionKind::PutOn ? "(as-tray " : "(as-container ") + names[k] + ")");
+          if (par[r] == static_cast<int>(moved[i2])) {
+            truth.usages.push_back(std::string(kind[r] == ActionKind::PutOn ? "(as-tray " : "(as-container ") +
+                                   names[moved[i2]] + ")");
+            moved.push_back(r);
           }
         }
       }

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// Demonstrations beyond the paper's four tasks, shared by the tests and the benchmarks.
+#include <hifes/sim/paper_tasks.hpp>
+
+namespace test {
+
+using hifes::sim::Action;
+using hifes::sim::ActionKind;
+using hifes::sim::Script;
+using hifes::sim::Shape;
+using hifes::sim::SimObject;
+
+inline SimObject dish(const char* n, double x, double y) { return {n, Shape::Dish, 0.09, 0.02, {x, y, 0.71}}; }
+inline SimObject toy(const char* n, double x, double y) { return {n, Shape::Toy, 0.04, 0.10, {x, y, 0.75}}; }
+inline SimObject box(const char* n, double x, double y) { return {n, Shape::Box, 0.09, 0.12, {x, y, 0.76}}; }
+inline SimObject cup(const char* n, double x, double y) { return {n, Shape::Cup, 0.04, 0.08, {x, y, 0.74}}; }
+inline Action move(const char* o, Eigen::Vector3d to, double start, double dur = 3.5) {
+  return {ActionKind::Move, o, "", to, start, dur, 0.15};
+}
+inline Action put_on(const char* o, const char* t, double start, double dur = 2.0) {
+  return {ActionKind::PutOn, o, t, {}, start, dur, 0.12};
+}
+inline Action put_into(const char* o, const char* t, double start, double dur = 2.5) {
+  return {ActionKind::PutInto, o, t, {}, start, dur, 0.15};
+}
+
+/// Three dishes stacked (b on a, c on b), the stack carried to the shelf.
+inline Script stack_of_three(const hifes::sim::PaperTaskOptions& o = {}) {
+  Script s = hifes::sim::paper_scene(o);
+  s.objects = {dish("dish-a", 0.55, -0.25), dish("dish-b", 0.55, 0.0), dish("dish-c", 0.55, 0.25)};
+  s.actions = {put_on("dish-b", "dish-a", 1.0), put_on("dish-c", "dish-b", 4.0), move("dish-a", {0.6, 1.15, 1.01}, 7.5, 4.0)};
+  s.duration = 13.0;
+  if (o.frame_out) s.tracker.frame_outs.push_back({8.5, 10.0});
+  return s;
+}
+
+/// A penguin put into a box and a dish stacked on another used as a tray; both carriers carried.
+inline Script two_carriers(const hifes::sim::PaperTaskOptions& o = {}) {
+  Script s = hifes::sim::paper_scene(o);
+  s.objects = {toy("red-penguin", 0.45, 0.30), box("orange-box", 0.45, -0.05), dish("dish-orange", 0.75, 0.30),
+               dish("dish-green", 0.75, -0.20)};
+  s.actions = {put_into("red-penguin", "orange-box", 1.0), put_on("dish-orange", "dish-green", 4.0),
+               move("orange-box", {0.50, 1.05, 1.06}, 7.0), move("dish-green", {0.75, 1.35, 1.01}, 11.0)};
+  s.duration = 15.5;
+  return s;
+}
+
+/// A toy carried past a dish, within d_near, to the shelf; the dish stays.
+inline Script passing_by(const hifes::sim::PaperTaskOptions& o = {}) {
+  Script s = hifes::sim::paper_scene(o);
+  s.objects = {toy("toy", 0.55, -0.40), dish("dish", 0.55, 0.0)};
+  Action a = move("toy", {0.60, 1.20, 1.05}, 1.0, 4.0);
+  a.clearance = 0.0;  // low, so it passes close to the dish
+  s.actions = {a};
+  s.duration = 6.5;
+  return s;
+}
+
+/// A penguin put into a box and later taken out to the shelf; the box stays on the table.
+inline Script into_and_out(const hifes::sim::PaperTaskOptions& o = {}) {
+  Script s = hifes::sim::paper_scene(o);
+  s.objects = {toy("red-penguin", 0.55, 0.20), box("orange-box", 0.55, -0.15)};
+  s.actions = {put_into("red-penguin", "orange-box", 1.0), move("red-penguin", {0.60, 1.20, 1.05}, 5.5, 3.5)};
+  s.duration = 10.5;
+  return s;
+}
+
+/// T4 with the whole carry of the box inside a frame-out: only K4 can tell that it moved.
+inline Script t4_carried_unseen(const hifes::sim::PaperTaskOptions& o = {}) {
+  Script s = hifes::sim::paper_task(4, o);
+  s.tracker.frame_outs = {{4.6, 9.6}};
+  return s;
+}
+
+}  // namespace test
