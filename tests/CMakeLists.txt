@@ -32,10 +32,17 @@ add_test(NAME readme_example COMMAND hifes_readme_example)
 set_tests_properties(readme_example PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(NOT TARGET hifes-cli)  # the command-line tests need the program (HIFES_BUILD_EXAMPLES)
+  list(FILTER _test_sources EXCLUDE REGEX "test_cli\\.cpp$")
+endif()
 add_executable(hifes_tests ${_test_sources})
 target_link_libraries(hifes_tests PRIVATE hifes::hifes hifes_test_options Catch2::Catch2WithMain)
 target_compile_definitions(hifes_tests PRIVATE
   HIFES_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HIFES_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+if(TARGET hifes-cli)
+  target_compile_definitions(hifes_tests PRIVATE HIFES_CLI="$<TARGET_FILE:hifes-cli>")
+  add_dependencies(hifes_tests hifes-cli)
+endif()
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 catch_discover_tests(hifes_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 

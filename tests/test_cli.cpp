@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The `hifes` program's contracts: output, exit codes, messages.
+#include "helpers.hpp"
+#include "mini_json.hpp"
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+Run run(const std::string& args, const std::string& stdin_text = "") {
+  const std::string tmp = std::string(HIFES_TEST_TMP) + "/cli_" + std::to_string(std::hash<std::string>{}(args));
+  std::ofstream(tmp + ".in") << stdin_text;
+  const std::string cmd = std::string(HIFES_CLI) + " " + args + " <" + tmp + ".in >" + tmp + ".out 2>" + tmp + ".err";
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  r.out = slurp(tmp + ".out");
+  r.err = slurp(tmp + ".err");
+  return r;
+}
+
+const std::string data = std::string(HIFES_SOURCE_DIR) + "/examples/data/";
+
+}  // namespace
+
+TEST_CASE("hifes observe --json prints exactly one JSON object", "[cli]") {
+  const Run r = run("observe " + data + "t4.csv --json");
+  REQUIRE(r.code == 0);
+  CHECK(r.err.empty());
+  const auto v = test::json::parse(r.out);
+  REQUIRE(v.kind == test::json::Value::Object);
+  CHECK(v.obj.size() == 4);
+  CHECK(v["objects"].arr.size() == 2);
+  CHECK(v["goals"].arr.size() == 2);
+  CHECK(v["goals"].arr[0].str == "(at orange-box shelf)");
+  CHECK(v["goals"].arr[1].str == "(in red-penguin orange-box)");
+  CHECK(v["usages"].arr[0].str == "(as-container orange-box)");
+  CHECK(v["usages"].arr[1].str == "(as-storage orange-box)");
+  bool box = false;
+  double last = -1.0;
+  for (const auto& e : v["events"].arr) {
+    const std::string type = e["type"].str;
+    CHECK((type == "start" || type == "stop" || type == "load" || type == "box"));
+    CHECK(e["time"].kind == test::json::Value::Number);
+    CHECK(e["time"].num >= last);
+    last = e["time"].num;
+    if (type == "box") {
+      box = true;
+      CHECK(e["object"].str == "red-penguin");
+      CHECK(e["other"].str == "orange-box");
+    } else if (type == "start" || type == "stop") {
+      CHECK(e["other"].kind == test::json::Value::Null);
+    }
+  }
+  CHECK(box);
+}
+
+TEST_CASE("hifes observe prints goals and usages for people", "[cli]") {
+  const Run r = run("observe " + data + "t2.csv");
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Matchers::Contains("(on dish-orange dish-green)"));
+  CHECK_THAT(r.out, Catch::Matchers::Contains("(as-tray? dish-green)"));
+  const Run none = run("observe " + data + "t1.csv");
+  CHECK_THAT(none.out, Catch::Matchers::Contains("(none)"));
+}
+
+TEST_CASE("hifes observe flags override the file's parameters", "[cli]") {
+  // With a tiny d_near the stacked dishes are never Near: no put-on is learned.
+  const Run r = run("observe " + data + "t2.csv --json --d-near 0.001");
+  REQUIRE(r.code == 0);
+  CHECK(test::json::parse(r.out)["usages"].arr.empty());
+  const Run without = run("observe " + data + "t4.csv --json --without K5");
+  CHECK(test::json::parse(without.out)["usages"].arr.size() != 2);
+}
+
+TEST_CASE("hifes exits 2 with the reader's message on bad input", "[cli][errors]") {
+  const Run bad = run("observe -", "# hifes-track 1\ntime,object,recognized,x,y,z\n0,a,1,0,nan,0\n");
+  CHECK(bad.code == 2);
+  CHECK(bad.out.empty());
+  CHECK_THAT(bad.err, Catch::Matchers::Contains("<stdin>:3:9:"));
+  const Run missing = run("observe /nonexistent.csv");
+  CHECK(missing.code == 2);
+  CHECK_THAT(missing.err, Catch::Matchers::Contains("cannot open"));
+  CHECK(run("observe " + data + "t1.csv --d-near abc").code == 2);
+  CHECK(run("observe " + data + "t1.csv --d-near -1").code == 2);
+  CHECK(run("observe " + data + "t1.csv --bogus").code == 2);
+  CHECK(run("observe").code == 2);
+  CHECK(run("frobnicate").code == 2);
+  CHECK(run("").code == 2);
+  CHECK(run("simulate t9").code == 2);
+  CHECK(run("simulate t1 --seed -3").code == 2);
+  CHECK(run("--help").code == 0);
+}
+
+TEST_CASE("hifes simulate writes a track that hifes observe reads", "[cli]") {
+  const std::string out = std::string(HIFES_TEST_TMP) + "/sim_t3.csv";
+  const Run r = run("simulate t3 --seed 5 --out " + out + " --truth");
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Matchers::Contains("(at red-penguin shelf)"));
+  const auto seq = hifes::read_track_file(out);
+  CHECK(seq.object_count() == 2);
+  const Run same = run("simulate t3 --seed 5");
+  std::ifstream in(out);
+  const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(same.out == file);  // deterministic for a seed
+  const Run states = run("states " + out);
+  CHECK(states.code == 0);
+  CHECK_THAT(states.out, Catch::Matchers::Contains("[K"));
+}
