@@ -74,3 +74,42 @@ inline Script t4_carried_unseen(const hifes::sim::PaperTaskOptions& o = {}) {
 }
 
 }  // namespace test
+
+namespace test {
+
+/// A long tidying session for benchmarks: @p objects dishes (an even number) in pairs on a large
+/// table; each pair, in turn, is stacked, carried to a free spot and unstacked, until
+/// @p duration seconds are filled. Drop-outs and noise as the paper tasks, at @p rate_hz.
+inline Script long_session(int objects, double duration, double rate_hz = 30.0) {
+  Script s;
+  s.places.push_back({"table", Eigen::Vector3d(-50, -50, 0.6), Eigen::Vector3d(50, 50, 0.95)});
+  s.tracker.rate_hz = rate_hz;
+  s.tracker.dropout = 0.02;
+  const int pairs = objects / 2;
+  std::vector<Eigen::Vector3d> home(static_cast<std::size_t>(objects));
+  for (int i = 0; i < objects; ++i) {
+    home[static_cast<std::size_t>(i)] = Eigen::Vector3d(0.6 * (i / 2), 0.4 * (i % 2), 0.71);
+    s.objects.push_back({"dish-" + std::to_string(i), Shape::Dish, 0.09, 0.02, home[static_cast<std::size_t>(i)]});
+  }
+  double t = 0.5;
+  int round = 0;
+  while (t + 9.0 < duration) {
+    const int p = round % pairs;
+    const std::string lo = "dish-" + std::to_string(2 * p), hi = "dish-" + std::to_string(2 * p + 1);
+    const double dy = (round / pairs) % 2 == 0 ? 1.0 : -1.0;  // out and back, turn about
+    Action on{ActionKind::PutOn, hi, lo, {}, t, 2.0, 0.12};
+    Eigen::Vector3d& h = home[static_cast<std::size_t>(2 * p)];
+    h += Eigen::Vector3d(0, dy, 0);
+    Action carry{ActionKind::Move, lo, "", h, t + 2.5, 3.0, 0.15};
+    Action off{ActionKind::Move, hi, "", h + Eigen::Vector3d(0, 0.4, 0), t + 6.0, 2.5, 0.15};
+    s.actions.push_back(on);
+    s.actions.push_back(carry);
+    s.actions.push_back(off);
+    t += 9.0;
+    ++round;
+  }
+  s.duration = duration;
+  return s;
+}
+
+}  // namespace test
