@@ -1,0 +1,275 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief The reproduction phase (paper Sec. III-A, V): the tidying domain, the PDDL problem from
+/// learned goals and usages plus an initial state, and plans in the paper's form.
+
+#include <hifes/detail/text.hpp>
+#include <hifes/errors.hpp>
+#include <hifes/observe.hpp>
+#include <hifes/pddl.hpp>
+#include <hifes/planner.hpp>
+#include <hifes/track_sequence.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace hifes {
+
+/// @brief The robot's hands: Aero holds one object with both hands (the paper's default), or one
+/// object in each hand.
+enum class Hands : std::uint8_t { OneObject, TwoObjects };
+
+/// @brief The tidying domain in typed STRIPS (`:strips :typing`), with comments.
+///
+/// A learned usage, and only a learned usage, enables stacking (as-mat), putting into
+/// (as-storage) and carrying together (as-tray, as-container): an object can be held when it is
+/// `liftable`, which loading deletes unless the carrier is a tray or a container.
+inline const char* tidy_domain_pddl() {
+  return R"PDDL(; The Hi-Fes tidying domain (Nagahama & Yamazaki, Sec. III-A), written by hifes.
+; Usages are static facts learned from a demonstration. PDDL forbids '?' in names, so the
+; paper's as-mat? is as-mat here, and so on.
+(define (domain hifes-tidy)
+  (:requirements :strips :typing)
+  (:types
+    robot - object
+    arm - object
+    place - object
+    item - object)
+  (:predicates
+    (robot-at ?r - robot ?p - place)
+    ; an item resting directly at a place (an item on or in another has no place of its own)
+    (at ?o - item ?p - place)
+    (on ?o - item ?u - item)
+    (in ?o - item ?u - item)
+    ; nothing rests on the item
+    (clear ?o - item)
+    ; the item may be picked up: nothing on or in it, or it is a tray or a container
+    (liftable ?o - item)
+    (free ?a - arm)
+    (holding ?a - arm ?o - item)
+    ; learned usages (static)
+    (as-mat ?o - item)
+    (as-storage ?o - item)
+    (as-tray ?o - item)
+    (as-container ?o - item)
+    ; as-mat without as-tray, as-storage without as-container (static, written by hifes)
+    (mat-only ?o - item)
+    (storage-only ?o - item))
+
+  (:action hold
+    :parameters (?r - robot ?o - item ?a - arm ?p - place)
+    :precondition (and (robot-at ?r ?p) (at ?o ?p) (liftable ?o) (free ?a))
+    :effect (and (holding ?a ?o) (not (at ?o ?p)) (not (free ?a))))
+
+  (:action move
+    :parameters (?r - robot ?from - place ?to - place)
+    :precondition (and (robot-at ?r ?from))
+    :effect (and (robot-at ?r ?to) (not (robot-at ?r ?from))))
+
+  (:action place
+    :parameters (?r - robot ?o - item ?a - arm ?p - place)
+    :precondition (and (robot-at ?r ?p) (holding ?a ?o))
+    :effect (and (at ?o ?p) (free ?a) (not (holding ?a ?o))))
+
+  ; stacking on a learned tray: it stays liftable, and carries the load along
+  (:action place-on-obj
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (holding ?a ?o) (at ?u ?p) (clear ?u) (as-mat ?u) (as-tray ?u))
+    :effect (and (on ?o ?u) (free ?a) (not (holding ?a ?o)) (not (clear ?u))))
+
+  ; stacking on a learned mat that is no tray: it can no longer be lifted
+  (:action place-on-mat
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (holding ?a ?o) (at ?u ?p) (clear ?u) (mat-only ?u))
+    :effect (and (on ?o ?u) (free ?a) (not (holding ?a ?o)) (not (clear ?u)) (not (liftable ?u))))
+
+  ; putting into a learned container: it stays liftable, and carries its content along
+  (:action put-into-obj
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (holding ?a ?o) (at ?u ?p) (as-storage ?u) (as-container ?u))
+    :effect (and (in ?o ?u) (free ?a) (not (holding ?a ?o))))
+
+  ; putting into a learned storage that is no container: it can no longer be lifted
+  (:action put-into-storage
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (holding ?a ?o) (at ?u ?p) (storage-only ?u))
+    :effect (and (in ?o ?u) (free ?a) (not (holding ?a ?o)) (not (liftable ?u))))
+
+  (:action take-from-obj
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (at ?u ?p) (on ?o ?u) (liftable ?o) (free ?a))
+    :effect (and (holding ?a ?o) (clear ?u) (liftable ?u) (not (on ?o ?u)) (not (free ?a))))
+
+  (:action take-out-of-obj
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (at ?u ?p) (in ?o ?u) (liftable ?o) (free ?a))
+    :effect (and (holding ?a ?o) (not (in ?o ?u)) (not (free ?a))))
+)
+)PDDL";
+}
+
+/// @brief The tidying domain, parsed.
+[[nodiscard]] inline pddl::Domain tidy_domain() { return pddl::parse_domain(tidy_domain_pddl(), "hifes-tidy"); }
+
+/// @brief A state to plan from: where each item rests, what is on or in what, where the robot is.
+struct TidyState {
+  std::map<std::string, std::string> at;       ///< item -> place
+  std::map<std::string, std::string> on, in;  ///< item -> the item below / around it
+  std::string robot_at;                        ///< a place
+  std::map<std::string, std::string> why;      ///< fact text -> where it came from (comments)
+};
+
+/// @brief Options of the problem.
+struct ReproduceOptions {
+  Hands hands = Hands::OneObject;
+  std::string robot = "aero";
+};
+
+/// @brief The state of the demonstration's first frame: each object at the place containing it
+/// (estimated positions, so an object hidden at the start takes its occluder's), the robot at the
+/// place holding most objects (the first such place on a tie).
+/// @throws InvalidArgument when an object lies in no place.
+template <typename Scalar>
+[[nodiscard]] TidyState first_frame_state(const ObserveResult& r, const TrackSequence<Scalar>& seq) {
+  TidyState s;
+  std::map<std::string, int> count;
+  for (std::size_t k = 0; k < r.objects.size(); ++k) {
+    const Eigen::Vector3d p = r.state.estimate[k][0];
+    const Place<Scalar>* place = nullptr;
+    for (const auto& pl : seq.places()) {
+      if ((p.array() >= pl.min.template cast<double>().array()).all() &&
+          (p.array() <= pl.max.template cast<double>().array()).all()) {
+        place = &pl;
+        break;
+      }
+    }
+    if (!place) {
+      detail::fail_precondition("first_frame_state", "object '" + r.objects[k] + "' is in no place at the first frame (" +
+                                                         detail::format_number(p.x()) + ", " + detail::format_number(p.y()) + ", " +
+                                                         detail::format_number(p.z()) + ")");
+    }
+    s.at[r.objects[k]] = place->name;
+    ++count[place->name];
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "first frame: at (%.3f, %.3f, %.3f) m, inside %s", p.x(), p.y(), p.z(), place->name.c_str());
+    s.why["(at " + r.objects[k] + " " + place->name + ")"] = buf;
+  }
+  int best = -1;
+  for (const auto& pl : seq.places()) {
+    if (count[pl.name] > best) best = count[pl.name], s.robot_at = pl.name;
+  }
+  s.why["(robot-at aero " + s.robot_at + ")"] = "the place with the most objects at the first frame";
+  return s;
+}
+
+/// @brief The PDDL problem: @p learned goals and usages from @p r, planned from @p start.
+/// Facts are sorted; each carries a comment saying where it came from.
+/// @throws InvalidArgument if @p start names an unknown item or place.
+template <typename Scalar>
+[[nodiscard]] pddl::Problem tidy_problem(const ObserveResult& r, const TrackSequence<Scalar>& seq, const TidyState& start,
+                                         const ReproduceOptions& opt = {}) {
+  pddl::Problem p;
+  p.name = "hifes-reproduce";
+  p.domain = "hifes-tidy";
+  p.comment = "Written by hifes " + std::string(version_string) + " from a demonstration of " + std::to_string(seq.frame_count()) +
+              " frames.\nGoals and usages are what Hi-Fes learned; the initial state is given in the comments.";
+  const std::set<std::string> items(r.objects.begin(), r.objects.end());
+  std::set<std::string> places;
+  for (const auto& pl : seq.places()) places.insert(pl.name);
+  const auto check_item = [&](const std::string& o) {
+    if (!items.count(o)) detail::fail_precondition("tidy_problem", "unknown item '" + o + "' in the initial state");
+  };
+  const auto check_place = [&](const std::string& pl) {
+    if (!places.count(pl)) detail::fail_precondition("tidy_problem", "unknown place '" + pl + "' in the initial state");
+  };
+  p.objects.push_back({opt.robot, "robot", {}});
+  const std::vector<std::string> arms = opt.hands == Hands::OneObject ? std::vector<std::string>{"arm"}
+                                                                      : std::vector<std::string>{"left-arm", "right-arm"};
+  for (const auto& a : arms) p.objects.push_back({a, "arm", {}});
+  for (const auto& pl : places) p.objects.push_back({pl, "place", {}});
+  for (const auto& o : items) p.objects.push_back({o, "item", {}});
+  const auto fact = [](std::vector<pddl::Atom>& v, std::string pred, std::vector<std::string> args, std::string why) {
+    v.push_back({std::move(pred), std::move(args), {}, std::move(why)});
+  };
+  const auto why = [&](const std::string& f, const std::string& dflt) {
+    const auto it = start.why.find(f);
+    return it == start.why.end() ? dflt : it->second;
+  };
+  check_place(start.robot_at);
+  fact(p.init, "robot-at", {opt.robot, start.robot_at}, why("(robot-at aero " + start.robot_at + ")", "given"));
+  for (const auto& a : arms) fact(p.init, "free", {a}, opt.hands == Hands::OneObject ? "Aero holds one object with both hands" : "one object per hand");
+  std::set<std::string> loaded;  // something rests on it
+  std::set<std::string> filled;  // something is in it
+  for (const auto& [o, pl] : start.at) {
+    check_item(o), check_place(pl);
+    fact(p.init, "at", {o, pl}, why("(at " + o + " " + pl + ")", "given"));
+  }
+  for (const auto& [o, u] : start.on) {
+    check_item(o), check_item(u);
+    fact(p.init, "on", {o, u}, why("(on " + o + " " + u + ")", "given"));
+    loaded.insert(u);
+  }
+  for (const auto& [o, u] : start.in) {
+    check_item(o), check_item(u);
+    fact(p.init, "in", {o, u}, why("(in " + o + " " + u + ")", "given"));
+    filled.insert(u);
+  }
+  std::map<UsageKind, std::set<std::string>> usage;
+  std::map<std::string, std::string> usage_why;
+  for (const auto& u : r.task.usages) {
+    const std::string name = r.objects[u.object];
+    usage[u.kind].insert(name);
+    const auto& rel = r.task.relations[u.relation];
+    const std::string f = std::string("(") + to_string(u.kind) + " " + name + ")";
+    if (!usage_why.count(f)) {
+      usage_why[f] = std::string("learned: ") + r.objects[rel.object] + (rel.kind == RelationKind::On ? " put on " : " put into ") + name +
+                     " at " + detail::format_number(std::round(r.state.states.time(rel.start_frame) * 100) / 100) + " s" +
+                     (u.kind == UsageKind::Tray || u.kind == UsageKind::Container
+                          ? ", carried together from " + detail::format_number(std::round(r.state.states.time(u.frame) * 100) / 100) + " s"
+                          : "");
+    }
+  }
+  for (const auto& o : items) {
+    if (!loaded.count(o)) fact(p.init, "clear", {o}, "nothing rests on it");
+    const bool lift = (!loaded.count(o) || usage[UsageKind::Tray].count(o)) && (!filled.count(o) || usage[UsageKind::Container].count(o));
+    if (lift) fact(p.init, "liftable", {o}, "it can be picked up");
+    for (auto kind : {UsageKind::Mat, UsageKind::Storage, UsageKind::Tray, UsageKind::Container}) {
+      if (usage[kind].count(o)) {
+        const std::string f = std::string("(") + to_string(kind) + " " + o + ")";
+        fact(p.init, to_string(kind), {o}, usage_why[f]);
+      }
+    }
+    if (usage[UsageKind::Mat].count(o) && !usage[UsageKind::Tray].count(o)) fact(p.init, "mat-only", {o}, "as-mat without as-tray");
+    if (usage[UsageKind::Storage].count(o) && !usage[UsageKind::Container].count(o))
+      fact(p.init, "storage-only", {o}, "as-storage without as-container");
+  }
+  for (const auto& g : r.task.goals) {
+    const std::string o = r.objects[g.object];
+    if (g.kind == GoalKind::At) {
+      fact(p.goal, "at", {o, g.place}, "learned: where it was at the end of the demonstration");
+    } else {
+      const auto& rel = r.task.relations[*g.relation];
+      fact(p.goal, g.kind == GoalKind::On ? "on" : "in", {o, r.objects[*g.other]},
+           std::string("learned: ") + (g.kind == GoalKind::On ? "put on" : "put into") + " at " +
+               detail::format_number(std::round(r.state.states.time(rel.start_frame) * 100) / 100) + " s, held to the end");
+    }
+  }
+  std::sort(p.init.begin(), p.init.end());
+  std::sort(p.goal.begin(), p.goal.end());
+  return p;
+}
+
+/// @brief A plan step in the paper's form: "(HOLD AERO DISH-GREEN ARM TABLE)".
+[[nodiscard]] inline std::string paper_form(const plan::GroundAction& a) {
+  std::string s = a.text();
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  return s;
+}
+
+}  // namespace hifes
