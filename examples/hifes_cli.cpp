@@ -2,6 +2,7 @@
 // The `hifes` command-line program: observe a demonstration, print its state variables, or
 // generate demonstrations. Exit codes: 0 success, 2 bad input or usage (message on stderr).
 #include <hifes/hifes.hpp>
+#include <hifes/reproduce.hpp>
 #include <hifes/report.hpp>
 #include <hifes/sim/paper_tasks.hpp>
 #include <hifes/sim/script_io.hpp>
@@ -20,6 +21,10 @@ constexpr const char* usage_text =
     "usage: hifes observe FILE.csv [--json] [--d-near M] [--v-thr MPS] [--e-a MPS] [--a M]\n"
     "                              [--v-window S] [--gap-max S] [--without K1,...,K5]\n"
     "       hifes states FILE.csv    print every frame's state variables after K1..K5\n"
+    "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [observe flags]\n"
+    "                              observe, write the PDDL problem, plan with the fewest actions\n"
+    "       hifes plan DOMAIN.pddl PROBLEM.pddl [--no-symmetry]   plan any STRIPS problem\n"
+    "       hifes validate DOMAIN.pddl PROBLEM.pddl PLAN          check a plan by simulating it\n"
     "       hifes simulate t1|t2|t3|t4|SCRIPT [--seed N] [--out FILE] [--truth]\n"
     "                              [--no-frame-out] [--dropout P] [--rate HZ] [--noise M]\n"
     "       hifes --version | --help\n"
@@ -54,45 +59,147 @@ hifes::TrackSequence<double> read_input(const std::string& path) {
   return hifes::read_track_file(path);
 }
 
-int cmd_observe(Args& args) {
+struct ObserveFlags {
   std::optional<std::string> file;
   bool json = false;
+  bool two_hands = false;
+  std::optional<std::string> out_dir;
   std::vector<std::pair<std::string, double>> overrides;
   hifes::KnowledgeSwitches rules;
+};
+
+// Flags shared by observe and reproduce; `reproduce` adds --out and --two-hands.
+ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
+  ObserveFlags f;
   while (!args.empty()) {
     const std::string a = args.next("an argument");
-    if (a == "--json") json = true;
-    else if (a == "--d-near") overrides.emplace_back("d_near", args.number(a));
-    else if (a == "--v-thr") overrides.emplace_back("v_thr", args.number(a));
-    else if (a == "--e-a") overrides.emplace_back("e_a", args.number(a));
-    else if (a == "--a" || a == "--a-disp") overrides.emplace_back("a_disp", args.number(a));
-    else if (a == "--v-window") overrides.emplace_back("v_window", args.number(a));
-    else if (a == "--gap-max") overrides.emplace_back("gap_max", args.number(a));
+    if (a == "--json" && !reproduce) f.json = true;
+    else if (a == "--out" && reproduce) f.out_dir = args.next("a directory after --out");
+    else if (a == "--two-hands" && reproduce) f.two_hands = true;
+    else if (a == "--d-near") f.overrides.emplace_back("d_near", args.number(a));
+    else if (a == "--v-thr") f.overrides.emplace_back("v_thr", args.number(a));
+    else if (a == "--e-a") f.overrides.emplace_back("e_a", args.number(a));
+    else if (a == "--a" || a == "--a-disp") f.overrides.emplace_back("a_disp", args.number(a));
+    else if (a == "--v-window") f.overrides.emplace_back("v_window", args.number(a));
+    else if (a == "--gap-max") f.overrides.emplace_back("gap_max", args.number(a));
     else if (a == "--without") {
       std::stringstream ss(args.next("K1..K5 after --without"));
       std::string k;
       while (std::getline(ss, k, ',')) {
-        if (k == "K1" || k == "k1") rules.k1 = false;
-        else if (k == "K2" || k == "k2") rules.k2 = false;
-        else if (k == "K3" || k == "k3") rules.k3 = false;
-        else if (k == "K4" || k == "k4") rules.k4 = false;
-        else if (k == "K5" || k == "k5") rules.k5 = false;
+        if (k == "K1" || k == "k1") f.rules.k1 = false;
+        else if (k == "K2" || k == "k2") f.rules.k2 = false;
+        else if (k == "K3" || k == "k3") f.rules.k3 = false;
+        else if (k == "K4" || k == "k4") f.rules.k4 = false;
+        else if (k == "K5" || k == "k5") f.rules.k5 = false;
         else throw UsageError("expected K1..K5 after --without, got '" + k + "'");
       }
-    } else if (a.size() > 1 && a[0] == '-') throw UsageError("unknown option '" + a + "' for observe");
-    else if (file) throw UsageError("expected one FILE, got a second: '" + a + "'");
-    else file = a;
+    } else if (a.size() > 1 && a[0] == '-') {
+      throw UsageError("unknown option '" + a + "' for " + (reproduce ? "reproduce" : "observe"));
+    } else if (f.file) {
+      throw UsageError("expected one FILE, got a second: '" + a + "'");
+    } else {
+      f.file = a;
+    }
   }
-  if (!file) throw UsageError("observe needs a FILE");
-  const auto seq = read_input(*file);
+  if (!f.file) throw UsageError(std::string(reproduce ? "reproduce" : "observe") + " needs a FILE");
+  return f;
+}
+
+hifes::ObserveResult run_observe(const ObserveFlags& f, const hifes::TrackSequence<double>& seq) {
   hifes::ObserveOptions opt;
   opt.params = hifes::parameters_for(seq);
-  for (const auto& [k, v] : overrides) opt.params.set(k, v);
-  opt.rules = rules;
-  const auto r = hifes::observe(seq, opt);
-  if (json) hifes::write_json(std::cout, r);
+  for (const auto& [k, v] : f.overrides) opt.params.set(k, v);
+  opt.rules = f.rules;
+  return hifes::observe(seq, opt);
+}
+
+int cmd_observe(Args& args) {
+  const auto f = parse_observe_flags(args, false);
+  const auto seq = read_input(*f.file);
+  const auto r = run_observe(f, seq);
+  if (f.json) hifes::write_json(std::cout, r);
   else hifes::write_text(std::cout, r);
   return 0;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw hifes::InvalidArgument("cannot open '" + path + "' for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw hifes::InvalidArgument("cannot write '" + path + "'");
+}
+
+int print_plan(const hifes::plan::Task& task, const hifes::plan::PlanResult& r, std::ostream& out) {
+  if (r.status != hifes::plan::PlanStatus::Solved) {
+    std::cerr << "hifes: no plan: " << hifes::plan::to_string(r.status) << " after " << r.expanded << " expansions\n";
+    return 1;
+  }
+  const auto v = hifes::plan::validate(task, r.plan);
+  if (!v.valid) {
+    std::cerr << "hifes: internal error: the plan found does not validate: " << v.message << '\n';
+    return 1;
+  }
+  for (auto a : r.plan) out << hifes::paper_form(task.actions[a]) << '\n';
+  return 0;
+}
+
+int cmd_reproduce(Args& args) {
+  const auto f = parse_observe_flags(args, true);
+  const auto seq = read_input(*f.file);
+  const auto r = run_observe(f, seq);
+  hifes::ReproduceOptions ro;
+  ro.hands = f.two_hands ? hifes::Hands::TwoObjects : hifes::Hands::OneObject;
+  const auto domain = hifes::tidy_domain();
+  const auto problem = hifes::tidy_problem(r, seq, hifes::first_frame_state(r, seq), ro);
+  const std::string problem_text = hifes::pddl::to_pddl(problem);
+  const auto task = hifes::plan::ground(domain, hifes::pddl::parse_problem(problem_text, domain, "problem.pddl"));
+  const auto result = hifes::plan::astar(task);
+  std::ostringstream plan_text;
+  const int code = print_plan(task, result, plan_text);
+  if (code != 0) return code;
+  std::cout << plan_text.str();
+  if (f.out_dir) {
+    write_file(*f.out_dir + "/domain.pddl", hifes::tidy_domain_pddl());
+    write_file(*f.out_dir + "/problem.pddl", problem_text);
+    std::string val;
+    for (auto a : result.plan) val += task.actions[a].text() + "\n";
+    val += "; cost = " + std::to_string(result.plan.size()) + " (unit cost)\n";
+    write_file(*f.out_dir + "/plan.txt", val);
+  }
+  return 0;
+}
+
+int cmd_plan(Args& args) {
+  const std::string dfile = args.next("a DOMAIN file"), pfile = args.next("a PROBLEM file");
+  hifes::plan::PlannerOptions opt;
+  while (!args.empty()) {
+    const std::string a = args.next("an argument");
+    if (a == "--no-symmetry") opt.symmetry = false;
+    else throw UsageError("unknown option '" + a + "' for plan");
+  }
+  const auto domain = hifes::pddl::parse_domain(slurp(dfile), dfile);
+  const auto task = hifes::plan::ground(domain, hifes::pddl::parse_problem(slurp(pfile), domain, pfile));
+  const auto r = hifes::plan::astar(task, opt);
+  const int code = print_plan(task, r, std::cout);
+  if (code == 0) std::cerr << "; " << r.plan.size() << " actions, " << r.expanded << " states expanded\n";
+  return code;
+}
+
+int cmd_validate(Args& args) {
+  const std::string dfile = args.next("a DOMAIN file"), pfile = args.next("a PROBLEM file"), plan = args.next("a PLAN file");
+  if (!args.empty()) throw UsageError("validate takes DOMAIN PROBLEM PLAN");
+  const auto domain = hifes::pddl::parse_domain(slurp(dfile), dfile);
+  const auto task = hifes::plan::ground(domain, hifes::pddl::parse_problem(slurp(pfile), domain, pfile));
+  const auto v = hifes::plan::validate(task, hifes::plan::parse_plan(task, slurp(plan), plan));
+  std::cout << (v.valid ? "valid" : "invalid: " + v.message) << '\n';
+  return v.valid ? 0 : 1;
 }
 
 int cmd_states(Args& args) {
@@ -190,6 +297,9 @@ int main(int argc, char** argv) {
     if (cmd == "observe") return cmd_observe(args);
     if (cmd == "states") return cmd_states(args);
     if (cmd == "simulate") return cmd_simulate(args);
+    if (cmd == "reproduce") return cmd_reproduce(args);
+    if (cmd == "plan") return cmd_plan(args);
+    if (cmd == "validate") return cmd_validate(args);
     throw UsageError("unknown command '" + cmd + "'");
   } catch (const UsageError& e) {
     std::cerr << "hifes: " << e.what() << '\n' << usage_text;

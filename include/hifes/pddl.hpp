@@ -34,7 +34,8 @@ struct Location {
 struct TypedName {
   std::string name;
   std::string type = "object";
-  Location where;
+  Location where;       ///< of the name
+  Location type_where;  ///< of the type (the name's, when no type is written)
 };
 
 /// @brief An atom: a predicate applied to variables (?x) or names. A comment is written after it.
@@ -182,7 +183,7 @@ class Parser {
   Domain domain() {
     Domain d;
     header("domain", d.name);
-    d.types.push_back({"object", "object", {}});
+    d.types.push_back({"object", "object", {}, {}});
     std::set<std::string> seen;
     while (lx_.peek().kind == Token::Open) {
       const Token open = lx_.next();
@@ -206,7 +207,7 @@ class Parser {
         }
         for (const auto& t : d.types) {
           if (!std::any_of(d.types.begin(), d.types.end(), [&](const TypedName& x) { return x.name == t.type; }))
-            lx_.fail(t.where, "expected a declared parent type, found '" + t.type + "'");
+            lx_.fail(t.type_where, "expected a declared parent type, found '" + t.type + "'");
         }
         close();
       } else if (key.text == ":constants") {
@@ -324,7 +325,7 @@ class Parser {
         const Token ty = symbol("a type name after '-'");
         if (!valid_name(ty.text)) lx_.fail(ty.where, "expected a type name, found '" + ty.text + "'");
         if (untyped == out.size()) lx_.fail(t.where, "expected names before '-'");
-        for (std::size_t i = untyped; i < out.size(); ++i) out[i].type = ty.text;
+        for (std::size_t i = untyped; i < out.size(); ++i) out[i].type = ty.text, out[i].type_where = ty.where;
         untyped = out.size();
         continue;
       }
@@ -333,14 +334,14 @@ class Parser {
       }
       for (const auto& o : out)
         if (o.name == t.text) lx_.fail(t.where, "expected distinct names, found '" + t.text + "' twice");
-      out.push_back({t.text, "object", t.where});
+      out.push_back({t.text, "object", t.where, t.where});
     }
     return out;
   }
   void check_types(const Domain& d, const std::vector<TypedName>& names) {
     for (const auto& n : names) {
       if (!std::any_of(d.types.begin(), d.types.end(), [&](const TypedName& t) { return t.name == n.type; }))
-        lx_.fail(n.where, "expected a declared type, found '" + n.type + "'");
+        lx_.fail(n.type_where, "expected a declared type, found '" + n.type + "'");
     }
   }
   // An atom whose arguments are checked against the predicate's arity and types.

@@ -5,11 +5,17 @@
 /// detection and symmetry reduction; a plan validator; and a breadth-first search for checking.
 ///
 /// Heuristic: the maximum of h^max and a landmark heuristic with uniform cost partitioning. Its
-/// landmarks, for a state s, are (1) for each goal fact g false in s, the actions that add g;
-/// (2) for each precondition c shared by all of those and false in s, the actions that add c;
-/// (3) for each goal, the actions adding one false non-shared precondition chosen per achiever.
-/// Every plan from s contains an action of each landmark, and splitting each action's cost
-/// equally among the landmarks that contain it gives an admissible sum (Karpas & Domshlak 2009).
+/// fact landmarks for a state s (sets of facts false in s of which one must become true) come by
+/// regression from the goal: each goal fact false in s; for a landmark F, each precondition c
+/// shared by all achievers of F and false in s; and the set of one false non-shared precondition
+/// chosen per achiever of F. Each F gives the action landmark "the achievers of F" (less those
+/// that need a fact false in s which only actions needing F can add: they cannot come first); a goal fact
+/// true in s that every action of one of those landmarks deletes must be achieved again, which
+/// gives the landmark of its achievers too. Every plan
+/// from s contains an action of each, so splitting each action's cost equally among the
+/// landmarks that contain it gives an admissible sum (Karpas & Domshlak 2009), and so does the
+/// count of a set of pairwise-disjoint landmarks (picked greedily, smallest first); the larger of
+/// the two is used.
 ///
 /// Symmetry: objects that can be swapped without changing the initial state (static facts
 /// included) or the goal are interchangeable. States are hashed by a colour refinement that
@@ -352,20 +358,6 @@ class StateSpace {
     achievers_.resize(t.fact_count());
     for (ActionId a = 0; a < t.actions.size(); ++a)
       for (FactId f : t.actions[a].add) achievers_[f].push_back(a);
-    // Preconditions shared by all achievers of each goal fact (state independent).
-    shared_.resize(t.fact_count());
-    for (FactId g : t.goal) {
-      const auto& ach = achievers_[g];
-      if (ach.empty()) continue;
-      std::vector<FactId> s = t.actions[ach[0]].pre;
-      for (std::size_t i = 1; i < ach.size(); ++i) {
-        std::vector<FactId> n;
-        const auto& p = t.actions[ach[i]].pre;
-        std::set_intersection(s.begin(), s.end(), p.begin(), p.end(), std::back_inserter(n));
-        s.swap(n);
-      }
-      shared_[g] = s;
-    }
     count_.assign(t.actions.size(), 0);
     hmax_.assign(t.fact_count(), 0);
     unsat_.assign(t.actions.size(), 0);
@@ -441,21 +433,59 @@ class StateSpace {
   }
   /// The landmark heuristic with uniform cost partitioning (see the file comment).
   double landmarks(const Bits& s) {
+    // Fact landmarks (sets of facts of which one must become true), found by regression from
+    // the goal to depth `max_depth`; each gives the action landmark of its facts' achievers.
+    constexpr int max_depth = 4;
     lms_.clear();
+    seen_sets_.clear();
+    queue_.clear();
     for (FactId g : t_.goal) {
-      if (test(s, g)) continue;
-      lms_.push_back(&achievers_[g]);
-      for (FactId c : shared_[g])
-        if (!test(s, c)) lms_.push_back(&achievers_[c]);
-      // A disjunctive landmark from one false, non-shared precondition per achiever.
-      disj_.emplace_back();
-      auto& d = disj_.back();
-      bool all = !achievers_[g].empty();
-      for (ActionId a : achievers_[g]) {
+      if (!test(s, g)) queue_.push_back({{g}, 0});
+    }
+    for (std::size_t qi = 0; qi < queue_.size(); ++qi) {
+      const std::vector<FactId> facts = queue_[qi].first;
+      const int depth = queue_[qi].second;
+      if (!seen_sets_.insert(facts).second) continue;
+      actions_.emplace_back();
+      auto& l = actions_.back();
+      const auto in_facts = [&](FactId f) { return std::binary_search(facts.begin(), facts.end(), f); };
+      for (FactId f : facts) {
+        for (ActionId a : achievers_[f]) {
+          // Not a possible first achiever: it needs a fact false in s that only actions needing
+          // a fact of F can add (so F would already be true).
+          const bool later = std::any_of(t_.actions[a].pre.begin(), t_.actions[a].pre.end(), [&](FactId c) {
+            if (test(s, c) || achievers_[c].empty()) return false;
+            return std::all_of(achievers_[c].begin(), achievers_[c].end(), [&](ActionId b) {
+              return std::any_of(t_.actions[b].pre.begin(), t_.actions[b].pre.end(), in_facts);
+            });
+          });
+          if (!later) l.push_back(a);
+        }
+      }
+      std::sort(l.begin(), l.end());
+      l.erase(std::unique(l.begin(), l.end()), l.end());
+      if (l.empty()) {
+        actions_.clear();
+        return std::numeric_limits<double>::infinity();  // a needed fact has no achiever
+      }
+      lms_.push_back(&l);
+      if (depth >= max_depth) continue;
+      std::vector<FactId> shared = t_.actions[l[0]].pre;
+      for (std::size_t i = 1; i < l.size() && !shared.empty(); ++i) {
+        std::vector<FactId> n;
+        const auto& pre = t_.actions[l[i]].pre;
+        std::set_intersection(shared.begin(), shared.end(), pre.begin(), pre.end(), std::back_inserter(n));
+        shared.swap(n);
+      }
+      for (FactId c : shared)
+        if (!test(s, c)) queue_.push_back({{c}, depth + 1});
+      std::vector<FactId> disj;
+      bool all = true;
+      for (ActionId a : l) {
         bool found = false;
         for (FactId c : t_.actions[a].pre) {
-          if (test(s, c) || std::binary_search(shared_[g].begin(), shared_[g].end(), c)) continue;
-          d.insert(d.end(), achievers_[c].begin(), achievers_[c].end());
+          if (test(s, c) || std::binary_search(shared.begin(), shared.end(), c)) continue;
+          disj.push_back(c);
           found = true;
           break;
         }
@@ -464,15 +494,23 @@ class StateSpace {
           break;
         }
       }
-      if (all) {
-        std::sort(d.begin(), d.end());
-        d.erase(std::unique(d.begin(), d.end()), d.end());
-        lms_.push_back(&d);
+      if (all && !disj.empty()) {
+        std::sort(disj.begin(), disj.end());
+        disj.erase(std::unique(disj.begin(), disj.end()), disj.end());
+        queue_.push_back({disj, depth + 1});
       }
     }
-    if (std::any_of(lms_.begin(), lms_.end(), [](const auto* l) { return l->empty(); })) {
-      disj_.clear();
-      return std::numeric_limits<double>::infinity();  // a goal or needed fact has no achiever
+    // Required again: a goal fact true in s that every action of some landmark deletes will be
+    // false at some point, so it must be achieved again afterwards.
+    for (FactId g : t_.goal) {
+      if (!test(s, g)) continue;
+      const bool deleted = std::any_of(lms_.begin(), lms_.end(), [&](const auto* l) {
+        return std::all_of(l->begin(), l->end(), [&](ActionId a) {
+          const auto& del = t_.actions[a].del;
+          return std::binary_search(del.begin(), del.end(), g);
+        });
+      });
+      if (deleted && !achievers_[g].empty()) lms_.push_back(&achievers_[g]);
     }
     for (const auto* l : lms_)
       for (ActionId a : *l) ++count_[a];
@@ -484,8 +522,20 @@ class StateSpace {
     }
     for (const auto* l : lms_)
       for (ActionId a : *l) count_[a] = 0;
-    disj_.clear();
-    return h;
+    // Pairwise-disjoint landmarks each need an action of their own: pick them greedily, smallest
+    // first. Uniform partitioning loses much where a large landmark overlaps small ones.
+    std::vector<const std::vector<ActionId>*> order = lms_;
+    std::stable_sort(order.begin(), order.end(), [](const auto* x, const auto* y) { return x->size() < y->size(); });
+    double disjoint = 0.0;
+    for (const auto* l : order) {
+      if (std::any_of(l->begin(), l->end(), [&](ActionId a) { return count_[a] != 0; })) continue;
+      for (ActionId a : *l) count_[a] = 1;
+      disjoint += 1.0;
+    }
+    for (const auto* l : order)
+      for (ActionId a : *l) count_[a] = 0;
+    actions_.clear();
+    return std::max(h, disjoint);
   }
   // --- symmetry ---------------------------------------------------------------------------
   [[nodiscard]] bool symmetric() const noexcept { return symmetric_; }
@@ -588,10 +638,11 @@ class StateSpace {
   const Task& t_;
   std::size_t words_;
   std::vector<std::vector<ActionId>> achievers_;
-  std::vector<std::vector<FactId>> shared_;
   std::vector<std::uint32_t> count_;
   std::vector<const std::vector<ActionId>*> lms_;
-  std::deque<std::vector<ActionId>> disj_;
+  std::deque<std::vector<ActionId>> actions_;  // stable addresses for lms_
+  std::set<std::vector<FactId>> seen_sets_;
+  std::vector<std::pair<std::vector<FactId>, int>> queue_;
   std::vector<int> hmax_;
   std::vector<std::uint32_t> unsat_;
   std::vector<std::vector<ActionId>> users_;

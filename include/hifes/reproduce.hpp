@@ -10,9 +10,12 @@
 #include <hifes/pddl.hpp>
 #include <hifes/planner.hpp>
 #include <hifes/track_sequence.hpp>
+#include <hifes/version.hpp>
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 #include <set>
@@ -188,12 +191,12 @@ template <typename Scalar>
   const auto check_place = [&](const std::string& pl) {
     if (!places.count(pl)) detail::fail_precondition("tidy_problem", "unknown place '" + pl + "' in the initial state");
   };
-  p.objects.push_back({opt.robot, "robot", {}});
+  p.objects.push_back({opt.robot, "robot", {}, {}});
   const std::vector<std::string> arms = opt.hands == Hands::OneObject ? std::vector<std::string>{"arm"}
                                                                       : std::vector<std::string>{"left-arm", "right-arm"};
-  for (const auto& a : arms) p.objects.push_back({a, "arm", {}});
-  for (const auto& pl : places) p.objects.push_back({pl, "place", {}});
-  for (const auto& o : items) p.objects.push_back({o, "item", {}});
+  for (const auto& a : arms) p.objects.push_back({a, "arm", {}, {}});
+  for (const auto& pl : places) p.objects.push_back({pl, "place", {}, {}});
+  for (const auto& o : items) p.objects.push_back({o, "item", {}, {}});
   const auto fact = [](std::vector<pddl::Atom>& v, std::string pred, std::vector<std::string> args, std::string why) {
     v.push_back({std::move(pred), std::move(args), {}, std::move(why)});
   };

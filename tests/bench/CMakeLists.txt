@@ -7,3 +7,6 @@ target_include_directories(hifes_bench_inference PRIVATE ${PROJECT_SOURCE_DIR}/t
 add_executable(hifes_robustness robustness.cpp)
 target_link_libraries(hifes_robustness PRIVATE hifes::hifes)
 target_include_directories(hifes_robustness PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+add_executable(hifes_bench_planner bench_planner.cpp)
+target_link_libraries(hifes_bench_planner PRIVATE hifes::hifes benchmark::benchmark)
+target_include_directories(hifes_bench_planner PRIVATE ${PROJECT_SOURCE_DIR}/tests)
