@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief Inverse kinematics for a Chain: a joint-limit-respecting Levenberg-Marquardt solver
+/// (Sugihara's damping, an active set for joints at their limits, deterministic restarts), for a
+/// full pose or a position only.
+
+#include <hifes/errors.hpp>
+#include <hifes/kinematics.hpp>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace hifes {
+
+/// @brief Why the solver stopped.
+enum class IkStatus : std::uint8_t { Converged, MaxIterations, TimeBudget };
+
+[[nodiscard]] constexpr const char* to_string(IkStatus s) noexcept {
+  return s == IkStatus::Converged ? "converged" : s == IkStatus::MaxIterations ? "max-iterations" : "time-budget";
+}
+
+/// @brief Options of solve_ik().
+struct IkOptions {
+  bool position_only = false;
+  double position_tolerance = 1e-6;  ///< m: converged below this...
+  double rotation_tolerance = 1e-5;  ///< rad: ...and this (full pose only)
+  double rotation_weight = 0.25;     ///< m per rad in the error norm (an arm-length scale)
+  int iterations_per_attempt = 15;  ///< then restart (tests/bench/bench_ik.cpp measured 15 to 40)
+  int max_iterations = 3000;         ///< over all attempts
+  double time_budget_s = 0.05;       ///< wall-clock bound; <= 0 for none
+  std::uint64_t seed = 1;            ///< restarts draw from this; same seed, same answer
+};
+
+/// @brief The answer: joints always inside their limits; ok() only when Converged.
+template <typename Scalar>
+struct [[nodiscard]] IkResult {
+  IkStatus status = IkStatus::MaxIterations;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> q;
+  Scalar position_error = std::numeric_limits<Scalar>::infinity();  ///< m
+  Scalar rotation_error = std::numeric_limits<Scalar>::infinity();  ///< rad (0 for position only)
+  int iterations = 0;
+  int restarts = 0;
+  [[nodiscard]] bool ok() const noexcept { return status == IkStatus::Converged; }
+};
+
+namespace detail {
+class SplitMix {
+ public:
+  explicit SplitMix(std::uint64_t s) : s_(s) {}
+  double uniform() {
+    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * (1.0 / 9007199254740992.0);
+  }
+
+ private:
+  std::uint64_t s_;
+};
+
+template <typename Scalar>
+Eigen::Matrix<Scalar, 3, 1> rotation_error_vector(const Eigen::Matrix<Scalar, 3, 3>& target, const Eigen::Matrix<Scalar, 3, 3>& R) {
+  const Eigen::AngleAxis<Scalar> aa(Eigen::Matrix<Scalar, 3, 3>(target * R.transpose()));
+  return aa.axis() * aa.angle();
+}
+}  // namespace detail
+
+/// @brief Solves for joints that put the chain's tip at @p target (root frame).
+///
+/// From @p seed (clamped into the limits), Levenberg-Marquardt steps dq = (J^T J + lambda I)^-1 J^T e
+/// with lambda = E + 1e-6 (E the squared error over two: Sugihara 2011), the rotation rows weighted
+/// by rotation_weight; a joint at a limit whose step points outwards is frozen for that step, and
+/// every step is clamped into the limits, so joints never leave them. An attempt that has not
+/// converged in iterations_per_attempt restarts from a uniform random in-limit configuration
+/// drawn from options.seed. With position_only, only the position is solved (the tip's
+/// orientation is free).
+/// @throws InvalidArgument on a seed of the wrong size, non-finite input, or a non-orthonormal rotation.
+template <typename Scalar>
+IkResult<Scalar> solve_ik(const Chain<Scalar>& chain, const Eigen::Transform<Scalar, 3, Eigen::Isometry>& target,
+                          const typename Chain<Scalar>::VectorX& seed, const IkOptions& opt = {}) {
+  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  constexpr int N = max_chain_dof;
+  using MatrixMN = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, 6, N>;
+  using MatrixNN = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
+  using VectorN = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, N, 1>;
+  using VectorM = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, 6, 1>;
+  using std::abs;
+  const int n = chain.dof();
+  HIFES_REQUIRE(seed.size() == n, "expected a seed of " + std::to_string(n) + " joints, got " + std::to_string(seed.size()));
+  HIFES_REQUIRE(seed.allFinite(), "the seed must be finite");
+  HIFES_REQUIRE(target.matrix().allFinite(), "the target pose must be finite");
+  HIFES_REQUIRE(opt.position_only || (target.linear().transpose() * target.linear() - Eigen::Matrix<Scalar, 3, 3>::Identity())
+                                             .cwiseAbs()
+                                             .maxCoeff() < Scalar(1e-6),
+                "the target rotation must be orthonormal");
+  const VectorX lo = chain.lower(), hi = chain.upper();
+  const int m = opt.position_only ? 3 : 6;
+  const Scalar w = static_cast<Scalar>(opt.rotation_weight);
+  detail::SplitMix rng(opt.seed);
+  const auto start = std::chrono::steady_clock::now();
+  IkResult<Scalar> best;
+  best.q = seed.cwiseMax(lo).cwiseMin(hi);
+  VectorX q = best.q;
+  typename Chain<Scalar>::Jacobian J;
+  MatrixMN Jw(m, n), Ja(m, n);
+  MatrixNN H(n, n);
+  VectorM e(m);
+  VectorN dqn(n);
+  VectorX dq(n), qn(n);
+  const auto error = [&](const VectorX& x, typename Chain<Scalar>::Jacobian* jac, Scalar& pe, Scalar& re) {
+    const auto T = chain.forward_unchecked(x, jac);
+    const Eigen::Matrix<Scalar, 3, 1> ep = target.translation() - T.translation();
+    e.template head<3>() = ep;
+    pe = ep.norm();
+    re = 0;
+    if (!opt.position_only) {
+      const Eigen::Matrix<Scalar, 3, 1> er = detail::rotation_error_vector<Scalar>(target.linear(), T.linear());
+      e.template tail<3>() = w * er;
+      re = er.norm();
+    }
+    return Scalar(0.5) * e.squaredNorm();
+  };
+  const auto record = [&](const VectorX& x, Scalar pe, Scalar re) {
+    const Scalar cost = pe + w * re;
+    if (cost < best.position_error + w * best.rotation_error) best.q = x, best.position_error = pe, best.rotation_error = re;
+  };
+  int total = 0;
+  for (int attempt = 0;; ++attempt) {
+    best.restarts = attempt;
+    Scalar pe = 0, re = 0;
+    Scalar E = error(q, &J, pe, re);
+    record(q, pe, re);
+    for (int it = 0; it < opt.iterations_per_attempt; ++it) {
+      if (pe < Scalar(opt.position_tolerance) && re < Scalar(opt.rotation_tolerance)) {
+        best.q = q, best.position_error = pe, best.rotation_error = re;
+        best.status = IkStatus::Converged;
+        best.iterations = total;
+        return best;
+      }
+      if (++total > opt.max_iterations) {
+        best.status = IkStatus::MaxIterations;
+        best.iterations = total;
+        return best;
+      }
+      Jw = J.topRows(m);
+      if (!opt.position_only) Jw.bottomRows(3) *= w;
+      Scalar lambda = E + Scalar(1e-6);
+      bool improved = false;
+      for (int tries = 0; tries < 6 && !improved; ++tries) {
+        // Freeze joints at a limit whose step would leave it, then solve.
+        Ja = Jw;
+        for (int pass = 0; pass < 2; ++pass) {
+          H.noalias() = Ja.transpose() * Ja;
+          H.diagonal().array() += lambda;
+          dqn = H.ldlt().solve(Ja.transpose() * e);
+          dq = dqn;
+          bool froze = false;
+          for (int i = 0; i < n; ++i) {
+            if ((q[i] >= hi[i] && dq[i] > 0) || (q[i] <= lo[i] && dq[i] < 0)) {
+              if (Ja.col(i).squaredNorm() > 0) Ja.col(i).setZero(), froze = true;
+            }
+          }
+          if (!froze) break;
+        }
+        qn = (q + dq).cwiseMax(lo).cwiseMin(hi);
+        Scalar pn = 0, rn = 0;
+        const Scalar En = error(qn, nullptr, pn, rn);
+        if (En < E) {
+          q = qn;
+          improved = true;
+        } else {
+          lambda *= 8;
+        }
+      }
+      if (!improved) break;  // stuck: restart
+      E = error(q, &J, pe, re);
+      record(q, pe, re);
+    }
+    if (pe < Scalar(opt.position_tolerance) && re < Scalar(opt.rotation_tolerance)) {
+      best.q = q, best.position_error = pe, best.rotation_error = re;
+      best.status = IkStatus::Converged;
+      best.iterations = total;
+      return best;
+    }
+    if (opt.time_budget_s > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > opt.time_budget_s) {
+      best.status = IkStatus::TimeBudget;
+      best.iterations = total;
+      return best;
+    }
+    if (total >= opt.max_iterations) {
+      best.status = IkStatus::MaxIterations;
+      best.iterations = total;
+      return best;
+    }
+    for (int i = 0; i < n; ++i) q[i] = lo[i] + static_cast<Scalar>(rng.uniform()) * (hi[i] - lo[i]);
+  }
+}
+
+/// @brief Position-only IK: the tip's origin at @p target (root frame), its orientation free.
+template <typename Scalar>
+IkResult<Scalar> solve_ik_position(const Chain<Scalar>& chain, const Eigen::Matrix<Scalar, 3, 1>& target,
+                                   const typename Chain<Scalar>::VectorX& seed, IkOptions opt = {}) {
+  opt.position_only = true;
+  Eigen::Transform<Scalar, 3, Eigen::Isometry> T = Eigen::Transform<Scalar, 3, Eigen::Isometry>::Identity();
+  T.translation() = target;
+  return solve_ik(chain, T, seed, opt);
+}
+
+}  // namespace hifes
