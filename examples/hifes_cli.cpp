@@ -2,6 +2,9 @@
 // The `hifes` command-line program: observe a demonstration, print its state variables, or
 // generate demonstrations. Exit codes: 0 success, 2 bad input or usage (message on stderr).
 #include <hifes/hifes.hpp>
+#include <hifes/aero.hpp>
+#include <hifes/ik.hpp>
+#include <hifes/motion.hpp>
 #include <hifes/reproduce.hpp>
 #include <hifes/report.hpp>
 #include <hifes/sim/paper_tasks.hpp>
@@ -21,10 +24,14 @@ constexpr const char* usage_text =
     "usage: hifes observe FILE.csv [--json] [--d-near M] [--v-thr MPS] [--e-a MPS] [--a M]\n"
     "                              [--v-window S] [--gap-max S] [--without K1,...,K5]\n"
     "       hifes states FILE.csv    print every frame's state variables after K1..K5\n"
-    "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [observe flags]\n"
+    "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [--motion] [observe flags]\n"
     "                              observe, write the PDDL problem, plan with the fewest actions\n"
     "       hifes plan DOMAIN.pddl PROBLEM.pddl [--no-symmetry]   plan any STRIPS problem\n"
     "       hifes validate DOMAIN.pddl PROBLEM.pddl PLAN          check a plan by simulating it\n"
+    "       hifes fk --arm right|left [--tip hand|grasp]     8 joints per line in, pose per line out\n"
+    "       hifes ik --arm right|left [--tip hand|grasp] [--position-only]\n"
+    "                              'px py pz qw qx qy qz' (or 'px py pz') per line in,\n"
+    "                              'ok|fail q1..q8 position_error rotation_error' per line out\n"
     "       hifes simulate t1|t2|t3|t4|SCRIPT [--seed N] [--out FILE] [--truth]\n"
     "                              [--no-frame-out] [--dropout P] [--rate HZ] [--noise M]\n"
     "       hifes --version | --help\n"
@@ -63,6 +70,7 @@ struct ObserveFlags {
   std::optional<std::string> file;
   bool json = false;
   bool two_hands = false;
+  bool motion = false;
   std::optional<std::string> out_dir;
   std::vector<std::pair<std::string, double>> overrides;
   hifes::KnowledgeSwitches rules;
@@ -76,6 +84,7 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
     if (a == "--json" && !reproduce) f.json = true;
     else if (a == "--out" && reproduce) f.out_dir = args.next("a directory after --out");
     else if (a == "--two-hands" && reproduce) f.two_hands = true;
+    else if (a == "--motion" && reproduce) f.motion = true;
     else if (a == "--d-near") f.overrides.emplace_back("d_near", args.number(a));
     else if (a == "--v-thr") f.overrides.emplace_back("v_thr", args.number(a));
     else if (a == "--e-a") f.overrides.emplace_back("e_a", args.number(a));
@@ -165,6 +174,35 @@ int cmd_reproduce(Args& args) {
   const int code = print_plan(task, result, plan_text);
   if (code != 0) return code;
   std::cout << plan_text.str();
+  if (f.motion) {
+    std::map<std::string, Eigen::Vector3d> start, learned;
+    for (std::size_t k = 0; k < r.objects.size(); ++k) {
+      start[r.objects[k]] = r.state.estimate[k].front();
+      learned[r.objects[k]] = r.state.estimate[k].back();
+    }
+    std::vector<hifes::Place<double>> places;
+    for (const auto& p : seq.places()) places.push_back(p);
+    std::cout << "\n# joint targets (body_link frame, metres; joints in chain order, radians); docs/motion.md\n";
+    for (const auto& m : hifes::plan_motion(task, result.plan, places, start, learned)) {
+      std::cout << hifes::paper_form(task.actions[result.plan[m.step]]) << "  " << (m.arm == hifes::Arm::Right ? "right" : "left")
+                << " arm" << (m.reachable() ? "" : "  UNREACHABLE") << '\n';
+      for (const auto& w : m.waypoints) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "  %-9s at %7.3f %7.3f %7.3f  ", w.name.c_str(), w.body.translation().x(),
+                      w.body.translation().y(), w.body.translation().z());
+        std::cout << buf;
+        if (w.ik.ok()) {
+          std::cout << "q";
+          for (int j = 0; j < w.ik.q.size(); ++j) std::cout << ' ' << hifes::detail::format_number(std::round(w.ik.q[j] * 1e5) / 1e5);
+        } else {
+          std::snprintf(buf, sizeof buf, "unreachable (best position error %.4f m, rotation error %.4f rad)",
+                        w.ik.position_error, w.ik.rotation_error);
+          std::cout << buf;
+        }
+        std::cout << '\n';
+      }
+    }
+  }
   if (f.out_dir) {
     write_file(*f.out_dir + "/domain.pddl", hifes::tidy_domain_pddl());
     write_file(*f.out_dir + "/problem.pddl", problem_text);
@@ -279,6 +317,108 @@ int cmd_simulate(Args& args) {
   return 0;
 }
 
+struct ArmFlags {
+  hifes::Arm arm = hifes::Arm::Right;
+  hifes::Tip tip = hifes::Tip::Hand;
+  bool position_only = false;
+};
+
+ArmFlags parse_arm_flags(Args& args, bool ik) {
+  ArmFlags f;
+  bool have_arm = false;
+  while (!args.empty()) {
+    const std::string a = args.next("an argument");
+    if (a == "--arm") {
+      const std::string v = args.next("right or left after --arm");
+      if (v == "right") f.arm = hifes::Arm::Right;
+      else if (v == "left") f.arm = hifes::Arm::Left;
+      else throw UsageError("unknown arm '" + v + "': expected right or left");
+      have_arm = true;
+    } else if (a == "--tip") {
+      const std::string v = args.next("hand or grasp after --tip");
+      if (v == "hand") f.tip = hifes::Tip::Hand;
+      else if (v == "grasp") f.tip = hifes::Tip::Grasp;
+      else throw UsageError("unknown tip '" + v + "': expected hand or grasp");
+    } else if (ik && a == "--position-only") {
+      f.position_only = true;
+    } else {
+      throw UsageError("unknown option '" + a + "'");
+    }
+  }
+  if (!have_arm) throw UsageError("expected --arm right|left");
+  return f;
+}
+
+// Reads the numbers of one input line; a bad line is a ParseError naming line and column.
+std::vector<double> numbers(const std::string& line, std::size_t no, std::size_t want, const char* what) {
+  const auto words = hifes::detail::split_words(line);
+  std::vector<double> v;
+  for (const auto& w : words) {
+    const auto d = hifes::detail::parse_decimal(w.text);
+    if (!d) hifes::detail::fail_parse("<stdin>", no, w.column, "expected a finite number, found " + hifes::detail::quote(w.text));
+    v.push_back(*d);
+  }
+  if (v.size() != want) {
+    hifes::detail::fail_parse("<stdin>", no, 1, "expected " + std::to_string(want) + " numbers (" + what + "), found " + std::to_string(v.size()));
+  }
+  return v;
+}
+
+int cmd_fk(Args& args) {
+  const auto f = parse_arm_flags(args, false);
+  const auto chain = hifes::aero_arm<double>(f.arm, f.tip);
+  std::string line;
+  std::size_t no = 0;
+  while (std::getline(std::cin, line)) {
+    ++no;
+    if (hifes::detail::trim(line).empty()) continue;
+    const auto v = numbers(line, no, 8, "8 joint angles in radians");
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(v.data(), 8);
+    if (!chain.within_limits(q)) hifes::detail::fail_parse("<stdin>", no, 1, "expected joints inside their limits");
+    const auto T = chain.forward(q);
+    Eigen::Quaterniond qt(T.linear());
+    if (qt.w() < 0) qt.coeffs() *= -1;
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%.12f %.12f %.12f %.12f %.12f %.12f %.12f\n", T.translation().x(), T.translation().y(),
+                  T.translation().z(), qt.w(), qt.x(), qt.y(), qt.z());
+    std::cout << buf;
+  }
+  return 0;
+}
+
+int cmd_ik(Args& args) {
+  const auto f = parse_arm_flags(args, true);
+  const auto chain = hifes::aero_arm<double>(f.arm, f.tip);
+  std::string line;
+  std::size_t no = 0;
+  while (std::getline(std::cin, line)) {
+    ++no;
+    if (hifes::detail::trim(line).empty()) continue;
+    const auto v = numbers(line, no, f.position_only ? 3 : 7, f.position_only ? "px py pz" : "px py pz qw qx qy qz");
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+    if (!f.position_only) {
+      const Eigen::Quaterniond qt(v[3], v[4], v[5], v[6]);
+      if (std::abs(qt.norm() - 1.0) > 1e-6) {
+        hifes::detail::fail_parse("<stdin>", no, 1, "expected a unit quaternion, found norm " + hifes::detail::format_number(qt.norm()));
+      }
+      T.linear() = qt.toRotationMatrix();
+    }
+    hifes::IkOptions opt;
+    opt.position_only = f.position_only;
+    const auto r = hifes::solve_ik(chain, T, Eigen::VectorXd::Zero(8), opt);
+    std::cout << (r.ok() ? "ok" : "fail");
+    char buf[64];
+    for (int j = 0; j < 8; ++j) {
+      std::snprintf(buf, sizeof buf, " %.12f", r.q[j]);
+      std::cout << buf;
+    }
+    std::snprintf(buf, sizeof buf, " %.3e %.3e\n", r.position_error, r.rotation_error);
+    std::cout << buf;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -300,6 +440,8 @@ int main(int argc, char** argv) {
     if (cmd == "reproduce") return cmd_reproduce(args);
     if (cmd == "plan") return cmd_plan(args);
     if (cmd == "validate") return cmd_validate(args);
+    if (cmd == "fk") return cmd_fk(args);
+    if (cmd == "ik") return cmd_ik(args);
     throw UsageError("unknown command '" + cmd + "'");
   } catch (const UsageError& e) {
     std::cerr << "hifes: " << e.what() << '\n' << usage_text;
