@@ -4,7 +4,7 @@
 # and (with "test") Catch2, clang and pkg-config. Fails loudly when it cannot.
 set -euo pipefail
 want=(g++ cmake ninja-build libeigen3-dev)
-if [[ "${1:-}" == "test" ]]; then want+=(catch2 clang pkg-config); fi
+if [[ "${1:-}" == "test" ]]; then want+=(catch2 clang pkg-config liborocos-kdl-dev liburdfdom-dev); fi
 if [[ "${1:-}" == "bench" ]]; then want+=(libbenchmark-dev); fi
 missing=()
 for p in "${want[@]}"; do

@@ -10,13 +10,20 @@ include(Catch)
 file(GLOB_RECURSE _hdrs RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/hifes/*.hpp)
 set(_tus)
+find_package(urdfdom QUIET)
 foreach(h IN LISTS _hdrs)
+  if(h STREQUAL "hifes/urdf.hpp" AND NOT urdfdom_FOUND)
+    continue()  # optional header: needs urdfdom
+  endif()
   string(MAKE_C_IDENTIFIER "${h}" id)
   file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp CONTENT "#include <${h}>\n")
   list(APPEND _tus ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
 endforeach()
 add_library(hifes_header_check OBJECT ${_tus})
 target_link_libraries(hifes_header_check PRIVATE hifes::hifes hifes_test_options)
+if(urdfdom_FOUND)
+  target_include_directories(hifes_header_check SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+endif()
 
 # The README's usage example is compiled and run, so the README cannot drift from the API.
 file(READ ${PROJECT_SOURCE_DIR}/README.md _readme)
@@ -71,3 +78,26 @@ foreach(mode add_subdirectory fetch_content)
             --build-options ${_common_opts} -DHIFES_SOURCE_DIR=${PROJECT_SOURCE_DIR}
             --test-command consumer ${PROJECT_SOURCE_DIR}/examples/data/t4.csv)
 endforeach()
+
+# Optional: FK against KDL, where Debian's liborocos-kdl-dev is installed.
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND)
+  add_executable(hifes_kdl_tests kdl/test_kdl_fk.cpp)
+  target_include_directories(hifes_kdl_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(hifes_kdl_tests PRIVATE hifes::hifes hifes_test_options Catch2::Catch2WithMain ${orocos_kdl_LIBRARIES})
+  catch_discover_tests(hifes_kdl_tests)
+else()
+  message(STATUS "hifes: orocos_kdl not found, the FK test against KDL is skipped")
+endif()
+
+# Optional: the URDF loader, where Debian's liburdfdom-dev is installed.
+set(HIFES_AERO_URDF "${PROJECT_SOURCE_DIR}/../shared/data/aero/aero.urdf" CACHE FILEPATH "aero.urdf for the URDF test")
+if(urdfdom_FOUND AND EXISTS "${HIFES_AERO_URDF}")
+  add_executable(hifes_urdf_tests urdf/test_urdf.cpp)
+  target_include_directories(hifes_urdf_tests SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+  target_link_libraries(hifes_urdf_tests PRIVATE hifes::hifes hifes_test_options Catch2::Catch2WithMain ${urdfdom_LIBRARIES})
+  target_compile_definitions(hifes_urdf_tests PRIVATE HIFES_AERO_URDF="${HIFES_AERO_URDF}")
+  catch_discover_tests(hifes_urdf_tests)
+else()
+  message(STATUS "hifes: urdfdom or aero.urdf not found, the URDF test is skipped")
+endif()

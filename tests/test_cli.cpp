@@ -119,3 +119,66 @@ TEST_CASE("hifes simulate writes a track that hifes observe reads", "[cli]") {
   CHECK(states.code == 0);
   CHECK_THAT(states.out, Catch::Matchers::Contains("[K"));
 }
+
+TEST_CASE("hifes fk and ik: batch poses in the documented form, errors for bad lines", "[cli][ik]") {
+  const Run fk = run("fk --arm right --tip grasp", "0 0 0 0 0 0 0 0\n0 -0.5 0.3 -1 0.2 0.05 0.3 1\n");
+  REQUIRE(fk.code == 0);
+  std::istringstream lines(fk.out);
+  std::string first, second;
+  std::getline(lines, first);
+  std::getline(lines, second);
+  double v[7];
+  REQUIRE(std::sscanf(first.c_str(), "%lf %lf %lf %lf %lf %lf %lf", v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6) == 7);
+  CHECK_THAT(v[0], Catch::Matchers::WithinAbs(-0.01815, 1e-9));
+  CHECK_THAT(v[2], Catch::Matchers::WithinAbs(-0.342054, 1e-9));
+  CHECK(v[3] >= 0.0);
+  CHECK_THAT(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6], Catch::Matchers::WithinAbs(1.0, 1e-9));
+  const Run ik = run("ik --arm right --tip grasp", fk.out);
+  REQUIRE(ik.code == 0);
+  std::istringstream out(ik.out);
+  for (std::string line; std::getline(out, line);) {
+    CHECK(line.rfind("ok ", 0) == 0);
+    std::istringstream f(line);
+    std::string word;
+    int fields = 0;
+    while (f >> word) ++fields;
+    CHECK(fields == 11);
+  }
+  const Run back = run("fk --arm right --tip grasp", [&] {
+    std::string q, lines2;
+    std::istringstream o(ik.out);
+    for (std::string line; std::getline(o, line);) {
+      std::istringstream f(line.substr(3));
+      double x;
+      for (int j = 0; j < 8 && f >> x; ++j) lines2 += (j ? " " : "") + std::to_string(x);
+      lines2 += "\n";
+    }
+    return lines2;
+  }());
+  CHECK(back.code == 0);
+  const Run far = run("ik --arm left --position-only", "2 0 0\n");
+  CHECK(far.code == 0);
+  CHECK(far.out.rfind("fail ", 0) == 0);  // unreachable: fail, never a wrong ok
+  CHECK(run("ik --arm left", "1 2 3 1 1 0 0\n").code == 2);            // not a unit quaternion
+  CHECK(run("ik --arm left", "1 2 nan 1 0 0 0\n").code == 2);          // NaN
+  CHECK_THAT(run("fk --arm left", "0 0 0\n").err, Catch::Matchers::Contains("<stdin>:1:1:") && Catch::Matchers::Contains("8 numbers"));
+  CHECK(run("fk --arm up", "").code == 2);                             // unknown arm
+  CHECK(run("fk --arm right", "0 0 0 0 0 0 0 5\n").code == 2);         // outside the limits
+}
+
+TEST_CASE("hifes reproduce --motion prints joint targets or says unreachable", "[cli][motion]") {
+  const Run r = run("reproduce " + data + "t4.csv --motion");
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Matchers::Contains("(PUT-INTO-OBJ AERO RED-PENGUIN ARM ORANGE-BOX TABLE)"));
+  CHECK_THAT(r.out, Catch::Matchers::Contains("pre-grasp") && Catch::Matchers::Contains("lift"));
+  const std::string out_dir = std::string(HIFES_TEST_TMP) + "/reproduce_out";
+  std::system(("mkdir -p " + out_dir).c_str());
+  const Run files = run("reproduce " + data + "t1.csv --out " + out_dir);
+  REQUIRE(files.code == 0);
+  const Run val = run("validate " + out_dir + "/domain.pddl " + out_dir + "/problem.pddl " + out_dir + "/plan.txt");
+  CHECK(val.code == 0);
+  CHECK(val.out == "valid\n");
+  const Run plan = run("plan " + out_dir + "/domain.pddl " + out_dir + "/problem.pddl");
+  CHECK(plan.code == 0);
+  CHECK(plan.out == files.out);
+}

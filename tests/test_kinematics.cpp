@@ -52,14 +52,19 @@ TEST_CASE("Aero grasp frame and a bent elbow, computed by hand", "[kinematics]")
 
 TEST_CASE("a chain built from code: a planar two-link arm and a slider", "[kinematics]") {
   std::vector<hifes::Joint<double>> js(3);
-  js[0] = {"j1", hifes::JointType::Revolute, {0, 0, 0}, {0, 0, 0}, {0, 0, 1}, -3, 3};
-  js[1] = {"j2", hifes::JointType::Revolute, {1, 0, 0}, {0, 0, 0}, {0, 0, 2}, -3, 3};  // axis normalised
-  js[2] = {"tool", hifes::JointType::Fixed, {0.5, 0, 0}, {0, 0, 0}, {0, 0, 1}, 0, 0};
+  const auto joint = [](const char* n, hifes::JointType t, Eigen::Vector3d xyz, Eigen::Vector3d axis, double lo, double hi) {
+    hifes::Joint<double> j;
+    j.name = n, j.type = t, j.xyz = xyz, j.axis = axis, j.lower = lo, j.upper = hi;
+    return j;
+  };
+  js[0] = joint("j1", hifes::JointType::Revolute, {0, 0, 0}, {0, 0, 1}, -3, 3);
+  js[1] = joint("j2", hifes::JointType::Revolute, {1, 0, 0}, {0, 0, 2}, -3, 3);  // axis normalised
+  js[2] = joint("tool", hifes::JointType::Fixed, {0.5, 0, 0}, {0, 0, 1}, 0, 0);
   const hifes::Chain<double> c("base", "tool", js);
   const auto T = c.forward(Eigen::Vector2d(M_PI / 2, -M_PI / 2));
   CHECK(max_abs(T.translation(), Eigen::Vector3d(0.5, 1.0, 0)) < 1e-12);
   std::vector<hifes::Joint<double>> slide(1);
-  slide[0] = {"s", hifes::JointType::Prismatic, {0, 0, 1}, {0, 0, 0}, {1, 0, 0}, 0, 1};
+  slide[0] = joint("s", hifes::JointType::Prismatic, {0, 0, 1}, {1, 0, 0}, 0, 1);
   const hifes::Chain<double> p("base", "s", slide);
   CHECK(max_abs(p.forward(Eigen::VectorXd::Constant(1, 0.25)).translation(), Eigen::Vector3d(0.25, 0, 1)) < 1e-15);
   Eigen::Matrix<double, 6, 1> col;
@@ -100,7 +105,11 @@ TEST_CASE("kinematics rejects bad input clearly", "[kinematics][errors]") {
   CHECK_THROWS_AS(c.forward(Eigen::VectorXd::Constant(8, std::nan(""))), hifes::InvalidArgument);
   CHECK_THROWS_AS(c.jacobian(Eigen::VectorXd::Zero(9)), hifes::InvalidArgument);
   std::vector<hifes::Joint<double>> bad(1);
-  bad[0] = {"j", hifes::JointType::Revolute, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, -1, 1};
+  bad[0].name = "j";
+  bad[0].type = hifes::JointType::Revolute;
+  bad[0].axis = {0, 0, 0};
+  bad[0].lower = -1;
+  bad[0].upper = 1;
   CHECK_THROWS_AS(hifes::Chain<double>("a", "b", bad), hifes::InvalidArgument);
   bad[0].axis = {0, 0, 1};
   bad[0].lower = 2;

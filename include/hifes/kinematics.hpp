@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ struct Joint {
   JointType type = JointType::Fixed;
   Vector3 xyz = Vector3::Zero();   ///< origin translation (m)
   Vector3 rpy = Vector3::Zero();   ///< origin fixed-axis roll, pitch, yaw (rad)
+  /// If set, the origin rotation instead of rpy (exact where rpy is near gimbal lock).
+  std::optional<Eigen::Quaternion<Scalar>> rotation;
   Vector3 axis = Vector3::UnitZ(); ///< in the joint (child) frame, unit
   Scalar lower = 0, upper = 0;     ///< limits (rad or m); ignored for Fixed
 };
@@ -60,7 +63,7 @@ class Chain {
     for (auto& j : joints_) {
       HIFES_REQUIRE(j.xyz.allFinite() && j.rpy.allFinite() && j.axis.allFinite(), "joint '" + j.name + "' has a non-finite number");
       origin_.push_back(Isometry::Identity());
-      origin_.back().linear() = rpy_to_matrix<Scalar>(j.rpy);
+      origin_.back().linear() = j.rotation ? j.rotation->normalized().toRotationMatrix() : rpy_to_matrix<Scalar>(j.rpy);
       origin_.back().translation() = j.xyz;
       if (j.type == JointType::Fixed) continue;
       HIFES_REQUIRE(j.axis.norm() > Scalar(1e-9), "joint '" + j.name + "' has a zero axis");
