@@ -5,7 +5,7 @@
 set -euo pipefail
 want=(g++ cmake ninja-build libeigen3-dev)
 if [[ "${1:-}" == "test" ]]; then want+=(catch2 clang pkg-config liborocos-kdl-dev liburdfdom-dev); fi
-if [[ "${1:-}" == "bench" ]]; then want+=(libbenchmark-dev); fi
+if [[ "${1:-}" == "bench" ]]; then want+=(libbenchmark-dev liborocos-kdl-dev); fi
 missing=()
 for p in "${want[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
