@@ -44,6 +44,9 @@ if(HIFES_INSTALL)
   install(FILES ${PROJECT_BINARY_DIR}/hifesConfig.cmake ${PROJECT_BINARY_DIR}/hifesConfigVersion.cmake
           DESTINATION ${HIFES_CMAKE_DIR})
   install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/hifes)
+  # pkg-config, next to the CMake package; relocatable (prefix from the .pc file's own place).
+  configure_file(cmake/hifes.pc.in ${PROJECT_BINARY_DIR}/hifes.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/hifes.pc DESTINATION ${CMAKE_INSTALL_DATADIR}/pkgconfig)
 endif()
 
 if(HIFES_BUILD_TESTS OR HIFES_BUILD_EXAMPLES)

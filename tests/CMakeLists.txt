@@ -71,6 +71,9 @@ add_test(NAME consumer_find_package_refuses_other_minor
           -DHIFES_WANTED_VERSION=${PROJECT_VERSION_MAJOR}.99)
 set_tests_properties(consumer_find_package_refuses_other_minor PROPERTIES
   FIXTURES_REQUIRED hifes_stage WILL_FAIL TRUE)
+add_test(NAME consumer_colcon_style_install_and_pkg_config
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/colcon -DGEN=${CMAKE_GENERATOR}
+          -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/colcon.cmake)
 foreach(mode add_subdirectory fetch_content)
   add_test(NAME consumer_${mode}
     COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${mode}
