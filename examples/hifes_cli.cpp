@@ -7,6 +7,7 @@
 #include <hifes/motion.hpp>
 #include <hifes/reproduce.hpp>
 #include <hifes/report.hpp>
+#include <hifes/timeline_svg.hpp>
 #include <hifes/sim/paper_tasks.hpp>
 #include <hifes/sim/script_io.hpp>
 
@@ -21,7 +22,8 @@
 namespace {
 
 constexpr const char* usage_text =
-    "usage: hifes observe FILE.csv [--json] [--d-near M] [--v-thr MPS] [--e-a MPS] [--a M]\n"
+    "usage: hifes observe FILE.csv [--json | --explain] [--svg OUT.svg] [--d-near M] [--v-thr MPS]\n"
+    "                              [--e-a MPS] [--a M]\n"
     "                              [--v-window S] [--gap-max S] [--without K1,...,K5]\n"
     "       hifes states FILE.csv    print every frame's state variables after K1..K5\n"
     "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [--motion] [observe flags]\n"
@@ -71,6 +73,8 @@ struct ObserveFlags {
   bool json = false;
   bool two_hands = false;
   bool motion = false;
+  std::optional<std::string> svg;
+  bool explain = false;
   std::optional<std::string> out_dir;
   std::vector<std::pair<std::string, double>> overrides;
   hifes::KnowledgeSwitches rules;
@@ -82,6 +86,8 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
   while (!args.empty()) {
     const std::string a = args.next("an argument");
     if (a == "--json" && !reproduce) f.json = true;
+    else if (a == "--svg" && !reproduce) f.svg = args.next("a FILE after --svg");
+    else if (a == "--explain" && !reproduce) f.explain = true;
     else if (a == "--out" && reproduce) f.out_dir = args.next("a directory after --out");
     else if (a == "--two-hands" && reproduce) f.two_hands = true;
     else if (a == "--motion" && reproduce) f.motion = true;
@@ -125,8 +131,18 @@ hifes::ObserveResult run_observe(const ObserveFlags& f, const hifes::TrackSequen
 int cmd_observe(Args& args) {
   const auto f = parse_observe_flags(args, false);
   const auto seq = read_input(*f.file);
+  if (f.json && f.explain) throw hifes::InvalidArgument("--json and --explain cannot be used together");
   const auto r = run_observe(f, seq);
+  if (f.svg) {
+    std::ofstream svg(*f.svg, std::ios::binary);
+    if (!svg) throw hifes::InvalidArgument("cannot open '" + *f.svg + "' for writing");
+    hifes::TimelineOptions topt;
+    topt.title = "Hi-Fes timeline: " + f.file->substr(f.file->find_last_of('/') + 1);
+    hifes::write_timeline_svg(svg, r, topt);
+    if (!svg) throw hifes::InvalidArgument("cannot write '" + *f.svg + "'");
+  }
   if (f.json) hifes::write_json(std::cout, r);
+  else if (f.explain) hifes::write_explanation(std::cout, r);
   else hifes::write_text(std::cout, r);
   return 0;
 }

@@ -2,6 +2,7 @@
 // The `hifes` program's contracts: output, exit codes, messages.
 #include "helpers.hpp"
 #include "mini_json.hpp"
+#include "mini_xml.hpp"
 
 #include <array>
 #include <cstdio>
@@ -181,4 +182,29 @@ TEST_CASE("hifes reproduce --motion prints joint targets or says unreachable", "
   const Run plan = run("plan " + out_dir + "/domain.pddl " + out_dir + "/problem.pddl");
   CHECK(plan.code == 0);
   CHECK(plan.out == files.out);
+}
+
+TEST_CASE("hifes observe --svg writes a well-formed timeline and still prints the goals", "[cli][timeline]") {
+  const std::string svg = std::string(HIFES_TEST_TMP) + "/cli_t2.svg";
+  std::remove(svg.c_str());
+  const Run r = run("observe " + data + "t2.csv --svg " + svg);
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("(on dish-orange dish-green)") != std::string::npos);
+  std::ifstream in(svg);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(test::xml::check(text).empty());
+  CHECK(text.find("Hi-Fes timeline: t2.csv") != std::string::npos);
+  const Run bad = run("observe " + data + "t2.csv --svg /nonexistent-dir/x.svg");
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("/nonexistent-dir/x.svg") != std::string::npos);
+  CHECK(bad.out.empty());
+}
+
+TEST_CASE("hifes observe --explain prints the evidence; --explain with --json is refused", "[cli][explain]") {
+  const Run r = run("observe " + data + "t4.csv --explain");
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("(in red-penguin orange-box)\n  BOX (Eq. 3): red-penguin stops at frame") != std::string::npos);
+  const Run both = run("observe " + data + "t4.csv --explain --json");
+  CHECK(both.code == 2);
+  CHECK(both.err.find("--json and --explain") != std::string::npos);
 }

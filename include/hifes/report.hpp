@@ -89,4 +89,83 @@ inline void write_text(std::ostream& out, const ObserveResult& r) {
   for (const auto& s : u) out << "  " << s << "\n";
 }
 
+namespace detail {
+inline std::string at_frame(const ObserveResult& r, std::size_t n) {
+  return "frame " + std::to_string(n) + " (" + seconds(r.state.states.time(n)) + " s)";
+}
+template <typename V>
+std::string valued(const Timeline<V>& t, std::size_t n) {
+  const std::string v = to_string(t[n]);
+  return v == "Unknown" ? v + " (no rule filled it)" : v + " (" + to_string(t.source(n)) + ")";
+}
+inline std::string valued(const Timeline<Hierarchy>& t, std::size_t n, const std::vector<std::string>& names) {
+  const Hierarchy h = t[n];
+  return std::string(h.is_one_way() ? "One-way(" + names[h.front] + ")" : to_string(h.kind)) + " (" + to_string(t.source(n)) + ")";
+}
+}  // namespace detail
+
+/// @brief Writes, for each goal and usage, the chain of evidence: the event, its frame and time,
+/// the state values it rests on, and for each filled value the rule that filled it.
+inline void write_explanation(std::ostream& out, const ObserveResult& r) {
+  using detail::at_frame;
+  using detail::valued;
+  const auto& st = r.state.states;
+  const auto& names = r.objects;
+  const auto relation_evidence = [&](const Relation& rel, const char* indent) {
+    const std::size_t n = rel.start_frame;
+    const ObjectIndex k = rel.object, j = rel.carrier;
+    const auto& p = st.pair(k, j);
+    out << indent << (rel.kind == RelationKind::On ? "LOAD (Eq. 2): " : "BOX (Eq. 3): ") << names[k] << " stops at " << at_frame(r, n)
+        << (rel.kind == RelationKind::On ? " on " : " in ") << names[j] << "\n";
+    out << indent << "  s_M(" << names[k] << "): " << valued(st.object(k).movement, n - 1) << " at frame " << n - 1 << ", "
+        << valued(st.object(k).movement, n) << " at frame " << n << "\n";
+    out << indent << "  S_D(" << names[k] << ", " << names[j] << ") = " << valued(p.distance, n) << "\n";
+    out << indent << "  S_H = " << valued(p.hierarchy, n, names) << (rel.kind == RelationKind::On ? ": it hides the other" : ": the other hides it")
+        << "\n";
+    out << indent << "  S_C at frame " << n - 1 << " = " << valued(p.co_movement, n - 1) << ", not Yes: not carried in together\n";
+    if (rel.end_frame) {
+      out << indent << "  ended at " << at_frame(r, *rel.end_frame) << ": " << names[k] << " moved on its own\n";
+    } else {
+      out << indent << "  held to the end: " << names[k] << " never moved on its own afterwards\n";
+    }
+  };
+  const std::size_t last = st.frame_count() - 1;
+  out << "knowledge: " << r.knowledge.rounds << " rounds; values filled by K1 " << r.knowledge.filled[0] << ", K2 " << r.knowledge.filled[1]
+      << ", K3 " << r.knowledge.filled[2] << ", K4 " << r.knowledge.filled[3] << ", K5 " << r.knowledge.filled[4] << "\n";
+  for (const auto& g : r.task.goals) {
+    const ObjectIndex k = g.object;
+    if (g.kind == GoalKind::At) {
+      const Eigen::Vector3d e = r.state.estimate[k][last];
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f) m", e.x(), e.y(), e.z());
+      out << "(at " << names[k] << " " << g.place << ")\n  where it is at the end, " << at_frame(r, last) << ": " << buf << ", inside "
+          << g.place << "\n";
+      if (st.object(k).recognizability[last] == Recognizability::Rec) {
+        out << "  seen there (observed)\n";
+      } else if (r.state.occluder[k][last] != no_object) {
+        out << "  not seen: hidden by " << names[r.state.occluder[k][last]] << " ("
+            << to_string(st.pair(k, r.state.occluder[k][last]).hierarchy.source(last))
+            << "), so at its occluder's position plus the offset they had (A3)\n";
+      } else {
+        out << "  not seen: at its last estimated position\n";
+      }
+    } else {
+      out << "(" << (g.kind == GoalKind::On ? "on " : "in ") << names[k] << " " << names[*g.other] << ")\n";
+      relation_evidence(r.task.relations[*g.relation], "  ");
+    }
+  }
+  for (const auto& u : r.task.usages) {
+    const auto& rel = r.task.relations[u.relation];
+    out << "(" << to_string(u.kind) << "? " << names[u.object] << ")\n";
+    if (u.kind == UsageKind::Mat || u.kind == UsageKind::Storage) {
+      relation_evidence(rel, "  ");
+    } else {
+      const std::size_t n = u.frame;
+      out << "  carried " << names[rel.object] << (rel.kind == RelationKind::On ? " on it" : " in it") << " from " << at_frame(r, n) << "\n";
+      out << "  s_M(" << names[u.object] << ") = " << valued(st.object(u.object).movement, n) << ", S_C(" << names[rel.object] << ", "
+          << names[u.object] << ") = " << valued(st.pair(rel.object, u.object).co_movement, n) << "\n";
+    }
+  }
+}
+
 }  // namespace hifes

@@ -1,0 +1,229 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief Timelines like the paper's Fig. 5 as a plain SVG: per object recognizability and
+/// movement, per pair distance, co-movement and visual hierarchy over time; values filled by a
+/// rule are lighter, hatched and labelled with the rule; events are marked; goals and usages are
+/// written beneath. No drawing library is needed.
+
+#include <hifes/detail/text.hpp>
+#include <hifes/observe.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace hifes {
+
+/// @brief Options of write_timeline_svg().
+struct TimelineOptions {
+  double width = 1100;  ///< px, whole picture
+  /// Pairs shown: all when there are at most this many objects, else only pairs that interact
+  /// (Near, One-way or co-moving at some frame).
+  std::size_t all_pairs_up_to = 3;
+  std::string title;
+};
+
+namespace detail {
+
+inline std::string xml_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+inline std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", v);
+  return b;
+}
+
+struct Cell {
+  std::string colour;
+  std::string label;  // the value's name, for the tooltip and the legend
+  Source source;
+};
+
+}  // namespace detail
+
+/// @brief Writes the timeline of @p r as SVG to @p out.
+inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const TimelineOptions& opt = {}) {
+  using detail::fmt;
+  using detail::xml_escape;
+  const auto& st = r.state.states;
+  const std::size_t nf = st.frame_count(), no = st.object_count();
+  const double t0 = st.time(0), t1 = nf > 1 ? st.time(nf - 1) : t0 + 1.0;
+  const double left = 250, right = 20, row_h = 18, gap = 4;
+  const double plot_w = opt.width - left - right;
+  const auto x_of = [&](double t) { return left + plot_w * (t - t0) / (t1 - t0); };
+  // Frame n covers [mid(n-1,n), mid(n,n+1)].
+  const auto x_lo = [&](std::size_t n) { return n == 0 ? x_of(t0) : x_of(0.5 * (st.time(n - 1) + st.time(n))); };
+  const auto x_hi = [&](std::size_t n) { return n + 1 >= nf ? x_of(t1) : x_of(0.5 * (st.time(n) + st.time(n + 1))); };
+  static const char* palette[] = {"#2e7d32", "#ef6c00", "#1565c0", "#8e24aa", "#c62828", "#00838f", "#6d4c41", "#558b2f"};
+  const auto obj_colour = [&](std::size_t k) { return std::string(palette[k % 8]); };
+
+  struct Row {
+    std::string label;
+    std::vector<detail::Cell> cells;
+  };
+  std::vector<Row> rows;
+  for (std::size_t k = 0; k < no; ++k) {
+    Row rec{r.objects[k] + "  Recog.", {}}, mov{r.objects[k] + "  Move.", {}};
+    for (std::size_t n = 0; n < nf; ++n) {
+      const bool seen = st.object(k).recognizability[n] == Recognizability::Rec;
+      rec.cells.push_back({seen ? "#66bb6a" : "#bdbdbd", seen ? "Rec" : "Unrec", Source::Observed});
+      const auto m = st.object(k).movement[n];
+      mov.cells.push_back({m == Movement::Yes ? "#fb8c00" : m == Movement::No ? "#42a5f5" : "#ffffff", to_string(m),
+                           st.object(k).movement.source(n)});
+    }
+    rows.push_back(rec);
+    rows.push_back(mov);
+  }
+  for (const auto& p : st.pairs()) {
+    bool interacts = no <= opt.all_pairs_up_to;
+    for (std::size_t n = 0; n < nf && !interacts; ++n) {
+      interacts = p.distance[n] == Distance::Near || p.hierarchy[n].is_one_way() || p.co_movement[n] == CoMovement::Yes;
+    }
+    if (!interacts) continue;
+    const std::string name = r.objects[p.pair.first] + " ~ " + r.objects[p.pair.second];
+    Row d{name + "  Distance", {}}, c{name + "  Co-move.", {}}, h{name + "  Hierarchy", {}};
+    for (std::size_t n = 0; n < nf; ++n) {
+      const auto dv = p.distance[n];
+      d.cells.push_back({dv == Distance::Near ? "#7e57c2" : dv == Distance::Far ? "#d1c4e9" : "#ffffff", to_string(dv), p.distance.source(n)});
+      const auto cv = p.co_movement[n];
+      c.cells.push_back({cv == CoMovement::Yes ? "#26a69a" : cv == CoMovement::No ? "#f48fb1" : "#ffffff", to_string(cv),
+                         p.co_movement.source(n)});
+      const auto hv = p.hierarchy[n];
+      std::string colour = "#ffffff", label = to_string(hv.kind);
+      if (hv.kind == HierarchyKind::Independent) colour = "#e0e0e0";
+      if (hv.kind == HierarchyKind::Mutual) colour = "#fdd835";
+      if (hv.is_one_way()) colour = obj_colour(hv.front), label = "One-way(" + r.objects[hv.front] + ")";
+      h.cells.push_back({colour, label, p.hierarchy.source(n)});
+    }
+    rows.push_back(d);
+    rows.push_back(c);
+    rows.push_back(h);
+  }
+  const double top = 60;
+  const double rows_h = static_cast<double>(rows.size()) * (row_h + gap);
+  const auto goals = r.goal_strings();
+  const auto usages = r.usage_strings(true);
+  const double legend_y = top + rows_h + 40;
+  const double text_y = legend_y + 70;
+  const double height = text_y + 20.0 * static_cast<double>(2 + goals.size() + usages.size()) + 20;
+
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(opt.width) << "\" height=\"" << fmt(height)
+      << "\" viewBox=\"0 0 " << fmt(opt.width) << ' ' << fmt(height) << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      << "<defs><pattern id=\"filled\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" patternTransform=\"rotate(45)\">"
+      << "<rect width=\"6\" height=\"6\" fill=\"#ffffff\" fill-opacity=\"0.45\"/><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"6\" stroke=\"#000000\" "
+         "stroke-opacity=\"0.35\" stroke-width=\"1.5\"/></pattern></defs>\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+  out << "<text x=\"10\" y=\"22\" font-size=\"15\" font-weight=\"bold\">"
+      << xml_escape(opt.title.empty() ? "Hi-Fes state variables" : opt.title) << "</text>\n";
+  // Time axis.
+  const double span = t1 - t0;
+  const double step = span > 60 ? 10 : span > 20 ? 5 : span > 8 ? 1 : 0.5;
+  out << "<g class=\"axis\">\n";
+  for (double t = std::ceil(t0 / step) * step; t <= t1 + 1e-9; t += step) {
+    out << "<line x1=\"" << fmt(x_of(t)) << "\" y1=\"" << fmt(top - 6) << "\" x2=\"" << fmt(x_of(t)) << "\" y2=\"" << fmt(top + rows_h)
+        << "\" stroke=\"#eeeeee\"/><text x=\"" << fmt(x_of(t)) << "\" y=\"" << fmt(top - 10) << "\" text-anchor=\"middle\">"
+        << detail::format_number(t) << "</text>\n";
+  }
+  out << "<text x=\"" << fmt(left - 8) << "\" y=\"" << fmt(top - 10) << "\" text-anchor=\"end\">time [s]</text>\n</g>\n";
+  // Rows: runs of equal value and source.
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double y = top + static_cast<double>(i) * (row_h + gap);
+    out << "<g class=\"row\"><text x=\"" << fmt(left - 8) << "\" y=\"" << fmt(y + row_h - 5) << "\" text-anchor=\"end\">"
+        << xml_escape(rows[i].label) << "</text>\n";
+    const auto& cells = rows[i].cells;
+    for (std::size_t a = 0; a < cells.size();) {
+      std::size_t b = a;
+      while (b < cells.size() && cells[b].colour == cells[a].colour && cells[b].source == cells[a].source && cells[b].label == cells[a].label) ++b;
+      const double xa = x_lo(a), xb = x_hi(b - 1);
+      const bool filled = cells[a].source != Source::Observed && cells[a].label != "Unknown";
+      out << "<rect x=\"" << fmt(xa) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(std::max(0.5, xb - xa)) << "\" height=\"" << fmt(row_h)
+          << "\" fill=\"" << cells[a].colour << "\"" << (filled ? " fill-opacity=\"0.55\"" : "") << "><title>"
+          << xml_escape(cells[a].label + (filled ? std::string(" (") + to_string(cells[a].source) + ")" : "")) << ", "
+          << detail::format_number(std::round(st.time(a) * 100) / 100) << "-" << detail::format_number(std::round(st.time(b - 1) * 100) / 100)
+          << " s</title></rect>\n";
+      if (filled) {
+        out << "<rect x=\"" << fmt(xa) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(std::max(0.5, xb - xa)) << "\" height=\"" << fmt(row_h)
+            << "\" fill=\"url(#filled)\"/>\n";
+        if (xb - xa >= 20) {
+          out << "<text class=\"rule\" x=\"" << fmt(0.5 * (xa + xb)) << "\" y=\"" << fmt(y + row_h - 5)
+              << "\" text-anchor=\"middle\" font-size=\"10\" font-weight=\"bold\">" << to_string(cells[a].source) << "</text>\n";
+        }
+      }
+      a = b;
+    }
+    out << "<rect x=\"" << fmt(left) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(plot_w) << "\" height=\"" << fmt(row_h)
+        << "\" fill=\"none\" stroke=\"#9e9e9e\" stroke-width=\"0.5\"/></g>\n";
+  }
+  // Events.
+  out << "<g class=\"events\">\n";
+  for (const auto& e : r.events) {
+    const double x = x_of(e.time);
+    const bool rel = e.type == EventType::Load || e.type == EventType::Box;
+    const std::string text = std::string(to_string(e.type)) + " " + r.objects[e.object] + (e.other ? " → " + r.objects[*e.other] : "");
+    out << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(top - 4) << "\" x2=\"" << fmt(x) << "\" y2=\"" << fmt(top + rows_h) << "\" stroke=\""
+        << (rel ? "#d50000" : "#616161") << "\" stroke-width=\"" << (rel ? "2" : "0.8") << "\"" << (rel ? "" : " stroke-dasharray=\"3,3\"")
+        << "><title>" << xml_escape(text + " at " + detail::format_number(std::round(e.time * 100) / 100) + " s") << "</title></line>\n";
+    if (rel) {
+      out << "<text x=\"" << fmt(x + 3) << "\" y=\"" << fmt(top + rows_h + 14) << "\" fill=\"#d50000\" font-weight=\"bold\">"
+          << xml_escape(std::string(e.type == EventType::Load ? "LOAD " : "BOX ") + r.objects[e.object] + " → " + r.objects[*e.other]) << "</text>\n";
+    }
+  }
+  out << "</g>\n";
+  // Legend.
+  struct Key {
+    const char* colour;
+    const char* text;
+  };
+  const Key keys[] = {{"#66bb6a", "Rec"}, {"#bdbdbd", "Unrec"}, {"#fb8c00", "moves: Yes"}, {"#42a5f5", "moves: No"}, {"#7e57c2", "Near"},
+                      {"#d1c4e9", "Far"}, {"#26a69a", "co-moves: Yes"}, {"#f48fb1", "co-moves: No"}, {"#e0e0e0", "Independent"},
+                      {"#fdd835", "Mutual"}, {"#ffffff", "Unknown"}};
+  out << "<g class=\"legend\">\n";
+  double lx = 10;
+  for (const auto& k : keys) {
+    out << "<rect x=\"" << fmt(lx) << "\" y=\"" << fmt(legend_y) << "\" width=\"14\" height=\"14\" fill=\"" << k.colour
+        << "\" stroke=\"#9e9e9e\" stroke-width=\"0.5\"/><text x=\"" << fmt(lx + 18) << "\" y=\"" << fmt(legend_y + 12) << "\">" << k.text << "</text>\n";
+    lx += 18 + 7.0 * static_cast<double>(std::string(k.text).size()) + 14;
+  }
+  double ly = legend_y + 24;
+  lx = 10;
+  for (std::size_t k = 0; k < no; ++k) {
+    const std::string t = "One-way(" + r.objects[k] + ")";
+    out << "<rect x=\"" << fmt(lx) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"" << obj_colour(k) << "\"/><text x=\""
+        << fmt(lx + 18) << "\" y=\"" << fmt(ly + 12) << "\">" << xml_escape(t) << "</text>\n";
+    lx += 18 + 7.0 * static_cast<double>(t.size()) + 14;
+  }
+  out << "<rect x=\"" << fmt(lx) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"#7e57c2\" fill-opacity=\"0.55\"/>"
+      << "<rect x=\"" << fmt(lx) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"url(#filled)\"/><text x=\"" << fmt(lx + 18)
+      << "\" y=\"" << fmt(ly + 12) << "\">filled by a rule (K1..K5, labelled)</text>\n";
+  lx += 280;
+  out << "<line x1=\"" << fmt(lx) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(lx) << "\" y2=\"" << fmt(ly + 14)
+      << "\" stroke=\"#d50000\" stroke-width=\"2\"/><text x=\"" << fmt(lx + 6) << "\" y=\"" << fmt(ly + 12)
+      << "\">load / box</text><line x1=\"" << fmt(lx + 90) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(lx + 90) << "\" y2=\"" << fmt(ly + 14)
+      << "\" stroke=\"#616161\" stroke-dasharray=\"3,3\"/><text x=\"" << fmt(lx + 96) << "\" y=\"" << fmt(ly + 12) << "\">start / stop</text>\n</g>\n";
+  // Goals and usages.
+  out << "<g class=\"result\"><text x=\"10\" y=\"" << fmt(text_y) << "\" font-weight=\"bold\">Task goal</text>\n";
+  double y = text_y;
+  for (const auto& g : goals) out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\">" << xml_escape(g) << "</text>\n";
+  out << "<text x=\"10\" y=\"" << fmt(y += 24) << "\" font-weight=\"bold\">Object usages</text>\n";
+  if (usages.empty()) out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\">(none)</text>\n";
+  for (const auto& u : usages) out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\">" << xml_escape(u) << "</text>\n";
+  out << "</g>\n</svg>\n";
+}
+
+}  // namespace hifes
