@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "helpers.hpp"
 
+#include <hifes/sim/script_io.hpp>
+
+#include <algorithm>
+#include <sstream>
+
 using hifes::CoMovement;
 using hifes::Distance;
 using hifes::Hierarchy;
@@ -36,6 +41,49 @@ TEST_CASE("K1: b vanishing right after being Near a gives One-way(a) until b app
   }
   CHECK(h[20] == Hierarchy::independent());
   CHECK_FALSE(hifes::apply_k1(s));  // a second pass changes nothing
+}
+
+TEST_CASE("K1: a vanishing shorter than gap_max that ends with b seen again is a missed detection", "[knowledge][k1]") {
+  // b is missed for 3 frames (0.3 s < gap_max 0.5 s) beside a: no hiding, so nothing for Eq. 3 to read.
+  auto s = state_of(near_pair(30, 10, 13));
+  hifes::run_knowledge(s);
+  for (std::size_t n = 10; n < 13; ++n) {
+    CHECK(s.states.pair(0, 1).hierarchy[n] == Hierarchy::unknown());
+    CHECK(s.occluder[1][n] == hifes::no_object);
+  }
+  // 6 frames (0.6 s > gap_max): the paper's K1 reading, One-way(a) over the whole run.
+  auto t = state_of(near_pair(30, 10, 16));
+  hifes::run_knowledge(t);
+  for (std::size_t n = 10; n < 16; ++n) CHECK(t.states.pair(0, 1).hierarchy[n].is_one_way(0));
+}
+
+TEST_CASE("six objects: a dish missed for a frame as it stops beside another is not put into it", "[knowledge][events]") {
+  // Found by the 6-object timeline: at seed 3, dish-green (carrying the smaller dish-orange, both
+  // in view) is missed as it stops on the shelf; K1 read that as dish-orange hiding it, and Eq. 3
+  // then gave (in dish-green dish-orange).
+  std::istringstream script(R"(# hifes-script 1
+duration 16
+rate 15
+view 0.1 -0.8 0.5 1.2 1.8 1.8
+place table 0.25 -0.55 0.65 0.95 0.55 0.95
+place shelf 0.30 0.85 0.95 0.95 1.55 1.30
+object red-penguin toy 0.04 0.10 0.55 0.20 0.75
+object orange-box box 0.09 0.12 0.55 -0.15 0.76
+object dish-green dish 0.10 0.02 0.40 0.35 0.71
+object dish-orange dish 0.08 0.02 0.70 0.35 0.71
+object cup-blue cup 0.04 0.09 0.80 -0.40 0.745
+object dish-far dish 0.08 0.02 0.35 -0.45 0.71
+put-into 1.0 2.5 red-penguin orange-box
+put-on 4.0 2.0 dish-orange dish-green
+move 7.0 3.0 orange-box 0.60 1.15 1.06
+move 11.0 3.0 dish-green 0.45 1.10 1.01
+)");
+  const auto d = hifes::sim::generate(hifes::sim::read_script(script), 3);
+  const auto r = hifes::observe(d.track);
+  const auto goals = r.goal_strings();
+  CHECK(std::find(goals.begin(), goals.end(), "(in dish-green dish-orange)") == goals.end());
+  CHECK(std::find(goals.begin(), goals.end(), "(in red-penguin orange-box)") != goals.end());
+  CHECK(std::find(goals.begin(), goals.end(), "(at dish-green shelf)") != goals.end());
 }
 
 TEST_CASE("K1: nothing when the pair was Far before the vanishing", "[knowledge][k1]") {

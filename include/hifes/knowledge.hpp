@@ -107,6 +107,17 @@ inline bool swaps_soon(const InferenceState& s, ObjectIndex a, ObjectIndex b, st
   return m < nf && s.rec(b, m) && !s.rec(a, m) && times[m] - times[n] <= s.params.gap_max;
 }
 
+/// True when b, unrecognized at n, is seen again within gap_max of n: a hiding that short, with
+/// nothing carried away or put back in that time, is a missed detection (A2's "nearby time"), and
+/// a put-on or put-into undone within it is no relation either. K1 does not start a run there.
+inline bool reappears_soon(const InferenceState& s, ObjectIndex b, std::size_t n) {
+  const auto& times = s.states.times();
+  const std::size_t nf = s.frame_count();
+  std::size_t m = n;
+  while (m < nf && !s.rec(b, m) && times[m] - times[n] <= s.params.gap_max) ++m;
+  return m < nf && s.rec(b, m) && times[m] - times[n] <= s.params.gap_max;
+}
+
 /// The last seen position of b, if b is unrecognized at n, was last seen at most gap_max before
 /// n, was not moving then, and nothing hid it since.
 inline std::optional<Eigen::Vector3d> held_position(const InferenceState& s, ObjectIndex b, std::size_t n) {
@@ -133,7 +144,8 @@ inline std::optional<Eigen::Vector3d> held_position(const InferenceState& s, Obj
 ///   Near b at the frame r before it, the nearest at r hides b. Frames where both a and b are
 ///   missed (a missed detection, at most gap_max seconds: A2's "nearby time") may lie between r
 ///   and n; they get S_D = Near, and those where b is unrecognized One-way(a) too. A run that, within gap_max, ends
-///   with b seen and a not (a swap) does not start: b was missed while a went into it. If b was merely missed first (unrecognized,
+///   with b seen and a not (a swap) does not start: b was missed while a went into it. Nor does one
+///   in which b is seen again within gap_max: b was missed, not hidden. If b was merely missed first (unrecognized,
 ///   unhidden, last seen still at most gap_max before n), "near" is judged between a at n-1 and
 ///   b's last seen position: b has not moved while unseen (A4); S_D at n-1 is then filled Near.
 /// @return whether anything was filled.
@@ -153,6 +165,7 @@ inline bool apply_k1_at(InferenceState& s, std::size_t n) {
         continue;
       }
     }
+    if (detail::reappears_soon(s, b, n)) continue;
     ObjectIndex best = no;
     std::size_t best_r = 0;
     double best_d = std::numeric_limits<double>::infinity();

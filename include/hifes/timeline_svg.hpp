@@ -9,10 +9,14 @@
 #include <hifes/detail/text.hpp>
 #include <hifes/observe.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <ostream>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hifes {
@@ -118,9 +122,72 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   const double rows_h = static_cast<double>(rows.size()) * (row_h + gap);
   const auto goals = r.goal_strings();
   const auto usages = r.usage_strings(true);
-  const double legend_y = top + rows_h + 40;
-  const double text_y = legend_y + 70;
-  const double height = text_y + 20.0 * static_cast<double>(2 + goals.size() + usages.size()) + 20;
+  // Event labels: placed right of their line (left of it near the right edge), on the first
+  // text line below the rows where they do not overlap an earlier label.
+  struct Label {
+    double x;
+    bool anchor_end;
+    std::size_t level;
+    std::string text;
+  };
+  std::vector<Label> labels;
+  std::vector<double> level_end;  // right edge of the last label on each text line
+  const auto text_w = [](const std::string& t) { return 7.2 * static_cast<double>(t.size()); };
+  for (const auto& e : r.events) {
+    if (e.type != EventType::Load && e.type != EventType::Box) continue;
+    Label l{x_of(e.time), false, 0,
+            std::string(e.type == EventType::Load ? "LOAD " : "BOX ") + r.objects[e.object] + " → " + r.objects[*e.other]};
+    double lo = l.x + 3, hi = l.x + 3 + text_w(l.text);
+    if (hi > opt.width - 10) l.anchor_end = true, hi = l.x - 3, lo = hi - text_w(l.text);
+    while (l.level < level_end.size() && level_end[l.level] > lo) ++l.level;
+    if (l.level == level_end.size()) level_end.push_back(0);
+    level_end[l.level] = hi + 8;
+    labels.push_back(std::move(l));
+  }
+  // Legend: items flow left to right and wrap at the picture's width.
+  std::ostringstream legend;
+  double legend_y = top + rows_h + 26 + 16.0 * static_cast<double>(level_end.size());
+  double lx = 10, ly = legend_y;
+  const auto place = [&](double w) {
+    if (lx > 10 && lx + w > opt.width - 10) lx = 10, ly += 24;
+    const double x = lx;
+    lx += w + 14;
+    return x;
+  };
+  const auto swatch = [&](const std::string& colour, const std::string& text) {
+    const double x = place(18 + text_w(text));
+    legend << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"" << colour
+           << "\" stroke=\"#9e9e9e\" stroke-width=\"0.5\"/><text x=\"" << fmt(x + 18) << "\" y=\"" << fmt(ly + 12) << "\">"
+           << xml_escape(text) << "</text>\n";
+  };
+  for (const auto& k : std::initializer_list<std::pair<const char*, const char*>>{
+           {"#66bb6a", "Rec"}, {"#bdbdbd", "Unrec"}, {"#fb8c00", "moves: Yes"}, {"#42a5f5", "moves: No"}, {"#7e57c2", "Near"},
+           {"#d1c4e9", "Far"}, {"#26a69a", "co-moves: Yes"}, {"#f48fb1", "co-moves: No"}, {"#e0e0e0", "Independent"},
+           {"#fdd835", "Mutual"}, {"#ffffff", "Unknown"}}) {
+    swatch(k.first, k.second);
+  }
+  lx = 10, ly += 24;
+  for (std::size_t k = 0; k < no; ++k) swatch(obj_colour(k), "One-way(" + r.objects[k] + ")");
+  {
+    const std::string t = "filled by a rule (K1..K5, labelled)";
+    const double x = place(18 + text_w(t));
+    legend << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"#7e57c2\" fill-opacity=\"0.55\"/>"
+           << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"url(#filled)\"/><text x=\""
+           << fmt(x + 18) << "\" y=\"" << fmt(ly + 12) << "\">" << t << "</text>\n";
+  }
+  {
+    const double x = place(6 + text_w("load / box"));
+    legend << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(x) << "\" y2=\"" << fmt(ly + 14)
+           << "\" stroke=\"#d50000\" stroke-width=\"2\"/><text x=\"" << fmt(x + 6) << "\" y=\"" << fmt(ly + 12) << "\">load / box</text>\n";
+  }
+  {
+    const double x = place(6 + text_w("start / stop"));
+    legend << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(x) << "\" y2=\"" << fmt(ly + 14)
+           << "\" stroke=\"#616161\" stroke-dasharray=\"3,3\"/><text x=\"" << fmt(x + 6) << "\" y=\"" << fmt(ly + 12)
+           << "\">start / stop</text>\n";
+  }
+  const double text_y = ly + 46;
+  const double height = text_y + 20.0 * static_cast<double>(1 + goals.size() + std::max<std::size_t>(1, usages.size())) + 24;
 
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(opt.width) << "\" height=\"" << fmt(height)
@@ -179,43 +246,13 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
     out << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(top - 4) << "\" x2=\"" << fmt(x) << "\" y2=\"" << fmt(top + rows_h) << "\" stroke=\""
         << (rel ? "#d50000" : "#616161") << "\" stroke-width=\"" << (rel ? "2" : "0.8") << "\"" << (rel ? "" : " stroke-dasharray=\"3,3\"")
         << "><title>" << xml_escape(text + " at " + detail::format_number(std::round(e.time * 100) / 100) + " s") << "</title></line>\n";
-    if (rel) {
-      out << "<text x=\"" << fmt(x + 3) << "\" y=\"" << fmt(top + rows_h + 14) << "\" fill=\"#d50000\" font-weight=\"bold\">"
-          << xml_escape(std::string(e.type == EventType::Load ? "LOAD " : "BOX ") + r.objects[e.object] + " → " + r.objects[*e.other]) << "</text>\n";
-    }
+  }
+  for (const auto& l : labels) {
+    out << "<text x=\"" << fmt(l.anchor_end ? l.x - 3 : l.x + 3) << "\" y=\"" << fmt(top + rows_h + 14 + 16.0 * static_cast<double>(l.level))
+        << "\"" << (l.anchor_end ? " text-anchor=\"end\"" : "") << " fill=\"#d50000\" font-weight=\"bold\">" << xml_escape(l.text) << "</text>\n";
   }
   out << "</g>\n";
-  // Legend.
-  struct Key {
-    const char* colour;
-    const char* text;
-  };
-  const Key keys[] = {{"#66bb6a", "Rec"}, {"#bdbdbd", "Unrec"}, {"#fb8c00", "moves: Yes"}, {"#42a5f5", "moves: No"}, {"#7e57c2", "Near"},
-                      {"#d1c4e9", "Far"}, {"#26a69a", "co-moves: Yes"}, {"#f48fb1", "co-moves: No"}, {"#e0e0e0", "Independent"},
-                      {"#fdd835", "Mutual"}, {"#ffffff", "Unknown"}};
-  out << "<g class=\"legend\">\n";
-  double lx = 10;
-  for (const auto& k : keys) {
-    out << "<rect x=\"" << fmt(lx) << "\" y=\"" << fmt(legend_y) << "\" width=\"14\" height=\"14\" fill=\"" << k.colour
-        << "\" stroke=\"#9e9e9e\" stroke-width=\"0.5\"/><text x=\"" << fmt(lx + 18) << "\" y=\"" << fmt(legend_y + 12) << "\">" << k.text << "</text>\n";
-    lx += 18 + 7.0 * static_cast<double>(std::string(k.text).size()) + 14;
-  }
-  double ly = legend_y + 24;
-  lx = 10;
-  for (std::size_t k = 0; k < no; ++k) {
-    const std::string t = "One-way(" + r.objects[k] + ")";
-    out << "<rect x=\"" << fmt(lx) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"" << obj_colour(k) << "\"/><text x=\""
-        << fmt(lx + 18) << "\" y=\"" << fmt(ly + 12) << "\">" << xml_escape(t) << "</text>\n";
-    lx += 18 + 7.0 * static_cast<double>(t.size()) + 14;
-  }
-  out << "<rect x=\"" << fmt(lx) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"#7e57c2\" fill-opacity=\"0.55\"/>"
-      << "<rect x=\"" << fmt(lx) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"url(#filled)\"/><text x=\"" << fmt(lx + 18)
-      << "\" y=\"" << fmt(ly + 12) << "\">filled by a rule (K1..K5, labelled)</text>\n";
-  lx += 280;
-  out << "<line x1=\"" << fmt(lx) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(lx) << "\" y2=\"" << fmt(ly + 14)
-      << "\" stroke=\"#d50000\" stroke-width=\"2\"/><text x=\"" << fmt(lx + 6) << "\" y=\"" << fmt(ly + 12)
-      << "\">load / box</text><line x1=\"" << fmt(lx + 90) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(lx + 90) << "\" y2=\"" << fmt(ly + 14)
-      << "\" stroke=\"#616161\" stroke-dasharray=\"3,3\"/><text x=\"" << fmt(lx + 96) << "\" y=\"" << fmt(ly + 12) << "\">start / stop</text>\n</g>\n";
+  out << "<g class=\"legend\">\n" << legend.str() << "</g>\n";
   // Goals and usages.
   out << "<g class=\"result\"><text x=\"10\" y=\"" << fmt(text_y) << "\" font-weight=\"bold\">Task goal</text>\n";
   double y = text_y;
