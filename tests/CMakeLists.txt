@@ -104,3 +104,11 @@ if(urdfdom_FOUND AND EXISTS "${HIFES_AERO_URDF}")
 else()
   message(STATUS "hifes: urdfdom or aero.urdf not found, the URDF test is skipped")
 endif()
+
+# The API reference builds with no Doxygen warning (docs/Doxyfile.in sets WARN_AS_ERROR).
+if(HIFES_DOXYFILE)
+  add_test(NAME doxygen_api_reference_without_warnings COMMAND ${HIFES_DOXYGEN} ${HIFES_DOXYFILE}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/docs)
+else()
+  message(STATUS "hifes: doxygen not found, the API reference check is skipped")
+endif()

@@ -3,7 +3,6 @@
 /// @file
 /// @brief Umbrella header: the whole observation side of hifes.
 ///
-/// @mainpage hifes
 /// Hi-Fes (Nagahama & Yamazaki): learn a task's goals and the objects' usages from a tracked
 /// demonstration, even while objects are hidden. Frames and units: positions in metres in the
 /// track's frame, times in seconds; see docs/algorithm.md for the state machine.

@@ -63,6 +63,10 @@ struct StepMotion {
 }
 
 /// @brief Joint targets for every object-handling step of @p plan.
+/// @param task the grounded task the plan was found for
+/// @param plan the plan's actions, in order
+/// @param places the place regions (the robot stands at each place to work there)
+/// @param opt base pose, approach heights and IK settings
 /// @param start world positions of the items at the start (e.g. the first frame's estimates)
 /// @param learned world positions where the demonstration left them (used for PLACE at their place)
 /// @throws InvalidArgument on an unknown place or item.

@@ -101,6 +101,8 @@ template <typename Scalar>
 /// - S_C: co_movement_of() of the two velocities.
 /// - S_H: Independent where both are recognized, Mutual instead where both are Near and both report
 ///   a visible fraction below mutual_below, Unknown otherwise. One-way comes only from knowledge.
+/// @param seq the tracked sequence
+/// @param params the thresholds (d_near, v_thr, e_a, v_window, mutual_below)
 /// @param velocities if not null, receives the velocity table used.
 /// @throws InvalidArgument if the sequence has no frames or the parameters are invalid.
 template <typename Scalar>

@@ -324,6 +324,7 @@ class TrackReader {
 }  // namespace detail
 
 /// @brief Reads a track file (format version 1) from @p in.
+/// @param in the stream to read
 /// @param source the name used in error messages (a file name, or "<stdin>").
 /// @throws ParseError naming source:line:column, what was expected and what was found.
 template <typename Scalar = double>
