@@ -1,12 +1,21 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
-# The README's demo: build the hifes program and observe the shipped task T4
-# (a penguin put into a box, the box carried to the shelf). Extra arguments go to `hifes observe`.
+# The README's demo: build the hifes program, observe a shipped task (T4 unless t1..t4 is given:
+# a penguin put into a box, the box carried to the shelf), then reproduce it: the PDDL problem,
+# the robot's plan with the fewest actions, and Aero's joint targets for every step.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+task=${1:-t4}
+case "$task" in t1|t2|t3|t4) ;; *) echo "usage: examples/demo.sh [t1|t2|t3|t4]" >&2; exit 2 ;; esac
 bash "$root/cmake/install-deps.sh"
 build="$root/build/demo"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHIFES_BUILD_TESTS=OFF \
       -DHIFES_WERROR=OFF >/dev/null
 cmake --build "$build" --target hifes-cli >/dev/null
-exec "$build/examples/hifes" observe "$root/examples/data/t4.csv" "$@"
+hifes="$build/examples/hifes"
+data="$root/examples/data/$task.csv"
+echo "== hifes observe examples/data/$task.csv --svg build/demo/$task-timeline.svg"
+"$hifes" observe "$data" --svg "$build/$task-timeline.svg"
+echo
+echo "== hifes reproduce examples/data/$task.csv --out build/demo/$task --motion"
+"$hifes" reproduce "$data" --out "$build/$task" --motion

@@ -12,6 +12,7 @@
 #include <hifes/sim/script_io.hpp>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -177,6 +178,13 @@ int print_plan(const hifes::plan::Task& task, const hifes::plan::PlanResult& r, 
 
 int cmd_reproduce(Args& args) {
   const auto f = parse_observe_flags(args, true);
+  if (f.out_dir) {  // made (with its parents) before anything is printed, so a bad path fails first
+    std::error_code ec;
+    std::filesystem::create_directories(*f.out_dir, ec);
+    if (ec || !std::filesystem::is_directory(*f.out_dir)) {
+      throw hifes::InvalidArgument("cannot create the directory '" + *f.out_dir + "'" + (ec ? ": " + ec.message() : ""));
+    }
+  }
   const auto seq = read_input(*f.file);
   const auto r = run_observe(f, seq);
   hifes::ReproduceOptions ro;

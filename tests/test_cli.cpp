@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sys/wait.h>
 
@@ -172,8 +173,8 @@ TEST_CASE("hifes reproduce --motion prints joint targets or says unreachable", "
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Catch::Matchers::Contains("(PUT-INTO-OBJ AERO RED-PENGUIN ARM ORANGE-BOX TABLE)"));
   CHECK_THAT(r.out, Catch::Matchers::Contains("pre-grasp") && Catch::Matchers::Contains("lift"));
-  const std::string out_dir = std::string(HIFES_TEST_TMP) + "/reproduce_out";
-  std::system(("mkdir -p " + out_dir).c_str());
+  std::filesystem::remove_all(std::string(HIFES_TEST_TMP) + "/reproduce_out");
+  const std::string out_dir = std::string(HIFES_TEST_TMP) + "/reproduce_out/new";  // made by --out
   const Run files = run("reproduce " + data + "t1.csv --out " + out_dir);
   REQUIRE(files.code == 0);
   const Run val = run("validate " + out_dir + "/domain.pddl " + out_dir + "/problem.pddl " + out_dir + "/plan.txt");
@@ -182,6 +183,11 @@ TEST_CASE("hifes reproduce --motion prints joint targets or says unreachable", "
   const Run plan = run("plan " + out_dir + "/domain.pddl " + out_dir + "/problem.pddl");
   CHECK(plan.code == 0);
   CHECK(plan.out == files.out);
+  // A directory that cannot be made fails before anything is printed.
+  const Run bad = run("reproduce " + data + "t1.csv --out " + data + "t1.csv/sub");
+  CHECK(bad.code == 2);
+  CHECK(bad.out.empty());
+  CHECK_THAT(bad.err, Catch::Matchers::Contains("cannot create the directory"));
 }
 
 TEST_CASE("hifes observe --svg writes a well-formed timeline and still prints the goals", "[cli][timeline]") {
