@@ -25,7 +25,7 @@ namespace {
 constexpr const char* usage_text =
     "usage: hifes observe FILE.csv [--json | --explain] [--svg OUT.svg] [--d-near M] [--v-thr MPS]\n"
     "                              [--e-a MPS] [--a M]\n"
-    "                              [--v-window S] [--gap-max S] [--without K1,...,K5]\n"
+    "                              [--v-window S] [--gap-max S] [--without K1,...,K6] [--no-gate]\n"
     "       hifes states FILE.csv    print every frame's state variables after K1..K5\n"
     "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [--motion] [observe flags]\n"
     "                              observe, write the PDDL problem, plan with the fewest actions\n"
@@ -76,6 +76,7 @@ struct ObserveFlags {
   bool motion = false;
   std::optional<std::string> svg;
   bool explain = false;
+  bool gate = true;
   std::optional<std::string> out_dir;
   std::vector<std::pair<std::string, double>> overrides;
   hifes::KnowledgeSwitches rules;
@@ -89,6 +90,7 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
     if (a == "--json" && !reproduce) f.json = true;
     else if (a == "--svg" && !reproduce) f.svg = args.next("a FILE after --svg");
     else if (a == "--explain" && !reproduce) f.explain = true;
+    else if (a == "--no-gate") f.gate = false;
     else if (a == "--out" && reproduce) f.out_dir = args.next("a directory after --out");
     else if (a == "--two-hands" && reproduce) f.two_hands = true;
     else if (a == "--motion" && reproduce) f.motion = true;
@@ -99,7 +101,7 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
     else if (a == "--v-window") f.overrides.emplace_back("v_window", args.number(a));
     else if (a == "--gap-max") f.overrides.emplace_back("gap_max", args.number(a));
     else if (a == "--without") {
-      std::stringstream ss(args.next("K1..K5 after --without"));
+      std::stringstream ss(args.next("K1..K6 after --without"));
       std::string k;
       while (std::getline(ss, k, ',')) {
         if (k == "K1" || k == "k1") f.rules.k1 = false;
@@ -107,7 +109,8 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
         else if (k == "K3" || k == "k3") f.rules.k3 = false;
         else if (k == "K4" || k == "k4") f.rules.k4 = false;
         else if (k == "K5" || k == "k5") f.rules.k5 = false;
-        else throw UsageError("expected K1..K5 after --without, got '" + k + "'");
+        else if (k == "K6" || k == "k6") f.rules.k6 = false;
+        else throw UsageError("expected K1..K6 after --without, got '" + k + "'");
       }
     } else if (a.size() > 1 && a[0] == '-') {
       throw UsageError("unknown option '" + a + "' for " + (reproduce ? "reproduce" : "observe"));
@@ -126,6 +129,7 @@ hifes::ObserveResult run_observe(const ObserveFlags& f, const hifes::TrackSequen
   opt.params = hifes::parameters_for(seq);
   for (const auto& [k, v] : f.overrides) opt.params.set(k, v);
   opt.rules = f.rules;
+  opt.gate = f.gate;
   return hifes::observe(seq, opt);
 }
 
@@ -278,7 +282,7 @@ int cmd_states(Args& args) {
   std::cout << "# time";
   for (const auto& n : r.objects) std::cout << " | " << n << ": recog move";
   for (const auto& p : st.pairs()) std::cout << " | " << r.objects[p.pair.first] << "~" << r.objects[p.pair.second] << ": dist comove hier";
-  std::cout << "\n# [K1]..[K5] mark a value filled by that rule\n";
+  std::cout << "\n# [K1]..[K6] mark a value filled by that rule\n";
   for (std::size_t n = 0; n < st.frame_count(); ++n) {
     std::cout << hifes::detail::format_number(st.time(n));
     for (const auto& o : st.objects()) {

@@ -31,6 +31,11 @@ struct Relation {
   /// Ended within gap_max of its start: a missed detection (A2), not a state change. It shows
   /// no usage.
   bool transient = false;
+  /// The carrier was moved over the object (a cup turned over a ball, a cone slid over a toy):
+  /// an In relation from a LOAD of the carrier, showing no as-storage; see Parameters::cover_rise.
+  bool covered = false;
+  /// For a covered relation: how far (m) above its previous resting height the carrier came to rest.
+  double rise = 0.0;
 };
 
 /// @brief The four usages; PDDL spells them without '?': as-mat, as-storage, as-tray, as-container.
@@ -78,9 +83,12 @@ struct LearnedTask {
 /// @brief Builds relations, goals and usages.
 ///
 /// A LOAD of k onto j starts (on k j) and shows (as-mat? j); a BOX of k into j starts (in k j)
-/// and shows (as-storage? j). A new relation of k replaces its old one. A relation that ends
+/// and shows (as-storage? j). A LOAD of c onto o at the height c rested at before it was picked
+/// up (within cover_rise) is c moved over o: it starts (in o c) and shows no as-storage; carried
+/// together later it shows (as-container? c). A new relation of k replaces its old one. A relation that ends
 /// within gap_max of its start is transient (a missed detection, A2) and shows no usage. A relation ends at the
-/// first later frame where k moves while S_C(k, j) != Yes (k moves away on its own). While it
+/// first later frame where k moves while S_C(k, j) != Yes and, in that motion, its offset to j
+/// changes by more than a_disp (k moves away on its own). While it
 /// holds, the carrier moving with S_C = Yes to more than a_disp from where it was at the start
 /// shows (as-tray? j) / (as-container? j). The goal is the relations that hold at the end plus
 /// (at o place) for each object that nothing carries, from its final estimated position.
@@ -96,20 +104,58 @@ template <typename Scalar>
       current[k].reset();
     }
   };
+  // Does o, moving at n while S_C != Yes, move away from carrier c in that motion (the offset
+  // between their estimates changes by more than a_disp before o stops)? A flicker of S_C while
+  // the two move as one (both seen, velocities near v_thr) does not end a relation.
+  // Returns the frame the motion ends at when it does not (so the caller skips the motion).
+  const auto moves_away = [&](ObjectIndex o, ObjectIndex c, std::size_t n, std::size_t& motion_end) {
+    const auto& mo = s.states.object(o).movement;
+    const Eigen::Vector3d off0 = s.estimate[o][n - 1] - s.estimate[c][n - 1];
+    std::size_t m = n;
+    for (; m < nf && mo[m] != Movement::No; ++m) {
+      if ((s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp) return true;
+    }
+    motion_end = m;
+    return false;
+  };
+  // A LOAD of c onto o whose c rests at (about) the height it rested at before being picked up
+  // did not go onto o but over it: c is a container turned over o.
+  const auto cover_rise_of = [&](const Event& e) -> std::optional<double> {
+    if (e.type != EventType::Load) return std::nullopt;
+    const ObjectIndex c = e.object, o = *e.other;
+    if (s.rec(o, e.frame) || s.occluder[o][e.frame] != c || !s.rec(c, e.frame)) return std::nullopt;
+    // The rest before the move that ended here: the run of frames, before that move, in which c
+    // was seen and observed still (s_M = No, not filled); its median height, from 3 frames or more.
+    const auto& m = s.states.object(c).movement;
+    const auto resting = [&](std::size_t n) { return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(c, n); };
+    std::size_t b = e.frame;
+    while (b > 0 && !resting(b - 1)) --b;
+    std::vector<double> z;
+    while (b > 0 && resting(b - 1)) z.push_back(s.position[c][--b].z());
+    if (z.size() < 3) return std::nullopt;  // never seen at rest before
+    std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+    const double rise = s.position[c][e.frame].z() - z[z.size() / 2];
+    if (std::abs(rise) >= s.params.cover_rise) return std::nullopt;
+    return rise;
+  };
   // Relations in event order; each relation ends on the first own move of its object.
   for (const auto& e : events) {
     if (e.type != EventType::Load && e.type != EventType::Box) continue;
-    const ObjectIndex k = e.object, j = *e.other;
+    const auto cover = cover_rise_of(e);
+    const ObjectIndex k = cover ? *e.other : e.object, j = cover ? e.object : *e.other;
     // Close relations that ended before this event.
     for (ObjectIndex o = 0; o < no; ++o) {
       if (!current[o]) continue;
       const Relation& r = t.relations[*current[o]];
       const auto& mk = s.states.object(o).movement;
       const auto& pc = s.states.pair(o, r.carrier).co_movement;
-      for (std::size_t n = r.start_frame + 1; n < e.frame; ++n) {
+      for (std::size_t n = r.start_frame + 1, skip = 0; n < e.frame; ++n) {
         if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
-          end_relation(o, n);
-          break;
+          if (moves_away(o, r.carrier, n, skip)) {
+            end_relation(o, n);
+            break;
+          }
+          n = std::max(n, skip);
         }
       }
     }
@@ -124,7 +170,9 @@ template <typename Scalar>
       c = up;
     }
     Relation r;
-    r.kind = e.type == EventType::Load ? RelationKind::On : RelationKind::In;
+    r.kind = e.type == EventType::Load && !cover ? RelationKind::On : RelationKind::In;
+    r.covered = cover.has_value();
+    r.rise = cover.value_or(0.0);
     r.object = k;
     r.carrier = j;
     r.start_frame = e.frame;
@@ -137,10 +185,13 @@ template <typename Scalar>
     const Relation& r = t.relations[*current[o]];
     const auto& mk = s.states.object(o).movement;
     const auto& pc = s.states.pair(o, r.carrier).co_movement;
-    for (std::size_t n = r.start_frame + 1; n < nf; ++n) {
+    for (std::size_t n = r.start_frame + 1, skip = 0; n < nf; ++n) {
       if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
-        end_relation(o, n);
-        break;
+        if (moves_away(o, r.carrier, n, skip)) {
+          end_relation(o, n);
+          break;
+        }
+        n = std::max(n, skip);
       }
     }
   }
@@ -149,7 +200,7 @@ template <typename Scalar>
     const std::size_t end = r.end_frame ? *r.end_frame : nf;
     r.transient = r.end_frame && s.states.time(end) - s.states.time(r.start_frame) < s.params.gap_max;
     if (r.transient) continue;
-    t.usages.push_back({r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, i, r.start_frame});
+    if (!r.covered) t.usages.push_back({r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, i, r.start_frame});
     const auto& mj = s.states.object(r.carrier).movement;
     const auto& pc = s.states.pair(r.object, r.carrier).co_movement;
     bool moved_with = false;

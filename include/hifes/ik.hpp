@@ -35,7 +35,9 @@ struct IkOptions {
   double rotation_weight = 0.25;     ///< m per rad in the error norm (an arm-length scale)
   int iterations_per_attempt = 15;  ///< then restart (tests/bench/bench_ik.cpp measured 15 to 40)
   int max_iterations = 3000;         ///< over all attempts
-  double time_budget_s = 0.05;       ///< wall-clock bound; <= 0 for none
+  /// Wall-clock bound (s); <= 0 for none, the default: with it the answer can depend on the
+  /// machine's load, so only max_iterations bounds a solve unless you ask.
+  double time_budget_s = 0.0;
   std::uint64_t seed = 1;            ///< restarts draw from this; same seed, same answer
 };
 

@@ -29,6 +29,9 @@ struct KnowledgeSwitches {
   bool k3 = true;
   bool k4 = true;
   bool k5 = true;
+  /// K6 (not in the paper; it lifts assumption A1): an object unseen from the first frame that
+  /// first appears Near another was hidden by it until then.
+  bool k6 = true;
 };
 
 /// @brief Everything the passes read and write: the state variables plus the track's positions.
@@ -201,6 +204,11 @@ inline bool apply_k1_at(InferenceState& s, std::size_t n) {
         changed |= s.states.pair(best, b).distance.fill(g, Distance::Near, Source::K1);
         if (!s.rec(b, g)) changed |= detail::set_one_way(s, best, b, g, Source::K1);
       }
+      // Judged close at n itself (b's held position against a at n, while S_D(n-1) was observed
+      // Far: a came down over b within one frame): the pair is Near at n, for K3 to carry.
+      if (s.states.pair(best, b).distance[n - 1] != Distance::Near) {
+        changed |= s.states.pair(best, b).distance.fill(n, Distance::Near, Source::K1);
+      }
       changed |= detail::set_one_way(s, best, b, n, Source::K1);
     }
   }
@@ -313,11 +321,62 @@ inline void estimate_positions(InferenceState& s) {
     Visit visit{s, offset, held, phase, done, active, n};
     for (ObjectIndex k = 0; k < no; ++k) visit(k);
   }
+  // Hidden from the start (K6): the hidden object is where its occluder is, plus the offset they
+  // have when it first appears.
+  for (ObjectIndex k = 0; k < no; ++k) {
+    std::size_t f = 0;
+    while (f < nf && !s.rec(k, f)) ++f;
+    if (f == 0 || f == nf || s.occluder[k][f - 1] == no_object) continue;
+    const std::uint32_t o = s.occluder[k][f - 1];
+    if (!s.estimate[o][f].allFinite()) continue;
+    const Eigen::Vector3d off = s.position[k][f] - s.estimate[o][f];
+    for (std::size_t n = f; n-- > 0 && s.occluder[k][n] == o;) {
+      if (s.estimate[o][n].allFinite()) s.estimate[k][n] = s.estimate[o][n] + off;
+    }
+  }
   for (ObjectIndex k = 0; k < no; ++k) {
     std::size_t first = 0;
     while (first < nf && !s.estimate[k][first].allFinite()) ++first;
     for (std::size_t n = 0; n < first && first < nf; ++n) s.estimate[k][n] = s.estimate[k][first];
   }
+}
+
+/// @brief K6 (objects hidden at the start; the paper's Sec. V-C sketch): "If an unrecognizable
+/// object A becomes recognizable and it is close to another B at that time, A must have been
+/// occluded by B."
+///
+/// For each object a unseen from frame 0 until its first sighting f, later than gap_max after the
+/// start (an earlier first sighting is a missed detection, A2), and hidden by nothing in [0, f):
+/// the object b recognized at f and nearest to a, if closer than d_near, hid it. Over [0, f),
+/// S_H(b, a) = One-way(b) and S_D(a, b) = Near, both with source K6. estimate_positions() then
+/// puts a at b plus the offset they have at f. Monotone like the others: only Unknown values.
+inline bool apply_k6(InferenceState& s) {
+  bool changed = false;
+  const std::size_t nf = s.frame_count(), no = s.object_count();
+  const auto& times = s.states.times();
+  for (ObjectIndex a = 0; a < no; ++a) {
+    std::size_t f = 0;
+    while (f < nf && !s.rec(a, f)) ++f;
+    if (f == 0 || f == nf || times[f] - times[0] <= s.params.gap_max) continue;
+    bool hidden = false;
+    for (std::size_t n = 0; n < f && !hidden; ++n) hidden = s.occluder[a][n] != no_object;
+    if (hidden) continue;
+    ObjectIndex best = no;
+    double best_d = s.params.d_near;
+    for (ObjectIndex b = 0; b < no; ++b) {
+      if (b == a || !s.rec(b, f)) continue;
+      const double d = (s.position[a][f] - s.position[b][f]).norm();
+      if (d < best_d) best = b, best_d = d;
+    }
+    if (best == no) continue;
+    auto& pair = s.states.pair(a, best);
+    for (std::size_t n = 0; n < f; ++n) {
+      if (s.occluder[best][n] == a) break;  // never make the two hide each other
+      changed |= pair.distance.fill(n, Distance::Near, Source::K6);
+      changed |= detail::set_one_way(s, best, a, n, Source::K6);
+    }
+  }
+  return changed;
 }
 
 /// @brief K4 (tunnel effect): an object unrecognized over a run, seen before and after, that
@@ -399,18 +458,19 @@ inline bool apply_k5(InferenceState& s) {
 struct KnowledgeReport {
   /// Rounds of the driver, the last of which changed nothing (1 when nothing was Unknown-fillable).
   int rounds = 0;
-  /// Values filled by each rule, K1..K5.
-  std::array<std::size_t, 5> filled{};
+  /// Values filled by each rule, K1..K6.
+  std::array<std::size_t, 6> filled{};
 };
 
-/// @brief Runs K1..K5 until nothing changes.
+/// @brief Runs K1..K6 until nothing changes.
 ///
 /// Each round sweeps K1, K2 and K3 forward frame by frame, each frame to its own fixpoint, then
-/// applies K4 and K5 over the whole sequence. Why it ends: a pass only fills Unknown values and
+/// applies K6, K4 and K5 over the whole sequence. Why it ends: a pass only fills Unknown values and
 /// never changes a known one, so every round but the last fills at least one of the finitely many
 /// values (objects x frames x 2 + pairs x frames x 3), and the iteration is monotone.
 /// Why the order does not change the answer: K1..K3 read only s_V, S_D and S_H, depend only on the
-/// same and earlier frames, and K4/K5 never write S_D or S_H; so the forward sweep leaves K1..K3 at
+/// same and earlier frames, and K4/K5 never write S_D or S_H (K6 writes them only before an
+/// object's first sighting, where K1..K3 have nothing to read; the next round's sweep carries them); so the forward sweep leaves K1..K3 at
 /// their fixpoint before K4 and K5 read the hierarchy. K4 -> K5 (a frame-out while carrying) and
 /// K5 -> K5 (a stack) chains are what later rounds resolve; rounds <= stack depth + 2.
 /// Positions are re-estimated each round (they follow the movement K4/K5 fill).
@@ -430,6 +490,7 @@ inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches&
         changed = true;
       }
     }
+    if (on.k6) changed |= apply_k6(s);
     estimate_positions(s);
     if (on.k4) changed |= apply_k4(s);
     if (on.k5) changed |= apply_k5(s);
@@ -446,7 +507,7 @@ inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches&
   for (const auto& p : s.states.pairs()) {
     for (std::size_t n = 0; n < s.frame_count(); ++n) {
       for (Source src : {p.distance.source(n), p.co_movement.source(n), p.hierarchy.source(n)}) {
-        if (src != Source::Observed && src != Source::K6) ++r.filled[static_cast<std::size_t>(src) - 1];
+        if (src != Source::Observed) ++r.filled[static_cast<std::size_t>(src) - 1];
       }
     }
   }

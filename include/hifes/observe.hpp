@@ -5,6 +5,7 @@
 /// goals and usages, and their PDDL fact strings.
 
 #include <hifes/events.hpp>
+#include <hifes/gate.hpp>
 #include <hifes/goals.hpp>
 #include <hifes/knowledge.hpp>
 #include <hifes/parameters.hpp>
@@ -20,12 +21,16 @@ namespace hifes {
 struct ObserveOptions {
   Parameters params;
   KnowledgeSwitches rules;
+  /// Run the detection gate (gate.hpp) first. On by default; off is the paper's Hi-Fes exactly.
+  bool gate = true;
 };
 
 /// @brief Everything observe() found, including the full state for timelines and explanations.
 struct ObserveResult {
   std::vector<std::string> objects;
   InferenceState state;
+  /// The detections the gate dropped (empty with the gate off); the state is built without them.
+  GateReport gate;
   KnowledgeReport knowledge;
   std::vector<Event> events;
   LearnedTask task;
@@ -64,13 +69,17 @@ template <typename Scalar>
   return base;
 }
 
-/// @brief Runs Hi-Fes on @p seq with exactly @p options (see parameters_for() for file params).
+/// @brief Runs the detection gate (unless switched off), then Hi-Fes, on @p seq with exactly @p options (see parameters_for() for file params).
 /// @throws InvalidArgument if the sequence is empty or the parameters are invalid.
 template <typename Scalar>
 [[nodiscard]] ObserveResult observe(const TrackSequence<Scalar>& seq, const ObserveOptions& options = {}) {
   ObserveResult r;
   r.objects = seq.object_names();
-  r.state = make_inference_state(seq, options.params);
+  if (options.gate) {
+    r.state = make_inference_state(gate_detections(seq, options.params, &r.gate), options.params);
+  } else {
+    r.state = make_inference_state(seq, options.params);
+  }
   r.knowledge = run_knowledge(r.state, options.rules);
   r.events = extract_events(r.state);
   r.task = learn_task(r.state, r.events, seq.places());

@@ -26,15 +26,34 @@ struct Parameters {
   double a_disp = 0.08;
   /// Half-width (s) of the window of the least-squares velocity estimate.
   double v_window = 0.3;
-  /// Mutual hierarchy hint: two Near recognized objects that both report a visible fraction below
-  /// this are Mutual (partial two-way overlap). Only used when the track has visible_fraction.
+  /// Partial occlusion: of two Near recognized objects, one that reports a visible fraction below
+  /// this is partly hidden: both below is Mutual, one below is One-way(the other). Only used when
+  /// the track has visible_fraction.
   double mutual_below = 0.9;
   /// A2's "nearby time" (s): K1 looks back over frames where both objects of the pair are
   /// unrecognized (a missed detection of both) for at most this long to find the Near frame.
   double gap_max = 0.5;
+  /// Container moved over an object (an extension): a LOAD whose object comes to rest less than
+  /// this (m) above the height it rested at before it was picked up went over the other object,
+  /// not onto it: (in other object), not (on object other).
+  double cover_rise = 0.01;
+  /// Detection gate (gate.hpp): the fastest a hand carries an object (m/s); a detection farther
+  /// than gate_speed x elapsed time + gate_slack from the last accepted one, within gap_max, is dropped.
+  double gate_speed = 3.0;
+  /// Detection gate: position slack (m) added to the speed bound, for noise.
+  double gate_slack = 0.05;
+  /// Detection gate: a run of detections at most this long (s), with at least gate_isolation
+  /// unseen on each side, away from where the object was last and next seen, is dropped.
+  double gate_blip = 0.2;
+  /// Detection gate: the unseen time (s) on each side that makes a short run isolated.
+  double gate_isolation = 1.0;
+  /// Detection gate: a detection closer than this (m) to another object's detection in the same
+  /// frame, while its own last accepted one is farther than d_near, is the other's blob: dropped.
+  double gate_coincide = 0.015;
 
   /// @brief The parameter names a track file or a flag may set.
-  static constexpr const char* names = "d_near, v_thr, e_a, a_disp (or a), v_window, mutual_below, gap_max";
+  static constexpr const char* names = "d_near, v_thr, e_a, a_disp (or a), v_window, mutual_below, gap_max, cover_rise, gate_speed, "
+      "gate_slack, gate_blip, gate_isolation, gate_coincide";
 
   /// @brief Sets the parameter @p name. @throws InvalidArgument on an unknown name or a bad value.
   void set(const std::string& name, double value) {
@@ -46,6 +65,12 @@ struct Parameters {
     else if (name == "v_window") slot = &v_window;
     else if (name == "mutual_below") slot = &mutual_below;
     else if (name == "gap_max") slot = &gap_max;
+    else if (name == "cover_rise") slot = &cover_rise;
+    else if (name == "gate_speed") slot = &gate_speed;
+    else if (name == "gate_slack") slot = &gate_slack;
+    else if (name == "gate_blip") slot = &gate_blip;
+    else if (name == "gate_isolation") slot = &gate_isolation;
+    else if (name == "gate_coincide") slot = &gate_coincide;
     if (slot == nullptr) {
       detail::fail_precondition("Parameters::set", "unknown parameter '" + name.substr(0, 64) +
                                                        "' (known: " + names + ")");
@@ -71,6 +96,16 @@ struct Parameters {
                   "mutual_below must be in [0, 1], got " + std::to_string(mutual_below));
     HIFES_REQUIRE(std::isfinite(gap_max) && gap_max >= 0.0 && gap_max <= 60.0,
                   "gap_max must be in [0, 60] s, got " + std::to_string(gap_max));
+    HIFES_REQUIRE(std::isfinite(cover_rise) && cover_rise >= 0.0 && cover_rise <= 10.0,
+                  "cover_rise must be in [0, 10] m, got " + std::to_string(cover_rise));
+    HIFES_REQUIRE(pos(gate_speed, 1000.0), "gate_speed must be in (0, 1000] m/s, got " + std::to_string(gate_speed));
+    HIFES_REQUIRE(std::isfinite(gate_slack) && gate_slack >= 0.0 && gate_slack <= 100.0,
+                  "gate_slack must be in [0, 100] m, got " + std::to_string(gate_slack));
+    HIFES_REQUIRE(std::isfinite(gate_blip) && gate_blip >= 0.0 && gate_blip <= 60.0,
+                  "gate_blip must be in [0, 60] s, got " + std::to_string(gate_blip));
+    HIFES_REQUIRE(pos(gate_isolation, 3600.0), "gate_isolation must be in (0, 3600] s, got " + std::to_string(gate_isolation));
+    HIFES_REQUIRE(std::isfinite(gate_coincide) && gate_coincide >= 0.0 && gate_coincide <= 1.0,
+                  "gate_coincide must be in [0, 1] m, got " + std::to_string(gate_coincide));
   }
 };
 

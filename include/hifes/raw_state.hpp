@@ -99,8 +99,10 @@ template <typename Scalar>
 /// - s_M: Yes where the speed >= v_thr, No below, Unknown where there is no velocity.
 /// - S_D: Near where both are recognized and closer than d_near, Far where farther, else Unknown.
 /// - S_C: co_movement_of() of the two velocities.
-/// - S_H: Independent where both are recognized, Mutual instead where both are Near and both report
-///   a visible fraction below mutual_below, Unknown otherwise. One-way comes only from knowledge.
+/// - S_H: Independent where both are recognized; where both are Near and both report a visible
+///   fraction, Mutual if both are below mutual_below and One-way(the other) if only one is (it is
+///   partly hidden by the one seen whole); Unknown where either is unrecognized. Otherwise One-way
+///   comes only from knowledge.
 /// @param seq the tracked sequence
 /// @param params the thresholds (d_near, v_thr, e_a, v_window, mutual_below)
 /// @param velocities if not null, receives the velocity table used.
@@ -139,10 +141,17 @@ template <typename Scalar>
         const double d2 = (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm();
         const bool near = d2 < dn2;
         ps.distance.observe(n, near ? Distance::Near : Distance::Far);
-        const bool mutual = near && oa.visible_fraction && ob.visible_fraction &&
-                            static_cast<double>(*oa.visible_fraction) < params.mutual_below &&
-                            static_cast<double>(*ob.visible_fraction) < params.mutual_below;
-        ps.hierarchy.observe(n, mutual ? Hierarchy::mutual() : Hierarchy::independent());
+        Hierarchy h = Hierarchy::independent();
+        if (near && oa.visible_fraction && ob.visible_fraction) {
+          const bool pa = static_cast<double>(*oa.visible_fraction) < params.mutual_below;
+          const bool pb = static_cast<double>(*ob.visible_fraction) < params.mutual_below;
+          // Partial occlusion (an extension): both partly hidden is Mutual; one partly hidden
+          // beside one seen whole is One-way(the whole one), as a cup on a large tray.
+          if (pa && pb) h = Hierarchy::mutual();
+          else if (pa) h = Hierarchy::one_way(b);
+          else if (pb) h = Hierarchy::one_way(a);
+        }
+        ps.hierarchy.observe(n, h);
       }
     }
   }

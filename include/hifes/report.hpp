@@ -78,8 +78,18 @@ inline void write_text(std::ostream& out, const ObserveResult& r) {
   out << "events:\n";
   for (const auto& e : r.events) {
     if (e.type != EventType::Load && e.type != EventType::Box) continue;
+    bool over = false;
+    for (const auto& rel : r.task.relations) over |= rel.covered && rel.start_frame == e.frame && rel.carrier == e.object;
     out << "  " << detail::seconds(e.time) << " s  " << r.objects[e.object]
-        << (e.type == EventType::Load ? " put on " : " put into ") << r.objects[*e.other] << "\n";
+        << (over ? " put over " : e.type == EventType::Load ? " put on " : " put into ") << r.objects[*e.other] << "\n";
+  }
+  if (!r.gate.dropped.empty()) {
+    out << "dropped by the detection gate: " << r.gate.dropped.size() << "\n";
+    for (const auto& d : r.gate.dropped) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", d.position.x(), d.position.y(), d.position.z());
+      out << "  " << detail::seconds(d.time) << " s  " << r.objects[d.object] << " at " << buf << ": " << to_string(d.rule) << "\n";
+    }
   }
   out << "task goal:\n";
   for (const auto& g : r.goal_strings()) out << "  " << g << "\n";
@@ -115,6 +125,22 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
     const std::size_t n = rel.start_frame;
     const ObjectIndex k = rel.object, j = rel.carrier;
     const auto& p = st.pair(k, j);
+    if (rel.covered) {
+      char rise[32];
+      std::snprintf(rise, sizeof rise, "%.3f", rel.rise);
+      out << indent << "LOAD (Eq. 2) of " << names[j] << " onto " << names[k] << " at " << at_frame(r, n) << ", but " << names[j]
+          << " rests " << rise << " m above where it rested before (less than cover_rise): it was moved over " << names[k] << "\n";
+      out << indent << "  s_M(" << names[j] << "): " << valued(st.object(j).movement, n - 1) << " at frame " << n - 1 << ", "
+          << valued(st.object(j).movement, n) << " at frame " << n << "\n";
+      out << indent << "  S_D(" << names[k] << ", " << names[j] << ") = " << valued(p.distance, n) << "\n";
+      out << indent << "  S_H = " << valued(p.hierarchy, n, names) << ": it hides " << names[k] << "\n";
+      if (rel.end_frame) {
+        out << indent << "  ended at " << at_frame(r, *rel.end_frame) << ": " << names[k] << " moved on its own\n";
+      } else {
+        out << indent << "  held to the end: " << names[k] << " never moved on its own afterwards\n";
+      }
+      return;
+    }
     out << indent << (rel.kind == RelationKind::On ? "LOAD (Eq. 2): " : "BOX (Eq. 3): ") << names[k] << " stops at " << at_frame(r, n)
         << (rel.kind == RelationKind::On ? " on " : " in ") << names[j] << "\n";
     out << indent << "  s_M(" << names[k] << "): " << valued(st.object(k).movement, n - 1) << " at frame " << n - 1 << ", "
@@ -131,7 +157,15 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
   };
   const std::size_t last = st.frame_count() - 1;
   out << "knowledge: " << r.knowledge.rounds << " rounds; values filled by K1 " << r.knowledge.filled[0] << ", K2 " << r.knowledge.filled[1]
-      << ", K3 " << r.knowledge.filled[2] << ", K4 " << r.knowledge.filled[3] << ", K5 " << r.knowledge.filled[4] << "\n";
+      << ", K3 " << r.knowledge.filled[2] << ", K4 " << r.knowledge.filled[3] << ", K5 " << r.knowledge.filled[4]
+      << ", K6 " << r.knowledge.filled[5] << "\n";
+  if (!r.gate.dropped.empty()) {
+    out << "detection gate: dropped " << r.gate.dropped.size() << " detections before inference:";
+    for (const auto& d : r.gate.dropped) {
+      out << " " << names[d.object] << " at frame " << d.frame << " (" << to_string(d.rule) << ")";
+    }
+    out << "\n";
+  }
   for (const auto& g : r.task.goals) {
     const ObjectIndex k = g.object;
     if (g.kind == GoalKind::At) {

@@ -169,7 +169,7 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   lx = 10, ly += 24;
   for (std::size_t k = 0; k < no; ++k) swatch(obj_colour(k), "One-way(" + r.objects[k] + ")");
   {
-    const std::string t = "filled by a rule (K1..K5, labelled)";
+    const std::string t = "filled by a rule (K1..K6, labelled)";
     const double x = place(18 + text_w(t));
     legend << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"#7e57c2\" fill-opacity=\"0.55\"/>"
            << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"url(#filled)\"/><text x=\""

@@ -11,7 +11,18 @@
 #include <vector>
 
 int main(int argc, char** argv) {
+  // hifes_robustness [SEEDS] [--no-gate] [--without-k6]: the ablations show what each extension does.
   const int seeds = argc > 1 ? std::stoi(argv[1]) : 200;
+  hifes::ObserveOptions opt;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--no-gate") opt.gate = false;
+    else if (a == "--without-k6") opt.rules.k6 = false;
+    else {
+      std::fprintf(stderr, "unknown flag %s\n", argv[i]);
+      return 2;
+    }
+  }
   using Make = std::function<hifes::sim::Script(const hifes::sim::PaperTaskOptions&)>;
   const std::vector<std::pair<std::string, Make>> cases = {
       {"T1", [](const auto& o) { return hifes::sim::paper_task(1, o); }},
@@ -35,7 +46,7 @@ int main(int argc, char** argv) {
       int ok = 0;
       for (int seed = 0; seed < seeds; ++seed) {
         const auto d = hifes::sim::generate(make(o), static_cast<std::uint64_t>(seed));
-        const auto r = hifes::observe(d.track);
+        const auto r = hifes::observe(d.track, opt);
         ok += r.goal_strings() == d.truth.goals && r.usage_strings() == d.truth.usages;
       }
       std::printf(" %d/%d |", ok, seeds);

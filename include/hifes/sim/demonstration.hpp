@@ -52,7 +52,9 @@ struct SimObject {
 };
 
 /// @brief Move: pick, carry and place at @c to. PutOn: onto @c target. PutInto: into @c target.
-enum class ActionKind : std::uint8_t { Move, PutOn, PutInto };
+/// Cover: turn the object (a container: box or cup) over @c target, standing where @c target
+/// stands; from then on @c target is inside it, hidden, and moves with it.
+enum class ActionKind : std::uint8_t { Move, PutOn, PutInto, Cover };
 
 /// @brief One hand action, from @c start for @c duration seconds. Objects resting on or in the
 /// moved object ride along.
@@ -78,6 +80,9 @@ struct TrackerModel {
   Eigen::Vector3d view_max = Eigen::Vector3d(10, 10, 10);
   /// Intervals [from, to) in seconds where the camera sees nothing (it looks away).
   std::vector<std::pair<double, double>> frame_outs;
+  /// Report each seen object's visible fraction (track-format extension): 1 minus the share of
+  /// its top face that objects resting on it cover.
+  bool visible_fraction = false;
 };
 
 /// @brief A whole demonstration to play.
@@ -192,6 +197,13 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
                   "action on '" + a.object + "' has a bad start or duration");
     (void)find(a.object);
     if (a.kind != ActionKind::Move) (void)find(a.target);
+    if (a.kind == ActionKind::Cover) {
+      const auto& c = script.objects[find(a.object)];
+      HIFES_REQUIRE(c.shape == Shape::Box || c.shape == Shape::Cup, "cover needs a box or a cup to turn over, got '" + a.object + "'");
+      const auto& o = script.objects[find(a.target)];
+      HIFES_REQUIRE(o.radius < c.radius && o.height < c.height,
+                    "cover: '" + a.target + "' does not fit under '" + a.object + "'");
+    }
     HIFES_REQUIRE(a.kind != ActionKind::Move || a.to.allFinite(), "move of '" + a.object + "' has a bad target");
   }
   const double period = 1.0 / tm.rate_hz;
@@ -210,6 +222,24 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
   for (std::size_t k = 0; k < no; ++k) pos[k] = script.objects[k].position;
   std::vector<int> parent(no, -1);                 // what each object rests on / in
   std::vector<ActionKind> parent_kind(no, ActionKind::Move);
+  std::vector<std::uint8_t> inverted(no, 0);       // a container turned over something
+  // What rests on or in what at the start (an object may start inside a box, or on a dish).
+  for (std::size_t k = 0; k < no; ++k) {
+    const auto& o = script.objects[k];
+    for (std::size_t j = 0; j < no && parent[k] < 0; ++j) {
+      if (j == k) continue;
+      const auto& c = script.objects[j];
+      const double horiz = (pos[k] - pos[j]).head<2>().norm();
+      const double bottom = pos[k].z() - 0.5 * o.height, c_top = pos[j].z() + 0.5 * c.height, c_bottom = pos[j].z() - 0.5 * c.height;
+      if (c.shape == Shape::Box && horiz + o.radius <= c.radius + 0.01 && bottom >= c_bottom - 0.01 && bottom < c_top) {
+        parent[k] = static_cast<int>(j), parent_kind[k] = ActionKind::PutInto;
+      } else if (std::abs(bottom - c_top) <= 0.01 && horiz <= c.radius) {
+        parent[k] = static_cast<int>(j), parent_kind[k] = ActionKind::PutOn;
+      }
+    }
+  }
+  const std::vector<int> initial_parent = parent;
+  const std::vector<ActionKind> initial_kind = parent_kind;
   std::vector<Active> active;
   std::size_t next = 0;
   std::vector<int> dropout_left(no, 0);
@@ -232,6 +262,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
     const std::size_t t = find(a.target);
     const auto& to = script.objects[t];
     if (a.kind == ActionKind::PutOn) return pos[t] + Eigen::Vector3d(0, 0, 0.5 * (to.height + o.height));
+    if (a.kind == ActionKind::Cover) return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height);
     return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height + 0.005);
   };
 
@@ -244,6 +275,14 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
       const std::size_t k = find(a.object);
       Active act{order[next], k, pos[k], target_of(a, k), {}};
       parent[k] = -1;
+      if (inverted[k] && a.kind != ActionKind::Cover) {
+        // a turned-over container slides: what is under it stays under it and comes along
+      } else {
+        for (std::size_t r = 0; r < no; ++r) {
+          if (parent[r] == static_cast<int>(k) && parent_kind[r] == ActionKind::Cover) parent[r] = -1;
+        }
+        inverted[k] = a.kind == ActionKind::Cover ? 1 : 0;  // turned over as it is picked up
+      }
       for (std::size_t r : subtree(k)) act.riders.emplace_back(r, pos[r] - pos[k]);
       active.push_back(act);
       ++next;
@@ -254,7 +293,12 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
       pos[it->object] = detail::path(it->p0, it->p1, a.clearance, std::min(tau, 1.0));
       for (const auto& [r, off] : it->riders) pos[r] = pos[it->object] + off;
       if (tau >= 1.0) {
-        if (a.kind != ActionKind::Move) {
+        if (a.kind == ActionKind::Cover) {
+          const std::size_t tgt = find(a.target);
+          parent[tgt] = static_cast<int>(it->object);
+          parent_kind[tgt] = ActionKind::Cover;
+          inverted[it->object] = 1;
+        } else if (a.kind != ActionKind::Move) {
           parent[it->object] = static_cast<int>(find(a.target));
           parent_kind[it->object] = a.kind;
         }
@@ -280,7 +324,9 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
           const double horiz = (pos[k] - pos[j]).head<2>().norm();
           const double top = pos[k].z() + 0.5 * o.height, bottom = pos[k].z() - 0.5 * o.height;
           const double c_top = pos[j].z() + 0.5 * c.height, c_bottom = pos[j].z() - 0.5 * c.height;
-          if (c.shape == Shape::Box && horiz + o.radius <= c.radius + 0.01 && top <= c_top && bottom >= c_bottom - 0.01) {
+          if (inverted[j] && horiz + o.radius <= c.radius + 0.01 && c_bottom <= top - 0.01 && top <= c_top) {
+            v = Visibility::InsideBox, by = static_cast<int>(j);  // under a turned-over container: its rim is below k's top
+          } else if (c.shape == Shape::Box && !inverted[j] && horiz + o.radius <= c.radius + 0.01 && top <= c_top && bottom >= c_bottom - 0.01) {
             v = Visibility::InsideBox, by = static_cast<int>(j);
           } else if (c_bottom - top >= -0.01 && c_bottom - top <= 0.03 && horiz + o.radius <= c.radius + 0.01) {
             v = Visibility::Covered, by = static_cast<int>(j);
@@ -302,6 +348,19 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
         // A tracker prints a tenth of a millimetre; so do we, so files stay readable.
         const Eigen::Vector3d p = (1e4 * (pos[k] + tm.position_sigma * noise)).array().round() / 1e4;
         obs[k] = Observation<double>::seen(p);
+        if (tm.visible_fraction) {
+          // The share of k's top face that objects resting on it cover (centred discs).
+          double covered = 0.0;
+          for (std::size_t j = 0; j < no; ++j) {
+            if (j == k) continue;
+            const auto& c = script.objects[j];
+            const double gap = (pos[j].z() - 0.5 * c.height) - (pos[k].z() + 0.5 * o.height);
+            if (gap >= -0.01 && gap <= 0.03 && (pos[k] - pos[j]).head<2>().norm() < o.radius) {
+              covered += std::min(1.0, (c.radius * c.radius) / (o.radius * o.radius));
+            }
+          }
+          obs[k].visible_fraction = std::round(100.0 * std::clamp(1.0 - covered, 0.0, 1.0)) / 100.0;
+        }
       } else {
         obs[k] = Observation<double>::unseen();
       }
@@ -314,7 +373,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
   // Ground truth from the script's semantics.
   for (std::size_t k = 0; k < no; ++k) {
     if (parent[k] >= 0) {
-      const char* rel = parent_kind[k] == ActionKind::PutOn ? "(on " : "(in ";
+      const char* rel = parent_kind[k] == ActionKind::PutOn ? "(on " : "(in ";  // PutInto, Cover: in
       truth.goals.push_back(rel + names[k] + " " + names[static_cast<std::size_t>(parent[k])] + ")");
     } else {
       for (const auto& p : script.places) {
@@ -328,8 +387,9 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
   {
     // Replay attachments to find usages: put-on -> as-mat, put-into -> as-storage, a move of a
     // carrier with something resting on / in it -> as-tray / as-container.
-    std::vector<int> par(no, -1);
-    std::vector<ActionKind> kind(no, ActionKind::Move);
+    std::vector<int> par = initial_parent;
+    std::vector<ActionKind> kind = initial_kind;
+    std::vector<std::uint8_t> inv(no, 0);
     for (std::size_t i : order) {
       const Action& a = script.actions[i];
       const std::size_t k = find(a.object);
@@ -345,7 +405,18 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
         }
       }
       par[k] = -1;
-      if (a.kind != ActionKind::Move) {
+      if (!(inv[k] && a.kind != ActionKind::Cover)) {
+        inv[k] = 0;
+        for (std::size_t r = 0; r < no; ++r) {
+          if (par[r] == static_cast<int>(k) && kind[r] == ActionKind::Cover) par[r] = -1;
+        }
+      }
+      if (a.kind == ActionKind::Cover) {
+        const std::size_t tgt = find(a.target);
+        par[tgt] = static_cast<int>(k);
+        kind[tgt] = ActionKind::Cover;
+        inv[k] = 1;
+      } else if (a.kind != ActionKind::Move) {
         const std::size_t tgt = find(a.target);
         par[k] = static_cast<int>(tgt);
         kind[k] = a.kind;

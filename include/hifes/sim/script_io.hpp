@@ -28,7 +28,9 @@ namespace hifes::sim {
 /// move START DURATION OBJECT X Y Z
 /// put-on START DURATION OBJECT TARGET
 /// put-into START DURATION OBJECT TARGET
+/// cover START DURATION CONTAINER OBJECT   # the container turned over the object
 /// frame-out FROM TO
+/// visible-fraction 0|1   # report how much of each object is seen (a track-format extension)
 /// ```
 inline Script read_script(std::istream& in, const std::string& source = "<stream>") {
   Script s;
@@ -74,6 +76,12 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
     else if (kw == "frame-drop") { arity(2); tm.frame_drop = num(1); }
     else if (kw == "noise") { arity(2); tm.position_sigma = num(1); }
     else if (kw == "dropout") { arity(2); tm.dropout = num(1); }
+    else if (kw == "visible-fraction") {
+      arity(2);
+      const double v = num(1);
+      if (v != 0.0 && v != 1.0) fail(w[1].column, "expected 0 or 1, found " + ::hifes::detail::quote(w[1].text));
+      tm.visible_fraction = v == 1.0;
+    }
     else if (kw == "view") { arity(7); tm.view_min = vec(1); tm.view_max = vec(4); }
     else if (kw == "place") {
       arity(8);
@@ -97,16 +105,17 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
     } else if (kw == "move") {
       arity(7);
       s.actions.push_back({ActionKind::Move, name(3), "", vec(4), num(1), num(2), 0.15});
-    } else if (kw == "put-on" || kw == "put-into") {
+    } else if (kw == "put-on" || kw == "put-into" || kw == "cover") {
       arity(5);
-      s.actions.push_back({kw == "put-on" ? ActionKind::PutOn : ActionKind::PutInto, name(3), name(4), {}, num(1), num(2), 0.15});
+      const ActionKind k = kw == "put-on" ? ActionKind::PutOn : kw == "put-into" ? ActionKind::PutInto : ActionKind::Cover;
+      s.actions.push_back({k, name(3), name(4), {}, num(1), num(2), 0.15});
     } else if (kw == "frame-out") {
       arity(3);
       tm.frame_outs.emplace_back(num(1), num(2));
     } else {
-      fail(w[0].column, "expected duration, rate, jitter, frame-drop, noise, dropout, view, place, object, move, put-on, put-into or frame-out, found " + ::hifes::detail::quote(kw));
+      fail(w[0].column, "expected duration, rate, jitter, frame-drop, noise, dropout, visible-fraction, view, place, object, move, put-on, put-into, cover or frame-out, found " + ::hifes::detail::quote(kw));
     }
-    if (kw == "move" || kw == "put-on" || kw == "put-into") {
+    if (kw == "move" || kw == "put-on" || kw == "put-into" || kw == "cover") {
       const auto& a = s.actions.back();
       if (!(a.start >= 0.0 && a.duration > 0.0)) fail(w[1].column, "expected a start >= 0 and a duration > 0");
     }

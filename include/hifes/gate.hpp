@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief The detection gate: drops implausible detections before inference, and keeps each
+/// dropped one, with its reason, in a report (nothing is lost silently).
+///
+/// Hi-Fes trusts every detection (paper Sec. V-C: "cannot currently cope with a false
+/// positive"). The gate removes the three kinds of false detection a colour-and-size tracker
+/// makes, each by a rule with its own parameters (Parameters::gate_*):
+/// - **Coincide**: a detection within gate_coincide of another object's detection in the same
+///   frame, while its own last accepted detection is farther than d_near: two rigid objects
+///   cannot share a centre, so it is the other's blob.
+/// - **Speed**: a detection farther from the last accepted one (within gap_max) than a hand
+///   can carry an object, gate_speed x elapsed time + gate_slack, and as far from the next one
+///   within gap_max, if any: a spike. (Without an accepted detection within gap_max before it,
+///   a detection is never dropped by speed.)
+/// - **Blip**: a run of detections at most gate_blip long, unseen for at least gate_isolation
+///   on each side (or to the start / end), and farther than d_near from where the object was
+///   last and next seen: a glimpse of an object that is elsewhere (hidden in a box, under a dish).
+///
+/// On a track without false detections the gate drops nothing that changes the result; the
+/// tests compare gated and ungated inference over the paper's tasks and the N-object scenarios.
+
+#include <hifes/parameters.hpp>
+#include <hifes/state_variables.hpp>
+#include <hifes/track_sequence.hpp>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace hifes {
+
+/// @brief Why the gate dropped a detection.
+enum class GateRule : std::uint8_t { Coincide, Speed, Blip };
+
+[[nodiscard]] constexpr const char* to_string(GateRule g) noexcept {
+  switch (g) {
+    case GateRule::Coincide: return "coincide";
+    case GateRule::Speed: return "speed";
+    case GateRule::Blip: return "blip";
+  }
+  return "?";
+}
+
+/// @brief One dropped detection: which object, where and when, and why.
+struct DroppedDetection {
+  ObjectIndex object = 0;
+  std::size_t frame = 0;
+  double time = 0.0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  GateRule rule = GateRule::Speed;
+};
+
+/// @brief What the gate did, in frame order.
+struct GateReport {
+  std::vector<DroppedDetection> dropped;
+};
+
+/// @brief Returns @p seq with the implausible detections made unrecognized; @p report (if not
+/// null) receives each of them. Places and parameters are kept. O(frames x objects^2) for the
+/// coincide rule, O(frames x objects) for the others.
+/// @throws InvalidArgument if @p params are invalid.
+template <typename Scalar>
+[[nodiscard]] TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params,
+                                                    GateReport* report = nullptr) {
+  params.validate();
+  const std::size_t nf = seq.frame_count(), no = seq.object_count();
+  // keep[k][n]: the detection of k at n is accepted (only meaningful where recognized).
+  std::vector<std::vector<std::uint8_t>> keep(no, std::vector<std::uint8_t>(nf, 0));
+  std::vector<std::vector<std::uint8_t>> why(no, std::vector<std::uint8_t>(nf, 0));
+  const auto pos = [&](std::size_t n, ObjectIndex k) -> Eigen::Vector3d { return seq.at(n, k).position.template cast<double>(); };
+  const auto t = [&](std::size_t n) { return static_cast<double>(seq.time(n)); };
+  for (std::size_t n = 0; n < nf; ++n) {
+    for (ObjectIndex k = 0; k < no; ++k) keep[k][n] = seq.at(n, k).recognized ? 1 : 0;
+  }
+  const auto drop = [&](ObjectIndex k, std::size_t n, GateRule r) {
+    keep[k][n] = 0;
+    why[k][n] = static_cast<std::uint8_t>(static_cast<int>(r) + 1);
+  };
+  // Coincide: against the object's own last accepted detection.
+  if (params.gate_coincide > 0.0) {
+    std::vector<std::optional<Eigen::Vector3d>> last(no);
+    for (std::size_t n = 0; n < nf; ++n) {
+      std::vector<ObjectIndex> bad;
+      for (ObjectIndex k = 0; k < no; ++k) {
+        if (!keep[k][n]) continue;
+        const Eigen::Vector3d p = pos(n, k);
+        bool shared = false;
+        for (ObjectIndex j = 0; j < no && !shared; ++j) {
+          shared = j != k && seq.at(n, j).recognized && (pos(n, j) - p).norm() < params.gate_coincide;
+        }
+        if (shared && last[k] && (*last[k] - p).norm() > params.d_near) bad.push_back(k);
+      }
+      for (ObjectIndex k : bad) drop(k, n, GateRule::Coincide);
+      for (ObjectIndex k = 0; k < no; ++k) {
+        if (keep[k][n]) last[k] = pos(n, k);
+      }
+    }
+  }
+  for (ObjectIndex k = 0; k < no; ++k) {
+    // Speed: a spike away from both accepted neighbours within gap_max.
+    std::optional<std::size_t> prev;
+    for (std::size_t n = 0; n < nf; ++n) {
+      if (!keep[k][n]) continue;
+      std::optional<std::size_t> next;
+      for (std::size_t m = n + 1; m < nf && t(m) - t(n) <= params.gap_max; ++m) {
+        if (keep[k][m]) {
+          next = m;
+          break;
+        }
+      }
+      const auto too_fast = [&](std::size_t m) {
+        return (pos(m, k) - pos(n, k)).norm() > params.gate_speed * std::abs(t(m) - t(n)) + params.gate_slack;
+      };
+      const bool has_prev = prev && t(n) - t(*prev) <= params.gap_max;
+      if (has_prev && too_fast(*prev) && (!next || too_fast(*next))) {
+        drop(k, n, GateRule::Speed);
+        continue;
+      }
+      prev = n;
+    }
+    // Blip: short isolated runs away from the last and the next sighting.
+    for (std::size_t a = 0; a < nf;) {
+      if (!keep[k][a]) {
+        ++a;
+        continue;
+      }
+      std::size_t b = a;
+      while (b < nf && keep[k][b]) ++b;  // the run [a, b)
+      std::optional<std::size_t> before, after;
+      for (std::size_t m = a; m-- > 0;) {
+        if (keep[k][m]) {
+          before = m;
+          break;
+        }
+      }
+      for (std::size_t m = b; m < nf; ++m) {
+        if (keep[k][m]) {
+          after = m;
+          break;
+        }
+      }
+      const bool short_run = t(b - 1) - t(a) <= params.gate_blip;
+      const bool isolated = (before ? t(a) - t(*before) : t(a) - t(0)) >= params.gate_isolation &&
+                            (after ? t(*after) - t(b - 1) : t(nf - 1) - t(b - 1)) >= params.gate_isolation;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (std::size_t m = a; m < b; ++m) mean += pos(m, k);
+      mean /= static_cast<double>(b - a);
+      const bool away = (before || after) && (!before || (pos(*before, k) - mean).norm() > params.d_near) &&
+                        (!after || (pos(*after, k) - mean).norm() > params.d_near);
+      if (short_run && isolated && away) {
+        for (std::size_t m = a; m < b; ++m) drop(k, m, GateRule::Blip);
+      }
+      a = b;
+    }
+  }
+  TrackSequence<Scalar> out(seq.object_names());
+  for (const auto& p : seq.places()) out.add_place(p.name, p.min, p.max);
+  for (const auto& [name, value] : seq.params()) out.set_param(name, value);
+  std::vector<Observation<Scalar>> frame(no);
+  for (std::size_t n = 0; n < nf; ++n) {
+    for (ObjectIndex k = 0; k < no; ++k) {
+      frame[k] = seq.at(n, k).recognized && !keep[k][n] ? Observation<Scalar>::unseen() : seq.at(n, k);
+      if (why[k][n] != 0 && report != nullptr) {
+        report->dropped.push_back({k, n, t(n), pos(n, k), static_cast<GateRule>(why[k][n] - 1)});
+      }
+    }
+    out.append_frame(seq.time(n), frame);
+  }
+  return out;
+}
+
+}  // namespace hifes
