@@ -75,7 +75,9 @@ struct Event {
 
 /// @brief All events of a state after the knowledge passes, sorted by frame, then type, then object.
 ///
-/// For N objects a stop of k is a LOAD onto the nearest j (by estimate) that satisfies Eq. 2, and
+/// For N objects a stop of k is a LOAD onto the nearest j (by estimate) that satisfies Eq. 2 (at
+/// the stop frame, or, where that frame's S_D or S_H is Unknown, at the first frame within
+/// gap_max where both are known), and
 /// a BOX into the j that hides k and satisfies Eq. 3 (an object has at most one occluder). A stop
 /// that is a LOAD or a BOX is reported both as the stop and as that event.
 /// @pre estimate_positions() has run on @p s (run_knowledge() does it).
@@ -90,7 +92,17 @@ struct Event {
       std::optional<ObjectIndex> load;
       double best = 0.0;
       for (ObjectIndex j = 0; j < no; ++j) {
-        if (j == k || !is_load(s.states.pair(k, j), k, n)) continue;
+        if (j == k) continue;
+        const auto& pj = s.states.pair(k, j);
+        // A stop in a missed frame is judged at the first frame within gap_max where the pair's
+        // distance and hierarchy are known again (A2: a miss is short).
+        std::size_t at = n;
+        while (at + 1 < s.frame_count() && (pj.distance[at] == Distance::Unknown || pj.hierarchy[at] == Hierarchy::unknown()) &&
+               s.states.time(at + 1) - s.states.time(n) <= s.params.gap_max) {
+          ++at;
+        }
+        if (pj.distance[at] == Distance::Unknown || pj.hierarchy[at] == Hierarchy::unknown()) at = n;
+        if (!(pj.distance[at] == Distance::Near && pj.hierarchy[at].is_one_way(k) && pj.co_movement[n - 1] != CoMovement::Yes)) continue;
         const double d = s.estimate.empty() ? 0.0 : (s.estimate[k][n] - s.estimate[j][n]).norm();
         if (!load || d < best) load = j, best = d;
       }

@@ -14,13 +14,17 @@
 ///   can carry an object, gate_speed x elapsed time + gate_slack, and as far from the next one
 ///   within gap_max, if any: a spike. (Without an accepted detection within gap_max before it,
 ///   a detection is never dropped by speed.)
-/// - **Blip**: a run of detections at most gate_blip long, unseen for at least gate_isolation
-///   on each side (or to the start / end), and farther than d_near from where the object was
-///   last and next seen: a glimpse of an object that is elsewhere (hidden in a box, under a dish).
+/// - **Blip**: a run of detections at most gate_blip long; before it, the object unseen for at
+///   least gate_isolation (or since the start), or hidden (K1..K6 on the track without the
+///   detections dropped so far), or last seen within d_near of another object; after it, unseen for at least gate_isolation or to the end; and
+///   farther than d_near from where the object is estimated just before the run and from where it
+///   is next seen for longer than gate_blip: a glimpse of an object that is elsewhere (hidden in a box, under a dish). The
+///   knowledge is recomputed after each round of drops, at most 8 rounds.
 ///
 /// On a track without false detections the gate drops nothing that changes the result; the
 /// tests compare gated and ungated inference over the paper's tasks and the N-object scenarios.
 
+#include <hifes/knowledge.hpp>
 #include <hifes/parameters.hpp>
 #include <hifes/state_variables.hpp>
 #include <hifes/track_sequence.hpp>
@@ -122,40 +126,91 @@ template <typename Scalar>
       }
       prev = n;
     }
-    // Blip: short isolated runs away from the last and the next sighting.
-    for (std::size_t a = 0; a < nf;) {
+  }
+  // Blip, in rounds: the knowledge on what is kept so far says which objects are hidden.
+  // Only a short run followed by a long gap (or the end) can be a blip; without one, no knowledge
+  // is needed (the common case costs O(frames x objects)).
+  bool candidate = false;
+  for (ObjectIndex k = 0; k < no && !candidate; ++k) {
+    for (std::size_t a = 0; a < nf && !candidate;) {
       if (!keep[k][a]) {
         ++a;
         continue;
       }
       std::size_t b = a;
-      while (b < nf && keep[k][b]) ++b;  // the run [a, b)
-      std::optional<std::size_t> before, after;
-      for (std::size_t m = a; m-- > 0;) {
-        if (keep[k][m]) {
-          before = m;
-          break;
-        }
-      }
-      for (std::size_t m = b; m < nf; ++m) {
-        if (keep[k][m]) {
-          after = m;
-          break;
-        }
-      }
-      const bool short_run = t(b - 1) - t(a) <= params.gate_blip;
-      const bool isolated = (before ? t(a) - t(*before) : t(a) - t(0)) >= params.gate_isolation &&
-                            (after ? t(*after) - t(b - 1) : t(nf - 1) - t(b - 1)) >= params.gate_isolation;
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (std::size_t m = a; m < b; ++m) mean += pos(m, k);
-      mean /= static_cast<double>(b - a);
-      const bool away = (before || after) && (!before || (pos(*before, k) - mean).norm() > params.d_near) &&
-                        (!after || (pos(*after, k) - mean).norm() > params.d_near);
-      if (short_run && isolated && away) {
-        for (std::size_t m = a; m < b; ++m) drop(k, m, GateRule::Blip);
-      }
+      while (b < nf && keep[k][b]) ++b;
+      std::size_t m = b;
+      while (m < nf && !keep[k][m]) ++m;
+      candidate = t(b - 1) - t(a) <= params.gate_blip && (m == nf || t(m) - t(b - 1) >= params.gate_isolation);
       a = b;
     }
+  }
+  for (int round = 0; round < 8 && candidate; ++round) {
+    TrackSequence<Scalar> kept(seq.object_names());
+    std::vector<Observation<Scalar>> f(no);
+    for (std::size_t n = 0; n < nf; ++n) {
+      for (ObjectIndex k = 0; k < no; ++k) f[k] = keep[k][n] ? seq.at(n, k) : Observation<Scalar>::unseen();
+      kept.append_frame(seq.time(n), f);
+    }
+    InferenceState st = make_inference_state(kept, params);
+    (void)run_knowledge(st);
+    bool any = false;
+    for (ObjectIndex k = 0; k < no; ++k) {
+      for (std::size_t a = 0; a < nf;) {
+        if (!keep[k][a]) {
+          ++a;
+          continue;
+        }
+        std::size_t b = a;
+        while (b < nf && keep[k][b]) ++b;  // the run [a, b)
+        std::optional<std::size_t> before, after;
+        for (std::size_t m = a; m-- > 0;) {
+          if (keep[k][m]) {
+            before = m;
+            break;
+          }
+        }
+        for (std::size_t m = b; m < nf; ++m) {
+          if (keep[k][m]) {
+            after = m;
+            break;
+          }
+        }
+        const bool short_run = t(b - 1) - t(a) <= params.gate_blip;
+        // Hidden, or vanished beside another object (K1's premise; K1 itself may not fire, as the
+        // blip makes the vanishing look like a missed detection).
+        bool hidden_before = a > 0 && st.occluder[k][a - 1] != no_object;
+        for (ObjectIndex j = 0; j < no && before && !hidden_before; ++j) {
+          hidden_before = j != k && keep[j][*before] && (pos(*before, j) - pos(*before, k)).norm() < params.d_near;
+        }
+        const bool isolated = (hidden_before || (before ? t(a) - t(*before) : t(a) - t(0)) >= params.gate_isolation) &&
+                              (!after || t(*after) - t(b - 1) >= params.gate_isolation);
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (std::size_t m = a; m < b; ++m) mean += pos(m, k);
+        mean /= static_cast<double>(b - a);
+        // The next sustained sighting (a run longer than gate_blip), if any: another blip is no reference.
+        std::optional<std::size_t> next_run;
+        for (std::size_t m = b; m < nf && !next_run;) {
+          if (!keep[k][m]) {
+            ++m;
+            continue;
+          }
+          std::size_t e = m;
+          while (e < nf && keep[k][e]) ++e;
+          if (t(e - 1) - t(m) > params.gate_blip) next_run = m;
+          m = e;
+        }
+        const bool has_ref = a > 0 && st.estimate[k][a - 1].allFinite();
+        const bool away = (has_ref || next_run) && (!has_ref || (st.estimate[k][a - 1] - mean).norm() > params.d_near) &&
+                          (!next_run || (pos(*next_run, k) - mean).norm() > params.d_near);
+        if (short_run && isolated && away) {
+          for (std::size_t m = a; m < b; ++m) drop(k, m, GateRule::Blip);
+          any = true;
+        }
+        a = b;
+      }
+    }
+    if (!any) break;
   }
   TrackSequence<Scalar> out(seq.object_names());
   for (const auto& p : seq.places()) out.add_place(p.name, p.min, p.max);

@@ -113,7 +113,10 @@ template <typename Scalar>
     const Eigen::Vector3d off0 = s.estimate[o][n - 1] - s.estimate[c][n - 1];
     std::size_t m = n;
     for (; m < nf && mo[m] != Movement::No; ++m) {
-      if ((s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp) return true;
+      // only where both positions are known: seen, or hidden by the other (a held estimate of a
+      // missed object would fall behind)
+      const bool known_o = s.rec(o, m) || s.occluder[o][m] == c, known_c = s.rec(c, m) || s.occluder[c][m] == o;
+      if (known_o && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp) return true;
     }
     motion_end = m;
     return false;
@@ -134,7 +137,16 @@ template <typename Scalar>
     while (b > 0 && resting(b - 1)) z.push_back(s.position[c][--b].z());
     if (z.size() < 3) return std::nullopt;  // never seen at rest before
     std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
-    const double rise = s.position[c][e.frame].z() - z[z.size() / 2];
+    const double before = z[z.size() / 2];
+    // ...against the median height of the rest that begins here (c may still be settling at the
+    // stop frame itself).
+    std::vector<double> after;
+    for (std::size_t n = e.frame; n < nf && m[n] == Movement::No && after.size() < 15; ++n) {
+      if (s.rec(c, n)) after.push_back(s.position[c][n].z());
+    }
+    if (after.empty()) return std::nullopt;
+    std::nth_element(after.begin(), after.begin() + static_cast<std::ptrdiff_t>(after.size() / 2), after.end());
+    const double rise = after[after.size() / 2] - before;
     if (std::abs(rise) >= s.params.cover_rise) return std::nullopt;
     return rise;
   };

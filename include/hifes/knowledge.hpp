@@ -347,7 +347,8 @@ inline void estimate_positions(InferenceState& s) {
 ///
 /// For each object a unseen from frame 0 until its first sighting f, later than gap_max after the
 /// start (an earlier first sighting is a missed detection, A2), and hidden by nothing in [0, f):
-/// the object b recognized at f and nearest to a, if closer than d_near, hid it. Over [0, f),
+/// the object b nearest to a at f (b's position at f, or, if b was missed then, at its nearest
+/// sighting within gap_max), if closer than d_near, hid it. Over [0, f),
 /// S_H(b, a) = One-way(b) and S_D(a, b) = Near, both with source K6. estimate_positions() then
 /// puts a at b plus the offset they have at f. Monotone like the others: only Unknown values.
 inline bool apply_k6(InferenceState& s) {
@@ -364,8 +365,18 @@ inline bool apply_k6(InferenceState& s) {
     ObjectIndex best = no;
     double best_d = s.params.d_near;
     for (ObjectIndex b = 0; b < no; ++b) {
-      if (b == a || !s.rec(b, f)) continue;
-      const double d = (s.position[a][f] - s.position[b][f]).norm();
+      if (b == a) continue;
+      // b where a appears: seen at f, or (missed at f) at its nearest sighting within gap_max
+      std::optional<std::size_t> seen;
+      for (std::size_t w = 0; !seen && w < nf; ++w) {
+        const bool lo_ok = w <= f && times[f] - times[f - w] <= s.params.gap_max;
+        const bool hi_ok = f + w < nf && times[f + w] - times[f] <= s.params.gap_max;
+        if (!lo_ok && !hi_ok) break;
+        if (lo_ok && s.rec(b, f - w)) seen = f - w;
+        else if (hi_ok && s.rec(b, f + w)) seen = f + w;
+      }
+      if (!seen) continue;
+      const double d = (s.position[a][f] - s.position[b][*seen]).norm();
       if (d < best_d) best = b, best_d = d;
     }
     if (best == no) continue;

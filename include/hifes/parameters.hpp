@@ -75,8 +75,14 @@ struct Parameters {
       detail::fail_precondition("Parameters::set", "unknown parameter '" + name.substr(0, 64) +
                                                        "' (known: " + names + ")");
     }
+    const double old = *slot;
     *slot = value;
-    validate();
+    try {
+      validate();
+    } catch (...) {
+      *slot = old;  // a refused value leaves the parameters as they were
+      throw;
+    }
   }
 
   /// @brief Applies every (name, value) of @p params, as read from a track file.

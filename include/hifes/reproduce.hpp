@@ -136,7 +136,9 @@ struct ReproduceOptions {
 
 /// @brief The state of the demonstration's first frame: each object at the place containing it
 /// (estimated positions, so an object hidden at the start takes its occluder's), the robot at the
-/// place holding most objects (the first such place on a tie).
+/// place holding most objects (the first such place on a tie). An object hidden from the start
+/// by another (K6) starts in it when it was first seen at or above the other's centre (taken out
+/// of it); otherwise (it was under the other) at its place.
 /// @throws InvalidArgument when an object lies in no place.
 template <typename Scalar>
 [[nodiscard]] TidyState first_frame_state(const ObserveResult& r, const TrackSequence<Scalar>& seq) {
@@ -157,9 +159,22 @@ template <typename Scalar>
                                                          detail::format_number(p.x()) + ", " + detail::format_number(p.y()) + ", " +
                                                          detail::format_number(p.z()) + ")");
     }
+    char buf[160];
+    // Hidden at the start by an object it was later taken out of (K6): in it.
+    const std::uint32_t o = r.state.occluder[k][0];
+    if (o != no_object && !r.state.rec(k, 0) && r.state.states.pair(k, o).hierarchy.source(0) == Source::K6) {
+      std::size_t f = 0;
+      while (f < r.state.frame_count() && !r.state.rec(k, f)) ++f;
+      if (f < r.state.frame_count() && r.state.position[k][f].z() >= r.state.estimate[o][f].z()) {
+        std::snprintf(buf, sizeof buf, "hidden by %s from the start until %.2f s (K6), then seen coming out of it",
+                      r.objects[o].c_str(), r.state.states.time(f));
+        s.in[r.objects[k]] = r.objects[o];
+        s.why["(in " + r.objects[k] + " " + r.objects[o] + ")"] = buf;
+        continue;
+      }
+    }
     s.at[r.objects[k]] = place->name;
     ++count[place->name];
-    char buf[160];
     std::snprintf(buf, sizeof buf, "first frame: at (%.3f, %.3f, %.3f) m, inside %s", p.x(), p.y(), p.z(), place->name.c_str());
     s.why["(at " + r.objects[k] + " " + place->name + ")"] = buf;
   }

@@ -186,6 +186,12 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
            << "\" stroke=\"#616161\" stroke-dasharray=\"3,3\"/><text x=\"" << fmt(x + 6) << "\" y=\"" << fmt(ly + 12)
            << "\">start / stop</text>\n";
   }
+  if (!r.gate.dropped.empty()) {
+    const double x = place(18 + text_w("detection dropped by the gate"));
+    legend << "<path d=\"M" << fmt(x + 3) << ' ' << fmt(ly + 3) << " L" << fmt(x + 11) << ' ' << fmt(ly + 3) << " L" << fmt(x + 7) << ' '
+           << fmt(ly + 11) << " Z\" fill=\"#d50000\"/><text x=\"" << fmt(x + 18) << "\" y=\"" << fmt(ly + 12)
+           << "\">detection dropped by the gate</text>\n";
+  }
   const double text_y = ly + 46;
   const double height = text_y + 20.0 * static_cast<double>(1 + goals.size() + std::max<std::size_t>(1, usages.size())) + 24;
 
@@ -236,6 +242,18 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
     }
     out << "<rect x=\"" << fmt(left) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(plot_w) << "\" height=\"" << fmt(row_h)
         << "\" fill=\"none\" stroke=\"#9e9e9e\" stroke-width=\"0.5\"/></g>\n";
+  }
+  // Detections the gate dropped: a red tick on the object's recognizability row.
+  if (!r.gate.dropped.empty()) {
+    out << "<g class=\"dropped\">\n";
+    for (const auto& d : r.gate.dropped) {
+      const double x = x_of(d.time), y = top + static_cast<double>(2 * d.object) * (row_h + gap);
+      out << "<path d=\"M" << fmt(x - 4) << ' ' << fmt(y) << " L" << fmt(x + 4) << ' ' << fmt(y) << " L" << fmt(x) << ' ' << fmt(y + 8)
+          << " Z\" fill=\"#d50000\"><title>" << xml_escape("dropped by the gate (" + std::string(to_string(d.rule)) + ") at " +
+                                                               detail::format_number(std::round(d.time * 100) / 100) + " s")
+          << "</title></path>\n";
+    }
+    out << "</g>\n";
   }
   // Events.
   out << "<g class=\"events\">\n";
