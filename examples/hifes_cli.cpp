@@ -449,7 +449,7 @@ int cmd_ik(Args& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int hifes_main(int argc, char** argv) {
   Args args(argc, argv);
   try {
     if (args.empty()) throw UsageError("expected a command");
@@ -482,3 +482,7 @@ int main(int argc, char** argv) {
     return 1;
   }
 }
+
+#ifndef HIFES_CLI_NO_MAIN
+int main(int argc, char** argv) { return hifes_main(argc, argv); }
+#endif

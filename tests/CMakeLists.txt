@@ -112,3 +112,6 @@ if(HIFES_DOXYFILE)
 else()
   message(STATUS "hifes: doxygen not found, the API reference check is skipped")
 endif()
+
+# Fuzz targets: their seed corpus and regressions replay in every build; libFuzzer on request.
+add_subdirectory(fuzz)

@@ -66,12 +66,13 @@ struct GateReport {
 /// @brief Returns @p seq with the implausible detections made unrecognized; @p report (if not
 /// null) receives each of them. Places and parameters are kept. O(frames x objects^2) for the
 /// coincide rule, O(frames x objects) for the others.
-/// @throws InvalidArgument if @p params are invalid.
+/// @throws InvalidArgument if @p params are invalid or @p seq exceeds InferenceLimits.
 template <typename Scalar>
 [[nodiscard]] TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params,
                                                     GateReport* report = nullptr) {
   params.validate();
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
+  check_inference_size(no, nf);
   // keep[k][n]: the detection of k at n is accepted (only meaningful where recognized).
   std::vector<std::vector<std::uint8_t>> keep(no, std::vector<std::uint8_t>(nf, 0));
   std::vector<std::vector<std::uint8_t>> why(no, std::vector<std::uint8_t>(nf, 0));

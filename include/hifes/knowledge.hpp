@@ -61,6 +61,7 @@ struct InferenceState {
 };
 
 /// @brief Builds the raw state of @p seq: compute_raw_states() plus the positions and velocities.
+/// @throws InvalidArgument beyond InferenceLimits (check_inference_size()), before allocating.
 template <typename Scalar>
 [[nodiscard]] InferenceState make_inference_state(const TrackSequence<Scalar>& seq, const Parameters& params) {
   InferenceState s;

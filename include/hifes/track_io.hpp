@@ -6,6 +6,7 @@
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/names.hpp>
+#include <hifes/parameters.hpp>
 #include <hifes/track_sequence.hpp>
 
 #include <cstddef>
@@ -137,6 +138,15 @@ class TrackReader {
       if (!is_valid_name(words[1].text)) fail(words[1].column, "expected a parameter name, found " + quote(words[1].text));
       const auto d = parse_decimal(words[2].text);
       if (!d) fail(words[2].column, "expected a finite decimal number, found " + quote(words[2].text));
+      // Checked here, so that an unknown name or an absurd value is reported where it is.
+      try {
+        Parameters{}.set(std::string(words[1].text), *d);
+      } catch (const InvalidArgument& e) {
+        const std::string what = e.what();
+        const auto colon = what.find(": ");
+        fail(what.find("unknown") != std::string::npos ? words[1].column : words[2].column,
+             colon == std::string::npos ? what : what.substr(colon + 2));
+      }
       seq_.set_param(std::string(words[1].text), *d);
     }
   }

@@ -1,0 +1,26 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Fuzz targets for the track reader, the PDDL reader and the command-line parsing.
+# - Always (with the tests): each target replays its seed corpus and regressions (ctest).
+# - With clang and HIFES_BUILD_FUZZERS=ON: libFuzzer binaries hifes_fuzz_<name>
+#   (-fsanitize=fuzzer,address,undefined); tests/fuzz/run.sh runs each for a bounded time.
+set(_fuzz_targets track pddl cli)
+foreach(t IN LISTS _fuzz_targets)
+  add_executable(hifes_fuzz_replay_${t} fuzz_${t}.cpp replay_main.cpp)
+  target_link_libraries(hifes_fuzz_replay_${t} PRIVATE hifes::hifes hifes_test_options)
+  add_test(NAME fuzz_replay_${t}
+           COMMAND hifes_fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+
+option(HIFES_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
+if(HIFES_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HIFES_BUILD_FUZZERS needs clang (libFuzzer); CMAKE_CXX_COMPILER is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  foreach(t IN LISTS _fuzz_targets)
+    add_executable(hifes_fuzz_${t} fuzz_${t}.cpp)
+    target_link_libraries(hifes_fuzz_${t} PRIVATE hifes::hifes)
+    target_compile_options(hifes_fuzz_${t} PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+    target_link_options(hifes_fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
+  endforeach()
+endif()

@@ -1,0 +1,107 @@
+; The Hi-Fes tidying domain (Nagahama & Yamazaki, Sec. III-A), written by hifes.
+; Usages are static facts learned from a demonstration. PDDL forbids '?' in names, so the
+; paper's as-mat? is as-mat here, and so on.
+(define (domain hifes-tidy)
+  (:requirements :strips :typing)
+  (:types
+    robot - object
+    arm - object
+    place - object
+    item - object)
+  (:predicates
+    (robot-at ?r - robot ?p - place)
+    ; an item resting directly at a place (an item on or in another has no place of its own)
+    (at ?o - item ?p - place)
+    (on ?o - item ?u - item)
+    (in ?o - item ?u - item)
+    ; nothing rests on the item
+    (clear ?o - item)
+    ; the item may be picked up: nothing on or in it, or it is a tray or a container
+    (liftable ?o - item)
+    (free ?a - arm)
+    (holding ?a - arm ?o - item)
+    ; learned usages (static)
+    (as-mat ?o - item)
+    (as-storage ?o - item)
+    (as-tray ?o - item)
+    (as-container ?o - item)
+    ; as-mat without as-tray, as-storage without as-container (static, written by hifes)
+    (mat-only ?o - item)
+    (storage-only ?o - item))
+
+  (:action hold
+    :parameters (?r - robot ?o - item ?a - arm ?p - place)
+    :precondition (and (robot-at ?r ?p) (at ?o ?p) (liftable ?o) (free ?a))
+    :effect (and (holding ?a ?o) (not (at ?o ?p)) (not (free ?a))))
+
+  (:action move
+    :parameters (?r - robot ?from - place ?to - place)
+    :precondition (and (robot-at ?r ?from))
+    :effect (and (robot-at ?r ?to) (not (robot-at ?r ?from))))
+
+  (:action place
+    :parameters (?r - robot ?o - item ?a - arm ?p - place)
+    :precondition (and (robot-at ?r ?p) (holding ?a ?o))
+    :effect (and (at ?o ?p) (free ?a) (not (holding ?a ?o))))
+
+  ; stacking on a learned tray: it stays liftable, and carries the load along
+  (:action place-on-obj
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (holding ?a ?o) (at ?u ?p) (clear ?u) (as-mat ?u) (as-tray ?u))
+    :effect (and (on ?o ?u) (free ?a) (not (holding ?a ?o)) (not (clear ?u))))
+
+  ; stacking on a learned mat that is no tray: it can no longer be lifted
+  (:action place-on-mat
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (holding ?a ?o) (at ?u ?p) (clear ?u) (mat-only ?u))
+    :effect (and (on ?o ?u) (free ?a) (not (holding ?a ?o)) (not (clear ?u)) (not (liftable ?u))))
+
+  ; putting into a learned container: it stays liftable, and carries its content along
+  (:action put-into-obj
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (holding ?a ?o) (at ?u ?p) (as-storage ?u) (as-container ?u))
+    :effect (and (in ?o ?u) (free ?a) (not (holding ?a ?o))))
+
+  ; putting into a learned storage that is no container: it can no longer be lifted
+  (:action put-into-storage
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (holding ?a ?o) (at ?u ?p) (storage-only ?u))
+    :effect (and (in ?o ?u) (free ?a) (not (holding ?a ?o)) (not (liftable ?u))))
+
+  (:action take-from-obj
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (at ?u ?p) (on ?o ?u) (liftable ?o) (free ?a))
+    :effect (and (holding ?a ?o) (clear ?u) (liftable ?u) (not (on ?o ?u)) (not (free ?a))))
+
+  (:action take-out-of-obj
+    :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
+    :precondition (and (robot-at ?r ?p) (at ?u ?p) (in ?o ?u) (liftable ?o) (free ?a))
+    :effect (and (holding ?a ?o) (not (in ?o ?u)) (not (free ?a))))
+)
+
+----
+; Written by hifes 0.1.0 from a demonstration of 131 frames.
+; Goals and usages are what Hi-Fes learned; the initial state is given in the comments.
+(define (problem hifes-reproduce)
+  (:domain hifes-tidy)
+  (:objects
+    aero - robot
+    arm - arm
+    shelf - place
+    table - place
+    cup-blue - item
+    orange-box - item)
+  (:init
+    (at orange-box table)                   ; first frame: at (0.552, -0.152, 0.763) m, inside table
+    (clear cup-blue)                        ; nothing rests on it
+    (clear orange-box)                      ; nothing rests on it
+    (free arm)                              ; Aero holds one object with both hands
+    (in cup-blue orange-box)                ; hidden by orange-box from the start until 3.72 s (K6), then seen coming out of it
+    (liftable cup-blue)                     ; it can be picked up
+    (robot-at aero table)                   ; the place with the most objects at the first frame
+  )
+  (:goal (and
+    (at cup-blue shelf)                     ; learned: where it was at the end of the demonstration
+    (at orange-box table)                   ; learned: where it was at the end of the demonstration
+  ))
+)

@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Sizes that would exhaust memory are refused with a clear error before anything large is
+// allocated; absurd parameters are refused where they are written. None ends in an
+// out-of-memory kill or a hang.
+#include "helpers.hpp"
+
+#include <sstream>
+
+using Catch::Matchers::Contains;
+
+namespace {
+std::string many_objects(std::size_t n) {
+  std::ostringstream s;
+  s << "# hifes-track 1\ntime,object,recognized,x,y,z\n";
+  for (std::size_t k = 0; k < n; ++k) s << "0,o" << k << ",1," << 0.01 * static_cast<double>(k) << ",0,0.7\n";
+  return s.str();
+}
+}  // namespace
+
+TEST_CASE("an absurd or unknown # param is refused at its line and column", "[limits]") {
+  const std::string head = "# hifes-track 1\n";
+  const std::string rows = "time,object,recognized,x,y,z\n0,a,1,0,0,0\n";
+  CHECK_THAT(test::parse_error(head + "# param d_near 1e300\n" + rows), Contains("t.csv:2:16: d_near must be in (0, 100] m"));
+  CHECK_THAT(test::parse_error(head + "# param gap_max -5\n" + rows), Contains("t.csv:2:17: gap_max must be in [0, 60] s"));
+  CHECK_THAT(test::parse_error(head + "# param warp_speed 9\n" + rows), Contains("t.csv:2:9: unknown parameter 'warp_speed'"));
+  CHECK_THAT(test::parse_error(head + "# param v_thr 1e999\n" + rows), Contains("t.csv:2:15: expected a finite decimal number"));
+}
+
+TEST_CASE("10^4 objects: read, then refused for inference with the pair count", "[limits]") {
+  const auto seq = test::parse(many_objects(10000));
+  CHECK(seq.object_count() == 10000);
+  CHECK_THROWS_WITH(hifes::observe(seq), Contains("expected at most 1048576 object pairs") && Contains("10000 objects, 49995000 pairs"));
+  // One more object is refused by the reader, at the row that names it.
+  CHECK_THAT(test::parse_error(many_objects(10001)), Contains("t.csv:10003:") && Contains("at most 10000 objects"));
+  // The largest that inference takes runs (1448 objects, one frame).
+  const auto big = test::parse(many_objects(1448));
+  CHECK_NOTHROW(hifes::check_inference_size(big.object_count(), big.frame_count()));
+}
+
+TEST_CASE("pairs x frames beyond the inference limit are refused before any allocation", "[limits]") {
+  // 1200 objects (719400 pairs) x 100 frames = 7.2e7 > 2^26.
+  std::vector<std::string> names;
+  for (int k = 0; k < 1200; ++k) names.push_back("o" + std::to_string(k));
+  hifes::TrackSequence<double> seq(names);
+  std::vector<hifes::Observation<double>> frame(names.size(), hifes::Observation<double>::unseen());
+  for (int n = 0; n < 100; ++n) seq.append_frame(0.1 * n, frame);
+  CHECK_THROWS_WITH(hifes::observe(seq), Contains("pairs x frames for inference") && Contains("719400 pairs x 100 frames"));
+  CHECK_THROWS_WITH(hifes::gate_detections(seq, hifes::Parameters{}), Contains("719400 pairs x 100 frames"));
+  CHECK_THROWS_AS(hifes::compute_raw_states(seq, hifes::Parameters{}), hifes::InvalidArgument);
+}
+
+TEST_CASE("observations beyond SequenceLimits are refused by append_frame, and the sequence is unchanged", "[limits]") {
+  // 10^4 objects: 13421 frames fit in 2^27 observations; check the arithmetic, not the memory.
+  CHECK(hifes::SequenceLimits::max_observations / hifes::SequenceLimits::max_objects == 13421);
+  std::vector<std::string> names;
+  for (int k = 0; k < 3; ++k) names.push_back("o" + std::to_string(k));
+  hifes::TrackSequence<double> seq(names);
+  CHECK_THROWS_WITH(seq.append_frame(0.0, {hifes::Observation<double>::unseen()}), Contains("3"));
+  CHECK(seq.frame_count() == 0);
+}
