@@ -4,6 +4,7 @@
 # the whole suite twice: g++ with warnings as errors, and clang with warnings as errors plus the
 # address and undefined-behaviour sanitizers. The ctest suites include the header
 # self-containment check, the README example, the examples and the three consumer projects.
+# Then the three fuzz targets run for about a minute each (HIFES_FUZZ_SECONDS).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$root/cmake/install-deps.sh" test
@@ -21,4 +22,6 @@ run() {  # name, then cmake options
 run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release
 run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SANITIZE=ON \
     -DCMAKE_CXX_FLAGS="-O1"
+# The fuzz targets (libFuzzer, clang), about a minute each; a finding fails CI.
+bash "$root/tests/fuzz/run.sh" "${HIFES_FUZZ_SECONDS:-60}"
 echo "== all suites passed" >&2

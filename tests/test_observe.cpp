@@ -145,8 +145,13 @@ TEST_CASE("an object put into a box and taken out again", "[observe][n-objects]"
 TEST_CASE("observe refuses empty sequences and bad parameters from the file", "[observe][errors]") {
   test::Seq empty({"a"});
   CHECK_THROWS_AS(hifes::observe(empty), hifes::InvalidArgument);
-  auto seq = test::parse("# hifes-track 1\n# param d_nearr 0.2\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n");
+  // The reader refuses them where they are written (test_limits.cpp); a sequence built in code
+  // with a bad parameter is refused by parameters_for().
+  CHECK_THROWS_AS(test::parse("# hifes-track 1\n# param d_nearr 0.2\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n"), hifes::ParseError);
+  auto seq = test::parse("# hifes-track 1\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n");
+  seq.set_param("d_nearr", 0.2);
   CHECK_THROWS_AS(hifes::parameters_for(seq), hifes::InvalidArgument);
-  auto neg = test::parse("# hifes-track 1\n# param v_thr -1\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n");
-  CHECK_THROWS_AS(hifes::parameters_for(neg), hifes::InvalidArgument);
+  seq = test::parse("# hifes-track 1\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n");
+  seq.set_param("v_thr", -1.0);
+  CHECK_THROWS_AS(hifes::parameters_for(seq), hifes::InvalidArgument);
 }
