@@ -33,6 +33,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
+#include <utility>
 #include <vector>
 
 namespace hifes {
@@ -63,6 +65,12 @@ struct GateReport {
   std::vector<DroppedDetection> dropped;
 };
 
+namespace detail {
+template <typename Scalar>
+TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
+                                      const KnowledgeSwitches& rules, std::optional<InferenceState>* state, KnowledgeReport* knowledge);
+}  // namespace detail
+
 /// @brief Returns @p seq with the implausible detections made unrecognized; @p report (if not
 /// null) receives each of them. Places and parameters are kept. O(frames x objects^2) for the
 /// coincide rule, O(frames x objects) for the others.
@@ -70,6 +78,17 @@ struct GateReport {
 template <typename Scalar>
 [[nodiscard]] TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params,
                                                     GateReport* report = nullptr) {
+  return detail::gate_detections(seq, params, report, KnowledgeSwitches{}, nullptr, nullptr);
+}
+
+namespace detail {
+/// gate_detections(), and when its last blip round ran the knowledge (with @p rules) on exactly
+/// the track it returns, that state and report in @p state / @p knowledge (observe() reuses them
+/// rather than computing them again). @p state is left empty otherwise.
+template <typename Scalar>
+[[nodiscard]] TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
+                                                    const KnowledgeSwitches& rules, std::optional<InferenceState>* state,
+                                                    KnowledgeReport* knowledge) {
   params.validate();
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
   check_inference_size(no, nf);
@@ -146,15 +165,27 @@ template <typename Scalar>
       a = b;
     }
   }
-  for (int round = 0; round < 8 && candidate; ++round) {
-    TrackSequence<Scalar> kept(seq.object_names());
+  const auto without_dropped = [&]() {
+    TrackSequence<Scalar> out(seq.object_names());
+    for (const auto& p : seq.places()) out.add_place(p.name, p.min, p.max);
+    for (const auto& [name, value] : seq.params()) out.set_param(name, value);
+    out.reserve_frames(nf);
     std::vector<Observation<Scalar>> f(no);
     for (std::size_t n = 0; n < nf; ++n) {
-      for (ObjectIndex k = 0; k < no; ++k) f[k] = keep[k][n] ? seq.at(n, k) : Observation<Scalar>::unseen();
-      kept.append_frame(seq.time(n), f);
+      for (ObjectIndex k = 0; k < no; ++k) f[k] = keep[k][n] || !seq.at(n, k).recognized ? seq.at(n, k) : Observation<Scalar>::unseen();
+      out.append_frame(seq.time(n), f);
     }
-    InferenceState st = make_inference_state(kept, params);
-    (void)run_knowledge(st);
+    return out;
+  };
+  bool dropped_any = false;
+  for (ObjectIndex k = 0; k < no && !dropped_any; ++k) {
+    for (std::size_t n = 0; n < nf && !dropped_any; ++n) dropped_any = why[k][n] != 0;
+  }
+  for (int round = 0; round < 8 && candidate; ++round) {
+    InferenceState st;
+    if (dropped_any) st = make_inference_state(without_dropped(), params);
+    else st = make_inference_state(seq, params);  // no copy in the common case
+    const KnowledgeReport kr = run_knowledge(st, rules);
     bool any = false;
     for (ObjectIndex k = 0; k < no; ++k) {
       for (std::size_t a = 0; a < nf;) {
@@ -206,27 +237,26 @@ template <typename Scalar>
                           (!next_run || (pos(*next_run, k) - mean).norm() > params.d_near);
         if (short_run && isolated && away) {
           for (std::size_t m = a; m < b; ++m) drop(k, m, GateRule::Blip);
-          any = true;
+          any = dropped_any = true;
         }
         a = b;
       }
     }
-    if (!any) break;
+    if (!any) {
+      if (state != nullptr) *state = std::move(st), *knowledge = kr;  // it is the returned track's
+      break;
+    }
   }
-  TrackSequence<Scalar> out(seq.object_names());
-  for (const auto& p : seq.places()) out.add_place(p.name, p.min, p.max);
-  for (const auto& [name, value] : seq.params()) out.set_param(name, value);
-  std::vector<Observation<Scalar>> frame(no);
-  for (std::size_t n = 0; n < nf; ++n) {
-    for (ObjectIndex k = 0; k < no; ++k) {
-      frame[k] = seq.at(n, k).recognized && !keep[k][n] ? Observation<Scalar>::unseen() : seq.at(n, k);
-      if (why[k][n] != 0 && report != nullptr) {
-        report->dropped.push_back({k, n, t(n), pos(n, k), static_cast<GateRule>(why[k][n] - 1)});
+  if (report != nullptr) {
+    for (std::size_t n = 0; n < nf; ++n) {
+      for (ObjectIndex k = 0; k < no; ++k) {
+        if (why[k][n] != 0) report->dropped.push_back({k, n, t(n), pos(n, k), static_cast<GateRule>(why[k][n] - 1)});
       }
     }
-    out.append_frame(seq.time(n), frame);
   }
-  return out;
+  if (!dropped_any) return seq;  // nothing dropped: the sequence as it is
+  return without_dropped();
 }
+}  // namespace detail
 
 }  // namespace hifes

@@ -76,11 +76,18 @@ template <typename Scalar>
   ObserveResult r;
   r.objects = seq.object_names();
   if (options.gate) {
-    r.state = make_inference_state(gate_detections(seq, options.params, &r.gate), options.params);
+    std::optional<InferenceState> done;
+    const auto gated = detail::gate_detections(seq, options.params, &r.gate, options.rules, &done, &r.knowledge);
+    if (done) {
+      r.state = std::move(*done);  // the gate's last round already ran K1..K6 on this very track
+    } else {
+      r.state = make_inference_state(gated, options.params);
+      r.knowledge = run_knowledge(r.state, options.rules);
+    }
   } else {
     r.state = make_inference_state(seq, options.params);
+    r.knowledge = run_knowledge(r.state, options.rules);
   }
-  r.knowledge = run_knowledge(r.state, options.rules);
   r.events = extract_events(r.state);
   r.task = learn_task(r.state, r.events, seq.places());
   return r;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The whole inference (raw state, K1..K5, events, goals) on long sessions: 10 objects x 18,000
+// The whole inference (detection gate, raw state, K1..K6, events, goals) on long sessions: 10 objects x 18,000
 // frames (ten minutes at 30 Hz), and its growth when the frames double and the objects double.
 // Report ratios from one run; the machine is shared.
 #include <benchmark/benchmark.h>
@@ -30,7 +30,7 @@ const hifes::TrackSequence<double>& session(int objects, int frames) {
   return it->second;
 }
 
-void BM_Observe(benchmark::State& state) {
+void observe_bench(benchmark::State& state, bool gate) {
   const int objects = static_cast<int>(state.range(0));
   const int frames = static_cast<int>(state.range(1));
   const auto& seq = session(objects, frames);
@@ -40,8 +40,10 @@ void BM_Observe(benchmark::State& state) {
   }
   std::size_t goals = 0;
   int rounds = 0;
+  hifes::ObserveOptions opt;
+  opt.gate = gate;
   for (auto _ : state) {
-    const auto r = hifes::observe(seq);
+    const auto r = hifes::observe(seq, opt);
     goals = r.task.goals.size();
     rounds = r.knowledge.rounds;
     benchmark::DoNotOptimize(goals);
@@ -55,8 +57,13 @@ void BM_Observe(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+void BM_Observe(benchmark::State& state) { observe_bench(state, true); }
+/// The paper's method alone: what the detection gate costs.
+void BM_ObserveNoGate(benchmark::State& state) { observe_bench(state, false); }
+
 }  // namespace
 
+BENCHMARK(BM_ObserveNoGate)->Args({10, 18000})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Observe)
     ->Args({10, 18000})  // ten minutes at 30 Hz
     ->Args({10, 36000})  // frames doubled
