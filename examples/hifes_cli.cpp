@@ -392,14 +392,19 @@ std::vector<double> numbers(const std::string& line, std::size_t no, std::size_t
   return v;
 }
 
+/// Calls @p f(line, line_number) for each non-blank line of standard input.
+template <typename F>
+void for_each_input_line(F&& f) {
+  std::string line;
+  for (std::size_t no = 1; std::getline(std::cin, line); ++no) {
+    if (!hifes::detail::trim(line).empty()) f(line, no);
+  }
+}
+
 int cmd_fk(Args& args) {
   const auto f = parse_arm_flags(args, false);
   const auto chain = hifes::aero_arm<double>(f.arm, f.tip);
-  std::string line;
-  std::size_t no = 0;
-  while (std::getline(std::cin, line)) {
-    ++no;
-    if (hifes::detail::trim(line).empty()) continue;
+  for_each_input_line([&](const std::string& line, std::size_t no) {
     const auto v = numbers(line, no, 8, "8 joint angles in radians");
     const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(v.data(), 8);
     if (!chain.within_limits(q)) hifes::detail::fail_parse("<stdin>", no, 1, "expected joints inside their limits");
@@ -410,18 +415,14 @@ int cmd_fk(Args& args) {
     std::snprintf(buf, sizeof buf, "%.12f %.12f %.12f %.12f %.12f %.12f %.12f\n", T.translation().x(), T.translation().y(),
                   T.translation().z(), qt.w(), qt.x(), qt.y(), qt.z());
     std::cout << buf;
-  }
+  });
   return 0;
 }
 
 int cmd_ik(Args& args) {
   const auto f = parse_arm_flags(args, true);
   const auto chain = hifes::aero_arm<double>(f.arm, f.tip);
-  std::string line;
-  std::size_t no = 0;
-  while (std::getline(std::cin, line)) {
-    ++no;
-    if (hifes::detail::trim(line).empty()) continue;
+  for_each_input_line([&](const std::string& line, std::size_t no) {
     const auto v = numbers(line, no, f.position_only ? 3 : 7, f.position_only ? "px py pz" : "px py pz qw qx qy qz");
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -443,7 +444,7 @@ int cmd_ik(Args& args) {
     }
     std::snprintf(buf, sizeof buf, " %.3e %.3e\n", r.position_error, r.rotation_error);
     std::cout << buf;
-  }
+  });
   return 0;
 }
 

@@ -61,9 +61,21 @@ struct Event {
 
 /// @brief Eq. 2 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(k) and
 /// S_C(n-1) != Yes (k put ON j).
-[[nodiscard]] inline bool is_load(const PairStates& p, ObjectIndex k, std::size_t n) {
-  return n >= 1 && p.distance[n] == Distance::Near && p.hierarchy[n].is_one_way(k) &&
-         p.co_movement[n - 1] != CoMovement::Yes;
+/// With @p at, S_D and S_H are read at frame @p at instead (see judged_frame()).
+[[nodiscard]] inline bool is_load(const PairStates& p, ObjectIndex k, std::size_t n, std::optional<std::size_t> at = std::nullopt) {
+  const std::size_t m = at.value_or(n);
+  return n >= 1 && p.distance[m] == Distance::Near && p.hierarchy[m].is_one_way(k) && p.co_movement[n - 1] != CoMovement::Yes;
+}
+
+/// @brief The frame at which a stop at @p n is judged for pair @p p: @p n, or, where S_D or S_H
+/// is Unknown there (a missed frame), the first frame within gap_max where both are known
+/// again (A2: a miss is short); @p n if there is none.
+[[nodiscard]] inline std::size_t judged_frame(const StateSet& st, const PairStates& p, std::size_t n, double gap_max) {
+  const auto known = [&](std::size_t m) { return p.distance[m] != Distance::Unknown && p.hierarchy[m] != Hierarchy::unknown(); };
+  for (std::size_t m = n; m < st.frame_count() && st.time(m) - st.time(n) <= gap_max; ++m) {
+    if (known(m)) return m;
+  }
+  return n;
 }
 
 /// @brief Eq. 3 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(the other)
@@ -94,15 +106,7 @@ struct Event {
       for (ObjectIndex j = 0; j < no; ++j) {
         if (j == k) continue;
         const auto& pj = s.states.pair(k, j);
-        // A stop in a missed frame is judged at the first frame within gap_max where the pair's
-        // distance and hierarchy are known again (A2: a miss is short).
-        std::size_t at = n;
-        while (at + 1 < s.frame_count() && (pj.distance[at] == Distance::Unknown || pj.hierarchy[at] == Hierarchy::unknown()) &&
-               s.states.time(at + 1) - s.states.time(n) <= s.params.gap_max) {
-          ++at;
-        }
-        if (pj.distance[at] == Distance::Unknown || pj.hierarchy[at] == Hierarchy::unknown()) at = n;
-        if (!(pj.distance[at] == Distance::Near && pj.hierarchy[at].is_one_way(k) && pj.co_movement[n - 1] != CoMovement::Yes)) continue;
+        if (!is_load(pj, k, n, judged_frame(s.states, pj, n, s.params.gap_max))) continue;
         const double d = s.estimate.empty() ? 0.0 : (s.estimate[k][n] - s.estimate[j][n]).norm();
         if (!load || d < best) load = j, best = d;
       }

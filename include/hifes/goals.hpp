@@ -150,18 +150,18 @@ template <typename Scalar>
     if (std::abs(rise) >= s.params.cover_rise) return std::nullopt;
     return rise;
   };
-  // Relations in event order; each relation ends on the first own move of its object.
-  for (const auto& e : events) {
-    if (e.type != EventType::Load && e.type != EventType::Box) continue;
-    const auto cover = cover_rise_of(e);
-    const ObjectIndex k = cover ? *e.other : e.object, j = cover ? e.object : *e.other;
-    // Close relations that ended before this event.
+  // Ends each open relation at the first frame before `until` where its object moves on its own
+  // (S_C != Yes, and it moves away from the carrier). next[o] remembers how far o's relation has
+  // been scanned, so each frame is looked at once over all events.
+  std::vector<std::size_t> next(no, 0);
+  const auto close_ended = [&](std::size_t until) {
     for (ObjectIndex o = 0; o < no; ++o) {
       if (!current[o]) continue;
       const Relation& r = t.relations[*current[o]];
       const auto& mk = s.states.object(o).movement;
       const auto& pc = s.states.pair(o, r.carrier).co_movement;
-      for (std::size_t n = r.start_frame + 1, skip = 0; n < e.frame; ++n) {
+      std::size_t n = std::max(next[o], r.start_frame + 1);
+      for (std::size_t skip = 0; n < until; ++n) {
         if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
           if (moves_away(o, r.carrier, n, skip)) {
             end_relation(o, n);
@@ -170,7 +170,15 @@ template <typename Scalar>
           n = std::max(n, skip);
         }
       }
+      next[o] = n;
     }
+  };
+  // Relations in event order; each relation ends on the first own move of its object.
+  for (const auto& e : events) {
+    if (e.type != EventType::Load && e.type != EventType::Box) continue;
+    const auto cover = cover_rise_of(e);
+    const ObjectIndex k = cover ? *e.other : e.object, j = cover ? e.object : *e.other;
+    close_ended(e.frame);  // relations that ended before this event
     end_relation(k, e.frame);
     // A new relation must not close a cycle: if j rides (transitively) on k, that link ends.
     for (ObjectIndex c = j, guard = 0; current[c] && guard < no; ++guard) {
@@ -189,24 +197,10 @@ template <typename Scalar>
     r.carrier = j;
     r.start_frame = e.frame;
     current[k] = t.relations.size();
+    next[k] = 0;
     t.relations.push_back(r);
   }
-  // Close the relations still open, then find the carrying evidence of each.
-  for (ObjectIndex o = 0; o < no; ++o) {
-    if (!current[o]) continue;
-    const Relation& r = t.relations[*current[o]];
-    const auto& mk = s.states.object(o).movement;
-    const auto& pc = s.states.pair(o, r.carrier).co_movement;
-    for (std::size_t n = r.start_frame + 1, skip = 0; n < nf; ++n) {
-      if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
-        if (moves_away(o, r.carrier, n, skip)) {
-          end_relation(o, n);
-          break;
-        }
-        n = std::max(n, skip);
-      }
-    }
-  }
+  close_ended(nf);  // the relations still open, then the carrying evidence of each
   for (std::size_t i = 0; i < t.relations.size(); ++i) {
     Relation& r = t.relations[i];
     const std::size_t end = r.end_frame ? *r.end_frame : nf;

@@ -75,17 +75,16 @@ template <typename Scalar>
 [[nodiscard]] ObserveResult observe(const TrackSequence<Scalar>& seq, const ObserveOptions& options = {}) {
   ObserveResult r;
   r.objects = seq.object_names();
+  std::optional<InferenceState> done;  // the gate's last round may already have run K1..K6
   if (options.gate) {
-    std::optional<InferenceState> done;
     const auto gated = detail::gate_detections(seq, options.params, &r.gate, options.rules, &done, &r.knowledge);
-    if (done) {
-      r.state = std::move(*done);  // the gate's last round already ran K1..K6 on this very track
-    } else {
-      r.state = make_inference_state(gated, options.params);
-      r.knowledge = run_knowledge(r.state, options.rules);
-    }
+    if (!done) r.state = make_inference_state(gated, options.params);
   } else {
     r.state = make_inference_state(seq, options.params);
+  }
+  if (done) {
+    r.state = std::move(*done);  // on this very track, with these rules
+  } else {
     r.knowledge = run_knowledge(r.state, options.rules);
   }
   r.events = extract_events(r.state);

@@ -125,30 +125,25 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
     const std::size_t n = rel.start_frame;
     const ObjectIndex k = rel.object, j = rel.carrier;
     const auto& p = st.pair(k, j);
+    // The object that stopped: k, or for a container moved over k, the container j.
+    const ObjectIndex mover = rel.covered ? j : k;
     if (rel.covered) {
       char rise[32];
       std::snprintf(rise, sizeof rise, "%.3f", rel.rise);
       out << indent << "LOAD (Eq. 2) of " << names[j] << " onto " << names[k] << " at " << at_frame(r, n) << ", but " << names[j]
           << " rests " << rise << " m above where it rested before (less than cover_rise): it was moved over " << names[k] << "\n";
-      out << indent << "  s_M(" << names[j] << "): " << valued(st.object(j).movement, n - 1) << " at frame " << n - 1 << ", "
-          << valued(st.object(j).movement, n) << " at frame " << n << "\n";
-      out << indent << "  S_D(" << names[k] << ", " << names[j] << ") = " << valued(p.distance, n) << "\n";
-      out << indent << "  S_H = " << valued(p.hierarchy, n, names) << ": it hides " << names[k] << "\n";
-      if (rel.end_frame) {
-        out << indent << "  ended at " << at_frame(r, *rel.end_frame) << ": " << names[k] << " moved on its own\n";
-      } else {
-        out << indent << "  held to the end: " << names[k] << " never moved on its own afterwards\n";
-      }
-      return;
+    } else {
+      out << indent << (rel.kind == RelationKind::On ? "LOAD (Eq. 2): " : "BOX (Eq. 3): ") << names[k] << " stops at " << at_frame(r, n)
+          << (rel.kind == RelationKind::On ? " on " : " in ") << names[j] << "\n";
     }
-    out << indent << (rel.kind == RelationKind::On ? "LOAD (Eq. 2): " : "BOX (Eq. 3): ") << names[k] << " stops at " << at_frame(r, n)
-        << (rel.kind == RelationKind::On ? " on " : " in ") << names[j] << "\n";
-    out << indent << "  s_M(" << names[k] << "): " << valued(st.object(k).movement, n - 1) << " at frame " << n - 1 << ", "
-        << valued(st.object(k).movement, n) << " at frame " << n << "\n";
+    out << indent << "  s_M(" << names[mover] << "): " << valued(st.object(mover).movement, n - 1) << " at frame " << n - 1 << ", "
+        << valued(st.object(mover).movement, n) << " at frame " << n << "\n";
     out << indent << "  S_D(" << names[k] << ", " << names[j] << ") = " << valued(p.distance, n) << "\n";
-    out << indent << "  S_H = " << valued(p.hierarchy, n, names) << (rel.kind == RelationKind::On ? ": it hides the other" : ": the other hides it")
-        << "\n";
-    out << indent << "  S_C at frame " << n - 1 << " = " << valued(p.co_movement, n - 1) << ", not Yes: not carried in together\n";
+    out << indent << "  S_H = " << valued(p.hierarchy, n, names)
+        << (rel.covered ? ": it hides " + names[k] : rel.kind == RelationKind::On ? ": it hides the other" : ": the other hides it") << "\n";
+    if (!rel.covered) {
+      out << indent << "  S_C at frame " << n - 1 << " = " << valued(p.co_movement, n - 1) << ", not Yes: not carried in together\n";
+    }
     if (rel.end_frame) {
       out << indent << "  ended at " << at_frame(r, *rel.end_frame) << ": " << names[k] << " moved on its own\n";
     } else {
