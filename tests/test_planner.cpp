@@ -97,6 +97,24 @@ TEST_CASE("A* is optimal: its plans are as short as breadth-first search's, and 
   }
 }
 
+TEST_CASE("large tidying problems: 16 and 32 objects, optimal, without sweeping plateaus", "[planner][optimal]") {
+  // The optimal lengths are known in closed form (4n - 1 carrying one at a time, 2n + 1 stacking
+  // or putting into; each action counted is needed). Stacking distinct trays has 2^(n-1) partial
+  // stacks of equal f; the expansion bound fails if the search sweeps them.
+  const auto domain = hifes::tidy_domain();
+  for (auto f : {test::Family::Independent, test::Family::Stacked, test::Family::Container}) {
+    for (int n : {16, 32}) {
+      INFO(test::family_name(f) << " " << n);
+      const auto task = hifes::plan::ground(domain, test::tidy_family(f, n));
+      const auto r = hifes::plan::astar(task);
+      REQUIRE(r.status == hifes::plan::PlanStatus::Solved);
+      CHECK(static_cast<int>(r.plan.size()) == test::optimal_length(f, n));
+      CHECK(hifes::plan::validate(task, r.plan).valid);
+      CHECK(r.expanded <= 2 * r.plan.size() + 2);
+    }
+  }
+}
+
 TEST_CASE("A* equals breadth-first search on random tidying problems", "[planner][optimal]") {
   const auto domain = hifes::tidy_domain();
   std::mt19937 rng(42);

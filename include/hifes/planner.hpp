@@ -22,6 +22,10 @@
 /// forgets which of the interchangeable objects is which, and two states are merged only after a
 /// check that an explicit permutation maps one onto the other, so the reduction is exact and the
 /// plan found is optimal. The search stores concrete states, so the plan needs no mapping back.
+///
+/// Ties: among equal f, the lower h first, then the state generated last. Orders of independent
+/// steps that reach the same f form plateaus (a stack of n distinct trays has 2^(n-1) partial
+/// stacks); last-in tie-breaking follows one path through them instead of sweeping them.
 
 #include <hifes/errors.hpp>
 #include <hifes/pddl.hpp>
@@ -682,8 +686,15 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
     if (!std::isfinite(hl)) return std::numeric_limits<int>::max();
     return std::max(hm, static_cast<int>(std::ceil(hl - 1e-9)));
   };
-  using Entry = std::tuple<int, int, std::size_t>;  // f, h, node
+  // Open list ordered by f, then h, then newest first. Among states of equal f and h, taking the
+  // one generated last dives along a plateau instead of sweeping it breadth-first: where many
+  // orders of independent steps lead to the same f (stacking n trays has 2^(n-1) partial stacks
+  // of equal f), this expands one path instead of all of them. Any order among equal f keeps
+  // A* optimal with an admissible heuristic.
+  using Entry = std::tuple<int, int, std::size_t, std::size_t>;  // f, h, ~push count, node
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  std::size_t pushes = 0;
+  const auto push = [&](int f, int h, std::size_t node) { open.emplace(f, h, ~pushes++, node); };
   const auto lookup = [&](const detail::StateSpace::Bits& s, std::uint64_t k) -> std::optional<std::size_t> {
     const auto it = seen.find(k);
     if (it == seen.end()) return std::nullopt;
@@ -702,10 +713,11 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
   const std::uint64_t k0 = sp.key(init);
   nodes.push_back({init, 0, 0, 0, h0});
   seen[k0].push_back(0);
-  open.emplace(h0, h0, 0);
+  push(h0, h0, 0);
   const auto start = std::chrono::steady_clock::now();
   while (!open.empty()) {
-    const auto [f, h, id] = open.top();
+    const auto [f, h, order, id] = open.top();
+    (void)h, (void)order;
     open.pop();
     if (f > nodes[id].g + nodes[id].h) continue;  // stale entry
     if (sp.goal(nodes[id].state)) {
@@ -735,7 +747,7 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
           o.parent = id;
           o.action = a;
           o.g = g + 1;
-          open.emplace(o.g + o.h, o.h, *old);
+          push(o.g + o.h, o.h, *old);
         }
         continue;
       }
@@ -743,7 +755,7 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
       if (hs == std::numeric_limits<int>::max()) continue;
       nodes.push_back({std::move(s), id, a, g + 1, hs});
       seen[k].push_back(nodes.size() - 1);
-      open.emplace(g + 1 + hs, hs, nodes.size() - 1);
+      push(g + 1 + hs, hs, nodes.size() - 1);
     }
   }
   r.status = PlanStatus::Unsolvable;
