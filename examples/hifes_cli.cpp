@@ -8,9 +8,13 @@
 #include <hifes/reproduce.hpp>
 #include <hifes/report.hpp>
 #include <hifes/timeline_svg.hpp>
+#include <hifes/perception/frame_dir.hpp>
+#include <hifes/perception/picture.hpp>
+#include <hifes/perception/render.hpp>
 #include <hifes/sim/paper_tasks.hpp>
 #include <hifes/sim/script_io.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +41,10 @@ constexpr const char* usage_text =
     "                              'ok|fail q1..q8 position_error rotation_error' per line out\n"
     "       hifes simulate t1|t2|t3|t4|SCRIPT [--seed N] [--out FILE] [--truth]\n"
     "                              [--no-frame-out] [--dropout P] [--rate HZ] [--noise M]\n"
+    "       hifes render t1|t2|t3|t4|SCRIPT DIR [--seed N] [--size WxH] [--no-hands]\n"
+    "                              [--no-frame-out]   RGB-D frames from Aero's head camera\n"
+    "       hifes track DIR [--out FILE.csv] [--svg OUT.svg [--frame N]]\n"
+    "                              colour-and-size tracker over a frame directory -> track file\n"
     "       hifes --version | --help\n"
     "FILE may be '-' for standard input. Flags override the file's '# param' lines.\n";
 
@@ -300,6 +308,97 @@ int cmd_states(Args& args) {
   return 0;
 }
 
+hifes::sim::Script load_script(const std::string& what, const hifes::sim::PaperTaskOptions& popt) {
+  if (what.size() == 2 && (what[0] == 't' || what[0] == 'T') && what[1] >= '1' && what[1] <= '4')
+    return hifes::sim::paper_task(what[1] - '0', popt);
+  auto script = hifes::sim::read_script_file(what);
+  if (!popt.frame_out) script.tracker.frame_outs.clear();
+  return script;
+}
+
+std::uint64_t parse_seed(Args& args, const std::string& flag) {
+  const double d = args.number(flag);
+  if (d < 0 || d > 1e15 || d != static_cast<double>(static_cast<std::uint64_t>(d))) throw UsageError("expected a whole seed >= 0");
+  return static_cast<std::uint64_t>(d);
+}
+
+int cmd_render(Args& args) {
+  const std::string what = args.next("t1..t4 or a SCRIPT after render");
+  const std::string dir = args.next("a DIR after the script");
+  std::uint64_t seed = 1;
+  hifes::sim::PaperTaskOptions popt;
+  hifes::perception::RenderOptions ro;
+  int w = 320, h = 240;
+  while (!args.empty()) {
+    const std::string a = args.next("an argument");
+    if (a == "--seed") seed = parse_seed(args, a);
+    else if (a == "--no-hands") ro.hands = false;
+    else if (a == "--no-frame-out") popt.frame_out = false;
+    else if (a == "--size") {
+      const std::string v = args.next("WxH after --size");
+      const auto x = v.find('x');
+      const auto wv = x == std::string::npos ? std::nullopt : hifes::detail::parse_decimal(v.substr(0, x));
+      const auto hv = x == std::string::npos ? std::nullopt : hifes::detail::parse_decimal(v.substr(x + 1));
+      if (!wv || !hv || *wv < 16 || *hv < 16 || *wv > 4096 || *hv > 4096 || *wv != std::floor(*wv) || *hv != std::floor(*hv))
+        throw UsageError("expected --size WxH with whole numbers in 16..4096, got '" + v + "'");
+      w = static_cast<int>(*wv), h = static_cast<int>(*hv);
+    } else throw UsageError("unknown option '" + a + "' for render");
+  }
+  auto script = load_script(what, popt);
+  script.tracker.dropout = 0.0;  // misses come from the pixels now
+  const auto demo = hifes::sim::generate(script, seed);
+  ro.intrinsics = hifes::perception::Intrinsics::from_fov(w, h, 1.4);
+  hifes::perception::DemoRenderer renderer(script, demo, ro);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) throw hifes::InvalidArgument("render: cannot create directory '" + dir + "'");
+  hifes::perception::ObjectsFile objects{renderer.models(), script.places};
+  std::vector<hifes::perception::FrameEntry> frames;
+  for (std::size_t f = 0; f < renderer.frames(); ++f)
+    frames.push_back(hifes::perception::write_frame(dir, f, renderer.render(f, seed).frame, renderer.camera().world_T_camera));
+  hifes::perception::detail::write_binary(dir + "/camera.txt", hifes::perception::format_camera(renderer.camera()));
+  hifes::perception::detail::write_binary(dir + "/objects.txt", hifes::perception::format_objects(objects));
+  hifes::perception::detail::write_binary(dir + "/frames.txt", hifes::perception::format_frames(frames));
+  std::ostringstream truth;
+  truth << "# truth goals:";
+  for (const auto& g : demo.truth.goals) truth << ' ' << g;
+  truth << "\n# truth usages:";
+  for (const auto& u : demo.truth.usages) truth << ' ' << u;
+  truth << '\n';
+  hifes::perception::detail::write_binary(dir + "/truth.txt", truth.str());
+  std::cout << "rendered " << frames.size() << " frames of " << w << " x " << h << " to " << dir << '\n';
+  return 0;
+}
+
+int cmd_track(Args& args) {
+  const std::string dir = args.next("a frame DIR after track");
+  std::optional<std::string> out, svg;
+  std::optional<std::size_t> frame;
+  while (!args.empty()) {
+    const std::string a = args.next("an argument");
+    if (a == "--out") out = args.next("a FILE after --out");
+    else if (a == "--svg") svg = args.next("a FILE after --svg");
+    else if (a == "--frame") {
+      const double d = args.number(a);
+      if (d < 0 || d != std::floor(d) || d > 1e9) throw UsageError("expected a frame index >= 0 after --frame");
+      frame = static_cast<std::size_t>(d);
+    } else throw UsageError("unknown option '" + a + "' for track");
+  }
+  if (frame && !svg) throw UsageError("--frame picks the frame for --svg");
+  const auto d = hifes::perception::read_frame_directory(dir);
+  if (svg) {
+    const std::size_t i = frame.value_or(d.frames.size() / 2);
+    if (i >= d.frames.size()) throw hifes::InvalidArgument("track: frame " + std::to_string(i) + " is beyond the " + std::to_string(d.frames.size()) + " listed");
+    const auto f = d.load(i);
+    hifes::perception::Tracker tracker(d.objects.models);
+    hifes::perception::detail::write_binary(*svg, hifes::perception::detections_svg(f, tracker.detect(f), tracker.models()));
+  }
+  const auto seq = hifes::perception::track_directory(d);
+  if (out) hifes::write_track_file(*out, seq);
+  else if (!svg) hifes::write_track(std::cout, seq);
+  return 0;
+}
+
 int cmd_simulate(Args& args) {
   const std::string what = args.next("t1..t4 or a SCRIPT after simulate");
   std::uint64_t seed = 1;
@@ -309,11 +408,8 @@ int cmd_simulate(Args& args) {
   std::optional<double> dropout, rate, noise;
   while (!args.empty()) {
     const std::string a = args.next("an argument");
-    if (a == "--seed") {
-      const double d = args.number(a);
-      if (d < 0 || d > 1e15 || d != static_cast<double>(static_cast<std::uint64_t>(d))) throw UsageError("expected a whole seed >= 0");
-      seed = static_cast<std::uint64_t>(d);
-    } else if (a == "--out") out = args.next("a FILE after --out");
+    if (a == "--seed") seed = parse_seed(args, a);
+    else if (a == "--out") out = args.next("a FILE after --out");
     else if (a == "--truth") truth = true;
     else if (a == "--no-frame-out") popt.frame_out = false;
     else if (a == "--dropout") dropout = args.number(a);
@@ -321,13 +417,7 @@ int cmd_simulate(Args& args) {
     else if (a == "--noise") noise = args.number(a);
     else throw UsageError("unknown option '" + a + "' for simulate");
   }
-  hifes::sim::Script script;
-  if (what.size() == 2 && (what[0] == 't' || what[0] == 'T') && what[1] >= '1' && what[1] <= '4') {
-    script = hifes::sim::paper_task(what[1] - '0', popt);
-  } else {
-    script = hifes::sim::read_script_file(what);
-    if (!popt.frame_out) script.tracker.frame_outs.clear();
-  }
+  hifes::sim::Script script = load_script(what, popt);
   if (dropout) script.tracker.dropout = *dropout;
   if (rate) script.tracker.rate_hz = *rate;
   if (noise) script.tracker.position_sigma = *noise;
@@ -471,6 +561,8 @@ int hifes_main(int argc, char** argv) {
     if (cmd == "validate") return cmd_validate(args);
     if (cmd == "fk") return cmd_fk(args);
     if (cmd == "ik") return cmd_ik(args);
+    if (cmd == "render") return cmd_render(args);
+    if (cmd == "track") return cmd_track(args);
     throw UsageError("unknown command '" + cmd + "'");
   } catch (const UsageError& e) {
     std::cerr << "hifes: " << e.what() << '\n' << usage_text;

@@ -20,8 +20,11 @@ run() {  # name, then cmake options
   (cd "$dir" && ctest -j "$jobs" --output-on-failure --timeout 600)
 }
 run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release
+# Under the sanitizers the rendered T1-T4 run 3 seeds each (the Release run above renders all 20).
+export HIFES_RENDER_SEEDS=3
 run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SANITIZE=ON \
     -DCMAKE_CXX_FLAGS="-O1"
+unset HIFES_RENDER_SEEDS
 # The fuzz targets (libFuzzer, clang), about a minute each; a finding fails CI.
 bash "$root/tests/fuzz/run.sh" "${HIFES_FUZZ_SECONDS:-60}"
 echo "== all suites passed" >&2

@@ -66,4 +66,33 @@ template <typename Scalar = double>
   return Chain<Scalar>("body_link", tip_name, js);
 }
 
+/// @brief Aero's head camera chain, body_link -> camera_optical_frame (arm_chain.md, head
+/// section): neck_y (z), neck_p (y, positive looks down), neck_r (x), then the fixed
+/// camera_setting (0 0.035 0.09, pitched 0.15 rad down) and camera_optical (z forward, x right,
+/// y down). Three movable joints, in that order.
+template <typename Scalar = double>
+[[nodiscard]] Chain<Scalar> aero_head_camera() {
+  using V = Eigen::Matrix<Scalar, 3, 1>;
+  const auto S = [](double x) { return static_cast<Scalar>(x); };
+  const auto joint = [](const char* name, JointType type, V xyz, V rpy, V axis, double lo, double hi) {
+    Joint<Scalar> j;
+    j.name = name;
+    j.type = type;
+    j.xyz = xyz;
+    j.rpy = rpy;
+    j.axis = axis;
+    j.lower = static_cast<Scalar>(lo);
+    j.upper = static_cast<Scalar>(hi);
+    return j;
+  };
+  std::vector<Joint<Scalar>> js;
+  js.push_back(joint("neck_y_joint", JointType::Revolute, V(0, 0, S(0.3535)), V::Zero(), V::UnitZ(), -2.09, 2.09));
+  js.push_back(joint("neck_p_joint", JointType::Revolute, V(0, 0, S(0.1045)), V::Zero(), V::UnitY(), -0.262, 0.96));
+  js.push_back(joint("neck_r_joint", JointType::Revolute, V::Zero(), V::Zero(), V::UnitX(), -0.087, 0.087));
+  js.push_back(joint("camera_setting", JointType::Fixed, V(0, S(0.035), S(0.09)), V(0, S(0.15), 0), V::UnitZ(), 0, 0));
+  js.push_back(joint("camera_optical", JointType::Fixed, V::Zero(), V(S(-1.570796326795), 0, S(-1.570796326795)),
+                     V::UnitZ(), 0, 0));
+  return Chain<Scalar>("body_link", "camera_optical_frame", js);
+}
+
 }  // namespace hifes

@@ -105,6 +105,8 @@ struct GroundTruth {
   std::vector<std::vector<Visibility>> visibility;     ///< [object][frame]
   /// The object that hides [object][frame] (InsideBox or Covered), or -1.
   std::vector<std::vector<int>> hidden_by;
+  /// 1 where [object][frame] is a container turned over (upside down, after a Cover).
+  std::vector<std::vector<std::uint8_t>> inverted;
 };
 
 /// @brief A generated demonstration: what the tracker reported and what really happened.
@@ -217,6 +219,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
   truth.position.assign(no, {});
   truth.visibility.assign(no, {});
   truth.hidden_by.assign(no, {});
+  truth.inverted.assign(no, {});
 
   std::vector<Eigen::Vector3d> pos(no);
   for (std::size_t k = 0; k < no; ++k) pos[k] = script.objects[k].position;
@@ -343,6 +346,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
       truth.position[k].push_back(pos[k]);
       truth.visibility[k].push_back(v);
       truth.hidden_by[k].push_back(by);
+      truth.inverted[k].push_back(inverted[k]);
       if (v == Visibility::Visible) {
         const Eigen::Vector3d noise(rng.normal(), rng.normal(), rng.normal());
         // A tracker prints a tenth of a millimetre; so do we, so files stay readable.
