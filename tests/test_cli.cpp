@@ -206,11 +206,57 @@ TEST_CASE("hifes observe --svg writes a well-formed timeline and still prints th
   CHECK(bad.out.empty());
 }
 
-TEST_CASE("hifes observe --explain prints the evidence; --explain with --json is refused", "[cli][explain]") {
+TEST_CASE("hifes observe --explain prints the evidence, and --explain with --json is refused", "[cli][explain]") {
   const Run r = run("observe " + data + "t4.csv --explain");
   REQUIRE(r.code == 0);
   CHECK(r.out.find("(in red-penguin orange-box)\n  BOX (Eq. 3): red-penguin stops at frame") != std::string::npos);
   const Run both = run("observe " + data + "t4.csv --explain --json");
   CHECK(both.code == 2);
   CHECK(both.err.find("--json and --explain") != std::string::npos);
+}
+
+TEST_CASE("hifes render then hifes track: frames from pixels to the goals", "[cli][perception]") {
+  const std::string dir = std::string(HIFES_TEST_TMP) + "/cli_render_t2";
+  std::filesystem::remove_all(dir);
+  const Run r = run("render t2 " + dir + " --seed 4");
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("frames of 320 x 240"));
+  for (const char* f : {"camera.txt", "objects.txt", "frames.txt", "truth.txt", "000000.ppm", "000000.pgm"})
+    CHECK(std::filesystem::exists(dir + "/" + f));
+  const Run t = run("track " + dir + " --out " + dir + "/track.csv --svg " + dir + "/det.svg --frame 3");
+  REQUIRE(t.code == 0);
+  std::ifstream svg(dir + "/det.svg");
+  const std::string svg_text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  CHECK(test::xml::check(svg_text).empty());
+  CHECK_THAT(svg_text, Catch::Contains("dish-orange: "));
+  const Run o = run("observe " + dir + "/track.csv --json");
+  REQUIRE(o.code == 0);
+  const auto v = test::json::parse(o.out);
+  REQUIRE(v["goals"].arr.size() == 2);
+  CHECK(v["goals"].arr[0].str == "(at dish-green shelf)");
+  CHECK(v["goals"].arr[1].str == "(on dish-orange dish-green)");
+  CHECK(v["usages"].arr[0].str == "(as-mat dish-green)");
+  CHECK(v["usages"].arr[1].str == "(as-tray dish-green)");
+}
+
+TEST_CASE("hifes render and track refuse bad arguments and directories", "[cli][perception][errors]") {
+  Run r = run("render t2 " + std::string(HIFES_TEST_TMP) + "/x --size 20");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("expected --size WxH with whole numbers in 16..4096, got '20'"));
+  r = run("render t9 " + std::string(HIFES_TEST_TMP) + "/x");
+  CHECK(r.code == 2);
+  r = run("track /nonexistent/frames");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("'/nonexistent/frames' is not a frame directory"));
+  r = run("track " + std::string(HIFES_TEST_TMP) + " --frame 2");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("--frame picks the frame for --svg"));
+  const std::string dir = std::string(HIFES_TEST_TMP) + "/cli_bad_frames";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/camera.txt") << "width 4\nheight 3\nfx 2\nfy 2\ncx 1\ncy 1\nposition 0 0 0\norientation 1 0 0 0\n";
+  std::ofstream(dir + "/objects.txt") << "object a hue 0 10 sat 0.5 1 val 0.2 1 points 1 extent 0 1 area 0\n";
+  std::ofstream(dir + "/frames.txt") << "0.1 a.ppm a.pgm\n0.05 b.ppm b.pgm\n";
+  r = run("track " + dir);
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("frames.txt:2:1: time 0.05 does not come after"));
 }

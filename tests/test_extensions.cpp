@@ -152,7 +152,7 @@ TEST_CASE("gate: without false detections the results are exactly those without 
   CHECK(dropped == 0);  // on these tracks the gate has nothing to drop
 }
 
-TEST_CASE("gate rules one by one: a speed spike; a coincident blob; an isolated blip", "[gate]") {
+TEST_CASE("gate rules one by one: a speed spike, a coincident blob, an isolated blip", "[gate]") {
   // a rests at the origin, b at 0.5 m; both seen at 10 Hz for 6 s.
   const auto make = [](auto&& edit) {
     return test::frames({"a", "b"}, 60, 10.0, [&](int i, double) {
