@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The README's demo: build the hifes program, observe a shipped task (T4 unless t1..t4 is given:
 # a penguin put into a box, the box carried to the shelf), then reproduce it: the PDDL problem,
-# the robot's plan with the fewest actions, and Aero's joint targets for every step.
+# the robot's plan with the fewest actions, and Aero's joint targets for every step; then the
+# same from pixels: render the task as RGB-D frames from Aero's head camera, track, observe, plan.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 task=${1:-t4}
@@ -19,3 +20,9 @@ echo "== hifes observe examples/data/$task.csv --svg build/demo/$task-timeline.s
 echo
 echo "== hifes reproduce examples/data/$task.csv --out build/demo/$task --motion"
 "$hifes" reproduce "$data" --out "$build/$task" --motion
+echo
+echo "== from pixels: hifes render $task build/demo/$task-frames, then track, observe, reproduce"
+"$hifes" render "$task" "$build/$task-frames"
+"$hifes" track "$build/$task-frames" --out "$build/$task-tracked.csv" --svg "$build/$task-detections.svg"
+"$hifes" observe "$build/$task-tracked.csv"
+"$hifes" reproduce "$build/$task-tracked.csv"

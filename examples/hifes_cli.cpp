@@ -41,7 +41,7 @@ constexpr const char* usage_text =
     "                              'ok|fail q1..q8 position_error rotation_error' per line out\n"
     "       hifes simulate t1|t2|t3|t4|SCRIPT [--seed N] [--out FILE] [--truth]\n"
     "                              [--no-frame-out] [--dropout P] [--rate HZ] [--noise M]\n"
-    "       hifes render t1|t2|t3|t4|SCRIPT DIR [--seed N] [--size WxH] [--no-hands]\n"
+    "       hifes render t1|t2|t3|t4|SCRIPT DIR [--seed N] [--size WxH] [--no-hands] [--no-noise]\n"
     "                              [--no-frame-out]   RGB-D frames from Aero's head camera\n"
     "       hifes track DIR [--out FILE.csv] [--svg OUT.svg [--frame N]]\n"
     "                              colour-and-size tracker over a frame directory -> track file\n"
@@ -333,6 +333,7 @@ int cmd_render(Args& args) {
     const std::string a = args.next("an argument");
     if (a == "--seed") seed = parse_seed(args, a);
     else if (a == "--no-hands") ro.hands = false;
+    else if (a == "--no-noise") ro.color_noise = 0.0, ro.depth_noise = 0.0;
     else if (a == "--no-frame-out") popt.frame_out = false;
     else if (a == "--size") {
       const std::string v = args.next("WxH after --size");

@@ -75,7 +75,7 @@ TEST_CASE("Aero's head camera chain gives arm_chain.md's camera pose at zero", "
   CHECK(std::abs(q.dot(want)) > 1 - 1e-6);
 }
 
-TEST_CASE("PPM and 16-bit PGM round trip; depth is millimetres", "[perception][io]") {
+TEST_CASE("PPM and 16-bit PGM round trip, depth in millimetres", "[perception][io]") {
   ColorImage c(7, 5);
   DepthImage d(7, 5);
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -302,7 +302,7 @@ TEST_CASE("the renderer's occlusion is real: a box hides what is behind it", "[p
   CHECK(nearest <= dist + 0.1);
 }
 
-TEST_CASE("rendered T1-T4 with the hand: tracked and observed give the paper's goals and usages; the tracker never reports a hidden object",
+TEST_CASE("rendered T1-T4 with the hand: tracked and observed give the paper's goals and usages, and no hidden object is reported",
           "[perception][paper][slow]") {
   const int n = seeds();
   for (int task = 1; task <= 4; ++task) {

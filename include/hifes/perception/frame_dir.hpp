@@ -12,6 +12,7 @@
 #include <hifes/track_sequence.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -190,6 +191,8 @@ struct FrameDirectory {
 /// @brief Reads the text files of a frame directory (images are read frame by frame by load()).
 /// @throws InvalidArgument / ParseError naming the file and line.
 [[nodiscard]] inline FrameDirectory read_frame_directory(const std::string& dir) {
+  std::error_code ec;
+  HIFES_REQUIRE(std::filesystem::is_directory(dir, ec), "'" + dir + "' is not a frame directory (no such directory)");
   FrameDirectory d;
   d.path = dir;
   d.camera = read_camera(dir + "/camera.txt");

@@ -1,20 +1,100 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// @file
-/// @brief Pictures of frames: a PNG encoder (stored blocks, no zlib) and an SVG of a colour
+/// @brief Pictures of frames: a PNG encoder (fixed-code deflate, no zlib) and an SVG of a colour
 /// frame with the tracker's detections drawn over it (docs/perception.md shows one).
 
 #include <hifes/perception/image.hpp>
 #include <hifes/perception/tracker.hpp>
 
 #include <array>
+#include <cstdlib>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace hifes::perception {
 
-/// @brief The bytes of a PNG of @p img (8-bit RGB, stored without compression: no zlib needed).
+namespace detail {
+
+/// Deflate (RFC 1951) with the fixed Huffman codes and greedy LZ77 matching over a 32 KiB window
+/// (hash chains of 3-byte prefixes): small, dependency-free, and plenty for rendered frames.
+inline std::string deflate_fixed(const std::string& in) {
+  std::string out;
+  std::uint32_t acc = 0;
+  int nbits = 0;
+  const auto put = [&](std::uint32_t v, int n) {  // LSB first
+    acc |= v << nbits;
+    nbits += n;
+    while (nbits >= 8) out.push_back(static_cast<char>(acc & 0xff)), acc >>= 8, nbits -= 8;
+  };
+  const auto put_rev = [&](std::uint32_t code, int n) {  // Huffman codes go MSB first
+    std::uint32_t r = 0;
+    for (int i = 0; i < n; ++i) r |= ((code >> i) & 1u) << (n - 1 - i);
+    put(r, n);
+  };
+  const auto literal = [&](unsigned v) {
+    if (v < 144) put_rev(0x30 + v, 8);
+    else if (v < 256) put_rev(0x190 + v - 144, 9);
+    else if (v < 280) put_rev(v - 256, 7);
+    else put_rev(0xc0 + v - 280, 8);
+  };
+  static const unsigned len_base[29] = {3, 4, 5, 6, 7, 8, 9, 10, 11, 13, 15, 17, 19, 23, 27, 31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
+  static const int len_extra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+  static const unsigned dist_base[30] = {1, 2, 3, 4, 5, 7, 9, 13, 17, 25, 33, 49, 65, 97, 129, 193, 257, 385, 513, 769, 1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
+  static const int dist_extra[30] = {0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
+  put(1, 1);  // final block
+  put(1, 2);  // fixed Huffman
+  constexpr std::size_t window = 32768, max_len = 258, hash_size = 1 << 15;
+  std::vector<std::int64_t> head(hash_size, -1), prev(in.size(), -1);
+  const auto* d = reinterpret_cast<const unsigned char*>(in.data());
+  const auto hash = [&](std::size_t i) { return ((d[i] << 10) ^ (d[i + 1] << 5) ^ d[i + 2]) & (hash_size - 1); };
+  const auto insert = [&](std::size_t i) {
+    if (i + 2 >= in.size()) return;
+    const auto h = hash(i);
+    prev[i] = head[h];
+    head[h] = static_cast<std::int64_t>(i);
+  };
+  std::size_t i = 0;
+  while (i < in.size()) {
+    std::size_t best_len = 0, best_dist = 0;
+    if (i + 2 < in.size()) {
+      std::int64_t c = head[hash(i)];
+      for (int chain = 0; c >= 0 && chain < 48; ++chain, c = prev[static_cast<std::size_t>(c)]) {
+        const auto j = static_cast<std::size_t>(c);
+        if (i - j > window) break;
+        std::size_t l = 0;
+        while (l < max_len && i + l < in.size() && d[j + l] == d[i + l]) ++l;
+        if (l > best_len) best_len = l, best_dist = i - j;
+        if (l == max_len) break;
+      }
+    }
+    if (best_len >= 3) {
+      int lc = 28;
+      while (len_base[lc] > best_len) --lc;
+      literal(257 + static_cast<unsigned>(lc));
+      put(static_cast<std::uint32_t>(best_len - len_base[lc]), len_extra[lc]);
+      int dc = 29;
+      while (dist_base[dc] > best_dist) --dc;
+      put_rev(static_cast<std::uint32_t>(dc), 5);
+      put(static_cast<std::uint32_t>(best_dist - dist_base[dc]), dist_extra[dc]);
+      for (std::size_t k = 0; k < best_len; ++k) insert(i + k);
+      i += best_len;
+    } else {
+      literal(d[i]);
+      insert(i);
+      ++i;
+    }
+  }
+  literal(256);  // end of block
+  if (nbits > 0) out.push_back(static_cast<char>(acc & 0xff));
+  return out;
+}
+
+}  // namespace detail
+
+/// @brief The bytes of a PNG of @p img (8-bit RGB; per row the None, Sub or Up filter with the
+/// smallest sum, then deflate with fixed codes: no zlib needed).
 [[nodiscard]] inline std::string format_png(const ColorImage& img) {
   static const auto crc_table = [] {
     std::array<std::uint32_t, 256> t{};
@@ -42,26 +122,34 @@ namespace hifes::perception {
   be32(ihdr, static_cast<std::uint32_t>(img.height));
   ihdr += std::string("\x08\x02\x00\x00\x00", 5);
   chunk("IHDR", ihdr);
+  const std::size_t stride = 3 * static_cast<std::size_t>(img.width);
   std::string raw;
-  raw.reserve(img.size() * 3 + static_cast<std::size_t>(img.height));
+  raw.reserve((stride + 1) * static_cast<std::size_t>(img.height));
+  std::vector<unsigned char> row(stride), above(stride, 0), cand[3];
+  for (auto& c : cand) c.resize(stride);
   for (int v = 0; v < img.height; ++v) {
-    raw.push_back('\0');  // filter: none
     for (int u = 0; u < img.width; ++u) {
       const Rgb c = img.at(u, v);
-      raw.push_back(static_cast<char>(c.r)), raw.push_back(static_cast<char>(c.g)), raw.push_back(static_cast<char>(c.b));
+      const auto k = 3 * static_cast<std::size_t>(u);
+      row[k] = c.r, row[k + 1] = c.g, row[k + 2] = c.b;
     }
+    int best = 0;
+    long best_sum = -1;
+    for (int f = 0; f < 3; ++f) {  // 0 None, 1 Sub, 2 Up
+      long sum = 0;
+      for (std::size_t k = 0; k < stride; ++k) {
+        const unsigned char pred = f == 0 ? 0 : f == 1 ? (k >= 3 ? row[k - 3] : 0) : above[k];
+        cand[f][k] = static_cast<unsigned char>(row[k] - pred);
+        sum += std::abs(static_cast<int>(static_cast<signed char>(cand[f][k])));
+      }
+      if (best_sum < 0 || sum < best_sum) best_sum = sum, best = f;
+    }
+    raw.push_back(static_cast<char>(best));
+    raw.append(reinterpret_cast<const char*>(cand[best].data()), stride);
+    above = row;
   }
-  std::string z("\x78\x01", 2);  // zlib header, stored blocks follow
-  for (std::size_t pos = 0; pos < raw.size() || pos == 0;) {
-    const std::size_t len = std::min<std::size_t>(65535, raw.size() - pos);
-    const bool last = pos + len >= raw.size();
-    z.push_back(last ? '\x01' : '\x00');
-    z.push_back(static_cast<char>(len & 0xff)), z.push_back(static_cast<char>(len >> 8));
-    z.push_back(static_cast<char>(~len & 0xff)), z.push_back(static_cast<char>((~len >> 8) & 0xff));
-    z.append(raw, pos, len);
-    pos += len;
-    if (last) break;
-  }
+  std::string z("\x78\x01", 2);  // zlib header
+  z += detail::deflate_fixed(raw);
   std::uint32_t a = 1, b = 0;
   for (char ch : raw) a = (a + static_cast<unsigned char>(ch)) % 65521u, b = (b + a) % 65521u;
   be32(z, b << 16 | a);
@@ -114,7 +202,9 @@ namespace hifes::perception {
       s += "<rect x=\"" + std::to_string(x.u_min) + "\" y=\"" + std::to_string(x.v_min) + "\" width=\"" + std::to_string(bw) + "\" height=\"" +
            std::to_string(bh) + "\" fill=\"none\" stroke=\"" + (x.recognized ? "#00e5ff" : "#ff4040") + "\" stroke-width=\"1.5\"" +
            (x.recognized ? "" : " stroke-dasharray=\"4 3\"") + "/>\n";
-      s += "<text x=\"" + std::to_string(x.u_min) + "\" y=\"" + std::to_string(std::max(10, x.v_min - 3)) + "\" fill=\"white\" stroke=\"black\" stroke-width=\"0.3\">" +
+      // labels alternate above and below their boxes, so neighbours do not overlap
+      const int ly = k % 2 == 0 ? std::max(10, x.v_min - 3) : std::min(H - 3, x.v_max + 12);
+      s += "<text x=\"" + std::to_string(x.u_min) + "\" y=\"" + std::to_string(ly) + "\" fill=\"white\" stroke=\"black\" stroke-width=\"0.3\">" +
            models[k].name + "</text>\n";
     }
     if (x.recognized) {
