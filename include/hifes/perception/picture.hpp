@@ -48,7 +48,7 @@ inline std::string deflate_fixed(const std::string& in) {
   constexpr std::size_t window = 32768, max_len = 258, hash_size = 1 << 15;
   std::vector<std::int64_t> head(hash_size, -1), prev(in.size(), -1);
   const auto* d = reinterpret_cast<const unsigned char*>(in.data());
-  const auto hash = [&](std::size_t i) { return ((d[i] << 10) ^ (d[i + 1] << 5) ^ d[i + 2]) & (hash_size - 1); };
+  const auto hash = [&](std::size_t i) { return static_cast<std::size_t>((d[i] << 10) ^ (d[i + 1] << 5) ^ d[i + 2]) & (hash_size - 1); };
   const auto insert = [&](std::size_t i) {
     if (i + 2 >= in.size()) return;
     const auto h = hash(i);
