@@ -433,10 +433,9 @@ TEST_CASE("frames.txt and objects.txt name their faults", "[perception][io][erro
 
 TEST_CASE("the detections picture is well-formed SVG with the frame and a box per object", "[perception][picture]") {
   auto script = hifes::sim::paper_task(2);
-  const auto demo = hifes::sim::generate(script, 1);
   RenderOptions ro;
   ro.intrinsics = Intrinsics::from_fov(160, 120, 1.4);
-  DemoRenderer renderer(script, demo, ro);
+  DemoRenderer renderer(script, hifes::sim::generate(script, 1), ro);  // a temporary: the renderer keeps its own copy
   Tracker tracker(renderer.models());
   const auto r = renderer.render(10, 1);
   const auto d = tracker.detect(r.frame);

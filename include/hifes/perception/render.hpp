@@ -437,8 +437,8 @@ class DemoRenderer {
  public:
   /// @throws InvalidArgument when @p demo was not generated from @p script (object count), or
   /// on bad options or colours.
-  DemoRenderer(sim::Script script, const sim::Demonstration& demo, RenderOptions opt = {})
-      : script_(std::move(script)), demo_(demo), renderer_(opt), opt_(opt) {
+  DemoRenderer(sim::Script script, sim::Demonstration demo, RenderOptions opt = {})
+      : script_(std::move(script)), demo_(std::move(demo)), renderer_(opt), opt_(opt) {
     HIFES_REQUIRE(demo_.truth.position.size() == script_.objects.size() && demo_.truth.inverted.size() == script_.objects.size(),
                   "the demonstration was not generated from this script");
     std::vector<std::string> names;
@@ -624,7 +624,7 @@ class DemoRenderer {
   }
 
   sim::Script script_;
-  const sim::Demonstration& demo_;
+  sim::Demonstration demo_;  // its own copy: a temporary demonstration may be passed
   Renderer renderer_;
   RenderOptions opt_;
   std::vector<Rgb> colors_;
