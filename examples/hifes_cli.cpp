@@ -357,16 +357,14 @@ int cmd_render(Args& args) {
   std::vector<hifes::perception::FrameEntry> frames;
   for (std::size_t f = 0; f < renderer.frames(); ++f)
     frames.push_back(hifes::perception::write_frame(dir, f, renderer.render(f, seed).frame, renderer.camera().world_T_camera));
-  hifes::perception::detail::write_binary(dir + "/camera.txt", hifes::perception::format_camera(renderer.camera()));
-  hifes::perception::detail::write_binary(dir + "/objects.txt", hifes::perception::format_objects(objects));
-  hifes::perception::detail::write_binary(dir + "/frames.txt", hifes::perception::format_frames(frames));
+  hifes::perception::write_frame_directory(dir, renderer.camera(), objects, frames);
   std::ostringstream truth;
   truth << "# truth goals:";
   for (const auto& g : demo.truth.goals) truth << ' ' << g;
   truth << "\n# truth usages:";
   for (const auto& u : demo.truth.usages) truth << ' ' << u;
   truth << '\n';
-  hifes::perception::detail::write_binary(dir + "/truth.txt", truth.str());
+  write_file(dir + "/truth.txt", truth.str());
   std::cout << "rendered " << frames.size() << " frames of " << w << " x " << h << " to " << dir << '\n';
   return 0;
 }
@@ -392,7 +390,7 @@ int cmd_track(Args& args) {
     if (i >= d.frames.size()) throw hifes::InvalidArgument("track: frame " + std::to_string(i) + " is beyond the " + std::to_string(d.frames.size()) + " listed");
     const auto f = d.load(i);
     hifes::perception::Tracker tracker(d.objects.models);
-    hifes::perception::detail::write_binary(*svg, hifes::perception::detections_svg(f, tracker.detect(f), tracker.models()));
+    write_file(*svg, hifes::perception::detections_svg(f, tracker.detect(f), tracker.models()));
   }
   const auto seq = hifes::perception::track_directory(d);
   if (out) hifes::write_track_file(*out, seq);

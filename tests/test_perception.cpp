@@ -386,9 +386,7 @@ TEST_CASE("a frame directory round trips: written, read, tracked as in memory", 
     entries.push_back(write_frame(dir, f, r.frame, renderer.camera().world_T_camera));
     tracker.append(mem, r.frame.time, tracker.detect(r.frame));
   }
-  detail::write_binary(dir + "/camera.txt", format_camera(renderer.camera()));
-  detail::write_binary(dir + "/objects.txt", format_objects({renderer.models(), script.places}));
-  detail::write_binary(dir + "/frames.txt", format_frames(entries));
+  write_frame_directory(dir, renderer.camera(), {renderer.models(), script.places}, entries);
   const auto d = read_frame_directory(dir);
   REQUIRE(d.frames.size() == renderer.frames());
   REQUIRE(d.objects.models.size() == 2);

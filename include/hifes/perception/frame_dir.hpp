@@ -217,6 +217,15 @@ inline FrameEntry write_frame(const std::string& dir, std::size_t index, const R
   return e;
 }
 
+/// @brief Writes the text files of a frame directory: camera.txt, objects.txt and frames.txt
+/// (the images are written frame by frame with write_frame()).
+inline void write_frame_directory(const std::string& dir, const Camera& camera, const ObjectsFile& objects,
+                                  const std::vector<FrameEntry>& frames) {
+  detail::write_binary(dir + "/camera.txt", format_camera(camera));
+  detail::write_binary(dir + "/objects.txt", format_objects(objects));
+  detail::write_binary(dir + "/frames.txt", format_frames(frames));
+}
+
 /// @brief Runs @p tracker (made from the directory's models) over every frame of @p d.
 /// @throws InvalidArgument / ParseError on the first bad frame, naming its files.
 [[nodiscard]] inline TrackSequence<double> track_directory(const FrameDirectory& d, const TrackerOptions& opt = {}) {

@@ -242,8 +242,8 @@ class Renderer {
     const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
     const Eigen::Vector3d o = camera.world_T_camera.translation();
     const Eigen::Vector3d light = Eigen::Vector3d(-0.35, 0.25, 1.0).normalized();
-    if (!bg_valid_ || !(camera.world_T_camera.matrix() == bg_pose_.matrix()) || !(camera.intrinsics.fx == bg_k_.fx) ||
-        !(camera.intrinsics.fy == bg_k_.fy) || !(camera.intrinsics.cx == bg_k_.cx) || !(camera.intrinsics.cy == bg_k_.cy)) {
+    const auto same_k = [&](const Intrinsics& b) { return K.fx == b.fx && K.fy == b.fy && K.cx == b.cx && K.cy == b.cy; };
+    if (!bg_valid_ || !(camera.world_T_camera.matrix() == bg_pose_.matrix()) || !same_k(bg_k_)) {
       const Eigen::Matrix3d R = camera.world_T_camera.linear();
       dirs_.resize(n);
       zfac_.resize(n);
@@ -447,7 +447,7 @@ class DemoRenderer {
     camera_ = aero_camera(opt.view, opt.intrinsics);
     away_ = aero_camera(opt.view, opt.intrinsics, opt.look_away_yaw);
     plan_hands();
-    renderer_.set_background(furniture());
+    renderer_.set_background(background());
   }
 
   [[nodiscard]] std::size_t frames() const noexcept { return demo_.track.frame_count(); }
@@ -511,18 +511,16 @@ class DemoRenderer {
       }
     }
     if (opt_.hands) {
-      const double t = demo_.track.time(f);
       for (const auto& hand : hands_) {
-        const auto at = hand_position(hand, t, f);
-        if (!at) continue;
+        const Eigen::Vector3d at = hand_position(hand, f);
         Solid palm;
         palm.kind = Solid::Kind::Capsule;
-        palm.centre = palm.end = *at;
+        palm.centre = palm.end = at;
         palm.radius = 0.045;
         palm.color = skin_color;
         s.push_back(palm);
         Solid arm = palm;
-        arm.centre = *at + Eigen::Vector3d(0.02, 0, 0.03);
+        arm.centre = at + Eigen::Vector3d(0.02, 0, 0.03);
         arm.end = hand.shoulder;
         arm.radius = 0.035;
         s.push_back(arm);
@@ -532,27 +530,7 @@ class DemoRenderer {
   }
 
   /// @brief The furniture: place boards (a shelf gets a back panel), the floor and a wall.
-  [[nodiscard]] std::vector<Solid> background() const { return furniture(); }
-
-  /// @brief Renders frame @p f; the noise comes from @p seed and the frame index.
-  [[nodiscard]] RenderedFrame render(std::size_t f, std::uint64_t seed = 1) {
-    auto r = renderer_.render(solids(f), camera_at(f), script_.objects.size(), seed * 0x9E3779B97F4A7C15ULL + f);
-    r.frame.time = demo_.track.time(f);
-    return r;
-  }
-
- private:
-  struct HandUse {
-    std::size_t object;
-    double start, end;
-  };
-  struct Hand {
-    Eigen::Vector3d rest, shoulder;
-    std::vector<HandUse> uses;
-  };
-  static constexpr double reach_s = 0.8;  // s to come in from rest, and to go back
-
-  std::vector<Solid> furniture() const {
+  [[nodiscard]] std::vector<Solid> background() const {
     std::vector<Solid> s;
     const auto slab = [&](Eigen::Vector3d lo, Eigen::Vector3d hi, Rgb c) {
       Solid x;
@@ -572,6 +550,25 @@ class DemoRenderer {
     slab(Eigen::Vector3d(2.2, -5, 0.0), Eigen::Vector3d(2.25, 5, 3.0), Rgb{125, 128, 132});  // wall behind the person
     return s;
   }
+
+
+  /// @brief Renders frame @p f; the noise comes from @p seed and the frame index.
+  [[nodiscard]] RenderedFrame render(std::size_t f, std::uint64_t seed = 1) {
+    auto r = renderer_.render(solids(f), camera_at(f), script_.objects.size(), seed * 0x9E3779B97F4A7C15ULL + f);
+    r.frame.time = demo_.track.time(f);
+    return r;
+  }
+
+ private:
+  struct HandUse {
+    std::size_t object;
+    double start, end;
+  };
+  struct Hand {
+    Eigen::Vector3d rest, shoulder;
+    std::vector<HandUse> uses;
+  };
+  static constexpr double reach_s = 0.8;  // s to come in from rest, and to go back
 
   void plan_hands() {
     // Two hands, the person across the table (x beyond the places), resting beyond the table.
@@ -608,8 +605,9 @@ class DemoRenderer {
     }
   }
 
-  /// Where a hand is at time t (frame f): on the moved object, on its way, or at rest.
-  std::optional<Eigen::Vector3d> hand_position(const Hand& h, double t, std::size_t f) const {
+  /// Where a hand is in frame f: on the moved object, on its way, or at rest.
+  Eigen::Vector3d hand_position(const Hand& h, std::size_t f) const {
+    const double t = demo_.track.time(f);
     const auto grip = [&](std::size_t k) {
       const auto& o = script_.objects[k];
       return Eigen::Vector3d(demo_.truth.position[k][f] + Eigen::Vector3d(0, 0, 0.5 * o.height + 0.04));

@@ -236,13 +236,7 @@ class Tracker {
         clusters_.push_back(c);
       }
       merge_largest(models_[m].size, clusters_).store(best);
-      judge(models_[m].size, best);
-      if (best.recognized && opt_.reject_border && (best.u_min == 0 || best.v_min == 0 || best.u_max == W - 1 || best.v_max == H - 1)) {
-        best.recognized = false, best.why = Rejection::AtBorder;
-      } else if (best.recognized && best.occluded > opt_.max_occluded) {
-        best.recognized = false, best.why = Rejection::Occluded;
-      }
-      if (!best.recognized) best.position.setConstant(std::numeric_limits<double>::quiet_NaN());
+      judge(models_[m].size, best, W, H);
     }
     return out;
   }
@@ -319,8 +313,7 @@ class Tracker {
         cs[slot[r]].add(world_points.col(idx[p]), 0.0, -1, -1);
       }
       merge_largest(models_[m].size, cs).store(best);
-      best.u_min = best.v_min = best.u_max = best.v_max = -1;
-      judge(models_[m].size, best);
+      judge(models_[m].size, best, 0, 0);
     }
     return out;
   }
@@ -330,10 +323,10 @@ class Tracker {
   void append(TrackSequence<double>& seq, double time, const std::vector<Detection>& d) const {
     HIFES_REQUIRE(d.size() == models_.size() && seq.object_count() == models_.size(),
                   "append: " + std::to_string(d.size()) + " detections for " + std::to_string(models_.size()) + " models");
-    obs_.assign(d.size(), Observation<double>::unseen());
+    std::vector<Observation<double>> obs(d.size(), Observation<double>::unseen());
     for (std::size_t k = 0; k < d.size(); ++k)
-      if (d[k].recognized) obs_[k] = Observation<double>::seen((1e4 * d[k].position).array().round() / 1e4);
-    seq.append_frame(time, obs_);
+      if (d[k].recognized) obs[k] = Observation<double>::seen((1e4 * d[k].position).array().round() / 1e4);
+    seq.append_frame(time, obs);
   }
 
  private:
@@ -380,13 +373,19 @@ class Tracker {
     return u;
   }
 
-  static void judge(const SizeGate& g, Detection& d) {
+  /// The verdict on a cluster: the size gate, then the refusals of parts (the border check only
+  /// for an image of @p width x @p height; a cloud passes 0 x 0).
+  void judge(const SizeGate& g, Detection& d, int width, int height) const {
+    const bool at_border = opt_.reject_border && width > 0 &&
+                           (d.u_min == 0 || d.v_min == 0 || d.u_max == width - 1 || d.v_max == height - 1);
     d.recognized = false;
     if (d.points == 0) d.why = Rejection::NoPoints;
     else if (d.points < g.min_points) d.why = Rejection::TooFewPoints;
     else if (d.extent < g.min_extent) d.why = Rejection::TooSmall;
     else if (d.extent > g.max_extent) d.why = Rejection::TooLarge;
     else if (d.area < g.min_area) d.why = Rejection::TooLittleArea;
+    else if (at_border) d.why = Rejection::AtBorder;
+    else if (d.occluded > opt_.max_occluded) d.why = Rejection::Occluded;
     else d.recognized = true, d.why = Rejection::None;
     if (!d.recognized) d.position.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
@@ -397,7 +396,6 @@ class Tracker {
   std::vector<std::uint8_t> mask_;
   std::vector<std::uint32_t> stack_;
   std::vector<Cluster> clusters_;
-  mutable std::vector<Observation<double>> obs_;
 };
 
 }  // namespace hifes::perception
