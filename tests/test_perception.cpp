@@ -451,3 +451,43 @@ TEST_CASE("the detections picture is well-formed SVG with the frame and a box pe
   CHECK(base64("Man") == "TWFu");
   CHECK(base64("Ma") == "TWE=");
 }
+
+TEST_CASE("renderer colours: from the name's colour word, distinct otherwise, one colour per object", "[perception][render][errors]") {
+  const auto c = object_colors({"dish-green", "thing", "red-penguin", "other"});
+  REQUIRE(c.size() == 4);
+  CHECK(c[0] == Rgb{40, 170, 60});   // green
+  CHECK(c[2] == Rgb{220, 30, 30});   // red
+  CHECK(c[1] == Rgb{240, 140, 20});  // the first colour no other object uses: orange
+  CHECK(c[3] == Rgb{230, 210, 30});  // then yellow
+  CHECK_THROWS_WITH(object_colors({"dish-orange", "orange-box"}), Catch::Contains("have the same colour (orange)"));
+  std::vector<std::string> many;
+  for (int i = 0; i < 9; ++i) many.push_back("o" + std::to_string(i));
+  CHECK_THROWS_WITH(object_colors(many), Catch::Contains("more than 8 objects"));
+  CHECK_THROWS_WITH(Intrinsics::from_fov(320, 240, 0.0), Catch::Contains("field of view"));
+  CHECK_THROWS_WITH(Intrinsics::from_fov(0, 240, 1.0), Catch::Contains("image size 0 x 240"));
+}
+
+TEST_CASE("the hands are drawn only when asked, and the camera looks away in a frame-out", "[perception][render]") {
+  const auto script = hifes::sim::paper_task(2);  // frame-out from 5.6 s to 7.6 s
+  const auto demo = hifes::sim::generate(script, 1);
+  RenderOptions ro;
+  ro.intrinsics = Intrinsics::from_fov(160, 120, 1.4);
+  DemoRenderer with(script, demo, ro);
+  ro.hands = false;
+  DemoRenderer without(script, demo, ro);
+  std::size_t f = 0;
+  while (demo.track.time(f) < 1.5) ++f;  // the orange dish is being stacked: a hand holds it
+  const auto skin = [](const std::vector<Solid>& s) {
+    return std::count_if(s.begin(), s.end(), [](const Solid& x) { return x.color == skin_color; });
+  };
+  CHECK(skin(with.solids(f)) == 4);  // two hands, two arms
+  CHECK(skin(without.solids(f)) == 0);
+  CHECK(with.solids(f).size() == without.solids(f).size() + 4);
+  std::size_t away = 0;
+  while (demo.track.time(away) < 6.0) ++away;
+  CHECK(with.camera_at(f).world_T_camera.isApprox(with.camera().world_T_camera));
+  CHECK_FALSE(with.camera_at(away).world_T_camera.isApprox(with.camera().world_T_camera));
+  const auto r = with.render(away, 1);
+  CHECK(r.visible_pixels[0] == 0);
+  CHECK(r.visible_pixels[1] == 0);
+}
