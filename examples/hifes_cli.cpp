@@ -30,6 +30,7 @@ constexpr const char* usage_text =
     "usage: hifes observe FILE.csv [--json | --explain] [--svg OUT.svg] [--d-near M] [--v-thr MPS]\n"
     "                              [--e-a MPS] [--a M]\n"
     "                              [--v-window S] [--gap-max S] [--without K1,...,K6] [--no-gate]\n"
+    "                              [--paper] [--without EXTENSION,...]   (docs/algorithm.md)\n"
     "       hifes states FILE.csv    print every frame's state variables after K1..K5\n"
     "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [--motion] [observe flags]\n"
     "                              observe, write the PDDL problem, plan with the fewest actions\n"
@@ -88,6 +89,8 @@ struct ObserveFlags {
   std::optional<std::string> out_dir;
   std::vector<std::pair<std::string, double>> overrides;
   hifes::KnowledgeSwitches rules;
+  bool paper = false;
+  std::vector<std::string> without;  // in the order given, applied after --paper
 };
 
 // Flags shared by observe and reproduce; `reproduce` adds --out and --two-hands.
@@ -98,7 +101,8 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
     if (a == "--json" && !reproduce) f.json = true;
     else if (a == "--svg" && !reproduce) f.svg = args.next("a FILE after --svg");
     else if (a == "--explain" && !reproduce) f.explain = true;
-    else if (a == "--no-gate") f.gate = false;
+    else if (a == "--no-gate") f.without.push_back("gate");
+    else if (a == "--paper") f.paper = true;
     else if (a == "--out" && reproduce) f.out_dir = args.next("a directory after --out");
     else if (a == "--two-hands" && reproduce) f.two_hands = true;
     else if (a == "--motion" && reproduce) f.motion = true;
@@ -109,16 +113,19 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
     else if (a == "--v-window") f.overrides.emplace_back("v_window", args.number(a));
     else if (a == "--gap-max") f.overrides.emplace_back("gap_max", args.number(a));
     else if (a == "--without") {
-      std::stringstream ss(args.next("K1..K6 after --without"));
+      std::stringstream ss(args.next("K1..K6 or an extension after --without"));
       std::string k;
       while (std::getline(ss, k, ',')) {
-        if (k == "K1" || k == "k1") f.rules.k1 = false;
-        else if (k == "K2" || k == "k2") f.rules.k2 = false;
-        else if (k == "K3" || k == "k3") f.rules.k3 = false;
-        else if (k == "K4" || k == "k4") f.rules.k4 = false;
-        else if (k == "K5" || k == "k5") f.rules.k5 = false;
-        else if (k == "K6" || k == "k6") f.rules.k6 = false;
-        else throw UsageError("expected K1..K6 after --without, got '" + k + "'");
+        std::string low = k;
+        for (auto& c : low) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        hifes::ObserveOptions probe;
+        if (low == "k1" || low == "k2" || low == "k3" || low == "k4" || low == "k5" || low == "k6" || low == "gate" ||
+            probe.ext.set(low.c_str(), false)) {
+          f.without.push_back(low);
+        } else {
+          throw UsageError("expected K1..K6, gate or one of " + std::string(hifes::Extensions::names) + " after --without, got '" + k +
+                           "'");
+        }
       }
     } else if (a.size() > 1 && a[0] == '-') {
       throw UsageError("unknown option '" + a + "' for " + (reproduce ? "reproduce" : "observe"));
@@ -132,13 +139,26 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
   return f;
 }
 
+hifes::ObserveOptions observe_options(const ObserveFlags& f, const hifes::TrackSequence<double>& seq) {
+  hifes::Parameters params = hifes::parameters_for(seq);
+  for (const auto& [k, v] : f.overrides) params.set(k, v);
+  hifes::ObserveOptions opt = f.paper ? hifes::ObserveOptions::paper(params) : hifes::ObserveOptions{};
+  opt.params = params;
+  for (const auto& w : f.without) {
+    if (w == "gate") opt.gate = false;
+    else if (w == "k1") opt.rules.k1 = false;
+    else if (w == "k2") opt.rules.k2 = false;
+    else if (w == "k3") opt.rules.k3 = false;
+    else if (w == "k4") opt.rules.k4 = false;
+    else if (w == "k5") opt.rules.k5 = false;
+    else if (w == "k6") opt.rules.k6 = false;
+    else (void)opt.ext.set(w.c_str(), false);
+  }
+  return opt;
+}
+
 hifes::ObserveResult run_observe(const ObserveFlags& f, const hifes::TrackSequence<double>& seq) {
-  hifes::ObserveOptions opt;
-  opt.params = hifes::parameters_for(seq);
-  for (const auto& [k, v] : f.overrides) opt.params.set(k, v);
-  opt.rules = f.rules;
-  opt.gate = f.gate;
-  return hifes::observe(seq, opt);
+  return hifes::observe(seq, observe_options(f, seq));
 }
 
 int cmd_observe(Args& args) {
@@ -205,6 +225,10 @@ int cmd_reproduce(Args& args) {
   const auto problem = hifes::tidy_problem(r, seq, hifes::first_frame_state(r, seq), ro);
   const std::string problem_text = hifes::pddl::to_pddl(problem);
   const auto task = hifes::plan::ground(domain, hifes::pddl::parse_problem(problem_text, domain, "problem.pddl"));
+  if (const auto why = hifes::why_unplannable(task, r)) {
+    std::cerr << "hifes: no plan: " << *why << '\n';
+    return 1;
+  }
   const auto result = hifes::plan::astar(task);
   std::ostringstream plan_text;
   const int code = print_plan(task, result, plan_text);
@@ -285,7 +309,7 @@ int cmd_states(Args& args) {
   const auto r = hifes::observe(seq, opt);
   const auto& st = r.state.states;
   const auto src = [](hifes::Source s) {
-    return s == hifes::Source::Observed ? std::string() : std::string("[") + hifes::to_string(s) + "]";
+    return s == hifes::Source::Observed || s == hifes::Source::Unknown ? std::string() : std::string("[") + hifes::to_string(s) + "]";
   };
   std::cout << "# time";
   for (const auto& n : r.objects) std::cout << " | " << n << ": recog move";

@@ -282,11 +282,11 @@ TEST_CASE("K6 has its own switch and fills nothing when an object is seen from t
   CHECK_FALSE(hifes::apply_k6(t));  // monotone: a second pass changes nothing
 }
 
-TEST_CASE("a container moved over a toy and then carried gives in and as-container over 20 seeds", "[cover][extensions]") {
+TEST_CASE("a container moved over a toy and then carried gives in, as-storage and as-container over 20 seeds", "[cover][extensions]") {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     const auto d = hifes::sim::generate(script(cone_over_toy), seed);
     REQUIRE(d.truth.goals == std::vector<std::string>{"(at cone-green shelf)", "(in red-penguin cone-green)"});
-    REQUIRE(d.truth.usages == std::vector<std::string>{"(as-container cone-green)"});
+    REQUIRE(d.truth.usages == std::vector<std::string>{"(as-container cone-green)", "(as-storage cone-green)"});
     const auto r = hifes::observe(d.track);
     INFO("seed " << seed << ": " << test::join(r.goal_strings()) << " " << test::join(r.usage_strings()));
     CHECK(matches_truth(r, d));

@@ -130,17 +130,24 @@ TEST_CASE("K3: One-way after Near keeps the pair Near", "[knowledge][k3]") {
   }
 }
 
-TEST_CASE("K1 -> K3 -> K1: the hiding continues across a frame where both are missed", "[knowledge][k1][k3]") {
-  // b hidden from 10 on; a missed at 15..16 (K2); a seen again at 17: K1 resumes only through K3.
+TEST_CASE("K1 -> K2 -> K1: the hiding continues across frames where both are missed, without K3", "[knowledge][k1][k3]") {
+  // b hidden from 10 on; a missed at 15..16 (K2); a seen again at 17: K1 continues ("until the
+  // occluded target appears again"), whether or not K3 kept the pair Near.
   hifes::KnowledgeSwitches without_k3;
   without_k3.k3 = false;
   auto off = state_of(near_pair(30, 10, 30, 15, 17));
   hifes::run_knowledge(off, without_k3);
-  CHECK(off.states.pair(0, 1).hierarchy[20] == Hierarchy::unknown());
+  CHECK(off.states.pair(0, 1).hierarchy[16].is_one_way(0));
+  CHECK(off.states.pair(0, 1).hierarchy.source(16) == Source::K2);
+  CHECK(off.states.pair(0, 1).hierarchy[20].is_one_way(0));
+  CHECK(off.states.pair(0, 1).hierarchy.source(20) == Source::K1);
+  CHECK(off.states.pair(0, 1).distance[20] == Distance::Unknown);  // only K3 writes it
+  CHECK(off.states.pair(0, 1).distance.source(20) == Source::Unknown);
   auto on = state_of(near_pair(30, 10, 30, 15, 17));
   hifes::run_knowledge(on);
   CHECK(on.states.pair(0, 1).hierarchy[20].is_one_way(0));
   CHECK(on.states.pair(0, 1).hierarchy.source(20) == Source::K1);
+  CHECK(on.states.pair(0, 1).distance.source(20) == Source::K3);
 }
 
 TEST_CASE("K4: a gap with no occluder is movement by the displacement across it", "[knowledge][k4]") {

@@ -89,7 +89,13 @@ TEST_CASE("distance, co-movement and hierarchy as observed", "[raw_state]") {
   CHECK(ab.co_movement[3] == CoMovement::No);  // exactly one moves
   CHECK(st.pair(1, 2).co_movement[3] == CoMovement::Yes);
   CHECK(st.pair(1, 2).co_movement[10] == CoMovement::Unknown);  // no velocity for b
-  for (std::size_t n = 0; n < s.frame_count(); ++n) CHECK(st.pair(0, 1).hierarchy.source(n) == hifes::Source::Observed);
+  // Provenance: Observed where the track gives a value, Unknown where it does not.
+  for (std::size_t n = 0; n < s.frame_count(); ++n) {
+    const auto& h = st.pair(0, 1).hierarchy;
+    CHECK(h.source(n) == (h.is_unknown(n) ? hifes::Source::Unknown : hifes::Source::Observed));
+  }
+  CHECK(ab.distance.source(10) == hifes::Source::Unknown);
+  CHECK(ab.distance.source(9) == hifes::Source::Observed);
 }
 
 TEST_CASE("co-movement follows the paper's formula", "[raw_state]") {

@@ -80,18 +80,21 @@ struct Event {
 
 /// @brief Eq. 3 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(the other)
 /// and S_C(n-1) != Yes (k put INTO the other).
-[[nodiscard]] inline bool is_box(const PairStates& p, ObjectIndex k, std::size_t n) {
-  return n >= 1 && p.distance[n] == Distance::Near && p.hierarchy[n].is_one_way(p.pair.other(k)) &&
+/// With @p at, S_D and S_H are read at frame @p at instead (see judged_frame()).
+[[nodiscard]] inline bool is_box(const PairStates& p, ObjectIndex k, std::size_t n, std::optional<std::size_t> at = std::nullopt) {
+  const std::size_t m = at.value_or(n);
+  return n >= 1 && p.distance[m] == Distance::Near && p.hierarchy[m].is_one_way(p.pair.other(k)) &&
          p.co_movement[n - 1] != CoMovement::Yes;
 }
 
 /// @brief All events of a state after the knowledge passes, sorted by frame, then type, then object.
 ///
-/// For N objects a stop of k is a LOAD onto the nearest j (by estimate) that satisfies Eq. 2 (at
-/// the stop frame, or, where that frame's S_D or S_H is Unknown, at the first frame within
-/// gap_max where both are known), and
-/// a BOX into the j that hides k and satisfies Eq. 3 (an object has at most one occluder). A stop
-/// that is a LOAD or a BOX is reported both as the stop and as that event.
+/// For N objects a stop of k is a LOAD onto the nearest j (by estimate) that satisfies Eq. 2, and
+/// a BOX into the nearest j that satisfies Eq. 3: the one object hiding k (an object has at most
+/// one occluder), or one seen to hide k partly (raw One-way from partial occlusion). With
+/// Extensions::judged_frame both are read, where the stop frame's S_D or S_H is Unknown, at the
+/// first frame within gap_max where both are known. A stop that is a LOAD or a BOX is reported
+/// both as the stop and as that event.
 /// @pre estimate_positions() has run on @p s (run_knowledge() does it).
 [[nodiscard]] inline std::vector<Event> extract_events(const InferenceState& s) {
   std::vector<Event> out;
@@ -101,20 +104,29 @@ struct Event {
     for (std::size_t n : start_frames(m)) out.push_back({EventType::Start, k, std::nullopt, n, s.states.time(n)});
     for (std::size_t n : stop_frames(m)) {
       out.push_back({EventType::Stop, k, std::nullopt, n, s.states.time(n)});
-      std::optional<ObjectIndex> load;
-      double best = 0.0;
+      // The frame before k's motion that ends here began (for partial occlusion, below).
+      std::size_t began = n;
+      while (began > 0 && m[began - 1] != Movement::No) --began;
+      const std::size_t before = began > 0 ? began - 1 : 0;
+      std::optional<ObjectIndex> load, box;
+      double best_load = 0.0, best_box = 0.0;
       for (ObjectIndex j = 0; j < no; ++j) {
         if (j == k) continue;
         const auto& pj = s.states.pair(k, j);
-        if (!is_load(pj, k, n, judged_frame(s.states, pj, n, s.params.gap_max))) continue;
+        const std::optional<std::size_t> at =
+            s.ext.judged_frame ? std::optional<std::size_t>(judged_frame(s.states, pj, n, s.params.gap_max)) : std::nullopt;
         const double d = s.estimate.empty() ? 0.0 : (s.estimate[k][n] - s.estimate[j][n]).norm();
-        if (!load || d < best) load = j, best = d;
+        // A One-way seen through partial occlusion (both recognized) is a put-on or put-into only
+        // if the pair was not already so before k's motion began: two objects carried together,
+        // one partly hiding the other, and set down, are not put onto or into each other again.
+        const std::size_t jm = at.value_or(n);
+        const bool partial = pj.hierarchy.source(jm) == Source::Observed;
+        const bool was = partial && pj.hierarchy[before] == pj.hierarchy[jm];
+        if (!was && is_load(pj, k, n, at) && (!load || d < best_load)) load = j, best_load = d;
+        if (!was && is_box(pj, k, n, at) && (!box || d < best_box)) box = j, best_box = d;
       }
       if (load) out.push_back({EventType::Load, k, load, n, s.states.time(n)});
-      const std::uint32_t o = s.occluder[k][n];
-      if (o != no_object && is_box(s.states.pair(k, o), k, n)) {
-        out.push_back({EventType::Box, k, static_cast<ObjectIndex>(o), n, s.states.time(n)});
-      }
+      if (box) out.push_back({EventType::Box, k, box, n, s.states.time(n)});
     }
   }
   std::sort(out.begin(), out.end(), [](const Event& a, const Event& b) {

@@ -68,7 +68,8 @@ struct GateReport {
 namespace detail {
 template <typename Scalar>
 TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
-                                      const KnowledgeSwitches& rules, std::optional<InferenceState>* state, KnowledgeReport* knowledge);
+                                      const KnowledgeSwitches& rules, std::optional<InferenceState>* state, KnowledgeReport* knowledge,
+                                      const Extensions& ext = {});
 }  // namespace detail
 
 /// @brief Returns @p seq with the implausible detections made unrecognized; @p report (if not
@@ -88,7 +89,7 @@ namespace detail {
 template <typename Scalar>
 [[nodiscard]] TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
                                                     const KnowledgeSwitches& rules, std::optional<InferenceState>* state,
-                                                    KnowledgeReport* knowledge) {
+                                                    KnowledgeReport* knowledge, const Extensions& ext) {
   params.validate();
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
   check_inference_size(no, nf);
@@ -183,8 +184,8 @@ template <typename Scalar>
   }
   for (int round = 0; round < 8 && candidate; ++round) {
     InferenceState st;
-    if (dropped_any) st = make_inference_state(without_dropped(), params);
-    else st = make_inference_state(seq, params);  // no copy in the common case
+    if (dropped_any) st = make_inference_state(without_dropped(), params, ext);
+    else st = make_inference_state(seq, params, ext);  // no copy in the common case
     const KnowledgeReport kr = run_knowledge(st, rules);
     bool any = false;
     for (ObjectIndex k = 0; k < no; ++k) {

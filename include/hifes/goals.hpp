@@ -32,7 +32,8 @@ struct Relation {
   /// no usage.
   bool transient = false;
   /// The carrier was moved over the object (a cup turned over a ball, a cone slid over a toy):
-  /// an In relation from a LOAD of the carrier, showing no as-storage; see Parameters::cover_rise.
+  /// an In relation from a LOAD of the carrier; it shows as-storage as a put-into does (the
+  /// container held the object); see Parameters::cover_rise and cover_fit.
   bool covered = false;
   /// For a covered relation: how far (m) above its previous resting height the carrier came to rest.
   double rise = 0.0;
@@ -83,12 +84,14 @@ struct LearnedTask {
 /// @brief Builds relations, goals and usages.
 ///
 /// A LOAD of k onto j starts (on k j) and shows (as-mat? j); a BOX of k into j starts (in k j)
-/// and shows (as-storage? j). A LOAD of c onto o at the height c rested at before it was picked
-/// up (within cover_rise) is c moved over o: it starts (in o c) and shows no as-storage; carried
-/// together later it shows (as-container? c). A new relation of k replaces its old one. A relation that ends
-/// within gap_max of its start is transient (a missed detection, A2) and shows no usage. A relation ends at the
-/// first later frame where k moves while S_C(k, j) != Yes and, in that motion, its offset to j
-/// changes by more than a_disp (k moves away on its own). While it
+/// and shows (as-storage? j). With Extensions::covers, a LOAD of c onto o at the height c rested
+/// at before it was picked up (within cover_rise), over an o that fits under it (cover_fit), is c
+/// moved over o: it starts (in o c) and shows (as-storage? c); carried together later it shows
+/// (as-container? c). A new relation of k replaces its old one. With Extensions::transient, a
+/// relation that ends within gap_max of its start is transient (a missed detection, A2) and shows
+/// no usage. A relation ends at the first later frame where k moves while S_C(k, j) != Yes and
+/// (with Extensions::moves_away), in that motion, its offset to j changes by more than a_disp
+/// (k moves away on its own). While it
 /// holds, the carrier moving with S_C = Yes to more than a_disp from where it was at the start
 /// shows (as-tray? j) / (as-container? j). The goal is the relations that hold at the end plus
 /// (at o place) for each object that nothing carries, from its final estimated position.
@@ -121,33 +124,45 @@ template <typename Scalar>
     motion_end = m;
     return false;
   };
-  // A LOAD of c onto o whose c rests at (about) the height it rested at before being picked up
-  // did not go onto o but over it: c is a container turned over o.
-  const auto cover_rise_of = [&](const Event& e) -> std::optional<double> {
-    if (e.type != EventType::Load) return std::nullopt;
-    const ObjectIndex c = e.object, o = *e.other;
-    if (s.rec(o, e.frame) || s.occluder[o][e.frame] != c || !s.rec(c, e.frame)) return std::nullopt;
-    // The rest before the move that ended here: the run of frames, before that move, in which c
-    // was seen and observed still (s_M = No, not filled); its median height, from 3 frames or more.
-    const auto& m = s.states.object(c).movement;
-    const auto resting = [&](std::size_t n) { return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(c, n); };
-    std::size_t b = e.frame;
+  // The median height of object k over the run of frames, ending before frame `before`, in
+  // which k was seen and observed still (s_M = No, not filled), from 3 frames or more.
+  const auto rest_height_before = [&](ObjectIndex k, std::size_t before) -> std::optional<double> {
+    const auto& m = s.states.object(k).movement;
+    const auto resting = [&](std::size_t n) { return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(k, n); };
+    std::size_t b = before;
     while (b > 0 && !resting(b - 1)) --b;
     std::vector<double> z;
-    while (b > 0 && resting(b - 1)) z.push_back(s.position[c][--b].z());
+    while (b > 0 && resting(b - 1)) z.push_back(s.position[k][--b].z());
     if (z.size() < 3) return std::nullopt;  // never seen at rest before
     std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
-    const double before = z[z.size() / 2];
+    return z[z.size() / 2];
+  };
+  // A LOAD of c onto o whose c rests at (about) the height it rested at before being picked up
+  // did not go onto o but over it: c is a container turned over o, if o fits under it (resting
+  // on the same level, c's centre is at least cover_fit higher than o's: c is the taller). Two
+  // dishes of one kind nested into each other rest only millimetres higher, and are equally tall.
+  const auto cover_rise_of = [&](const Event& e) -> std::optional<double> {
+    if (!s.ext.covers || e.type != EventType::Load) return std::nullopt;
+    const ObjectIndex c = e.object, o = *e.other;
+    if (s.rec(o, e.frame) || s.occluder[o][e.frame] != c || !s.rec(c, e.frame)) return std::nullopt;
+    const auto before = rest_height_before(c, e.frame);
+    if (!before) return std::nullopt;
     // ...against the median height of the rest that begins here (c may still be settling at the
     // stop frame itself).
+    const auto& m = s.states.object(c).movement;
     std::vector<double> after;
     for (std::size_t n = e.frame; n < nf && m[n] == Movement::No && after.size() < 15; ++n) {
       if (s.rec(c, n)) after.push_back(s.position[c][n].z());
     }
     if (after.empty()) return std::nullopt;
     std::nth_element(after.begin(), after.begin() + static_cast<std::ptrdiff_t>(after.size() / 2), after.end());
-    const double rise = after[after.size() / 2] - before;
+    const double rise = after[after.size() / 2] - *before;
     if (std::abs(rise) >= s.params.cover_rise) return std::nullopt;
+    // o where it rested before it was hidden
+    std::size_t hid = e.frame;
+    while (hid > 0 && !s.rec(o, hid)) --hid;
+    const auto o_rest = rest_height_before(o, hid + 1);
+    if (!o_rest || *before - *o_rest < s.params.cover_fit) return std::nullopt;
     return rise;
   };
   // Ends each open relation at the first frame before `until` where its object moves on its own
@@ -163,7 +178,7 @@ template <typename Scalar>
       std::size_t n = std::max(next[o], r.start_frame + 1);
       for (std::size_t skip = 0; n < until; ++n) {
         if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
-          if (moves_away(o, r.carrier, n, skip)) {
+          if (!s.ext.moves_away || moves_away(o, r.carrier, n, skip)) {
             end_relation(o, n);
             break;
           }
@@ -204,9 +219,9 @@ template <typename Scalar>
   for (std::size_t i = 0; i < t.relations.size(); ++i) {
     Relation& r = t.relations[i];
     const std::size_t end = r.end_frame ? *r.end_frame : nf;
-    r.transient = r.end_frame && s.states.time(end) - s.states.time(r.start_frame) < s.params.gap_max;
+    r.transient = s.ext.transient && r.end_frame && s.states.time(end) - s.states.time(r.start_frame) < s.params.gap_max;
     if (r.transient) continue;
-    if (!r.covered) t.usages.push_back({r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, i, r.start_frame});
+    t.usages.push_back({r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, i, r.start_frame});
     const auto& mj = s.states.object(r.carrier).movement;
     const auto& pc = s.states.pair(r.object, r.carrier).co_movement;
     bool moved_with = false;

@@ -3,6 +3,7 @@
 /// @file
 /// @brief The knowledge K1..K5 (paper Sec. IV-D) as separate passes, and the fixpoint driver.
 
+#include <hifes/extensions.hpp>
 #include <hifes/parameters.hpp>
 #include <hifes/raw_state.hpp>
 #include <hifes/state_variables.hpp>
@@ -13,6 +14,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -22,7 +24,10 @@ namespace hifes {
 /// @brief "No object" in an occluder table.
 inline constexpr std::uint32_t no_object = std::numeric_limits<std::uint32_t>::max();
 
-/// @brief Which knowledge rules run. All on is the paper's Hi-Fes; switching one off is an ablation.
+/// @brief Which knowledge rules run. K1..K5 on is the paper's Hi-Fes; switching one off is an
+/// ablation. The extensions of the rules (K1's bridge and held position, K4's mid-motion miss)
+/// have their own switches in Extensions, so switching a rule off switches off only that rule
+/// (and its extensions, which cannot run without it).
 struct KnowledgeSwitches {
   bool k1 = true;
   bool k2 = true;
@@ -32,6 +37,40 @@ struct KnowledgeSwitches {
   /// K6 (not in the paper; it lifts assumption A1): an object unseen from the first frame that
   /// first appears Near another was hidden by it until then.
   bool k6 = true;
+  friend constexpr bool operator==(const KnowledgeSwitches& a, const KnowledgeSwitches& b) noexcept {
+    return a.k1 == b.k1 && a.k2 == b.k2 && a.k3 == b.k3 && a.k4 == b.k4 && a.k5 == b.k5 && a.k6 == b.k6;
+  }
+  friend constexpr bool operator!=(const KnowledgeSwitches& a, const KnowledgeSwitches& b) noexcept { return !(a == b); }
+};
+
+/// @brief Where an estimated position came from (InferenceState::estimate_origin).
+enum class EstimateKind : std::uint8_t {
+  Observed,  ///< the object was recognized: its observed position
+  Held,      ///< unrecognized: where it was last estimated (it did not move, or nothing says it did)
+  Carried,   ///< hidden and carried: its carrier's displacement added, where S_C = Yes (K5)
+  K6,        ///< hidden from the start (K6): its occluder's estimate plus the offset at first sight
+  First,     ///< before its first estimate: its first one
+  None       ///< never estimated (never seen)
+};
+
+[[nodiscard]] constexpr const char* to_string(EstimateKind k) noexcept {
+  switch (k) {
+    case EstimateKind::Observed: return "observed";
+    case EstimateKind::Held: return "held";
+    case EstimateKind::Carried: return "carried";
+    case EstimateKind::K6: return "K6";
+    case EstimateKind::First: return "first";
+    case EstimateKind::None: return "none";
+  }
+  return "?";
+}
+
+/// @brief The origin of one estimate: its kind and, for Carried and K6, the object it moved with.
+struct EstimateOrigin {
+  EstimateKind kind = EstimateKind::None;
+  std::uint32_t by = std::numeric_limits<std::uint32_t>::max();
+  friend constexpr bool operator==(EstimateOrigin a, EstimateOrigin b) noexcept { return a.kind == b.kind && a.by == b.by; }
+  friend constexpr bool operator!=(EstimateOrigin a, EstimateOrigin b) noexcept { return !(a == b); }
 };
 
 /// @brief Everything the passes read and write: the state variables plus the track's positions.
@@ -42,16 +81,21 @@ struct KnowledgeSwitches {
 struct InferenceState {
   StateSet states;
   Parameters params;
+  /// The departures from the paper's text in force (raw S_H, K1's and K4's extensions).
+  Extensions ext;
   /// Observed positions (m), NaN where unrecognized: position[k][n].
   std::vector<std::vector<Eigen::Vector3d>> position;
   /// Velocity estimates (m/s), NaN where unknown.
   VelocityTable velocity;
   /// The object hiding k at frame n, or no_object.
   std::vector<std::vector<std::uint32_t>> occluder;
-  /// Estimated positions, valid after estimate_positions(): observed where recognized; the
-  /// occluder's estimate plus the offset at the start of the hiding where hidden (A3); the last
-  /// estimate (or the first, before any) where unrecognized and not hidden.
+  /// Estimated positions, valid after estimate_positions(): observed where recognized; where
+  /// hidden, the last estimate plus the occluder's displacement in frames where the states say
+  /// the two move together (S_C = Yes), else the last estimate; the last estimate (or the first,
+  /// before any) where unrecognized and not hidden.
   std::vector<std::vector<Eigen::Vector3d>> estimate;
+  /// Where each estimate came from: estimate_origin[k][n].
+  std::vector<std::vector<EstimateOrigin>> estimate_origin;
 
   [[nodiscard]] std::size_t frame_count() const noexcept { return states.frame_count(); }
   [[nodiscard]] std::size_t object_count() const noexcept { return states.object_count(); }
@@ -63,10 +107,12 @@ struct InferenceState {
 /// @brief Builds the raw state of @p seq: compute_raw_states() plus the positions and velocities.
 /// @throws InvalidArgument beyond InferenceLimits (check_inference_size()), before allocating.
 template <typename Scalar>
-[[nodiscard]] InferenceState make_inference_state(const TrackSequence<Scalar>& seq, const Parameters& params) {
+[[nodiscard]] InferenceState make_inference_state(const TrackSequence<Scalar>& seq, const Parameters& params,
+                                                  const Extensions& ext = {}) {
   InferenceState s;
   s.params = params;
-  s.states = compute_raw_states(seq, params, &s.velocity);
+  s.ext = ext;
+  s.states = compute_raw_states(seq, params, &s.velocity, ext);
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   s.position.assign(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
@@ -142,92 +188,106 @@ inline std::optional<Eigen::Vector3d> held_position(const InferenceState& s, Obj
 /// visual hierarchy occurs and continues until the occluded target appears again."
 ///
 /// For each object b unrecognized at n with no occluder:
-/// - continuation: if the occluder f of b at n-1 is recognized at n, and the pair is in the same
-///   (f Rec, b Unrec) run or was Near at n-1, S_H(f, b)(n) = One-way(f);
+/// - continuation: if the occluder f of b at n-1 is recognized at n, S_H(f, b)(n) = One-way(f)
+///   (the hiding continues until b appears again);
 /// - start: among the objects a recognized at n that start an (a Rec, b Unrec) run at n and were
-///   Near b at the frame r before it, the nearest at r hides b. Frames where both a and b are
-///   missed (a missed detection, at most gap_max seconds: A2's "nearby time") may lie between r
-///   and n; they get S_D = Near, and those where b is unrecognized One-way(a) too. A run that, within gap_max, ends
-///   with b seen and a not (a swap) does not start: b was missed while a went into it. Nor does one
-///   in which b is seen again within gap_max: b was missed, not hidden. If b was merely missed first (unrecognized,
-///   unhidden, last seen still at most gap_max before n), "near" is judged between a at n-1 and
-///   b's last seen position: b has not moved while unseen (A4); S_D at n-1 is then filled Near.
-/// @return whether anything was filled.
-inline bool apply_k1_at(InferenceState& s, std::size_t n) {
-  if (n == 0) return false;
-  bool changed = false;
+///   Near b at the frame r before it, the nearest at r hides b: S_H(a, b)(n) = One-way(a).
+///
+/// Its extensions, each with its switch in InferenceState::ext (docs/algorithm.md):
+/// - k1_bridge: frames where a was missed (at most gap_max, A2's "nearby time") may lie between r
+///   and n; they get One-way(a) where b is unseen and S_D = Near where b is seen (source Bridge;
+///   K3 carries S_D over the One-way frames).
+/// - k1_held: if b was merely missed first (unrecognized, unhidden, last seen still at most
+///   gap_max before n, and still then), "near" is judged between a (at n-1 or n) and b's last
+///   seen position (A4); the Near this gives at n-1 (or at n, if a came down within one frame) is
+///   written with source Held.
+/// - k1_swap: a run that, within gap_max, ends with b seen and a not does not start: b was
+///   missed while a went into it.
+/// - k1_missed: nor does one in which b is seen again within gap_max: b was missed, not hidden.
+/// @param s the state to fill
+/// @param n the frame
+/// @param earliest if not null, lowered to the earliest frame written (for the driver to revisit).
+/// @return the number of values filled.
+inline std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size_t* earliest = nullptr) {
+  if (n == 0) return 0;
+  std::size_t filled = 0;
   const std::size_t no = s.object_count();
   const auto& times = s.states.times();
+  const Extensions& x = s.ext;
+  const auto wrote = [&](bool w, std::size_t at) {
+    if (w) {
+      ++filled;
+      if (earliest != nullptr && at < *earliest) *earliest = at;
+    }
+  };
   for (ObjectIndex b = 0; b < no; ++b) {
     if (s.rec(b, n) || s.occluder[b][n] != no_object) continue;
     const std::uint32_t prev = s.occluder[b][n - 1];
-    if (prev != no_object && s.rec(prev, n)) {
-      const auto& ps = s.states.pair(prev, b);
-      const bool same_run = s.rec(prev, n - 1) && !s.rec(b, n - 1);
-      if (ps.hierarchy[n - 1].is_one_way(prev) && (same_run || ps.distance[n - 1] == Distance::Near)) {
-        changed |= detail::set_one_way(s, prev, b, n, Source::K1);
-        continue;
-      }
+    if (prev != no_object && s.rec(prev, n) && s.states.pair(prev, b).hierarchy[n - 1].is_one_way(prev)) {
+      wrote(detail::set_one_way(s, prev, b, n, Source::K1), n);
+      continue;
     }
-    if (detail::reappears_soon(s, b, n)) continue;
+    if (x.k1_missed && detail::reappears_soon(s, b, n)) continue;
     ObjectIndex best = no;
     std::size_t best_r = 0;
+    bool best_held = false;
     double best_d = std::numeric_limits<double>::infinity();
     for (ObjectIndex a = 0; a < no; ++a) {
-      if (a == b || !s.rec(a, n) || detail::swaps_soon(s, a, b, n)) continue;
+      if (a == b || !s.rec(a, n) || (x.k1_swap && detail::swaps_soon(s, a, b, n))) continue;
       std::size_t r = n - 1;
       double d = std::numeric_limits<double>::infinity();
+      bool held = false;
       if (!(s.rec(a, n - 1) && !s.rec(b, n - 1))) {
-        // an (a Rec, b Unrec) run starts at n; look back over frames where a was missed
-        while (r > 0 && !s.rec(a, r) && times[n] - times[r - 1] <= s.params.gap_max &&
+        // an (a Rec, b Unrec) run starts at n; with the bridge, look back over frames where a was missed
+        while (x.k1_bridge && r > 0 && !s.rec(a, r) && times[n] - times[r - 1] <= s.params.gap_max &&
                !s.states.pair(a, b).hierarchy[r].is_one_way()) {
           --r;
         }
         if (s.states.pair(a, b).distance[r] == Distance::Near) d = detail::distance_at(s, a, b, r);
       }
-      if (d == std::numeric_limits<double>::infinity()) {
+      if (x.k1_held && d == std::numeric_limits<double>::infinity()) {
         // b was merely missed first (unrecognized, unhidden, last seen still within gap_max): it
         // is where it was (A4), so "close" is judged between a (at n-1, or at n) and that position.
-        if (const auto held = detail::held_position(s, b, n)) {
-          const double dh = std::min(s.rec(a, n - 1) ? (s.position[a][n - 1] - *held).norm() : d,
-                                     (s.position[a][n] - *held).norm());
-          if (dh < s.params.d_near) d = dh, r = n - 1;
+        if (const auto pos = detail::held_position(s, b, n)) {
+          const double dh = std::min(s.rec(a, n - 1) ? (s.position[a][n - 1] - *pos).norm() : d,
+                                     (s.position[a][n] - *pos).norm());
+          if (dh < s.params.d_near) d = dh, r = n - 1, held = true;
         }
       }
       if (d == std::numeric_limits<double>::infinity()) continue;
-      if (best == no || d < best_d) best = a, best_d = d, best_r = r;
+      if (best == no || d < best_d) best = a, best_d = d, best_r = r, best_held = held;
     }
-    if (best != no) {
-      // With b's held position the pair was judged Near at best_r; record it, so that K3 carries it.
-      changed |= s.states.pair(best, b).distance.fill(best_r, Distance::Near, Source::K1);
-      for (std::size_t g = best_r + 1; g < n; ++g) {
-        // the pair stayed close while the front object was missed (A2)
-        changed |= s.states.pair(best, b).distance.fill(g, Distance::Near, Source::K1);
-        if (!s.rec(b, g)) changed |= detail::set_one_way(s, best, b, g, Source::K1);
-      }
-      // Judged close at n itself (b's held position against a at n, while S_D(n-1) was observed
-      // Far: a came down over b within one frame): the pair is Near at n, for K3 to carry.
-      if (s.states.pair(best, b).distance[n - 1] != Distance::Near) {
-        changed |= s.states.pair(best, b).distance.fill(n, Distance::Near, Source::K1);
-      }
-      changed |= detail::set_one_way(s, best, b, n, Source::K1);
+    if (best == no) continue;
+    auto& pair = s.states.pair(best, b);
+    if (best_held) {
+      // b's held position was judged Near a at n-1: record it, so that K3 carries it.
+      wrote(pair.distance.fill(best_r, Distance::Near, Source::Held), best_r);
+      // Judged close at n itself (a came down over b within one frame, S_D(n-1) observed Far):
+      // the pair is Near at n.
+      if (pair.distance[n - 1] != Distance::Near) wrote(pair.distance.fill(n, Distance::Near, Source::Held), n);
     }
+    for (std::size_t g = best_r + 1; g < n; ++g) {
+      // the bridge: the pair stayed close while the front object was missed (A2)
+      if (s.rec(b, g)) wrote(pair.distance.fill(g, Distance::Near, Source::Bridge), g);
+      else wrote(detail::set_one_way(s, best, b, g, Source::Bridge), g);
+    }
+    wrote(detail::set_one_way(s, best, b, n, Source::K1), n);
   }
-  return changed;
+  return filled;
 }
 
 /// @brief K2 at frame n: "if both targets become unrecognizable after One-way visual hierarchy is
 /// detected, the detection of the target in front failed": S_H(n-1) = One-way(f) and both
 /// unrecognized at n give S_H(n) = One-way(f).
-inline bool apply_k2_at(InferenceState& s, std::size_t n) {
-  if (n == 0) return false;
-  bool changed = false;
+inline std::size_t apply_k2_at(InferenceState& s, std::size_t n) {
+  if (n == 0) return 0;
+  std::size_t changed = 0;
   for (auto& ps : s.states.pairs()) {
     const Hierarchy h = ps.hierarchy[n - 1];
     if (!h.is_one_way()) continue;
     const ObjectIndex f = h.front, b = ps.pair.other(h.front);
     if (s.rec(f, n) || s.rec(b, n)) continue;
-    changed |= detail::set_one_way(s, f, b, n, Source::K2);
+    changed += detail::set_one_way(s, f, b, n, Source::K2);
   }
   return changed;
 }
@@ -236,12 +296,12 @@ inline bool apply_k2_at(InferenceState& s, std::size_t n) {
 /// both continue to be close" (A3): S_H(n) One-way and S_D(n-1) = Near give S_D(n) = Near.
 ///
 /// Applied frame after frame this fills a whole One-way run whose frame before was Near.
-inline bool apply_k3_at(InferenceState& s, std::size_t n) {
-  if (n == 0) return false;
-  bool changed = false;
+inline std::size_t apply_k3_at(InferenceState& s, std::size_t n) {
+  if (n == 0) return 0;
+  std::size_t changed = 0;
   for (auto& ps : s.states.pairs()) {
     if (ps.hierarchy[n].is_one_way() && ps.distance[n - 1] == Distance::Near) {
-      changed |= ps.distance.fill(n, Distance::Near, Source::K3);
+      changed += ps.distance.fill(n, Distance::Near, Source::K3);
     }
   }
   return changed;
@@ -249,77 +309,81 @@ inline bool apply_k3_at(InferenceState& s, std::size_t n) {
 
 namespace detail {
 template <typename F>
-bool sweep(InferenceState& s, F&& at) {
-  bool changed = false;
-  for (std::size_t n = 1; n < s.frame_count(); ++n) changed |= at(s, n);
+std::size_t sweep(InferenceState& s, F&& at) {
+  std::size_t changed = 0;
+  for (std::size_t n = 1; n < s.frame_count(); ++n) changed += at(s, n);
   return changed;
 }
 }  // namespace detail
 
-/// @brief K1 over the whole sequence (frame by frame, forward). @return whether anything changed.
-inline bool apply_k1(InferenceState& s) { return detail::sweep(s, apply_k1_at); }
-/// @brief K2 over the whole sequence.
-inline bool apply_k2(InferenceState& s) { return detail::sweep(s, apply_k2_at); }
-/// @brief K3 over the whole sequence.
-inline bool apply_k3(InferenceState& s) { return detail::sweep(s, apply_k3_at); }
+/// @brief K1 over the whole sequence (frame by frame, forward). @return the number of values filled.
+inline std::size_t apply_k1(InferenceState& s) {
+  return detail::sweep(s, [](InferenceState& st, std::size_t n) { return apply_k1_at(st, n); });
+}
+/// @brief K2 over the whole sequence. @return the number of values filled.
+inline std::size_t apply_k2(InferenceState& s) { return detail::sweep(s, apply_k2_at); }
+/// @brief K3 over the whole sequence. @return the number of values filled.
+inline std::size_t apply_k3(InferenceState& s) { return detail::sweep(s, apply_k3_at); }
 
-/// @brief Computes InferenceState::estimate from the positions, the occluders and the movement.
+/// @brief Computes InferenceState::estimate (and estimate_origin) from the positions, the
+/// occluders and the states.
 ///
-/// A hidden object stays where it was last estimated while its occluder comes to rest on it and
-/// rests there (a dish coming down onto another); the offset to the occluder is re-anchored at
-/// each frame the occluder's s_M is No. Once the occluder has moved more than a_disp / 2 from that
-/// anchor, the hidden object keeps the offset (assumption A3) and moves with it, recursively
-/// down a stack. An
+/// A recognized object is where it was seen. A hidden object moves only where the states say it
+/// moves with its occluder: at a frame n where S_C(k, occluder) = Yes (K5), or at the first frame
+/// the occluder is seen again after a gap in which the two co-moved (the carrier's estimate, held
+/// over its own gap, catches up there), its estimate is the last one plus the occluder's
+/// displacement; everywhere else it stays where it was last estimated. So an occluder that K4 or
+/// K5 says did not move (a dish settling onto the hidden one during a drop-out) never drags it,
+/// and down a stack each object follows the one above where its own S_C says so. An
 /// unrecognized object that nothing hides keeps its last estimate; before its first sighting it
-/// takes its first one. The driver recomputes it each round, as K4/K5 fill movement.
+/// takes its first one; an object hidden from the start (K6) is at its occluder plus the offset
+/// they have at its first sighting. The driver recomputes it each round, as K4/K5 fill.
 inline void estimate_positions(InferenceState& s) {
   const std::size_t nf = s.frame_count(), no = s.object_count();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   s.estimate.assign(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
-  std::vector<Eigen::Vector3d> offset(no, Eigen::Vector3d::Zero());
-  std::vector<Eigen::Vector3d> held(no, Eigen::Vector3d::Constant(nan));  // where the hiding began
-  std::vector<std::uint8_t> phase(no, 0);  // 0 occluder arriving, 1 resting, 2 carrying
+  s.estimate_origin.assign(no, std::vector<EstimateOrigin>(nf));
   std::vector<std::uint8_t> done(no), active(no);
+  // Whether hidden k moves with its occluder o between n-1 and n.
+  const auto moves_with = [&s](ObjectIndex k, ObjectIndex o, std::size_t n) {
+    if (n == 0 || s.occluder[k][n - 1] != o) return false;  // the hiding begins: k stays
+    const auto& sc = s.states.pair(k, o).co_movement;
+    return sc[n] == CoMovement::Yes || (sc[n - 1] == CoMovement::Yes && !s.rec(o, n - 1) && s.rec(o, n));
+  };
   // The recursion follows occluder chains; `active` cuts a cycle should one ever appear, so the
   // depth is at most the number of objects.
   struct Visit {
     InferenceState& s;
-    std::vector<Eigen::Vector3d>& offset;
-    std::vector<Eigen::Vector3d>& held;
-    std::vector<std::uint8_t>& phase;
     std::vector<std::uint8_t>& done;
     std::vector<std::uint8_t>& active;
+    const decltype(moves_with)& with;
     std::size_t n;
     void operator()(ObjectIndex k) {
       if (done[k]) return;
       active[k] = 1;
       Eigen::Vector3d e = s.position[k][n];
+      EstimateOrigin origin{EstimateKind::Observed, no_object};
       const std::uint32_t o = s.occluder[k][n];
-      if (!s.rec(k, n) && o != no_object && !active[o]) {
-        (*this)(o);
-        if (n == 0 || s.occluder[k][n - 1] != o) {  // the hiding begins
-          held[k] = n > 0 ? s.estimate[k][n - 1] : s.estimate[o][n];
-          phase[k] = 0;
-        }
-        e = held[k];
-        if (phase[k] == 1 && (s.estimate[o][n] + offset[k] - held[k]).norm() > 0.5 * s.params.a_disp) {
-          phase[k] = 2;  // the occluder left its resting place: it carries k
-        } else if (phase[k] < 2 && s.states.object(o).movement[n] == Movement::No && held[k].allFinite()) {
-          offset[k] = held[k] - s.estimate[o][n];
-          phase[k] = 1;
-        }
-        if (phase[k] == 2) e = s.estimate[o][n] + offset[k];
-      } else if (!s.rec(k, n) && n > 0) {
+      if (!s.rec(k, n) && n > 0) {
         e = s.estimate[k][n - 1];
+        origin = {e.allFinite() ? EstimateKind::Held : EstimateKind::None, no_object};
+        if (o != no_object && !active[o]) {
+          (*this)(o);
+          const Eigen::Vector3d step = s.estimate[o][n] - s.estimate[o][n - 1];
+          if (e.allFinite() && step.allFinite() && with(k, o, n)) e += step, origin = {EstimateKind::Carried, o};
+        }
+      } else if (!s.rec(k, n)) {
+        origin.kind = EstimateKind::None;
       }
       s.estimate[k][n] = e;
+      s.estimate_origin[k][n] = origin;
       done[k] = 1;
       active[k] = 0;
     }
   };
   for (std::size_t n = 0; n < nf; ++n) {
     std::fill(done.begin(), done.end(), 0);
-    Visit visit{s, offset, held, phase, done, active, n};
+    Visit visit{s, done, active, moves_with, n};
     for (ObjectIndex k = 0; k < no; ++k) visit(k);
   }
   // Hidden from the start (K6): the hidden object is where its occluder is, plus the offset they
@@ -332,13 +396,16 @@ inline void estimate_positions(InferenceState& s) {
     if (!s.estimate[o][f].allFinite()) continue;
     const Eigen::Vector3d off = s.position[k][f] - s.estimate[o][f];
     for (std::size_t n = f; n-- > 0 && s.occluder[k][n] == o;) {
-      if (s.estimate[o][n].allFinite()) s.estimate[k][n] = s.estimate[o][n] + off;
+      if (s.estimate[o][n].allFinite()) s.estimate[k][n] = s.estimate[o][n] + off, s.estimate_origin[k][n] = {EstimateKind::K6, o};
     }
   }
   for (ObjectIndex k = 0; k < no; ++k) {
     std::size_t first = 0;
     while (first < nf && !s.estimate[k][first].allFinite()) ++first;
-    for (std::size_t n = 0; n < first && first < nf; ++n) s.estimate[k][n] = s.estimate[k][first];
+    for (std::size_t n = 0; n < first && first < nf; ++n) {
+      s.estimate[k][n] = s.estimate[k][first];
+      s.estimate_origin[k][n] = {EstimateKind::First, no_object};
+    }
   }
 }
 
@@ -352,8 +419,8 @@ inline void estimate_positions(InferenceState& s) {
 /// sighting within gap_max), if closer than d_near, hid it. Over [0, f),
 /// S_H(b, a) = One-way(b) and S_D(a, b) = Near, both with source K6. estimate_positions() then
 /// puts a at b plus the offset they have at f. Monotone like the others: only Unknown values.
-inline bool apply_k6(InferenceState& s) {
-  bool changed = false;
+inline std::size_t apply_k6(InferenceState& s) {
+  std::size_t changed = 0;
   const std::size_t nf = s.frame_count(), no = s.object_count();
   const auto& times = s.states.times();
   for (ObjectIndex a = 0; a < no; ++a) {
@@ -384,8 +451,8 @@ inline bool apply_k6(InferenceState& s) {
     auto& pair = s.states.pair(a, best);
     for (std::size_t n = 0; n < f; ++n) {
       if (s.occluder[best][n] == a) break;  // never make the two hide each other
-      changed |= pair.distance.fill(n, Distance::Near, Source::K6);
-      changed |= detail::set_one_way(s, best, a, n, Source::K6);
+      changed += pair.distance.fill(n, Distance::Near, Source::K6);
+      changed += detail::set_one_way(s, best, a, n, Source::K6);
     }
   }
   return changed;
@@ -393,10 +460,11 @@ inline bool apply_k6(InferenceState& s) {
 
 /// @brief K4 (tunnel effect): an object unrecognized over a run, seen before and after, that
 /// nothing hides anywhere in the run, moved (s_M = Yes over the run) if its positions before and
-/// after differ by more than a_disp, or if it moved both at the frame before and at the frame
-/// after (a short miss in mid-motion: it did not stop unseen, A4); else it did not (No).
-inline bool apply_k4(InferenceState& s) {
-  bool changed = false;
+/// after differ by more than a_disp, or, with Extensions::k4_through, if it moved both at the
+/// frame before and at the frame after (a short miss in mid-motion: it did not stop unseen, A4);
+/// else it did not (No). @return the number of values filled.
+inline std::size_t apply_k4(InferenceState& s) {
+  std::size_t changed = 0;
   const std::size_t nf = s.frame_count();
   for (ObjectIndex k = 0; k < s.object_count(); ++k) {
     std::size_t n = 1;
@@ -411,9 +479,9 @@ inline bool apply_k4(InferenceState& s) {
       if (e < nf && !hidden) {  // seen again at e
         const double d = (s.position[k][e] - s.position[k][n - 1]).norm();
         const auto& mk = s.states.object(k).movement;
-        const bool moving_through = mk[n - 1] == Movement::Yes && mk[e] == Movement::Yes;
+        const bool moving_through = s.ext.k4_through && mk[n - 1] == Movement::Yes && mk[e] == Movement::Yes;
         const Movement m = d > s.params.a_disp || moving_through ? Movement::Yes : Movement::No;
-        for (std::size_t t = n; t < e; ++t) changed |= s.states.object(k).movement.fill(t, m, Source::K4);
+        for (std::size_t t = n; t < e; ++t) changed += s.states.object(k).movement.fill(t, m, Source::K4);
       }
       n = e + 1;
     }
@@ -425,10 +493,12 @@ inline bool apply_k4(InferenceState& s) {
 /// hiding has settled, from the first frame m of the One-way(A) run at which s_M^A = No.
 ///
 /// From m on: if A's estimate moves more than a_disp away from where it was at m at any frame of
-/// the run, s_M^B = s_M^A and S_C = Yes wherever A moves; otherwise s_M^B = No.
-/// Needs estimate_positions() to have run. Reading: docs/algorithm.md.
-inline bool apply_k5(InferenceState& s) {
-  bool changed = false;
+/// the run, s_M^B = s_M^A and S_C = Yes wherever A moves; otherwise s_M^B = No (where A is
+/// unseen and not known still, only once A's own movement is filled: down a stack, A's estimate
+/// follows its carrier only after the round that fills A).
+/// Needs estimate_positions() to have run. Reading: docs/algorithm.md. @return the number of values filled.
+inline std::size_t apply_k5(InferenceState& s) {
+  std::size_t changed = 0;
   const std::size_t nf = s.frame_count();
   for (auto& ps : s.states.pairs()) {
     std::size_t n = 0;
@@ -446,17 +516,22 @@ inline bool apply_k5(InferenceState& s) {
       while (m < e && ma[m] != Movement::No) ++m;
       if (m < e) {
         double moved = 0.0;
+        // A's estimate is final only where A is seen or known still: where A is unseen and may
+        // move (a stack: A is itself hidden, and carried by what K5 fills this round), "A did not
+        // move" is left to a later round, which sees A's estimate follow its own carrier.
+        bool settled = true;
         for (std::size_t t = m; t < e; ++t) {
           const double d = (s.estimate[a][t] - s.estimate[a][m]).norm();
           if (d > moved) moved = d;
+          settled &= s.rec(a, t) || ma[t] == Movement::No;
         }
         auto& mb = s.states.object(b).movement;
         for (std::size_t t = m; t < e; ++t) {
           if (moved > s.params.a_disp) {
-            if (ma[t] != Movement::Unknown) changed |= mb.fill(t, ma[t], Source::K5);
-            if (ma[t] == Movement::Yes) changed |= ps.co_movement.fill(t, CoMovement::Yes, Source::K5);
-          } else {
-            changed |= mb.fill(t, Movement::No, Source::K5);
+            if (ma[t] != Movement::Unknown) changed += mb.fill(t, ma[t], Source::K5);
+            if (ma[t] == Movement::Yes) changed += ps.co_movement.fill(t, CoMovement::Yes, Source::K5);
+          } else if (settled || ma[t] == Movement::No) {
+            changed += mb.fill(t, Movement::No, Source::K5);
           }
         }
       }
@@ -466,61 +541,94 @@ inline bool apply_k5(InferenceState& s) {
   return changed;
 }
 
+/// @brief What one pass of the fixpoint driver filled (KnowledgeReport::passes, KnowledgeHook).
+struct PassRecord {
+  int round = 0;           ///< 1-based round of the driver
+  Source rule = Source::K1;  ///< K1, K2, K3 (their forward sweep: one record each per round), K6, K4 or K5
+  std::size_t filled = 0;  ///< values that pass filled (Bridge and Held fills count with K1)
+};
+
+/// @brief Called after each pass with what it filled and the state as it is then: for studies
+/// of the fixpoint (the state may be read, not changed).
+using KnowledgeHook = std::function<void(const PassRecord&, const InferenceState&)>;
+
 /// @brief What the fixpoint driver did.
 struct KnowledgeReport {
   /// Rounds of the driver, the last of which changed nothing (1 when nothing was Unknown-fillable).
   int rounds = 0;
-  /// Values filled by each rule, K1..K6.
-  std::array<std::size_t, 6> filled{};
+  /// Values filled at the end, by source: K1..K6, Bridge, Held (index fill_index(source)).
+  std::array<std::size_t, filling_sources> filled{};
+  /// Per round, per pass: K1, K2, K3, K6, K4, K5 in the order they run.
+  std::vector<PassRecord> passes;
+
+  /// @brief Values filled by @p rule (K1..K6, Bridge or Held) at the end.
+  [[nodiscard]] std::size_t filled_by(Source rule) const noexcept {
+    return rule == Source::Observed || rule == Source::Unknown ? 0 : filled[fill_index(rule)];
+  }
 };
 
 /// @brief Runs K1..K6 until nothing changes.
 ///
-/// Each round sweeps K1, K2 and K3 forward frame by frame, each frame to its own fixpoint, then
-/// applies K6, K4 and K5 over the whole sequence. Why it ends: a pass only fills Unknown values and
-/// never changes a known one, so every round but the last fills at least one of the finitely many
-/// values (objects x frames x 2 + pairs x frames x 3), and the iteration is monotone.
-/// Why the order does not change the answer: K1..K3 read only s_V, S_D and S_H, depend only on the
-/// same and earlier frames, and K4/K5 never write S_D or S_H (K6 writes them only before an
-/// object's first sighting, where K1..K3 have nothing to read; the next round's sweep carries them); so the forward sweep leaves K1..K3 at
-/// their fixpoint before K4 and K5 read the hierarchy. K4 -> K5 (a frame-out while carrying) and
-/// K5 -> K5 (a stack) chains are what later rounds resolve; rounds <= stack depth + 2.
-/// Positions are re-estimated each round (they follow the movement K4/K5 fill).
+/// Each round sweeps K1, K2 and K3 forward frame by frame, each frame to its own fixpoint (when
+/// K1 writes into earlier frames, as its bridge does, the sweep goes back to the earliest of them),
+/// then applies K6, K4 and K5 over the whole sequence. Why it ends: a pass only fills Unknown
+/// values and never changes a known one, so every round but the last fills at least one of the
+/// finitely many values (objects x frames x 2 + pairs x frames x 3), and the iteration is monotone.
+/// Why the order does not change the answer: K1..K3 read only s_V, S_D, S_H and observed
+/// positions and movement (K1's held position), depend on the same and earlier frames (and on
+/// s_V of later ones), and K4/K5 never write S_D or S_H (K6 writes them only before an
+/// object's first sighting, where K1..K3 have nothing to read; the next round's sweep carries
+/// them); so the forward sweep leaves K1..K3 at their fixpoint before K4 and K5 read the
+/// hierarchy. K4 -> K5 (a frame-out while carrying) and K5 -> K5 (a stack) chains are what later
+/// rounds resolve; rounds <= stack depth + 2. Positions are re-estimated each round (they follow
+/// the movement K4/K5 fill). @p hook, if set, is called after each pass.
 /// Cost: O(rounds x frames x pairs).
-inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches& on = {}) {
+inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches& on = {}, const KnowledgeHook& hook = {}) {
   KnowledgeReport r;
+  const auto record = [&](Source rule, std::size_t filled) {
+    r.passes.push_back({r.rounds, rule, filled});
+    if (hook) hook(r.passes.back(), s);
+    return filled;
+  };
   for (;;) {
     ++r.rounds;
-    bool changed = false;
+    std::size_t changed = 0, f1 = 0, f2 = 0, f3 = 0;
     for (std::size_t n = 1; n < s.frame_count(); ++n) {
       for (;;) {
-        bool c = false;
-        if (on.k1) c |= apply_k1_at(s, n);
-        if (on.k2) c |= apply_k2_at(s, n);
-        if (on.k3) c |= apply_k3_at(s, n);
-        if (!c) break;
-        changed = true;
+        std::size_t earliest = n;
+        const std::size_t c1 = on.k1 ? apply_k1_at(s, n, &earliest) : 0;
+        const std::size_t c2 = on.k2 ? apply_k2_at(s, n) : 0;
+        const std::size_t c3 = on.k3 ? apply_k3_at(s, n) : 0;
+        f1 += c1, f2 += c2, f3 += c3;
+        if (c1 + c2 + c3 == 0) break;
+        changed += c1 + c2 + c3;
+        if (earliest < n) {
+          n = std::max<std::size_t>(earliest, 1);  // K1 wrote into earlier frames: sweep them again
+        }
       }
     }
-    if (on.k6) changed |= apply_k6(s);
+    record(Source::K1, f1);
+    record(Source::K2, f2);
+    record(Source::K3, f3);
+    if (on.k6) changed += record(Source::K6, apply_k6(s));
     estimate_positions(s);
-    if (on.k4) changed |= apply_k4(s);
-    if (on.k5) changed |= apply_k5(s);
-    if (!changed) break;
+    if (on.k4) changed += record(Source::K4, apply_k4(s));
+    if (on.k5) changed += record(Source::K5, apply_k5(s));
+    if (changed == 0) break;
   }
   estimate_positions(s);
   // Provenance counts, for reports and tests.
+  const auto count = [&r](Source src) {
+    if (src != Source::Observed && src != Source::Unknown) ++r.filled[fill_index(src)];
+  };
   for (const auto& o : s.states.objects()) {
-    for (std::size_t n = 0; n < s.frame_count(); ++n) {
-      const Source src = o.movement.source(n);
-      if (src != Source::Observed) ++r.filled[static_cast<std::size_t>(src) - 1];
-    }
+    for (Source src : o.movement.sources()) count(src);
   }
   for (const auto& p : s.states.pairs()) {
     for (std::size_t n = 0; n < s.frame_count(); ++n) {
-      for (Source src : {p.distance.source(n), p.co_movement.source(n), p.hierarchy.source(n)}) {
-        if (src != Source::Observed) ++r.filled[static_cast<std::size_t>(src) - 1];
-      }
+      count(p.distance.source(n));
+      count(p.co_movement.source(n));
+      count(p.hierarchy.source(n));
     }
   }
   return r;

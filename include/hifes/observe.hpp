@@ -5,6 +5,7 @@
 /// goals and usages, and their PDDL fact strings.
 
 #include <hifes/events.hpp>
+#include <hifes/extensions.hpp>
 #include <hifes/gate.hpp>
 #include <hifes/goals.hpp>
 #include <hifes/knowledge.hpp>
@@ -17,18 +18,45 @@
 
 namespace hifes {
 
-/// @brief Options of observe(): parameters and rule switches.
+/// @brief Options of observe(): parameters, rule switches, the departures from the paper, and
+/// what to keep for a study.
 struct ObserveOptions {
   Parameters params;
   KnowledgeSwitches rules;
-  /// Run the detection gate (gate.hpp) first. On by default; off is the paper's Hi-Fes exactly.
+  /// Run the detection gate (gate.hpp) first. On by default; off in paper().
   bool gate = true;
+  /// The readings and extensions past the paper's text (docs/algorithm.md, "Departures").
+  Extensions ext{};
+  /// Keep the state before the knowledge passes (after the gate) in ObserveResult::raw.
+  bool keep_raw = false;
+  /// Called after each pass of the fixpoint (run_knowledge()).
+  KnowledgeHook hook{};
+
+  /// @brief The paper's method alone: no gate, no K6, every entry of Extensions off
+  /// (Extensions::none()), with @p params.
+  [[nodiscard]] static ObserveOptions paper(const Parameters& params = {}) {
+    ObserveOptions o;
+    o.params = params;
+    o.gate = false;
+    o.rules.k6 = false;
+    o.ext = Extensions::none();
+    return o;
+  }
+  /// @brief True when these options are the paper's method (paper(), whatever the parameters).
+  [[nodiscard]] bool is_paper() const {
+    KnowledgeSwitches k;
+    k.k6 = false;
+    return !gate && rules == k && ext == Extensions::none();
+  }
 };
 
 /// @brief Everything observe() found, including the full state for timelines and explanations.
 struct ObserveResult {
   std::vector<std::string> objects;
   InferenceState state;
+  /// With ObserveOptions::keep_raw: the state before the knowledge passes (the raw state
+  /// variables of the gated track, its positions and velocities).
+  std::optional<InferenceState> raw;
   /// The detections the gate dropped (empty with the gate off); the state is built without them.
   GateReport gate;
   KnowledgeReport knowledge;
@@ -76,16 +104,19 @@ template <typename Scalar>
   ObserveResult r;
   r.objects = seq.object_names();
   std::optional<InferenceState> done;  // the gate's last round may already have run K1..K6
+  const bool reuse = !options.keep_raw && !options.hook;  // else the knowledge runs here, observed
   if (options.gate) {
-    const auto gated = detail::gate_detections(seq, options.params, &r.gate, options.rules, &done, &r.knowledge);
-    if (!done) r.state = make_inference_state(gated, options.params);
+    const auto gated = detail::gate_detections(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
+                                               &r.knowledge, options.ext);
+    if (!done) r.state = make_inference_state(gated, options.params, options.ext);
   } else {
-    r.state = make_inference_state(seq, options.params);
+    r.state = make_inference_state(seq, options.params, options.ext);
   }
+  if (options.keep_raw) r.raw = r.state;
   if (done) {
     r.state = std::move(*done);  // on this very track, with these rules
   } else {
-    r.knowledge = run_knowledge(r.state, options.rules);
+    r.knowledge = run_knowledge(r.state, options.rules, options.hook);
   }
   r.events = extract_events(r.state);
   r.task = learn_task(r.state, r.events, seq.places());

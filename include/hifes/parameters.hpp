@@ -37,6 +37,10 @@ struct Parameters {
   /// this (m) above the height it rested at before it was picked up went over the other object,
   /// not onto it: (in other object), not (on object other).
   double cover_rise = 0.01;
+  /// Container moved over an object: it fits under the container only when, both resting on one
+  /// level, the container's centre is at least this (m) higher than the object's (the container
+  /// is at least twice this taller). Equal dishes nested into each other are not a cover.
+  double cover_fit = 0.004;
   /// Detection gate (gate.hpp): the fastest a hand carries an object (m/s); a detection farther
   /// than gate_speed x elapsed time + gate_slack from the last accepted one, within gap_max, is dropped.
   double gate_speed = 3.0;
@@ -52,7 +56,7 @@ struct Parameters {
   double gate_coincide = 0.015;
 
   /// @brief The parameter names a track file or a flag may set.
-  static constexpr const char* names = "d_near, v_thr, e_a, a_disp (or a), v_window, mutual_below, gap_max, cover_rise, gate_speed, "
+  static constexpr const char* names = "d_near, v_thr, e_a, a_disp (or a), v_window, mutual_below, gap_max, cover_rise, cover_fit, gate_speed, "
       "gate_slack, gate_blip, gate_isolation, gate_coincide";
 
   /// @brief Sets the parameter @p name. @throws InvalidArgument on an unknown name or a bad value.
@@ -66,6 +70,7 @@ struct Parameters {
     else if (name == "mutual_below") slot = &mutual_below;
     else if (name == "gap_max") slot = &gap_max;
     else if (name == "cover_rise") slot = &cover_rise;
+    else if (name == "cover_fit") slot = &cover_fit;
     else if (name == "gate_speed") slot = &gate_speed;
     else if (name == "gate_slack") slot = &gate_slack;
     else if (name == "gate_blip") slot = &gate_blip;
@@ -104,6 +109,8 @@ struct Parameters {
                   "gap_max must be in [0, 60] s, got " + std::to_string(gap_max));
     HIFES_REQUIRE(std::isfinite(cover_rise) && cover_rise >= 0.0 && cover_rise <= 10.0,
                   "cover_rise must be in [0, 10] m, got " + std::to_string(cover_rise));
+    HIFES_REQUIRE(std::isfinite(cover_fit) && cover_fit >= 0.0 && cover_fit <= 10.0,
+                  "cover_fit must be in [0, 10] m, got " + std::to_string(cover_fit));
     HIFES_REQUIRE(pos(gate_speed, 1000.0), "gate_speed must be in (0, 1000] m/s, got " + std::to_string(gate_speed));
     HIFES_REQUIRE(std::isfinite(gate_slack) && gate_slack >= 0.0 && gate_slack <= 100.0,
                   "gate_slack must be in [0, 100] m, got " + std::to_string(gate_slack));

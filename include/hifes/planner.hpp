@@ -74,6 +74,8 @@ struct Task {
   std::vector<FactId> init;
   std::vector<FactId> goal;
   bool trivially_unsolvable = false;  ///< a goal fact is static-false or unreachable
+  /// The goal facts that are static-false or unreachable even ignoring delete effects, "(in a b)".
+  std::vector<std::string> unreachable_goals;
   std::vector<std::uint32_t> object_class;  ///< interchangeable objects share a class id
 
   [[nodiscard]] std::size_t fact_count() const noexcept { return fact_predicate.size(); }
@@ -282,13 +284,19 @@ inline std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
   std::sort(t.init.begin(), t.init.end());
   for (const auto& at : problem.goal) {
     const Key k = key_of(at, none);
+    const auto unreachable = [&] {
+      t.trivially_unsolvable = true;
+      std::string text = "(" + at.predicate;
+      for (const auto& a : at.args) text += " " + a;
+      t.unreachable_goals.push_back(text + ")");
+    };
     if (!fluent_preds.count(at.predicate)) {
-      if (!static_true.count(k)) t.trivially_unsolvable = true;
+      if (!static_true.count(k)) unreachable();
       continue;
     }
     const auto it = fact_id.find(k);
     if (it == fact_id.end()) {
-      t.trivially_unsolvable = true;
+      unreachable();
       continue;
     }
     t.goal.push_back(it->second);

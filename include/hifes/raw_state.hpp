@@ -3,6 +3,7 @@
 /// @file
 /// @brief The raw (observed) state variables of a track sequence, before any knowledge rule.
 
+#include <hifes/extensions.hpp>
 #include <hifes/parameters.hpp>
 #include <hifes/state_variables.hpp>
 #include <hifes/track_sequence.hpp>
@@ -83,15 +84,18 @@ template <typename Scalar>
 /// @brief The paper's co-movement formula (Sec. IV-D-1) for two velocities (NaN = unknown).
 ///
 /// Unknown when a velocity is missing or neither object moves; No when exactly one moves, or both
-/// move with ||v0 - v1|| >= e_a; Yes otherwise.
+/// move with ||v0 - v1|| >= e_a; Yes otherwise. This follows the paper's prose ("co-movement":
+/// similar velocities); with @p as_printed the last two cases swap, as the formula is printed
+/// (No when both move with ||v0 - v1|| < e_a), see Extensions::co_movement_as_printed.
 [[nodiscard]] inline CoMovement co_movement_of(const Eigen::Vector3d& v0, const Eigen::Vector3d& v1,
-                                               const Parameters& params) {
+                                               const Parameters& params, bool as_printed = false) {
   if (!v0.allFinite() || !v1.allFinite()) return CoMovement::Unknown;
   const bool m0 = v0.norm() >= params.v_thr;
   const bool m1 = v1.norm() >= params.v_thr;
   if (!m0 && !m1) return CoMovement::Unknown;
   if (m0 != m1) return CoMovement::No;
-  return (v0 - v1).norm() >= params.e_a ? CoMovement::No : CoMovement::Yes;
+  const bool differ = (v0 - v1).norm() >= params.e_a;
+  return differ != as_printed ? CoMovement::No : CoMovement::Yes;
 }
 
 /// @brief What the inference will hold in memory, and refuses beyond.
@@ -122,18 +126,19 @@ inline void check_inference_size(std::size_t objects, std::size_t frames) {
 /// - s_M: Yes where the speed >= v_thr, No below, Unknown where there is no velocity.
 /// - S_D: Near where both are recognized and closer than d_near, Far where farther, else Unknown.
 /// - S_C: co_movement_of() of the two velocities.
-/// - S_H: Independent where both are recognized; where both are Near and both report a visible
-///   fraction, Mutual if both are below mutual_below and One-way(the other) if only one is (it is
-///   partly hidden by the one seen whole); Unknown where either is unrecognized. Otherwise One-way
-///   comes only from knowledge.
+/// - S_H: Independent where both are recognized; with Extensions::partial_occlusion, where both
+///   are Near and both report a visible fraction, Mutual if both are below mutual_below and
+///   One-way(the other) if only one is (it is partly hidden by the one seen whole); Unknown where
+///   either is unrecognized. Otherwise One-way comes only from knowledge.
 /// @param seq the tracked sequence
 /// @param params the thresholds (d_near, v_thr, e_a, v_window, mutual_below)
 /// @param velocities if not null, receives the velocity table used.
+/// @param ext the departures in force (partial_occlusion, co_movement_as_printed).
 /// @throws InvalidArgument if the sequence has no frames, exceeds InferenceLimits, or the
 ///         parameters are invalid.
 template <typename Scalar>
 [[nodiscard]] StateSet compute_raw_states(const TrackSequence<Scalar>& seq, const Parameters& params,
-                                          VelocityTable* velocities = nullptr) {
+                                          VelocityTable* velocities = nullptr, const Extensions& ext = {}) {
   HIFES_REQUIRE(seq.frame_count() > 0, "expected a sequence with at least one frame, got none");
   HIFES_REQUIRE(seq.object_count() > 0, "expected a sequence with at least one object, got none");
   check_inference_size(seq.object_count(), seq.frame_count());
@@ -161,13 +166,13 @@ template <typename Scalar>
     for (std::size_t n = 0; n < nf; ++n) {
       const auto& oa = seq.at(n, a);
       const auto& ob = seq.at(n, b);
-      ps.co_movement.observe(n, co_movement_of(vel[a][n], vel[b][n], params));
+      ps.co_movement.observe(n, co_movement_of(vel[a][n], vel[b][n], params, ext.co_movement_as_printed));
       if (oa.recognized && ob.recognized) {
         const double d2 = (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm();
         const bool near = d2 < dn2;
         ps.distance.observe(n, near ? Distance::Near : Distance::Far);
         Hierarchy h = Hierarchy::independent();
-        if (near && oa.visible_fraction && ob.visible_fraction) {
+        if (ext.partial_occlusion && near && oa.visible_fraction && ob.visible_fraction) {
           const bool pa = static_cast<double>(*oa.visible_fraction) < params.mutual_below;
           const bool pb = static_cast<double>(*ob.visible_fraction) < params.mutual_below;
           // Partial occlusion (an extension): both partly hidden is Mutual; one partly hidden

@@ -153,7 +153,7 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
   const std::size_t last = st.frame_count() - 1;
   out << "knowledge: " << r.knowledge.rounds << " rounds; values filled by K1 " << r.knowledge.filled[0] << ", K2 " << r.knowledge.filled[1]
       << ", K3 " << r.knowledge.filled[2] << ", K4 " << r.knowledge.filled[3] << ", K5 " << r.knowledge.filled[4]
-      << ", K6 " << r.knowledge.filled[5] << "\n";
+      << ", K6 " << r.knowledge.filled[5] << ", bridge " << r.knowledge.filled[6] << ", held " << r.knowledge.filled[7] << "\n";
   if (!r.gate.dropped.empty()) {
     out << "detection gate: dropped " << r.gate.dropped.size() << " detections before inference:";
     for (const auto& d : r.gate.dropped) {

@@ -19,6 +19,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -281,6 +282,31 @@ template <typename Scalar>
   std::sort(p.init.begin(), p.init.end());
   std::sort(p.goal.begin(), p.goal.end());
   return p;
+}
+
+/// @brief Why the learned task of @p r cannot be reached by the tidying domain's actions, or
+/// nullopt when every goal fact of @p task can be reached, ignoring delete effects (a plan may
+/// still not exist then, which the search tells). For each unreachable goal the message names the
+/// usage its action needs: `(on o u)` needs `(as-mat u)`, `(in o u)` needs `(as-storage u)`.
+[[nodiscard]] inline std::optional<std::string> why_unplannable(const plan::Task& task, const ObserveResult& r) {
+  if (task.unreachable_goals.empty()) return std::nullopt;
+  const auto has = [&](const std::string& fact) {
+    const auto u = r.usage_strings();
+    return std::find(u.begin(), u.end(), fact) != u.end();
+  };
+  std::string msg;
+  for (const auto& g : task.unreachable_goals) {
+    std::istringstream words(g.substr(1, g.size() - 2));
+    std::string pred, o, u;
+    words >> pred >> o >> u;
+    msg += msg.empty() ? "" : "; ";
+    msg += "the learned goal " + g + " cannot be reached by the tidying domain's actions from the initial state";
+    const char* needs = pred == "on" ? "as-mat" : pred == "in" ? "as-storage" : nullptr;
+    if (needs != nullptr && !has(std::string("(") + needs + " " + u + ")")) {
+      msg += std::string(": it needs (") + needs + " " + u + "), which the demonstration did not show";
+    }
+  }
+  return msg;
 }
 
 /// @brief A plan step in the paper's form: "(HOLD AERO DISH-GREEN ARM TABLE)".

@@ -50,8 +50,18 @@ struct Hierarchy {
   friend constexpr bool operator!=(Hierarchy a, Hierarchy b) noexcept { return !(a == b); }
 };
 
-/// @brief Where a value came from: observed (computed from the track) or filled by a rule.
-enum class Source : std::uint8_t { Observed, K1, K2, K3, K4, K5, K6 };
+/// @brief Where a value came from: observed (computed from the track), filled by a rule, or
+/// Unknown (neither the track nor any rule gave it).
+///
+/// K1..K6 are the rules; Bridge and Held are the two extensions of K1 that write (K1's look-back
+/// over missed frames, A2; a missed object held where it was last seen, A4), each with its own
+/// switch in Extensions, so that switching K3 off leaves no S_D = Near that K1 wrote.
+enum class Source : std::uint8_t { Observed, K1, K2, K3, K4, K5, K6, Bridge, Held, Unknown };
+
+/// @brief The rules and extensions that fill values, in Source order (KnowledgeReport::filled).
+inline constexpr int filling_sources = 8;
+/// @brief Index of a filling source in KnowledgeReport::filled (K1 -> 0 ... Held -> 7).
+[[nodiscard]] constexpr std::size_t fill_index(Source s) noexcept { return static_cast<std::size_t>(s) - 1; }
 
 [[nodiscard]] constexpr const char* to_string(Source s) noexcept {
   switch (s) {
@@ -62,6 +72,9 @@ enum class Source : std::uint8_t { Observed, K1, K2, K3, K4, K5, K6 };
     case Source::K4: return "K4";
     case Source::K5: return "K5";
     case Source::K6: return "K6";
+    case Source::Bridge: return "bridge";
+    case Source::Held: return "held";
+    case Source::Unknown: return "unknown";
   }
   return "?";
 }
@@ -105,7 +118,11 @@ class Timeline {
  public:
   using value_type = V;
   Timeline() = default;
-  explicit Timeline(std::size_t frames) : values_(frames), sources_(frames, Source::Observed) {}
+  explicit Timeline(std::size_t frames) : values_(frames), sources_(frames, unknown_source()) {}
+  /// @brief The source of a value never set: Unknown, or Observed for s_V (which has no Unknown).
+  [[nodiscard]] static constexpr Source unknown_source() noexcept {
+    return detail::is_unknown_value(V{}) ? Source::Unknown : Source::Observed;
+  }
 
   [[nodiscard]] std::size_t size() const noexcept { return values_.size(); }
   [[nodiscard]] const V& operator[](std::size_t n) const noexcept { return values_[n]; }
@@ -114,18 +131,19 @@ class Timeline {
                                           std::to_string(values_.size()) + " frames)");
     return values_[n];
   }
-  /// @brief Where the value at frame @p n came from (Observed for observed values and Unknowns).
+  /// @brief Where the value at frame @p n came from: Observed, the rule that filled it, or
+  /// Source::Unknown where the value is Unknown.
   [[nodiscard]] Source source(std::size_t n) const noexcept { return sources_[n]; }
   [[nodiscard]] bool is_unknown(std::size_t n) const noexcept { return detail::is_unknown_value(values_[n]); }
   /// @brief True when the value at @p n was filled by a rule.
   [[nodiscard]] bool is_filled(std::size_t n) const noexcept {
-    return sources_[n] != Source::Observed && !is_unknown(n);
+    return sources_[n] != Source::Observed && sources_[n] != Source::Unknown;
   }
 
   /// @brief Sets an observed value (used by the raw computation).
   void observe(std::size_t n, const V& v) noexcept {
     values_[n] = v;
-    sources_[n] = Source::Observed;
+    sources_[n] = detail::is_unknown_value(v) ? Source::Unknown : Source::Observed;
   }
   /// @brief Fills @p v by rule @p rule if the value at @p n is Unknown. @return whether it wrote.
   bool fill(std::size_t n, const V& v, Source rule) noexcept {
@@ -135,6 +153,8 @@ class Timeline {
     return true;
   }
   [[nodiscard]] const std::vector<V>& values() const noexcept { return values_; }
+  /// @brief The sources, one per frame.
+  [[nodiscard]] const std::vector<Source>& sources() const noexcept { return sources_; }
 
   friend bool operator==(const Timeline& a, const Timeline& b) {
     return a.values_ == b.values_ && a.sources_ == b.sources_;
@@ -173,6 +193,10 @@ struct ObjectPair {
 struct ObjectStates {
   Timeline<Recognizability> recognizability;
   Timeline<Movement> movement;
+  friend bool operator==(const ObjectStates& a, const ObjectStates& b) {
+    return a.recognizability == b.recognizability && a.movement == b.movement;
+  }
+  friend bool operator!=(const ObjectStates& a, const ObjectStates& b) { return !(a == b); }
 };
 
 /// @brief The per-pair state variables over a sequence.
@@ -181,6 +205,10 @@ struct PairStates {
   Timeline<Distance> distance;
   Timeline<CoMovement> co_movement;
   Timeline<Hierarchy> hierarchy;
+  friend bool operator==(const PairStates& a, const PairStates& b) {
+    return a.pair == b.pair && a.distance == b.distance && a.co_movement == b.co_movement && a.hierarchy == b.hierarchy;
+  }
+  friend bool operator!=(const PairStates& a, const PairStates& b) { return !(a == b); }
 };
 
 /// @brief All five state variables of a sequence: per object and per unordered pair.
@@ -218,6 +246,12 @@ class StateSet {
   [[nodiscard]] const std::vector<PairStates>& pairs() const noexcept { return pairs_; }
   [[nodiscard]] std::vector<ObjectStates>& objects() noexcept { return objects_; }
   [[nodiscard]] const std::vector<ObjectStates>& objects() const noexcept { return objects_; }
+
+  /// @brief Equal times, and every value and its source equal.
+  friend bool operator==(const StateSet& a, const StateSet& b) {
+    return a.times_ == b.times_ && a.objects_ == b.objects_ && a.pairs_ == b.pairs_;
+  }
+  friend bool operator!=(const StateSet& a, const StateSet& b) { return !(a == b); }
 
  private:
   std::vector<double> times_;

@@ -226,6 +226,23 @@ class TrackSequence {
     }
   }
 
+  /// @brief Masks one observation: @p object becomes unrecognized in @p frame (a missed
+  /// detection), as if the tracker had not reported it. For studies and tests that edit a
+  /// sequence in place (the places, parameters and other observations are kept).
+  /// @throws InvalidArgument when the frame or the object is out of range.
+  void mask(std::size_t frame, std::size_t object) {
+    check_frame(frame, "mask");
+    HIFES_REQUIRE(object < names_.size(), "object index " + std::to_string(object) + " out of range (" +
+                                              std::to_string(names_.size()) + " objects)");
+    obs_[frame * names_.size() + object] = ObservationType::unseen();
+  }
+  /// @brief Masks every observation of @p frame (the tracker lost the whole frame; its time stays).
+  /// @throws InvalidArgument when the frame is out of range.
+  void mask_frame(std::size_t frame) {
+    check_frame(frame, "mask_frame");
+    for (std::size_t k = 0; k < names_.size(); ++k) obs_[frame * names_.size() + k] = ObservationType::unseen();
+  }
+
   /// @brief Reserves storage for @p frames frames (a hint, as std::vector::reserve).
   void reserve_frames(std::size_t frames) {
     if (names_.empty() || frames > SequenceLimits::max_observations / names_.size()) return;

@@ -66,6 +66,17 @@ struct Action {
   double start = 0.0;
   double duration = 2.0;
   double clearance = 0.15;  ///< lift height above the higher end point (m)
+  /// For PutOn: how far (m) the object sinks into the one below, as dishes of one kind nest
+  /// (0: it rests on the other's top; the other's height minus this is how much higher it rests).
+  double sink = 0.0;
+};
+
+/// @brief Frames [from, to) (by index in the generated track) in which @c object (all objects
+/// when empty) is not detected: a chosen drop-out, for studies.
+struct FrameDrop {
+  std::size_t from = 0;
+  std::size_t to = 0;
+  std::string object;
 };
 
 /// @brief The tracker and camera model.
@@ -80,6 +91,8 @@ struct TrackerModel {
   Eigen::Vector3d view_max = Eigen::Vector3d(10, 10, 10);
   /// Intervals [from, to) in seconds where the camera sees nothing (it looks away).
   std::vector<std::pair<double, double>> frame_outs;
+  /// Chosen drop-outs by frame index (Visibility::Dropout), besides the random ones.
+  std::vector<FrameDrop> drops;
   /// Report each seen object's visible fraction (track-format extension): 1 minus the share of
   /// its top face that objects resting on it cover.
   bool visible_fraction = false;
@@ -194,6 +207,10 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return script.actions[a].start < script.actions[b].start; });
+  for (const auto& d : tm.drops) {
+    HIFES_REQUIRE(d.from <= d.to, "a chosen drop-out of frames " + std::to_string(d.from) + " to " + std::to_string(d.to) + " ends before it starts");
+    if (!d.object.empty()) (void)find(d.object);
+  }
   for (const auto& a : script.actions) {
     HIFES_REQUIRE(std::isfinite(a.start) && a.start >= 0.0 && std::isfinite(a.duration) && a.duration > 0.0,
                   "action on '" + a.object + "' has a bad start or duration");
@@ -207,6 +224,8 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
                     "cover: '" + a.target + "' does not fit under '" + a.object + "'");
     }
     HIFES_REQUIRE(a.kind != ActionKind::Move || a.to.allFinite(), "move of '" + a.object + "' has a bad target");
+    HIFES_REQUIRE(std::isfinite(a.sink) && a.sink >= 0.0 && (a.sink == 0.0 || (a.kind == ActionKind::PutOn && a.sink < script.objects[find(a.target)].height)),
+                  "put-on of '" + a.object + "': the sink must be at least 0 and less than the height of '" + a.target + "'");
   }
   const double period = 1.0 / tm.rate_hz;
   HIFES_REQUIRE(script.duration / period * static_cast<double>(no) < static_cast<double>(SequenceLimits::max_observations),
@@ -224,6 +243,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
   std::vector<Eigen::Vector3d> pos(no);
   for (std::size_t k = 0; k < no; ++k) pos[k] = script.objects[k].position;
   std::vector<int> parent(no, -1);                 // what each object rests on / in
+  std::vector<double> sink(no, 0.0);               // how far each object sank into the one below
   std::vector<ActionKind> parent_kind(no, ActionKind::Move);
   std::vector<std::uint8_t> inverted(no, 0);       // a container turned over something
   // What rests on or in what at the start (an object may start inside a box, or on a dish).
@@ -264,7 +284,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
     if (a.kind == ActionKind::Move) return a.to;
     const std::size_t t = find(a.target);
     const auto& to = script.objects[t];
-    if (a.kind == ActionKind::PutOn) return pos[t] + Eigen::Vector3d(0, 0, 0.5 * (to.height + o.height));
+    if (a.kind == ActionKind::PutOn) return pos[t] + Eigen::Vector3d(0, 0, 0.5 * (to.height + o.height) - a.sink);
     if (a.kind == ActionKind::Cover) return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height);
     return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height + 0.005);
   };
@@ -278,6 +298,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
       const std::size_t k = find(a.object);
       Active act{order[next], k, pos[k], target_of(a, k), {}};
       parent[k] = -1;
+      sink[k] = a.kind == ActionKind::PutOn ? a.sink : 0.0;
       if (inverted[k] && a.kind != ActionKind::Cover) {
         // a turned-over container slides: what is under it stays under it and comes along
       } else {
@@ -331,10 +352,14 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
             v = Visibility::InsideBox, by = static_cast<int>(j);  // under a turned-over container: its rim is below k's top
           } else if (c.shape == Shape::Box && !inverted[j] && horiz + o.radius <= c.radius + 0.01 && top <= c_top && bottom >= c_bottom - 0.01) {
             v = Visibility::InsideBox, by = static_cast<int>(j);
-          } else if (c_bottom - top >= -0.01 && c_bottom - top <= 0.03 && horiz + o.radius <= c.radius + 0.01) {
+          } else if (c_bottom - top >= -0.01 - sink[j] && c_bottom - top <= 0.03 && horiz + o.radius <= c.radius + 0.01) {
             v = Visibility::Covered, by = static_cast<int>(j);
           }
         }
+      }
+      for (const auto& d : tm.drops) {
+        const std::size_t frame = demo.track.frame_count();
+        if (v == Visibility::Visible && frame >= d.from && frame < d.to && (d.object.empty() || find(d.object) == k)) v = Visibility::Dropout;
       }
       if (v == Visibility::Visible && dropout_left[k] > 0) v = Visibility::Dropout;
       if (v == Visibility::Visible && rng.uniform() < tm.dropout) {
@@ -420,6 +445,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
         par[tgt] = static_cast<int>(k);
         kind[tgt] = ActionKind::Cover;
         inv[k] = 1;
+        truth.usages.push_back("(as-storage " + names[k] + ")");  // the container held it
       } else if (a.kind != ActionKind::Move) {
         const std::size_t tgt = find(a.target);
         par[k] = static_cast<int>(tgt);

@@ -26,7 +26,7 @@ namespace hifes::sim {
 /// place NAME XMIN YMIN ZMIN XMAX YMAX ZMAX
 /// object NAME dish|box|toy|cup RADIUS HEIGHT X Y Z
 /// move START DURATION OBJECT X Y Z
-/// put-on START DURATION OBJECT TARGET
+/// put-on START DURATION OBJECT TARGET [SINK]   # SINK m: nests into TARGET (dishes of one kind)
 /// put-into START DURATION OBJECT TARGET
 /// cover START DURATION CONTAINER OBJECT   # the container turned over the object
 /// frame-out FROM TO
@@ -105,6 +105,9 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
     } else if (kw == "move") {
       arity(7);
       s.actions.push_back({ActionKind::Move, name(3), "", vec(4), num(1), num(2), 0.15});
+    } else if (kw == "put-on" && w.size() == 6) {
+      s.actions.push_back({ActionKind::PutOn, name(3), name(4), {}, num(1), num(2), 0.15, num(5)});
+      if (!(s.actions.back().sink >= 0.0)) fail(w[5].column, "expected a sink >= 0 (m)");
     } else if (kw == "put-on" || kw == "put-into" || kw == "cover") {
       arity(5);
       const ActionKind k = kw == "put-on" ? ActionKind::PutOn : kw == "put-into" ? ActionKind::PutInto : ActionKind::Cover;

@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// Hand-written tracks, built frame by frame without the generator (its assumptions are not
+// shared): two objects, one brought onto, over or into the other, then carried to the shelf,
+// at any rate, size, height and speed, with chosen missed frames.
+#include "helpers.hpp"
+
+#include <cmath>
+#include <algorithm>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace test {
+
+/// Deterministic noise in [-1, 1] (the same on every standard library).
+inline double hand_noise(std::uint64_t i) {
+  std::uint64_t z = i * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) / 4503599627370496.0 - 1.0;
+}
+
+/// A smooth step from 0 to 1 over [a, b].
+inline double ramp(double t, double a, double b) {
+  const double u = std::clamp((t - a) / (b - a), 0.0, 1.0);
+  return u * u * (3.0 - 2.0 * u);
+}
+
+/// How the upper object comes to the lower one.
+enum class Bring { On, Over, Into };
+
+struct HandScene {
+  double hz = 15.0;
+  std::string lower = "dish-green", upper = "dish-orange";
+  double table = 0.70;             // table top (m)
+  double lower_height = 0.02;      // the lower object's height
+  double upper_height = 0.02;      // the upper object's height
+  Bring bring = Bring::On;
+  /// For On: how much higher the upper object rests than it rested before (its resting centre
+  /// rises by this); the lower object's height for a plain stack, a few mm for nested dishes.
+  double rise = 0.02;
+  double come = 2.0;               // seconds the hand takes to bring the upper object (1 s start)
+  int dropped = 0;                 // frames in which both are missed, from the upper's rest on
+  double noise = 0.001;            // m, per axis
+  bool carry = true;               // then the lower one is carried to the shelf with the other
+  bool visible_fraction = false;   // report visible fractions (Into: the upper partly hidden)
+  bool miss_at_stop = false;       // the upper object is missed for 2 frames as it comes to rest
+  double duration = 10.0;
+};
+
+/// The track of @p sc; the lower object starts at (0.55, -0.15), the upper one at (0.55, 0.20).
+inline Seq hand_track(const HandScene& sc, std::size_t* rest_frame = nullptr) {
+  Seq s({sc.lower, sc.upper});
+  s.add_place("table", {0.25, -0.55, 0.65}, {0.95, 0.55, 0.95});
+  s.add_place("shelf", {0.30, 0.85, 0.95}, {0.95, 1.55, 1.30});
+  const double zl = sc.table + 0.5 * sc.lower_height, zu0 = sc.table + 0.5 * sc.upper_height;
+  double zu1 = zu0 + sc.rise;  // On
+  if (sc.bring == Bring::Over) zu1 = zu0;  // turned over the lower one: it rests on the table again
+  if (sc.bring == Bring::Into) zu1 = sc.table + 0.5 * sc.upper_height + 0.005;  // on the box's floor
+  const Eigen::Vector3d l0(0.55, -0.15, zl), u0(0.55, 0.20, zu0);
+  const Eigen::Vector3d shelf(0.60, 1.15, 1.01 + 0.5 * sc.lower_height);
+  const double t_rest = 1.0 + sc.come;
+  const int frames = static_cast<int>(sc.duration * sc.hz) + 1;
+  std::size_t rest = 0;
+  int drop_left = -1;
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / sc.hz;
+    // the upper object: up, across, down onto / over / into the lower one
+    const double up = ramp(t, 1.0, 1.0 + 0.3 * sc.come), across = ramp(t, 1.0 + 0.2 * sc.come, 1.0 + 0.8 * sc.come),
+                 down = ramp(t, 1.0 + 0.7 * sc.come, t_rest);
+    Eigen::Vector3d u = u0 + across * (Eigen::Vector3d(l0.x(), l0.y(), 0) - Eigen::Vector3d(u0.x(), u0.y(), 0));
+    u.z() = (1.0 - down) * (zu0 + 0.15 * up) + down * zu1;
+    const double c = sc.carry ? ramp(t, 5.0, 8.0) : 0.0;
+    const Eigen::Vector3d l = l0 + c * (shelf - l0);
+    if (c > 0.0) u += l - l0;
+    const double horiz = (u - l).head<2>().norm();
+    bool lower_seen = true, upper_seen = true;
+    std::optional<double> lower_vf, upper_vf;
+    if (sc.bring == Bring::On || sc.bring == Bring::Over) {
+      // hidden under the upper one once it is within 1 cm sideways and 2 cm above its rest
+      lower_seen = !(horiz < 0.01 && (u.z() - l.z()) - (zu1 - zl) < 0.02);
+    } else {
+      upper_vf = horiz < 0.01 && (u.z() - l.z()) - (zu1 - zl) < 0.03 ? 0.5 : 1.0;  // partly below the rim
+      lower_vf = 1.0;
+    }
+    if (rest == 0 && t >= t_rest) {
+      rest = static_cast<std::size_t>(i);
+      drop_left = sc.dropped;
+    }
+    if (drop_left > 0) {
+      lower_seen = upper_seen = false;
+      --drop_left;
+    }
+    if (sc.miss_at_stop && t >= t_rest - 1.0 / sc.hz && t < t_rest + 1.5 / sc.hz) upper_seen = false;
+    const auto noisy = [&](const Eigen::Vector3d& p, std::uint64_t k) {
+      return Eigen::Vector3d(p + sc.noise * Eigen::Vector3d(hand_noise(6 * static_cast<std::uint64_t>(i) + 3 * k),
+                                                             hand_noise(6 * static_cast<std::uint64_t>(i) + 3 * k + 1),
+                                                             hand_noise(6 * static_cast<std::uint64_t>(i) + 3 * k + 2)));
+    };
+    Obs lo = lower_seen ? Obs::seen(noisy(l, 0)) : Obs::unseen();
+    Obs hi = upper_seen ? Obs::seen(noisy(u, 1)) : Obs::unseen();
+    if (sc.visible_fraction) {
+      if (lo.recognized) lo.visible_fraction = lower_vf.value_or(1.0);
+      if (hi.recognized) hi.visible_fraction = upper_vf.value_or(1.0);
+    }
+    s.append_frame(t, {lo, hi});
+  }
+  if (rest_frame != nullptr) *rest_frame = rest;
+  return s;
+}
+
+}  // namespace test
