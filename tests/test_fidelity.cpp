@@ -22,7 +22,6 @@ namespace {
 struct Outcome {
   Facts goals, usages;
   friend bool operator==(const Outcome& a, const Outcome& b) { return a.goals == b.goals && a.usages == b.usages; }
-  friend bool operator!=(const Outcome& a, const Outcome& b) { return !(a == b); }
 };
 
 template <typename Seq>
