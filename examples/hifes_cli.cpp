@@ -31,6 +31,8 @@ constexpr const char* usage_text =
     "                              [--e-a MPS] [--a M]\n"
     "                              [--v-window S] [--gap-max S] [--without K1,...,K6] [--no-gate]\n"
     "                              [--paper] [--without EXTENSION,...]   (docs/algorithm.md)\n"
+    "                              [--strict]   any sanity warning (units, object order) is exit 2\n"
+    "                              [--why \"(on cup tray)\"]   why an expected goal or usage was not learned\n"
     "       hifes states FILE.csv    print every frame's state variables after K1..K5\n"
     "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [--motion] [observe flags]\n"
     "                              observe, write the PDDL problem, plan with the fewest actions\n"
@@ -90,6 +92,8 @@ struct ObserveFlags {
   std::vector<std::pair<std::string, double>> overrides;
   hifes::KnowledgeSwitches rules;
   bool paper = false;
+  bool strict = false;
+  std::optional<std::string> why;
   std::vector<std::string> without;  // in the order given, applied after --paper
 };
 
@@ -103,6 +107,8 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
     else if (a == "--explain" && !reproduce) f.explain = true;
     else if (a == "--no-gate") f.without.push_back("gate");
     else if (a == "--paper") f.paper = true;
+    else if (a == "--strict") f.strict = true;
+    else if (a == "--why" && !reproduce) f.why = args.next("a fact after --why, e.g. \"(on cup tray)\"");
     else if (a == "--out" && reproduce) f.out_dir = args.next("a directory after --out");
     else if (a == "--two-hands" && reproduce) f.two_hands = true;
     else if (a == "--motion" && reproduce) f.motion = true;
@@ -144,6 +150,7 @@ hifes::ObserveOptions observe_options(const ObserveFlags& f, const hifes::TrackS
   for (const auto& [k, v] : f.overrides) params.set(k, v);
   hifes::ObserveOptions opt = f.paper ? hifes::ObserveOptions::paper(params) : hifes::ObserveOptions{};
   opt.params = params;
+  opt.strict = f.strict;
   for (const auto& w : f.without) {
     if (w == "gate") opt.gate = false;
     else if (w == "k1") opt.rules.k1 = false;
@@ -173,6 +180,10 @@ int cmd_observe(Args& args) {
     topt.title = "Hi-Fes timeline: " + f.file->substr(f.file->find_last_of('/') + 1);
     hifes::write_timeline_svg(svg, r, topt);
     if (!svg) throw hifes::InvalidArgument("cannot write '" + *f.svg + "'");
+  }
+  if (f.why) {
+    std::cout << hifes::why_not(r, *f.why);
+    return 0;
   }
   if (f.json) hifes::write_json(std::cout, r);
   else if (f.explain) hifes::write_explanation(std::cout, r);

@@ -5,14 +5,45 @@
 // at any rate, size, height and speed, with chosen missed frames.
 #include "helpers.hpp"
 
+#include <hifes/sim/script_io.hpp>
+
 #include <cmath>
 #include <algorithm>
 #include <cstdint>
 #include <optional>
+#include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 namespace test {
+
+/// What a person would state: the goal and the usages, as sorted PDDL facts.
+struct Outcome {
+  std::vector<std::string> goals, usages;
+  friend bool operator==(const Outcome& a, const Outcome& b) { return a.goals == b.goals && a.usages == b.usages; }
+  friend std::ostream& operator<<(std::ostream& o, const Outcome& x) { return o << join(x.goals) << " | " << join(x.usages); }
+};
+
+/// observe() with @p o (the track's own # param lines apply), as an Outcome.
+template <typename S>
+Outcome outcome(const S& seq, const hifes::ObserveOptions& o = {}) {
+  const auto r = hifes::observe(seq, o);
+  return {r.goal_strings(), r.usage_strings()};
+}
+
+/// A generator script from its text.
+inline hifes::sim::Script script(const std::string& text) {
+  std::istringstream in(text);
+  return hifes::sim::read_script(in, "test.script");
+}
+
+/// The generator's table-and-shelf scene, as script lines.
+inline const char* const scene =
+    "# hifes-script 1\n"
+    "view 0.1 -0.8 0.5 1.2 1.8 1.8\n"
+    "place table 0.25 -0.55 0.65 0.95 0.55 0.95\n"
+    "place shelf 0.30 0.85 0.95 0.95 1.55 1.30\n";
 
 /// Deterministic noise in [-1, 1] (the same on every standard library).
 inline double hand_noise(std::uint64_t i) {
@@ -46,6 +77,10 @@ struct HandScene {
   int dropped = 0;                 // frames in which both are missed, from the upper's rest on
   double noise = 0.001;            // m, per axis
   bool carry = true;               // then the lower one is carried to the shelf with the other
+  bool lower_hidden = true;        // On / Over: the lower one is hidden once the upper one is on it
+  bool lift_off = false;           // instead of the carry: the upper one is lifted off, to the side
+  double lift = 0.15;              // how high the hand lifts the upper object on its way (0: a slide)
+  double upper_from = 0.0;         // the upper object starts this much higher (m): taken from a shelf
   bool visible_fraction = false;   // report visible fractions (Into: the upper partly hidden)
   bool miss_at_stop = false;       // the upper object is missed for 2 frames as it comes to rest
   double duration = 10.0;
@@ -60,7 +95,7 @@ inline Seq hand_track(const HandScene& sc, std::size_t* rest_frame = nullptr) {
   double zu1 = zu0 + sc.rise;  // On
   if (sc.bring == Bring::Over) zu1 = zu0;  // turned over the lower one: it rests on the table again
   if (sc.bring == Bring::Into) zu1 = sc.table + 0.5 * sc.upper_height + 0.005;  // on the box's floor
-  const Eigen::Vector3d l0(0.55, -0.15, zl), u0(0.55, 0.20, zu0);
+  const Eigen::Vector3d l0(0.55, -0.15, zl), u0(0.55, 0.20, zu0 + sc.upper_from);
   const Eigen::Vector3d shelf(0.60, 1.15, 1.01 + 0.5 * sc.lower_height);
   const double t_rest = 1.0 + sc.come;
   const int frames = static_cast<int>(sc.duration * sc.hz) + 1;
@@ -72,16 +107,22 @@ inline Seq hand_track(const HandScene& sc, std::size_t* rest_frame = nullptr) {
     const double up = ramp(t, 1.0, 1.0 + 0.3 * sc.come), across = ramp(t, 1.0 + 0.2 * sc.come, 1.0 + 0.8 * sc.come),
                  down = ramp(t, 1.0 + 0.7 * sc.come, t_rest);
     Eigen::Vector3d u = u0 + across * (Eigen::Vector3d(l0.x(), l0.y(), 0) - Eigen::Vector3d(u0.x(), u0.y(), 0));
-    u.z() = (1.0 - down) * (zu0 + 0.15 * up) + down * zu1;
-    const double c = sc.carry ? ramp(t, 5.0, 8.0) : 0.0;
+    u.z() = (1.0 - down) * (u0.z() + sc.lift * up) + down * zu1;
+    const double c = sc.carry && !sc.lift_off ? ramp(t, 5.0, 8.0) : 0.0;
     const Eigen::Vector3d l = l0 + c * (shelf - l0);
     if (c > 0.0) u += l - l0;
+    if (sc.lift_off) {  // up 0.15 m, across to (0.75, 0.25), down to the table
+      const double lu = ramp(t, 5.0, 5.6), la = ramp(t, 5.4, 6.6), ld = ramp(t, 6.4, 7.0);
+      u.x() += 0.20 * la, u.y() += 0.40 * la;
+      u.z() = (1.0 - ld) * (zu1 + 0.15 * lu) + ld * zu0;
+      if (sc.bring == Bring::Over) u.z() = (1.0 - ld) * (zu1 + 0.15 * lu) + ld * zu1;
+    }
     const double horiz = (u - l).head<2>().norm();
     bool lower_seen = true, upper_seen = true;
     std::optional<double> lower_vf, upper_vf;
     if (sc.bring == Bring::On || sc.bring == Bring::Over) {
       // hidden under the upper one once it is within 1 cm sideways and 2 cm above its rest
-      lower_seen = !(horiz < 0.01 && (u.z() - l.z()) - (zu1 - zl) < 0.02);
+      lower_seen = !(sc.lower_hidden && horiz < 0.01 && (u.z() - l.z()) - (zu1 - zl) < 0.02);
     } else {
       upper_vf = horiz < 0.01 && (u.z() - l.z()) - (zu1 - zl) < 0.03 ? 0.5 : 1.0;  // partly below the rim
       lower_vf = 1.0;

@@ -43,7 +43,8 @@ TEST_CASE("hifes observe --json prints exactly one JSON object", "[cli]") {
   CHECK(r.err.empty());
   const auto v = test::json::parse(r.out);
   REQUIRE(v.kind == test::json::Value::Object);
-  CHECK(v.obj.size() == 4);
+  CHECK(v.obj.size() == 9);  // the four of format 1, and format, relations, initial, dropped, warnings
+  CHECK(v["format"].str == "hifes-observe-2");
   CHECK(v["objects"].arr.size() == 2);
   CHECK(v["goals"].arr.size() == 2);
   CHECK(v["goals"].arr[0].str == "(at orange-box shelf)");
@@ -259,4 +260,86 @@ TEST_CASE("hifes render and track refuse bad arguments and directories", "[cli][
   r = run("track " + dir);
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Catch::Contains("frames.txt:2:1: time 0.05 does not come after"));
+}
+
+TEST_CASE("hifes observe --paper and --without EXTENSION switch the departures from the paper", "[cli][fidelity]") {
+  const Run def = run("observe " + data + "t2.csv");
+  REQUIRE(def.code == 0);
+  CHECK(def.out.find("put into") == std::string::npos);
+  // The paper's K1 reads the orange dish missed for a frame beside the green one as a hiding.
+  const Run paper = run("observe " + data + "t2.csv --paper");
+  REQUIRE(paper.code == 0);
+  CHECK(paper.out.find("dish-orange put into dish-green") != std::string::npos);
+  CHECK(paper.out.find("(as-storage? dish-green)") != std::string::npos);
+  // The same from switching off just the two readings that prevent it.
+  const Run two = run("observe " + data + "t2.csv --without k1-missed,k1-swap");
+  CHECK(two.code == 0);
+  CHECK(two.out.find("dish-orange put into dish-green") != std::string::npos);
+  // --without after --paper switches off further; unknown names are refused with the list.
+  CHECK(run("observe " + data + "t2.csv --paper --without K5").code == 0);
+  const Run bad = run("observe " + data + "t2.csv --without k1-brige");
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("k1-bridge") != std::string::npos);
+  CHECK(bad.err.find("'k1-brige'") != std::string::npos);
+}
+
+TEST_CASE("hifes observe --json carries relations, initial facts, drops and warnings for every shipped track", "[cli][json]") {
+  for (const char* f : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
+    INFO(f);
+    const Run r = run("observe " + data + f + " --json");
+    REQUIRE(r.code == 0);
+    const auto v = test::json::parse(r.out);
+    REQUIRE(v.kind == test::json::Value::Object);
+    for (const char* key : {"format", "objects", "events", "goals", "usages", "relations", "initial", "dropped", "warnings"}) {
+      CHECK(v.obj.count(key) == 1);
+    }
+    CHECK(v["format"].str == "hifes-observe-2");
+    CHECK(v["warnings"].arr.empty());
+    CHECK(v["initial"].arr.empty());
+    std::size_t holding = 0;
+    for (const auto& rel : v["relations"].arr) {
+      CHECK((rel["kind"].str == "on" || rel["kind"].str == "in"));
+      CHECK(rel["start"].kind == test::json::Value::Number);
+      CHECK((rel["end"].kind == test::json::Value::Null) == (rel["holding"].kind == test::json::Value::Bool && rel["holding"].b));
+      holding += rel["end"].kind == test::json::Value::Null;
+      for (const char* key : {"object", "other", "covered", "transient", "initial"}) CHECK(rel.obj.count(key) == 1);
+    }
+    // every on/in goal is a relation holding at the end
+    std::size_t relational = 0;
+    for (const auto& g : v["goals"].arr) relational += g.str.rfind("(at ", 0) != 0;
+    CHECK(holding == relational);
+    for (const auto& d : v["dropped"].arr) {
+      CHECK(d["frame"].kind == test::json::Value::Number);
+      CHECK(d["rule"].kind == test::json::Value::String);
+    }
+  }
+}
+
+TEST_CASE("hifes observe --strict refuses a track in milliseconds, --why says why a fact was not learned", "[cli][warnings]") {
+  const std::string dir = std::string(HIFES_TEST_TMP) + "/strict";
+  std::filesystem::create_directories(dir);
+  {
+    std::ifstream in(data + "t2.csv");
+    std::ofstream out(dir + "/ms.csv");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0]))) {
+        const auto comma = line.find(',');
+        line = hifes::detail::format_number(std::stod(line.substr(0, comma)) * 1000.0) + line.substr(comma);
+      }
+      out << line << '\n';
+    }
+  }
+  const Run warn = run("observe " + dir + "/ms.csv");
+  CHECK(warn.code == 0);
+  CHECK_THAT(warn.out, Catch::Matchers::Contains("times look like milliseconds"));
+  const Run strict = run("observe " + dir + "/ms.csv --strict");
+  CHECK(strict.code == 2);
+  CHECK_THAT(strict.err, Catch::Matchers::Contains("strict: the median frame period"));
+  CHECK(run("observe " + data + "t2.csv --strict").code == 0);
+  const Run why = run("observe " + data + "t2.csv --why \"(in dish-orange dish-green)\"");
+  CHECK(why.code == 0);
+  CHECK_THAT(why.out, Catch::Matchers::Contains("was not learned"));
+  CHECK_THAT(run("observe " + data + "t2.csv --why \"(on dish-orange dish-green)\"").out, Catch::Matchers::Contains("holds"));
+  CHECK(run("observe " + data + "t2.csv --why \"(on dish-orange nobody)\"").code == 2);
 }

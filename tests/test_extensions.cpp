@@ -2,6 +2,7 @@
 // Past the paper's limits (Sec. V-C): the detection gate, partial occlusion, K6 (objects hidden
 // at the start), containers moved over objects. Each is checked against the generator's truth
 // over many seeds, and against the paper's method where the paper's method was already right.
+#include "hand_tracks.hpp"
 #include "helpers.hpp"
 #include "scenarios.hpp"
 
@@ -14,16 +15,8 @@ namespace {
 
 using hifes::sim::Visibility;
 
-hifes::sim::Script script(const std::string& text) {
-  std::istringstream in(text);
-  return hifes::sim::read_script(in, "test.script");
-}
-
-const char* const scene =
-    "# hifes-script 1\n"
-    "view 0.1 -0.8 0.5 1.2 1.8 1.8\n"
-    "place table 0.25 -0.55 0.65 0.95 0.55 0.95\n"
-    "place shelf 0.30 0.85 0.95 0.95 1.55 1.30\n";
+using test::scene;
+using test::script;
 
 /// A cup put on a large tray that stays partly visible, then the tray carried to the shelf.
 const std::string cup_on_tray = std::string(scene) +
@@ -211,7 +204,8 @@ TEST_CASE("partial occlusion: a cup on a visible tray then carried over 20 seeds
     INFO("seed " << seed << ": " << test::join(r.goal_strings()) << " " << test::join(r.usage_strings()));
     CHECK(matches_truth(r, d));
   }
-  // Without the visible fraction (the paper's input) the tray is never hidden: no LOAD.
+  // Without the visible fraction (the paper's input) the tray is never hidden: no LOAD from
+  // occlusion; visible support (the resting heights) still finds it, and without it, nothing.
   auto plain = hifes::sim::generate(script(cup_on_tray), 1);
   hifes::TrackSequence<double> stripped(plain.track.object_names());
   for (const auto& p : plain.track.places()) stripped.add_place(p.name, p.min, p.max);
@@ -223,7 +217,10 @@ TEST_CASE("partial occlusion: a cup on a visible tray then carried over 20 seeds
     }
     stripped.append_frame(plain.track.time(n), f);
   }
-  const auto r = hifes::observe(stripped);
+  CHECK(hifes::observe(stripped).goal_strings() == std::vector<std::string>{"(at tray-big shelf)", "(on cup-blue tray-big)"});
+  hifes::ObserveOptions no_support;
+  no_support.ext.visible_support = false;
+  const auto r = hifes::observe(stripped, no_support);
   CHECK(r.goal_strings() == std::vector<std::string>{"(at cup-blue shelf)", "(at tray-big shelf)"});
 }
 

@@ -19,17 +19,8 @@ using test::HandScene;
 
 namespace {
 
-struct Outcome {
-  Facts goals, usages;
-  friend bool operator==(const Outcome& a, const Outcome& b) { return a.goals == b.goals && a.usages == b.usages; }
-};
-
-template <typename Seq>
-Outcome outcome(const Seq& seq, hifes::ObserveOptions o = {}) {
-  o.params = hifes::parameters_for(seq, o.params);
-  const auto r = hifes::observe(seq, o);
-  return {r.goal_strings(), r.usage_strings()};
-}
+using test::Outcome;
+using test::outcome;
 
 hifes::ObserveOptions without(const char* ext) {
   hifes::ObserveOptions o;

@@ -7,6 +7,8 @@
 #include <hifes/knowledge.hpp>
 #include <hifes/state_variables.hpp>
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cstddef>
 #include <optional>
@@ -87,6 +89,94 @@ struct Event {
          p.co_movement[n - 1] != CoMovement::Yes;
 }
 
+namespace detail {
+/// The median height of object k over the run of frames, ending before frame @p before, in
+/// which k was seen and observed still (s_M = No, not filled), from 3 frames or more.
+inline std::optional<double> rest_height_before(const InferenceState& s, ObjectIndex k, std::size_t before) {
+  const auto& m = s.states.object(k).movement;
+  const auto resting = [&](std::size_t n) { return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(k, n); };
+  std::size_t b = before;
+  while (b > 0 && !resting(b - 1)) --b;
+  std::vector<double> z;
+  while (b > 0 && resting(b - 1)) z.push_back(s.position[k][--b].z());
+  if (z.size() < 3) return std::nullopt;  // never seen at rest before
+  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+  return z[z.size() / 2];
+}
+
+/// The median position of k over the frames from @p from on (at most 15) in which it is seen
+/// and still: where it comes to rest.
+inline std::optional<Eigen::Vector3d> rest_position_from(const InferenceState& s, ObjectIndex k, std::size_t from) {
+  const auto& m = s.states.object(k).movement;
+  std::vector<double> x, y, z;
+  for (std::size_t n = from; n < s.frame_count() && m[n] == Movement::No && x.size() < 15; ++n) {
+    if (!s.rec(k, n)) continue;
+    x.push_back(s.position[k][n].x()), y.push_back(s.position[k][n].y()), z.push_back(s.position[k][n].z());
+  }
+  if (x.empty()) return std::nullopt;
+  const auto med = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  return Eigen::Vector3d(med(x), med(y), med(z));
+}
+
+/// Confirmation of a visible support by what follows: the next time j moves after frame @p m,
+/// more than a_disp, k moves with it from its start (no start of its own before j's), co-moving
+/// (S_C = Yes where both move) and keeping its offset to j within a_disp / 2 wherever both are
+/// seen: k rode on j, as on a tray.
+inline bool carried_on(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t m) {
+  const std::size_t nf = s.frame_count();
+  const auto& mj = s.states.object(j).movement;
+  const auto& mk = s.states.object(k).movement;
+  const auto& sc = s.states.pair(k, j).co_movement;
+  std::size_t f = m;
+  while (f < nf && mj[f] != Movement::Yes) {
+    if (mk[f] == Movement::Yes && f + 1 < nf && mj[f + 1] != Movement::Yes) return false;  // k moved on its own first
+    ++f;
+  }
+  if (f == nf || !(s.rec(k, m) && s.rec(j, m))) return false;
+  const Eigen::Vector3d off0 = s.position[k][m] - s.position[j][m];
+  int together = 0;
+  double moved = 0.0;
+  for (std::size_t t = f; t < nf && mj[t] != Movement::No; ++t) {
+    if (!(s.rec(k, t) && s.rec(j, t))) continue;
+    if ((s.position[k][t] - s.position[j][t] - off0).norm() > 0.5 * s.params.a_disp) return false;
+    together += sc[t] == CoMovement::Yes;
+    moved = std::max(moved, (s.position[j][t] - s.position[j][m]).norm());
+  }
+  return together >= 3 && moved > s.params.a_disp;
+}
+
+/// Visible support (Extensions::visible_support): k, coming to rest at stop n, rests on top of
+/// j while both are seen: Near, its centre within d_near / 2 of j's sideways and at least
+/// support_gap above j's, and it rose by at least support_gap from where it rested before
+/// (a put-on from j's level) or j rests higher than k did before (a put-on from below), or, put
+/// on from above, the two are then carried together (carried_on()). Both at rest: the medians
+/// of their still, seen frames from n on. Not when k already rested so on j before this motion
+/// began (@p before).
+inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t n, std::size_t before) {
+  const auto& p = s.states.pair(k, j);
+  if (n < 1 || p.co_movement[n - 1] == CoMovement::Yes) return false;
+  // judged where both are seen: at n, or (a missed frame) the first such frame within gap_max
+  std::size_t m = n;
+  while (m < s.frame_count() && !(s.rec(k, m) && s.rec(j, m)) && s.states.time(m) - s.states.time(n) <= s.params.gap_max) ++m;
+  if (m == s.frame_count() || !(s.rec(k, m) && s.rec(j, m)) || (m != n && !s.ext.judged_frame)) return false;
+  if (p.distance[m] != Distance::Near || p.hierarchy[m].is_one_way()) return false;
+  const auto pk = rest_position_from(s, k, m), pj = rest_position_from(s, j, m);
+  if (!pk || !pj) return false;
+  const double gap = s.params.support_gap;
+  const auto on_top = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return (a - b).head<2>().norm() < 0.5 * s.params.d_near && a.z() - b.z() >= gap && (a - b).norm() < s.params.d_near;
+  };
+  if (!on_top(*pk, *pj)) return false;
+  if (s.rec(k, before) && s.rec(j, before) && on_top(s.position[k][before], s.position[j][before])) return false;
+  const auto was = rest_height_before(s, k, n);
+  if (was && (pk->z() - *was >= gap || pj->z() > *was + gap)) return true;
+  return carried_on(s, k, j, m);
+}
+}  // namespace detail
+
 /// @brief All events of a state after the knowledge passes, sorted by frame, then type, then object.
 ///
 /// For N objects a stop of k is a LOAD onto the nearest j (by estimate) that satisfies Eq. 2, and
@@ -108,8 +198,8 @@ struct Event {
       std::size_t began = n;
       while (began > 0 && m[began - 1] != Movement::No) --began;
       const std::size_t before = began > 0 ? began - 1 : 0;
-      std::optional<ObjectIndex> load, box;
-      double best_load = 0.0, best_box = 0.0;
+      std::optional<ObjectIndex> load, box, support;
+      double best_load = 0.0, best_box = 0.0, best_support = 0.0;
       for (ObjectIndex j = 0; j < no; ++j) {
         if (j == k) continue;
         const auto& pj = s.states.pair(k, j);
@@ -123,8 +213,13 @@ struct Event {
         const bool partial = pj.hierarchy.source(jm) == Source::Observed;
         const bool was = partial && pj.hierarchy[before] == pj.hierarchy[jm];
         if (!was && is_load(pj, k, n, at) && (!load || d < best_load)) load = j, best_load = d;
+        // Put on an object that stays visible (no occlusion to see): the resting heights tell.
+        if (s.ext.visible_support && detail::is_support(s, k, j, n, before) && (!support || d < best_support)) {
+          support = j, best_support = d;
+        }
         if (!was && is_box(pj, k, n, at) && (!box || d < best_box)) box = j, best_box = d;
       }
+      if (!load && !box) load = support;
       if (load) out.push_back({EventType::Load, k, load, n, s.states.time(n)});
       if (box) out.push_back({EventType::Box, k, box, n, s.states.time(n)});
     }

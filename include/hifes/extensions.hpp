@@ -39,12 +39,20 @@ struct Extensions {
   /// A LOAD of a container that comes to rest at its previous resting height, over an object
   /// that fits under it, is a cover: (in object container), not (on container object).
   bool covers = true;
+  /// Visible support (Sec. V-C: "not completely hidden when it is stacked"): an object that comes
+  /// to rest on top of another that stays visible (resting heights; Parameters::support_gap) is
+  /// put on it, without any occlusion. A LOAD (Eq. 2) like one seen through a hiding.
+  bool visible_support = true;
   /// A relation that ends within gap_max of its start is a missed detection and shows no usage.
   bool transient = true;
   /// A relation ends only when its object, moving on its own, also changes its offset to the
   /// carrier by more than a_disp (S_C flickers while two objects are carried as one). Off: it
   /// ends at the first frame the object moves while S_C != Yes (the reading notes' sentence).
   bool moves_away = true;
+  /// A relation also ends when its carrier moves away without the object: the object is seen, in
+  /// that motion, with its offset to the carrier changed by more than a_disp (a cup lifted off
+  /// the ball it covered, which is seen again where it was).
+  bool carrier_leaves = true;
   /// S_C as the formula of Sec. IV-D-1 is printed (No when both move with ||v0 - v1|| < E_a,
   /// Yes when they differ by at least E_a). Off in both modes: the paper's prose ("co-movement")
   /// and its results need the opposite, which hifes computes (docs/algorithm.md).
@@ -61,8 +69,10 @@ struct Extensions {
     e.k4_through = false;
     e.judged_frame = false;
     e.covers = false;
+    e.visible_support = false;
     e.transient = false;
     e.moves_away = false;
+    e.carrier_leaves = false;
     e.co_movement_as_printed = false;
     return e;
   }
@@ -70,8 +80,10 @@ struct Extensions {
   friend constexpr bool operator==(const Extensions& a, const Extensions& b) noexcept {
     return a.partial_occlusion == b.partial_occlusion && a.k1_bridge == b.k1_bridge && a.k1_held == b.k1_held &&
            a.k1_missed == b.k1_missed && a.k1_swap == b.k1_swap && a.k4_through == b.k4_through &&
-           a.judged_frame == b.judged_frame && a.covers == b.covers && a.transient == b.transient &&
-           a.moves_away == b.moves_away && a.co_movement_as_printed == b.co_movement_as_printed;
+           a.judged_frame == b.judged_frame && a.covers == b.covers && a.visible_support == b.visible_support &&
+           a.transient == b.transient &&
+           a.moves_away == b.moves_away && a.carrier_leaves == b.carrier_leaves &&
+           a.co_movement_as_printed == b.co_movement_as_printed;
   }
   friend constexpr bool operator!=(const Extensions& a, const Extensions& b) noexcept { return !(a == b); }
 
@@ -93,8 +105,10 @@ struct Extensions {
                  : eq(name, "k4_through")             ? &k4_through
                  : eq(name, "judged_frame")           ? &judged_frame
                  : eq(name, "covers")                 ? &covers
+                 : eq(name, "visible_support")        ? &visible_support
                  : eq(name, "transient")              ? &transient
                  : eq(name, "moves_away")             ? &moves_away
+                 : eq(name, "carrier_leaves")         ? &carrier_leaves
                  : eq(name, "co_movement_as_printed") ? &co_movement_as_printed
                                                       : nullptr;
     if (slot == nullptr) return false;
@@ -103,8 +117,8 @@ struct Extensions {
   }
   /// @brief The names set() knows, for messages.
   static constexpr const char* names =
-      "partial-occlusion, k1-bridge, k1-held, k1-missed, k1-swap, k4-through, judged-frame, covers, transient, "
-      "moves-away, co-movement-as-printed";
+      "partial-occlusion, k1-bridge, k1-held, k1-missed, k1-swap, k4-through, judged-frame, covers, visible-support, transient, "
+      "moves-away, carrier-leaves, co-movement-as-printed";
 };
 
 }  // namespace hifes

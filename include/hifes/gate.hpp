@@ -67,9 +67,9 @@ struct GateReport {
 
 namespace detail {
 template <typename Scalar>
-TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
-                                      const KnowledgeSwitches& rules, std::optional<InferenceState>* state, KnowledgeReport* knowledge,
-                                      const Extensions& ext = {});
+std::optional<TrackSequence<Scalar>> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
+                                                     const KnowledgeSwitches& rules, std::optional<InferenceState>* state,
+                                                     KnowledgeReport* knowledge, const Extensions& ext = {});
 }  // namespace detail
 
 /// @brief Returns @p seq with the implausible detections made unrecognized; @p report (if not
@@ -79,15 +79,17 @@ TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Pa
 template <typename Scalar>
 [[nodiscard]] TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params,
                                                     GateReport* report = nullptr) {
-  return detail::gate_detections(seq, params, report, KnowledgeSwitches{}, nullptr, nullptr);
+  auto gated = detail::gate_detections(seq, params, report, KnowledgeSwitches{}, nullptr, nullptr);
+  return gated ? std::move(*gated) : seq;
 }
 
 namespace detail {
 /// gate_detections(), and when its last blip round ran the knowledge (with @p rules) on exactly
 /// the track it returns, that state and report in @p state / @p knowledge (observe() reuses them
-/// rather than computing them again). @p state is left empty otherwise.
+/// rather than computing them again). @p state is left empty otherwise. Returns nullopt when
+/// nothing was dropped (the track is @p seq itself: no copy).
 template <typename Scalar>
-[[nodiscard]] TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
+[[nodiscard]] std::optional<TrackSequence<Scalar>> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
                                                     const KnowledgeSwitches& rules, std::optional<InferenceState>* state,
                                                     KnowledgeReport* knowledge, const Extensions& ext) {
   params.validate();
@@ -255,7 +257,7 @@ template <typename Scalar>
       }
     }
   }
-  if (!dropped_any) return seq;  // nothing dropped: the sequence as it is
+  if (!dropped_any) return std::nullopt;  // nothing dropped: the sequence as it is
   return without_dropped();
 }
 }  // namespace detail

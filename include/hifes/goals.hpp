@@ -31,6 +31,9 @@ struct Relation {
   /// Ended within gap_max of its start: a missed detection (A2), not a state change. It shows
   /// no usage.
   bool transient = false;
+  /// Held from the first frame: the object was hidden in the carrier from the start (K6) and
+  /// seen coming out of it (it came out above the carrier's centre); ends at that sighting.
+  bool initial = false;
   /// The carrier was moved over the object (a cup turned over a ball, a cone slid over a toy):
   /// an In relation from a LOAD of the carrier; it shows as-storage as a put-into does (the
   /// container held the object); see Parameters::cover_rise and cover_fit.
@@ -91,7 +94,9 @@ struct LearnedTask {
 /// relation that ends within gap_max of its start is transient (a missed detection, A2) and shows
 /// no usage. A relation ends at the first later frame where k moves while S_C(k, j) != Yes and
 /// (with Extensions::moves_away), in that motion, its offset to j changes by more than a_disp
-/// (k moves away on its own). While it
+/// (k moves away on its own), or (with Extensions::carrier_leaves) at the start of a motion of j
+/// in which k is seen with its offset to j changed by more than a_disp (j went away without it: a
+/// cover lifted off; that motion shows no carrying). While it
 /// holds, the carrier moving with S_C = Yes to more than a_disp from where it was at the start
 /// shows (as-tray? j) / (as-container? j). The goal is the relations that hold at the end plus
 /// (at o place) for each object that nothing carries, from its final estimated position.
@@ -124,18 +129,19 @@ template <typename Scalar>
     motion_end = m;
     return false;
   };
-  // The median height of object k over the run of frames, ending before frame `before`, in
-  // which k was seen and observed still (s_M = No, not filled), from 3 frames or more.
-  const auto rest_height_before = [&](ObjectIndex k, std::size_t before) -> std::optional<double> {
-    const auto& m = s.states.object(k).movement;
-    const auto resting = [&](std::size_t n) { return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(k, n); };
-    std::size_t b = before;
-    while (b > 0 && !resting(b - 1)) --b;
-    std::vector<double> z;
-    while (b > 0 && resting(b - 1)) z.push_back(s.position[k][--b].z());
-    if (z.size() < 3) return std::nullopt;  // never seen at rest before
-    std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
-    return z[z.size() / 2];
+  const auto rest_height_before = [&](ObjectIndex k, std::size_t before) { return detail::rest_height_before(s, k, before); };
+  // Does carrier c, starting to move at n, leave o behind: is o seen, in that motion or when it
+  // ends, with its offset to c changed by more than a_disp? (K5 may have said o rode along while
+  // it was still hidden under c; where o is seen again shows it did not.)
+  const auto leaves_behind = [&](ObjectIndex o, ObjectIndex c, std::size_t n) {
+    const auto& mc = s.states.object(c).movement;
+    const Eigen::Vector3d off0 = s.estimate[o][n - 1] - s.estimate[c][n - 1];
+    for (std::size_t m = n; m < nf; ++m) {
+      const bool known_c = s.rec(c, m) || s.occluder[c][m] == o;  // a missed carrier's estimate lags
+      if (s.rec(o, m) && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp) return true;
+      if (mc[m] == Movement::No) return false;
+    }
+    return false;
   };
   // A LOAD of c onto o whose c rests at (about) the height it rested at before being picked up
   // did not go onto o but over it: c is a container turned over o, if o fits under it (resting
@@ -176,6 +182,7 @@ template <typename Scalar>
       const auto& mk = s.states.object(o).movement;
       const auto& pc = s.states.pair(o, r.carrier).co_movement;
       std::size_t n = std::max(next[o], r.start_frame + 1);
+      const auto& mc = s.states.object(r.carrier).movement;
       for (std::size_t skip = 0; n < until; ++n) {
         if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
           if (!s.ext.moves_away || moves_away(o, r.carrier, n, skip)) {
@@ -183,6 +190,9 @@ template <typename Scalar>
             break;
           }
           n = std::max(n, skip);
+        } else if (s.ext.carrier_leaves && mc[n] == Movement::Yes && mc[n - 1] != Movement::Yes && leaves_behind(o, r.carrier, n)) {
+          end_relation(o, n);  // the carrier went away without it (a cover lifted off): from this motion on
+          break;
         }
       }
       next[o] = n;
@@ -216,6 +226,23 @@ template <typename Scalar>
     t.relations.push_back(r);
   }
   close_ended(nf);  // the relations still open, then the carrying evidence of each
+  // Hidden in a container from the start (K6) and taken out: (in k o) held until k was seen
+  // coming out above o's centre. It ended, and it shows o's as-storage.
+  for (ObjectIndex k = 0; k < no; ++k) {
+    const std::uint32_t o = s.occluder[k][0];
+    if (nf == 0 || o == no_object || s.rec(k, 0) || s.states.pair(k, o).hierarchy.source(0) != Source::K6) continue;
+    std::size_t f = 0;
+    while (f < nf && !s.rec(k, f)) ++f;
+    if (f == nf || !(s.position[k][f].z() >= s.estimate[o][f].z())) continue;
+    Relation r;
+    r.kind = RelationKind::In;
+    r.object = k;
+    r.carrier = o;
+    r.start_frame = 0;
+    r.end_frame = f;
+    r.initial = true;
+    t.relations.push_back(r);
+  }
   for (std::size_t i = 0; i < t.relations.size(); ++i) {
     Relation& r = t.relations[i];
     const std::size_t end = r.end_frame ? *r.end_frame : nf;

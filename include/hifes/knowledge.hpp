@@ -341,8 +341,13 @@ inline std::size_t apply_k3(InferenceState& s) { return detail::sweep(s, apply_k
 inline void estimate_positions(InferenceState& s) {
   const std::size_t nf = s.frame_count(), no = s.object_count();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  s.estimate.assign(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
-  s.estimate_origin.assign(no, std::vector<EstimateOrigin>(nf));
+  // Reuse the tables of the previous round (the driver recomputes them each round).
+  s.estimate.resize(no);
+  s.estimate_origin.resize(no);
+  for (std::size_t k = 0; k < no; ++k) {
+    s.estimate[k].assign(nf, Eigen::Vector3d::Constant(nan));
+    s.estimate_origin[k].assign(nf, EstimateOrigin{});
+  }
   std::vector<std::uint8_t> done(no), active(no);
   // Whether hidden k moves with its occluder o between n-1 and n.
   const auto moves_with = [&s](ObjectIndex k, ObjectIndex o, std::size_t n) {

@@ -10,6 +10,7 @@
 #include <hifes/goals.hpp>
 #include <hifes/knowledge.hpp>
 #include <hifes/parameters.hpp>
+#include <hifes/sanity.hpp>
 #include <hifes/track_sequence.hpp>
 
 #include <algorithm>
@@ -21,6 +22,8 @@ namespace hifes {
 /// @brief Options of observe(): parameters, rule switches, the departures from the paper, and
 /// what to keep for a study.
 struct ObserveOptions {
+  /// The parameters. Precedence, lowest first: the defaults; the track's `# param` lines (with
+  /// track_params); every parameter here that differs from its default (explicit, so it wins).
   Parameters params;
   KnowledgeSwitches rules;
   /// Run the detection gate (gate.hpp) first. On by default; off in paper().
@@ -31,6 +34,10 @@ struct ObserveOptions {
   bool keep_raw = false;
   /// Called after each pass of the fixpoint (run_knowledge()).
   KnowledgeHook hook{};
+  /// Apply the track's `# param` lines (TrackSequence::params()) under the explicit ones.
+  bool track_params = true;
+  /// Refuse a track with any sanity warning (sanity_warnings()): InvalidArgument with its message.
+  bool strict = false;
 
   /// @brief The paper's method alone: no gate, no K6, every entry of Extensions off
   /// (Extensions::none()), with @p params.
@@ -59,6 +66,8 @@ struct ObserveResult {
   std::optional<InferenceState> raw;
   /// The detections the gate dropped (empty with the gate off); the state is built without them.
   GateReport gate;
+  /// Units and order mistakes and other implausible input (sanity_warnings()).
+  std::vector<Warning> warnings;
   KnowledgeReport knowledge;
   std::vector<Event> events;
   LearnedTask task;
@@ -97,10 +106,29 @@ template <typename Scalar>
   return base;
 }
 
-/// @brief Runs the detection gate (unless switched off), then Hi-Fes, on @p seq with exactly @p options (see parameters_for() for file params).
-/// @throws InvalidArgument if the sequence is empty or the parameters are invalid.
+/// @brief The parameters observe() uses for @p seq: @p options.params, with the track's `# param`
+/// lines applied (if options.track_params) to every parameter that options.params leaves at its
+/// default. So: defaults < the file < explicit options.
+/// @throws InvalidArgument on an unknown parameter name or an out-of-range value in the track.
 template <typename Scalar>
-[[nodiscard]] ObserveResult observe(const TrackSequence<Scalar>& seq, const ObserveOptions& options = {}) {
+[[nodiscard]] Parameters effective_parameters(const TrackSequence<Scalar>& seq, const ObserveOptions& options) {
+  Parameters p = options.params;
+  if (!options.track_params) return p;
+  const Parameters defaults;
+  for (const auto& [name, value] : seq.params()) {
+    if (p.get(name) == defaults.get(name)) p.set(name, value);
+  }
+  return p;
+}
+
+/// @brief Runs the detection gate (unless switched off), then Hi-Fes, on @p seq with @p options
+/// and the track's own `# param` lines (effective_parameters()).
+/// @throws InvalidArgument if the sequence is empty, the parameters are invalid, or (strict) a
+///         sanity warning is raised.
+template <typename Scalar>
+[[nodiscard]] ObserveResult observe(const TrackSequence<Scalar>& seq, const ObserveOptions& given = {}) {
+  ObserveOptions options = given;
+  options.params = effective_parameters(seq, given);
   ObserveResult r;
   r.objects = seq.object_names();
   std::optional<InferenceState> done;  // the gate's last round may already have run K1..K6
@@ -108,11 +136,17 @@ template <typename Scalar>
   if (options.gate) {
     const auto gated = detail::gate_detections(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
                                                &r.knowledge, options.ext);
-    if (!done) r.state = make_inference_state(gated, options.params, options.ext);
+    if (!done) r.state = make_inference_state(gated ? *gated : seq, options.params, options.ext);
   } else {
     r.state = make_inference_state(seq, options.params, options.ext);
   }
   if (options.keep_raw) r.raw = r.state;
+  r.warnings = sanity_warnings(seq, r.gate);
+  if (options.strict && !r.warnings.empty()) {
+    std::string msg = "strict: " + r.warnings.front().message;
+    if (r.warnings.size() > 1) msg += " (and " + std::to_string(r.warnings.size() - 1) + " more warnings)";
+    throw InvalidArgument(msg);
+  }
   if (done) {
     r.state = std::move(*done);  // on this very track, with these rules
   } else {

@@ -41,6 +41,9 @@ struct Parameters {
   /// level, the container's centre is at least this (m) higher than the object's (the container
   /// is at least twice this taller). Equal dishes nested into each other are not a cover.
   double cover_fit = 0.004;
+  /// Visible support (Extensions::visible_support): an object rests on another when its centre is
+  /// at least this (m) above the other's, and it rose at least this from its previous rest.
+  double support_gap = 0.01;
   /// Detection gate (gate.hpp): the fastest a hand carries an object (m/s); a detection farther
   /// than gate_speed x elapsed time + gate_slack from the last accepted one, within gap_max, is dropped.
   double gate_speed = 3.0;
@@ -56,30 +59,39 @@ struct Parameters {
   double gate_coincide = 0.015;
 
   /// @brief The parameter names a track file or a flag may set.
-  static constexpr const char* names = "d_near, v_thr, e_a, a_disp (or a), v_window, mutual_below, gap_max, cover_rise, cover_fit, gate_speed, "
+  static constexpr const char* names = "d_near, v_thr, e_a, a_disp (or a), v_window, mutual_below, gap_max, cover_rise, cover_fit, support_gap, gate_speed, "
       "gate_slack, gate_blip, gate_isolation, gate_coincide";
+
+  /// @brief The parameter named @p name (as set() knows it), or nullptr for an unknown name.
+  [[nodiscard]] double* find(const std::string& name) noexcept {
+    if (name == "d_near") return &d_near;
+    if (name == "v_thr") return &v_thr;
+    if (name == "e_a") return &e_a;
+    if (name == "a_disp" || name == "a") return &a_disp;
+    if (name == "v_window") return &v_window;
+    if (name == "mutual_below") return &mutual_below;
+    if (name == "gap_max") return &gap_max;
+    if (name == "cover_rise") return &cover_rise;
+    if (name == "cover_fit") return &cover_fit;
+    if (name == "support_gap") return &support_gap;
+    if (name == "gate_speed") return &gate_speed;
+    if (name == "gate_slack") return &gate_slack;
+    if (name == "gate_blip") return &gate_blip;
+    if (name == "gate_isolation") return &gate_isolation;
+    if (name == "gate_coincide") return &gate_coincide;
+    return nullptr;
+  }
+  /// @brief The value of the parameter named @p name. @throws InvalidArgument on an unknown name.
+  [[nodiscard]] double get(const std::string& name) const {
+    const double* slot = const_cast<Parameters*>(this)->find(name);
+    if (slot == nullptr) unknown(name);
+    return *slot;
+  }
 
   /// @brief Sets the parameter @p name. @throws InvalidArgument on an unknown name or a bad value.
   void set(const std::string& name, double value) {
-    double* slot = nullptr;
-    if (name == "d_near") slot = &d_near;
-    else if (name == "v_thr") slot = &v_thr;
-    else if (name == "e_a") slot = &e_a;
-    else if (name == "a_disp" || name == "a") slot = &a_disp;
-    else if (name == "v_window") slot = &v_window;
-    else if (name == "mutual_below") slot = &mutual_below;
-    else if (name == "gap_max") slot = &gap_max;
-    else if (name == "cover_rise") slot = &cover_rise;
-    else if (name == "cover_fit") slot = &cover_fit;
-    else if (name == "gate_speed") slot = &gate_speed;
-    else if (name == "gate_slack") slot = &gate_slack;
-    else if (name == "gate_blip") slot = &gate_blip;
-    else if (name == "gate_isolation") slot = &gate_isolation;
-    else if (name == "gate_coincide") slot = &gate_coincide;
-    if (slot == nullptr) {
-      detail::fail_precondition("Parameters::set", "unknown parameter '" + name.substr(0, 64) +
-                                                       "' (known: " + names + ")");
-    }
+    double* slot = find(name);
+    if (slot == nullptr) unknown(name);
     const double old = *slot;
     *slot = value;
     try {
@@ -93,6 +105,10 @@ struct Parameters {
   /// @brief Applies every (name, value) of @p params, as read from a track file.
   void apply(const std::map<std::string, double>& params) {
     for (const auto& [k, v] : params) set(k, v);
+  }
+
+  [[noreturn]] static void unknown(const std::string& name) {
+    detail::fail_precondition("Parameters::set", "unknown parameter '" + name.substr(0, 64) + "' (known: " + names + ")");
   }
 
   /// @brief @throws InvalidArgument unless every parameter is finite and in its range.
@@ -111,6 +127,7 @@ struct Parameters {
                   "cover_rise must be in [0, 10] m, got " + std::to_string(cover_rise));
     HIFES_REQUIRE(std::isfinite(cover_fit) && cover_fit >= 0.0 && cover_fit <= 10.0,
                   "cover_fit must be in [0, 10] m, got " + std::to_string(cover_fit));
+    HIFES_REQUIRE(pos(support_gap, 10.0), "support_gap must be in (0, 10] m, got " + std::to_string(support_gap));
     HIFES_REQUIRE(pos(gate_speed, 1000.0), "gate_speed must be in (0, 1000] m/s, got " + std::to_string(gate_speed));
     HIFES_REQUIRE(std::isfinite(gate_slack) && gate_slack >= 0.0 && gate_slack <= 100.0,
                   "gate_slack must be in [0, 100] m, got " + std::to_string(gate_slack));

@@ -6,8 +6,11 @@
 #include <hifes/detail/text.hpp>
 #include <hifes/observe.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <ostream>
+#include <sstream>
 #include <string>
 #include <string_view>
 
@@ -49,24 +52,59 @@ inline void json_list(std::ostream& out, const std::vector<std::string>& items) 
 }
 }  // namespace detail
 
-/// @brief Writes one JSON object: objects, events (type, object, other or null, time in seconds),
-/// goals and usages (sorted PDDL strings, usages spelled without '?').
+/// @brief Writes one JSON object, format "hifes-observe-2" (docs/json.md): objects, events (type,
+/// object, other or null, time in seconds), goals and usages (sorted PDDL strings, usages spelled
+/// without '?'), relations (object, other, kind on/in, start and end times, holding at the end or
+/// ended, covered, transient, initial), initial (facts that held at the first frame), dropped
+/// (the gate's drops: object, frame, time, rule) and warnings (code, message, object, frame,
+/// time; null where they do not apply).
 inline void write_json(std::ostream& out, const ObserveResult& r) {
-  out << "{\"objects\": ";
+  const auto num = [](double v) { return detail::format_number(v); };
+  const auto name_or_null = [&](const std::optional<std::size_t>& k) {
+    return k ? detail::json_string(r.objects[*k]) : std::string("null");
+  };
+  const auto& st = r.state.states;
+  out << "{\"format\": \"hifes-observe-2\", \"objects\": ";
   detail::json_list(out, r.objects);
   out << ", \"events\": [";
   for (std::size_t i = 0; i < r.events.size(); ++i) {
     const Event& e = r.events[i];
     out << (i ? ", " : "") << "{\"type\": \"" << to_string(e.type) << "\", \"object\": "
-        << detail::json_string(r.objects[e.object]) << ", \"other\": "
-        << (e.other ? detail::json_string(r.objects[*e.other]) : std::string("null"))
-        << ", \"time\": " << detail::format_number(e.time) << "}";
+        << detail::json_string(r.objects[e.object]) << ", \"other\": " << name_or_null(e.other) << ", \"time\": " << num(e.time) << "}";
   }
   out << "], \"goals\": ";
   detail::json_list(out, r.goal_strings());
   out << ", \"usages\": ";
   detail::json_list(out, r.usage_strings());
-  out << "}\n";
+  out << ", \"relations\": [";
+  std::vector<std::string> initial;
+  for (std::size_t i = 0; i < r.task.relations.size(); ++i) {
+    const Relation& rel = r.task.relations[i];
+    const char* kind = rel.kind == RelationKind::On ? "on" : "in";
+    out << (i ? ", " : "") << "{\"object\": " << detail::json_string(r.objects[rel.object]) << ", \"other\": "
+        << detail::json_string(r.objects[rel.carrier]) << ", \"kind\": \"" << kind << "\", \"start\": " << num(st.time(rel.start_frame))
+        << ", \"end\": " << (rel.end_frame ? num(st.time(*rel.end_frame)) : std::string("null"))
+        << ", \"holding\": " << (rel.end_frame ? "false" : "true") << ", \"covered\": " << (rel.covered ? "true" : "false")
+        << ", \"transient\": " << (rel.transient ? "true" : "false") << ", \"initial\": " << (rel.initial ? "true" : "false") << "}";
+    if (rel.initial) initial.push_back(std::string("(") + kind + " " + r.objects[rel.object] + " " + r.objects[rel.carrier] + ")");
+  }
+  std::sort(initial.begin(), initial.end());
+  out << "], \"initial\": ";
+  detail::json_list(out, initial);
+  out << ", \"dropped\": [";
+  for (std::size_t i = 0; i < r.gate.dropped.size(); ++i) {
+    const auto& d = r.gate.dropped[i];
+    out << (i ? ", " : "") << "{\"object\": " << detail::json_string(r.objects[d.object]) << ", \"frame\": " << d.frame
+        << ", \"time\": " << num(d.time) << ", \"rule\": \"" << to_string(d.rule) << "\"}";
+  }
+  out << "], \"warnings\": [";
+  for (std::size_t i = 0; i < r.warnings.size(); ++i) {
+    const auto& w = r.warnings[i];
+    out << (i ? ", " : "") << "{\"code\": \"" << to_string(w.code) << "\", \"message\": " << detail::json_string(w.message)
+        << ", \"object\": " << name_or_null(w.object) << ", \"frame\": " << (w.frame ? std::to_string(*w.frame) : std::string("null"))
+        << ", \"time\": " << (w.time ? num(*w.time) : std::string("null")) << "}";
+  }
+  out << "]}\n";
 }
 
 /// @brief Writes the goals and usages for a person to read, with the paper's `as-mat?` spelling.
@@ -90,6 +128,10 @@ inline void write_text(std::ostream& out, const ObserveResult& r) {
       std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", d.position.x(), d.position.y(), d.position.z());
       out << "  " << detail::seconds(d.time) << " s  " << r.objects[d.object] << " at " << buf << ": " << to_string(d.rule) << "\n";
     }
+  }
+  if (!r.warnings.empty()) {
+    out << "warnings:\n";
+    for (const auto& w : r.warnings) out << "  " << to_string(w.code) << ": " << w.message << "\n";
   }
   out << "task goal:\n";
   for (const auto& g : r.goal_strings()) out << "  " << g << "\n";
@@ -121,6 +163,7 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
   using detail::valued;
   const auto& st = r.state.states;
   const auto& names = r.objects;
+  for (const auto& w : r.warnings) out << "warning: " << to_string(w.code) << ": " << w.message << "\n";
   const auto relation_evidence = [&](const Relation& rel, const char* indent) {
     const std::size_t n = rel.start_frame;
     const ObjectIndex k = rel.object, j = rel.carrier;
@@ -195,6 +238,195 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
           << names[u.object] << ") = " << valued(st.pair(rel.object, u.object).co_movement, n) << "\n";
     }
   }
+}
+
+/// @brief "Why not": for a goal or usage fact the user expected, "(on cup tray)", "(as-mat tray)"
+/// (the paper's "as-mat?" spelling too), says whether it holds and, if not, which condition
+/// failed and where: for on / in, the stops of the object at which Eq. 2 / Eq. 3 (or visible
+/// support, or a cover) came closest, each condition with its value, the rule that filled it or
+/// the rule that would have; for at, where the object ended; for a usage, the relation it needs.
+/// @throws InvalidArgument on a malformed fact or an unknown object, with the fact quoted.
+inline std::string why_not(const ObserveResult& r, const std::string& fact) {
+  std::string pred, a, b;
+  const auto fail = [&](const std::string& what) -> void {
+    throw InvalidArgument("--why " + detail::quote(fact) + ": " + what);
+  };
+  std::string text = fact;
+  for (auto& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (text.size() < 2 || text.front() != '(' || text.back() != ')') fail("expected a fact like (on cup tray)");
+  std::istringstream in(text.substr(1, text.size() - 2));
+  in >> pred >> a >> b;
+  if (!pred.empty() && pred.back() == '?') pred.pop_back();
+  const auto index = [&](const std::string& n) {
+    for (std::size_t k = 0; k < r.objects.size(); ++k) {
+      if (r.objects[k] == n) return k;
+    }
+    fail("unknown object '" + n + "' (objects: " + [&] {
+      std::string all;
+      for (const auto& o : r.objects) all += (all.empty() ? "" : ", ") + o;
+      return all;
+    }() + ")");
+    return std::size_t{0};
+  };
+  const bool usage = pred == "as-mat" || pred == "as-storage" || pred == "as-tray" || pred == "as-container";
+  if (!(pred == "on" || pred == "in" || pred == "at" || usage) || a.empty() || (usage != b.empty())) {
+    fail("expected (on|in OBJECT OTHER), (at OBJECT PLACE) or (as-mat|as-storage|as-tray|as-container OBJECT)");
+  }
+  const std::string canonical = "(" + pred + " " + a + (b.empty() ? "" : " " + b) + ")";
+  const auto goals = r.goal_strings();
+  const auto usages = r.usage_strings();
+  std::ostringstream out;
+  if (std::find(goals.begin(), goals.end(), canonical) != goals.end() || std::find(usages.begin(), usages.end(), canonical) != usages.end()) {
+    out << canonical << " holds";
+    return out.str() + " (see --explain for the evidence)\n";
+  }
+  const auto& st = r.state.states;
+  const std::vector<std::string>& names = r.objects;
+  out << canonical << " was not learned.\n";
+  const std::size_t k = index(a);
+  if (pred == "at") {
+    const std::size_t last = st.frame_count() - 1;
+    const Eigen::Vector3d p = r.state.estimate[k][last];
+    for (const auto& g : r.task.goals) {
+      if (g.object == k && g.kind != GoalKind::At) {
+        out << "  " << a << " is " << (g.kind == GoalKind::On ? "on " : "in ") << names[*g.other]
+            << " at the end: its place is its carrier's, stated through that relation\n";
+        return out.str();
+      }
+    }
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "  %s ends at (%.3f, %.3f, %.3f) m (%s)", a.c_str(), p.x(), p.y(), p.z(),
+                  to_string(r.state.estimate_origin.empty() ? EstimateKind::None : r.state.estimate_origin[k][last].kind));
+    out << buf << ", which the goal's place regions put " << [&] {
+      for (const auto& g : r.task.goals) {
+        if (g.object == k && g.kind == GoalKind::At) return "in " + g.place;
+      }
+      return std::string("in no place");
+    }() << "\n";
+    return out.str();
+  }
+  // Relations of a kind with carrier `j` (and object `o` when given), ended or not.
+  const auto related = [&](RelationKind kind, std::optional<std::size_t> o, std::size_t j) {
+    std::vector<std::size_t> out_rel;
+    for (std::size_t i = 0; i < r.task.relations.size(); ++i) {
+      const auto& rel = r.task.relations[i];
+      if (rel.kind == kind && rel.carrier == j && (!o || rel.object == *o)) out_rel.push_back(i);
+    }
+    return out_rel;
+  };
+  const auto describe = [&](const Relation& rel) {
+    std::ostringstream d;
+    d << "(" << (rel.kind == RelationKind::On ? "on " : "in ") << names[rel.object] << " " << names[rel.carrier] << ") from "
+      << detail::at_frame(r, rel.start_frame);
+    if (rel.end_frame) d << " to " << detail::at_frame(r, *rel.end_frame);
+    if (rel.transient) d << ", transient (ended within gap_max: a missed detection, no usage)";
+    return d.str();
+  };
+  // Eq. 2 / Eq. 3 at each stop of object o with j, the closest stop first.
+  const auto stops_of = [&](std::size_t o, std::size_t j, bool into) {
+    std::ostringstream d;
+    const auto& m = st.object(o).movement;
+    const auto stops = stop_frames(m);
+    if (stops.empty()) {
+      d << "  " << names[o] << " never stops (Eq. 1: s_M never goes Yes -> No; K4 fills s_M across a gap in which nothing hides it)\n";
+      return d.str();
+    }
+    const auto& p = st.pair(o, j);
+    std::size_t best = stops.front();
+    int best_score = -1;
+    for (std::size_t n : stops) {
+      const std::size_t at = r.state.ext.judged_frame ? judged_frame(st, p, n, r.state.params.gap_max) : n;
+      const int score = (p.distance[at] == Distance::Near) + (into ? p.hierarchy[at].is_one_way(j) : p.hierarchy[at].is_one_way(o)) * 2 +
+                        (n >= 1 && p.co_movement[n - 1] != CoMovement::Yes);
+      if (score > best_score) best = n, best_score = score;
+    }
+    const std::size_t n = best;
+    const std::size_t at = r.state.ext.judged_frame ? judged_frame(st, p, n, r.state.params.gap_max) : n;
+    d << "  closest: the stop of " << names[o] << " at " << detail::at_frame(r, n);
+    if (at != n) d << ", judged at " << detail::at_frame(r, at);
+    d << " (Eq. " << (into ? "3" : "2") << ")\n";
+    const bool near = p.distance[at] == Distance::Near;
+    d << "  " << (near ? "ok " : "NO ") << " S_D = " << detail::valued(p.distance, at) << (near ? "" : ", needs Near") << "\n";
+    const std::size_t front = into ? j : o;
+    const bool ow = p.hierarchy[at].is_one_way(front);
+    d << "  " << (ow ? "ok " : "NO ") << " S_H = " << detail::valued(p.hierarchy, at, names) << (ow ? "" : ", needs One-way(" + names[front] + ")")
+      << "\n";
+    if (!ow && p.hierarchy[at].kind == HierarchyKind::Independent) {
+      d << "      both were seen: no hiding; " << (into ? "a put-into that leaves the object visible needs partial occlusion (visible_fraction)"
+                                                       : "a put-on that leaves the lower object visible needs visible support")
+        << (r.state.ext.visible_support ? "" : " (switched off)") << "\n";
+    } else if (!ow && p.hierarchy[at].kind == HierarchyKind::Unknown) {
+      d << "      K1 gives One-way when " << names[into ? o : j] << " vanishes right after being Near " << names[front]
+        << "; K2 keeps it while both are missed\n";
+    }
+    const bool sc = n >= 1 && p.co_movement[n - 1] != CoMovement::Yes;
+    d << "  " << (sc ? "ok " : "NO ") << " S_C at the frame before = " << (n >= 1 ? detail::valued(p.co_movement, n - 1) : std::string("-"))
+      << (sc ? ", not Yes" : ", Yes: they were carried in together, not put") << "\n";
+    if (!into && r.state.ext.visible_support) {
+      const auto pk = detail::rest_position_from(r.state, o, n), pj = detail::rest_position_from(r.state, j, n);
+      if (pk && pj) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "  visible support: %s rests %.3f m above %s and %.3f m from it sideways (needs >= %.3f above, < %.3f sideways)\n",
+                      names[o].c_str(), pk->z() - pj->z(), names[j].c_str(), (*pk - *pj).head<2>().norm(), r.state.params.support_gap,
+                      0.5 * r.state.params.d_near);
+        d << buf;
+      }
+    }
+    return d.str();
+  };
+  if (pred == "on" || pred == "in") {
+    const std::size_t j = index(b);
+    const RelationKind kind = pred == "on" ? RelationKind::On : RelationKind::In;
+    const auto rels = related(kind, k, j);
+    for (std::size_t i : rels) {
+      out << "  " << describe(r.task.relations[i]) << (r.task.relations[i].end_frame ? ": it ended, so it is no goal\n" : "\n");
+    }
+    if (rels.empty()) {
+      out << "  no " << (kind == RelationKind::On ? "LOAD of " + a + " onto " + b : "BOX of " + a + " into " + b) << " was found\n";
+      out << stops_of(k, j, kind == RelationKind::In);
+      if (kind == RelationKind::In) {
+        out << "  a cover (" << b << " put over " << a << ") needs a LOAD of " << b << " onto " << a
+            << " resting within cover_rise of its previous rest, " << b << " the taller by cover_fit:\n"
+            << stops_of(j, k, false);
+      }
+    }
+    return out.str();
+  }
+  // usages
+  const bool mat = pred == "as-mat" || pred == "as-tray";
+  const RelationKind kind = mat ? RelationKind::On : RelationKind::In;
+  const auto rels = related(kind, std::nullopt, k);
+  if (rels.empty()) {
+    out << "  it needs " << (mat ? "an object put on " : "an object put into ") << a << ", and none was:\n";
+    // the other object that came closest
+    for (std::size_t o = 0; o < names.size(); ++o) {
+      if (o == k || stop_frames(st.object(o).movement).empty()) continue;
+      const auto& p = st.pair(o, k);
+      bool ever_near = false;
+      for (std::size_t n = 0; n < st.frame_count() && !ever_near; ++n) ever_near = p.distance[n] == Distance::Near;
+      if (!ever_near) continue;
+      out << "  " << names[o] << ":\n" << stops_of(o, k, !mat);
+    }
+    return out.str();
+  }
+  for (std::size_t i : rels) {
+    const auto& rel = r.task.relations[i];
+    out << "  " << describe(rel) << "\n";
+    if (pred == "as-tray" || pred == "as-container") {
+      double moved = 0.0;
+      bool with = false;
+      const std::size_t end = rel.end_frame ? *rel.end_frame : st.frame_count();
+      for (std::size_t n = rel.start_frame; n < end; ++n) {
+        with |= st.object(k).movement[n] == Movement::Yes && st.pair(rel.object, k).co_movement[n] == CoMovement::Yes;
+        moved = std::max(moved, (r.state.estimate[k][n] - r.state.estimate[k][rel.start_frame]).norm());
+      }
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "  while it held, %s moved %.3f m (needs > a_disp = %.3f) and %s with S_C = Yes\n", a.c_str(), moved,
+                    r.state.params.a_disp, with ? "moved" : "never moved");
+      out << buf;
+    }
+  }
+  return out.str();
 }
 
 }  // namespace hifes

@@ -193,7 +193,8 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
            << "\">detection dropped by the gate</text>\n";
   }
   const double text_y = ly + 46;
-  const double height = text_y + 20.0 * static_cast<double>(1 + goals.size() + std::max<std::size_t>(1, usages.size())) + 24;
+  const double height = text_y + 20.0 * static_cast<double>(1 + goals.size() + std::max<std::size_t>(1, usages.size())) + 24 +
+                        (r.warnings.empty() ? 0.0 : 24.0 + 20.0 * static_cast<double>(r.warnings.size()));
 
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(opt.width) << "\" height=\"" << fmt(height)
@@ -278,6 +279,13 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   out << "<text x=\"10\" y=\"" << fmt(y += 24) << "\" font-weight=\"bold\">Object usages</text>\n";
   if (usages.empty()) out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\">(none)</text>\n";
   for (const auto& u : usages) out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\">" << xml_escape(u) << "</text>\n";
+  if (!r.warnings.empty()) {
+    out << "<text x=\"10\" y=\"" << fmt(y += 24) << "\" font-weight=\"bold\" fill=\"#c62828\">Warnings</text>\n";
+    for (const auto& w : r.warnings) {
+      out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\" fill=\"#c62828\">" << xml_escape(std::string(to_string(w.code)) + ": " + w.message)
+          << "</text>\n";
+    }
+  }
   out << "</g>\n</svg>\n";
 }
 

@@ -53,8 +53,10 @@ struct SimObject {
 
 /// @brief Move: pick, carry and place at @c to. PutOn: onto @c target. PutInto: into @c target.
 /// Cover: turn the object (a container: box or cup) over @c target, standing where @c target
-/// stands; from then on @c target is inside it, hidden, and moves with it.
-enum class ActionKind : std::uint8_t { Move, PutOn, PutInto, Cover };
+/// stands; from then on @c target is inside it, hidden, and moves with it (a Move slides it
+/// along). LiftOff: lift a turned-over container off what it covers, to @c to, leaving that
+/// behind where it is.
+enum class ActionKind : std::uint8_t { Move, PutOn, PutInto, Cover, LiftOff };
 
 /// @brief One hand action, from @c start for @c duration seconds. Objects resting on or in the
 /// moved object ride along.
@@ -215,7 +217,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
     HIFES_REQUIRE(std::isfinite(a.start) && a.start >= 0.0 && std::isfinite(a.duration) && a.duration > 0.0,
                   "action on '" + a.object + "' has a bad start or duration");
     (void)find(a.object);
-    if (a.kind != ActionKind::Move) (void)find(a.target);
+    if (a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff) (void)find(a.target);
     if (a.kind == ActionKind::Cover) {
       const auto& c = script.objects[find(a.object)];
       HIFES_REQUIRE(c.shape == Shape::Box || c.shape == Shape::Cup, "cover needs a box or a cup to turn over, got '" + a.object + "'");
@@ -223,7 +225,8 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
       HIFES_REQUIRE(o.radius < c.radius && o.height < c.height,
                     "cover: '" + a.target + "' does not fit under '" + a.object + "'");
     }
-    HIFES_REQUIRE(a.kind != ActionKind::Move || a.to.allFinite(), "move of '" + a.object + "' has a bad target");
+    HIFES_REQUIRE((a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff) || a.to.allFinite(),
+                  "move of '" + a.object + "' has a bad target");
     HIFES_REQUIRE(std::isfinite(a.sink) && a.sink >= 0.0 && (a.sink == 0.0 || (a.kind == ActionKind::PutOn && a.sink < script.objects[find(a.target)].height)),
                   "put-on of '" + a.object + "': the sink must be at least 0 and less than the height of '" + a.target + "'");
   }
@@ -281,7 +284,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
   };
   const auto target_of = [&](const Action& a, std::size_t k) -> Eigen::Vector3d {
     const auto& o = script.objects[k];
-    if (a.kind == ActionKind::Move) return a.to;
+    if (a.kind == ActionKind::Move || a.kind == ActionKind::LiftOff) return a.to;
     const std::size_t t = find(a.target);
     const auto& to = script.objects[t];
     if (a.kind == ActionKind::PutOn) return pos[t] + Eigen::Vector3d(0, 0, 0.5 * (to.height + o.height) - a.sink);
@@ -299,7 +302,12 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
       Active act{order[next], k, pos[k], target_of(a, k), {}};
       parent[k] = -1;
       sink[k] = a.kind == ActionKind::PutOn ? a.sink : 0.0;
-      if (inverted[k] && a.kind != ActionKind::Cover) {
+      if (inverted[k] && a.kind == ActionKind::LiftOff) {
+        // lifted off what it covers: that stays where it is
+        for (std::size_t r = 0; r < no; ++r) {
+          if (parent[r] == static_cast<int>(k) && parent_kind[r] == ActionKind::Cover) parent[r] = -1;
+        }
+      } else if (inverted[k] && a.kind != ActionKind::Cover) {
         // a turned-over container slides: what is under it stays under it and comes along
       } else {
         for (std::size_t r = 0; r < no; ++r) {
@@ -322,7 +330,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
           parent[tgt] = static_cast<int>(it->object);
           parent_kind[tgt] = ActionKind::Cover;
           inverted[it->object] = 1;
-        } else if (a.kind != ActionKind::Move) {
+        } else if (a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff) {
           parent[it->object] = static_cast<int>(find(a.target));
           parent_kind[it->object] = a.kind;
         }
@@ -418,10 +426,25 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
     // carrier with something resting on / in it -> as-tray / as-container.
     std::vector<int> par = initial_parent;
     std::vector<ActionKind> kind = initial_kind;
+    // An object inside a box from the start and taken out of it showed the box's as-storage.
+    for (std::size_t k = 0; k < no; ++k) {
+      if (par[k] < 0 || kind[k] != ActionKind::PutInto) continue;
+      for (const auto& a : script.actions) {
+        if (find(a.object) == k) {
+          truth.usages.push_back("(as-storage " + names[static_cast<std::size_t>(par[k])] + ")");
+          break;
+        }
+      }
+    }
     std::vector<std::uint8_t> inv(no, 0);
     for (std::size_t i : order) {
       const Action& a = script.actions[i];
       const std::size_t k = find(a.object);
+      if (a.kind == ActionKind::LiftOff && inv[k]) {
+        for (std::size_t r = 0; r < no; ++r) {
+          if (par[r] == static_cast<int>(k) && kind[r] == ActionKind::Cover) par[r] = -1;  // left behind
+        }
+      }
       // Every carrier that this action moves (k and all that rests on or in it) carries its riders.
       std::vector<std::size_t> moved{k};
       for (std::size_t i2 = 0; i2 < moved.size(); ++i2) {
@@ -434,7 +457,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
         }
       }
       par[k] = -1;
-      if (!(inv[k] && a.kind != ActionKind::Cover)) {
+      if (!(inv[k] && a.kind != ActionKind::Cover) && a.kind != ActionKind::LiftOff) {
         inv[k] = 0;
         for (std::size_t r = 0; r < no; ++r) {
           if (par[r] == static_cast<int>(k) && kind[r] == ActionKind::Cover) par[r] = -1;
@@ -446,7 +469,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
         kind[tgt] = ActionKind::Cover;
         inv[k] = 1;
         truth.usages.push_back("(as-storage " + names[k] + ")");  // the container held it
-      } else if (a.kind != ActionKind::Move) {
+      } else if (a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff) {
         const std::size_t tgt = find(a.target);
         par[k] = static_cast<int>(tgt);
         kind[k] = a.kind;

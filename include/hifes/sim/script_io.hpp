@@ -29,6 +29,7 @@ namespace hifes::sim {
 /// put-on START DURATION OBJECT TARGET [SINK]   # SINK m: nests into TARGET (dishes of one kind)
 /// put-into START DURATION OBJECT TARGET
 /// cover START DURATION CONTAINER OBJECT   # the container turned over the object
+/// lift-off START DURATION CONTAINER X Y Z # a turned-over container lifted off, to X Y Z
 /// frame-out FROM TO
 /// visible-fraction 0|1   # report how much of each object is seen (a track-format extension)
 /// ```
@@ -102,9 +103,9 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
       if (!(o.radius > 0.0 && o.height > 0.0)) fail(w[3].column, "expected a positive radius and height");
       o.position = vec(5);
       s.objects.push_back(o);
-    } else if (kw == "move") {
+    } else if (kw == "move" || kw == "lift-off") {
       arity(7);
-      s.actions.push_back({ActionKind::Move, name(3), "", vec(4), num(1), num(2), 0.15});
+      s.actions.push_back({kw == "move" ? ActionKind::Move : ActionKind::LiftOff, name(3), "", vec(4), num(1), num(2), 0.15});
     } else if (kw == "put-on" && w.size() == 6) {
       s.actions.push_back({ActionKind::PutOn, name(3), name(4), {}, num(1), num(2), 0.15, num(5)});
       if (!(s.actions.back().sink >= 0.0)) fail(w[5].column, "expected a sink >= 0 (m)");
@@ -116,9 +117,9 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
       arity(3);
       tm.frame_outs.emplace_back(num(1), num(2));
     } else {
-      fail(w[0].column, "expected duration, rate, jitter, frame-drop, noise, dropout, visible-fraction, view, place, object, move, put-on, put-into, cover or frame-out, found " + ::hifes::detail::quote(kw));
+      fail(w[0].column, "expected duration, rate, jitter, frame-drop, noise, dropout, visible-fraction, view, place, object, move, lift-off, put-on, put-into, cover or frame-out, found " + ::hifes::detail::quote(kw));
     }
-    if (kw == "move" || kw == "put-on" || kw == "put-into" || kw == "cover") {
+    if (kw == "move" || kw == "lift-off" || kw == "put-on" || kw == "put-into" || kw == "cover") {
       const auto& a = s.actions.back();
       if (!(a.start >= 0.0 && a.duration > 0.0)) fail(w[1].column, "expected a start >= 0 and a duration > 0");
     }
