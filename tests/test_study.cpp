@@ -136,7 +136,8 @@ void check_changes(const hifes::Timeline<V>& full, const hifes::Timeline<V>& off
 
 }  // namespace
 
-TEST_CASE("ablation: switching off any one of K1..K5 changes only what that rule (and what reads it) fills", "[study][ablation]") {
+namespace {
+std::vector<test::Seq> ablation_tracks() {
   std::vector<test::Seq> tracks;
   hifes::sim::PaperTaskOptions po;
   for (std::uint64_t seed = 0; seed < 3; ++seed) {
@@ -150,33 +151,77 @@ TEST_CASE("ablation: switching off any one of K1..K5 changes only what that rule
     sc.dropped = drop;
     tracks.push_back(test::hand_track(sc));
   }
-  int changed[6] = {};
+  return tracks;
+}
+
+/// Rule x off against all on, value by value, over the scenario set.
+void check_ablation(int x) {
+  static const std::vector<test::Seq> tracks = ablation_tracks();
+  int changed = 0;
   for (const auto& seq : tracks) {
     hifes::ObserveOptions all;
     all.gate = false;
     const auto full = hifes::observe(seq, all);
-    for (int x = 1; x <= 5; ++x) {
-      auto o = rule_set(x);
-      o.gate = false;
-      const auto off = hifes::observe(seq, o);
-      const Source sx = static_cast<Source>(x);
-      const auto c = closure(x);
-      CHECK(off.knowledge.filled_by(sx) == 0);
-      changed[x] += full.state.states != off.state.states;
-      for (std::size_t k = 0; k < seq.object_count(); ++k) {
-        CHECK(full.state.states.object(k).recognizability == off.state.states.object(k).recognizability);
-        check_changes(full.state.states.object(k).movement, off.state.states.object(k).movement, c, sx, "s_M");
-      }
-      for (std::size_t p = 0; p < full.state.states.pairs().size(); ++p) {
-        const auto& a = full.state.states.pairs()[p];
-        const auto& b = off.state.states.pairs()[p];
-        check_changes(a.distance, b.distance, c, sx, "S_D");
-        check_changes(a.co_movement, b.co_movement, c, sx, "S_C");
-        check_changes(a.hierarchy, b.hierarchy, c, sx, "S_H");
-      }
+    auto o = rule_set(x);
+    o.gate = false;
+    const auto off = hifes::observe(seq, o);
+    const Source sx = static_cast<Source>(x);
+    const auto c = closure(x);
+    CHECK(off.knowledge.filled_by(sx) == 0);
+    changed += full.state.states != off.state.states;
+    for (std::size_t k = 0; k < seq.object_count(); ++k) {
+      CHECK(full.state.states.object(k).recognizability == off.state.states.object(k).recognizability);
+      check_changes(full.state.states.object(k).movement, off.state.states.object(k).movement, c, sx, "s_M");
+    }
+    for (std::size_t p = 0; p < full.state.states.pairs().size(); ++p) {
+      const auto& a = full.state.states.pairs()[p];
+      const auto& b = off.state.states.pairs()[p];
+      check_changes(a.distance, b.distance, c, sx, "S_D");
+      check_changes(a.co_movement, b.co_movement, c, sx, "S_C");
+      check_changes(a.hierarchy, b.hierarchy, c, sx, "S_H");
     }
   }
-  for (int x = 1; x <= 5; ++x) CHECK(changed[x] > 0);  // each rule fills something in this set
+  CHECK(changed > 0);  // the rule fills something in this set
+}
+}  // namespace
+
+TEST_CASE("ablation of K1: only K1 and the rules downstream of S_H change", "[study][ablation]") { check_ablation(1); }
+TEST_CASE("ablation of K2: only K2 and the rules downstream of S_H change", "[study][ablation]") { check_ablation(2); }
+TEST_CASE("ablation of K3: exactly the values K3 filled change, to Unknown", "[study][ablation]") { check_ablation(3); }
+TEST_CASE("ablation of K4: only K4 and K5 (which reads the occluder's movement) change", "[study][ablation]") { check_ablation(4); }
+TEST_CASE("ablation of K5: exactly the values K5 filled change", "[study][ablation]") { check_ablation(5); }
+
+TEST_CASE("which rule each scenario needs: the table in docs/algorithm.md", "[study][ablation]") {
+  struct Scenario {
+    const char* name;
+    hifes::sim::Script (*make)(const hifes::sim::PaperTaskOptions&);
+    int task;
+  };
+  const Scenario scenarios[] = {{"T1", nullptr, 1},          {"T2", nullptr, 2},
+                                {"T3", nullptr, 3},          {"T4", nullptr, 4},
+                                {"stack of three", test::stack_of_three, 0}, {"two carriers", test::two_carriers, 0},
+                                {"passing by", test::passing_by, 0},         {"into and out", test::into_and_out, 0},
+                                {"T4 carried unseen", test::t4_carried_unseen, 0}};
+  std::ostringstream out;
+  out << "| demonstration (10 seeds, no drop-outs) | K1..K5 | without K1 | without K2 | without K3 | without K4 | without K5 |\n"
+         "|---|---|---|---|---|---|---|\n";
+  hifes::sim::PaperTaskOptions clean;
+  clean.dropout = 0.0;
+  for (const auto& sc : scenarios) {
+    out << "| " << sc.name;
+    for (int off = 0; off <= 5; ++off) {
+      int ok = 0;
+      for (std::uint64_t seed = 0; seed < 10; ++seed) {
+        const auto script = sc.make != nullptr ? sc.make(clean) : hifes::sim::paper_task(sc.task, clean);
+        const auto d = hifes::sim::generate(script, seed);
+        const auto r = hifes::observe(d.track, rule_set(off));
+        ok += r.goal_strings() == d.truth.goals && r.usage_strings() == d.truth.usages;
+      }
+      out << " | " << ok << "/10";
+    }
+    out << " |\n";
+  }
+  CHECK(out.str() == doc_block("docs/algorithm.md", "ablation"));
 }
 
 TEST_CASE("each rule writes only the variables the paper gives it", "[study][ablation]") {
