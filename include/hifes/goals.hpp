@@ -129,7 +129,6 @@ template <typename Scalar>
     motion_end = m;
     return false;
   };
-  const auto rest_height_before = [&](ObjectIndex k, std::size_t before) { return detail::rest_height_before(s, k, before); };
   // Does carrier c, starting to move at n, leave o behind: is o seen, in that motion or when it
   // ends, with its offset to c changed by more than a_disp? (K5 may have said o rode along while
   // it was still hidden under c; where o is seen again shows it did not.)
@@ -151,23 +150,18 @@ template <typename Scalar>
     if (!s.ext.covers || e.type != EventType::Load) return std::nullopt;
     const ObjectIndex c = e.object, o = *e.other;
     if (s.rec(o, e.frame) || s.occluder[o][e.frame] != c || !s.rec(c, e.frame)) return std::nullopt;
-    const auto before = rest_height_before(c, e.frame);
+    const auto before = detail::rest_height_before(s, c, e.frame);
     if (!before) return std::nullopt;
     // ...against the median height of the rest that begins here (c may still be settling at the
     // stop frame itself).
-    const auto& m = s.states.object(c).movement;
-    std::vector<double> after;
-    for (std::size_t n = e.frame; n < nf && m[n] == Movement::No && after.size() < 15; ++n) {
-      if (s.rec(c, n)) after.push_back(s.position[c][n].z());
-    }
-    if (after.empty()) return std::nullopt;
-    std::nth_element(after.begin(), after.begin() + static_cast<std::ptrdiff_t>(after.size() / 2), after.end());
-    const double rise = after[after.size() / 2] - *before;
+    const auto after = detail::rest_position_from(s, c, e.frame);
+    if (!after) return std::nullopt;
+    const double rise = after->z() - *before;
     if (std::abs(rise) >= s.params.cover_rise) return std::nullopt;
     // o where it rested before it was hidden
     std::size_t hid = e.frame;
     while (hid > 0 && !s.rec(o, hid)) --hid;
-    const auto o_rest = rest_height_before(o, hid + 1);
+    const auto o_rest = detail::rest_height_before(s, o, hid + 1);
     if (!o_rest || *before - *o_rest < s.params.cover_fit) return std::nullopt;
     return rise;
   };

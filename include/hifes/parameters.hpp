@@ -63,29 +63,12 @@ struct Parameters {
       "gate_slack, gate_blip, gate_isolation, gate_coincide";
 
   /// @brief The parameter named @p name (as set() knows it), or nullptr for an unknown name.
-  [[nodiscard]] double* find(const std::string& name) noexcept {
-    if (name == "d_near") return &d_near;
-    if (name == "v_thr") return &v_thr;
-    if (name == "e_a") return &e_a;
-    if (name == "a_disp" || name == "a") return &a_disp;
-    if (name == "v_window") return &v_window;
-    if (name == "mutual_below") return &mutual_below;
-    if (name == "gap_max") return &gap_max;
-    if (name == "cover_rise") return &cover_rise;
-    if (name == "cover_fit") return &cover_fit;
-    if (name == "support_gap") return &support_gap;
-    if (name == "gate_speed") return &gate_speed;
-    if (name == "gate_slack") return &gate_slack;
-    if (name == "gate_blip") return &gate_blip;
-    if (name == "gate_isolation") return &gate_isolation;
-    if (name == "gate_coincide") return &gate_coincide;
-    return nullptr;
-  }
+  [[nodiscard]] double* find(const std::string& name) noexcept { return slot(*this, name); }
   /// @brief The value of the parameter named @p name. @throws InvalidArgument on an unknown name.
   [[nodiscard]] double get(const std::string& name) const {
-    const double* slot = const_cast<Parameters*>(this)->find(name);
-    if (slot == nullptr) unknown(name);
-    return *slot;
+    const double* p = slot(*this, name);
+    if (p == nullptr) unknown(name);
+    return *p;
   }
 
   /// @brief Sets the parameter @p name. @throws InvalidArgument on an unknown name or a bad value.
@@ -105,6 +88,27 @@ struct Parameters {
   /// @brief Applies every (name, value) of @p params, as read from a track file.
   void apply(const std::map<std::string, double>& params) {
     for (const auto& [k, v] : params) set(k, v);
+  }
+
+  /// @brief The member named @p name of @p p (const or not), or nullptr (find() and get()).
+  template <typename P>
+  static auto slot(P& p, const std::string& name) noexcept -> decltype(&p.d_near) {
+    if (name == "d_near") return &p.d_near;
+    if (name == "v_thr") return &p.v_thr;
+    if (name == "e_a") return &p.e_a;
+    if (name == "a_disp" || name == "a") return &p.a_disp;
+    if (name == "v_window") return &p.v_window;
+    if (name == "mutual_below") return &p.mutual_below;
+    if (name == "gap_max") return &p.gap_max;
+    if (name == "cover_rise") return &p.cover_rise;
+    if (name == "cover_fit") return &p.cover_fit;
+    if (name == "support_gap") return &p.support_gap;
+    if (name == "gate_speed") return &p.gate_speed;
+    if (name == "gate_slack") return &p.gate_slack;
+    if (name == "gate_blip") return &p.gate_blip;
+    if (name == "gate_isolation") return &p.gate_isolation;
+    if (name == "gate_coincide") return &p.gate_coincide;
+    return nullptr;
   }
 
   [[noreturn]] static void unknown(const std::string& name) {

@@ -290,10 +290,8 @@ template <typename Scalar>
 /// usage its action needs: `(on o u)` needs `(as-mat u)`, `(in o u)` needs `(as-storage u)`.
 [[nodiscard]] inline std::optional<std::string> why_unplannable(const plan::Task& task, const ObserveResult& r) {
   if (task.unreachable_goals.empty()) return std::nullopt;
-  const auto has = [&](const std::string& fact) {
-    const auto u = r.usage_strings();
-    return std::find(u.begin(), u.end(), fact) != u.end();
-  };
+  const auto usages = r.usage_strings();
+  const auto has = [&](const std::string& fact) { return std::find(usages.begin(), usages.end(), fact) != usages.end(); };
   std::string msg;
   for (const auto& g : task.unreachable_goals) {
     std::istringstream words(g.substr(1, g.size() - 2));
