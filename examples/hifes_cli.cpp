@@ -34,8 +34,9 @@ constexpr const char* usage_text =
     "                              [--strict]   any sanity warning (units, object order) is exit 2\n"
     "                              [--why \"(on cup tray)\"]   why an expected goal or usage was not learned\n"
     "       hifes states FILE.csv    print every frame's state variables after K1..K5\n"
-    "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [--motion] [observe flags]\n"
-    "                              observe, write the PDDL problem, plan with the fewest actions\n"
+    "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [--motion [--json]] [--strict] [observe flags]\n"
+    "                              observe, write the PDDL problem, plan with the fewest actions;\n"
+    "                              --motion: arm, base pose and joints per step (--strict: unreachable is exit 1)\n"
     "       hifes plan DOMAIN.pddl PROBLEM.pddl [--no-symmetry]   plan any STRIPS problem\n"
     "       hifes validate DOMAIN.pddl PROBLEM.pddl PLAN          check a plan by simulating it\n"
     "       hifes fk --arm right|left [--tip hand|grasp]     8 joints per line in, pose per line out\n"
@@ -102,7 +103,7 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
   ObserveFlags f;
   while (!args.empty()) {
     const std::string a = args.next("an argument");
-    if (a == "--json" && !reproduce) f.json = true;
+    if (a == "--json") f.json = true;
     else if (a == "--svg" && !reproduce) f.svg = args.next("a FILE after --svg");
     else if (a == "--explain" && !reproduce) f.explain = true;
     else if (a == "--no-gate") f.without.push_back("gate");
@@ -221,6 +222,7 @@ int print_plan(const hifes::plan::Task& task, const hifes::plan::PlanResult& r, 
 
 int cmd_reproduce(Args& args) {
   const auto f = parse_observe_flags(args, true);
+  if (f.json && !f.motion) throw UsageError("--json with reproduce needs --motion (the plan with its motion as one JSON object)");
   if (f.out_dir) {  // made (with its parents) before anything is printed, so a bad path fails first
     std::error_code ec;
     std::filesystem::create_directories(*f.out_dir, ec);
@@ -244,36 +246,11 @@ int cmd_reproduce(Args& args) {
   std::ostringstream plan_text;
   const int code = print_plan(task, result, plan_text);
   if (code != 0) return code;
-  std::cout << plan_text.str();
-  if (f.motion) {
-    std::map<std::string, Eigen::Vector3d> start, learned;
-    for (std::size_t k = 0; k < r.objects.size(); ++k) {
-      start[r.objects[k]] = r.state.estimate[k].front();
-      learned[r.objects[k]] = r.state.estimate[k].back();
-    }
-    std::vector<hifes::Place<double>> places;
-    for (const auto& p : seq.places()) places.push_back(p);
-    std::cout << "\n# joint targets (body_link frame, metres; joints in chain order, radians); docs/motion.md\n";
-    for (const auto& m : hifes::plan_motion(task, result.plan, places, start, learned)) {
-      std::cout << hifes::paper_form(task.actions[result.plan[m.step]]) << "  " << (m.arm == hifes::Arm::Right ? "right" : "left")
-                << " arm" << (m.reachable() ? "" : "  UNREACHABLE") << '\n';
-      for (const auto& w : m.waypoints) {
-        char buf[128];
-        std::snprintf(buf, sizeof buf, "  %-9s at %7.3f %7.3f %7.3f  ", w.name.c_str(), w.body.translation().x(),
-                      w.body.translation().y(), w.body.translation().z());
-        std::cout << buf;
-        if (w.ik.ok()) {
-          std::cout << "q";
-          for (int j = 0; j < w.ik.q.size(); ++j) std::cout << ' ' << hifes::detail::format_number(std::round(w.ik.q[j] * 1e5) / 1e5);
-        } else {
-          std::snprintf(buf, sizeof buf, "unreachable (best position error %.4f m, rotation error %.4f rad)",
-                        w.ik.position_error, w.ik.rotation_error);
-          std::cout << buf;
-        }
-        std::cout << '\n';
-      }
-    }
-  }
+  std::optional<hifes::MotionPlan> motion;
+  if (f.motion) motion = hifes::plan_motion(task, result.plan, hifes::motion_scene(r, seq));
+  if (f.json) hifes::write_motion_json(std::cout, task, result.plan, *motion);
+  else if (motion) hifes::write_motion_text(std::cout, task, result.plan, *motion);
+  else std::cout << plan_text.str();
   if (f.out_dir) {
     write_file(*f.out_dir + "/domain.pddl", hifes::tidy_domain_pddl());
     write_file(*f.out_dir + "/problem.pddl", problem_text);
@@ -281,6 +258,11 @@ int cmd_reproduce(Args& args) {
     for (auto a : result.plan) val += task.actions[a].text() + "\n";
     val += "; cost = " + std::to_string(result.plan.size()) + " (unit cost)\n";
     write_file(*f.out_dir + "/plan.txt", val);
+  }
+  if (motion && !motion->ok()) {
+    std::cerr << "hifes: " << motion->unreachable() << " step(s) of the plan cannot be reached by the arm"
+              << (f.strict ? "" : " (reported above; --strict makes this exit 1)") << '\n';
+    if (f.strict) return 1;
   }
   return 0;
 }

@@ -4,10 +4,13 @@
 #include "mini_json.hpp"
 #include "mini_xml.hpp"
 
+#include <hifes/motion.hpp>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sys/wait.h>
 
 namespace {
@@ -189,6 +192,100 @@ TEST_CASE("hifes reproduce --motion prints joint targets or says unreachable", "
   CHECK(bad.code == 2);
   CHECK(bad.out.empty());
   CHECK_THAT(bad.err, Catch::Matchers::Contains("cannot create the directory"));
+}
+
+TEST_CASE("hifes reproduce --motion: the arm of every step and a base line where the base moves", "[cli][motion]") {
+  const Run r = run("reproduce " + data + "t4.csv --motion");
+  REQUIRE(r.code == 0);
+  CHECK(r.err.empty());
+  CHECK_THAT(r.out, Catch::Matchers::Contains("(HOLD AERO RED-PENGUIN ARM TABLE)  left arm"));
+  CHECK_THAT(r.out, Catch::Matchers::Contains("(PUT-INTO-OBJ AERO RED-PENGUIN ARM ORANGE-BOX TABLE)  left arm"));
+  CHECK_THAT(r.out, Catch::Matchers::Contains("  base ") && Catch::Matchers::Contains("pre-place") && Catch::Matchers::Contains("release"));
+  CHECK(r.out.find("UNREACHABLE") == std::string::npos);
+}
+
+TEST_CASE("hifes reproduce --motion --json: every joint vector reaches its target by FK", "[cli][motion]") {
+  for (const char* extra : {"", " --two-hands"}) {
+    const Run r = run("reproduce " + data + "t1.csv --motion --json" + extra);
+    REQUIRE(r.code == 0);
+    const auto j = test::json::parse(r.out);
+    CHECK(j["format"].str == "hifes-motion-1");
+    CHECK(j["ok"].b);
+    CHECK(j["unreachable"].num == 0);
+    REQUIRE(j["joint_names"]["right"].arr.size() == 8);
+    CHECK(j["joint_names"]["left"].arr[0].str == "l_shoulder_p_joint");
+    int handled = 0;
+    std::map<std::string, std::string> held;
+    for (const auto& st : j["steps"].arr) {
+      if (st["kind"].str == "move") {
+        CHECK(st["arm"].kind == test::json::Value::Null);
+        CHECK(st["waypoints"].arr.empty());
+        continue;
+      }
+      ++handled;
+      const std::string arm = st["arm"].str;
+      if (st["kind"].str == "pick") held[st["object"].str] = arm;
+      else CHECK(held[st["object"].str] == arm);
+      const auto chain = hifes::aero_arm(arm == "right" ? hifes::Arm::Right : hifes::Arm::Left, hifes::Tip::Grasp);
+      const auto& b = st["base"];
+      hifes::BasePose base;
+      base.x = b["x"].num, base.y = b["y"].num, base.yaw = b["yaw"].num, base.height = b["body_height"].num;
+      CHECK(b["ankle_joint"].num == Approx(base.lifter()).margin(1e-12));
+      CHECK(b["knee_joint"].num == Approx(-base.lifter()).margin(1e-12));
+      REQUIRE(st["waypoints"].arr.size() == 3);
+      for (const auto& w : st["waypoints"].arr) {
+        CHECK(w["frame"].str == (arm == "right" ? "r_eef_grasp_link" : "l_eef_grasp_link"));
+        Eigen::VectorXd q(8);
+        REQUIRE(w["joints"].arr.size() == 8);
+        for (int k = 0; k < 8; ++k) q[k] = w["joints"].arr[static_cast<std::size_t>(k)].num;
+        CHECK(chain.within_limits(q));
+        const auto pose = [](const test::json::Value& v) {
+          const auto& p = v["position"].arr;
+          const auto& qq = v["quaternion_wxyz"].arr;
+          Eigen::Isometry3d T(Eigen::Quaterniond(qq[0].num, qq[1].num, qq[2].num, qq[3].num).normalized());
+          T.translation() = Eigen::Vector3d(p[0].num, p[1].num, p[2].num);
+          return T;
+        };
+        const Eigen::Isometry3d body = chain.forward(q), world = base.body() * body;
+        CHECK((body.translation() - pose(w["body_link"]).translation()).norm() < 1e-5);
+        CHECK((world.translation() - pose(w["world"]).translation()).norm() < 1e-5);
+        CHECK(Eigen::AngleAxisd(world.linear().transpose() * pose(w["world"]).linear()).angle() < 1e-4);
+        CHECK(w["position_error"].num < 1e-5);
+        CHECK(w["rotation_error"].num < 1e-4);
+      }
+    }
+    CHECK(handled == 4);
+  }
+  const Run bare = run("reproduce " + data + "t1.csv --json");
+  CHECK(bare.code == 2);
+  CHECK_THAT(bare.err, Catch::Matchers::Contains("--json with reproduce needs --motion"));
+}
+
+TEST_CASE("hifes reproduce --motion: an unreachable target is reported, and is exit 1 only with --strict", "[cli][motion]") {
+  // A 2 m deep table: the dish is carried from a shelf to the table's middle, 1 m from every edge.
+  const std::string file = std::string(HIFES_TEST_TMP) + "/deep_table.csv";
+  {
+    std::ofstream out(file);
+    out << "# hifes-track 1\n# place deep 0.25 -1.0 0.65 2.25 1.0 0.95\n# place side 0.3 1.3 0.95 0.95 1.9 1.3\ntime,object,recognized,x,y,z\n";
+    for (int f = 0; f <= 150; ++f) {
+      const double t = f / 15.0, s = std::clamp((t - 2.0) / 5.0, 0.0, 1.0);
+      out << t << ",dish,1," << 0.6 + 0.65 * s << ',' << 1.5 - 1.5 * s << ',' << 1.01 - 0.3 * s + 0.15 * std::sin(3.14159 * s) << '\n';
+      out << t << ",cup,1,0.6,1.75,1.04\n";
+    }
+  }
+  const Run r = run("reproduce " + file + " --motion");
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Matchers::Contains("UNREACHABLE: too far inside deep"));
+  CHECK_THAT(r.err, Catch::Matchers::Contains("cannot be reached by the arm"));
+  const Run strict = run("reproduce " + file + " --motion --strict");
+  CHECK(strict.code == 1);
+  const Run json = run("reproduce " + file + " --motion --json");
+  CHECK(json.code == 0);
+  const auto j = test::json::parse(json.out);
+  CHECK_FALSE(j["ok"].b);
+  bool deep = false;
+  for (const auto& st : j["steps"].arr) deep = deep || st["status"].str == "too-deep";
+  CHECK(deep);
 }
 
 TEST_CASE("hifes observe --svg writes a well-formed timeline and still prints the goals", "[cli][timeline]") {

@@ -7,9 +7,10 @@ bash "$root/cmake/install-deps.sh" bench
 dir="$root/build/bench"
 cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHIFES_BUILD_BENCHMARKS=ON \
       -DHIFES_BUILD_TESTS=OFF -DHIFES_BUILD_EXAMPLES=OFF >/dev/null
-cmake --build "$dir" --target hifes_bench_inference hifes_bench_planner hifes_bench_ik hifes_bench_perception hifes_robustness
+cmake --build "$dir" --target hifes_bench_inference hifes_bench_planner hifes_bench_ik hifes_bench_perception hifes_bench_motion hifes_robustness
 "$dir/tests/bench/hifes_bench_inference" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true "$@"
 "$dir/tests/bench/hifes_bench_planner"
 "$dir/tests/bench/hifes_bench_ik" 10000
+"$dir/tests/bench/hifes_bench_motion"
 "$dir/tests/bench/hifes_bench_perception"
 "$dir/tests/bench/hifes_robustness" 200
