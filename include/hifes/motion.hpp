@@ -18,6 +18,9 @@
 #include <hifes/reproduce.hpp>
 #include <hifes/track_sequence.hpp>
 
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -185,7 +188,7 @@ struct StepMotion {
   std::vector<Waypoint> waypoints;
   ReachStatus status = ReachStatus::NoSolution;
   std::string reason;  ///< for people; empty when Ok
-  int ik_calls = 0;    ///< IK solves this step took (the base search included)
+  int ik_calls = 0;    ///< IK solves of this step's base search (not the arm choice's trial of its release)
   [[nodiscard]] bool reachable() const { return status == ReachStatus::Ok; }
 };
 
@@ -212,17 +215,20 @@ inline void estimate_sizes(MotionScene& scene, const std::vector<std::pair<std::
                            const std::vector<std::pair<std::string, std::string>>& in_start,
                            const std::vector<std::pair<std::string, std::string>>& in_end) {
   const Eigen::Index no = static_cast<Eigen::Index>(scene.objects.size()), np = static_cast<Eigen::Index>(scene.places.size());
+  std::map<std::string, Eigen::Index> index;
+  for (Eigen::Index k = 0; k < no; ++k) index.emplace(scene.objects[static_cast<std::size_t>(k)].name, k);
   const auto obj = [&](const std::string& n) -> Eigen::Index {
-    for (Eigen::Index k = 0; k < no; ++k)
-      if (scene.objects[static_cast<std::size_t>(k)].name == n) return k;
-    return -1;
+    const auto it = index.find(n);
+    return it == index.end() ? -1 : it->second;
   };
-  std::vector<std::vector<std::pair<Eigen::Index, double>>> rows;
-  std::vector<double> rhs, weight;
-  const auto eq = [&](std::vector<std::pair<Eigen::Index, double>> row, double b, double w) {
-    rows.push_back(std::move(row));
-    rhs.push_back(b);
-    weight.push_back(w);
+  // The normal equations (A^T W^2 A) x = A^T W^2 b, sparse: each row has one or two unknowns.
+  std::vector<Eigen::Triplet<double>> normal;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(no + np);
+  const auto eq = [&](std::initializer_list<std::pair<Eigen::Index, double>> row, double b, double w) {
+    for (const auto& [i, vi] : row) {
+      rhs[i] += w * w * vi * b;
+      for (const auto& [j, vj] : row) normal.emplace_back(i, j, w * w * vi * vj);
+    }
   };
   constexpr double seen = 10.0, estimated = 2.0, surface_prior = 1.0, size_prior = 1.0;
   const auto rests = [&](bool at_end, const std::vector<std::pair<std::string, std::string>>& on,
@@ -259,13 +265,10 @@ inline void estimate_sizes(MotionScene& scene, const std::vector<std::pair<std::
   rests(true, on_end, in_end);
   for (Eigen::Index q = 0; q < np; ++q) eq({{no + q, 1.0}}, scene.places[static_cast<std::size_t>(q)].region.min.z(), surface_prior);
   for (Eigen::Index k = 0; k < no; ++k) eq({{k, 1.0}}, 0.03, size_prior);
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows.size()), no + np);
-  Eigen::VectorXd b(static_cast<Eigen::Index>(rows.size()));
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    for (const auto& [c, v] : rows[r]) A(static_cast<Eigen::Index>(r), c) += weight[r] * v;
-    b[static_cast<Eigen::Index>(r)] = weight[r] * rhs[r];
-  }
-  const Eigen::VectorXd x = A.colPivHouseholderQr().solve(b);
+  Eigen::SparseMatrix<double> N(no + np, no + np);
+  N.setFromTriplets(normal.begin(), normal.end());  // duplicates are summed
+  // Positive definite: every unknown has a prior row.
+  const Eigen::VectorXd x = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>(N).solve(rhs);
   for (Eigen::Index k = 0; k < no; ++k) scene.objects[static_cast<std::size_t>(k)].half_height = std::clamp(x[k], 0.005, 0.5);
   for (Eigen::Index q = 0; q < np; ++q) scene.places[static_cast<std::size_t>(q)].surface = x[no + q];
 }
@@ -282,19 +285,6 @@ inline double wrap_angle(double a) {
   while (a > pi) a -= 2 * pi;
   while (a < -pi) a += 2 * pi;
   return a;
-}
-
-/// Least value of n · q over the base's footprint at @p b (n a unit floor direction).
-inline double footprint_min(const BasePose& b, const Eigen::Vector2d& n) {
-  const Eigen::Vector2d fx(std::cos(b.yaw), std::sin(b.yaw)), fy(-fx.y(), fx.x());
-  double best = std::numeric_limits<double>::infinity();
-  for (const double ax : {AeroBase::foot_front, -AeroBase::foot_back}) {
-    for (const double ay : {AeroBase::foot_half_width, -AeroBase::foot_half_width}) {
-      const Eigen::Vector2d c = Eigen::Vector2d(b.x, b.y) + ax * fx + ay * fy;
-      best = std::min(best, n.dot(c));
-    }
-  }
-  return best;
 }
 
 /// True when the base's footprint at @p b keeps @p gap from the footprint of @p r (separating axes).
@@ -461,7 +451,6 @@ template <typename Scalar>
   // body_link: forward, sideways to the arm, height) with the body turned so that the grasp point
   // lies straight in from the edge; then the previous pose.
   const Eigen::Vector2d home = previous ? Eigen::Vector2d(previous->x, previous->y) : Eigen::Vector2d::Zero();
-  (void)home;
   const double home_yaw = previous ? previous->yaw : 0.0, home_h = previous ? previous->height : AeroBase::body_max();
   // Base motion from the previous pose (none for the first step), then the nearer edge and the
   // more comfortable stance break ties.
@@ -506,9 +495,9 @@ template <typename Scalar>
   // Try them with IK, in order.
   const std::array<double, 12> turns = {0.0, 0.5, -0.5, 1.0, -1.0, 1.5, -1.5, 2.0, -2.0, 2.5, -2.5, 3.0};
   int tried = 0;
-  for (const auto& [c, b] : cands) {
+  for (const auto& cand : cands) {
     if (tried++ >= opt.max_bases) break;
-    (void)c;
+    const BasePose& b = cand.second;
     const Eigen::Isometry3d world_T_body = b.body(opt.floor_z), body_T_world = world_T_body.inverse();
     std::vector<Waypoint> ws;
     Eigen::VectorXd q = seed;
@@ -569,9 +558,8 @@ template <typename Scalar>
 /// @throws InvalidArgument on an unknown place or item of the plan.
 [[nodiscard]] inline MotionPlan plan_motion(const plan::Task& task, const std::vector<plan::ActionId>& plan, const MotionScene& scene,
                                             const MotionOptions& opt = {}) {
-  std::map<std::string, Eigen::Vector3d> pos;
-  std::map<std::string, double> half;
-  for (const auto& o : scene.objects) pos[o.name] = o.start, half[o.name] = o.half_height;
+  std::map<std::string, Eigen::Vector3d> pos;  // where each item is as the plan goes
+  for (const auto& o : scene.objects) pos[o.name] = o.start;
   const auto place_of = [&](const std::string& n) -> const ScenePlace& {
     const auto* p = scene.place(n);
     if (p == nullptr) detail::fail_precondition("plan_motion", "unknown place '" + n + "'");
@@ -582,6 +570,10 @@ template <typename Scalar>
     if (it == pos.end()) detail::fail_precondition("plan_motion", "no position for item '" + o + "'");
     return it->second;
   };
+  const auto half = [&](const std::string& o) {
+    (void)at(o);  // a scene object: checked, with its message
+    return scene.object(o)->half_height;
+  };
   const auto is_pick = [](const std::string& n) { return n == "hold" || n == "take-from-obj" || n == "take-out-of-obj"; };
   std::map<std::string, std::string> carrier;  // rider -> carrier
   std::map<std::string, Arm> bound;             // held object -> arm
@@ -590,28 +582,23 @@ template <typename Scalar>
   std::optional<BasePose> base;
   MotionPlan out;
 
-  // What a step would do, without committing it: the step's motion for @p arm from @p from.
+  // Where a step takes the object and its grasp point, from where things are now.
   struct Target {
     StepKind kind;
     Eigen::Vector3d centre, grasp;
     double before, after;
   };
-  const auto target_of = [&](std::size_t i, const std::map<std::string, Eigen::Vector3d>& where) -> Target {
+  const auto target_of = [&](std::size_t i) -> Target {
     const auto& a = task.actions[plan[i]];
     const std::string& o = a.args.at(1);
     const ScenePlace& pl = place_of(a.args.back());
-    const double c = half.count(o) ? half.at(o) : 0.03;
+    const double c = half(o);
     const double g = std::max(0.0, c - opt.grasp_depth);
-    const auto where_of = [&](const std::string& n) {
-      const auto it = where.find(n);
-      if (it == where.end()) detail::fail_precondition("plan_motion", "no position for item '" + n + "'");
-      return it->second;
-    };
-    Target t{StepKind::Pick, where_of(o), {}, opt.approach, opt.lift};
+    Target t{StepKind::Pick, at(o), {}, opt.approach, opt.lift};
     if (is_pick(a.name)) {
       if (a.name == "take-out-of-obj") {
         const std::string& u = a.args.at(3);
-        const double rim = where_of(u).z() + half.at(u);
+        const double rim = at(u).z() + half(u);
         t.after = std::max(opt.lift, rim + opt.rim_clearance - (t.centre.z() - c));
       }
       t.grasp = t.centre + Eigen::Vector3d(0, 0, g);
@@ -627,8 +614,8 @@ template <typename Scalar>
       if (so && so->end_on_surface && pl.region.contains(end)) t.centre = end;
     } else {
       const std::string& u = a.args.at(3);
-      const Eigen::Vector3d pu = where_of(u);
-      const double cu = half.at(u);
+      const Eigen::Vector3d pu = at(u);
+      const double cu = half(u);
       if (a.name.rfind("place-on", 0) == 0) {
         t.centre = pu + Eigen::Vector3d(0, 0, cu + c);
       } else {  // put-into-obj, put-into-storage
@@ -640,9 +627,9 @@ template <typename Scalar>
     t.grasp = t.centre + Eigen::Vector3d(0, 0, off != offset.end() ? off->second : g);
     return t;
   };
-  const auto solve = [&](std::size_t i, Arm arm, const std::map<std::string, Eigen::Vector3d>& where, const std::optional<BasePose>& from) {
+  const auto solve = [&](std::size_t i, Arm arm, const std::optional<BasePose>& from) {
     const auto& a = task.actions[plan[i]];
-    const Target t = target_of(i, where);
+    const Target t = target_of(i);
     StepMotion m = step_motion(scene, place_of(a.args.back()), t.kind, arm, t.grasp, t.before, t.after, from,
                                last_q[arm == Arm::Right ? 0 : 1], opt);
     m.step = i;
@@ -665,8 +652,8 @@ template <typename Scalar>
     if (a.name == "move") continue;
     HIFES_REQUIRE(a.args.size() >= 4, "plan step " + std::to_string(i + 1) + " (" + a.text() + ") is not a tidying action");
     const std::string o = a.args.at(1);
-    (void)at(o);
     Arm arm = Arm::Right;
+    std::optional<std::pair<StepMotion, Target>> tried;  // the arm choice's solve of this step
     if (const auto named = detail::named_arm(a.args.at(2))) {
       arm = *named;
     } else if (is_pick(a.name)) {
@@ -676,27 +663,26 @@ template <typename Scalar>
       arm = side;
       const auto rel = release_of(i);
       const auto both = [&](Arm cand) {
-        const auto [pick, t] = solve(i, cand, pos, base);
+        tried = solve(i, cand, base);
+        const auto& [pick, t] = *tried;
         if (!pick.reachable()) return false;
         if (!rel) return true;
-        // Where things would be once it is picked: only the object itself moves with the hand.
-        auto where = pos;
-        offset[o] = t.grasp.z() - t.centre.z();
-        const auto [put, t2] = solve(*rel, cand, where, pick.base);
+        offset[o] = t.grasp.z() - t.centre.z();  // held as picked; nothing else moves before its release
+        const bool put = solve(*rel, cand, pick.base).first.reachable();
         offset.erase(o);
-        (void)t2;
-        return put.reachable();
+        return put;
       };
       if (!both(side)) {
         const Arm other = side == Arm::Right ? Arm::Left : Arm::Right;
         if (both(other)) arm = other;
       }
+      if (tried->first.arm != arm) tried.reset();
     } else {
       const auto it = bound.find(o);
       HIFES_REQUIRE(it != bound.end(), "plan step " + std::to_string(i + 1) + " (" + a.text() + ") releases an object no step picked up");
       arm = it->second;
     }
-    auto [m, t] = solve(i, arm, pos, base);
+    auto [m, t] = tried ? std::move(*tried) : solve(i, arm, base);
     m.base_moved = !base || *base != m.base;
     if (m.reachable()) {
       base = m.base;
