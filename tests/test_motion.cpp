@@ -293,3 +293,56 @@ TEST_CASE("motion: the lifter's height formula agrees with the URDF's leg chain"
   CHECK_THROWS_AS(hifes::AeroBase::lifter_angle(1.2), hifes::InvalidArgument);
   CHECK_THROWS_AS(hifes::AeroBase::lifter_angle(0.5), hifes::InvalidArgument);
 }
+
+TEST_CASE("motion: the wheel base stands under a place only where the option allows and the place starts high enough", "[motion]") {
+  hifes::MotionScene scene;
+  // A 2 m deep table, so that the only edge near the grasp point is the front one.
+  scene.places.push_back({hifes::Place<double>{"table", {0.25, -1.0, 0.65}, {2.25, 1.0, 0.95}}, 0.70});
+  scene.places.push_back({hifes::Place<double>{"floor-bin", {-1.0, -2.0, 0.0}, {-0.4, -1.4, 0.3}}, 0.0});
+  const auto& table = scene.places[0];
+  const Eigen::Vector3d grasp(0.67, 0.0, 0.72);  // 0.42 m in from the front edge
+  hifes::MotionOptions out;
+  out.base_under_places = false;
+  const auto under = hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, grasp, 0.06, 0.08, std::nullopt,
+                                        Eigen::VectorXd::Zero(8));
+  REQUIRE(under.reachable());
+  CHECK(hifes::detail::clear_of_places(under.base, scene, table, {}));
+  CHECK_FALSE(hifes::detail::clear_of_places(under.base, scene, table, out));  // it does stand under the table
+  const auto kept_out = hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, grasp, 0.06, 0.08, std::nullopt,
+                                           Eigen::VectorXd::Zero(8), out);
+  CHECK_FALSE(kept_out.reachable());
+  // 0.45 m in: reachable standing under the table, too deep with the wheel base kept out.
+  const Eigen::Vector3d deeper(0.70, 0.0, 0.72);
+  CHECK(hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, deeper, 0.06, 0.08, std::nullopt, Eigen::VectorXd::Zero(8))
+            .reachable());
+  CHECK(hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, deeper, 0.06, 0.08, std::nullopt, Eigen::VectorXd::Zero(8), out)
+            .status == hifes::ReachStatus::TooDeep);
+  // A place that reaches down to the floor keeps the wheel base out whatever the option.
+  hifes::BasePose on_bin;
+  on_bin.x = -0.7, on_bin.y = -1.7;
+  CHECK_FALSE(hifes::detail::clear_of_places(on_bin, scene, table, {}));
+  hifes::BasePose beside = on_bin;
+  beside.x = -0.7 + 0.3 + 0.02 + 0.378 + 0.01;  // facing +x, its back 0.01 m more than the clearance from the bin
+  beside.yaw = 0.0;
+  CHECK(hifes::detail::clear_of_places(beside, scene, table, {}));
+}
+
+TEST_CASE("motion: bad plans and scenes are refused with what is wrong", "[motion]") {
+  const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/t4.csv");
+  const auto x = reproduce(seq, hifes::Hands::OneObject);
+  auto scene = x.scene;
+  // A release with no pick before it.
+  std::vector<hifes::plan::ActionId> late(x.plan.plan.begin() + 1, x.plan.plan.end());
+  CHECK_THROWS_WITH(hifes::plan_motion(x.task, late, scene), Catch::Matchers::Contains("releases an object no step picked up"));
+  // A scene without one of the plan's objects, or without its place.
+  auto missing = scene;
+  missing.objects.erase(missing.objects.begin());
+  CHECK_THROWS_WITH(hifes::plan_motion(x.task, x.plan.plan, missing), Catch::Matchers::Contains("no position for item"));
+  auto no_place = scene;
+  no_place.places.clear();
+  CHECK_THROWS_WITH(hifes::plan_motion(x.task, x.plan.plan, no_place), Catch::Matchers::Contains("unknown place 'table'"));
+  // A target that is not a number.
+  CHECK_THROWS_AS(hifes::step_motion(scene, scene.places[0], hifes::StepKind::Pick, hifes::Arm::Left,
+                                     Eigen::Vector3d(std::nan(""), 0, 0.7), 0.06, 0.08, std::nullopt, Eigen::VectorXd::Zero(8)),
+                  hifes::InvalidArgument);
+}

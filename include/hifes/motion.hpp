@@ -529,7 +529,9 @@ template <typename Scalar>
   const double bottom = std::min({points[0].z(), points[1].z(), points[2].z()}) - opt.floor_z;
   const double depth = std::min({grasp.x() - place.region.min.x(), place.region.max.x() - grasp.x(), grasp.y() - place.region.min.y(),
                                  place.region.max.y() - grasp.y()});
-  const double max_depth = detail::Envelope::lateral - AeroBase::torso_radius - opt.clearance;
+  // The body gets as near the edge as the upper body allows, or the wheel base where it must stay out.
+  const bool base_out = !opt.base_under_places || place.region.min.z() - opt.floor_z < AeroBase::base_top + opt.clearance;
+  const double max_depth = detail::Envelope::lateral - (base_out ? AeroBase::foot_half_width : AeroBase::torso_radius) - opt.clearance;
   if (top > hi + detail::Envelope::above) {
     return unreached(ReachStatus::TooHigh, "too high: " + mm(top) + " m above the floor; the grasp frame reaches " + mm(hi + detail::Envelope::above) + " m");
   }
