@@ -78,8 +78,8 @@ TEST_CASE("two hands: the robot carries two objects at once when it may", "[plan
 
 TEST_CASE("A* is optimal: its plans are as short as breadth-first search's, and valid", "[planner][optimal]") {
   const auto domain = hifes::tidy_domain();
-  for (auto f : {test::Family::Independent, test::Family::Stacked, test::Family::Container}) {
-    for (int n = 2; n <= (f == test::Family::Independent ? 8 : 5); ++n) {
+  for (auto f : test::all_families) {
+    for (int n = 2; n <= (f == test::Family::Independent ? 8 : 5); n += f == test::Family::Pairs ? 2 : 1) {
       for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
         INFO(test::family_name(f) << " " << n << (hands == hifes::Hands::TwoObjects ? " two hands" : ""));
         const auto task = hifes::plan::ground(domain, test::tidy_family(f, n, hands));
@@ -88,7 +88,7 @@ TEST_CASE("A* is optimal: its plans are as short as breadth-first search's, and 
         REQUIRE(a.status == hifes::plan::PlanStatus::Solved);
         REQUIRE(b.status == hifes::plan::PlanStatus::Solved);
         CHECK(a.plan.size() == b.plan.size());
-        if (hands == hifes::Hands::OneObject) CHECK(static_cast<int>(a.plan.size()) == test::optimal_length(f, n));
+        CHECK(static_cast<int>(a.plan.size()) == test::optimal_length(f, n, hands));
         CHECK(hifes::plan::validate(task, a.plan).valid);
         const auto nosym = hifes::plan::astar(task, {false, true, 20'000'000, 300.0});
         CHECK(nosym.plan.size() == a.plan.size());
@@ -212,4 +212,31 @@ TEST_CASE("the emitted problem is sorted, commented and deterministic", "[planne
   CHECK(res.plan.size() == 6);  // hold penguin, move, put into box, hold box, move, place
   s.at["spoon"] = "table";
   CHECK_THROWS_AS(hifes::tidy_problem(r, seq, s), hifes::InvalidArgument);
+}
+
+TEST_CASE("the shipped demonstrations' problems: any order of their objects and facts, the same plan and work", "[planner][order]") {
+  // The emitter sorts what it writes; a problem written by hand need not be. 50 orders each.
+  const auto domain = hifes::tidy_domain();
+  std::mt19937_64 rng(5);
+  for (const char* file : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
+    INFO(file);
+    const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + file);
+    const auto r = hifes::observe(seq, {hifes::parameters_for(seq), {}});
+    const auto problem = hifes::tidy_problem(r, seq, hifes::first_frame_state(r, seq));
+    const auto t0 = hifes::plan::ground(domain, problem);
+    const auto r0 = hifes::plan::astar(t0);
+    REQUIRE(r0.status == hifes::plan::PlanStatus::Solved);
+    for (int k = 0; k < 50; ++k) {
+      auto p = problem;
+      // Fisher-Yates with the raw 64-bit draws (std::shuffle differs between standard libraries).
+      const auto shuffle = [&](auto& v) {
+        for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng() % i]);
+      };
+      shuffle(p.objects), shuffle(p.init), shuffle(p.goal);
+      const auto t = hifes::plan::ground(domain, p);
+      const auto res = hifes::plan::astar(t);
+      CHECK(res.expanded == r0.expanded);
+      CHECK(plan_text(t, res) == plan_text(t0, r0));
+    }
+  }
 }

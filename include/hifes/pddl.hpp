@@ -74,6 +74,7 @@ struct Domain {
   std::vector<Predicate> predicates;
   std::vector<Action> actions;
   std::string comment;  ///< written at the top
+  std::string source;   ///< the name it was read from (for messages), empty when built in code
 
   /// @brief True when @p type is @p ancestor or derives from it.
   [[nodiscard]] bool is_a(const std::string& type, const std::string& ancestor) const {
@@ -100,6 +101,7 @@ struct Problem {
   std::vector<Atom> init;
   std::vector<Atom> goal;
   std::string comment;  ///< written at the top
+  std::string source;   ///< the name it was read from (for messages), empty when built in code
 };
 
 namespace detail {
@@ -113,6 +115,7 @@ struct Token {
 class Lexer {
  public:
   Lexer(std::string_view text, std::string source) : text_(text), source_(std::move(source)) {}
+  [[nodiscard]] const std::string& source() const noexcept { return source_; }
   [[noreturn]] void fail(Location at, const std::string& what) const {
     ::hifes::detail::fail_parse(source_, at.line, at.column, what);
   }
@@ -182,6 +185,7 @@ class Parser {
 
   Domain domain() {
     Domain d;
+    d.source = lx_.source();
     header("domain", d.name);
     d.types.push_back({"object", "object", {}, {}});
     std::set<std::string> seen;
@@ -239,6 +243,7 @@ class Parser {
 
   Problem problem(const Domain& d) {
     Problem p;
+    p.source = lx_.source();
     header("problem", p.name);
     bool have_domain = false, have_goal = false, have_init = false;
     std::map<std::string, std::string> objects;
@@ -318,6 +323,7 @@ class Parser {
   }
   std::vector<TypedName> typed_list(bool variables) {
     std::vector<TypedName> out;
+    std::set<std::string> names;
     std::size_t untyped = 0;
     while (lx_.peek().kind == Token::Symbol) {
       const Token t = lx_.next();
@@ -332,8 +338,7 @@ class Parser {
       if (variables ? !valid_variable(t.text) : !valid_name(t.text)) {
         lx_.fail(t.where, std::string("expected ") + (variables ? "a variable ?name" : "a name") + ", found '" + t.text + "'");
       }
-      for (const auto& o : out)
-        if (o.name == t.text) lx_.fail(t.where, "expected distinct names, found '" + t.text + "' twice");
+      if (!names.insert(t.text).second) lx_.fail(t.where, "expected distinct names, found '" + t.text + "' twice");
       out.push_back({t.text, "object", t.where, t.where});
     }
     return out;

@@ -1,21 +1,27 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// @file
-/// @brief A minimum-action STRIPS planner: grounding, A* with an admissible heuristic, duplicate
-/// detection and symmetry reduction; a plan validator; and a breadth-first search for checking.
+/// @brief A minimum-action STRIPS planner: bounded canonical grounding, A* with an admissible
+/// heuristic, duplicate detection and symmetry reduction; a plan validator; and a breadth-first
+/// search for checking. docs/planning.md states the limits and the proofs.
 ///
-/// Heuristic: the maximum of h^max and a landmark heuristic with uniform cost partitioning. Its
+/// Grounding is canonical (objects, facts and actions in name order), so nothing depends on the
+/// order of the input; its work is counted and refused over GroundingLimits. Goal facts that can
+/// never hold, or never together, make the task unsolvable before search.
+///
+/// Heuristic: the maximum of h^max and, on hifes's tidying domain (TaskStructure::Tidy), the tidy
+/// bound (detail::TidyBound: the pick-ups and releases each item still needs plus the trips its
+/// arrivals force, exact on the tidying families); on other domains a landmark heuristic. Its
 /// fact landmarks for a state s (sets of facts false in s of which one must become true) come by
 /// regression from the goal: each goal fact false in s; for a landmark F, each precondition c
 /// shared by all achievers of F and false in s; and the set of one false non-shared precondition
 /// chosen per achiever of F. Each F gives the action landmark "the achievers of F" (less those
-/// that need a fact false in s which only actions needing F can add: they cannot come first); a goal fact
-/// true in s that every action of one of those landmarks deletes must be achieved again, which
-/// gives the landmark of its achievers too. Every plan
-/// from s contains an action of each, so splitting each action's cost equally among the
-/// landmarks that contain it gives an admissible sum (Karpas & Domshlak 2009), and so does the
-/// count of a set of pairwise-disjoint landmarks (picked greedily, smallest first); the larger of
-/// the two is used.
+/// that need a fact false in s which only actions needing F can add: they cannot come first); a
+/// goal fact true in s that every action of one of those landmarks deletes must be achieved
+/// again, which gives the landmark of its achievers too. Every plan from s contains an action of
+/// each, so splitting each action's cost equally among the landmarks that contain it gives an
+/// admissible sum (Karpas & Domshlak 2009), and so does the count of a set of pairwise-disjoint
+/// landmarks (picked greedily, smallest first); the larger of the two is used.
 ///
 /// Symmetry: objects that can be swapped without changing the initial state (static facts
 /// included) or the goal are interchangeable. States are hashed by a colour refinement that
@@ -23,12 +29,12 @@
 /// check that an explicit permutation maps one onto the other, so the reduction is exact and the
 /// plan found is optimal. The search stores concrete states, so the plan needs no mapping back.
 ///
-/// Ties: among equal f, the lower h first, then the state generated last. Orders of independent
-/// steps that reach the same f form plateaus (a stack of n distinct trays has 2^(n-1) partial
-/// stacks); last-in tie-breaking follows one path through them instead of sweeping them.
+/// Ties: among equal f, the lower h first, then the state generated last. The search stops at a
+/// budget of time, memory and expansions (PlannerOptions) and then reports what it proved.
 
 #include <hifes/errors.hpp>
 #include <hifes/pddl.hpp>
+#include <hifes/tidy_domain.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -45,6 +51,7 @@
 #include <sstream>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace hifes::plan {
@@ -65,18 +72,41 @@ struct GroundAction {
   }
 };
 
+/// @brief Limits on grounding and its work, so an absurd problem is refused within about a second
+/// instead of exhausting time or memory. Each refusal names the action's `file:line:column`.
+struct GroundingLimits {
+  std::size_t max_actions = 500'000;        ///< ground actions (before the reachability pass)
+  std::size_t max_facts = 500'000;          ///< distinct fluent facts mentioned
+  std::size_t max_bindings = 10'000'000;    ///< partial parameter bindings examined, all actions
+  std::size_t max_atoms = 8'000'000;        ///< precondition and effect atoms of all ground actions
+  std::size_t max_symmetry_checks = 4'000'000;  ///< fact lookups spent finding interchangeable objects
+};
+
+/// @brief What the planner knows of a task's domain beyond STRIPS.
+enum class TaskStructure : std::uint8_t {
+  General,  ///< any STRIPS domain
+  Tidy,     ///< hifes's tidying domain (tidy_domain()): enables the tidy bound, see astar()
+};
+
 /// @brief A grounded task: fluent facts, reachable non-trivial actions, initial state and goal.
+///
+/// Canonical: objects are numbered in name order, facts in (predicate, arguments) order and
+/// actions in (name, arguments) order, so the task, and every search on it, is the same whatever
+/// the order of the objects, the init facts, the goal facts or the actions in the input.
 struct Task {
-  std::vector<std::string> objects;
+  std::vector<std::string> objects;                    ///< constants and objects, in name order
+  std::vector<std::string> object_type;                ///< the declared type of each object
   std::vector<std::string> fact_predicate;             ///< predicate of each fluent fact
   std::vector<std::vector<std::uint32_t>> fact_args;   ///< object ids of each fluent fact
   std::vector<GroundAction> actions;
   std::vector<FactId> init;
   std::vector<FactId> goal;
-  bool trivially_unsolvable = false;  ///< a goal fact is static-false or unreachable
-  /// The goal facts that are static-false or unreachable even ignoring delete effects, "(in a b)".
+  bool trivially_unsolvable = false;  ///< shown unsolvable before search (see unreachable_goals)
+  /// Why it is trivially unsolvable: goal facts that are static-false or unreachable even ignoring
+  /// delete effects, "(in a b)", or two goal facts that can never hold together, "(a) and (b)".
   std::vector<std::string> unreachable_goals;
   std::vector<std::uint32_t> object_class;  ///< interchangeable objects share a class id
+  TaskStructure structure = TaskStructure::General;
 
   [[nodiscard]] std::size_t fact_count() const noexcept { return fact_predicate.size(); }
   [[nodiscard]] std::string fact_text(FactId f) const {
@@ -86,34 +116,17 @@ struct Task {
   }
 };
 
-/// @brief Limits on grounding, so an absurd problem is refused rather than exhausting memory.
-struct GroundingLimits {
-  std::size_t max_actions = 2'000'000;
-  std::size_t max_facts = 1'000'000;
-};
-
 namespace detail {
 
-/// Typed objects of a problem plus the domain's constants.
-struct Universe {
-  std::vector<std::string> names;
-  std::vector<std::string> types;
-  std::map<std::string, std::uint32_t> index;
-  std::vector<bool> constant;
+/// Hash of a small vector of ids (a fact: predicate rank, then object ids).
+struct IdsHash {
+  std::size_t operator()(const std::vector<std::uint32_t>& v) const noexcept {
+    std::uint64_t h = 0x84222325cbf29ce4ULL;
+    for (auto x : v) h = (h ^ x) * 0x100000001b3ULL;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
 };
-
-inline Universe universe(const pddl::Domain& d, const pddl::Problem& p) {
-  Universe u;
-  for (const auto& c : d.constants) {
-    u.index[c.name] = static_cast<std::uint32_t>(u.names.size());
-    u.names.push_back(c.name), u.types.push_back(c.type), u.constant.push_back(true);
-  }
-  for (const auto& o : p.objects) {
-    u.index[o.name] = static_cast<std::uint32_t>(u.names.size());
-    u.names.push_back(o.name), u.types.push_back(o.type), u.constant.push_back(false);
-  }
-  return u;
-}
+using FactSet = std::unordered_set<std::vector<std::uint32_t>, IdsHash>;
 
 inline std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
   h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
@@ -121,219 +134,431 @@ inline std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
   return h ^ (h >> 31);
 }
 
+/// Colour refinement's step: @p seed folded with the sorted signature @p sig (sorted in place).
+inline std::uint64_t fold_sorted(std::uint64_t seed, std::vector<std::uint64_t>& sig) {
+  std::sort(sig.begin(), sig.end());
+  for (auto x : sig) seed = mix(seed, x);
+  return seed;
+}
+
+/// The number of distinct colours.
+inline std::size_t distinct_colours(std::vector<std::uint64_t> c) {
+  std::sort(c.begin(), c.end());
+  return static_cast<std::size_t>(std::unique(c.begin(), c.end()) - c.begin());
+}
+
+[[noreturn]] inline void fail_grounding(const pddl::Domain& d, const pddl::Action* a, const std::string& what) {
+  if (a) ::hifes::detail::fail_parse(d.source.empty() ? "<domain>" : d.source, a->where.line, a->where.column, what);
+  ::hifes::detail::fail_precondition("ground", what);
+}
+
+/// An action schema with its variables numbered: each atom is a predicate rank and, per
+/// argument, a parameter index or (with the top bit set) an object id.
+struct Schema {
+  const pddl::Action* action = nullptr;
+  struct A {
+    std::uint32_t pred;
+    std::vector<std::uint32_t> args;
+  };
+  std::vector<A> fluent_pre, add, del;
+  std::vector<std::vector<A>> static_at;  ///< static preconditions, by the level that binds them last
+};
+constexpr std::uint32_t object_bit = 0x80000000u;
+
+inline void instantiate(const Schema::A& a, const std::vector<std::uint32_t>& binding, std::vector<std::uint32_t>& out) {
+  out.clear();
+  out.push_back(a.pred);
+  for (auto x : a.args) out.push_back(x & object_bit ? x & ~object_bit : binding[x]);
+}
+
+/// True when swapping objects x and y maps every fact of @p s touching them into @p s.
+inline bool swap_preserves(const FactSet& s, const std::vector<std::vector<const std::vector<std::uint32_t>*>>& touching, std::uint32_t x,
+                           std::uint32_t y, std::size_t& budget) {
+  std::vector<std::uint32_t> m;
+  for (auto o : {x, y}) {
+    for (const auto* f : touching[o]) {
+      if (budget == 0) return false;
+      --budget;
+      m = *f;
+      for (std::size_t i = 1; i < m.size(); ++i) m[i] = m[i] == x ? y : m[i] == y ? x : m[i];
+      if (!s.count(m)) return false;
+    }
+  }
+  return true;
+}
+
+/// Interchangeable objects: colour refinement over the init and goal facts (at most 32 rounds)
+/// proposes classes, and
+/// a transposition is kept only when it maps the init and the goal onto themselves (checked on the
+/// facts touching the two objects). Transpositions that hold compose, so each object is checked
+/// against one representative of each group found so far in its colour. Constants are never merged.
+inline std::vector<std::uint32_t> interchangeable(std::size_t n, const std::vector<std::string>& types, const std::vector<bool>& constant,
+                                                  const FactSet& init, const FactSet& goal, std::size_t budget) {
+  std::vector<std::vector<const std::vector<std::uint32_t>*>> touch_init(n), touch_goal(n);
+  for (const auto& f : init)
+    for (std::size_t i = 1; i < f.size(); ++i)
+      if (touch_init[f[i]].empty() || touch_init[f[i]].back() != &f) touch_init[f[i]].push_back(&f);
+  for (const auto& f : goal)
+    for (std::size_t i = 1; i < f.size(); ++i)
+      if (touch_goal[f[i]].empty() || touch_goal[f[i]].back() != &f) touch_goal[f[i]].push_back(&f);
+  // Colour refinement (1-dimensional Weisfeiler-Leman) to a fixpoint, at most n rounds.
+  std::vector<std::uint64_t> colour(n), next(n);
+  for (std::uint32_t o = 0; o < n; ++o) colour[o] = constant[o] ? mix(0xc0ffee, o) : std::hash<std::string>{}(types[o]);
+  std::size_t classes = 0;
+  std::vector<std::uint64_t> sig;
+  for (std::size_t round = 0; round < 32; ++round) {  // enough to split what the check would refuse
+    for (std::uint32_t o = 0; o < n; ++o) {
+      sig.clear();
+      for (int g = 0; g < 2; ++g) {
+        for (const auto* f : (g ? touch_goal : touch_init)[o]) {
+          std::uint64_t h = mix(static_cast<std::uint64_t>(g) + 1, (*f)[0]);
+          for (std::size_t i = 1; i < f->size(); ++i) h = mix(h, (*f)[i] == o ? 0x5bd1e995u + i : colour[(*f)[i]]);
+          sig.push_back(h);
+        }
+      }
+      next[o] = fold_sorted(colour[o], sig);
+    }
+    colour.swap(next);
+    const std::size_t d = distinct_colours(colour);
+    if (d == classes || d == n) break;
+    classes = d;
+  }
+  std::vector<std::uint32_t> cls(n);
+  std::iota(cls.begin(), cls.end(), 0u);
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> reps;  // colour -> representatives
+  for (std::uint32_t o = 0; o < n; ++o) {
+    if (constant[o]) continue;
+    auto& r = reps[colour[o]];
+    bool merged = false;
+    for (auto rep : r) {
+      if (budget == 0) break;
+      if (swap_preserves(init, touch_init, rep, o, budget) && swap_preserves(goal, touch_goal, rep, o, budget)) {
+        cls[o] = rep;
+        merged = true;
+        break;
+      }
+    }
+    if (!merged) r.push_back(o);
+  }
+  return cls;
+}
+
+/// True when @p d has exactly the actions of hifes's tidying domain (names, parameter types,
+/// preconditions and effects up to the names of the variables).
+inline bool is_tidy_domain(const pddl::Domain& d) {
+  static const pddl::Domain tidy = tidy_domain();
+  if (d.actions.size() != tidy.actions.size()) return false;
+  const auto shape = [](const pddl::Action& a) {
+    std::map<std::string, std::string> var;
+    for (std::size_t i = 0; i < a.params.size(); ++i) var[a.params[i].name] = "$" + std::to_string(i);
+    std::vector<std::string> out;
+    for (const auto& p : a.params) out.push_back(p.type);
+    const auto atoms = [&](const std::vector<pddl::Atom>& v, const char* tag) {
+      std::vector<std::string> s;
+      for (const auto& x : v) {
+        std::string t = tag + x.predicate;
+        for (const auto& y : x.args) t += " " + (var.count(y) ? var[y] : y);
+        s.push_back(t);
+      }
+      std::sort(s.begin(), s.end());
+      return s;
+    };
+    for (const auto* tag : {"pre ", "add ", "del "}) {
+      const auto& v = tag[0] == 'p' ? a.precondition : tag[0] == 'a' ? a.add : a.del;
+      for (auto& s : atoms(v, tag)) out.push_back(std::move(s));
+    }
+    return out;
+  };
+  for (const auto& t : tidy.actions) {
+    const auto it = std::find_if(d.actions.begin(), d.actions.end(), [&](const pddl::Action& a) { return a.name == t.name; });
+    if (it == d.actions.end() || shape(*it) != shape(t)) return false;
+  }
+  return true;
+}
+
 }  // namespace detail
 
 /// @brief Grounds @p problem of @p domain: binds parameters by type, checks static preconditions,
 /// keeps the actions reachable in the delete relaxation, and drops actions that change nothing.
-/// @throws InvalidArgument when the grounding would exceed @p limits.
+///
+/// Work is bounded before memory is spent: bindings are enumerated depth first without recursion,
+/// each binding examined counts against GroundingLimits::max_bindings, and the ground actions and
+/// their atoms are counted before they are built. The result is canonical (see Task).
+/// @throws ParseError at the action's `file:line:column` when it exceeds @p limits.
 [[nodiscard]] inline Task ground(const pddl::Domain& domain, const pddl::Problem& problem, const GroundingLimits& limits = {}) {
-  const auto u = detail::universe(domain, problem);
-  // Static predicates: never in an effect.
-  std::set<std::string> fluent_preds;
-  for (const auto& a : domain.actions) {
-    for (const auto& x : a.add) fluent_preds.insert(x.predicate);
-    for (const auto& x : a.del) fluent_preds.insert(x.predicate);
+  Task t;
+  // Objects in name order (constants first when names tie, which the reader does not allow).
+  std::vector<std::pair<std::string, std::pair<std::string, bool>>> objs;
+  for (const auto& c : domain.constants) objs.push_back({c.name, {c.type, true}});
+  for (const auto& o : problem.objects) objs.push_back({o.name, {o.type, false}});
+  std::sort(objs.begin(), objs.end());
+  std::map<std::string, std::uint32_t> index;
+  std::vector<bool> constant;
+  for (const auto& [name, tc] : objs) {
+    index.emplace(name, static_cast<std::uint32_t>(t.objects.size()));
+    t.objects.push_back(name), t.object_type.push_back(tc.first), constant.push_back(tc.second);
   }
-  using Key = std::pair<std::string, std::vector<std::uint32_t>>;
-  std::set<Key> static_true, init_fluent;
-  const auto key_of = [&](const pddl::Atom& at, const std::map<std::string, std::uint32_t>& bind) {
-    Key k{at.predicate, {}};
-    for (const auto& x : at.args) {
-      const auto b = bind.find(x);
-      k.second.push_back(b != bind.end() ? b->second : u.index.at(x));
-    }
+  const std::size_t no = t.objects.size();
+  // Predicates in name order; fluent = in some effect.
+  std::set<std::string> fluent_names;
+  for (const auto& a : domain.actions) {
+    for (const auto& x : a.add) fluent_names.insert(x.predicate);
+    for (const auto& x : a.del) fluent_names.insert(x.predicate);
+  }
+  std::vector<std::string> preds;
+  for (const auto& p : domain.predicates) preds.push_back(p.name);
+  for (const auto& at : problem.init) preds.push_back(at.predicate);
+  for (const auto& at : problem.goal) preds.push_back(at.predicate);
+  std::sort(preds.begin(), preds.end());
+  preds.erase(std::unique(preds.begin(), preds.end()), preds.end());
+  const auto pred_rank = [&](const std::string& p) {
+    return static_cast<std::uint32_t>(std::lower_bound(preds.begin(), preds.end(), p) - preds.begin());
+  };
+  std::vector<bool> fluent(preds.size());
+  for (std::size_t i = 0; i < preds.size(); ++i) fluent[i] = fluent_names.count(preds[i]) > 0;
+  const auto ground_atom = [&](const pddl::Atom& at) {
+    std::vector<std::uint32_t> k{pred_rank(at.predicate)};
+    for (const auto& x : at.args) k.push_back(index.at(x));
     return k;
   };
-  const std::map<std::string, std::uint32_t> none;
+  detail::FactSet static_true, init_fluent, init_all, goal_all;
   for (const auto& at : problem.init) {
-    (fluent_preds.count(at.predicate) ? init_fluent : static_true).insert(key_of(at, none));
+    auto k = ground_atom(at);
+    init_all.insert(k);
+    (fluent[k[0]] ? init_fluent : static_true).insert(std::move(k));
   }
-  // Enumerate bindings per action.
-  struct Proto {
-    const pddl::Action* schema;
-    std::vector<std::uint32_t> args;
-  };
-  std::vector<Proto> protos;
-  for (const auto& a : domain.actions) {
-    std::vector<std::vector<std::uint32_t>> cand(a.params.size());
-    for (std::size_t i = 0; i < a.params.size(); ++i) {
-      for (std::uint32_t o = 0; o < u.names.size(); ++o) {
-        if (domain.is_a(u.types[o], a.params[i].type)) cand[i].push_back(o);
+  for (const auto& at : problem.goal) goal_all.insert(ground_atom(at));
+  // Schemas in name order, their atoms numbered.
+  std::vector<const pddl::Action*> order;
+  for (const auto& a : domain.actions) order.push_back(&a);
+  std::sort(order.begin(), order.end(), [](const auto* x, const auto* y) { return x->name < y->name; });
+  std::vector<detail::Schema> schemas;
+  for (const auto* a : order) {
+    detail::Schema s;
+    s.action = a;
+    std::map<std::string, std::uint32_t> pos;
+    for (std::size_t i = 0; i < a->params.size(); ++i) pos[a->params[i].name] = static_cast<std::uint32_t>(i);
+    const auto number = [&](const pddl::Atom& at) {
+      detail::Schema::A x{pred_rank(at.predicate), {}};
+      for (const auto& y : at.args) {
+        const auto it = pos.find(y);
+        x.args.push_back(it != pos.end() ? it->second : index.at(y) | detail::object_bit);
       }
-    }
-    // static preconditions checkable once all their variables are bound, by the last one's index
-    std::vector<std::vector<const pddl::Atom*>> check_at(a.params.size() + 1);
-    std::map<std::string, std::size_t> pos;
-    for (std::size_t i = 0; i < a.params.size(); ++i) pos[a.params[i].name] = i;
-    for (const auto& pre : a.precondition) {
-      if (fluent_preds.count(pre.predicate)) continue;
+      return x;
+    };
+    s.static_at.resize(a->params.size() + 1);
+    for (const auto& pre : a->precondition) {
+      auto x = number(pre);
+      if (fluent[x.pred]) {
+        s.fluent_pre.push_back(std::move(x));
+        continue;
+      }
       std::size_t last = 0;
-      for (const auto& x : pre.args) {
-        const auto it = pos.find(x);
-        if (it != pos.end()) last = std::max(last, it->second + 1);
-      }
-      check_at[last].push_back(&pre);
+      for (auto y : x.args)
+        if (!(y & detail::object_bit)) last = std::max<std::size_t>(last, y + 1);
+      s.static_at[last].push_back(std::move(x));
     }
-    std::map<std::string, std::uint32_t> bind;
-    std::vector<std::uint32_t> args(a.params.size());
+    for (const auto& e : a->add) s.add.push_back(number(e));
+    for (const auto& e : a->del) s.del.push_back(number(e));
+    schemas.push_back(std::move(s));
+  }
+  // Enumerate bindings depth first with an explicit stack; protos are (schema, first arg offset).
+  std::vector<std::pair<std::uint32_t, std::size_t>> protos;
+  std::vector<std::uint32_t> proto_args;
+  std::size_t work = 0, atoms = 0;
+  std::vector<std::uint32_t> buf;
+  for (std::uint32_t si = 0; si < schemas.size(); ++si) {
+    const auto& s = schemas[si];
+    const auto* a = s.action;
+    const std::size_t np = a->params.size();
+    std::vector<std::vector<std::uint32_t>> cand(np);
+    for (std::size_t i = 0; i < np; ++i)
+      for (std::uint32_t o = 0; o < no; ++o)
+        if (domain.is_a(t.object_type[o], a->params[i].type)) cand[i].push_back(o);
+    const std::size_t per_action = s.fluent_pre.size() + s.add.size() + s.del.size() + np;
+    std::vector<std::uint32_t> binding(np);
     const auto ok_at = [&](std::size_t level) {
-      for (const auto* pre : check_at[level]) {
-        if (!static_true.count(key_of(*pre, bind))) return false;
+      for (const auto& pre : s.static_at[level]) {
+        detail::instantiate(pre, binding, buf);
+        if (!static_true.count(buf)) return false;
       }
       return true;
     };
     if (!ok_at(0)) continue;
-    std::function<void(std::size_t)> rec = [&](std::size_t i) {
-      if (i == a.params.size()) {
-        if (protos.size() >= limits.max_actions) {
-          ::hifes::detail::fail_precondition("ground", "the problem has more than " + std::to_string(limits.max_actions) +
-                                                           " ground actions; refusing to ground it");
-        }
-        protos.push_back({&a, args});
-        return;
+    std::vector<std::size_t> next(np + 1, 0);  // next candidate to try at each level
+    std::size_t level = 0;
+    while (true) {
+      if (level == np) {
+        if (protos.size() >= limits.max_actions)
+          detail::fail_grounding(domain, a, "expected at most " + std::to_string(limits.max_actions) +
+                                                " ground actions (GroundingLimits::max_actions), found more; refusing to ground");
+        atoms += per_action;
+        if (atoms > limits.max_atoms)
+          detail::fail_grounding(domain, a, "expected at most " + std::to_string(limits.max_atoms) +
+                                                " atoms in the ground actions (GroundingLimits::max_atoms), found more; refusing to ground");
+        protos.emplace_back(si, proto_args.size());
+        proto_args.insert(proto_args.end(), binding.begin(), binding.end());
+        if (level == 0) break;
+        --level;
+        continue;
       }
-      for (std::uint32_t o : cand[i]) {
-        bind[a.params[i].name] = o;
-        args[i] = o;
-        if (ok_at(i + 1)) rec(i + 1);
+      if (next[level] == cand[level].size()) {
+        next[level] = 0;
+        if (level == 0) break;
+        --level;
+        continue;
       }
-      bind.erase(a.params[i].name);
-    };
-    rec(0);
-  }
-  // Relaxed reachability over fluent facts.
-  std::map<Key, FactId> fact_id;
-  Task t;
-  t.objects = u.names;
-  const auto intern = [&](const Key& k) {
-    const auto it = fact_id.find(k);
-    if (it != fact_id.end()) return it->second;
-    if (t.fact_predicate.size() >= limits.max_facts) {
-      ::hifes::detail::fail_precondition("ground", "the problem has more than " + std::to_string(limits.max_facts) + " facts");
+      if (++work > limits.max_bindings)
+        detail::fail_grounding(domain, a, "expected at most " + std::to_string(limits.max_bindings) +
+                                              " parameter bindings to examine (GroundingLimits::max_bindings), found more; refusing to ground");
+      binding[level] = cand[level][next[level]++];
+      if (ok_at(level + 1)) ++level;
     }
-    const FactId id = static_cast<FactId>(t.fact_predicate.size());
-    fact_id.emplace(k, id);
-    t.fact_predicate.push_back(k.first);
-    t.fact_args.push_back(k.second);
+  }
+  // Fluent facts mentioned by the protos (and the init), then relaxed reachability by counters.
+  std::unordered_map<std::vector<std::uint32_t>, std::uint32_t, detail::IdsHash> mentioned;
+  std::vector<const std::vector<std::uint32_t>*> key_of;
+  const auto intern = [&](const std::vector<std::uint32_t>& k) {
+    const auto it = mentioned.find(k);
+    if (it != mentioned.end()) return it->second;
+    if (mentioned.size() >= limits.max_facts)
+      detail::fail_grounding(domain, nullptr, "expected at most " + std::to_string(limits.max_facts) +
+                                                  " facts (GroundingLimits::max_facts), found more; refusing to ground");
+    const auto id = static_cast<std::uint32_t>(mentioned.size());
+    key_of.push_back(&mentioned.emplace(k, id).first->first);
     return id;
   };
-  std::vector<bool> reached;
-  for (const auto& k : init_fluent) intern(k);
-  reached.assign(t.fact_predicate.size(), true);
-  struct Inst {
-    std::vector<Key> pre, add, del;
+  const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  const auto lookup = [&](const std::vector<std::uint32_t>& k) {
+    const auto it = mentioned.find(k);
+    return it == mentioned.end() ? none : it->second;
   };
-  std::vector<Inst> inst(protos.size());
-  for (std::size_t i = 0; i < protos.size(); ++i) {
-    std::map<std::string, std::uint32_t> b;
-    for (std::size_t j = 0; j < protos[i].args.size(); ++j) b[protos[i].schema->params[j].name] = protos[i].args[j];
-    for (const auto& x : protos[i].schema->precondition)
-      if (fluent_preds.count(x.predicate)) inst[i].pre.push_back(key_of(x, b));
-    for (const auto& x : protos[i].schema->add) inst[i].add.push_back(key_of(x, b));
-    for (const auto& x : protos[i].schema->del) inst[i].del.push_back(key_of(x, b));
+  for (const auto& k : init_fluent) intern(k);
+  std::vector<std::uint32_t> pre_off{0}, pre_ids, add_off{0}, add_ids;
+  std::vector<std::uint32_t> binding;
+  for (const auto& [si, off] : protos) {
+    const auto& s = schemas[si];
+    binding.assign(proto_args.begin() + static_cast<std::ptrdiff_t>(off),
+                   proto_args.begin() + static_cast<std::ptrdiff_t>(off + s.action->params.size()));
+    for (const auto& x : s.fluent_pre) detail::instantiate(x, binding, buf), pre_ids.push_back(intern(buf));
+    for (const auto& x : s.add) detail::instantiate(x, binding, buf), add_ids.push_back(intern(buf));
+    pre_off.push_back(static_cast<std::uint32_t>(pre_ids.size()));
+    add_off.push_back(static_cast<std::uint32_t>(add_ids.size()));
   }
-  std::vector<bool> live(protos.size(), false);
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (std::size_t i = 0; i < protos.size(); ++i) {
-      if (live[i]) continue;
-      bool ok = true;
-      for (const auto& k : inst[i].pre) {
-        const auto it = fact_id.find(k);
-        if (it == fact_id.end() || !reached[it->second]) {
-          ok = false;
-          break;
-        }
-      }
-      if (!ok) continue;
-      live[i] = true;
-      changed = true;
-      for (const auto& k : inst[i].add) {
-        const FactId f = intern(k);
-        if (f >= reached.size()) reached.resize(f + 1, false);
-        reached[f] = true;
-      }
-    }
+  const std::size_t nf = mentioned.size();
+  std::vector<std::uint32_t> unsat(protos.size());
+  std::vector<std::vector<std::uint32_t>> users(nf);
+  std::vector<bool> reached(nf, false), live(protos.size(), false);
+  std::vector<std::uint32_t> queue;
+  for (const auto& k : init_fluent) reached[lookup(k)] = true, queue.push_back(lookup(k));
+  std::vector<std::uint32_t> ready;
+  for (std::uint32_t i = 0; i < protos.size(); ++i) {
+    std::vector<std::uint32_t> pre(pre_ids.begin() + pre_off[i], pre_ids.begin() + pre_off[i + 1]);
+    std::sort(pre.begin(), pre.end());
+    pre.erase(std::unique(pre.begin(), pre.end()), pre.end());
+    unsat[i] = static_cast<std::uint32_t>(pre.size());
+    for (auto f : pre) users[f].push_back(i);
+    if (pre.empty()) ready.push_back(i);
   }
-  for (std::size_t i = 0; i < protos.size(); ++i) {
+  const auto fire = [&](std::uint32_t i) {
+    live[i] = true;
+    for (auto j = add_off[i]; j < add_off[i + 1]; ++j)
+      if (!reached[add_ids[j]]) reached[add_ids[j]] = true, queue.push_back(add_ids[j]);
+  };
+  for (auto i : ready) fire(i);
+  for (std::size_t q = 0; q < queue.size(); ++q)
+    for (auto i : users[queue[q]])
+      if (--unsat[i] == 0) fire(i);
+  // Reached facts get canonical ids: sorted by (predicate, arguments).
+  std::vector<std::uint32_t> reached_list;
+  for (std::uint32_t f = 0; f < nf; ++f)
+    if (reached[f]) reached_list.push_back(f);
+  std::sort(reached_list.begin(), reached_list.end(), [&](auto x, auto y) { return *key_of[x] < *key_of[y]; });
+  std::vector<FactId> canon(nf, none);
+  for (std::size_t i = 0; i < reached_list.size(); ++i) {
+    const auto& k = *key_of[reached_list[i]];
+    canon[reached_list[i]] = static_cast<FactId>(i);
+    t.fact_predicate.push_back(preds[k[0]]);
+    t.fact_args.emplace_back(k.begin() + 1, k.end());
+  }
+  const auto uniq = [](std::vector<FactId>& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  };
+  for (std::uint32_t i = 0; i < protos.size(); ++i) {
     if (!live[i]) continue;
+    const auto& s = schemas[protos[i].first];
     GroundAction g;
-    g.name = protos[i].schema->name;
-    for (auto o : protos[i].args) g.args.push_back(u.names[o]);
-    for (const auto& k : inst[i].pre) g.pre.push_back(fact_id.at(k));
-    for (const auto& k : inst[i].add) g.add.push_back(intern(k));
-    for (const auto& k : inst[i].del) {
-      const auto it = fact_id.find(k);
-      if (it != fact_id.end()) g.del.push_back(it->second);
+    g.name = s.action->name;
+    binding.assign(proto_args.begin() + static_cast<std::ptrdiff_t>(protos[i].second),
+                   proto_args.begin() + static_cast<std::ptrdiff_t>(protos[i].second + s.action->params.size()));
+    for (auto o : binding) g.args.push_back(t.objects[o]);
+    for (auto j = pre_off[i]; j < pre_off[i + 1]; ++j) g.pre.push_back(canon[pre_ids[j]]);
+    for (auto j = add_off[i]; j < add_off[i + 1]; ++j) g.add.push_back(canon[add_ids[j]]);
+    for (const auto& x : s.del) {
+      detail::instantiate(x, binding, buf);
+      const auto f = lookup(buf);
+      if (f != none && canon[f] != none) g.del.push_back(canon[f]);
     }
-    const auto uniq = [](std::vector<FactId>& v) {
-      std::sort(v.begin(), v.end());
-      v.erase(std::unique(v.begin(), v.end()), v.end());
-    };
     uniq(g.pre), uniq(g.add), uniq(g.del);
     // PDDL: adds win over deletes of the same fact.
     std::vector<FactId> del;
     std::set_difference(g.del.begin(), g.del.end(), g.add.begin(), g.add.end(), std::back_inserter(del));
-    g.del = del;
+    g.del = std::move(del);
     const bool adds_new = std::any_of(g.add.begin(), g.add.end(),
                                       [&](FactId f) { return !std::binary_search(g.pre.begin(), g.pre.end(), f); });
     if (!adds_new && g.del.empty()) continue;  // changes nothing
     t.actions.push_back(std::move(g));
   }
-  for (const auto& k : init_fluent) t.init.push_back(fact_id.at(k));
-  std::sort(t.init.begin(), t.init.end());
-  for (const auto& at : problem.goal) {
-    const Key k = key_of(at, none);
-    const auto unreachable = [&] {
-      t.trivially_unsolvable = true;
-      std::string text = "(" + at.predicate;
-      for (const auto& a : at.args) text += " " + a;
-      t.unreachable_goals.push_back(text + ")");
-    };
-    if (!fluent_preds.count(at.predicate)) {
-      if (!static_true.count(k)) unreachable();
-      continue;
-    }
-    const auto it = fact_id.find(k);
-    if (it == fact_id.end()) {
-      unreachable();
-      continue;
-    }
-    t.goal.push_back(it->second);
-  }
-  std::sort(t.goal.begin(), t.goal.end());
-  t.goal.erase(std::unique(t.goal.begin(), t.goal.end()), t.goal.end());
-  // Interchangeable objects: a transposition that maps init (static too) and goal onto themselves.
-  std::set<Key> all_init = static_true;
-  all_init.insert(init_fluent.begin(), init_fluent.end());
-  std::set<Key> goal_set;
-  for (const auto& at : problem.goal) goal_set.insert(key_of(at, none));
-  std::vector<std::uint32_t> parent(u.names.size());
-  std::iota(parent.begin(), parent.end(), 0u);
-  const std::function<std::uint32_t(std::uint32_t)> find = [&](std::uint32_t x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
-  const auto swapped = [](const std::set<Key>& s, std::uint32_t x, std::uint32_t y) {
-    for (const auto& k : s) {
-      Key m = k;
-      bool touched = false;
-      for (auto& a : m.second) {
-        if (a == x) a = y, touched = true;
-        else if (a == y) a = x, touched = true;
-      }
-      if (touched && !s.count(m)) return false;
-    }
-    return true;
+  for (const auto& k : init_fluent) t.init.push_back(canon[lookup(k)]);
+  uniq(t.init);
+  // The goal, in canonical order; facts no action can reach make the task trivially unsolvable.
+  std::vector<std::vector<std::uint32_t>> goal_keys(goal_all.begin(), goal_all.end());
+  std::sort(goal_keys.begin(), goal_keys.end());
+  const auto text = [&](const std::vector<std::uint32_t>& k) {
+    std::string s = "(" + preds[k[0]];
+    for (std::size_t i = 1; i < k.size(); ++i) s += " " + t.objects[k[i]];
+    return s + ")";
   };
-  if (u.names.size() <= 2000) {
-    for (std::uint32_t x = 0; x < u.names.size(); ++x) {
-      if (u.constant[x]) continue;
-      for (std::uint32_t y = x + 1; y < u.names.size(); ++y) {
-        if (u.constant[y] || u.types[x] != u.types[y] || find(x) == find(y)) continue;
-        if (swapped(all_init, x, y) && swapped(goal_set, x, y)) parent[find(y)] = find(x);
+  for (const auto& k : goal_keys) {
+    const bool ok = fluent[k[0]] ? lookup(k) != none && canon[lookup(k)] != none : static_true.count(k) > 0;
+    if (!ok) {
+      t.trivially_unsolvable = true;
+      t.unreachable_goals.push_back(text(k));
+    } else if (fluent[k[0]]) {
+      t.goal.push_back(canon[lookup(k)]);
+    }
+  }
+  uniq(t.goal);
+  // Two goal facts that no state reachable from the init has together (an inductive mutex: not
+  // both in the init, and every action that adds one deletes the other or needs the one it adds).
+  if (!t.trivially_unsolvable && t.goal.size() <= 2000) {
+    std::vector<std::vector<ActionId>> adders(t.fact_count());
+    for (ActionId a = 0; a < t.actions.size(); ++a)
+      for (FactId f : t.actions[a].add)
+        if (std::binary_search(t.goal.begin(), t.goal.end(), f)) adders[f].push_back(a);
+    const auto keeps_out = [&](FactId p, FactId q) {  // every adder of p leaves q false
+      return std::all_of(adders[p].begin(), adders[p].end(), [&](ActionId a) {
+        const auto& g = t.actions[a];
+        if (std::binary_search(g.add.begin(), g.add.end(), q)) return false;
+        return std::binary_search(g.del.begin(), g.del.end(), q) || std::binary_search(g.pre.begin(), g.pre.end(), p);
+      });
+    };
+    std::size_t checks = 0;
+    for (std::size_t i = 0; i < t.goal.size() && checks < limits.max_symmetry_checks; ++i) {
+      for (std::size_t j = i + 1; j < t.goal.size() && checks < limits.max_symmetry_checks; ++j) {
+        const FactId p = t.goal[i], q = t.goal[j];
+        checks += adders[p].size() + adders[q].size() + 1;
+        const bool both = std::binary_search(t.init.begin(), t.init.end(), p) && std::binary_search(t.init.begin(), t.init.end(), q);
+        if (!both && keeps_out(p, q) && keeps_out(q, p)) {
+          t.trivially_unsolvable = true;
+          t.unreachable_goals.push_back(t.fact_text(p) + " and " + t.fact_text(q));
+        }
       }
     }
   }
-  t.object_class.resize(u.names.size());
-  for (std::uint32_t x = 0; x < u.names.size(); ++x) t.object_class[x] = find(x);
+  t.object_class = detail::interchangeable(no, t.object_type, constant, init_all, goal_all, limits.max_symmetry_checks);
+  t.structure = detail::is_tidy_domain(domain) ? TaskStructure::Tidy : TaskStructure::General;
   return t;
 }
 
@@ -352,14 +577,23 @@ struct [[nodiscard]] PlanResult {
   std::size_t generated = 0;
   std::size_t stored = 0;   ///< distinct states kept
   int initial_h = 0;
+  /// No plan has fewer actions (the lowest f left open; the plan's length when solved).
+  int lower_bound = 0;
+  double seconds = 0.0;          ///< time spent searching
+  std::size_t memory_bytes = 0;  ///< estimated memory of the search's states and open list
+  /// When LimitReached: which limit ("time", "memory" or "expansions").
+  std::string limit;
 };
 
-/// @brief Options of the search.
+/// @brief Options of the search. The default budget (60 s, 1 GiB) ends a search that would run
+/// away; PlanStatus::LimitReached then says which limit and PlanResult::lower_bound what was proved.
 struct PlannerOptions {
   bool symmetry = true;            ///< merge states that differ by interchangeable objects
-  bool landmarks = true;           ///< use the landmark heuristic (else h^max alone)
+  bool landmarks = true;           ///< use the landmark heuristic where the tidy bound is not used (else h^max alone)
   std::size_t max_expansions = 20'000'000;
-  double time_limit_s = 300.0;
+  double time_limit_s = 60.0;      ///< search time budget
+  bool tidy_bound = true;          ///< on TaskStructure::Tidy tasks, use the tidy bound (see TidyBound)
+  std::size_t memory_limit_bytes = std::size_t{1} << 30;  ///< search memory budget (estimated)
 };
 
 namespace detail {
@@ -572,15 +806,10 @@ class StateSpace {
           for (std::size_t i = 0; i < args.size(); ++i) h = mix(h, args[i] == o ? 0x5bd1e995u + i : c[args[i]]);
           sig.push_back(h);
         }
-        std::sort(sig.begin(), sig.end());
-        std::uint64_t h = c[o];
-        for (auto x : sig) h = mix(h, x);
-        n[o] = h;
+        n[o] = fold_sorted(c[o], sig);
       }
       c.swap(n);
-      std::vector<std::uint64_t> tmp = c;
-      std::sort(tmp.begin(), tmp.end());
-      const std::size_t d = static_cast<std::size_t>(std::unique(tmp.begin(), tmp.end()) - tmp.begin());
+      const std::size_t d = distinct_colours(c);
       if (d == distinct) break;
       distinct = d;
     }
@@ -665,6 +894,197 @@ class StateSpace {
   mutable std::vector<std::uint32_t> class_size_;
 };
 
+/// The tidy bound (TaskStructure::Tidy): a lower bound on the actions left, from the items that
+/// must still be picked up and released and the trips the robot must still make. See
+/// docs/planning.md for the proof that it never overestimates.
+///
+/// Items: an item whose goal (at/on/in with it first) is false needs a pick-up (unless held) and a
+/// release. An item y with a false goal (on x y) or (in x y) must rest at a place when x is put on
+/// it (every such action needs (at y p)); if y does not rest at a place now it needs a release at a
+/// place first, and, when its own goal is on or in another item, one more pick-up and release
+/// after that. These are actions moving that item, so they add up over items.
+///
+/// Trips: units must arrive at a place q. A unit is an item whose only goal is (at x q), or the
+/// set of items whose only goal is on or in the same item z whose only goal, (at z q), holds, when the item (or one of
+/// the set) is not at q and not on or in anything (it rests at another place, or is held). A unit
+/// arrives held by an arm (at most c arms per arrival), or its items ride on something they were
+/// put on for the trip (a release and a pick-up more than counted above), or z travels to fetch
+/// them (z leaves q and comes back: two pick-ups and two releases where at most one of each is
+/// counted). With k units arriving the costly ways, at least ceil((u - k) / c) arrivals at q, and
+/// the robot's walk has at least max(sum over q of A_q, 2 A_q - 1, or 2 A_q when it starts at q)
+/// moves. Each such unit lowers that by at most 2 and costs at least 2, so k = 0 gives the bound.
+class TidyBound {
+ public:
+  explicit TidyBound(const Task& t) : t_(t) {
+    if (t.structure != TaskStructure::Tidy) return;
+    const std::size_t no = t.objects.size();
+    item_.assign(no, none), place_.assign(no, none);
+    std::size_t robots = 0;
+    for (std::uint32_t o = 0; o < no; ++o) {
+      const auto& ty = t.object_type[o];
+      if (ty == "item") item_[o] = static_cast<std::uint32_t>(items_++);
+      else if (ty == "place") place_[o] = static_cast<std::uint32_t>(places_++);
+      else if (ty == "arm") ++arms_;
+      else if (ty == "robot") ++robots;
+    }
+    if (robots != 1 || arms_ == 0) return;
+    kind_.assign(t.fact_count(), Other), a_.assign(t.fact_count(), none), b_.assign(t.fact_count(), none);
+    for (FactId f = 0; f < t.fact_count(); ++f) {
+      const auto& p = t.fact_predicate[f];
+      const auto& x = t.fact_args[f];
+      if (p == "robot-at") kind_[f] = RobotAt, b_[f] = place_[x[1]];
+      else if (p == "at") kind_[f] = At, a_[f] = item_[x[0]], b_[f] = place_[x[1]];
+      else if (p == "on") kind_[f] = On, a_[f] = item_[x[0]], b_[f] = item_[x[1]];
+      else if (p == "in") kind_[f] = In, a_[f] = item_[x[0]], b_[f] = item_[x[1]];
+      else if (p == "holding") kind_[f] = Holding, a_[f] = item_[x[1]];
+    }
+    // The invariants the bound relies on, checked on the initial state (the actions keep them):
+    // the robot at one place; each item at one place, on or in one item, or held; no cycle.
+    Decoded d;
+    std::vector<int> where(items_, 0);
+    int robot_facts = 0;
+    for (FactId f : t.init) {
+      if (kind_[f] == RobotAt) ++robot_facts;
+      if (kind_[f] == At || kind_[f] == On || kind_[f] == In || kind_[f] == Holding) ++where[a_[f]];
+    }
+    if (robot_facts != 1 || std::any_of(where.begin(), where.end(), [](int w) { return w != 1; })) return;
+    decode(make_bits(t.init), d);
+    for (std::uint32_t x = 0; x < items_; ++x) {
+      std::size_t steps = 0;
+      for (auto y = d.parent[x]; y != none; y = d.parent[y])
+        if (++steps > items_) return;  // a cycle of on/in
+    }
+    // Goals per item.
+    goal_facts_.resize(items_);
+    own_.assign(items_, none);
+    has_onin_.assign(items_, false);
+    std::vector<int> at_goals(items_, 0), other_goals(items_, 0);
+    for (FactId g : t.goal) {
+      if (kind_[g] == At || kind_[g] == On || kind_[g] == In) goal_facts_[a_[g]].push_back(g);
+      if (kind_[g] == At) ++at_goals[a_[g]], own_[a_[g]] = b_[g];
+      if (kind_[g] == On || kind_[g] == In) ++other_goals[a_[g]], has_onin_[a_[g]] = true, carrier_goals_.push_back(g);
+    }
+    keyed_.assign(items_, none);
+    keyed_on_.assign(items_, false);
+    for (std::uint32_t x = 0; x < items_; ++x) {
+      if (at_goals[x] != 1 || other_goals[x] != 0) own_[x] = none;
+      if (at_goals[x] == 0 && other_goals[x] == 1) {
+        for (FactId g : goal_facts_[x])
+          if (kind_[g] == On || kind_[g] == In) keyed_[x] = b_[g], keyed_on_[x] = kind_[g] == On;
+      }
+    }
+    key_seen_.assign(items_, 0);
+    enabled_ = true;
+    d_ = std::move(d);
+  }
+  [[nodiscard]] bool enabled() const noexcept { return enabled_; }
+  /// The bound in state @p s (a bit set over the task's facts).
+  int operator()(const std::vector<std::uint64_t>& s) {
+    decode(s, d_);
+    auto& d = d_;
+    std::fill(must_rest_.begin(), must_rest_.end(), false);
+    must_rest_.resize(items_, false);
+    for (FactId g : carrier_goals_)
+      if (!test(s, g) && d.place[b_[g]] == none) must_rest_[b_[g]] = true;
+    int need = 0;
+    for (std::uint32_t x = 0; x < items_; ++x) {
+      const int pick = d.held[x] ? 0 : 1;
+      if (must_rest_[x]) {
+        need += pick + 1 + (has_onin_[x] ? 2 : 0);
+      } else if (std::any_of(goal_facts_[x].begin(), goal_facts_[x].end(), [&](FactId g) { return !test(s, g); })) {
+        need += pick + 1;
+      }
+    }
+    units_.assign(places_, 0);
+    // Carriers y (only goal (at y q)) with a child to come: an item whose only goal is on or in y,
+    // resting at another place or held.
+    away_.assign(items_, 0);
+    for (std::uint32_t x = 0; x < items_; ++x) {
+      const auto z = keyed_[x];
+      if (z == none || own_[z] == none || d.parent[x] != none) continue;
+      if ((d.held[x] ? d.robot : d.place[x]) != own_[z]) away_[z] = static_cast<std::uint8_t>(away_[z] | (keyed_on_[x] ? 3 : 1));
+    }
+    ++stamp_;
+    for (std::uint32_t z = 0; z < items_; ++z) {
+      // z rests at its goal place, or must rest somewhere first: at q (the child comes to it) or
+      // elsewhere (then z needs another pick-up and release, 2, at least what the unit adds).
+      if (away_[z] && (d.place[z] == own_[z] || must_rest_[z])) ++units_[own_[z]], key_seen_[z] = stamp_;
+    }
+    for (std::uint32_t x = 0; x < items_; ++x) {
+      const auto q = own_[x];
+      if (q == none) continue;
+      auto now = d.held[x] ? d.robot : d.place[x];
+      if (d.parent[x] != none) {
+        // Riding on y, which must first take a child on (on y, so y must be clear): x leaves y
+        // before y gets to q (x is a unit), or y takes x to q and the child comes on its own.
+        const auto y = d.parent[x];
+        if (!d.on[x] || own_[y] != q || d.parent[y] != none || !(away_[y] & 2) || key_seen_[y] == stamp_) continue;
+        key_seen_[y] = stamp_;
+        now = d.held[y] ? d.robot : d.place[y];
+      }
+      if (now != q) ++units_[q];
+    }
+    int sum = 0, alternate = 0;
+    for (std::uint32_t q = 0; q < places_; ++q) {
+      const int arrivals = static_cast<int>((units_[q] + arms_ - 1) / arms_);
+      if (arrivals == 0) continue;
+      sum += arrivals;
+      alternate = std::max(alternate, 2 * arrivals - (d.robot == q ? 0 : 1));
+    }
+    return need + std::max(sum, alternate);
+  }
+
+ private:
+  enum Kind : std::uint8_t { Other, RobotAt, At, On, In, Holding };
+  static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  struct Decoded {
+    std::uint32_t robot = none;
+    std::vector<std::uint32_t> place, parent;
+    std::vector<bool> held, on;  // on: the parent is below (on), not around (in)
+  };
+  static bool test(const std::vector<std::uint64_t>& b, FactId f) { return (b[f >> 6] >> (f & 63)) & 1u; }
+  [[nodiscard]] std::vector<std::uint64_t> make_bits(const std::vector<FactId>& facts) const {
+    std::vector<std::uint64_t> b((t_.fact_count() + 63) / 64, 0);
+    for (FactId f : facts) b[f >> 6] |= std::uint64_t{1} << (f & 63);
+    return b;
+  }
+  void decode(const std::vector<std::uint64_t>& s, Decoded& d) const {
+    d.robot = none;
+    d.place.assign(items_, none), d.parent.assign(items_, none), d.held.assign(items_, false), d.on.assign(items_, false);
+    for (std::size_t w = 0; w < s.size(); ++w) {
+      for (std::uint64_t bits = s[w]; bits != 0; bits &= bits - 1) {
+        const auto f = static_cast<FactId>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits)));
+        switch (kind_[f]) {
+          case RobotAt: d.robot = b_[f]; break;
+          case At: d.place[a_[f]] = b_[f]; break;
+          case On: d.parent[a_[f]] = b_[f], d.on[a_[f]] = true; break;
+          case In: d.parent[a_[f]] = b_[f]; break;
+          case Holding: d.held[a_[f]] = true; break;
+          case Other: break;
+        }
+      }
+    }
+  }
+  const Task& t_;
+  bool enabled_ = false;
+  std::size_t items_ = 0, places_ = 0, arms_ = 0;
+  std::vector<std::uint32_t> item_, place_;  // object id -> item / place index
+  std::vector<Kind> kind_;
+  std::vector<std::uint32_t> a_, b_;         // per fact: the item, and the place or item
+  std::vector<std::vector<FactId>> goal_facts_;
+  std::vector<std::uint32_t> own_;           // the place of an item's only goal (at x q)
+  std::vector<bool> has_onin_;
+  std::vector<FactId> carrier_goals_;        // goal facts (on x y) and (in x y)
+  std::vector<std::uint32_t> keyed_;         // the carrier of an item's only goal (on/in x z)
+  std::vector<bool> keyed_on_;               // that goal is (on x z)
+  std::vector<std::uint8_t> away_;           // per carrier: 1 a child to come, 2 one to come on it
+  std::vector<std::uint64_t> key_seen_;
+  std::uint64_t stamp_ = 0;
+  Decoded d_;
+  std::vector<bool> must_rest_;
+  std::vector<std::size_t> units_;
+};
+
 }  // namespace detail
 
 /// @brief A* for a plan with the fewest actions (see the file comment for the heuristic and the
@@ -686,9 +1106,12 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
   };
   std::vector<Node> nodes;
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> seen;
+  detail::TidyBound tidy(task);
+  const bool use_tidy = opt.tidy_bound && tidy.enabled();
   const auto heuristic = [&](const detail::StateSpace::Bits& s) {
-    const int hm = sp.hmax(s);
+    int hm = sp.hmax(s);
     if (hm == std::numeric_limits<int>::max()) return hm;
+    if (use_tidy) return std::max(hm, tidy(s));  // the landmarks cost more than they add here
     if (!opt.landmarks) return hm;
     const double hl = sp.landmarks(s);
     if (!std::isfinite(hl)) return std::numeric_limits<int>::max();
@@ -723,25 +1146,35 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
   seen[k0].push_back(0);
   push(h0, h0, 0);
   const auto start = std::chrono::steady_clock::now();
+  const std::size_t per_node = sizeof(Node) + init.size() * sizeof(std::uint64_t) + 16 + 48;  // state, its heap block, seen entry
+  const auto finish = [&](PlanStatus st, const char* limit) {
+    r.status = st;
+    r.stored = nodes.size();
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.memory_bytes = nodes.size() * per_node + open.size() * sizeof(Entry);
+    if (limit) r.limit = limit;
+    return r;
+  };
   while (!open.empty()) {
     const auto [f, h, order, id] = open.top();
     (void)h, (void)order;
-    open.pop();
-    if (f > nodes[id].g + nodes[id].h) continue;  // stale entry
+    if (f > nodes[id].g + nodes[id].h) {  // stale entry
+      open.pop();
+      continue;
+    }
+    r.lower_bound = std::max(r.lower_bound, f);
     if (sp.goal(nodes[id].state)) {
       for (std::size_t n = id; n != 0; n = nodes[n].parent) r.plan.push_back(nodes[n].action);
       std::reverse(r.plan.begin(), r.plan.end());
-      r.status = PlanStatus::Solved;
-      r.stored = nodes.size();
-      return r;
+      r.lower_bound = static_cast<int>(r.plan.size());
+      return finish(PlanStatus::Solved, nullptr);
     }
-    if (++r.expanded > opt.max_expansions ||
-        ((r.expanded & 255) == 0 &&
-         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > opt.time_limit_s)) {
-      r.status = PlanStatus::LimitReached;
-      r.stored = nodes.size();
-      return r;
-    }
+    if (r.expanded >= opt.max_expansions) return finish(PlanStatus::LimitReached, "expansions");
+    if (nodes.size() * per_node + open.size() * sizeof(Entry) > opt.memory_limit_bytes) return finish(PlanStatus::LimitReached, "memory");
+    if ((r.expanded & 63) == 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > opt.time_limit_s)
+      return finish(PlanStatus::LimitReached, "time");
+    open.pop();
+    ++r.expanded;
     const int g = nodes[id].g;
     for (ActionId a = 0; a < task.actions.size(); ++a) {
       if (!sp.applicable(nodes[id].state, task.actions[a])) continue;
@@ -766,9 +1199,22 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
       push(g + 1 + hs, hs, nodes.size() - 1);
     }
   }
-  r.status = PlanStatus::Unsolvable;
-  r.stored = nodes.size();
-  return r;
+  return finish(PlanStatus::Unsolvable, nullptr);
+}
+
+/// @brief Why no plan exists, for people: the goal facts that can never hold (or never together),
+/// or that the search exhausted every state reachable from the initial state.
+[[nodiscard]] inline std::string unsolvable_reason(const Task& task, const PlanResult& r) {
+  if (!task.unreachable_goals.empty()) {
+    std::string s;
+    for (const auto& g : task.unreachable_goals) {
+      if (!s.empty()) s += "; ";
+      s += "the goal " + g + (g.find(") and (") != std::string::npos ? " can never hold together" : " can never hold");
+    }
+    return s;
+  }
+  if (r.expanded == 0) return "the goal is unreachable even ignoring delete effects";
+  return "the search exhausted every reachable state (" + std::to_string(r.stored) + " states)";
 }
 
 /// @brief Breadth-first search over concrete states: the reference for optimal plan lengths.
