@@ -35,9 +35,11 @@ constexpr const char* usage_text =
     "                              [--why \"(on cup tray)\"]   why an expected goal or usage was not learned\n"
     "       hifes states FILE.csv    print every frame's state variables after K1..K5\n"
     "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [--motion [--json]] [--strict] [observe flags]\n"
+    "                              [--time-limit S] [--memory-limit MIB]\n"
     "                              observe, write the PDDL problem, plan with the fewest actions;\n"
     "                              --motion: arm, base pose and joints per step (--strict: unreachable is exit 1)\n"
-    "       hifes plan DOMAIN.pddl PROBLEM.pddl [--no-symmetry]   plan any STRIPS problem\n"
+    "       hifes plan DOMAIN.pddl PROBLEM.pddl [--no-symmetry] [--time-limit S] [--memory-limit MIB]\n"
+    "                              plan any STRIPS problem (budget: 60 s, 1024 MiB)\n"
     "       hifes validate DOMAIN.pddl PROBLEM.pddl PLAN          check a plan by simulating it\n"
     "       hifes fk --arm right|left [--tip hand|grasp]     8 joints per line in, pose per line out\n"
     "       hifes ik --arm right|left [--tip hand|grasp] [--position-only]\n"
@@ -50,7 +52,10 @@ constexpr const char* usage_text =
     "       hifes track DIR [--out FILE.csv] [--svg OUT.svg [--frame N]]\n"
     "                              colour-and-size tracker over a frame directory -> track file\n"
     "       hifes --version | --help\n"
-    "FILE may be '-' for standard input. Flags override the file's '# param' lines.\n";
+    "FILE may be '-' for standard input. Flags override the file's '# param' lines.\n"
+    "Exit status: 0 success; 1 a negative answer (plan/reproduce: no plan exists; validate: the plan is\n"
+    "invalid; reproduce --motion --strict: a step cannot be reached); 2 bad input or usage, or a limit\n"
+    "reached (grounding too large, search budget); see README.md.\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -96,7 +101,18 @@ struct ObserveFlags {
   bool strict = false;
   std::optional<std::string> why;
   std::vector<std::string> without;  // in the order given, applied after --paper
+  hifes::plan::PlannerOptions planner;
 };
+
+// --time-limit S and --memory-limit MIB of plan and reproduce; false when @p a is neither.
+bool budget_flag(const std::string& a, Args& args, hifes::plan::PlannerOptions& opt) {
+  if (a != "--time-limit" && a != "--memory-limit") return false;
+  const double v = args.number(a);
+  if (!(v > 0.0) || v > 1e9) throw UsageError("expected a positive number up to 1e9 after " + a + ", got " + hifes::detail::format_number(v));
+  if (a == "--time-limit") opt.time_limit_s = v;
+  else opt.memory_limit_bytes = static_cast<std::size_t>(v * 1024.0 * 1024.0);
+  return true;
+}
 
 // Flags shared by observe and reproduce; `reproduce` adds --out and --two-hands.
 ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
@@ -113,6 +129,7 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
     else if (a == "--out" && reproduce) f.out_dir = args.next("a directory after --out");
     else if (a == "--two-hands" && reproduce) f.two_hands = true;
     else if (a == "--motion" && reproduce) f.motion = true;
+    else if (reproduce && budget_flag(a, args, f.planner)) continue;
     else if (a == "--d-near") f.overrides.emplace_back("d_near", args.number(a));
     else if (a == "--v-thr") f.overrides.emplace_back("v_thr", args.number(a));
     else if (a == "--e-a") f.overrides.emplace_back("e_a", args.number(a));
@@ -206,10 +223,20 @@ void write_file(const std::string& path, const std::string& text) {
   if (!out) throw hifes::InvalidArgument("cannot write '" + path + "'");
 }
 
+// Exit 0 with the plan, 1 when no plan exists, 2 when the search budget ran out.
 int print_plan(const hifes::plan::Task& task, const hifes::plan::PlanResult& r, std::ostream& out) {
-  if (r.status != hifes::plan::PlanStatus::Solved) {
-    std::cerr << "hifes: no plan: " << hifes::plan::to_string(r.status) << " after " << r.expanded << " expansions\n";
+  if (r.status == hifes::plan::PlanStatus::Unsolvable) {
+    std::cerr << "hifes: no plan exists: " << hifes::plan::unsolvable_reason(task, r) << '\n';
     return 1;
+  }
+  if (r.status == hifes::plan::PlanStatus::LimitReached) {
+    char secs[32];
+    std::snprintf(secs, sizeof secs, "%.2f", r.seconds);
+    std::cerr << "hifes: the search stopped at its " << r.limit << " limit (" << secs << " s, "
+              << r.memory_bytes / (1024 * 1024) << " MiB, " << r.expanded << " states expanded, " << r.stored
+              << " stored): every plan has at least " << r.lower_bound
+              << " actions, none was found; --time-limit S and --memory-limit MIB raise the budget\n";
+    return 2;
   }
   const auto v = hifes::plan::validate(task, r.plan);
   if (!v.valid) {
@@ -242,7 +269,7 @@ int cmd_reproduce(Args& args) {
     std::cerr << "hifes: no plan: " << *why << '\n';
     return 1;
   }
-  const auto result = hifes::plan::astar(task);
+  const auto result = hifes::plan::astar(task, f.planner);
   std::ostringstream plan_text;
   const int code = print_plan(task, result, plan_text);
   if (code != 0) return code;
@@ -273,7 +300,7 @@ int cmd_plan(Args& args) {
   while (!args.empty()) {
     const std::string a = args.next("an argument");
     if (a == "--no-symmetry") opt.symmetry = false;
-    else throw UsageError("unknown option '" + a + "' for plan");
+    else if (!budget_flag(a, args, opt)) throw UsageError("unknown option '" + a + "' for plan");
   }
   const auto domain = hifes::pddl::parse_domain(slurp(dfile), dfile);
   const auto task = hifes::plan::ground(domain, hifes::pddl::parse_problem(slurp(pfile), domain, pfile));

@@ -440,3 +440,52 @@ TEST_CASE("hifes observe --strict refuses a track in milliseconds, --why says wh
   CHECK_THAT(run("observe " + data + "t2.csv --why \"(on dish-orange dish-green)\"").out, Catch::Matchers::Contains("holds"));
   CHECK(run("observe " + data + "t2.csv --why \"(on dish-orange nobody)\"").code == 2);
 }
+
+TEST_CASE("hifes plan and validate: exit 1 for no plan or an invalid plan, 2 for a spent budget or a refused grounding", "[cli][planner]") {
+  using Catch::Matchers::Contains;
+  using Catch::Matchers::StartsWith;
+  const std::string dir = std::string(HIFES_TEST_TMP) + "/plan_exit";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/toggles.pddl")
+      << "(define (domain toggles) (:requirements :strips :typing) (:types toggle) (:predicates (on ?t - toggle) (off ?t - toggle))\n"
+         "  (:action flip-on :parameters (?t - toggle) :precondition (and (off ?t)) :effect (and (on ?t) (not (off ?t))))\n"
+         "  (:action flip-off :parameters (?t - toggle) :precondition (and (on ?t)) :effect (and (off ?t) (not (on ?t)))))\n";
+  std::ofstream(dir + "/both.pddl") << "(define (problem p) (:domain toggles) (:objects a b - toggle) (:init (off a) (off b))\n"
+                                       "  (:goal (and (on a) (off a))))\n";
+  std::ofstream(dir + "/one.pddl") << "(define (problem p) (:domain toggles) (:objects a b - toggle) (:init (off a) (off b))\n"
+                                      "  (:goal (and (on a) (on b))))\n";
+  std::ofstream(dir + "/wrong-plan.txt") << "(flip-on a)\n";
+  std::ofstream(dir + "/right-plan.txt") << "(flip-on b)\n(flip-on a)\n";
+  const Run none = run("plan " + dir + "/toggles.pddl " + dir + "/both.pddl");
+  CHECK(none.code == 1);
+  CHECK_THAT(none.err, Contains("no plan exists: the goal (off a) and (on a) can never hold together"));
+  CHECK(none.out.empty());
+  const Run ok = run("plan " + dir + "/toggles.pddl " + dir + "/one.pddl");
+  CHECK(ok.code == 0);
+  CHECK((ok.out == "(FLIP-ON A)\n(FLIP-ON B)\n" || ok.out == "(FLIP-ON B)\n(FLIP-ON A)\n"));
+  const Run invalid = run("validate " + dir + "/toggles.pddl " + dir + "/one.pddl " + dir + "/wrong-plan.txt");
+  CHECK(invalid.code == 1);
+  CHECK_THAT(invalid.out, StartsWith("invalid: the goal (on b) is false after the plan"));
+  CHECK(run("validate " + dir + "/toggles.pddl " + dir + "/one.pddl " + dir + "/right-plan.txt").code == 0);
+  // The budget: no time at all is exit 2 with what was proved.
+  const Run spent = run("plan " + dir + "/toggles.pddl " + dir + "/one.pddl --time-limit 0.000000001");
+  CHECK(spent.code == 2);
+  CHECK_THAT(spent.err, Contains("the search stopped at its time limit") && Contains("every plan has at least 2 actions"));
+  for (const char* bad : {"--time-limit 0", "--time-limit -3", "--memory-limit nan", "--memory-limit"}) {
+    INFO(bad);
+    const Run r = run("plan " + dir + "/toggles.pddl " + dir + "/one.pddl " + bad);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Contains(std::string(bad).substr(0, 12)));
+  }
+  // A grounding too large, at the action's place in the domain file.
+  std::string params, objects;
+  for (int i = 0; i < 8; ++i) params += " ?x" + std::to_string(i);
+  for (int i = 0; i < 20; ++i) objects += " o" + std::to_string(i);
+  std::ofstream(dir + "/eight.pddl") << "(define (domain d) (:requirements :strips :typing) (:types obj)\n"
+                                        "  (:predicates (p ?a - obj) (link ?a - obj ?b - obj) (done))\n"
+                                        "  (:action a :parameters (" + params + " - obj) :precondition (and (link ?x7 ?x7)) :effect (and (done))))\n";
+  std::ofstream(dir + "/eight-problem.pddl") << "(define (problem x) (:domain d) (:objects" + objects + " - obj) (:init (link o0 o1)) (:goal (and (done))))\n";
+  const Run big = run("plan " + dir + "/eight.pddl " + dir + "/eight-problem.pddl");
+  CHECK(big.code == 2);
+  CHECK_THAT(big.err, StartsWith(dir + "/eight.pddl:3:3: expected at most") && Contains("GroundingLimits::max_bindings"));
+}
