@@ -2,6 +2,7 @@
 // The `hifes` command-line program: observe a demonstration, print its state variables, or
 // generate demonstrations. Exit codes: 0 success, 2 bad input or usage (message on stderr).
 #include <hifes/hifes.hpp>
+#include <hifes/input.hpp>
 #include <hifes/aero.hpp>
 #include <hifes/ik.hpp>
 #include <hifes/motion.hpp>
@@ -14,7 +15,9 @@
 #include <hifes/sim/paper_tasks.hpp>
 #include <hifes/sim/script_io.hpp>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -193,11 +196,12 @@ int cmd_observe(Args& args) {
   const auto r = run_observe(f, seq);
   if (f.svg) {
     std::ofstream svg(*f.svg, std::ios::binary);
-    if (!svg) throw hifes::InvalidArgument("cannot open '" + *f.svg + "' for writing");
+    if (!svg) throw hifes::InvalidArgument(*f.svg + ": cannot open for writing");
     hifes::TimelineOptions topt;
     topt.title = "Hi-Fes timeline: " + f.file->substr(f.file->find_last_of('/') + 1);
     hifes::write_timeline_svg(svg, r, topt);
-    if (!svg) throw hifes::InvalidArgument("cannot write '" + *f.svg + "'");
+    svg.close();
+    if (svg.fail()) throw hifes::InvalidArgument(*f.svg + ": cannot write");
   }
   if (f.why) {
     std::cout << hifes::why_not(r, *f.why);
@@ -209,18 +213,18 @@ int cmd_observe(Args& args) {
   return 0;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw hifes::InvalidArgument("cannot open '" + path + "' for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+// A PDDL file or a plan, through the input layer (regular files only, size and line limits).
+std::string slurp(const std::string& path, const hifes::InputLimits& limits = hifes::input_limits::pddl) {
+  return hifes::read_text_file(path, limits);
 }
 
+// Writes @p text to @p path and checks that it reached the file (a full disk is exit 2 with the path).
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
+  if (!out) throw hifes::InvalidArgument(path + ": cannot write: " + std::strerror(errno));
   out << text;
-  if (!out) throw hifes::InvalidArgument("cannot write '" + path + "'");
+  out.close();
+  if (out.fail()) throw hifes::InvalidArgument(path + ": cannot write: " + std::strerror(errno));
 }
 
 // Exit 0 with the plan, 1 when no plan exists, 2 when the search budget ran out.
@@ -273,12 +277,7 @@ int cmd_reproduce(Args& args) {
   std::ostringstream plan_text;
   const int code = print_plan(task, result, plan_text);
   if (code != 0) return code;
-  std::optional<hifes::MotionPlan> motion;
-  if (f.motion) motion = hifes::plan_motion(task, result.plan, hifes::motion_scene(r, seq));
-  if (f.json) hifes::write_motion_json(std::cout, task, result.plan, *motion);
-  else if (motion) hifes::write_motion_text(std::cout, task, result.plan, *motion);
-  else std::cout << plan_text.str();
-  if (f.out_dir) {
+  if (f.out_dir) {  // the files first: nothing is printed before what can fail is written
     write_file(*f.out_dir + "/domain.pddl", hifes::tidy_domain_pddl());
     write_file(*f.out_dir + "/problem.pddl", problem_text);
     std::string val;
@@ -286,6 +285,11 @@ int cmd_reproduce(Args& args) {
     val += "; cost = " + std::to_string(result.plan.size()) + " (unit cost)\n";
     write_file(*f.out_dir + "/plan.txt", val);
   }
+  std::optional<hifes::MotionPlan> motion;
+  if (f.motion) motion = hifes::plan_motion(task, result.plan, hifes::motion_scene(r, seq));
+  if (f.json) hifes::write_motion_json(std::cout, task, result.plan, *motion);
+  else if (motion) hifes::write_motion_text(std::cout, task, result.plan, *motion);
+  else std::cout << plan_text.str();
   if (motion && !motion->ok()) {
     std::cerr << "hifes: " << motion->unreachable() << " step(s) of the plan cannot be reached by the arm"
               << (f.strict ? "" : " (reported above; --strict makes this exit 1)") << '\n';
@@ -315,7 +319,7 @@ int cmd_validate(Args& args) {
   if (!args.empty()) throw UsageError("validate takes DOMAIN PROBLEM PLAN");
   const auto domain = hifes::pddl::parse_domain(slurp(dfile), dfile);
   const auto task = hifes::plan::ground(domain, hifes::pddl::parse_problem(slurp(pfile), domain, pfile));
-  const auto v = hifes::plan::validate(task, hifes::plan::parse_plan(task, slurp(plan), plan));
+  const auto v = hifes::plan::validate(task, hifes::plan::parse_plan(task, slurp(plan, hifes::input_limits::plan), plan));
   std::cout << (v.valid ? "valid" : "invalid: " + v.message) << '\n';
   return v.valid ? 0 : 1;
 }
@@ -529,7 +533,11 @@ std::vector<double> numbers(const std::string& line, std::size_t no, std::size_t
 template <typename F>
 void for_each_input_line(F&& f) {
   std::string line;
-  for (std::size_t no = 1; std::getline(std::cin, line); ++no) {
+  const std::size_t max = hifes::input_limits::kinematics.max_line;
+  hifes::LineStatus st;
+  for (std::size_t no = 1; (st = hifes::read_line(std::cin, line, max)) != hifes::LineStatus::End; ++no) {
+    if (st == hifes::LineStatus::TooLong)
+      hifes::detail::fail_parse("<stdin>", no, max + 1, "expected a line of at most " + std::to_string(max) + " bytes, found a longer one");
     if (!hifes::detail::trim(line).empty()) f(line, no);
   }
 }
@@ -583,7 +591,7 @@ int cmd_ik(Args& args) {
 
 }  // namespace
 
-int hifes_main(int argc, char** argv) {
+int run_command(int argc, char** argv) {
   Args args(argc, argv);
   try {
     if (args.empty()) throw UsageError("expected a command");
@@ -617,6 +625,18 @@ int hifes_main(int argc, char** argv) {
     std::cerr << "hifes: internal error: " << e.what() << '\n';
     return 1;
   }
+}
+
+// Every command, then a check that standard output took all it was given (> /dev/full is exit 2).
+int hifes_main(int argc, char** argv) {
+  const int code = run_command(argc, argv);
+  errno = 0;
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "hifes: cannot write standard output" << (errno ? std::string(": ") + std::strerror(errno) : std::string()) << '\n';
+    return 2;
+  }
+  return code;
 }
 
 #ifndef HIFES_CLI_NO_MAIN

@@ -345,7 +345,7 @@ TEST_CASE("hifes render and track refuse bad arguments and directories", "[cli][
   CHECK(r.code == 2);
   r = run("track /nonexistent/frames");
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Catch::Contains("'/nonexistent/frames' is not a frame directory"));
+  CHECK_THAT(r.err, Catch::Contains("/nonexistent/frames: is not a frame directory (no such directory)"));
   r = run("track " + std::string(HIFES_TEST_TMP) + " --frame 2");
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Catch::Contains("--frame picks the frame for --svg"));
@@ -488,4 +488,92 @@ TEST_CASE("hifes plan and validate: exit 1 for no plan or an invalid plan, 2 for
   const Run big = run("plan " + dir + "/eight.pddl " + dir + "/eight-problem.pddl");
   CHECK(big.code == 2);
   CHECK_THAT(big.err, StartsWith(dir + "/eight.pddl:3:3: expected at most") && Contains("GroundingLimits::max_bindings"));
+}
+
+TEST_CASE("every command on a directory, /dev/zero and an empty file: exit 2 naming the input, never an internal error", "[cli][errors][hostile]") {
+  using Catch::Matchers::Contains;
+  const std::string dir = std::string(HIFES_TEST_TMP) + "/hostile";
+  std::filesystem::create_directories(dir + "/a-directory");
+  std::ofstream(dir + "/empty.txt").close();
+  const std::string d = dir + "/a-directory", z = "/dev/zero", e = dir + "/empty.txt";
+  // The command with the input in each place a file is read; the message must name the input.
+  const std::vector<std::string> commands = {"observe X",   "states X",          "reproduce X", "plan X X", "validate X X X",
+                                             "simulate X",  "render X " + dir + "/frames", "track X"};
+  for (const auto& input : {d, z, e}) {
+    for (auto cmd : commands) {
+      for (std::size_t at; (at = cmd.find('X')) != std::string::npos;) cmd.replace(at, 1, input);
+      INFO(cmd);
+      const Run r = run(cmd);
+      CHECK(r.code == 2);
+      CHECK_THAT(r.err, Contains(input));
+      CHECK_THAT(r.err, !Contains("internal error"));
+    }
+  }
+  // Standard input with no line end (fk, ik): refused at the first line's limit, not read forever.
+  for (const char* cmd : {"fk --arm right", "ik --arm right"}) {
+    INFO(cmd);
+    const std::string tmp = dir + "/zero-out";
+    const int status = std::system((std::string(HIFES_CLI) + " " + cmd + " < /dev/zero > " + tmp + " 2> " + tmp + ".err").c_str());
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 2);
+    std::ifstream err(tmp + ".err");
+    const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+    CHECK_THAT(text, Contains("<stdin>:1:4097: expected a line of at most 4096 bytes"));
+  }
+  // CRLF line ends on standard input are line ends.
+  const Run crlf = run("fk --arm right", "0 0 0 0 0 0 0 0\r\n0 0 0 0 0 0 0 0\r\n");
+  CHECK(crlf.code == 0);
+  CHECK(std::count(crlf.out.begin(), crlf.out.end(), '\n') == 2);
+}
+
+TEST_CASE("output that cannot be written is exit 2: standard output on /dev/full, reproduce --out into a file", "[cli][errors][hostile]") {
+  using Catch::Matchers::Contains;
+  const std::string dir = std::string(HIFES_TEST_TMP) + "/full";
+  std::filesystem::create_directories(dir);
+  for (const std::string& cmd : {"observe " + data + "t1.csv", "observe " + data + "t1.csv --json", std::string("simulate t1"), "reproduce " + data + "t2.csv",
+                                "states " + data + "t1.csv"}) {
+    INFO(cmd);
+    const int status = std::system((std::string(HIFES_CLI) + " " + cmd + " > /dev/full 2> " + dir + "/err").c_str());
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 2);
+    std::ifstream err(dir + "/err");
+    const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+    CHECK_THAT(text, Contains("cannot write standard output"));
+  }
+  // --out names a file, not a directory: refused before anything is printed.
+  std::ofstream(dir + "/not-a-dir").close();
+  const Run r = run("reproduce " + data + "t2.csv --out " + dir + "/not-a-dir");
+  CHECK(r.code == 2);
+  CHECK(r.out.empty());
+}
+
+TEST_CASE("hifes's own PDDL names never clash with the track's: objects named aero, arm, left-arm", "[cli][planner][hostile]") {
+  using Catch::Matchers::Contains;
+  const std::string dir = std::string(HIFES_TEST_TMP) + "/names";
+  std::filesystem::create_directories(dir);
+  // T2 with its dishes renamed to hifes's own symbols.
+  std::ifstream in(data + "t2.csv");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto rename = [&](const std::string& from, const std::string& to) {
+    for (std::size_t at = 0; (at = text.find(from, at)) != std::string::npos; at += to.size()) text.replace(at, from.size(), to);
+  };
+  rename("dish-orange", "aero");
+  rename("dish-green", "left-arm");
+  std::ofstream(dir + "/t2-renamed.csv") << text;
+  for (const char* hands : {"", " --two-hands"}) {
+    INFO(hands);
+    const Run r = run("reproduce " + dir + "/t2-renamed.csv" + hands);
+    CHECK(r.code == 0);
+    CHECK_THAT(r.out, Contains("(HOLD AERO-1 AERO "));
+    CHECK_THAT(r.out, Contains("(PLACE-ON-OBJ AERO-1 AERO "));
+  }
+  const Run m = run("reproduce " + dir + "/t2-renamed.csv --two-hands --motion");
+  CHECK(m.code == 0);
+  CHECK_THAT(m.out, Contains("left arm") || Contains("right arm"));
+  // A place named like an object is refused where the object first appears, naming the place's line.
+  rename("aero", "table");
+  std::ofstream(dir + "/t2-clash.csv") << text;
+  const Run c = run("observe " + dir + "/t2-clash.csv");
+  CHECK(c.code == 2);
+  CHECK_THAT(c.err, Contains("t2-clash.csv:") && Contains("expected an object name that no place has, found 'table', the place of line"));
 }

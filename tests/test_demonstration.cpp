@@ -113,4 +113,17 @@ TEST_CASE("script files describe demonstrations and report faults by line and co
   CHECK_THAT(err("# hifes-script 1\nwiggle 1\n"), Contains("x.script:2:1:"));
   CHECK_THAT(err("# hifes-script 1\nrate 15 16\n"), Contains("x.script:2:9:"));
   CHECK_THAT(err("# hifes-script 1\nrate 15\n"), Contains("at least one 'object'"));
+  // What only the whole script shows, at the line it concerns.
+  const std::string two = "# hifes-script 1\nduration 10\nobject a dish 0.1 0.02 0 0 0\nobject b dish 0.1 0.02 0.5 0 0\n";
+  CHECK_THAT(err(two + "put-on 1 2 a a\n"), Contains("x.script:5:1: expected two objects, found 'a' put on itself"));
+  CHECK_THAT(err(two + "put-into 1 2 b b\n"), Contains("x.script:5:1:") && Contains("put into itself"));
+  CHECK_THAT(err(two + "put-on 1 2 a b\nput-on 4 2 b a\nmove 7 2 a 1 1 1\n"),
+             Contains("x.script:6:1: expected no cycle, found 'b' put on 'a', which already rests on or in it"));
+  CHECK_THAT(err(two + "frame-out 8 6\n"), Contains("x.script:5:1: expected a frame-out that ends after it starts, found 8 to 6"));
+  CHECK_THAT(err(two + "frame-out 8 12\n"), Contains("x.script:5:1: expected a frame-out inside the duration"));
+  CHECK_THAT(err(two + "move 9 2 a 1 1 1\n"), Contains("x.script:5:1: expected an action that ends by the script's duration (10 s), found one ending at 11 s"));
+  CHECK_THAT(err(two + "object A dish 0.1 0.02 1 0 0\n"), Contains("x.script:5:1: expected each object once, found 'a' again"));
+  CHECK_THAT(err(two + "put-on 1 2 a spoon\n"), Contains("x.script:5:1: expected an object of the script, found unknown 'spoon'"));
+  // Moving a away from b ends the relation, so putting b on a afterwards is no cycle.
+  CHECK(err(two + "put-on 1 2 a b\nmove 4 2 a 1 0 0\nput-on 7 2 b a\n").empty());
 }

@@ -87,6 +87,10 @@ TEST_CASE("PDDL writer output reads back to the same domain and problem", "[pddl
 
 TEST_CASE("PDDL reader: malformed domains get line and column", "[pddl][errors]") {
   CHECK_THAT(domain_error(""), Contains("d.pddl:1:1:") && Contains("empty file"));
+  // A cyclic type hierarchy, refused at the type that closes the cycle.
+  CHECK_THAT(domain_error("(define (domain x) (:types a - b b - a))"),
+             Contains("d.pddl:1:32: expected a type hierarchy without cycles, found 'a' among its own ancestors"));
+  CHECK_THAT(domain_error("(define (domain x) (:types a - a))"), Contains("without cycles"));
   CHECK_THAT(domain_error("(define (domain x)"), Contains("d.pddl:1:19:") && Contains("expected ')'"));
   CHECK_THAT(domain_error("(define (problem x))"), Contains("d.pddl:1:10:") && Contains("expected domain"));
   { const std::string t = "(define (domain x) (:requirements :adl))";

@@ -106,7 +106,9 @@ TEST_CASE("malformed image files are refused with where and what", "[perception]
   CHECK_THAT(parse_error_of(pgm, "P5\n1 1\n1000\n\x03\xe9"), Catch::Contains("sample 1001 is above maxval 1000"));
   CHECK_THAT(parse_error_of(pgm, "P5\n1 1\n0\n"), Catch::Contains("maxval must be in 1..65535"));
   CHECK_THAT(parse_error_of(pgm, "P5\n1 1\n99999999\n"), Catch::Contains("maxval is larger than 65535"));
-  CHECK_THROWS_WITH(read_ppm("/nonexistent/x.ppm"), Catch::Contains("cannot open '/nonexistent/x.ppm'"));
+  CHECK_THROWS_WITH(read_ppm("/nonexistent/x.ppm"), Catch::Contains("/nonexistent/x.ppm: cannot open"));
+  CHECK_THAT(parse_error_of(ppm, "P6\n1 1\n255\nabcd"), Catch::Contains("expected the end of the file after the raster, found 1 more bytes"));
+  CHECK_THAT(parse_error_of(pgm, "P5\n1 1\n255\n\x01\x02"), Catch::Contains("found 1 more bytes"));
 }
 
 TEST_CASE("the camera file round trips and names its faults", "[perception][io][errors]") {
@@ -129,7 +131,8 @@ TEST_CASE("the camera file round trips and names its faults", "[perception][io][
   CHECK_THAT(parse_error_of(cam, "width 4\n"), Catch::Contains("the camera file has no 'height'"));
   CHECK_THAT(parse_error_of(cam, ok + "position 1 2\n"), Catch::Contains("given twice"));
   CHECK_THAT(parse_error_of(cam, "position 1 2\n"), Catch::Contains("'position' takes 3 numbers, found 2"));
-  CHECK_THAT(parse_error_of(cam, "orientation 0 0 0 0\n"), Catch::Contains("quaternion is zero"));
+  CHECK_THAT(parse_error_of(cam, "orientation 0 0 0 0\n"), Catch::Contains("expected a unit quaternion (norm within 1e-3 of 1), found norm 0"));
+  CHECK_THAT(parse_error_of(cam, "orientation 2 0 0 0\n"), Catch::Contains("found norm 2"));
 }
 
 TEST_CASE("bad frames are refused clearly", "[perception][errors]") {
@@ -416,7 +419,9 @@ TEST_CASE("frames.txt and objects.txt name their faults", "[perception][io][erro
   CHECK_THAT(parse_error_of(frames, "0 a.ppm\n"), Catch::Contains("a frame line is"));
   CHECK_THAT(parse_error_of(frames, "nan a.ppm a.pgm\n"), Catch::Contains("expected the time"));
   CHECK_THAT(parse_error_of(frames, "# nothing\n"), Catch::Contains("lists no frame"));
-  CHECK_THAT(parse_error_of(frames, "0 a.ppm a.pgm 0 0 1 0 0 0 0\n"), Catch::Contains("quaternion is zero"));
+  CHECK_THAT(parse_error_of(frames, "0 a.ppm a.pgm 0 0 1 0 0 0 0\n"), Catch::Contains("expected a unit quaternion"));
+  // Not silently normalised: a pose written with a wrong quaternion is refused where it is.
+  CHECK_THAT(parse_error_of(frames, "0 a.ppm a.pgm 0 0 1 0.5 0.5 0.5 0.1\n"), Catch::Contains(":1:") && Catch::Contains("found norm 0.87"));
   const std::string ok = "object dish-green hue 110 150 sat 0.5 1 val 0.2 1 points 15 extent 0 0.3 area 0\n";
   CHECK(parse_error_of(objects, ok + "place table 0 0 0 1 1 1\n").empty());
   CHECK_THAT(parse_error_of(objects, ok + ok), Catch::Contains("objects.txt:2:8: object 'dish-green' is given twice"));

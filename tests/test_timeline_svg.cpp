@@ -93,3 +93,19 @@ TEST_CASE("explanations (observe --explain) give the chain of evidence for T2 an
   CHECK_THAT(e4, Contains("(as-container? orange-box)\n  carried red-penguin in it from frame"));
   CHECK_THAT(e4, Contains("(at orange-box shelf)\n  where it is at the end") && Contains("seen there (observed)"));
 }
+
+TEST_CASE("the time axis has at most 41 ticks whatever the span: 1e-3 s to 1e12 s", "[timeline][hostile]") {
+  for (const double span : {1e-3, 10.0, 3600.0, 1e12}) {
+    INFO(span);
+    std::ostringstream csv;
+    csv << "# hifes-track 1\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n" << hifes::detail::format_number(span) << ",a,1,0,0,0\n";
+    const auto seq = test::parse(csv.str());
+    const std::string svg = svg_of(hifes::observe(seq), "span");
+    CHECK(test::xml::check(svg).empty());
+    const std::string axis = svg.substr(svg.find("<g class=\"axis\">"), svg.find("</g>", svg.find("<g class=\"axis\">")) - svg.find("<g class=\"axis\">"));
+    std::size_t ticks = 0;
+    for (std::size_t at = 0; (at = axis.find("<line", at)) != std::string::npos; ++at) ++ticks;
+    CHECK(ticks >= 1);
+    CHECK(ticks <= 41);
+  }
+}

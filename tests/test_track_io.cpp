@@ -114,6 +114,12 @@ TEST_CASE("track reader rejects a malformed place directive", "[track_io][errors
   CHECK_THAT(parse_error("# hifes-track 1\n# place s 0 0 0 1 1 1\n# place S 0 0 0 1 1 1\n" + tail), Contains("t.csv:3:9:") && Contains("again"));
   CHECK_THAT(parse_error("# hifes-track 1\n# place s 0 0 0 1 1 1 7\n" + tail), Contains("t.csv:2:23:"));
   CHECK_THAT(parse_error("# hifes-track 1\n# param d_near abc\n" + tail), Contains("t.csv:2:16:"));
+  // A parameter given twice would leave the reader to pick one: refused at the second.
+  CHECK_THAT(parse_error("# hifes-track 1\n# param d_near 0.1\n# param v_thr 0.1\n# param d_near 0.2\n" + tail),
+             Contains("t.csv:4:9: expected each parameter once, found 'd_near' again (first at line 2)"));
+  // An object may not share a place's name: the plan could not tell them apart.
+  CHECK_THAT(parse_error("# hifes-track 1\n# place shelf 0 0 0 1 1 1\ntime,object,recognized,x,y,z\n0,shelf,1,0,0,0\n"),
+             Contains("t.csv:4:3: expected an object name that no place has, found 'shelf', the place of line 2"));
 }
 
 TEST_CASE("track reader rejects comments after the header and overlong lines", "[track_io][errors]") {

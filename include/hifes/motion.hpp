@@ -273,10 +273,11 @@ inline void estimate_sizes(MotionScene& scene, const std::vector<std::pair<std::
   for (Eigen::Index q = 0; q < np; ++q) scene.places[static_cast<std::size_t>(q)].surface = x[no + q];
 }
 
-/// The arm a plan's arm object names: "left-arm" / "right-arm" (two hands); nullopt for "arm".
+/// The arm a plan's arm object names: "left-arm" / "right-arm" (two hands; "left-arm-1" when an
+/// object took the name, see tidy_problem); nullopt for "arm".
 inline std::optional<Arm> named_arm(const std::string& n) {
-  if (n == "left-arm") return Arm::Left;
-  if (n == "right-arm") return Arm::Right;
+  if (n.rfind("left-arm", 0) == 0) return Arm::Left;
+  if (n.rfind("right-arm", 0) == 0) return Arm::Right;
   return std::nullopt;
 }
 

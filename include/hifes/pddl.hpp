@@ -209,9 +209,18 @@ class Parser {
             lx_.fail(t.where, "expected a new type name, found '" + t.name + "' again");
           d.types.push_back(t);
         }
+        std::map<std::string, std::string> parent;
         for (const auto& t : d.types) {
           if (!std::any_of(d.types.begin(), d.types.end(), [&](const TypedName& x) { return x.name == t.type; }))
             lx_.fail(t.type_where, "expected a declared parent type, found '" + t.type + "'");
+          parent[t.name] = t.type;
+        }
+        // Every type reaches object through its parents: a cycle would make is_a() meaningless.
+        for (const auto& t : d.types) {
+          std::string at = t.name;
+          for (std::size_t steps = 0; at != "object"; at = parent[at]) {
+            if (++steps > d.types.size()) lx_.fail(t.type_where, "expected a type hierarchy without cycles, found '" + t.name + "' among its own ancestors");
+          }
         }
         close();
       } else if (key.text == ":constants") {

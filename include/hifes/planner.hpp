@@ -32,6 +32,7 @@
 /// Ties: among equal f, the lower h first, then the state generated last. The search stops at a
 /// budget of time, memory and expansions (PlannerOptions) and then reports what it proved.
 
+#include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/pddl.hpp>
 #include <hifes/tidy_domain.hpp>
@@ -1318,7 +1319,7 @@ inline std::vector<ActionId> parse_plan(const Task& task, const std::string& tex
     if (colon != std::string::npos && norm.find('(') > colon) norm = norm.substr(norm.find('('));
     const auto it = by_text.find(norm);
     if (it == by_text.end()) {
-      ::hifes::detail::fail_parse(source, no, 1, "expected a ground action of the problem, found '" + norm.substr(0, 80) + "'");
+      ::hifes::detail::fail_parse(source, no, 1, "expected a ground action of the problem, found " + ::hifes::detail::quote(norm));
     }
     out.push_back(it->second);
   }

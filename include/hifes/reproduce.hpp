@@ -113,9 +113,21 @@ template <typename Scalar>
   const auto check_place = [&](const std::string& pl) {
     if (!places.count(pl)) detail::fail_precondition("tidy_problem", "unknown place '" + pl + "' in the initial state");
   };
-  p.objects.push_back({opt.robot, "robot", {}, {}});
-  const std::vector<std::string> arms = opt.hands == Hands::OneObject ? std::vector<std::string>{"arm"}
-                                                                      : std::vector<std::string>{"left-arm", "right-arm"};
+  // hifes's own symbols never clash with the track's names: "aero" becomes "aero-1" when an
+  // object or a place is called aero, and so for the arms.
+  std::set<std::string> taken = items;
+  taken.insert(places.begin(), places.end());
+  const auto own = [&](const std::string& base) {
+    std::string n = base;
+    for (int i = 1; taken.count(n); ++i) n = base + "-" + std::to_string(i);
+    taken.insert(n);
+    return n;
+  };
+  const std::string robot = own(opt.robot);
+  std::vector<std::string> arms;
+  if (opt.hands == Hands::OneObject) arms.push_back(own("arm"));
+  else arms.push_back(own("left-arm")), arms.push_back(own("right-arm"));
+  p.objects.push_back({robot, "robot", {}, {}});
   for (const auto& a : arms) p.objects.push_back({a, "arm", {}, {}});
   for (const auto& pl : places) p.objects.push_back({pl, "place", {}, {}});
   for (const auto& o : items) p.objects.push_back({o, "item", {}, {}});
@@ -127,7 +139,7 @@ template <typename Scalar>
     return it == start.why.end() ? dflt : it->second;
   };
   check_place(start.robot_at);
-  fact(p.init, "robot-at", {opt.robot, start.robot_at}, why("(robot-at aero " + start.robot_at + ")", "given"));
+  fact(p.init, "robot-at", {robot, start.robot_at}, why("(robot-at aero " + start.robot_at + ")", "given"));
   for (const auto& a : arms) fact(p.init, "free", {a}, opt.hands == Hands::OneObject ? "Aero holds one object with both hands" : "one object per hand");
   std::set<std::string> loaded;  // something rests on it
   std::set<std::string> filled;  // something is in it

@@ -206,10 +206,19 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   out << "<text x=\"10\" y=\"22\" font-size=\"15\" font-weight=\"bold\">"
       << xml_escape(opt.title.empty() ? "Hi-Fes state variables" : opt.title) << "</text>\n";
   // Time axis.
+  // Ticks every 0.5, 1 or 5 s up to a minute, then 1, 2, 5 or 10 times a power of ten (at most 40
+  // ticks whatever the span, 1e12 s too), counted by index so that a step below the times'
+  // resolution cannot stall.
   const double span = t1 - t0;
-  const double step = span > 60 ? 10 : span > 20 ? 5 : span > 8 ? 1 : 0.5;
+  double step = span > 20 ? 5 : span > 8 ? 1 : 0.5;
+  if (span > 60) {
+    const double unit = std::pow(10.0, std::floor(std::log10(span / 10)));
+    step = span / unit > 50 ? 10 * unit : span / unit > 20 ? 5 * unit : span / unit > 10 ? 2 * unit : unit;
+  }
   out << "<g class=\"axis\">\n";
-  for (double t = std::ceil(t0 / step) * step; t <= t1 + 1e-9; t += step) {
+  const double k0 = std::ceil(t0 / step);
+  for (int k = 0; k <= 40 && (k0 + k) * step <= t1 + 1e-9 * std::max(1.0, std::abs(t1)); ++k) {
+    const double t = (k0 + k) * step;
     out << "<line x1=\"" << fmt(x_of(t)) << "\" y1=\"" << fmt(top - 6) << "\" x2=\"" << fmt(x_of(t)) << "\" y2=\"" << fmt(top + rows_h)
         << "\" stroke=\"#eeeeee\"/><text x=\"" << fmt(x_of(t)) << "\" y=\"" << fmt(top - 10) << "\" text-anchor=\"middle\">"
         << detail::format_number(t) << "</text>\n";

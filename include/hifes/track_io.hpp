@@ -5,6 +5,7 @@
 
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
+#include <hifes/input.hpp>
 #include <hifes/names.hpp>
 #include <hifes/parameters.hpp>
 #include <hifes/track_sequence.hpp>
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <istream>
 #include <limits>
+#include <map>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -130,6 +132,7 @@ class TrackReader {
       for (const auto& p : seq_.places()) {
         if (p.name == name) fail(words[1].column, "expected a new place name, found '" + name + "' again");
       }
+      place_lines_.emplace_back(name, line_no_);
       seq_.add_place(name, Eigen::Matrix<Scalar, 3, 1>(cast(v[0], words[2]), cast(v[1], words[3]), cast(v[2], words[4])),
                      Eigen::Matrix<Scalar, 3, 1>(cast(v[3], words[5]), cast(v[4], words[6]), cast(v[5], words[7])));
     } else if (kw == "param") {
@@ -147,7 +150,13 @@ class TrackReader {
         fail(what.find("unknown") != std::string::npos ? words[1].column : words[2].column,
              colon == std::string::npos ? what : what.substr(colon + 2));
       }
-      seq_.set_param(std::string(words[1].text), *d);
+      const std::string pname(words[1].text);
+      const auto seen = param_lines_.find(pname);
+      if (seen != param_lines_.end()) {
+        fail(words[1].column, "expected each parameter once, found '" + pname + "' again (first at line " + std::to_string(seen->second) + ")");
+      }
+      param_lines_[pname] = line_no_;
+      seq_.set_param(pname, *d);
     }
   }
 
@@ -243,6 +252,12 @@ class TrackReader {
         if (first_names_[i] == name) fail(fo.column, "expected each object once per frame, found '" + name +
                                                          "' twice in the frame at time " + format_number(frame_time_));
       }
+      for (const auto& [place, line] : place_lines_) {
+        if (place == name) {
+          fail(fo.column, "expected an object name that no place has, found '" + name + "', the place of line " + std::to_string(line) +
+                              " (the plan could not tell them apart)");
+        }
+      }
       if (first_names_.size() >= SequenceLimits::max_objects) {
         fail(fo.column, "expected at most " + std::to_string(SequenceLimits::max_objects) + " objects, found more");
       }
@@ -328,6 +343,8 @@ class TrackReader {
   Scalar frame_time_ = 0;
   std::size_t frame_line_ = 0;
   std::vector<std::string> first_names_;
+  std::vector<std::pair<std::string, std::size_t>> place_lines_;  // each place and its line
+  std::map<std::string, std::size_t> param_lines_;                 // each parameter and its line
   std::vector<std::optional<Observation<Scalar>>> current_;
 };
 
@@ -342,11 +359,11 @@ template <typename Scalar = double>
   return detail::TrackReader<Scalar>(in, source).read();
 }
 
-/// @brief Reads the track file at @p path. @throws ParseError, or InvalidArgument if it cannot be opened.
+/// @brief Reads the track file at @p path. @throws ParseError, or InvalidArgument when it is
+/// missing, not a regular file (a directory, a device) or over input_limits::track.
 template <typename Scalar = double>
 [[nodiscard]] TrackSequence<Scalar> read_track_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) detail::fail_precondition("read_track_file", "cannot open '" + path + "' for reading");
+  std::ifstream in = open_input(path, input_limits::track);
   return read_track<Scalar>(in, path);
 }
 
@@ -400,10 +417,10 @@ void write_track(std::ostream& out, const TrackSequence<Scalar>& seq) {
 template <typename Scalar>
 void write_track_file(const std::string& path, const TrackSequence<Scalar>& seq) {
   std::ofstream out(path, std::ios::binary);
-  if (!out) detail::fail_precondition("write_track_file", "cannot open '" + path + "' for writing");
+  if (!out) detail::fail_input(path + ": cannot open for writing");
   write_track(out, seq);
-  out.flush();
-  if (!out) detail::fail_precondition("write_track_file", "failed writing '" + path + "'");
+  out.close();
+  if (out.fail()) detail::fail_input(path + ": cannot write (the disk is full or the file was removed)");
 }
 
 }  // namespace hifes

@@ -149,7 +149,8 @@ struct FrameEntry {
     if (w.size() == 10) {
       const auto v = detail::numbers(w, 3, 7, source, line);
       Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-      if (q.norm() < 1e-9) fail_parse(source, line, w[6].column, "the orientation quaternion is zero");
+      if (std::abs(q.norm() - 1.0) > 1e-3)
+        fail_parse(source, line, w[6].column, "expected a unit quaternion (norm within 1e-3 of 1), found norm " + ::hifes::detail::format_number(q.norm()));
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       T.linear() = q.normalized().toRotationMatrix();
       T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -192,13 +193,15 @@ struct FrameDirectory {
 /// @throws InvalidArgument / ParseError naming the file and line.
 [[nodiscard]] inline FrameDirectory read_frame_directory(const std::string& dir) {
   std::error_code ec;
-  HIFES_REQUIRE(std::filesystem::is_directory(dir, ec), "'" + dir + "' is not a frame directory (no such directory)");
+  if (!std::filesystem::is_directory(dir, ec)) {
+    ::hifes::detail::fail_input(dir + ": is not a frame directory (" + (std::filesystem::exists(dir, ec) ? "not a directory" : "no such directory") + ")");
+  }
   FrameDirectory d;
   d.path = dir;
   d.camera = read_camera(dir + "/camera.txt");
   d.camera.check();
-  d.objects = parse_objects(detail::read_binary(dir + "/objects.txt"), dir + "/objects.txt");
-  d.frames = parse_frames(detail::read_binary(dir + "/frames.txt"), dir + "/frames.txt");
+  d.objects = parse_objects(read_text_file(dir + "/objects.txt", input_limits::frame_text), dir + "/objects.txt");
+  d.frames = parse_frames(read_text_file(dir + "/frames.txt", input_limits::frame_text), dir + "/frames.txt");
   return d;
 }
 

@@ -13,6 +13,7 @@
 
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
+#include <hifes/input.hpp>
 
 #include <Eigen/Geometry>
 
@@ -150,10 +151,10 @@ inline void check_frame(const ColorImage& color, const DepthImage& depth, const 
 
 namespace detail {
 
-/// Reads a whole binary file. @throws InvalidArgument when it cannot be opened.
-inline std::string read_binary(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  HIFES_REQUIRE(in.good(), "cannot open '" + path + "'");
+/// Reads a whole binary file. @throws InvalidArgument when it is missing, not a regular file, or
+/// over @p limits.
+inline std::string read_binary(const std::string& path, const InputLimits& limits = input_limits::image) {
+  std::ifstream in = open_input(path, limits);
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -230,6 +231,8 @@ inline PnmHeader parse_pnm_header(const std::string& b, const char* magic, const
   if (bytes.size() - h.raster < 3 * n)
     detail::pnm_fail(source, bytes.size(), "the raster is truncated: " + std::to_string(bytes.size() - h.raster) + " bytes for " +
                                                std::to_string(3 * n) + " (" + std::to_string(h.width) + " x " + std::to_string(h.height) + " x 3)");
+  if (bytes.size() - h.raster > 3 * n)
+    detail::pnm_fail(source, h.raster + 3 * n, "expected the end of the file after the raster, found " + std::to_string(bytes.size() - h.raster - 3 * n) + " more bytes");
   ColorImage img(h.width, h.height);
   const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + h.raster);
   const auto scale = [&](unsigned char c) {
@@ -249,6 +252,8 @@ inline PnmHeader parse_pnm_header(const std::string& b, const char* magic, const
   if (bytes.size() - h.raster < bps * n)
     detail::pnm_fail(source, bytes.size(), "the raster is truncated: " + std::to_string(bytes.size() - h.raster) + " bytes for " +
                                                std::to_string(bps * n));
+  if (bytes.size() - h.raster > bps * n)
+    detail::pnm_fail(source, h.raster + bps * n, "expected the end of the file after the raster, found " + std::to_string(bytes.size() - h.raster - bps * n) + " more bytes");
   DepthImage img(h.width, h.height);
   const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + h.raster);
   for (std::size_t i = 0; i < n; ++i) {
@@ -379,8 +384,9 @@ void for_each_line(const std::string& text, F&& f) {
     } else if (key == "orientation") {
       const auto v = detail::numbers(w, 1, 4, source, line);
       q = Eigen::Quaterniond(v[0], v[1], v[2], v[3]);
-      if (q.norm() < 1e-9) ::hifes::detail::fail_parse(source, line, w[1].column, "the orientation quaternion is zero");
-      q.normalize();
+      if (std::abs(q.norm() - 1.0) > 1e-3)
+        ::hifes::detail::fail_parse(source, line, w[1].column, "expected a unit quaternion (norm within 1e-3 of 1), found norm " + ::hifes::detail::format_number(q.norm()));
+      q.normalize();  // the last digits of a written quaternion
     } else {
       ::hifes::detail::fail_parse(source, line, w[0].column,
                                   "unknown key '" + key + "' (expected width, height, fx, fy, cx, cy, position, orientation)");
@@ -399,6 +405,6 @@ void for_each_line(const std::string& text, F&& f) {
 }
 
 /// @brief Reads a camera file. @throws InvalidArgument / ParseError.
-[[nodiscard]] inline Camera read_camera(const std::string& path) { return parse_camera(detail::read_binary(path), path); }
+[[nodiscard]] inline Camera read_camera(const std::string& path) { return parse_camera(read_text_file(path, input_limits::frame_text), path); }
 
 }  // namespace hifes::perception

@@ -12,6 +12,7 @@
 /// dropped frames. Everything random comes from one seed through a portable generator, so a seed
 /// gives the same demonstration on every platform.
 
+#include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/names.hpp>
 #include <hifes/track_sequence.hpp>
@@ -171,11 +172,75 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
   return p;
 }
 
+/// A script that cannot be played as written: what is wrong, and in which object, action or
+/// frame-out (its index), so a reader can name the line.
+struct ScriptFault {
+  enum class In : std::uint8_t { Object, Action, FrameOut } in = In::Action;
+  std::size_t index = 0;
+  std::string what;
+};
+
+/// The semantic checks of a script: object names once each; every action on known objects;
+/// every action and frame-out ordered and inside the duration; nothing put on, into or under
+/// itself, or into a cycle (a put that would make an object rest, at the end of a chain, on itself).
+/// With @p within_duration false, actions and frame-outs may run past the duration (code that
+/// plays the first seconds of a script); a script file must keep them inside.
+inline std::optional<ScriptFault> script_fault(const Script& script, bool within_duration = true) {
+  using In = ScriptFault::In;
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < script.objects.size(); ++i) {
+    if (!index.emplace(canonical_name(script.objects[i].name), i).second)
+      return ScriptFault{In::Object, i, "expected each object once, found '" + script.objects[i].name + "' again"};
+  }
+  const auto fmt = [](double v) { return ::hifes::detail::format_number(v); };
+  for (std::size_t i = 0; i < script.tracker.frame_outs.size(); ++i) {
+    const auto [from, to] = script.tracker.frame_outs[i];
+    if (!(from < to)) return ScriptFault{In::FrameOut, i, "expected a frame-out that ends after it starts, found " + fmt(from) + " to " + fmt(to)};
+    if (from < 0.0 || (within_duration && to > script.duration))
+      return ScriptFault{In::FrameOut, i, "expected a frame-out inside the duration (0 to " + fmt(script.duration) + " s), found " + fmt(from) + " to " + fmt(to)};
+  }
+  std::vector<std::size_t> order(script.actions.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return script.actions[a].start < script.actions[b].start; });
+  std::map<std::string, std::string> below;  // what each object rests on or in, in time order
+  for (std::size_t i : order) {
+    const auto& a = script.actions[i];
+    const double end = a.start + a.duration;
+    if (within_duration && end > script.duration + 1e-9)
+      return ScriptFault{In::Action, i, "expected an action that ends by the script's duration (" + fmt(script.duration) + " s), found one ending at " + fmt(end) + " s"};
+    const std::string o = canonical_name(a.object);
+    const bool two = a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff;
+    for (const auto* n : {&a.object, two ? &a.target : nullptr}) {
+      if (n && !index.count(canonical_name(*n))) return ScriptFault{In::Action, i, "expected an object of the script, found unknown '" + *n + "'"};
+    }
+    if (!two) {
+      below.erase(o);
+      continue;
+    }
+    const std::string t = canonical_name(a.target);
+    const char* verb = a.kind == ActionKind::PutOn ? "on" : a.kind == ActionKind::PutInto ? "into" : "under";
+    if (o == t) return ScriptFault{In::Action, i, "expected two objects, found '" + a.object + "' put " + verb + " itself"};
+    // Cover turns the container (object) over the target: the target is then in the container.
+    const std::string& lower = a.kind == ActionKind::Cover ? o : t;
+    const std::string& upper = a.kind == ActionKind::Cover ? t : o;
+    std::size_t steps = 0;
+    for (auto it = below.find(lower); it != below.end() && steps <= below.size(); it = below.find(it->second), ++steps) {
+      if (it->second == upper)
+        return ScriptFault{In::Action, i, "expected no cycle, found '" + upper + "' put " + verb + " '" + lower + "', which already rests on or in it"};
+    }
+    if (lower == upper) continue;
+    below[upper] = lower;
+  }
+  return std::nullopt;
+}
+
 }  // namespace detail
 
 /// @brief Plays @p script with the randomness of @p seed.
+/// A duration shorter than the actions plays the script's first seconds.
 /// @throws InvalidArgument on an unknown object, a bad shape size, a non-positive duration or rate,
-///         or a script that would make more than SequenceLimits::max_observations observations.
+///         a fault of detail::script_fault (an object put on itself, a cycle, a reversed
+///         frame-out), or a script that would make more than SequenceLimits::max_observations observations.
 [[nodiscard]] inline Demonstration generate(const Script& script, std::uint64_t seed) {
   const auto& tm = script.tracker;
   HIFES_REQUIRE(!script.objects.empty(), "a script needs at least one object");
@@ -186,6 +251,7 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
   HIFES_REQUIRE(tm.frame_drop >= 0.0 && tm.frame_drop < 1.0, "frame drop must be in [0, 1)");
   HIFES_REQUIRE(tm.dropout >= 0.0 && tm.dropout <= 1.0, "dropout must be in [0, 1]");
   HIFES_REQUIRE(tm.position_sigma >= 0.0 && tm.position_sigma < 1.0, "position sigma must be in [0, 1) m");
+  if (const auto fault = detail::script_fault(script, false)) ::hifes::detail::fail_precondition("generate", fault->what);
   const std::size_t no = script.objects.size();
   std::vector<std::string> names;
   std::map<std::string, std::size_t> index;

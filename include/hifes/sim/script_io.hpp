@@ -6,6 +6,7 @@
 
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
+#include <hifes/input.hpp>
 #include <hifes/names.hpp>
 #include <hifes/sim/demonstration.hpp>
 
@@ -38,11 +39,11 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
   std::string line;
   std::size_t no = 0;
   bool header = false;
+  std::vector<std::size_t> object_lines, action_lines, frame_out_lines;  // for script_fault()
   const auto fail = [&](std::size_t col, const std::string& what) { ::hifes::detail::fail_parse(source, no, col, what); };
-  while (std::getline(in, line)) {
+  for (LineStatus st; (st = read_line(in, line, input_limits::script.max_line)) != LineStatus::End;) {
     ++no;
-    if (line.size() > 4096) fail(4097, "expected a line of at most 4096 bytes, found a longer one");
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (st == LineStatus::TooLong) fail(4097, "expected a line of at most 4096 bytes, found a longer one");
     if (!header) {
       if (line != "# hifes-script 1") fail(1, "expected '# hifes-script 1' as the first line, found " + ::hifes::detail::quote(line));
       header = true;
@@ -103,6 +104,7 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
       if (!(o.radius > 0.0 && o.height > 0.0)) fail(w[3].column, "expected a positive radius and height");
       o.position = vec(5);
       s.objects.push_back(o);
+      object_lines.push_back(no);
     } else if (kw == "move" || kw == "lift-off") {
       arity(7);
       s.actions.push_back({kw == "move" ? ActionKind::Move : ActionKind::LiftOff, name(3), "", vec(4), num(1), num(2), 0.15});
@@ -116,23 +118,30 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
     } else if (kw == "frame-out") {
       arity(3);
       tm.frame_outs.emplace_back(num(1), num(2));
+      frame_out_lines.push_back(no);
     } else {
       fail(w[0].column, "expected duration, rate, jitter, frame-drop, noise, dropout, visible-fraction, view, place, object, move, lift-off, put-on, put-into, cover or frame-out, found " + ::hifes::detail::quote(kw));
     }
     if (kw == "move" || kw == "lift-off" || kw == "put-on" || kw == "put-into" || kw == "cover") {
+      action_lines.push_back(no);
       const auto& a = s.actions.back();
       if (!(a.start >= 0.0 && a.duration > 0.0)) fail(w[1].column, "expected a start >= 0 and a duration > 0");
     }
   }
   if (!header) { no = 1; fail(1, "expected '# hifes-script 1', found an empty file"); }
   if (s.objects.empty()) fail(1, "expected at least one 'object' line, found none");
+  // What only the whole script shows, at the line of the object, action or frame-out concerned.
+  if (const auto fault = detail::script_fault(s)) {
+    using In = detail::ScriptFault::In;
+    no = (fault->in == In::Object ? object_lines : fault->in == In::Action ? action_lines : frame_out_lines)[fault->index];
+    fail(1, fault->what);
+  }
   return s;
 }
 
 /// @brief Reads the script file at @p path. @throws ParseError, or InvalidArgument if unreadable.
 inline Script read_script_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) ::hifes::detail::fail_precondition("read_script_file", "cannot open '" + path + "' for reading");
+  std::ifstream in = open_input(path, input_limits::script);
   return read_script(in, path);
 }
 

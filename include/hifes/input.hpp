@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief The input layer every file and stream hifes reads goes through: only regular files
+/// where a file is expected, a size and a line-length limit per kind of input, CRLF accepted,
+/// and messages that name the file (and line) first.
+///
+/// | kind | `InputLimits` | whole input | one line |
+/// |---|---|---|---|
+/// | track file | `input_limits::track` | 4 GiB | 4096 bytes |
+/// | generator script | `input_limits::script` | 16 MiB | 4096 bytes |
+/// | PDDL domain or problem | `input_limits::pddl` | 64 MiB | 1 MiB |
+/// | plan | `input_limits::plan` | 16 MiB | 64 KiB |
+/// | frame directory text (`camera.txt`, `objects.txt`, `frames.txt`) | `input_limits::frame_text` | 16 MiB | 4096 bytes |
+/// | image (PPM, PGM) | `input_limits::image` | 256 MiB | (binary) |
+/// | `hifes fk`/`ik` standard input | `input_limits::kinematics` | (a stream) | 4096 bytes |
+///
+/// Code that reads with other limits passes its own InputLimits.
+
+#include <hifes/errors.hpp>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstddef>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <istream>
+#include <string>
+
+namespace hifes {
+
+/// @brief Size limits of one kind of input.
+struct InputLimits {
+  std::size_t max_bytes = std::size_t{64} << 20;  ///< the whole input
+  std::size_t max_line = 4096;                    ///< one line, without its line end (0: binary, no lines)
+  const char* kind = "input";                     ///< named in the messages
+};
+
+/// @brief The limits of each kind of input (see the file comment).
+namespace input_limits {
+inline constexpr InputLimits track{std::size_t{4} << 30, 4096, "track file"};
+inline constexpr InputLimits script{std::size_t{16} << 20, 4096, "script"};
+inline constexpr InputLimits pddl{std::size_t{64} << 20, std::size_t{1} << 20, "PDDL file"};
+inline constexpr InputLimits plan{std::size_t{16} << 20, std::size_t{64} << 10, "plan"};
+inline constexpr InputLimits frame_text{std::size_t{16} << 20, 4096, "frame directory file"};
+inline constexpr InputLimits image{std::size_t{256} << 20, 0, "image"};
+inline constexpr InputLimits kinematics{std::size_t{1} << 40, 4096, "kinematics input"};
+}  // namespace input_limits
+
+namespace detail {
+
+/// Throws InvalidArgument with @p what as it is: user-facing, it starts with the file's name.
+[[noreturn]] inline void fail_input(const std::string& what) {
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
+  throw InvalidArgument(what);
+#else
+  std::fprintf(stderr, "%s\n", what.c_str());
+  std::abort();
+#endif
+}
+
+}  // namespace detail
+
+/// @brief Checks that @p path names a regular file within @p limits; returns its size.
+/// @throws InvalidArgument "PATH: is a directory, expected a file", "...: is not a regular file",
+/// "...: cannot open: REASON" or "...: N bytes, more than the M a KIND may have".
+inline std::size_t require_regular_file(const std::string& path, const InputLimits& limits) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) {
+    detail::fail_input(path + ": cannot open: " + (ec ? ec.message() : std::string("no such file")));
+  }
+  if (std::filesystem::is_directory(st)) detail::fail_input(path + ": is a directory, expected a " + limits.kind);
+  if (!std::filesystem::is_regular_file(st)) {
+    detail::fail_input(path + ": is not a regular file (a device, a pipe or a socket), expected a " + std::string(limits.kind));
+  }
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) detail::fail_input(path + ": cannot open: " + ec.message());
+  if (size > limits.max_bytes) {
+    detail::fail_input(path + ": " + std::to_string(size) + " bytes, more than the " + std::to_string(limits.max_bytes) + " a " +
+                       limits.kind + " may have");
+  }
+  return static_cast<std::size_t>(size);
+}
+
+/// @brief Opens @p path for reading after require_regular_file().
+inline std::ifstream open_input(const std::string& path, const InputLimits& limits) {
+  (void)require_regular_file(path, limits);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) detail::fail_input(path + ": cannot open: " + std::strerror(errno));
+  return in;
+}
+
+/// @brief Reads the text file at @p path whole, within @p limits, with CRLF line ends made LF.
+/// @throws InvalidArgument (see require_regular_file), or ParseError at the first line longer
+/// than the limit.
+[[nodiscard]] inline std::string read_text_file(const std::string& path, const InputLimits& limits) {
+  const std::size_t size = require_regular_file(path, limits);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) detail::fail_input(path + ": cannot open: " + std::strerror(errno));
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (static_cast<std::size_t>(in.gcount()) != size) detail::fail_input(path + ": read failed: the file changed while it was read");
+  std::string out;
+  out.reserve(text.size());
+  std::size_t line = 1, column = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') continue;
+    if (c == '\n') {
+      ++line, column = 0;
+    } else if (limits.max_line != 0 && ++column > limits.max_line) {
+      detail::fail_parse(path, line, limits.max_line + 1,
+                         "expected a line of at most " + std::to_string(limits.max_line) + " bytes, found a longer one");
+    }
+    out += c;
+  }
+  return out;
+}
+
+/// @brief Why read_line() stopped.
+enum class LineStatus : std::uint8_t { Line, End, TooLong };
+
+/// @brief Reads one line of @p in into @p line without its line end ("\n" or "\r\n"). A line
+/// longer than @p max_line bytes is TooLong as soon as its byte max_line + 1 is read (the rest
+/// stays unread), so a stream with no line ends (/dev/zero) costs neither time nor memory.
+inline LineStatus read_line(std::istream& in, std::string& line, std::size_t max_line) {
+  line.clear();
+  std::streambuf* sb = in.rdbuf();
+  if (!sb) return LineStatus::End;
+  bool any = false;
+  for (;;) {
+    const int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      if (!any) return LineStatus::End;
+      break;
+    }
+    any = true;
+    if (c == '\n') break;
+    line += static_cast<char>(c);
+    // One byte of slack for the '\r' of a CRLF line end.
+    if (line.size() > max_line + 1 || (line.size() == max_line + 1 && line.back() != '\r')) return LineStatus::TooLong;
+  }
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line.size() > max_line) return LineStatus::TooLong;
+  return LineStatus::Line;
+}
+
+}  // namespace hifes
