@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# Fuzz targets for the track reader, the PDDL reader, the command-line parsing and the
-# frame-directory readers (images, camera, objects, frames).
+# Fuzz targets for the track reader, the PDDL reader, the command-line parsing, the
+# frame-directory readers (images, camera, objects, frames), the generator's script reader, and
+# the planner with the plan reader and the fk/ik line reader.
 # - Always (with the tests): each target replays its seed corpus and regressions (ctest).
 # - With clang and HIFES_BUILD_FUZZERS=ON: libFuzzer binaries hifes_fuzz_<name>
 #   (-fsanitize=fuzzer,address,undefined); tests/fuzz/run.sh runs each for a bounded time.
-set(_fuzz_targets track pddl cli frames)
+set(_fuzz_targets track pddl cli frames script plan)
 foreach(t IN LISTS _fuzz_targets)
   add_executable(hifes_fuzz_replay_${t} fuzz_${t}.cpp replay_main.cpp)
   target_link_libraries(hifes_fuzz_replay_${t} PRIVATE hifes::hifes hifes_test_options)

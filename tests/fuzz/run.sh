@@ -10,9 +10,9 @@ secs=${1:-50}
 dir="$root/build/fuzz"
 cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
       -DHIFES_BUILD_FUZZERS=ON -DHIFES_BUILD_EXAMPLES=OFF >/dev/null
-cmake --build "$dir" --target hifes_fuzz_track hifes_fuzz_pddl hifes_fuzz_cli hifes_fuzz_frames
+cmake --build "$dir" --target hifes_fuzz_track hifes_fuzz_pddl hifes_fuzz_cli hifes_fuzz_frames hifes_fuzz_script hifes_fuzz_plan
 mkdir -p "$dir/artifacts"
-for t in track pddl cli frames; do
+for t in track pddl cli frames script plan; do
   work="$dir/corpus-$t"
   rm -rf "$work" && mkdir -p "$work" && cp "$root/tests/fuzz/corpus/$t"/* "$work"/
   echo "== fuzz $t for ${secs}s" >&2
