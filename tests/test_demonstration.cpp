@@ -124,6 +124,14 @@ TEST_CASE("script files describe demonstrations and report faults by line and co
   CHECK_THAT(err(two + "move 9 2 a 1 1 1\n"), Contains("x.script:5:1: expected an action that ends by the script's duration (10 s), found one ending at 11 s"));
   CHECK_THAT(err(two + "object A dish 0.1 0.02 1 0 0\n"), Contains("x.script:5:1: expected each object once, found 'a' again"));
   CHECK_THAT(err(two + "put-on 1 2 a spoon\n"), Contains("x.script:5:1: expected an object of the script, found unknown 'spoon'"));
+  // A cycle that only the geometry shows (a 504 m toy under the box it is then put into): the
+  // generator refuses it instead of walking the cycle for ever (found by the fuzzer).
+  {
+    std::istringstream huge("# hifes-script 1\nduration 4\nrate 5\nobject toy toy 504 0.10 0.55 0.20 0.65\n"
+                            "object box box 0.09 0.12 0.55 -0.15 0.76\nput-into 0.0 2.5 toy box\n");
+    const auto script = hifes::sim::read_script(huge, "huge.script");
+    CHECK_THROWS_WITH(hifes::sim::generate(script, 1), Contains("'toy' would rest on or in 'box', which rests on or in it"));
+  }
   // Moving a away from b ends the relation, so putting b on a afterwards is no cycle.
   CHECK(err(two + "put-on 1 2 a b\nmove 4 2 a 1 0 0\nput-on 7 2 b a\n").empty());
 }

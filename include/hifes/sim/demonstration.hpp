@@ -330,6 +330,22 @@ inline std::optional<ScriptFault> script_fault(const Script& script, bool within
       }
     }
   }
+  // A relation must never close a cycle (the riders of a move are found by walking it).
+  const auto link = [&](std::vector<int>& par, std::size_t child, std::size_t carrier) {
+    std::size_t steps = 0;
+    for (int c = static_cast<int>(carrier); c >= 0; c = par[static_cast<std::size_t>(c)]) {
+      if (static_cast<std::size_t>(c) == child || ++steps > no)
+        ::hifes::detail::fail_precondition("generate", "'" + names[child] + "' would rest on or in '" + names[carrier] +
+                                                           "', which rests on or in it (check the objects' sizes and positions)");
+    }
+    par[child] = static_cast<int>(carrier);
+  };
+  for (std::size_t k = 0; k < no; ++k) {
+    if (parent[k] < 0) continue;
+    const auto j = static_cast<std::size_t>(parent[k]);
+    parent[k] = -1;
+    link(parent, k, j);
+  }
   const std::vector<int> initial_parent = parent;
   const std::vector<ActionKind> initial_kind = parent_kind;
   std::vector<Active> active;
@@ -393,11 +409,11 @@ inline std::optional<ScriptFault> script_fault(const Script& script, bool within
       if (tau >= 1.0) {
         if (a.kind == ActionKind::Cover) {
           const std::size_t tgt = find(a.target);
-          parent[tgt] = static_cast<int>(it->object);
+          link(parent, tgt, it->object);
           parent_kind[tgt] = ActionKind::Cover;
           inverted[it->object] = 1;
         } else if (a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff) {
-          parent[it->object] = static_cast<int>(find(a.target));
+          link(parent, it->object, find(a.target));
           parent_kind[it->object] = a.kind;
         }
         it = active.erase(it);
@@ -531,13 +547,13 @@ inline std::optional<ScriptFault> script_fault(const Script& script, bool within
       }
       if (a.kind == ActionKind::Cover) {
         const std::size_t tgt = find(a.target);
-        par[tgt] = static_cast<int>(k);
+        link(par, tgt, k);
         kind[tgt] = ActionKind::Cover;
         inv[k] = 1;
         truth.usages.push_back("(as-storage " + names[k] + ")");  // the container held it
       } else if (a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff) {
         const std::size_t tgt = find(a.target);
-        par[k] = static_cast<int>(tgt);
+        link(par, k, tgt);
         kind[k] = a.kind;
         truth.usages.push_back(std::string(a.kind == ActionKind::PutOn ? "(as-mat " : "(as-storage ") + names[tgt] + ")");
       }
