@@ -425,6 +425,13 @@ TEST_CASE("frames.txt and objects.txt name their faults", "[perception][io][erro
   const std::string ok = "object dish-green hue 110 150 sat 0.5 1 val 0.2 1 points 15 extent 0 0.3 area 0\n";
   CHECK(parse_error_of(objects, ok + "place table 0 0 0 1 1 1\n").empty());
   CHECK_THAT(parse_error_of(objects, ok + ok), Catch::Contains("objects.txt:2:8: object 'dish-green' is given twice"));
+  CHECK_THAT(parse_error_of(objects, ok + "place table 0 0 0 1 1 1\nplace table 0 0 0 2 2 2\n"),
+             Catch::Contains("objects.txt:3:7: place 'table' is given twice"));
+  {
+    std::string many;
+    for (int i = 0; i < 257; ++i) many += "object d" + std::to_string(i) + " hue 110 150 sat 0.5 1 val 0.2 1 points 15 extent 0 0.3 area 0\n";
+    CHECK_THAT(parse_error_of(objects, many), Catch::Contains("objects.txt:257:1: expected at most 256 object models"));
+  }
   CHECK_THAT(parse_error_of(objects, "object d hue 1 2 sat 0.9 0.1 val 0 1 points 1 extent 0 1 area 0\n"), Catch::Contains("is empty"));
   CHECK_THAT(parse_error_of(objects, "object d hue 1 2 sat 0 1 value 0 1 points 1 extent 0 1 area 0\n"), Catch::Contains("expected 'val'"));
   CHECK_THAT(parse_error_of(objects, "object d hue 1 2\n"), Catch::Contains("18 words"));

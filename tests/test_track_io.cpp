@@ -114,6 +114,12 @@ TEST_CASE("track reader rejects a malformed place directive", "[track_io][errors
   CHECK_THAT(parse_error("# hifes-track 1\n# place s 0 0 0 1 1 1\n# place S 0 0 0 1 1 1\n" + tail), Contains("t.csv:3:9:") && Contains("again"));
   CHECK_THAT(parse_error("# hifes-track 1\n# place s 0 0 0 1 1 1 7\n" + tail), Contains("t.csv:2:23:"));
   CHECK_THAT(parse_error("# hifes-track 1\n# param d_near abc\n" + tail), Contains("t.csv:2:16:"));
+  // A decimal printed with all its digits (more than 64 characters) is a valid number.
+  {
+    const std::string x = "0.25" + std::string(100, '0') + "1";
+    const auto seq = parse("# hifes-track 1\ntime,object,recognized,x,y,z\n0,a,1," + x + ",0,0\n");
+    CHECK(seq.at(0, 0).position.x() == 0.25);
+  }
   // A parameter given twice would leave the reader to pick one: refused at the second.
   CHECK_THAT(parse_error("# hifes-track 1\n# param d_near 0.1\n# param v_thr 0.1\n# param d_near 0.2\n" + tail),
              Contains("t.csv:4:9: expected each parameter once, found 'd_near' again (first at line 2)"));

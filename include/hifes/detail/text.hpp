@@ -44,9 +44,10 @@ inline bool is_decimal(std::string_view s) {
   return i == n;
 }
 
-/// Parses a finite plain decimal number; nullopt for anything else (including overflow).
+/// Parses a finite plain decimal number of up to 1024 characters (a value printed with all its
+/// digits, 0.1000...0001, is valid); nullopt for anything else (including overflow).
 inline std::optional<double> parse_decimal(std::string_view s) {
-  if (s.size() > 64 || !is_decimal(s)) return std::nullopt;
+  if (s.size() > 1024 || !is_decimal(s)) return std::nullopt;
   if (s.front() == '+') s.remove_prefix(1);
   double v = 0.0;
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);

@@ -88,6 +88,8 @@ struct FrameEntry {
       }
       for (const auto& o : f.models)
         if (o.name == m.name) fail_parse(source, line, w[1].column, "object '" + m.name + "' is given twice");
+      // The tracker's work per frame is models x pixels: 256 models of a 640 x 480 frame is 79 M tests.
+      if (f.models.size() >= 256) fail_parse(source, line, w[0].column, "expected at most 256 object models, found more");
       f.models.push_back(m);
     } else if (key == "place") {
       if (w.size() != 8) fail_parse(source, line, w[0].column, "a place line is: place NAME XMIN YMIN ZMIN XMAX YMAX ZMAX");
@@ -100,6 +102,8 @@ struct FrameEntry {
       }
       p.min = Eigen::Vector3d(v[0], v[1], v[2]), p.max = Eigen::Vector3d(v[3], v[4], v[5]);
       if (!(p.min.array() < p.max.array()).all()) fail_parse(source, line, w[2].column, "a place needs min < max on every axis");
+      for (const auto& q : f.places)
+        if (q.name == p.name) fail_parse(source, line, w[1].column, "place '" + p.name + "' is given twice");
       f.places.push_back(p);
     } else {
       fail_parse(source, line, w[0].column, "unknown keyword '" + key + "' (expected object or place)");
