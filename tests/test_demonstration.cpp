@@ -129,8 +129,8 @@ TEST_CASE("script files describe demonstrations and report faults by line and co
   {
     std::istringstream huge("# hifes-script 1\nduration 4\nrate 5\nobject toy toy 504 0.10 0.55 0.20 0.65\n"
                             "object box box 0.09 0.12 0.55 -0.15 0.76\nput-into 0.0 2.5 toy box\n");
-    const auto script = hifes::sim::read_script(huge, "huge.script");
-    CHECK_THROWS_WITH(hifes::sim::generate(script, 1), Contains("'toy' would rest on or in 'box', which rests on or in it"));
+    const auto huge_script = hifes::sim::read_script(huge, "huge.script");
+    CHECK_THROWS_WITH(hifes::sim::generate(huge_script, 1), Contains("'toy' would rest on or in 'box', which rests on or in it"));
   }
   // Moving a away from b ends the relation, so putting b on a afterwards is no cycle.
   CHECK(err(two + "put-on 1 2 a b\nmove 4 2 a 1 0 0\nput-on 7 2 b a\n").empty());
