@@ -179,6 +179,9 @@ TEST_CASE("the validator rejects plans that break a precondition or miss the goa
   for (auto a : plan) text += rep.task.actions[a].text() + "\n";
   CHECK(hifes::plan::parse_plan(rep.task, "; comment\n" + text) == plan);
   CHECK_THROWS_AS(hifes::plan::parse_plan(rep.task, "(fly aero)\n"), hifes::ParseError);
+  // A ':' with no action after it is an unknown line, not a read past its end (found by the fuzzer).
+  CHECK_THROWS_AS(hifes::plan::parse_plan(rep.task, "0: hold\n"), hifes::ParseError);
+  CHECK(hifes::plan::parse_plan(rep.task, "0: " + rep.task.actions[plan[0]].text() + "\n").size() == 1);
 }
 
 TEST_CASE("unsolvable problems are reported as such", "[planner]") {

@@ -1316,7 +1316,8 @@ inline std::vector<ActionId> parse_plan(const Task& task, const std::string& tex
     }
     if (norm.empty()) continue;
     const auto colon = norm.find(':');  // "0: (a b)" time-stamped form
-    if (colon != std::string::npos && norm.find('(') > colon) norm = norm.substr(norm.find('('));
+    const auto paren = norm.find('(');
+    if (colon != std::string::npos && paren != std::string::npos && paren > colon) norm = norm.substr(paren);
     const auto it = by_text.find(norm);
     if (it == by_text.end()) {
       ::hifes::detail::fail_parse(source, no, 1, "expected a ground action of the problem, found " + ::hifes::detail::quote(norm));
