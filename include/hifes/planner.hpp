@@ -319,7 +319,14 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
   for (std::size_t i = 0; i < preds.size(); ++i) fluent[i] = fluent_names.count(preds[i]) > 0;
   const auto ground_atom = [&](const pddl::Atom& at) {
     std::vector<std::uint32_t> k{pred_rank(at.predicate)};
-    for (const auto& x : at.args) k.push_back(index.at(x));
+    for (const auto& x : at.args) {
+      const auto it = index.find(x);
+      if (it == index.end()) {  // the reader checks this; a Problem built in code may not
+        ::hifes::detail::fail_parse(problem.source.empty() ? "<problem>" : problem.source, at.where.line, at.where.column,
+                                    "expected a declared object, found '" + x + "' in (" + at.predicate + " ...)");
+      }
+      k.push_back(it->second);
+    }
     return k;
   };
   detail::FactSet static_true, init_fluent, init_all, goal_all;
@@ -343,6 +350,7 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
       detail::Schema::A x{pred_rank(at.predicate), {}};
       for (const auto& y : at.args) {
         const auto it = pos.find(y);
+        if (it == pos.end() && !index.count(y)) detail::fail_grounding(domain, a, "expected a parameter or a constant, found '" + y + "'");
         x.args.push_back(it != pos.end() ? it->second : index.at(y) | detail::object_bit);
       }
       return x;
