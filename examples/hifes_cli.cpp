@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The `hifes` command-line program: observe a demonstration, print its state variables, or
-// generate demonstrations. Exit codes: 0 success, 2 bad input or usage (message on stderr).
+// generate demonstrations. Exit codes: 0 success, 1 a negative answer, 2 bad input or usage, 3 a
+// limit reached (message on stderr); the table is in README.md.
 #include <hifes/hifes.hpp>
 #include <hifes/input.hpp>
 #include <hifes/aero.hpp>
@@ -57,8 +58,9 @@ constexpr const char* usage_text =
     "       hifes --version | --help\n"
     "FILE may be '-' for standard input. Flags override the file's '# param' lines.\n"
     "Exit status: 0 success; 1 a negative answer (plan/reproduce: no plan exists; validate: the plan is\n"
-    "invalid; reproduce --motion --strict: a step cannot be reached); 2 bad input or usage, or a limit\n"
-    "reached (grounding too large, search budget); see README.md.\n";
+    "invalid; reproduce --motion --strict: a step cannot be reached); 2 bad input or usage (or output\n"
+    "that cannot be written); 3 a documented limit reached (a size, a line length, the grounding, the\n"
+    "search budget, memory); never another status. See README.md and docs/reliability.md.\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -84,9 +86,11 @@ class Args {
   std::size_t i_ = 0;
 };
 
+// A track file (or standard input), refused at once beyond the inference's size (exit 3).
 hifes::TrackSequence<double> read_input(const std::string& path) {
-  if (path == "-") return hifes::read_track(std::cin, "<stdin>");
-  return hifes::read_track_file(path);
+  hifes::TrackReadOptions options;
+  options.within_inference_limits = true;
+  return path == "-" ? hifes::read_track(std::cin, "<stdin>", options) : hifes::read_track_file(path, options);
 }
 
 struct ObserveFlags {
@@ -227,7 +231,7 @@ void write_file(const std::string& path, const std::string& text) {
   if (out.fail()) throw hifes::InvalidArgument(path + ": cannot write: " + std::strerror(errno));
 }
 
-// Exit 0 with the plan, 1 when no plan exists, 2 when the search budget ran out.
+// Exit 0 with the plan, 1 when no plan exists, 3 when the search budget ran out.
 int print_plan(const hifes::plan::Task& task, const hifes::plan::PlanResult& r, std::ostream& out) {
   if (r.status == hifes::plan::PlanStatus::Unsolvable) {
     std::cerr << "hifes: no plan exists: " << hifes::plan::unsolvable_reason(task, r) << '\n';
@@ -240,12 +244,12 @@ int print_plan(const hifes::plan::Task& task, const hifes::plan::PlanResult& r, 
               << r.memory_bytes / (1024 * 1024) << " MiB, " << r.expanded << " states expanded, " << r.stored
               << " stored): every plan has at least " << r.lower_bound
               << " actions, none was found; --time-limit S and --memory-limit MIB raise the budget\n";
-    return 2;
+    return 3;
   }
   const auto v = hifes::plan::validate(task, r.plan);
   if (!v.valid) {
     std::cerr << "hifes: internal error: the plan found does not validate: " << v.message << '\n';
-    return 1;
+    return 2;
   }
   for (auto a : r.plan) out << hifes::paper_form(task.actions[a]) << '\n';
   return 0;
@@ -364,11 +368,21 @@ hifes::sim::Script load_script(const std::string& what, const hifes::sim::PaperT
   return script;
 }
 
+// The value of a flag that sets a script setting, in the setting's range (sim::detail::setting_fault).
+double setting_flag(Args& args, const std::string& flag, const char* setting) {
+  const double v = args.number(flag);
+  if (const auto fault = hifes::sim::detail::setting_fault(setting, v)) throw UsageError(flag + ": " + *fault);
+  return v;
+}
+
 std::uint64_t parse_seed(Args& args, const std::string& flag) {
   const double d = args.number(flag);
   if (d < 0 || d > 1e15 || d != static_cast<double>(static_cast<std::uint64_t>(d))) throw UsageError("expected a whole seed >= 0");
   return static_cast<std::uint64_t>(d);
 }
+
+// The most pixels `render` writes (1.25 GiB of images, about a minute of rendering).
+constexpr std::size_t render_max_pixels = std::size_t{1} << 28;
 
 int cmd_render(Args& args) {
   const std::string what = args.next("t1..t4 or a SCRIPT after render");
@@ -390,12 +404,24 @@ int cmd_render(Args& args) {
       const auto hv = x == std::string::npos ? std::nullopt : hifes::detail::parse_decimal(v.substr(x + 1));
       if (!wv || !hv || *wv < 16 || *hv < 16 || *wv > 4096 || *hv > 4096 || *wv != std::floor(*wv) || *hv != std::floor(*hv))
         throw UsageError("expected --size WxH with whole numbers in 16..4096, got '" + v + "'");
+      if (*wv * *hv > static_cast<double>(hifes::perception::max_image_pixels))
+        throw UsageError("expected --size WxH of at most " + std::to_string(hifes::perception::max_image_pixels) + " pixels, got '" + v + "'");
       w = static_cast<int>(*wv), h = static_cast<int>(*hv);
     } else throw UsageError("unknown option '" + a + "' for render");
   }
   auto script = load_script(what, popt);
   script.tracker.dropout = 0.0;  // misses come from the pixels now
+  std::vector<std::string> names;
+  for (const auto& o : script.objects) names.push_back(hifes::canonical_name(o.name));
+  if (const auto fault = hifes::perception::color_fault(names)) hifes::detail::fail_parse(what, script.objects[fault->first].line, 0, fault->second);
   const auto demo = hifes::sim::generate(script, seed);
+  // What render writes is frames x pixels (5 bytes each): refused beyond render_max_pixels.
+  const double pixels = static_cast<double>(demo.track.frame_count()) * w * h;
+  if (pixels > static_cast<double>(render_max_pixels)) {
+    hifes::detail::fail_limit(what, 0, 0, "expected at most " + std::to_string(render_max_pixels) + " pixels (frames x width x height) to render, found " +
+                                              std::to_string(demo.track.frame_count()) + " frames x " + std::to_string(w) + " x " + std::to_string(h) +
+                                              "; a shorter script or a smaller --size");
+  }
   ro.intrinsics = hifes::perception::Intrinsics::from_fov(w, h, 1.4);
   hifes::perception::DemoRenderer renderer(script, demo, ro);
   std::error_code ec;
@@ -459,15 +485,16 @@ int cmd_simulate(Args& args) {
     else if (a == "--out") out = args.next("a FILE after --out");
     else if (a == "--truth") truth = true;
     else if (a == "--no-frame-out") popt.frame_out = false;
-    else if (a == "--dropout") dropout = args.number(a);
-    else if (a == "--rate") rate = args.number(a);
-    else if (a == "--noise") noise = args.number(a);
+    else if (a == "--dropout") dropout = setting_flag(args, a, "dropout");
+    else if (a == "--rate") rate = setting_flag(args, a, "rate");
+    else if (a == "--noise") noise = setting_flag(args, a, "noise");
     else throw UsageError("unknown option '" + a + "' for simulate");
   }
   hifes::sim::Script script = load_script(what, popt);
   if (dropout) script.tracker.dropout = *dropout;
   if (rate) script.tracker.rate_hz = *rate;
   if (noise) script.tracker.position_sigma = *noise;
+  if (const auto fault = hifes::sim::detail::size_fault(script)) hifes::detail::fail_limit(rate ? "--rate" : what, 0, 0, *fault);
   const auto demo = hifes::sim::generate(script, seed);
   if (out) hifes::write_track_file(*out, demo.track);
   else hifes::write_track(std::cout, demo.track);
@@ -537,7 +564,7 @@ void for_each_input_line(F&& f) {
   hifes::LineStatus st;
   for (std::size_t no = 1; (st = hifes::read_line(std::cin, line, max)) != hifes::LineStatus::End; ++no) {
     if (st == hifes::LineStatus::TooLong)
-      hifes::detail::fail_parse("<stdin>", no, max + 1, "expected a line of at most " + std::to_string(max) + " bytes, found a longer one");
+      hifes::detail::fail_limit("<stdin>", no, max + 1, "expected a line of at most " + std::to_string(max) + " bytes, found a longer one");
     if (!hifes::detail::trim(line).empty()) f(line, no);
   }
 }
@@ -618,12 +645,19 @@ int run_command(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "hifes: " << e.what() << '\n' << usage_text;
     return 2;
+  } catch (const hifes::LimitError& e) {
+    std::cerr << e.what() << '\n';
+    return 3;
   } catch (const hifes::InvalidArgument& e) {
     std::cerr << e.what() << '\n';
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "hifes: out of memory\n";
+    return 3;
   } catch (const std::exception& e) {
+    // A fault of hifes itself, not of the input: still exit 2, never 1 (a negative answer).
     std::cerr << "hifes: internal error: " << e.what() << '\n';
-    return 1;
+    return 2;
   }
 }
 

@@ -51,6 +51,11 @@ if(TARGET hifes-cli)
   add_dependencies(hifes_tests hifes-cli)
 endif()
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+if(TARGET hifes-cli)
+  # Every command on hostile inputs: the documented exit status, a located message, no signal
+  # (tests/hostile/run.sh; with --measure, by hand, also time and memory: docs/reliability.md).
+  add_test(NAME hostile_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run.sh $<TARGET_FILE:hifes-cli>)
+endif()
 # --warn NoTests: a test whose name ctest mangles (a ";" splits it) fails instead of running nothing.
 catch_discover_tests(hifes_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} EXTRA_ARGS --warn NoTests)
 

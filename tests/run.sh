@@ -4,7 +4,7 @@
 # the whole suite twice: g++ with warnings as errors, and clang with warnings as errors plus the
 # address and undefined-behaviour sanitizers. The ctest suites include the header
 # self-containment check, the README example, the examples and the three consumer projects.
-# Then the three fuzz targets run for about a minute each (HIFES_FUZZ_SECONDS).
+# Then the six fuzz targets run for about a minute each (HIFES_FUZZ_SECONDS).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$root/cmake/install-deps.sh" test

@@ -441,7 +441,7 @@ TEST_CASE("hifes observe --strict refuses a track in milliseconds, --why says wh
   CHECK(run("observe " + data + "t2.csv --why \"(on dish-orange nobody)\"").code == 2);
 }
 
-TEST_CASE("hifes plan and validate: exit 1 for no plan or an invalid plan, 2 for a spent budget or a refused grounding", "[cli][planner]") {
+TEST_CASE("hifes plan and validate: exit 1 for no plan or an invalid plan, 3 for a spent budget or a refused grounding", "[cli][planner]") {
   using Catch::Matchers::Contains;
   using Catch::Matchers::StartsWith;
   const std::string dir = std::string(HIFES_TEST_TMP) + "/plan_exit";
@@ -467,9 +467,9 @@ TEST_CASE("hifes plan and validate: exit 1 for no plan or an invalid plan, 2 for
   CHECK(invalid.code == 1);
   CHECK_THAT(invalid.out, StartsWith("invalid: the goal (on b) is false after the plan"));
   CHECK(run("validate " + dir + "/toggles.pddl " + dir + "/one.pddl " + dir + "/right-plan.txt").code == 0);
-  // The budget: no time at all is exit 2 with what was proved.
+  // The budget: no time at all is exit 3 (a limit reached) with what was proved.
   const Run spent = run("plan " + dir + "/toggles.pddl " + dir + "/one.pddl --time-limit 0.000000001");
-  CHECK(spent.code == 2);
+  CHECK(spent.code == 3);
   CHECK_THAT(spent.err, Contains("the search stopped at its time limit") && Contains("every plan has at least 2 actions"));
   for (const char* bad : {"--time-limit 0", "--time-limit -3", "--memory-limit nan", "--memory-limit"}) {
     INFO(bad);
@@ -486,11 +486,11 @@ TEST_CASE("hifes plan and validate: exit 1 for no plan or an invalid plan, 2 for
                                         "  (:action a :parameters (" + params + " - obj) :precondition (and (link ?x7 ?x7)) :effect (and (done))))\n";
   std::ofstream(dir + "/eight-problem.pddl") << "(define (problem x) (:domain d) (:objects" + objects + " - obj) (:init (link o0 o1)) (:goal (and (done))))\n";
   const Run big = run("plan " + dir + "/eight.pddl " + dir + "/eight-problem.pddl");
-  CHECK(big.code == 2);
+  CHECK(big.code == 3);
   CHECK_THAT(big.err, StartsWith(dir + "/eight.pddl:3:3: expected at most") && Contains("GroundingLimits::max_bindings"));
 }
 
-TEST_CASE("every command on a directory, /dev/zero and an empty file: exit 2 naming the input, never an internal error", "[cli][errors][hostile]") {
+TEST_CASE("every command on a directory, /dev/zero and an empty file: exit 2 naming the input, never an internal error, and endless standard input is exit 3", "[cli][errors][hostile]") {
   using Catch::Matchers::Contains;
   const std::string dir = std::string(HIFES_TEST_TMP) + "/hostile";
   std::filesystem::create_directories(dir + "/a-directory");
@@ -509,13 +509,13 @@ TEST_CASE("every command on a directory, /dev/zero and an empty file: exit 2 nam
       CHECK_THAT(r.err, !Contains("internal error"));
     }
   }
-  // Standard input with no line end (fk, ik): refused at the first line's limit, not read forever.
+  // Standard input with no line end (fk, ik): refused at the first line's limit (exit 3), not read forever.
   for (const char* cmd : {"fk --arm right", "ik --arm right"}) {
     INFO(cmd);
     const std::string tmp = dir + "/zero-out";
     const int status = std::system((std::string(HIFES_CLI) + " " + cmd + " < /dev/zero > " + tmp + " 2> " + tmp + ".err").c_str());
     REQUIRE(WIFEXITED(status));
-    CHECK(WEXITSTATUS(status) == 2);
+    CHECK(WEXITSTATUS(status) == 3);
     std::ifstream err(tmp + ".err");
     const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
     CHECK_THAT(text, Contains("<stdin>:1:4097: expected a line of at most 4096 bytes"));

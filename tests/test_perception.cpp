@@ -98,7 +98,7 @@ TEST_CASE("malformed image files are refused with where and what", "[perception]
   const auto pgm = [](const std::string& t) { (void)parse_depth_pgm(t, "x.pgm"); };
   CHECK_THAT(parse_error_of(ppm, "P3\n1 1\n255\n"), Catch::Contains("x.ppm:1:1: not a binary PPM (P6)"));
   CHECK_THAT(parse_error_of(ppm, "P6\n2 2\n255\nabc"), Catch::Contains("the raster is truncated: 3 bytes for 12"));
-  CHECK_THAT(parse_error_of(ppm, "P6\n100000 100000\n255\n"), Catch::Contains("above the limit"));
+  CHECK_THAT(parse_error_of(ppm, "P6\n100000 100000\n255\n"), Catch::Contains("expected an image of at most 8388608 pixels, found 100000 x 100000"));
   CHECK_THAT(parse_error_of(ppm, "P6\n0 4\n255\n"), Catch::Contains("is empty"));
   CHECK_THAT(parse_error_of(ppm, "P6\n1 1\n65535\n"), Catch::Contains("maxval <= 255"));
   CHECK_THAT(parse_error_of(ppm, "P6\nx"), Catch::Contains("expected the width"));
@@ -471,10 +471,10 @@ TEST_CASE("renderer colours: from the name's colour word, distinct otherwise, on
   CHECK(c[2] == Rgb{220, 30, 30});   // red
   CHECK(c[1] == Rgb{240, 140, 20});  // the first colour no other object uses: orange
   CHECK(c[3] == Rgb{230, 210, 30});  // then yellow
-  CHECK_THROWS_WITH(object_colors({"dish-orange", "orange-box"}), Catch::Contains("have the same colour (orange)"));
+  CHECK_THROWS_WITH(object_colors({"dish-orange", "orange-box"}), Catch::Contains("of the same colour (orange)"));
   std::vector<std::string> many;
   for (int i = 0; i < 9; ++i) many.push_back("o" + std::to_string(i));
-  CHECK_THROWS_WITH(object_colors(many), Catch::Contains("more than 8 objects"));
+  CHECK_THROWS_WITH(object_colors(many), Catch::Contains("at most 8 objects without a colour word"));
   CHECK_THROWS_WITH(Intrinsics::from_fov(320, 240, 0.0), Catch::Contains("field of view"));
   CHECK_THROWS_WITH(Intrinsics::from_fov(0, 240, 1.0), Catch::Contains("image size 0 x 240"));
 }

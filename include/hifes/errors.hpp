@@ -8,47 +8,74 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace hifes {
 
 /// @brief A broken documented precondition at the API boundary (size mismatch, NaN, bad name).
-struct InvalidArgument : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
+///
+/// what() is the whole text; message() is the fault alone, without the "hifes::function: "
+/// prefix of a precondition or the location of a ParseError, for a caller that puts the
+/// fault at its own place (a reader at the line that gave the value).
+class InvalidArgument : public std::invalid_argument {
+ public:
+  explicit InvalidArgument(const std::string& what) : std::invalid_argument(what), message_(what) {}
+  explicit InvalidArgument(const char* what) : InvalidArgument(std::string(what)) {}
+  /// @brief what() is @p what, message() is @p message.
+  InvalidArgument(const std::string& what, std::string message)
+      : std::invalid_argument(what), message_(std::move(message)) {}
+  /// @brief The fault without its prefix or location.
+  [[nodiscard]] const std::string& message() const noexcept { return message_; }
+
+ private:
+  std::string message_;
 };
 
 /// @brief A fault in a text input (track file, script, PDDL): where it is and what was wrong.
 ///
-/// what() is "source:line:column: message", the form compilers use, so editors can jump to it.
+/// what() is "source:line:column: message", the form compilers use, so editors can jump to it;
+/// "source:line: message" when the column is 0 and "source: message" when the line is 0 (a
+/// fault of the whole input, such as its size).
 class ParseError : public InvalidArgument {
  public:
   ParseError(std::string source, std::size_t line, std::size_t column, const std::string& message)
-      : InvalidArgument(source + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
-                        message),
+      : InvalidArgument(located(source, line, column) + message, message),
         source_(std::move(source)),
         line_(line),
-        column_(column),
-        message_(message) {}
+        column_(column) {}
   /// @brief The file name (or "<stdin>", or what the caller named the stream).
   [[nodiscard]] const std::string& source() const noexcept { return source_; }
-  /// @brief 1-based line of the fault.
+  /// @brief 1-based line of the fault; 0 for a fault of the whole input.
   [[nodiscard]] std::size_t line() const noexcept { return line_; }
-  /// @brief 1-based column (in bytes) of the fault.
+  /// @brief 1-based column (in bytes) of the fault; 0 when only the line is known.
   [[nodiscard]] std::size_t column() const noexcept { return column_; }
-  /// @brief The message without the location.
-  [[nodiscard]] const std::string& message() const noexcept { return message_; }
 
  private:
+  static std::string located(const std::string& source, std::size_t line, std::size_t column) {
+    std::string at = source;
+    if (line > 0) at += ":" + std::to_string(line);
+    if (line > 0 && column > 0) at += ":" + std::to_string(column);
+    return at + ": ";
+  }
   std::string source_;
   std::size_t line_;
   std::size_t column_;
-  std::string message_;
+};
+
+/// @brief A documented ceiling reached: a size, a count or a line length beyond what hifes
+/// takes (docs/reliability.md). The input may be well-formed; it is more than the limit.
+///
+/// Located like every ParseError (line 0: the whole input). The command-line program exits 3.
+class LimitError : public ParseError {
+ public:
+  using ParseError::ParseError;
 };
 
 namespace detail {
 /// Every precondition failure goes through here, so that -fno-exceptions builds abort instead.
 [[noreturn]] inline void fail_precondition(const char* where, const std::string& what) {
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
-  throw InvalidArgument(std::string("hifes::") + where + ": " + what);
+  throw InvalidArgument(std::string("hifes::") + where + ": " + what, what);
 #else
   std::fprintf(stderr, "hifes::%s: %s\n", where, what.c_str());
   std::abort();
@@ -59,6 +86,27 @@ namespace detail {
                                     const std::string& what) {
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
   throw ParseError(source, line, column, what);
+#else
+  std::fprintf(stderr, "%s:%zu:%zu: %s\n", source.c_str(), line, column, what.c_str());
+  std::abort();
+#endif
+}
+
+/// Throws InvalidArgument with @p what as it is: user-facing, it starts with the file's name.
+[[noreturn]] inline void fail_input(const std::string& what) {
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
+  throw InvalidArgument(what);
+#else
+  std::fprintf(stderr, "%s\n", what.c_str());
+  std::abort();
+#endif
+}
+
+/// A documented limit reached, at @p source (line and column 0 when the whole input is meant).
+[[noreturn]] inline void fail_limit(const std::string& source, std::size_t line, std::size_t column,
+                                    const std::string& what) {
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
+  throw LimitError(source, line, column, what);
 #else
   std::fprintf(stderr, "%s:%zu:%zu: %s\n", source.c_str(), line, column, what.c_str());
   std::abort();

@@ -50,23 +50,9 @@ inline constexpr InputLimits image{std::size_t{256} << 20, 0, "image"};
 inline constexpr InputLimits kinematics{std::size_t{1} << 40, 4096, "kinematics input"};
 }  // namespace input_limits
 
-namespace detail {
-
-/// Throws InvalidArgument with @p what as it is: user-facing, it starts with the file's name.
-[[noreturn]] inline void fail_input(const std::string& what) {
-#if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
-  throw InvalidArgument(what);
-#else
-  std::fprintf(stderr, "%s\n", what.c_str());
-  std::abort();
-#endif
-}
-
-}  // namespace detail
-
 /// @brief Checks that @p path names a regular file within @p limits; returns its size.
 /// @throws InvalidArgument "PATH: is a directory, expected a file", "...: is not a regular file",
-/// "...: cannot open: REASON" or "...: N bytes, more than the M a KIND may have".
+/// "...: cannot open: REASON"; LimitError "...: N bytes, more than the M a KIND may have".
 inline std::size_t require_regular_file(const std::string& path, const InputLimits& limits) {
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
@@ -80,7 +66,7 @@ inline std::size_t require_regular_file(const std::string& path, const InputLimi
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) detail::fail_input(path + ": cannot open: " + ec.message());
   if (size > limits.max_bytes) {
-    detail::fail_input(path + ": " + std::to_string(size) + " bytes, more than the " + std::to_string(limits.max_bytes) + " a " +
+    detail::fail_limit(path, 0, 0, std::to_string(size) + " bytes, more than the " + std::to_string(limits.max_bytes) + " a " +
                        limits.kind + " may have");
   }
   return static_cast<std::size_t>(size);
@@ -95,7 +81,7 @@ inline std::ifstream open_input(const std::string& path, const InputLimits& limi
 }
 
 /// @brief Reads the text file at @p path whole, within @p limits, with CRLF line ends made LF.
-/// @throws InvalidArgument (see require_regular_file), or ParseError at the first line longer
+/// @throws InvalidArgument (see require_regular_file), or LimitError at the first line longer
 /// than the limit.
 [[nodiscard]] inline std::string read_text_file(const std::string& path, const InputLimits& limits) {
   const std::size_t size = require_regular_file(path, limits);
@@ -113,7 +99,7 @@ inline std::ifstream open_input(const std::string& path, const InputLimits& limi
     if (c == '\n') {
       ++line, column = 0;
     } else if (limits.max_line != 0 && ++column > limits.max_line) {
-      detail::fail_parse(path, line, limits.max_line + 1,
+      detail::fail_limit(path, line, limits.max_line + 1,
                          "expected a line of at most " + std::to_string(limits.max_line) + " bytes, found a longer one");
     }
     out += c;

@@ -254,12 +254,14 @@ class Parser {
     Problem p;
     p.source = lx_.source();
     header("problem", p.name);
-    bool have_domain = false, have_goal = false, have_init = false;
+    bool have_domain = false, have_goal = false;
+    std::set<std::string> sections;
     std::map<std::string, std::string> objects;
     for (const auto& c : d.constants) objects[c.name] = c.type;
     while (lx_.peek().kind == Token::Open) {
       lx_.next();
       const Token key = symbol("a section such as :domain, :objects, :init or :goal");
+      if (!sections.insert(key.text).second) lx_.fail(key.where, "expected each section once, found " + key.text + " again");
       if (key.text == ":domain") {
         const Token n = symbol("the domain name");
         if (n.text != d.name) lx_.fail(n.where, "expected domain '" + d.name + "', found '" + n.text + "'");
@@ -274,12 +276,9 @@ class Parser {
         }
         close();
       } else if (key.text == ":init") {
-        if (have_init) lx_.fail(key.where, "expected :init once, found it again");
-        have_init = true;
         while (lx_.peek().kind == Token::Open) p.init.push_back(ground_atom(d, objects));
         close();
       } else if (key.text == ":goal") {
-        if (have_goal) lx_.fail(key.where, "expected :goal once, found it again");
         have_goal = true;
         p.goal = conjunction(d, objects, false).first;
         close();

@@ -153,6 +153,13 @@ inline std::size_t distinct_colours(std::vector<std::uint64_t> c) {
   ::hifes::detail::fail_precondition("ground", what);
 }
 
+/// A GroundingLimits ceiling reached: a LimitError at the action (or the problem) that reached it.
+[[noreturn]] inline void fail_grounding_limit(const pddl::Domain& d, const pddl::Problem& p, const pddl::Action* a,
+                                              const std::string& what) {
+  if (a) ::hifes::detail::fail_limit(d.source.empty() ? "<domain>" : d.source, a->where.line, a->where.column, what);
+  ::hifes::detail::fail_limit(p.source.empty() ? "<problem>" : p.source, 0, 0, what);
+}
+
 /// An action schema with its variables numbered: each atom is a predicate rank and, per
 /// argument, a parameter index or (with the top bit set) an object id.
 struct Schema {
@@ -399,11 +406,11 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
     while (true) {
       if (level == np) {
         if (protos.size() >= limits.max_actions)
-          detail::fail_grounding(domain, a, "expected at most " + std::to_string(limits.max_actions) +
+          detail::fail_grounding_limit(domain, problem, a, "expected at most " + std::to_string(limits.max_actions) +
                                                 " ground actions (GroundingLimits::max_actions), found more; refusing to ground");
         atoms += per_action;
         if (atoms > limits.max_atoms)
-          detail::fail_grounding(domain, a, "expected at most " + std::to_string(limits.max_atoms) +
+          detail::fail_grounding_limit(domain, problem, a, "expected at most " + std::to_string(limits.max_atoms) +
                                                 " atoms in the ground actions (GroundingLimits::max_atoms), found more; refusing to ground");
         protos.emplace_back(si, proto_args.size());
         proto_args.insert(proto_args.end(), binding.begin(), binding.end());
@@ -418,7 +425,7 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
         continue;
       }
       if (++work > limits.max_bindings)
-        detail::fail_grounding(domain, a, "expected at most " + std::to_string(limits.max_bindings) +
+        detail::fail_grounding_limit(domain, problem, a, "expected at most " + std::to_string(limits.max_bindings) +
                                               " parameter bindings to examine (GroundingLimits::max_bindings), found more; refusing to ground");
       binding[level] = cand[level][next[level]++];
       if (ok_at(level + 1)) ++level;
@@ -431,7 +438,7 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
     const auto it = mentioned.find(k);
     if (it != mentioned.end()) return it->second;
     if (mentioned.size() >= limits.max_facts)
-      detail::fail_grounding(domain, nullptr, "expected at most " + std::to_string(limits.max_facts) +
+      detail::fail_grounding_limit(domain, problem, nullptr, "expected at most " + std::to_string(limits.max_facts) +
                                                   " facts (GroundingLimits::max_facts), found more; refusing to ground");
     const auto id = static_cast<std::uint32_t>(mentioned.size());
     key_of.push_back(&mentioned.emplace(k, id).first->first);

@@ -98,28 +98,6 @@ template <typename Scalar>
   return differ != as_printed ? CoMovement::No : CoMovement::Yes;
 }
 
-/// @brief What the inference will hold in memory, and refuses beyond.
-///
-/// Memory is about 14 bytes per pair and frame (three pair timelines with their sources), 64 per
-/// object and frame, and 200 per pair: with the limits below, at most about 1.2 GiB.
-struct InferenceLimits {
-  /// Most object pairs (1,448 objects make 1,047,628).
-  static constexpr std::size_t max_pairs = std::size_t{1} << 20;
-  /// Most pairs x frames (for example 45 pairs, i.e. 10 objects, over 1.49 million frames).
-  static constexpr std::size_t max_pair_frames = std::size_t{1} << 26;
-};
-
-/// @brief @throws InvalidArgument if @p objects x @p frames exceed InferenceLimits.
-inline void check_inference_size(std::size_t objects, std::size_t frames) {
-  const std::size_t pairs = objects > 1 ? objects * (objects - 1) / 2 : 0;
-  HIFES_REQUIRE(pairs <= InferenceLimits::max_pairs,
-                "expected at most " + std::to_string(InferenceLimits::max_pairs) + " object pairs (1448 objects) for inference, found " +
-                    std::to_string(objects) + " objects, " + std::to_string(pairs) + " pairs");
-  HIFES_REQUIRE(pairs == 0 || frames <= InferenceLimits::max_pair_frames / pairs,
-                "expected at most " + std::to_string(InferenceLimits::max_pair_frames) + " pairs x frames for inference (about 1 GiB), found " +
-                    std::to_string(pairs) + " pairs x " + std::to_string(frames) + " frames");
-}
-
 /// @brief Computes the five state variables as observed, with every value's Source = Observed.
 ///
 /// - s_V: Rec where recognized.
@@ -134,8 +112,8 @@ inline void check_inference_size(std::size_t objects, std::size_t frames) {
 /// @param params the thresholds (d_near, v_thr, e_a, v_window, mutual_below)
 /// @param velocities if not null, receives the velocity table used.
 /// @param ext the departures in force (partial_occlusion, co_movement_as_printed).
-/// @throws InvalidArgument if the sequence has no frames, exceeds InferenceLimits, or the
-///         parameters are invalid.
+/// @throws InvalidArgument if the sequence has no frames or the parameters are invalid; LimitError
+///         if it exceeds InferenceLimits.
 template <typename Scalar>
 [[nodiscard]] StateSet compute_raw_states(const TrackSequence<Scalar>& seq, const Parameters& params,
                                           VelocityTable* velocities = nullptr, const Extensions& ext = {}) {

@@ -26,12 +26,21 @@ namespace hifes {
 /// @brief Limits of the reader; a line longer than this is refused, not buffered.
 inline constexpr std::size_t max_track_line_bytes = std::size_t{1} << 16;
 
+/// @brief How read_track() reads.
+struct TrackReadOptions {
+  /// Refuse the track, with LimitError at the first row of the frame that goes beyond, once it
+  /// holds more pairs x frames than the inference takes (check_inference_size()): a track too
+  /// large to observe ends there instead of being read whole first.
+  bool within_inference_limits = false;
+};
+
 namespace detail {
 
 template <typename Scalar>
 class TrackReader {
  public:
-  TrackReader(std::istream& in, std::string source) : in_(in), source_(std::move(source)) {}
+  TrackReader(std::istream& in, std::string source, const TrackReadOptions& options = {})
+      : in_(in), source_(std::move(source)), options_(options) {}
 
   TrackSequence<Scalar> read() {
     read_first_line();
@@ -43,6 +52,9 @@ class TrackReader {
  private:
   [[noreturn]] void fail(std::size_t column, const std::string& what) const {
     fail_parse(source_, line_no_, column, what);
+  }
+  [[noreturn]] void fail_at_limit(std::size_t column, const std::string& what) const {
+    fail_limit(source_, line_no_, column, what);
   }
 
   // Reads the next line into line_; false at end of input. Strips a trailing CR.
@@ -61,7 +73,7 @@ class TrackReader {
       if (c == '\n') break;
       if (line_.size() >= max_track_line_bytes) {
         ++line_no_;
-        fail(line_.size() + 1, "expected a line of at most " + std::to_string(max_track_line_bytes) +
+        fail_at_limit(line_.size() + 1, "expected a line of at most " + std::to_string(max_track_line_bytes) +
                                    " bytes, found a longer one");
       }
       line_.push_back(static_cast<char>(c));
@@ -142,15 +154,14 @@ class TrackReader {
       const auto d = parse_decimal(words[2].text);
       if (!d) fail(words[2].column, "expected a finite decimal number, found " + quote(words[2].text));
       // Checked here, so that an unknown name or an absurd value is reported where it is.
-      try {
-        Parameters{}.set(std::string(words[1].text), *d);
-      } catch (const InvalidArgument& e) {
-        const std::string what = e.what();
-        const auto colon = what.find(": ");
-        fail(what.find("unknown") != std::string::npos ? words[1].column : words[2].column,
-             colon == std::string::npos ? what : what.substr(colon + 2));
-      }
+      Parameters check;
       const std::string pname(words[1].text);
+      const bool known = check.find(pname) != nullptr;
+      try {
+        check.set(pname, *d);
+      } catch (const InvalidArgument& e) {
+        fail(known ? words[2].column : words[1].column, e.message());
+      }
       const auto seen = param_lines_.find(pname);
       if (seen != param_lines_.end()) {
         fail(words[1].column, "expected each parameter once, found '" + pname + "' again (first at line " + std::to_string(seen->second) + ")");
@@ -259,7 +270,7 @@ class TrackReader {
         }
       }
       if (first_names_.size() >= SequenceLimits::max_objects) {
-        fail(fo.column, "expected at most " + std::to_string(SequenceLimits::max_objects) + " objects, found more");
+        fail_at_limit(fo.column, "expected at most " + std::to_string(SequenceLimits::max_objects) + " objects, found more");
       }
       index = first_names_.size();
       first_names_.push_back(name);
@@ -313,9 +324,10 @@ class TrackReader {
       obs[k] = *current_[k];
     }
     if ((seq_.frame_count() + 1) * seq_.object_count() > SequenceLimits::max_observations) {
-      fail(column, "expected at most " + std::to_string(SequenceLimits::max_observations) +
+      fail_at_limit(column, "expected at most " + std::to_string(SequenceLimits::max_observations) +
                        " observations (frames x objects), found more");
     }
+    if (options_.within_inference_limits) check_inference_size(seq_.object_count(), seq_.frame_count() + 1, source_, frame_line_);
     seq_.append_frame(frame_time_, obs);
     have_frame_ = false;
   }
@@ -332,6 +344,7 @@ class TrackReader {
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
   std::istream& in_;
   std::string source_;
+  TrackReadOptions options_;
   std::string line_;
   std::size_t line_no_ = 0;
   std::size_t col_count_ = 0;
@@ -353,18 +366,21 @@ class TrackReader {
 /// @brief Reads a track file (format version 1) from @p in.
 /// @param in the stream to read
 /// @param source the name used in error messages (a file name, or "<stdin>").
-/// @throws ParseError naming source:line:column, what was expected and what was found.
+/// @param options what else to refuse while reading (TrackReadOptions).
+/// @throws ParseError naming source:line:column, what was expected and what was found;
+/// LimitError (a ParseError) beyond a documented limit.
 template <typename Scalar = double>
-[[nodiscard]] TrackSequence<Scalar> read_track(std::istream& in, const std::string& source = "<stream>") {
-  return detail::TrackReader<Scalar>(in, source).read();
+[[nodiscard]] TrackSequence<Scalar> read_track(std::istream& in, const std::string& source = "<stream>",
+                                               const TrackReadOptions& options = {}) {
+  return detail::TrackReader<Scalar>(in, source, options).read();
 }
 
 /// @brief Reads the track file at @p path. @throws ParseError, or InvalidArgument when it is
-/// missing, not a regular file (a directory, a device) or over input_limits::track.
+/// missing, not a regular file (a directory, a device); LimitError over input_limits::track.
 template <typename Scalar = double>
-[[nodiscard]] TrackSequence<Scalar> read_track_file(const std::string& path) {
+[[nodiscard]] TrackSequence<Scalar> read_track_file(const std::string& path, const TrackReadOptions& options = {}) {
   std::ifstream in = open_input(path, input_limits::track);
-  return read_track<Scalar>(in, path);
+  return read_track<Scalar>(in, path, options);
 }
 
 /// @brief Writes @p seq in track format version 1; read_track gives back an equal sequence.

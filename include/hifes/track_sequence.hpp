@@ -70,6 +70,33 @@ struct SequenceLimits {
   static constexpr std::size_t max_observations = std::size_t{1} << 27;
 };
 
+/// @brief What the inference will hold in memory, and refuses beyond.
+///
+/// Memory is about 14 bytes per pair and frame (three pair timelines with their sources), 64 per
+/// object and frame, and 200 per pair: with the limits below, at most about 1.2 GiB.
+struct InferenceLimits {
+  /// Most object pairs (1,448 objects make 1,047,628).
+  static constexpr std::size_t max_pairs = std::size_t{1} << 20;
+  /// Most pairs x frames (for example 45 pairs, i.e. 10 objects, over 1.49 million frames).
+  static constexpr std::size_t max_pair_frames = std::size_t{1} << 26;
+};
+
+/// @brief @throws LimitError if @p objects x @p frames exceed InferenceLimits, located at
+/// @p source and @p line (the track file and the row that went beyond; line 0: the whole input).
+inline void check_inference_size(std::size_t objects, std::size_t frames, const std::string& source = "inference", std::size_t line = 0) {
+  const std::size_t pairs = objects > 1 ? objects * (objects - 1) / 2 : 0;
+  if (pairs > InferenceLimits::max_pairs) {
+    detail::fail_limit(source, line, 0,
+                       "expected at most " + std::to_string(InferenceLimits::max_pairs) + " object pairs (1448 objects) for inference, found " +
+                           std::to_string(objects) + " objects, " + std::to_string(pairs) + " pairs");
+  }
+  if (pairs != 0 && frames > InferenceLimits::max_pair_frames / pairs) {
+    detail::fail_limit(source, line, 0,
+                       "expected at most " + std::to_string(InferenceLimits::max_pair_frames) + " pairs x frames for inference (about 1 GiB), found " +
+                           std::to_string(pairs) + " pairs x " + std::to_string(frames) + " frames (" + std::to_string(objects) + " objects)");
+  }
+}
+
 /// @brief The tracker's output: named objects, timed frames, and per object per frame an Observation.
 ///
 /// Class invariant: object names are valid, lower case and distinct; frame times are finite and

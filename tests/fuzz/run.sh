@@ -12,11 +12,7 @@ cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_T
       -DHIFES_BUILD_FUZZERS=ON -DHIFES_BUILD_EXAMPLES=OFF >/dev/null
 cmake --build "$dir" --target hifes_fuzz_track hifes_fuzz_pddl hifes_fuzz_cli hifes_fuzz_frames hifes_fuzz_script hifes_fuzz_plan
 mkdir -p "$dir/artifacts"
-# The plan target (tests/fuzz/fuzz_plan.cpp) is built, and its corpus and regressions replay in
-# every test run, but it is not fuzzed here yet: in its first minutes it found two faults of the
-# planner on malformed problems (both fixed, kept as regressions); it joins this list once a
-# longer run comes out clean (issue 15).
-for t in track pddl cli frames script; do
+for t in track pddl cli frames script plan; do
   work="$dir/corpus-$t"
   rm -rf "$work" && mkdir -p "$work" && cp "$root/tests/fuzz/corpus/$t"/* "$work"/
   echo "== fuzz $t for ${secs}s" >&2

@@ -30,6 +30,7 @@ struct FrameEntry {
   double time = 0.0;
   std::string color, depth;                        ///< file names, relative to the directory
   std::optional<Eigen::Isometry3d> world_T_camera;  ///< this frame's pose, if not the camera file's
+  std::size_t line = 0;                            ///< its line in frames.txt (0: not read from one)
 };
 
 /// @brief The text of an objects file.
@@ -84,12 +85,12 @@ struct FrameEntry {
         m.color.check(m.name);
         m.size.check(m.name);
       } catch (const InvalidArgument& e) {
-        fail_parse(source, line, w[1].column, e.what());
+        fail_parse(source, line, w[1].column, e.message());
       }
       for (const auto& o : f.models)
         if (o.name == m.name) fail_parse(source, line, w[1].column, "object '" + m.name + "' is given twice");
       // The tracker's work per frame is models x pixels: 256 models of a 640 x 480 frame is 79 M tests.
-      if (f.models.size() >= 256) fail_parse(source, line, w[0].column, "expected at most 256 object models, found more");
+      if (f.models.size() >= 256) ::hifes::detail::fail_limit(source, line, w[0].column, "expected at most 256 object models, found more");
       f.models.push_back(m);
     } else if (key == "place") {
       if (w.size() != 8) fail_parse(source, line, w[0].column, "a place line is: place NAME XMIN YMIN ZMIN XMAX YMAX ZMAX");
@@ -98,7 +99,7 @@ struct FrameEntry {
       try {
         p.name = canonical_name(std::string(w[1].text));
       } catch (const InvalidArgument& e) {
-        fail_parse(source, line, w[1].column, e.what());
+        fail_parse(source, line, w[1].column, e.message());
       }
       p.min = Eigen::Vector3d(v[0], v[1], v[2]), p.max = Eigen::Vector3d(v[3], v[4], v[5]);
       if (!(p.min.array() < p.max.array()).all()) fail_parse(source, line, w[2].column, "a place needs min < max on every axis");
@@ -138,6 +139,7 @@ struct FrameEntry {
   detail::for_each_line(text, [&](std::size_t line, const std::vector<::hifes::detail::Field>& w) {
     if (w.size() != 3 && w.size() != 10) fail_parse(source, line, w[0].column, "a frame line is: time color depth [x y z qw qx qy qz]");
     FrameEntry e;
+    e.line = line;
     const auto t = ::hifes::detail::parse_decimal(w[0].text);
     if (!t) fail_parse(source, line, w[0].column, "expected the time in seconds, found " + ::hifes::detail::quote(w[0].text));
     if (!out.empty() && !(*t > out.back().time))
@@ -163,7 +165,10 @@ struct FrameEntry {
     out.push_back(e);
   });
   if (out.empty()) fail_parse(source, 1, 1, "frames.txt lists no frame");
-  HIFES_REQUIRE(out.size() <= SequenceLimits::max_observations, "frames.txt lists too many frames");
+  if (out.size() > SequenceLimits::max_observations) {
+    ::hifes::detail::fail_limit(source, 0, 0, "expected at most " + std::to_string(SequenceLimits::max_observations) + " frames, found " +
+                                std::to_string(out.size()));
+  }
   return out;
 }
 
@@ -187,7 +192,7 @@ struct FrameDirectory {
     try {
       check_frame(f.color, f.depth, f.camera);
     } catch (const InvalidArgument& e) {
-      ::hifes::detail::fail_precondition("FrameDirectory::load", path + "/" + frames[i].color + " + " + frames[i].depth + ": " + e.what());
+      ::hifes::detail::fail_parse(path + "/frames.txt", frames[i].line, 0, frames[i].color + " and " + frames[i].depth + " do not fit the camera: " + e.message());
     }
     return f;
   }

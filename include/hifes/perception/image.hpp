@@ -36,8 +36,9 @@ struct Rgb {
 };
 
 /// @brief The largest image accepted anywhere (pixels), so an absurd header is refused before
-/// anything is allocated: 2^26, e.g. 8192 x 8192.
-inline constexpr std::size_t max_image_pixels = std::size_t{1} << 26;
+/// anything is allocated: 2^23, a 4K UHD frame (3840 x 2160) or 2896 x 2896. The tracker holds
+/// about 30 bytes per pixel and an SVG of a frame about 40 more, so a frame stays under 600 MiB.
+inline constexpr std::size_t max_image_pixels = std::size_t{1} << 23;
 
 /// @brief A row-major image of @p T.
 template <typename T>
@@ -151,15 +152,6 @@ inline void check_frame(const ColorImage& color, const DepthImage& depth, const 
 
 namespace detail {
 
-/// Reads a whole binary file. @throws InvalidArgument when it is missing, not a regular file, or
-/// over @p limits.
-inline std::string read_binary(const std::string& path, const InputLimits& limits = input_limits::image) {
-  std::ifstream in = open_input(path, limits);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 inline void write_binary(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary);
   HIFES_REQUIRE(out.good(), "cannot write '" + path + "'");
@@ -211,8 +203,8 @@ inline PnmHeader parse_pnm_header(const std::string& b, const char* magic, const
   h.maxval = static_cast<int>(next_number("maxval", 65535));
   if (h.width == 0 || h.height == 0) pnm_fail(source, i, "image size " + std::to_string(h.width) + " x " + std::to_string(h.height) + " is empty");
   if (static_cast<std::size_t>(h.width) * static_cast<std::size_t>(h.height) > max_image_pixels)
-    pnm_fail(source, i, "image size " + std::to_string(h.width) + " x " + std::to_string(h.height) + " is above the limit of " +
-                            std::to_string(max_image_pixels) + " pixels");
+    ::hifes::detail::fail_limit(source, 1, i + 1, "expected an image of at most " + std::to_string(max_image_pixels) + " pixels, found " +
+                                                    std::to_string(h.width) + " x " + std::to_string(h.height));
   if (h.maxval == 0) pnm_fail(source, i, "maxval must be in 1..65535");
   if (i >= b.size() || !(b[i] == ' ' || b[i] == '\t' || b[i] == '\n' || b[i] == '\r'))
     pnm_fail(source, i, "expected one whitespace byte after maxval");
@@ -294,10 +286,31 @@ inline PnmHeader parse_pnm_header(const std::string& b, const char* magic, const
   return out;
 }
 
-/// @brief Reads a PPM file. @throws InvalidArgument / ParseError.
-[[nodiscard]] inline ColorImage read_ppm(const std::string& path) { return parse_ppm(detail::read_binary(path), path); }
+namespace detail {
+/// Reads a PNM file whole, after its header: an image over max_image_pixels is refused
+/// (LimitError) from the first KiB, before its raster is read.
+inline std::string read_pnm(const std::string& path, const char* magic) {
+  std::ifstream in = open_input(path, input_limits::image);
+  std::string head(1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  try {
+    (void)parse_pnm_header(head, magic, path);
+  } catch (const LimitError&) {
+    throw;
+  } catch (const ParseError&) {
+    // A header longer than the first KiB (comments): the whole file gives the true answer.
+  }
+  std::ostringstream ss;
+  ss << head << in.rdbuf();
+  return ss.str();
+}
+}  // namespace detail
+
+/// @brief Reads a PPM file. @throws InvalidArgument / ParseError; LimitError over max_image_pixels.
+[[nodiscard]] inline ColorImage read_ppm(const std::string& path) { return parse_ppm(detail::read_pnm(path, "P6"), path); }
 /// @brief Reads a 16-bit depth PGM file (millimetres). @throws InvalidArgument / ParseError.
-[[nodiscard]] inline DepthImage read_depth_pgm(const std::string& path) { return parse_depth_pgm(detail::read_binary(path), path); }
+[[nodiscard]] inline DepthImage read_depth_pgm(const std::string& path) { return parse_depth_pgm(detail::read_pnm(path, "P5"), path); }
 inline void write_ppm(const std::string& path, const ColorImage& img) { detail::write_binary(path, format_ppm(img)); }
 inline void write_depth_pgm(const std::string& path, const DepthImage& d) { detail::write_binary(path, format_depth_pgm(d)); }
 

@@ -357,15 +357,16 @@ class Renderer {
   std::vector<int> sid_, bg_sid_;
 };
 
-/// @brief The colour the renderer gives an object: from a colour word in its name (red, orange,
-/// yellow, green, cyan, blue, purple, pink), else the first palette colour no other object uses.
-[[nodiscard]] inline std::vector<Rgb> object_colors(const std::vector<std::string>& names) {
-  struct Named {
-    const char* word;
-    Rgb rgb;
-  };
-  static const Named palette[] = {{"red", {220, 30, 30}},   {"orange", {240, 140, 20}}, {"yellow", {230, 210, 30}}, {"green", {40, 170, 60}},
-                                  {"cyan", {30, 190, 200}}, {"blue", {40, 80, 220}},    {"purple", {140, 50, 200}}, {"pink", {230, 60, 160}}};
+namespace detail {
+struct NamedColor {
+  const char* word;
+  Rgb rgb;
+};
+inline constexpr NamedColor palette[] = {{"red", {220, 30, 30}},   {"orange", {240, 140, 20}}, {"yellow", {230, 210, 30}}, {"green", {40, 170, 60}},
+                                         {"cyan", {30, 190, 200}}, {"blue", {40, 80, 220}},    {"purple", {140, 50, 200}}, {"pink", {230, 60, 160}}};
+/// Each name's palette index: its first colour word, else the first one no other object uses
+/// (-1 when none is left).
+inline std::vector<int> palette_indices(const std::vector<std::string>& names) {
   std::vector<int> which(names.size(), -1);
   for (std::size_t k = 0; k < names.size(); ++k) {
     std::size_t best = std::string::npos;
@@ -378,14 +379,32 @@ class Renderer {
     if (which[k] >= 0) continue;
     for (int p = 0; p < 8 && which[k] < 0; ++p)
       if (std::find(which.begin(), which.end(), p) == which.end()) which[k] = p;
-    HIFES_REQUIRE(which[k] >= 0, "render: more than 8 objects without a colour the tracker could tell apart ('" + names[k] + "')");
   }
-  for (std::size_t k = 0; k < names.size(); ++k)
+  return which;
+}
+}  // namespace detail
+
+/// @brief Why the renderer cannot colour @p names so that the tracker tells them apart: the
+/// index of the object concerned and the message, or nullopt when it can (object_colors()).
+[[nodiscard]] inline std::optional<std::pair<std::size_t, std::string>> color_fault(const std::vector<std::string>& names) {
+  const auto which = detail::palette_indices(names);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (which[k] < 0) return std::make_pair(k, "expected at most 8 objects without a colour word the tracker could tell apart, found '" + names[k] + "' beyond them");
     for (std::size_t j = 0; j < k; ++j)
-      HIFES_REQUIRE(which[k] != which[j], "render: '" + names[j] + "' and '" + names[k] + "' have the same colour (" +
-                                              palette[which[k]].word + "): the tracker could not tell them apart");
+      if (which[k] == which[j])
+        return std::make_pair(k, "expected objects of distinct colours, found '" + names[j] + "' and '" + names[k] + "' of the same colour (" +
+                                     detail::palette[which[k]].word + "): the tracker could not tell them apart");
+  }
+  return std::nullopt;
+}
+
+/// @brief The colour the renderer gives an object: from a colour word in its name (red, orange,
+/// yellow, green, cyan, blue, purple, pink), else the first palette colour no other object uses.
+/// @throws InvalidArgument with color_fault()'s message when two objects would share a colour.
+[[nodiscard]] inline std::vector<Rgb> object_colors(const std::vector<std::string>& names) {
+  if (const auto fault = color_fault(names)) ::hifes::detail::fail_precondition("object_colors", fault->second);
   std::vector<Rgb> out;
-  for (int w : which) out.push_back(palette[w].rgb);
+  for (int w : detail::palette_indices(names)) out.push_back(detail::palette[w].rgb);
   return out;
 }
 

@@ -50,6 +50,7 @@ struct SimObject {
   double radius = 0.09;
   double height = 0.02;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  std::size_t line = 0;  ///< its line in the script file (0: built in code), for located messages
 };
 
 /// @brief Move: pick, carry and place at @c to. PutOn: onto @c target. PutInto: into @c target.
@@ -174,6 +175,41 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
 
 /// A script that cannot be played as written: what is wrong, and in which object, action or
 /// frame-out (its index), so a reader can name the line.
+/// @brief What a script may generate: observations are frames (duration x rate) x objects.
+/// Generation takes about 1 us and 120 bytes per observation, so the ceiling is about 2.5 s and
+/// 250 MiB (a longer demonstration is many scripts, or a tracker's own file).
+struct GeneratorLimits {
+  /// Most observations a script may generate (for example 10 objects, 58 minutes at 60 Hz).
+  static constexpr std::size_t max_observations = std::size_t{1} << 21;
+};
+
+/// The range of the script setting @p setting ("duration", "rate", "jitter", "frame-drop",
+/// "noise", "dropout"): nullopt when @p v is in it (or the setting has none), else the message.
+inline std::optional<std::string> setting_fault(const std::string& setting, double v) {
+  const auto in = [&](bool ok, const char* range) -> std::optional<std::string> {
+    if (ok) return std::nullopt;
+    return "expected " + setting + " in " + range + ", found " + ::hifes::detail::format_number(v);
+  };
+  if (setting == "duration") return in(v > 0.0 && v <= 1e5, "(0, 1e5] s");
+  if (setting == "rate") return in(v > 0.0 && v <= 1000.0, "(0, 1000] Hz");
+  if (setting == "jitter" || setting == "frame-drop") return in(v >= 0.0 && v < 1.0, "[0, 1)");
+  if (setting == "noise") return in(v >= 0.0 && v < 1.0, "[0, 1) m");
+  if (setting == "dropout") return in(v >= 0.0 && v <= 1.0, "[0, 1]");
+  return std::nullopt;
+}
+
+/// The observations @p script would generate beyond GeneratorLimits: nullopt within them, else
+/// the message (duration, rate and object count are in it).
+inline std::optional<std::string> size_fault(const Script& script) {
+  const double frames = std::floor(script.duration * script.tracker.rate_hz) + 1.0;
+  const double n = frames * static_cast<double>(script.objects.size());
+  if (n <= static_cast<double>(GeneratorLimits::max_observations)) return std::nullopt;
+  const auto fmt = [](double v) { return ::hifes::detail::format_number(v); };
+  return "expected at most " + std::to_string(GeneratorLimits::max_observations) +
+         " observations (duration x rate x objects) from a script, found " + fmt(script.duration) + " s x " +
+         fmt(script.tracker.rate_hz) + " Hz x " + std::to_string(script.objects.size()) + " objects = " + fmt(n);
+}
+
 struct ScriptFault {
   enum class In : std::uint8_t { Object, Action, FrameOut } in = In::Action;
   std::size_t index = 0;
@@ -213,11 +249,20 @@ inline std::optional<ScriptFault> script_fault(const Script& script, bool within
     for (const auto* n : {&a.object, two ? &a.target : nullptr}) {
       if (n && !index.count(canonical_name(*n))) return ScriptFault{In::Action, i, "expected an object of the script, found unknown '" + *n + "'"};
     }
+    if (!(a.sink >= 0.0)) return ScriptFault{In::Action, i, "expected a sink >= 0 (m), found " + fmt(a.sink)};
     if (!two) {
       below.erase(o);
       continue;
     }
     const std::string t = canonical_name(a.target);
+    const SimObject& lo = script.objects[index.at(o)];
+    const SimObject& lt = script.objects[index.at(t)];
+    if (a.sink > 0.0 && (a.kind != ActionKind::PutOn || !(a.sink < lt.height)))
+      return ScriptFault{In::Action, i, "expected a sink less than the height of '" + a.target + "' (" + fmt(lt.height) + " m), found " + fmt(a.sink)};
+    if (a.kind == ActionKind::Cover && lo.shape != Shape::Box && lo.shape != Shape::Cup)
+      return ScriptFault{In::Action, i, "expected a box or a cup to turn over, found '" + a.object + "'"};
+    if (a.kind == ActionKind::Cover && o != t && !(lt.radius < lo.radius && lt.height < lo.height))
+      return ScriptFault{In::Action, i, "expected '" + a.target + "' to fit under '" + a.object + "' (smaller radius and height)"};
     const char* verb = a.kind == ActionKind::PutOn ? "on" : a.kind == ActionKind::PutInto ? "into" : "under";
     if (o == t) return ScriptFault{In::Action, i, "expected two objects, found '" + a.object + "' put " + verb + " itself"};
     // Cover turns the container (object) over the target: the target is then in the container.
@@ -239,24 +284,26 @@ inline std::optional<ScriptFault> script_fault(const Script& script, bool within
 /// @brief Plays @p script with the randomness of @p seed.
 /// A duration shorter than the actions plays the script's first seconds.
 /// @throws InvalidArgument on an unknown object, a bad shape size, a non-positive duration or rate,
-///         a fault of detail::script_fault (an object put on itself, a cycle, a reversed
-///         frame-out), or a script that would make more than SequenceLimits::max_observations observations.
+///         a setting out of its range (detail::setting_fault), a fault of detail::script_fault
+///         (an object put on itself, a cycle, a reversed frame-out, a cover that does not fit);
+///         LimitError beyond GeneratorLimits (detail::size_fault).
 [[nodiscard]] inline Demonstration generate(const Script& script, std::uint64_t seed) {
   const auto& tm = script.tracker;
   HIFES_REQUIRE(!script.objects.empty(), "a script needs at least one object");
-  HIFES_REQUIRE(std::isfinite(script.duration) && script.duration > 0.0 && script.duration <= 1e5,
-                "duration must be in (0, 1e5] s");
-  HIFES_REQUIRE(std::isfinite(tm.rate_hz) && tm.rate_hz > 0.0 && tm.rate_hz <= 1000.0, "rate must be in (0, 1000] Hz");
-  HIFES_REQUIRE(tm.time_jitter >= 0.0 && tm.time_jitter < 1.0, "time jitter must be in [0, 1)");
-  HIFES_REQUIRE(tm.frame_drop >= 0.0 && tm.frame_drop < 1.0, "frame drop must be in [0, 1)");
-  HIFES_REQUIRE(tm.dropout >= 0.0 && tm.dropout <= 1.0, "dropout must be in [0, 1]");
-  HIFES_REQUIRE(tm.position_sigma >= 0.0 && tm.position_sigma < 1.0, "position sigma must be in [0, 1) m");
+  const std::pair<const char*, double> settings[] = {{"duration", script.duration}, {"rate", tm.rate_hz}, {"jitter", tm.time_jitter},
+                                                     {"frame-drop", tm.frame_drop}, {"noise", tm.position_sigma}, {"dropout", tm.dropout}};
+  for (const auto& [setting, value] : settings) {
+    if (const auto fault = detail::setting_fault(setting, value)) ::hifes::detail::fail_precondition("generate", *fault);
+  }
+  for (const auto& o : script.objects) {
+    HIFES_REQUIRE(o.radius > 0.0 && o.height > 0.0 && o.position.allFinite(), "object '" + o.name + "' has a bad size or position");
+  }
   if (const auto fault = detail::script_fault(script, false)) ::hifes::detail::fail_precondition("generate", fault->what);
+  if (const auto fault = detail::size_fault(script)) ::hifes::detail::fail_limit("script", 0, 0, *fault);
   const std::size_t no = script.objects.size();
   std::vector<std::string> names;
   std::map<std::string, std::size_t> index;
   for (const auto& o : script.objects) {
-    HIFES_REQUIRE(o.radius > 0.0 && o.height > 0.0 && o.position.allFinite(), "object '" + o.name + "' has a bad size or position");
     names.push_back(canonical_name(o.name));
     index[names.back()] = names.size() - 1;
   }
@@ -282,23 +329,10 @@ inline std::optional<ScriptFault> script_fault(const Script& script, bool within
   for (const auto& a : script.actions) {
     HIFES_REQUIRE(std::isfinite(a.start) && a.start >= 0.0 && std::isfinite(a.duration) && a.duration > 0.0,
                   "action on '" + a.object + "' has a bad start or duration");
-    (void)find(a.object);
-    if (a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff) (void)find(a.target);
-    if (a.kind == ActionKind::Cover) {
-      const auto& c = script.objects[find(a.object)];
-      HIFES_REQUIRE(c.shape == Shape::Box || c.shape == Shape::Cup, "cover needs a box or a cup to turn over, got '" + a.object + "'");
-      const auto& o = script.objects[find(a.target)];
-      HIFES_REQUIRE(o.radius < c.radius && o.height < c.height,
-                    "cover: '" + a.target + "' does not fit under '" + a.object + "'");
-    }
     HIFES_REQUIRE((a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff) || a.to.allFinite(),
                   "move of '" + a.object + "' has a bad target");
-    HIFES_REQUIRE(std::isfinite(a.sink) && a.sink >= 0.0 && (a.sink == 0.0 || (a.kind == ActionKind::PutOn && a.sink < script.objects[find(a.target)].height)),
-                  "put-on of '" + a.object + "': the sink must be at least 0 and less than the height of '" + a.target + "'");
   }
   const double period = 1.0 / tm.rate_hz;
-  HIFES_REQUIRE(script.duration / period * static_cast<double>(no) < static_cast<double>(SequenceLimits::max_observations),
-                "the script would make more than " + std::to_string(SequenceLimits::max_observations) + " observations");
 
   detail::Rng rng(seed);
   Demonstration demo{TrackSequence<double>(names), {}};

@@ -17,7 +17,10 @@
 
 namespace hifes::sim {
 
-/// @brief Reads a script. @throws ParseError naming source:line:column.
+/// @brief Reads a script. @throws ParseError naming source:line:column (a setting out of its
+/// range at its value; what only the whole script shows, detail::script_fault(), at the line of
+/// the object, action or frame-out concerned); LimitError beyond GeneratorLimits at the later
+/// of the duration and rate lines.
 ///
 /// ```
 /// # hifes-script 1
@@ -40,10 +43,14 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
   std::size_t no = 0;
   bool header = false;
   std::vector<std::size_t> object_lines, action_lines, frame_out_lines;  // for script_fault()
+  std::size_t size_line = 1;  // the later of the duration and rate lines, for size_fault()
   const auto fail = [&](std::size_t col, const std::string& what) { ::hifes::detail::fail_parse(source, no, col, what); };
   for (LineStatus st; (st = read_line(in, line, input_limits::script.max_line)) != LineStatus::End;) {
     ++no;
-    if (st == LineStatus::TooLong) fail(4097, "expected a line of at most 4096 bytes, found a longer one");
+    if (st == LineStatus::TooLong) {
+      ::hifes::detail::fail_limit(source, no, input_limits::script.max_line + 1, "expected a line of at most " +
+                                  std::to_string(input_limits::script.max_line) + " bytes, found a longer one");
+    }
     if (!header) {
       if (line != "# hifes-script 1") fail(1, "expected '# hifes-script 1' as the first line, found " + ::hifes::detail::quote(line));
       header = true;
@@ -72,12 +79,18 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
     };
     const auto vec = [&](std::size_t i) { return Eigen::Vector3d(num(i), num(i + 1), num(i + 2)); };
     auto& tm = s.tracker;
-    if (kw == "duration") { arity(2); s.duration = num(1); }
-    else if (kw == "rate") { arity(2); tm.rate_hz = num(1); }
-    else if (kw == "jitter") { arity(2); tm.time_jitter = num(1); }
-    else if (kw == "frame-drop") { arity(2); tm.frame_drop = num(1); }
-    else if (kw == "noise") { arity(2); tm.position_sigma = num(1); }
-    else if (kw == "dropout") { arity(2); tm.dropout = num(1); }
+    // A setting's value in its range (detail::setting_fault), checked where it is written.
+    const auto setting = [&](double& into) {
+      arity(2);
+      into = num(1);
+      if (const auto fault = detail::setting_fault(kw, into)) fail(w[1].column, *fault);
+    };
+    if (kw == "duration") { setting(s.duration); size_line = no; }
+    else if (kw == "rate") { setting(tm.rate_hz); size_line = no; }
+    else if (kw == "jitter") setting(tm.time_jitter);
+    else if (kw == "frame-drop") setting(tm.frame_drop);
+    else if (kw == "noise") setting(tm.position_sigma);
+    else if (kw == "dropout") setting(tm.dropout);
     else if (kw == "visible-fraction") {
       arity(2);
       const double v = num(1);
@@ -103,6 +116,7 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
       o.height = num(4);
       if (!(o.radius > 0.0 && o.height > 0.0)) fail(w[3].column, "expected a positive radius and height");
       o.position = vec(5);
+      o.line = no;
       s.objects.push_back(o);
       object_lines.push_back(no);
     } else if (kw == "move" || kw == "lift-off") {
@@ -136,6 +150,7 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
     no = (fault->in == In::Object ? object_lines : fault->in == In::Action ? action_lines : frame_out_lines)[fault->index];
     fail(1, fault->what);
   }
+  if (const auto fault = detail::size_fault(s)) ::hifes::detail::fail_limit(source, size_line, 1, *fault);
   return s;
 }
 
