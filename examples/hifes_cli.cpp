@@ -16,6 +16,7 @@
 #include <hifes/sim/paper_tasks.hpp>
 #include <hifes/sim/script_io.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -172,7 +173,15 @@ ObserveFlags parse_observe_flags(Args& args, bool reproduce) {
 
 hifes::ObserveOptions observe_options(const ObserveFlags& f, const hifes::TrackSequence<double>& seq) {
   hifes::Parameters params = hifes::parameters_for(seq);
-  for (const auto& [k, v] : f.overrides) params.set(k, v);
+  for (const auto& [k, v] : f.overrides) {
+    try {
+      params.set(k, v);
+    } catch (const hifes::InvalidArgument& e) {  // named by its flag: --d-near, --gap-max, ...
+      std::string flag = "--" + k;
+      std::replace(flag.begin() + 2, flag.end(), '_', '-');
+      throw UsageError(flag + ": " + e.message());
+    }
+  }
   hifes::ObserveOptions opt = f.paper ? hifes::ObserveOptions::paper(params) : hifes::ObserveOptions{};
   opt.params = params;
   opt.strict = f.strict;
@@ -196,7 +205,7 @@ hifes::ObserveResult run_observe(const ObserveFlags& f, const hifes::TrackSequen
 int cmd_observe(Args& args) {
   const auto f = parse_observe_flags(args, false);
   const auto seq = read_input(*f.file);
-  if (f.json && f.explain) throw hifes::InvalidArgument("--json and --explain cannot be used together");
+  if (f.json && f.explain) throw UsageError("--json and --explain cannot be used together");
   const auto r = run_observe(f, seq);
   if (f.svg) {
     std::ofstream svg(*f.svg, std::ios::binary);
@@ -262,7 +271,7 @@ int cmd_reproduce(Args& args) {
     std::error_code ec;
     std::filesystem::create_directories(*f.out_dir, ec);
     if (ec || !std::filesystem::is_directory(*f.out_dir)) {
-      throw hifes::InvalidArgument("cannot create the directory '" + *f.out_dir + "'" + (ec ? ": " + ec.message() : ""));
+      throw hifes::InvalidArgument(*f.out_dir + ": cannot create the directory" + (ec ? ": " + ec.message() : std::string()));
     }
   }
   const auto seq = read_input(*f.file);
@@ -377,7 +386,7 @@ double setting_flag(Args& args, const std::string& flag, const char* setting) {
 
 std::uint64_t parse_seed(Args& args, const std::string& flag) {
   const double d = args.number(flag);
-  if (d < 0 || d > 1e15 || d != static_cast<double>(static_cast<std::uint64_t>(d))) throw UsageError("expected a whole seed >= 0");
+  if (d < 0 || d > 1e15 || d != static_cast<double>(static_cast<std::uint64_t>(d))) throw UsageError(flag + ": expected a whole seed in 0..1e15, got " + hifes::detail::format_number(d));
   return static_cast<std::uint64_t>(d);
 }
 
@@ -426,7 +435,8 @@ int cmd_render(Args& args) {
   hifes::perception::DemoRenderer renderer(script, demo, ro);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) throw hifes::InvalidArgument("render: cannot create directory '" + dir + "'");
+  if (ec || !std::filesystem::is_directory(dir))
+    throw hifes::InvalidArgument(dir + ": cannot create the directory" + (ec ? ": " + ec.message() : std::string()));
   hifes::perception::ObjectsFile objects{renderer.models(), script.places};
   std::vector<hifes::perception::FrameEntry> frames;
   for (std::size_t f = 0; f < renderer.frames(); ++f)
@@ -461,7 +471,7 @@ int cmd_track(Args& args) {
   const auto d = hifes::perception::read_frame_directory(dir);
   if (svg) {
     const std::size_t i = frame.value_or(d.frames.size() / 2);
-    if (i >= d.frames.size()) throw hifes::InvalidArgument("track: frame " + std::to_string(i) + " is beyond the " + std::to_string(d.frames.size()) + " listed");
+    if (i >= d.frames.size()) throw UsageError("--frame: expected a frame index below " + std::to_string(d.frames.size()) + " (the frames listed), got " + std::to_string(i));
     const auto f = d.load(i);
     hifes::perception::Tracker tracker(d.objects.models);
     write_file(*svg, hifes::perception::detections_svg(f, tracker.detect(f), tracker.models()));

@@ -132,6 +132,48 @@ TEST_CASE("script files describe demonstrations and report faults by line and co
     const auto huge_script = hifes::sim::read_script(huge, "huge.script");
     CHECK_THROWS_WITH(hifes::sim::generate(huge_script, 1), Contains("'toy' would rest on or in 'box', which rests on or in it"));
   }
+  // Settings in their range, at their value; cover and sink faults at their action's line.
+  CHECK_THAT(err("# hifes-script 1\nrate 5000\n"), Contains("x.script:2:6: expected rate in (0, 1000] Hz, found 5000"));
+  CHECK_THAT(err("# hifes-script 1\nduration 0\n"), Contains("x.script:2:10: expected duration in (0, 1e5] s, found 0"));
+  CHECK_THAT(err("# hifes-script 1\ndropout 1.5\n"), Contains("x.script:2:9: expected dropout in [0, 1], found 1.5"));
+  CHECK_THAT(err("# hifes-script 1\njitter 1\n"), Contains("x.script:2:8: expected jitter in [0, 1), found 1"));
+  CHECK_THAT(err(two + "cover 1 2 a b\n"), Contains("x.script:5:1: expected a box or a cup to turn over, found 'a'"));
+  CHECK_THAT(err(two + "object c box 0.05 0.01 1 0 0\ncover 1 2 c a\n"), Contains("x.script:6:1: expected 'a' to fit under 'c'"));
+  CHECK_THAT(err(two + "put-on 1 2 a b 0.5\n"), Contains("x.script:5:1: expected a sink less than the height of 'b' (0.02 m), found 0.5"));
+  CHECK_THAT(err(two + "put-into 1 2 a b 0.01\n"), Contains("x.script:5:"));
   // Moving a away from b ends the relation, so putting b on a afterwards is no cycle.
   CHECK(err(two + "put-on 1 2 a b\nmove 4 2 a 1 0 0\nput-on 7 2 b a\n").empty());
+}
+
+TEST_CASE("a script beyond GeneratorLimits is a LimitError at its rate or duration line, before anything is generated", "[sim][script][limits]") {
+  using Catch::Matchers::Contains;
+  using hifes::sim::GeneratorLimits;
+  // frames = floor(duration x rate) + 1, so duration = (limit / objects - 1) / rate is the
+  // largest that fits; a hundredth of a second more does not.
+  const double rate = 1000.0;
+  const std::size_t objects = 2;
+  const double fits = static_cast<double>(GeneratorLimits::max_observations / objects - 1) / rate;
+  const auto script_text = [&](double duration) {
+    return "# hifes-script 1\nrate 1000\nduration " + hifes::detail::format_number(duration) +
+           "\nobject a dish 0.1 0.02 0 0 0.7\nobject b dish 0.1 0.02 0.5 0 0.7\n";
+  };
+  {
+    std::istringstream in(script_text(fits));
+    const auto s = hifes::sim::read_script(in, "fits.script");
+    CHECK_FALSE(hifes::sim::detail::size_fault(s).has_value());
+  }
+  std::istringstream in(script_text(fits + 0.01));
+  try {
+    (void)hifes::sim::read_script(in, "big.script");
+    FAIL("a script beyond the limit was read");
+  } catch (const hifes::LimitError& e) {
+    CHECK(e.line() == 3);  // the duration line, the later of the two
+    CHECK_THAT(std::string(e.what()), Contains("big.script:3:1: expected at most " + std::to_string(GeneratorLimits::max_observations) +
+                                               " observations (duration x rate x objects)"));
+  }
+  // In code, generate() refuses it the same way, as a LimitError.
+  auto s = hifes::sim::paper_task(1);
+  s.duration = 1e5;
+  s.tracker.rate_hz = 1000.0;
+  CHECK_THROWS_AS(hifes::sim::generate(s, 0), hifes::LimitError);
 }

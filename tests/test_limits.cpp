@@ -58,3 +58,54 @@ TEST_CASE("observations beyond SequenceLimits are refused by append_frame, and t
   CHECK_THROWS_WITH(seq.append_frame(0.0, {hifes::Observation<double>::unseen()}), Contains("3"));
   CHECK(seq.frame_count() == 0);
 }
+
+TEST_CASE("read_track within_inference_limits refuses at the first row of the frame that goes beyond", "[limits][io]") {
+  using hifes::InferenceLimits;
+  // 1448 objects (1,047,628 pairs, the most the inference takes): frame number
+  // max_pair_frames / pairs (from 0) is the first beyond; its first row is the line refused.
+  const std::size_t n = 1448, pairs = n * (n - 1) / 2;
+  const std::size_t beyond = InferenceLimits::max_pair_frames / pairs;
+  std::ostringstream text;
+  text << "# hifes-track 1\ntime,object,recognized,x,y,z\n";
+  for (std::size_t f = 0; f <= beyond + 2; ++f)
+    for (std::size_t k = 0; k < n; ++k) text << f << ",o" << k << ",0,,,\n";
+  hifes::TrackReadOptions opt;
+  opt.within_inference_limits = true;
+  std::istringstream in(text.str());
+  try {
+    (void)hifes::read_track(in, "t.csv", opt);
+    FAIL("read beyond the inference's limit");
+  } catch (const hifes::LimitError& e) {
+    CHECK(e.line() == 3 + beyond * n);
+    CHECK_THAT(std::string(e.what()), Contains("pairs x frames for inference") && Contains(std::to_string(pairs) + " pairs x " + std::to_string(beyond + 1) + " frames"));
+  }
+  // Without the option the whole file is read; observe() then refuses it, also as a LimitError.
+  std::istringstream whole(text.str());
+  const auto seq = hifes::read_track(whole, "t.csv");
+  CHECK(seq.frame_count() == beyond + 3);
+  CHECK_THROWS_AS(hifes::observe(seq), hifes::LimitError);
+  // More objects than pairs allow: refused at the first frame's first row.
+  std::ostringstream wide;
+  wide << "# hifes-track 1\ntime,object,recognized,x,y,z\n";
+  for (std::size_t k = 0; k < n + 1; ++k) wide << "0,o" << k << ",0,,,\n";
+  std::istringstream wide_in(wide.str());
+  CHECK_THROWS_WITH(hifes::read_track(wide_in, "w.csv", opt), Contains("w.csv:3: expected at most 1048576 object pairs"));
+}
+
+TEST_CASE("error texts: ParseError at a line, a column or the whole input, and message() without prefix or place", "[limits][errors]") {
+  CHECK(std::string(hifes::ParseError("f", 3, 7, "m").what()) == "f:3:7: m");
+  CHECK(std::string(hifes::ParseError("f", 3, 0, "m").what()) == "f:3: m");
+  CHECK(std::string(hifes::ParseError("f", 0, 0, "m").what()) == "f: m");
+  CHECK(hifes::ParseError("f", 3, 7, "m").message() == "m");
+  const hifes::LimitError limit("f", 2, 1, "too big");
+  const hifes::ParseError& as_parse = limit;  // a limit is located like every parse error
+  CHECK(as_parse.line() == 2);
+  try {
+    hifes::Parameters p;
+    p.set("d_near", -1.0);
+    FAIL("a negative d_near was taken");
+  } catch (const hifes::InvalidArgument& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Matchers::StartsWith("hifes::"));
+    CHECK(e.message() == "d_near must be in (0, 100] m, got -1");
+  }
+}

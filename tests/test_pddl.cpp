@@ -156,4 +156,12 @@ TEST_CASE("PDDL reader: malformed problems get line and column", "[pddl][errors]
     CHECK(points_at(t, e, "t))")); }
   CHECK_THAT(problem_error("(define (problem p) (:domain mini) (:objects a - block) (:goal (not (clear a))))"),
              Contains("p.pddl:1:") && Contains("positive"));
+  // Each section once: a second :objects would leave the first one's objects undeclared.
+  for (const char* section : {"(:objects b - block)", "(:init (clear a))", "(:goal (and))", "(:domain mini)"}) {
+    const std::string t = std::string("(define (problem p) (:domain mini) (:objects a - block) (:init (clear a)) (:goal (and)) ") + section + ")";
+    const std::string e = problem_error(t);
+    INFO(t);
+    CHECK_THAT(e, Contains("expected each section once, found " + std::string(section).substr(1, std::string(section).find(' ') - 1) + " again"));
+    CHECK(points_at(t, e, std::string(section).substr(1) + ")"));
+  }
 }

@@ -11,6 +11,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace {
@@ -91,6 +92,24 @@ TEST_CASE("PPM and 16-bit PGM round trip, depth in millimetres", "[perception][i
   const char raw[] = "P5\n# a comment\n2 1\n65535\n\x01\x02\x00\x00";
   CHECK(parse_depth_pgm(std::string(raw, sizeof raw - 1)).data[0] == Approx(0.258).margin(1e-6));
   CHECK_THROWS_WITH(format_depth_pgm(DepthImage(1, 1, 70.0f)), Catch::Contains("cannot be written in millimetres"));
+}
+
+TEST_CASE("an image file over max_image_pixels is a LimitError from its header, before its raster is read", "[perception][io][limits]") {
+  const std::string dir = std::string(HIFES_TEST_TMP) + "/huge_image";
+  std::filesystem::create_directories(dir);
+  // The header says 4096 x 4096 (2^24 pixels, twice the limit); the file holds no raster, so a
+  // reader that read it whole first would report the truncation instead.
+  std::ofstream(dir + "/big.ppm", std::ios::binary) << "P6\n4096 4096\n255\n";
+  std::ofstream(dir + "/big.pgm", std::ios::binary) << "P5\n4096 4096\n65535\n";
+  CHECK_THROWS_AS(read_ppm(dir + "/big.ppm"), hifes::LimitError);
+  CHECK_THROWS_WITH(read_ppm(dir + "/big.ppm"), Catch::Contains("big.ppm:1:17: expected an image of at most 8388608 pixels, found 4096 x 4096"));
+  CHECK_THROWS_AS(read_depth_pgm(dir + "/big.pgm"), hifes::LimitError);
+  // The largest side that fits, whole: read.
+  std::ofstream(dir + "/fits.pgm", std::ios::binary) << "P5\n2896 2896\n255\n" << std::string(2896u * 2896u, '\x01');
+  CHECK(read_depth_pgm(dir + "/fits.pgm").size() == 2896u * 2896u);
+  // A header longer than the first KiB (a long comment) is still read whole.
+  std::ofstream(dir + "/comment.pgm", std::ios::binary) << "P5\n#" << std::string(2000, 'c') << "\n2 1\n255\n" << std::string(2, '\x02');
+  CHECK(read_depth_pgm(dir + "/comment.pgm").data[1] == Approx(0.002).margin(1e-6));
 }
 
 TEST_CASE("malformed image files are refused with where and what", "[perception][io][errors]") {
@@ -475,6 +494,13 @@ TEST_CASE("renderer colours: from the name's colour word, distinct otherwise, on
   std::vector<std::string> many;
   for (int i = 0; i < 9; ++i) many.push_back("o" + std::to_string(i));
   CHECK_THROWS_WITH(object_colors(many), Catch::Contains("at most 8 objects without a colour word"));
+  // color_fault() names the object concerned, so a script reader can point at its line.
+  const auto fault = color_fault({"cup", "dish-orange", "bowl", "orange-box"});
+  REQUIRE(fault.has_value());
+  CHECK(fault->first == 3);
+  CHECK_THAT(fault->second, Catch::Contains("'dish-orange' and 'orange-box'"));
+  CHECK_FALSE(color_fault({"cup", "dish-orange", "bowl"}).has_value());
+  CHECK(color_fault(many)->first == 8);
   CHECK_THROWS_WITH(Intrinsics::from_fov(320, 240, 0.0), Catch::Contains("field of view"));
   CHECK_THROWS_WITH(Intrinsics::from_fov(0, 240, 1.0), Catch::Contains("image size 0 x 240"));
 }

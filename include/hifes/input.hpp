@@ -41,7 +41,7 @@ struct InputLimits {
 
 /// @brief The limits of each kind of input (see the file comment).
 namespace input_limits {
-inline constexpr InputLimits track{std::size_t{4} << 30, 4096, "track file"};
+inline constexpr InputLimits track{std::size_t{4} << 30, std::size_t{1} << 16, "track file"};
 inline constexpr InputLimits script{std::size_t{16} << 20, 4096, "script"};
 inline constexpr InputLimits pddl{std::size_t{64} << 20, std::size_t{1} << 20, "PDDL file"};
 inline constexpr InputLimits plan{std::size_t{16} << 20, std::size_t{64} << 10, "plan"};

@@ -3,6 +3,7 @@
 /// @file
 /// @brief The inference parameters (d_near, v_thr, e_a, a_disp, ...) with their documented defaults.
 
+#include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 
 #include <cmath>
@@ -118,28 +119,28 @@ struct Parameters {
   /// @brief @throws InvalidArgument unless every parameter is finite and in its range.
   void validate() const {
     const auto pos = [](double v, double hi) { return std::isfinite(v) && v > 0.0 && v <= hi; };
-    HIFES_REQUIRE(pos(d_near, 100.0), "d_near must be in (0, 100] m, got " + std::to_string(d_near));
-    HIFES_REQUIRE(pos(v_thr, 100.0), "v_thr must be in (0, 100] m/s, got " + std::to_string(v_thr));
-    HIFES_REQUIRE(pos(e_a, 100.0), "e_a must be in (0, 100] m/s, got " + std::to_string(e_a));
-    HIFES_REQUIRE(pos(a_disp, 100.0), "a_disp must be in (0, 100] m, got " + std::to_string(a_disp));
-    HIFES_REQUIRE(pos(v_window, 60.0), "v_window must be in (0, 60] s, got " + std::to_string(v_window));
+    HIFES_REQUIRE(pos(d_near, 100.0), "d_near must be in (0, 100] m, got " + ::hifes::detail::format_number(d_near));
+    HIFES_REQUIRE(pos(v_thr, 100.0), "v_thr must be in (0, 100] m/s, got " + ::hifes::detail::format_number(v_thr));
+    HIFES_REQUIRE(pos(e_a, 100.0), "e_a must be in (0, 100] m/s, got " + ::hifes::detail::format_number(e_a));
+    HIFES_REQUIRE(pos(a_disp, 100.0), "a_disp must be in (0, 100] m, got " + ::hifes::detail::format_number(a_disp));
+    HIFES_REQUIRE(pos(v_window, 60.0), "v_window must be in (0, 60] s, got " + ::hifes::detail::format_number(v_window));
     HIFES_REQUIRE(std::isfinite(mutual_below) && mutual_below >= 0.0 && mutual_below <= 1.0,
-                  "mutual_below must be in [0, 1], got " + std::to_string(mutual_below));
+                  "mutual_below must be in [0, 1], got " + ::hifes::detail::format_number(mutual_below));
     HIFES_REQUIRE(std::isfinite(gap_max) && gap_max >= 0.0 && gap_max <= 60.0,
-                  "gap_max must be in [0, 60] s, got " + std::to_string(gap_max));
+                  "gap_max must be in [0, 60] s, got " + ::hifes::detail::format_number(gap_max));
     HIFES_REQUIRE(std::isfinite(cover_rise) && cover_rise >= 0.0 && cover_rise <= 10.0,
-                  "cover_rise must be in [0, 10] m, got " + std::to_string(cover_rise));
+                  "cover_rise must be in [0, 10] m, got " + ::hifes::detail::format_number(cover_rise));
     HIFES_REQUIRE(std::isfinite(cover_fit) && cover_fit >= 0.0 && cover_fit <= 10.0,
-                  "cover_fit must be in [0, 10] m, got " + std::to_string(cover_fit));
-    HIFES_REQUIRE(pos(support_gap, 10.0), "support_gap must be in (0, 10] m, got " + std::to_string(support_gap));
-    HIFES_REQUIRE(pos(gate_speed, 1000.0), "gate_speed must be in (0, 1000] m/s, got " + std::to_string(gate_speed));
+                  "cover_fit must be in [0, 10] m, got " + ::hifes::detail::format_number(cover_fit));
+    HIFES_REQUIRE(pos(support_gap, 10.0), "support_gap must be in (0, 10] m, got " + ::hifes::detail::format_number(support_gap));
+    HIFES_REQUIRE(pos(gate_speed, 1000.0), "gate_speed must be in (0, 1000] m/s, got " + ::hifes::detail::format_number(gate_speed));
     HIFES_REQUIRE(std::isfinite(gate_slack) && gate_slack >= 0.0 && gate_slack <= 100.0,
-                  "gate_slack must be in [0, 100] m, got " + std::to_string(gate_slack));
+                  "gate_slack must be in [0, 100] m, got " + ::hifes::detail::format_number(gate_slack));
     HIFES_REQUIRE(std::isfinite(gate_blip) && gate_blip >= 0.0 && gate_blip <= 60.0,
-                  "gate_blip must be in [0, 60] s, got " + std::to_string(gate_blip));
-    HIFES_REQUIRE(pos(gate_isolation, 3600.0), "gate_isolation must be in (0, 3600] s, got " + std::to_string(gate_isolation));
+                  "gate_blip must be in [0, 60] s, got " + ::hifes::detail::format_number(gate_blip));
+    HIFES_REQUIRE(pos(gate_isolation, 3600.0), "gate_isolation must be in (0, 3600] s, got " + ::hifes::detail::format_number(gate_isolation));
     HIFES_REQUIRE(std::isfinite(gate_coincide) && gate_coincide >= 0.0 && gate_coincide <= 1.0,
-                  "gate_coincide must be in [0, 1] m, got " + std::to_string(gate_coincide));
+                  "gate_coincide must be in [0, 1] m, got " + ::hifes::detail::format_number(gate_coincide));
   }
 };
 

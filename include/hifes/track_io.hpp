@@ -24,7 +24,7 @@
 namespace hifes {
 
 /// @brief Limits of the reader; a line longer than this is refused, not buffered.
-inline constexpr std::size_t max_track_line_bytes = std::size_t{1} << 16;
+inline constexpr std::size_t max_track_line_bytes = input_limits::track.max_line;
 
 /// @brief How read_track() reads.
 struct TrackReadOptions {

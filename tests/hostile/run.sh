@@ -60,7 +60,9 @@ check() {
   fi
   [ "$verdict" = ok ] || fails=$((fails + 1))
   if [ -n "$measure" ]; then
-    printf '| %s | %s | %s | %s | `%s` | %s |\n' "$name" "$code" "$secs" "$mib" "$msg" "$verdict"
+    # <code> with entities, not backticks: Doxygen reads "<stdin>" in a code span as a tag.
+    printf '| %s | %s | %s | %s | <code>%s</code> | %s |\n' "$name" "$code" "$secs" "$mib" \
+      "$(printf '%s' "$msg" | sed 's/&/\&amp;/g; s/</\&lt;/g; s/>/\&gt;/g')" "$verdict"
   else
     printf '| %s | %s | `%s` | %s |\n' "$name" "$code" "$msg" "$verdict"
   fi

@@ -132,6 +132,14 @@ struct Demonstration {
   GroundTruth truth;
 };
 
+/// @brief What a script may generate: observations are frames (duration x rate) x objects.
+/// Generation takes about 1 us and 120 bytes per observation, so the ceiling is about 2.5 s and
+/// 250 MiB (a longer demonstration is many scripts, or a tracker's own file).
+struct GeneratorLimits {
+  /// Most observations a script may generate (for example 10 objects, 58 minutes at 60 Hz).
+  static constexpr std::size_t max_observations = std::size_t{1} << 21;
+};
+
 namespace detail {
 
 /// SplitMix64: tiny, portable, and the same sequence everywhere (std distributions are not).
@@ -175,14 +183,6 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
 
 /// A script that cannot be played as written: what is wrong, and in which object, action or
 /// frame-out (its index), so a reader can name the line.
-/// @brief What a script may generate: observations are frames (duration x rate) x objects.
-/// Generation takes about 1 us and 120 bytes per observation, so the ceiling is about 2.5 s and
-/// 250 MiB (a longer demonstration is many scripts, or a tracker's own file).
-struct GeneratorLimits {
-  /// Most observations a script may generate (for example 10 objects, 58 minutes at 60 Hz).
-  static constexpr std::size_t max_observations = std::size_t{1} << 21;
-};
-
 /// The range of the script setting @p setting ("duration", "rate", "jitter", "frame-drop",
 /// "noise", "dropout"): nullopt when @p v is in it (or the setting has none), else the message.
 inline std::optional<std::string> setting_fault(const std::string& setting, double v) {
