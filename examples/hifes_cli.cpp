@@ -232,12 +232,18 @@ std::string slurp(const std::string& path, const hifes::InputLimits& limits = hi
 }
 
 // Writes @p text to @p path and checks that it reached the file (a full disk is exit 2 with the path).
-void write_file(const std::string& path, const std::string& text) {
+// Writes the file at @p path with @p write(stream), then closes and checks it.
+template <typename Write>
+void write_file_with(const std::string& path, Write&& write) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw hifes::InvalidArgument(path + ": cannot write: " + std::strerror(errno));
-  out << text;
+  write(out);
   out.close();
   if (out.fail()) throw hifes::InvalidArgument(path + ": cannot write: " + std::strerror(errno));
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  write_file_with(path, [&](std::ostream& out) { out << text; });
 }
 
 // Exit 0 with the plan, 1 when no plan exists, 3 when the search budget ran out.
@@ -390,8 +396,10 @@ std::uint64_t parse_seed(Args& args, const std::string& flag) {
   return static_cast<std::uint64_t>(d);
 }
 
-// The most pixels `render` writes (1.25 GiB of images, about a minute of rendering).
+// The most pixels `render` writes (1.25 GiB of images, about a minute of rendering), and in one
+// frame (2048 x 2048: the renderer holds about 64 bytes a pixel, so under 400 MiB).
 constexpr std::size_t render_max_pixels = std::size_t{1} << 28;
+constexpr std::size_t render_max_frame_pixels = std::size_t{1} << 22;
 
 int cmd_render(Args& args) {
   const std::string what = args.next("t1..t4 or a SCRIPT after render");
@@ -413,8 +421,8 @@ int cmd_render(Args& args) {
       const auto hv = x == std::string::npos ? std::nullopt : hifes::detail::parse_decimal(v.substr(x + 1));
       if (!wv || !hv || *wv < 16 || *hv < 16 || *wv > 4096 || *hv > 4096 || *wv != std::floor(*wv) || *hv != std::floor(*hv))
         throw UsageError("expected --size WxH with whole numbers in 16..4096, got '" + v + "'");
-      if (*wv * *hv > static_cast<double>(hifes::perception::max_image_pixels))
-        throw UsageError("expected --size WxH of at most " + std::to_string(hifes::perception::max_image_pixels) + " pixels, got '" + v + "'");
+      if (*wv * *hv > static_cast<double>(render_max_frame_pixels))
+        throw UsageError("expected --size WxH of at most " + std::to_string(render_max_frame_pixels) + " pixels, got '" + v + "'");
       w = static_cast<int>(*wv), h = static_cast<int>(*hv);
     } else throw UsageError("unknown option '" + a + "' for render");
   }
@@ -473,8 +481,12 @@ int cmd_track(Args& args) {
     const std::size_t i = frame.value_or(d.frames.size() / 2);
     if (i >= d.frames.size()) throw UsageError("--frame: expected a frame index below " + std::to_string(d.frames.size()) + " (the frames listed), got " + std::to_string(i));
     const auto f = d.load(i);
-    hifes::perception::Tracker tracker(d.objects.models);
-    write_file(*svg, hifes::perception::detections_svg(f, tracker.detect(f), tracker.models()));
+    std::vector<hifes::perception::Detection> found;
+    {  // the tracker's per-pixel buffers are freed before the picture is written
+      hifes::perception::Tracker tracker(d.objects.models);
+      found = tracker.detect(f);
+    }
+    write_file_with(*svg, [&](std::ostream& os) { hifes::perception::write_detections_svg(os, f, found, d.objects.models); });
   }
   const auto seq = hifes::perception::track_directory(d);
   if (out) hifes::write_track_file(*out, seq);

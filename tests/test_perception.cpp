@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -460,6 +461,94 @@ TEST_CASE("frames.txt and objects.txt name their faults", "[perception][io][erro
   CHECK_THAT(parse_error_of(objects, "place t 0 0 0 1 1 1\n"), Catch::Contains("models no object"));
 }
 
+namespace {
+// A decoder for what format_png writes (one IDAT, zlib, fixed-Huffman deflate, filters None, Sub,
+// Up), written from RFC 1950/1951 and the PNG specification, so the encoder is checked against
+// the formats and not against itself. Returns the RGB bytes, or "" on any fault.
+std::string decode_png(const std::string& png, int& width, int& height) {
+  const auto be32 = [&](std::size_t at) {
+    return static_cast<std::uint32_t>(static_cast<unsigned char>(png[at])) << 24 | static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 1])) << 16 |
+           static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 2])) << 8 | static_cast<unsigned char>(png[at + 3]);
+  };
+  width = static_cast<int>(be32(16)), height = static_cast<int>(be32(20));
+  const std::size_t idat = png.find("IDAT");
+  if (idat == std::string::npos) return "";
+  const std::string z = png.substr(idat + 4, be32(idat - 4));
+  std::size_t bit = 16;  // after the 2-byte zlib header
+  const auto get = [&](int n) {  // n bits, LSB first
+    std::uint32_t v = 0;
+    for (int k = 0; k < n; ++k, ++bit) v |= static_cast<std::uint32_t>((static_cast<unsigned char>(z[bit / 8]) >> (bit % 8)) & 1u) << k;
+    return v;
+  };
+  const auto code = [&](int n, std::uint32_t c) {  // n more bits of a Huffman code, MSB first
+    for (int k = 0; k < n; ++k) c = c << 1 | get(1);
+    return c;
+  };
+  if (get(1) != 1 || get(2) != 1) return "";  // one final block, fixed codes
+  static const unsigned len_base[29] = {3, 4, 5, 6, 7, 8, 9, 10, 11, 13, 15, 17, 19, 23, 27, 31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
+  static const int len_extra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+  static const unsigned dist_base[30] = {1, 2, 3, 4, 5, 7, 9, 13, 17, 25, 33, 49, 65, 97, 129, 193, 257, 385, 513, 769, 1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
+  static const int dist_extra[30] = {0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
+  std::string raw;
+  while (bit / 8 < z.size()) {
+    std::uint32_t c = code(7, 0), sym;
+    if (c <= 0x17) sym = 256 + c;
+    else if ((c = code(1, c)) >= 0x30 && c <= 0xbf) sym = c - 0x30;
+    else if (c >= 0xc0 && c <= 0xc7) sym = 280 + c - 0xc0;
+    else sym = 144 + code(1, c) - 0x190;
+    if (sym < 256) raw.push_back(static_cast<char>(sym));
+    else if (sym == 256) break;
+    else {
+      const std::size_t l = len_base[sym - 257] + get(len_extra[sym - 257]);
+      const std::uint32_t dc = code(5, 0);
+      if (dc >= 30) return "";
+      const std::size_t dist = dist_base[dc] + get(dist_extra[dc]);
+      if (dist > raw.size()) return "";
+      for (std::size_t k = 0; k < l; ++k) raw.push_back(raw[raw.size() - dist]);
+    }
+  }
+  const std::size_t stride = 3 * static_cast<std::size_t>(width);
+  if (raw.size() != (stride + 1) * static_cast<std::size_t>(height)) return "";
+  std::string rgb, above(stride, '\0');
+  for (int v = 0; v < height; ++v) {
+    const char f = raw[static_cast<std::size_t>(v) * (stride + 1)];
+    std::string row = raw.substr(static_cast<std::size_t>(v) * (stride + 1) + 1, stride);
+    for (std::size_t k = 0; k < stride; ++k) {
+      const auto pred = f == 0 ? 0 : f == 1 ? (k >= 3 ? static_cast<unsigned char>(row[k - 3]) : 0) : static_cast<unsigned char>(above[k]);
+      if (f < 0 || f > 2) return "";
+      row[k] = static_cast<char>(static_cast<unsigned char>(row[k]) + pred);
+    }
+    rgb += row;
+    above = row;
+  }
+  return rgb;
+}
+}  // namespace
+
+TEST_CASE("format_png decodes to the image: long matches over the 32 KiB window, all three filters", "[perception][picture]") {
+  // A 400 x 300 image (360 KB of pixels, many windows): a gradient, a repeated tile and noise.
+  ColorImage img(400, 300);
+  std::uint32_t x = 12345;
+  for (int v = 0; v < img.height; ++v)
+    for (int u = 0; u < img.width; ++u) {
+      x = x * 1664525u + 1013904223u;
+      const auto b = static_cast<std::uint8_t>(x >> 24);
+      img.at(u, v) = v < 100 ? Rgb{static_cast<std::uint8_t>(u), static_cast<std::uint8_t>(v), 7}
+                   : v < 200 ? Rgb{static_cast<std::uint8_t>((u % 37) * 5), static_cast<std::uint8_t>((v % 11) * 20), 99}
+                             : Rgb{b, static_cast<std::uint8_t>(b ^ 0x5a), static_cast<std::uint8_t>(u ^ v)};
+    }
+  int w = 0, h = 0;
+  const std::string rgb = decode_png(format_png(img), w, h);
+  REQUIRE(w == 400);
+  REQUIRE(h == 300);
+  REQUIRE(rgb.size() == 3u * 400u * 300u);
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < img.size(); ++i)
+    wrong += rgb[3 * i] != static_cast<char>(img.data[i].r) || rgb[3 * i + 1] != static_cast<char>(img.data[i].g) ||
+             rgb[3 * i + 2] != static_cast<char>(img.data[i].b);
+  CHECK(wrong == 0);
+}
+
 TEST_CASE("the detections picture is well-formed SVG with the frame and a box per object", "[perception][picture]") {
   auto script = hifes::sim::paper_task(2);
   RenderOptions ro;
@@ -481,6 +570,16 @@ TEST_CASE("the detections picture is well-formed SVG with the frame and a box pe
   CHECK(png.substr(png.size() - 8, 4) == "IEND");
   CHECK(base64("Man") == "TWFu");
   CHECK(base64("Ma") == "TWE=");
+  // Written to a stream as it is made: the same text, with a base64 longer than one 48 KiB piece.
+  std::ostringstream streamed;
+  write_detections_svg(streamed, r.frame, d, tracker.models());
+  CHECK(streamed.str() == svg);
+  std::string bytes(150001, '\0');  // three 48 KiB pieces and a short one, padded at the end only
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<char>((i * 7919u) >> 3);
+  std::ostringstream b64;
+  write_base64(b64, bytes);
+  CHECK(b64.str() == base64(bytes));
+  CHECK(b64.str().find('=') == b64.str().size() - 2);
 }
 
 TEST_CASE("renderer colours: from the name's colour word, distinct otherwise, one colour per object", "[perception][render][errors]") {

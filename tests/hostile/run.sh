@@ -165,6 +165,7 @@ check "simulate: two onto each other, then a move" 2 'onto-each-other.script:9:[
 check "render: two onto each other, then a move" 2 'onto-each-other.script:9:[0-9]+: .*cycle' render "$t/onto-each-other.script" "$tmp/r2"
 check "simulate: 1e5 s at 1000 Hz" 3 'long-fast.script:3:[0-9]+: .*observations' simulate "$t/long-fast.script"
 check "track: 2,000 colour models" 3 'objects.txt:[0-9]+:[0-9]+: .*256' track "$t/frames-models"
+check "render --size 4096x4096" 2 'hifes: expected --size WxH of at most 4194304 pixels' render t1 "$tmp/r0" --size 4096x4096
 check "track --svg of one 8192x8192 frame" 3 'frames-huge/000000.ppm:1:[0-9]+: expected an image of at most' track "$t/frames-huge" --svg "$tmp/b.svg"
 
 # Unbounded reads

@@ -37,7 +37,7 @@ struct Rgb {
 
 /// @brief The largest image accepted anywhere (pixels), so an absurd header is refused before
 /// anything is allocated: 2^23, a 4K UHD frame (3840 x 2160) or 2896 x 2896. The tracker holds
-/// about 30 bytes per pixel and an SVG of a frame about 40 more, so a frame stays under 600 MiB.
+/// about 25 bytes per pixel, so `hifes track --svg` of such a frame stays near 210 MiB.
 inline constexpr std::size_t max_image_pixels = std::size_t{1} << 23;
 
 /// @brief A row-major image of @p T.

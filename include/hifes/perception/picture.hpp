@@ -10,6 +10,8 @@
 #include <array>
 #include <cstdlib>
 #include <cstdint>
+#include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -46,13 +48,15 @@ inline std::string deflate_fixed(const std::string& in) {
   put(1, 1);  // final block
   put(1, 2);  // fixed Huffman
   constexpr std::size_t window = 32768, max_len = 258, hash_size = 1 << 15;
-  std::vector<std::int64_t> head(hash_size, -1), prev(in.size(), -1);
+  // prev is a ring over the window (as zlib's): an entry is overwritten only by a position a
+  // whole window later, when the one it held is out of reach.
+  std::vector<std::int64_t> head(hash_size, -1), prev(window, -1);
   const auto* d = reinterpret_cast<const unsigned char*>(in.data());
   const auto hash = [&](std::size_t i) { return static_cast<std::size_t>((d[i] << 10) ^ (d[i + 1] << 5) ^ d[i + 2]) & (hash_size - 1); };
   const auto insert = [&](std::size_t i) {
     if (i + 2 >= in.size()) return;
     const auto h = hash(i);
-    prev[i] = head[h];
+    prev[i & (window - 1)] = head[h];
     head[h] = static_cast<std::int64_t>(i);
   };
   std::size_t i = 0;
@@ -60,9 +64,9 @@ inline std::string deflate_fixed(const std::string& in) {
     std::size_t best_len = 0, best_dist = 0;
     if (i + 2 < in.size()) {
       std::int64_t c = head[hash(i)];
-      for (int chain = 0; c >= 0 && chain < 48; ++chain, c = prev[static_cast<std::size_t>(c)]) {
+      for (int chain = 0; c >= 0 && chain < 48; ++chain, c = prev[static_cast<std::size_t>(c) & (window - 1)]) {
         const auto j = static_cast<std::size_t>(c);
-        if (i - j > window) break;
+        if (j >= i || i - j > window) break;
         std::size_t l = 0;
         while (l < max_len && i + l < in.size() && d[j + l] == d[i + l]) ++l;
         if (l > best_len) best_len = l, best_dist = i - j;
@@ -176,17 +180,27 @@ inline std::string deflate_fixed(const std::string& in) {
   return out;
 }
 
+/// @brief Writes the base64 of @p bytes (RFC 4648, padded) to @p out, 48 KiB at a time.
+inline void write_base64(std::ostream& out, const std::string& bytes) {
+  constexpr std::size_t piece = 3 * 16384;
+  for (std::size_t at = 0; at < bytes.size(); at += piece) out << base64(bytes.substr(at, piece));
+}
+
 /// @brief An SVG of @p frame's colour image with each model's largest cluster boxed: a solid box,
 /// a cross at the centroid's pixel and "name (x, y, z)" for a recognized object; a dashed box
 /// and the reason for one the gate refused.
-[[nodiscard]] inline std::string detections_svg(const RgbdFrame& frame, const std::vector<Detection>& d, const std::vector<ObjectModel>& models) {
+///
+/// Written to @p os as it is made: the frame's PNG is held once, its base64 never whole.
+inline void write_detections_svg(std::ostream& os, const RgbdFrame& frame, const std::vector<Detection>& d, const std::vector<ObjectModel>& models) {
   HIFES_REQUIRE(d.size() == models.size(), "detections_svg: one detection per model");
   const int W = frame.color.width, H = frame.color.height;
   const int legend = 16 * static_cast<int>(models.size()) + 10;
-  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(W) + "\" height=\"" + std::to_string(H + legend) +
-                  "\" font-family=\"sans-serif\" font-size=\"11\">\n";
-  s += "<image width=\"" + std::to_string(W) + "\" height=\"" + std::to_string(H) + "\" href=\"data:image/png;base64," +
-       base64(format_png(frame.color)) + "\"/>\n";
+  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H + legend
+     << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  os << "<image width=\"" << W << "\" height=\"" << H << "\" href=\"data:image/png;base64,";
+  write_base64(os, format_png(frame.color));
+  os << "\"/>\n";
+  std::string s;
   s += "<rect y=\"" + std::to_string(H) + "\" width=\"" + std::to_string(W) + "\" height=\"" + std::to_string(legend) + "\" fill=\"white\"/>\n";
   const auto fmt = [](double x) {
     char b[32];
@@ -222,7 +236,14 @@ inline std::string deflate_fixed(const std::string& in) {
     s += "<text x=\"6\" y=\"" + y + "\">" + line + "</text>\n";
   }
   s += "</svg>\n";
-  return s;
+  os << s;
+}
+
+/// @brief The SVG of write_detections_svg() as a string.
+[[nodiscard]] inline std::string detections_svg(const RgbdFrame& frame, const std::vector<Detection>& d, const std::vector<ObjectModel>& models) {
+  std::ostringstream os;
+  write_detections_svg(os, frame, d, models);
+  return os.str();
 }
 
 }  // namespace hifes::perception
