@@ -192,6 +192,10 @@ STDOUT=/dev/full check "observe > /dev/full" 2 'cannot write standard output' ob
 STDOUT=/dev/full check "simulate > /dev/full" 2 'cannot write standard output' simulate t1
 # (as root a read-only folder is writable: /proc/1 is a folder nobody may write into)
 check "reproduce --out into an unwritable folder" 2 '^/proc/1/(domain|problem).pddl: cannot write' reproduce "$data/t2.csv" --out /proc/1
+check "render into an unwritable folder" 2 '^/proc/1/000000.ppm: cannot write' render t1 /proc/1 --size 16x16
+check "simulate --out into an unwritable folder" 2 '^/proc/1/t.csv: cannot ' simulate t1 --out /proc/1/t.csv
+check "track --out into an unwritable folder" 2 '^/proc/1/t.csv: cannot ' track "$t/frames" --out /proc/1/t.csv
+check "track --svg into an unwritable folder" 2 '^/proc/1/t.svg: cannot write' track "$t/frames" --svg /proc/1/t.svg
 
 # Refused but valid
 check "observe: a place named like an object" 2 'place-like-object.csv:4:[0-9]+: .*place' observe "$t/place-like-object.csv"

@@ -17,8 +17,10 @@
 
 #include <Eigen/Geometry>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -152,12 +154,14 @@ inline void check_frame(const ColorImage& color, const DepthImage& depth, const 
 
 namespace detail {
 
+/// Writes @p bytes to the file at @p path, closed and checked.
+/// @throws InvalidArgument "PATH: cannot write: REASON" (a missing folder, a full disk).
 inline void write_binary(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary);
-  HIFES_REQUIRE(out.good(), "cannot write '" + path + "'");
+  if (!out) ::hifes::detail::fail_input(path + ": cannot write: " + std::strerror(errno));
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.flush();
-  HIFES_REQUIRE(out.good(), "writing '" + path + "' failed");
+  out.close();
+  if (out.fail()) ::hifes::detail::fail_input(path + ": cannot write (the disk is full or the file was removed)");
 }
 
 /// A Netpbm header: magic, width, height, maxval, then exactly one whitespace byte.
