@@ -63,6 +63,9 @@ constexpr const char* usage_text =
     "that cannot be written); 3 a documented limit reached (a size, a line length, the grounding, the\n"
     "search budget, memory); never another status. See README.md and docs/reliability.md.\n";
 
+// Faults of hifes itself (not of the input) reported so far: the fuzz target's oracle.
+int internal_errors = 0;
+
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -264,6 +267,7 @@ int print_plan(const hifes::plan::Task& task, const hifes::plan::PlanResult& r, 
   const auto v = hifes::plan::validate(task, r.plan);
   if (!v.valid) {
     std::cerr << "hifes: internal error: the plan found does not validate: " << v.message << '\n';
+    ++internal_errors;
     return 2;
   }
   for (auto a : r.plan) out << hifes::paper_form(task.actions[a]) << '\n';
@@ -679,6 +683,7 @@ int run_command(int argc, char** argv) {
   } catch (const std::exception& e) {
     // A fault of hifes itself, not of the input: still exit 2, never 1 (a negative answer).
     std::cerr << "hifes: internal error: " << e.what() << '\n';
+    ++internal_errors;
     return 2;
   }
 }

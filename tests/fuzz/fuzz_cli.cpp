@@ -2,15 +2,15 @@
 // libFuzzer target: the command-line parsing of `hifes`. The input's lines up to the first empty
 // line are the arguments (at most 16, each at most 64 bytes); the rest is standard input. An
 // argument that is not an option, a number or a word the program knows becomes "-", so the
-// fuzzer never opens or writes arbitrary files. An "internal error" on standard error (an
-// exception that is not a usage, input or limit error) or a status outside 0-3 is a bug.
+// fuzzer never opens or writes arbitrary files. An internal error (an exception that is not a
+// usage, input or limit error; counted by the program, since the input's own text may say
+// "internal error") or a status outside 0-3 is a bug.
 #define HIFES_CLI_NO_MAIN
 #include "../../examples/hifes_cli.cpp"
 
 #include <cstdint>
 #include <cstdio>
 #include <set>
-#include <sstream>
 #include <streambuf>
 
 namespace {
@@ -30,10 +30,9 @@ bool plain_word(const std::string& a) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static NullBuf null;
   static std::streambuf* const out = std::cout.rdbuf(&null);
-  static std::stringbuf err_text;
-  static std::streambuf* const err = std::cerr.rdbuf(&err_text);
+  static std::streambuf* const err = std::cerr.rdbuf(&null);
   (void)out, (void)err;
-  err_text.str("");
+  const int internal_before = internal_errors;
   const std::string text(reinterpret_cast<const char*>(data), size);
   const auto blank = text.find("\n\n");
   const std::string head = text.substr(0, blank), body = blank == std::string::npos ? "" : text.substr(blank + 2);
@@ -59,6 +58,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (auto& a : args) argv.push_back(a.data());
   const int code = hifes_main(static_cast<int>(argv.size()), argv.data());
   std::cin.rdbuf(old_in);
-  if (code < 0 || code > 3 || err_text.str().find("internal error") != std::string::npos) std::abort();
+  if (code < 0 || code > 3 || internal_errors != internal_before) std::abort();
   return 0;
 }

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
+# Times the compile (to an object file, -O2, C++17) of small translation units that use hifes,
+# beside <Eigen/Dense> alone, for each compiler found: the budget of issue 16 (read + observe
+# <= 3 s, the whole pipeline <= 6 s, on an idle machine of the CI kind). Each unit is compiled
+# RUNS times (default 3) and the fastest is reported, in seconds; peak memory in MiB.
+#
+#   tests/bench/compile_time.sh [RUNS]
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+runs=${1:-3}
+[ -x /usr/bin/time ] || { echo "compile_time.sh: needs /usr/bin/time (Debian package 'time')" >&2; exit 2; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+cat >"$tmp/eigen.cpp" <<'CPP'
+#include <Eigen/Dense>
+int main() { return 0; }
+CPP
+cat >"$tmp/include.cpp" <<'CPP'
+#include <hifes/hifes.hpp>
+int main() { return 0; }
+CPP
+cat >"$tmp/observe.cpp" <<'CPP'
+#include <hifes/hifes.hpp>
+#include <iostream>
+int main(int argc, char** argv) {
+  const auto seq = hifes::read_track_file(argc > 1 ? argv[1] : "t.csv");
+  const auto r = hifes::observe(seq);
+  for (const auto& g : r.goal_strings()) std::cout << g << '\n';
+  return 0;
+}
+CPP
+cat >"$tmp/pipeline.cpp" <<'CPP'
+#include <hifes/hifes.hpp>
+#include <hifes/aero.hpp>
+#include <hifes/ik.hpp>
+#include <hifes/planner.hpp>
+#include <hifes/reproduce.hpp>
+#include <iostream>
+int main(int argc, char** argv) {
+  const auto seq = hifes::read_track_file(argc > 1 ? argv[1] : "t.csv");
+  const auto learned = hifes::observe(seq);
+  const auto task = hifes::plan::ground(hifes::tidy_domain(), hifes::tidy_problem(learned, seq, hifes::first_frame_state(learned, seq)));
+  const auto plan = hifes::plan::astar(task);
+  for (auto a : plan.plan) std::cout << hifes::paper_form(task.actions[a]) << '\n';
+  const auto arm = hifes::aero_arm(hifes::Arm::Right, hifes::Tip::Grasp);
+  const auto ik = hifes::solve_ik(arm, arm.forward(Eigen::VectorXd::Constant(8, 0.1)), Eigen::VectorXd::Zero(8));
+  return ik.ok() ? 0 : 1;
+}
+CPP
+
+echo "| unit | compiler | seconds (best of $runs) | peak MiB |"
+echo "|---|---|---|---|"
+for cxx in g++ clang++; do
+  command -v "$cxx" >/dev/null || continue
+  for unit in eigen include observe pipeline; do
+    best="" mib=""
+    for ((i = 0; i < runs; ++i)); do
+      /usr/bin/time -f '%e %M' -o "$tmp/time" "$cxx" -std=c++17 -O2 -I"$root/include" -isystem /usr/include/eigen3 \
+        -c "$tmp/$unit.cpp" -o "$tmp/$unit.o"
+      read -r secs kib < <(tail -n 1 "$tmp/time")
+      if [ -z "$best" ] || awk -v a="$secs" -v b="$best" 'BEGIN { exit !(a < b) }'; then best=$secs mib=$((kib / 1024)); fi
+    done
+    case $unit in
+      eigen) what="\`<Eigen/Dense>\` alone" ;;
+      include) what="\`<hifes/hifes.hpp>\`, nothing used" ;;
+      observe) what="read a track + \`observe()\`" ;;
+      pipeline) what="observe + plan + IK (the pipeline)" ;;
+    esac
+    echo "| $what | $cxx | $best | $mib |"
+  done
+done
