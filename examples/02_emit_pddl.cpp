@@ -2,7 +2,7 @@
 // 02: observe a demonstration file and write the PDDL domain and problem for a planner.
 // The problem's comments say where each fact came from: the first frame, or what was learned.
 #include <hifes/hifes.hpp>
-#include <hifes/reproduce.hpp>
+#include <hifes/plan/tidy_problem.hpp>
 
 #include <iostream>
 

@@ -2,8 +2,8 @@
 // 03: plan the reproduction with the fewest actions and check the plan by simulating it.
 // With T4's learning (the box is a container) the robot puts the penguin in and carries once.
 #include <hifes/hifes.hpp>
-#include <hifes/planner.hpp>
-#include <hifes/reproduce.hpp>
+#include <hifes/plan/planner.hpp>
+#include <hifes/plan/tidy_problem.hpp>
 
 #include <iostream>
 

@@ -2,8 +2,8 @@
 // 04: forward and inverse kinematics of Aero's right arm.
 // Take a configuration, compute where the grasp frame is, then ask IK to find joints for that
 // pose from the (singular) zero pose; the answer respects every joint limit.
-#include <hifes/aero.hpp>
-#include <hifes/ik.hpp>
+#include <hifes/motion/aero.hpp>
+#include <hifes/motion/ik.hpp>
 
 #include <iostream>
 

@@ -4,12 +4,12 @@
 // limit reached (message on stderr); the table is in README.md.
 #include <hifes/hifes.hpp>
 #include <hifes/input.hpp>
-#include <hifes/aero.hpp>
-#include <hifes/ik.hpp>
-#include <hifes/motion.hpp>
-#include <hifes/reproduce.hpp>
-#include <hifes/report.hpp>
-#include <hifes/timeline_svg.hpp>
+#include <hifes/motion/aero.hpp>
+#include <hifes/motion/ik.hpp>
+#include <hifes/motion/motion.hpp>
+#include <hifes/plan/tidy_problem.hpp>
+#include <hifes/report/write.hpp>
+#include <hifes/report/timeline_svg.hpp>
 #include <hifes/perception/frame_dir.hpp>
 #include <hifes/perception/picture.hpp>
 #include <hifes/perception/render.hpp>

@@ -12,7 +12,7 @@ file(GLOB_RECURSE _hdrs RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
 set(_tus)
 find_package(urdfdom QUIET)
 foreach(h IN LISTS _hdrs)
-  if(h STREQUAL "hifes/urdf.hpp" AND NOT urdfdom_FOUND)
+  if(h STREQUAL "hifes/motion/urdf.hpp" AND NOT urdfdom_FOUND)
     continue()  # optional header: needs urdfdom
   endif()
   string(MAKE_C_IDENTIFIER "${h}" id)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Tidying problems of any size for the planner's tests and benchmarks.
-#include <hifes/tidy_domain.hpp>
+#include <hifes/plan/tidy_domain.hpp>
 
 #include <algorithm>
 #include <string>

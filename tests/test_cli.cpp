@@ -4,7 +4,7 @@
 #include "mini_json.hpp"
 #include "mini_xml.hpp"
 
-#include <hifes/motion.hpp>
+#include <hifes/motion/motion.hpp>
 
 #include <array>
 #include <cstdio>

@@ -6,7 +6,7 @@
 #include "helpers.hpp"
 #include "scenarios.hpp"
 
-#include <hifes/reproduce.hpp>
+#include <hifes/plan/tidy_problem.hpp>
 #include <hifes/sim/script_io.hpp>
 
 #include <sstream>

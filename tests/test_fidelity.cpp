@@ -7,7 +7,7 @@
 #include "helpers.hpp"
 #include "scenarios.hpp"
 
-#include <hifes/reproduce.hpp>
+#include <hifes/plan/tidy_problem.hpp>
 #include <hifes/sim/paper_tasks.hpp>
 
 #include <algorithm>

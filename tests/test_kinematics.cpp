@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "helpers.hpp"
 
-#include <hifes/aero.hpp>
-#include <hifes/kinematics.hpp>
+#include <hifes/motion/aero.hpp>
+#include <hifes/motion/kinematics.hpp>
 
 #include <random>
 

@@ -2,8 +2,8 @@
 #include "helpers.hpp"
 #include "scenarios.hpp"
 
-#include <hifes/motion.hpp>
-#include <hifes/reproduce.hpp>
+#include <hifes/motion/motion.hpp>
+#include <hifes/plan/tidy_problem.hpp>
 #include <hifes/sim/demonstration.hpp>
 #include <hifes/sim/paper_tasks.hpp>
 

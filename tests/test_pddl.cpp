@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "helpers.hpp"
 
-#include <hifes/pddl.hpp>
-#include <hifes/reproduce.hpp>
+#include <hifes/plan/pddl.hpp>
+#include <hifes/plan/tidy_problem.hpp>
 
 using Catch::Matchers::Contains;
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The RGB-D tracker, the renderer and their files: from pixels to goals.
-#include <hifes/observe.hpp>
+#include <hifes/infer/observe.hpp>
 #include <hifes/perception/frame_dir.hpp>
 #include <hifes/perception/picture.hpp>
 #include <hifes/perception/render.hpp>

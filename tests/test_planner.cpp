@@ -2,8 +2,8 @@
 #include "helpers.hpp"
 #include "planning_problems.hpp"
 
-#include <hifes/planner.hpp>
-#include <hifes/reproduce.hpp>
+#include <hifes/plan/planner.hpp>
+#include <hifes/plan/tidy_problem.hpp>
 
 #include <random>
 

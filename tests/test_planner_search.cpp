@@ -2,8 +2,8 @@
 // The planner on inputs written independently of hifes: any order of objects and facts, any
 // names, the four tidying families at 32 objects, problems that must be refused (grounding too
 // large) or shown unsolvable, and the search budget. Only the planner and the PDDL reader.
-#include <hifes/planner.hpp>
-#include <hifes/tidy_domain.hpp>
+#include <hifes/plan/planner.hpp>
+#include <hifes/plan/tidy_domain.hpp>
 
 #include "catch.hpp"
 #include "planning_problems.hpp"

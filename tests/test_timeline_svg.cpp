@@ -3,8 +3,8 @@
 #include "mini_xml.hpp"
 #include "scenarios.hpp"
 
-#include <hifes/report.hpp>
-#include <hifes/timeline_svg.hpp>
+#include <hifes/report/write.hpp>
+#include <hifes/report/timeline_svg.hpp>
 
 #include <fstream>
 

@@ -10,21 +10,21 @@
 /// track's frame, times in seconds; see docs/algorithm.md for the state machine.
 
 #include <hifes/errors.hpp>
-#include <hifes/events.hpp>
-#include <hifes/extensions.hpp>
-#include <hifes/gate.hpp>
-#include <hifes/goals.hpp>
-#include <hifes/knowledge.hpp>
-#include <hifes/names.hpp>
-#include <hifes/observe.hpp>
-#include <hifes/parameters.hpp>
-#include <hifes/raw_state.hpp>
-#include <hifes/report.hpp>
+#include <hifes/infer/events.hpp>
+#include <hifes/infer/extensions.hpp>
+#include <hifes/infer/gate.hpp>
+#include <hifes/infer/goals.hpp>
+#include <hifes/infer/knowledge.hpp>
+#include <hifes/track/names.hpp>
+#include <hifes/infer/observe.hpp>
+#include <hifes/infer/parameters.hpp>
+#include <hifes/infer/raw_state.hpp>
+#include <hifes/report/write.hpp>
 #include <hifes/sim/demonstration.hpp>
 #include <hifes/sim/paper_tasks.hpp>
 #include <hifes/sim/script_io.hpp>
-#include <hifes/state_variables.hpp>
-#include <hifes/timeline_svg.hpp>
-#include <hifes/track_io.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/infer/state_variables.hpp>
+#include <hifes/report/timeline_svg.hpp>
+#include <hifes/track/io.hpp>
+#include <hifes/track/sequence.hpp>
 #include <hifes/version.hpp>

@@ -3,8 +3,8 @@
 // solved from the zero seed: success rate and median, mean and p99 time; and, where KDL is
 // installed, KDL's ChainIkSolverPos_LMA and ChainIkSolverPos_NR_JL on the same targets.
 // A plain program (not Google Benchmark): it reports distributions, not a mean loop time.
-#include <hifes/aero.hpp>
-#include <hifes/ik.hpp>
+#include <hifes/motion/aero.hpp>
+#include <hifes/motion/ik.hpp>
 
 #include <algorithm>
 #include <chrono>

@@ -4,8 +4,8 @@
 // the shelf, one and two hands), with the IK calls per object-handling step; and the scene
 // estimate (motion_scene()) beside it.
 #include <benchmark/benchmark.h>
-#include <hifes/motion.hpp>
-#include <hifes/reproduce.hpp>
+#include <hifes/motion/motion.hpp>
+#include <hifes/plan/tidy_problem.hpp>
 #include <hifes/sim/demonstration.hpp>
 
 #include <string>

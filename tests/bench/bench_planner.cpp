@@ -5,8 +5,8 @@
 // problems with the tidy bound switched off (the landmark heuristic alone), to 16 objects.
 // Each search is bounded by 10 s; a size that runs out reports an error instead of a time.
 #include <benchmark/benchmark.h>
-#include <hifes/planner.hpp>
-#include <hifes/tidy_domain.hpp>
+#include <hifes/plan/planner.hpp>
+#include <hifes/plan/tidy_domain.hpp>
 
 #include <string>
 

@@ -33,10 +33,10 @@ int main(int argc, char** argv) {
 CPP
 cat >"$tmp/pipeline.cpp" <<'CPP'
 #include <hifes/hifes.hpp>
-#include <hifes/aero.hpp>
-#include <hifes/ik.hpp>
-#include <hifes/planner.hpp>
-#include <hifes/reproduce.hpp>
+#include <hifes/motion/aero.hpp>
+#include <hifes/motion/ik.hpp>
+#include <hifes/plan/planner.hpp>
+#include <hifes/plan/tidy_problem.hpp>
 #include <iostream>
 int main(int argc, char** argv) {
   const auto seq = hifes::read_track_file(argc > 1 ? argv[1] : "t.csv");

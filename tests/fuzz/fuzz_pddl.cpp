@@ -2,9 +2,9 @@
 // libFuzzer target: the PDDL reader. The input is a domain, or a domain and a problem separated
 // by a line "----". A problem is read against the built-in tidying domain too, and a problem
 // that reads is grounded (bounded). Only hifes::InvalidArgument may be thrown.
-#include <hifes/planner.hpp>
-#include <hifes/pddl.hpp>
-#include <hifes/reproduce.hpp>
+#include <hifes/plan/planner.hpp>
+#include <hifes/plan/pddl.hpp>
+#include <hifes/plan/tidy_problem.hpp>
 
 #include <cstdint>
 #include <string>

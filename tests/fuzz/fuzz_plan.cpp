@@ -4,8 +4,8 @@
 // the plan is read and validated against it; the line reader of `hifes fk`/`ik` reads the whole
 // input too. Only hifes::InvalidArgument may be thrown.
 #include <hifes/input.hpp>
-#include <hifes/planner.hpp>
-#include <hifes/tidy_domain.hpp>
+#include <hifes/plan/planner.hpp>
+#include <hifes/plan/tidy_domain.hpp>
 
 #include <cstdint>
 #include <sstream>

@@ -2,7 +2,7 @@
 #pragma once
 // Builds a KDL chain from a hifes chain the way kdl_parser turns URDF joints into segments:
 // Segment(Joint(origin.p, origin.M * axis), origin), so KDL is an independent FK of the same URDF.
-#include <hifes/kinematics.hpp>
+#include <hifes/motion/kinematics.hpp>
 
 #include <kdl/chain.hpp>
 #include <kdl/frames.hpp>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // FK against KDL (an independent implementation) on 1,000 random configurations per chain.
-#include <hifes/aero.hpp>
+#include <hifes/motion/aero.hpp>
 
 #include "../catch.hpp"
 #include "kdl_bridge.hpp"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The URDF loader (urdfdom) against the built-in Aero chains.
-#include <hifes/aero.hpp>
-#include <hifes/urdf.hpp>
+#include <hifes/motion/aero.hpp>
+#include <hifes/motion/urdf.hpp>
 
 #include "../catch.hpp"
 

@@ -9,7 +9,7 @@
 
 #include <hifes/perception/image.hpp>
 #include <hifes/perception/tracker.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/track/sequence.hpp>
 
 #include <cmath>
 #include <filesystem>

@@ -23,9 +23,9 @@
 /// is the occupied voxels times the voxel face (an estimate; the gate's area is ignored when 0).
 
 #include <hifes/errors.hpp>
-#include <hifes/names.hpp>
+#include <hifes/track/names.hpp>
 #include <hifes/perception/image.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/track/sequence.hpp>
 
 #include <Eigen/Core>
 

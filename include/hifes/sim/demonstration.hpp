@@ -14,8 +14,8 @@
 
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
-#include <hifes/names.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/track/names.hpp>
+#include <hifes/track/sequence.hpp>
 
 #include <Eigen/Core>
 

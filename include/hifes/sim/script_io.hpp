@@ -7,7 +7,7 @@
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>
-#include <hifes/names.hpp>
+#include <hifes/track/names.hpp>
 #include <hifes/sim/demonstration.hpp>
 
 #include <fstream>

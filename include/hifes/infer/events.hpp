@@ -4,8 +4,8 @@
 /// @brief The event extractors of the paper's Sec. IV-B: Eq. 1 (start, stop), Eq. 2 (LOAD, put on)
 /// and Eq. 3 (BOX, put into).
 
-#include <hifes/knowledge.hpp>
-#include <hifes/state_variables.hpp>
+#include <hifes/infer/knowledge.hpp>
+#include <hifes/infer/state_variables.hpp>
 
 #include <Eigen/Core>
 

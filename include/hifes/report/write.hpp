@@ -4,7 +4,7 @@
 /// @brief Reports of an observation: the JSON object of `hifes observe --json`, and text for people.
 
 #include <hifes/detail/text.hpp>
-#include <hifes/observe.hpp>
+#include <hifes/infer/observe.hpp>
 
 #include <algorithm>
 #include <cctype>

@@ -6,11 +6,11 @@
 
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
-#include <hifes/observe.hpp>
-#include <hifes/pddl.hpp>
-#include <hifes/planner.hpp>
-#include <hifes/tidy_domain.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/infer/observe.hpp>
+#include <hifes/plan/pddl.hpp>
+#include <hifes/plan/planner.hpp>
+#include <hifes/plan/tidy_domain.hpp>
+#include <hifes/track/sequence.hpp>
 #include <hifes/version.hpp>
 
 #include <algorithm>

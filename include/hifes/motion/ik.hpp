@@ -6,7 +6,7 @@
 /// full pose or a position only.
 
 #include <hifes/errors.hpp>
-#include <hifes/kinematics.hpp>
+#include <hifes/motion/kinematics.hpp>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>

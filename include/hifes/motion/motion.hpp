@@ -10,13 +10,13 @@
 /// stands on the floor (MotionOptions::floor_z), never over a place's footprint; its lifter sets
 /// the height of body_link within the limits of aero.urdf.
 
-#include <hifes/aero.hpp>
-#include <hifes/ik.hpp>
-#include <hifes/observe.hpp>
-#include <hifes/planner.hpp>
-#include <hifes/report.hpp>
-#include <hifes/reproduce.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/motion/aero.hpp>
+#include <hifes/motion/ik.hpp>
+#include <hifes/infer/observe.hpp>
+#include <hifes/plan/planner.hpp>
+#include <hifes/report/write.hpp>
+#include <hifes/plan/tidy_problem.hpp>
+#include <hifes/track/sequence.hpp>
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>

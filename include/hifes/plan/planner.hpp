@@ -34,8 +34,8 @@
 
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
-#include <hifes/pddl.hpp>
-#include <hifes/tidy_domain.hpp>
+#include <hifes/plan/pddl.hpp>
+#include <hifes/plan/tidy_domain.hpp>
 
 #include <algorithm>
 #include <chrono>

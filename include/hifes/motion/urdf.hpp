@@ -5,7 +5,7 @@
 /// (Debian's liburdfdom-dev). Include it only where urdfdom is installed, and link urdfdom.
 
 #include <hifes/errors.hpp>
-#include <hifes/kinematics.hpp>
+#include <hifes/motion/kinematics.hpp>
 
 #include <urdf_parser/urdf_parser.h>
 

@@ -4,9 +4,9 @@
 /// @brief Task goals (at, on, in) and object usages (as-mat?, as-storage?, as-tray?, as-container?)
 /// from the events, the final state and the place regions (paper Sec. III-A, V-B).
 
-#include <hifes/events.hpp>
-#include <hifes/knowledge.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/infer/events.hpp>
+#include <hifes/infer/knowledge.hpp>
+#include <hifes/track/sequence.hpp>
 
 #include <algorithm>
 #include <cstddef>

@@ -6,8 +6,8 @@
 /// another object order), objects never seen, a gate that drops much of an object.
 
 #include <hifes/detail/text.hpp>
-#include <hifes/gate.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/infer/gate.hpp>
+#include <hifes/track/sequence.hpp>
 
 #include <algorithm>
 #include <cmath>

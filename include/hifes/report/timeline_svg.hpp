@@ -7,7 +7,7 @@
 /// written beneath. No drawing library is needed.
 
 #include <hifes/detail/text.hpp>
-#include <hifes/observe.hpp>
+#include <hifes/infer/observe.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 /// fixed grasp frames), with the numbers taken verbatim from aero.urdf (typeFCESy).
 
 #include <hifes/errors.hpp>
-#include <hifes/kinematics.hpp>
+#include <hifes/motion/kinematics.hpp>
 
 #include <string>
 #include <vector>

@@ -4,7 +4,7 @@
 /// @brief TrackSequence: what an object tracker saw, frame by frame, plus the places and parameters.
 
 #include <hifes/errors.hpp>
-#include <hifes/names.hpp>
+#include <hifes/track/names.hpp>
 
 #include <Eigen/Core>
 
@@ -104,7 +104,7 @@ inline void check_inference_size(std::size_t objects, std::size_t frames, const 
 /// observation has a finite position; a visible fraction lies in [0, 1]; places have min <= max.
 /// Every mutator checks its arguments and throws InvalidArgument, leaving the sequence unchanged.
 ///
-/// Frames can be appended one at a time (a tracker running live) or read from a file (track_io.hpp).
+/// Frames can be appended one at a time (a tracker running live) or read from a file (`<hifes/track/io.hpp>`).
 template <typename Scalar = double>
 class TrackSequence {
  public:

@@ -3,11 +3,11 @@
 /// @file
 /// @brief The knowledge K1..K5 (paper Sec. IV-D) as separate passes, and the fixpoint driver.
 
-#include <hifes/extensions.hpp>
-#include <hifes/parameters.hpp>
-#include <hifes/raw_state.hpp>
-#include <hifes/state_variables.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/infer/extensions.hpp>
+#include <hifes/infer/parameters.hpp>
+#include <hifes/infer/raw_state.hpp>
+#include <hifes/infer/state_variables.hpp>
+#include <hifes/track/sequence.hpp>
 
 #include <Eigen/Core>
 

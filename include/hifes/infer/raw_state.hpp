@@ -3,10 +3,10 @@
 /// @file
 /// @brief The raw (observed) state variables of a track sequence, before any knowledge rule.
 
-#include <hifes/extensions.hpp>
-#include <hifes/parameters.hpp>
-#include <hifes/state_variables.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/infer/extensions.hpp>
+#include <hifes/infer/parameters.hpp>
+#include <hifes/infer/state_variables.hpp>
+#include <hifes/track/sequence.hpp>
 
 #include <Eigen/Core>
 

@@ -24,10 +24,10 @@
 /// On a track without false detections the gate drops nothing that changes the result; the
 /// tests compare gated and ungated inference over the paper's tasks and the N-object scenarios.
 
-#include <hifes/knowledge.hpp>
-#include <hifes/parameters.hpp>
-#include <hifes/state_variables.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/infer/knowledge.hpp>
+#include <hifes/infer/parameters.hpp>
+#include <hifes/infer/state_variables.hpp>
+#include <hifes/track/sequence.hpp>
 
 #include <Eigen/Core>
 

@@ -6,9 +6,9 @@
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>
-#include <hifes/names.hpp>
-#include <hifes/parameters.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/track/names.hpp>
+#include <hifes/infer/parameters.hpp>
+#include <hifes/track/sequence.hpp>
 
 #include <cstddef>
 #include <fstream>

@@ -4,14 +4,14 @@
 /// @brief The whole observation phase: track sequence -> state variables -> K1..K5 -> events ->
 /// goals and usages, and their PDDL fact strings.
 
-#include <hifes/events.hpp>
-#include <hifes/extensions.hpp>
-#include <hifes/gate.hpp>
-#include <hifes/goals.hpp>
-#include <hifes/knowledge.hpp>
-#include <hifes/parameters.hpp>
-#include <hifes/sanity.hpp>
-#include <hifes/track_sequence.hpp>
+#include <hifes/infer/events.hpp>
+#include <hifes/infer/extensions.hpp>
+#include <hifes/infer/gate.hpp>
+#include <hifes/infer/goals.hpp>
+#include <hifes/infer/knowledge.hpp>
+#include <hifes/infer/parameters.hpp>
+#include <hifes/infer/sanity.hpp>
+#include <hifes/track/sequence.hpp>
 
 #include <algorithm>
 #include <string>
