@@ -3,18 +3,6 @@
 // generate demonstrations. Exit codes: 0 success, 1 a negative answer, 2 bad input or usage, 3 a
 // limit reached (message on stderr); the table is in README.md.
 #include <hifes/hifes.hpp>
-#include <hifes/input.hpp>
-#include <hifes/motion/aero.hpp>
-#include <hifes/motion/ik.hpp>
-#include <hifes/motion/motion.hpp>
-#include <hifes/plan/tidy_problem.hpp>
-#include <hifes/report/write.hpp>
-#include <hifes/report/timeline_svg.hpp>
-#include <hifes/perception/frame_dir.hpp>
-#include <hifes/perception/picture.hpp>
-#include <hifes/perception/render.hpp>
-#include <hifes/sim/paper_tasks.hpp>
-#include <hifes/sim/script_io.hpp>
 
 #include <algorithm>
 #include <cerrno>

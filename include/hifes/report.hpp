@@ -1,0 +1,7 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief Stage umbrella: writers of an observation (namespace hifes): JSON, text, the explanation and the timeline SVG.
+
+#include <hifes/report/write.hpp>
+#include <hifes/report/timeline_svg.hpp>
