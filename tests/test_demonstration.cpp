@@ -160,7 +160,7 @@ TEST_CASE("a script beyond GeneratorLimits is a LimitError at its rate or durati
   {
     std::istringstream in(script_text(fits));
     const auto s = hifes::sim::read_script(in, "fits.script");
-    CHECK_FALSE(hifes::sim::detail::size_fault(s).has_value());
+    CHECK_FALSE(hifes::sim::size_fault(s).has_value());
   }
   std::istringstream in(script_text(fits + 0.01));
   try {

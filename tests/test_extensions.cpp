@@ -44,7 +44,7 @@ const std::string cone_over_toy = std::string(scene) +
 /// 0.15 m from where the object really is.
 hifes::TrackSequence<double> with_false_detections(const hifes::sim::Demonstration& d, hifes::ObjectIndex object, int count,
                                                    std::uint64_t seed, std::vector<std::size_t>* frames = nullptr) {
-  hifes::sim::detail::Rng rng(seed * 7919 + 13);
+  hifes::detail::Rng rng(seed * 7919 + 13);
   std::vector<std::size_t> hidden;
   for (std::size_t n = 0; n < d.track.frame_count(); ++n) {
     if (d.truth.visibility[object][n] == Visibility::InsideBox) hidden.push_back(n);

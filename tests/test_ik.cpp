@@ -1,21 +1,21 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "helpers.hpp"
 
+#include <hifes/detail/random.hpp>
 #include <hifes/motion/aero.hpp>
 #include <hifes/motion/ik.hpp>
 
-#include <random>
 
 TEST_CASE("IK on 10,000 reachable Aero targets from the zero seed: >= 99.5 % within 1e-5 m and 1e-4 rad", "[ik]") {
   for (auto arm : {hifes::Arm::Right, hifes::Arm::Left}) {
     const auto c = hifes::aero_arm(arm, hifes::Tip::Grasp);
-    std::mt19937 rng(42);
+    hifes::detail::Rng rng(42);
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(8);
     int ok = 0, claimed = 0;
     const int n = 5000;  // per arm: 10,000 in all
     for (int i = 0; i < n; ++i) {
       Eigen::VectorXd q(8);
-      for (int j = 0; j < 8; ++j) q[j] = std::uniform_real_distribution<double>(c.lower()[j], c.upper()[j])(rng);
+      for (int j = 0; j < 8; ++j) q[j] = static_cast<double>(rng.uniform(c.lower()[j], c.upper()[j]));
       const auto target = c.forward(q);
       const auto r = hifes::solve_ik(c, target, zero);
       REQUIRE(c.within_limits(r.q));  // always, converged or not: no slack
@@ -38,11 +38,11 @@ TEST_CASE("IK on 10,000 reachable Aero targets from the zero seed: >= 99.5 % wit
 
 TEST_CASE("position-only IK reaches positions with the orientation free", "[ik]") {
   const auto c = hifes::aero_arm(hifes::Arm::Right, hifes::Tip::Grasp);
-  std::mt19937 rng(3);
+  hifes::detail::Rng rng(3);
   int ok = 0;
   for (int i = 0; i < 500; ++i) {
     Eigen::VectorXd q(8);
-    for (int j = 0; j < 8; ++j) q[j] = std::uniform_real_distribution<double>(c.lower()[j], c.upper()[j])(rng);
+    for (int j = 0; j < 8; ++j) q[j] = static_cast<double>(rng.uniform(c.lower()[j], c.upper()[j]));
     const Eigen::Vector3d p = c.forward(q).translation();
     const auto r = hifes::solve_ik_position(c, p, Eigen::VectorXd::Zero(8));
     ok += r.ok() && (c.forward(r.q).translation() - p).norm() < 1e-5;

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "helpers.hpp"
 
+#include <hifes/detail/random.hpp>
 #include <hifes/motion/aero.hpp>
 #include <hifes/motion/kinematics.hpp>
 
-#include <random>
 
 using Catch::Matchers::WithinAbs;
 
@@ -76,13 +76,13 @@ TEMPLATE_TEST_CASE("the geometric Jacobian matches finite differences", "[kinema
   using S = TestType;
   using VX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
   const auto c = hifes::aero_arm<S>(hifes::Arm::Left, hifes::Tip::Grasp);
-  std::mt19937 rng(7);
+  hifes::detail::Rng rng(7);
   const bool is_float = std::is_same<S, float>::value;
   const S h = is_float ? S(1e-2) : S(1e-6);
   const double tol = is_float ? 5e-3 : 1e-7;
   for (int trial = 0; trial < 100; ++trial) {
     VX q(8);
-    for (int j = 0; j < 8; ++j) q[j] = std::uniform_real_distribution<S>(c.lower()[j], c.upper()[j])(rng);
+    for (int j = 0; j < 8; ++j) q[j] = static_cast<S>(rng.uniform(c.lower()[j], c.upper()[j]));
     const auto J = c.jacobian(q);
     const auto T = c.forward(q);
     for (int j = 0; j < 8; ++j) {

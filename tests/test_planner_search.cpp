@@ -2,6 +2,7 @@
 // The planner on inputs written independently of hifes: any order of objects and facts, any
 // names, the four tidying families at 32 objects, problems that must be refused (grounding too
 // large) or shown unsolvable, and the search budget. Only the planner and the PDDL reader.
+#include <hifes/detail/random.hpp>
 #include <hifes/plan/planner.hpp>
 #include <hifes/plan/tidy_domain.hpp>
 
@@ -18,20 +19,7 @@ namespace {
 
 using hifes::plan::PlanStatus;
 
-/// splitmix64: the same numbers on every standard library (std::shuffle is not).
-struct Rng {
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  template <typename T>
-  void shuffle(std::vector<T>& v) {
-    for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[next() % i]);
-  }
-};
+using hifes::detail::Rng;  // the same numbers on every standard library
 
 /// @p p with its objects, init and goal in a random order.
 hifes::pddl::Problem permuted(hifes::pddl::Problem p, Rng& rng) {
@@ -69,7 +57,7 @@ std::string plan_text(const hifes::plan::Task& t, const hifes::plan::PlanResult&
 
 TEST_CASE("the grounded task is canonical: any order of objects, init and goal gives the same task and search", "[planner][order]") {
   const auto domain = hifes::tidy_domain();
-  Rng rng{7};
+  Rng rng(7);
   for (auto f : test::all_families) {
     for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
       const auto base = test::tidy_family(f, 8, hands);
@@ -96,7 +84,7 @@ TEST_CASE("object names do not decide the work: 20 random renamings of each fami
   // Renaming changes the canonical order itself, so it is the structure of the search (the tidy
   // bound and its tie-breaking), not a lucky order, that keeps the work near the plan's length.
   const auto domain = hifes::tidy_domain();
-  Rng rng{11};
+  Rng rng(11);
   for (auto f : test::all_families) {
     for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
       const int optimal = test::optimal_length(f, 16, hands);
@@ -136,7 +124,7 @@ TEST_CASE("the tidy bound never overestimates: every reachable state of 200 rand
   // Exhaustive: the true distance to the goal (breadth-first search backwards over the whole
   // reachable graph) against the bound, state by state, with random usages, places and goals.
   const auto domain = hifes::tidy_domain();
-  Rng rng{2024};
+  Rng rng(2024);
   std::size_t states = 0, exact = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const int n = 3 + trial % 2;

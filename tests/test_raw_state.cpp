@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "helpers.hpp"
+#include <hifes/detail/random.hpp>
 
-#include <random>
 
 using hifes::CoMovement;
 using hifes::Distance;
@@ -48,9 +48,9 @@ TEST_CASE("a lone detection far from any other has no velocity", "[raw_state]") 
 TEST_CASE("a noisy still object never moves and a 0.2 m/s hand always does, at 10 to 30 Hz", "[raw_state]") {
   for (double hz : {10.0, 15.0, 30.0}) {
     for (double sigma : {0.002, 0.003}) {
-      std::mt19937 rng(42);
-      std::normal_distribution<double> noise(0.0, sigma);
-      std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+      hifes::detail::Rng rng(42);  // the same numbers on every standard library
+      const auto noise = [&](hifes::detail::Rng& g) { return sigma * g.normal(); };
+      const auto jitter = [](hifes::detail::Rng& g) { return g.uniform(-0.2, 0.2); };
       test::Seq s({"still", "hand"});
       double t = 0.0;
       for (int i = 0; i < static_cast<int>(30 * hz); ++i) {

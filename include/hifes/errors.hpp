@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// @file
-/// @brief Error types and the one throw helper every precondition goes through.
+/// @brief Error types and the throw helpers every fault goes through. hifes reports faults by
+/// throwing these types; it is not meant to be built with -fno-exceptions.
 
 #include <cstddef>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -72,45 +71,26 @@ class LimitError : public ParseError {
 };
 
 namespace detail {
-/// Every precondition failure goes through here, so that -fno-exceptions builds abort instead.
+// hifes reports every fault by throwing; it is not built for -fno-exceptions (docs/style.md).
+
+/// A broken precondition of the function @p where.
 [[noreturn]] inline void fail_precondition(const char* where, const std::string& what) {
-#if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
   throw InvalidArgument(std::string("hifes::") + where + ": " + what, what);
-#else
-  std::fprintf(stderr, "hifes::%s: %s\n", where, what.c_str());
-  std::abort();
-#endif
 }
 
+/// A fault in a text input at @p source, @p line, @p column (0: not known).
 [[noreturn]] inline void fail_parse(const std::string& source, std::size_t line, std::size_t column,
                                     const std::string& what) {
-#if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
   throw ParseError(source, line, column, what);
-#else
-  std::fprintf(stderr, "%s:%zu:%zu: %s\n", source.c_str(), line, column, what.c_str());
-  std::abort();
-#endif
 }
 
 /// Throws InvalidArgument with @p what as it is: user-facing, it starts with the file's name.
-[[noreturn]] inline void fail_input(const std::string& what) {
-#if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
-  throw InvalidArgument(what);
-#else
-  std::fprintf(stderr, "%s\n", what.c_str());
-  std::abort();
-#endif
-}
+[[noreturn]] inline void fail_input(const std::string& what) { throw InvalidArgument(what); }
 
 /// A documented limit reached, at @p source (line and column 0 when the whole input is meant).
 [[noreturn]] inline void fail_limit(const std::string& source, std::size_t line, std::size_t column,
                                     const std::string& what) {
-#if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
   throw LimitError(source, line, column, what);
-#else
-  std::fprintf(stderr, "%s:%zu:%zu: %s\n", source.c_str(), line, column, what.c_str());
-  std::abort();
-#endif
 }
 }  // namespace detail
 }  // namespace hifes

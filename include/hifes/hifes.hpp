@@ -18,5 +18,6 @@
 #include <hifes/perception.hpp>
 #include <hifes/plan.hpp>
 #include <hifes/report.hpp>
+#include <hifes/reproduce.hpp>
 #include <hifes/sim.hpp>
 #include <hifes/track.hpp>

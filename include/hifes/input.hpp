@@ -17,6 +17,7 @@
 ///
 /// Code that reads with other limits passes its own InputLimits.
 
+#include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 
 #include <cerrno>
@@ -28,7 +29,11 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
+#include <ostream>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace hifes {
 
@@ -134,6 +139,55 @@ inline LineStatus read_line(std::istream& in, std::string& line, std::size_t max
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line.size() > max_line) return LineStatus::TooLong;
   return LineStatus::Line;
+}
+
+/// @brief The finite decimal number @p text spells ("0.25", "-1e3"; no hex, inf or nan), or
+/// nullopt. The same reading as every hifes reader.
+[[nodiscard]] inline std::optional<double> parse_number(std::string_view text) { return detail::parse_decimal(text); }
+
+/// @brief @p v in the shortest form that reads back to the same double ("0.1", "200", "1e-07").
+[[nodiscard]] inline std::string format_number(double v) { return detail::format_number(v); }
+
+/// @brief Reads @p in line by line (at most @p limits.max_line bytes each) and calls
+/// @p f(numbers, line) for every line that is not blank, with the @p count numbers it holds.
+/// @p what names the numbers for the message ("8 joint angles in radians").
+/// @throws ParseError at the line and column of a word that is not a finite number, and at the
+///         line of a line with another count; LimitError at a line longer than the limit.
+template <typename F>
+void for_each_number_line(std::istream& in, const std::string& source, std::size_t count, const std::string& what, F&& f,
+                          const InputLimits& limits = input_limits::kinematics) {
+  std::string line;
+  std::vector<double> v;
+  LineStatus st;
+  for (std::size_t no = 1; (st = read_line(in, line, limits.max_line)) != LineStatus::End; ++no) {
+    if (st == LineStatus::TooLong) {
+      detail::fail_limit(source, no, limits.max_line + 1,
+                         "expected a line of at most " + std::to_string(limits.max_line) + " bytes, found a longer one");
+    }
+    if (detail::trim(line).empty()) continue;
+    v.clear();
+    for (const auto& w : detail::split_words(line)) {
+      const auto d = detail::parse_decimal(w.text);
+      if (!d) detail::fail_parse(source, no, w.column, "expected a finite number, found " + detail::quote(w.text));
+      v.push_back(*d);
+    }
+    if (v.size() != count) {
+      detail::fail_parse(source, no, 1, "expected " + std::to_string(count) + " numbers (" + what + "), found " + std::to_string(v.size()));
+    }
+    f(static_cast<const std::vector<double>&>(v), no);
+  }
+}
+
+/// @brief Writes the file at @p path with @p write(stream), then closes it and checks that all
+/// of it was written (a full disk or an unwritable folder is an error, not a short file).
+/// @throws InvalidArgument "PATH: cannot write: REASON".
+template <typename Write>
+void write_file(const std::string& path, Write&& write) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) detail::fail_input(path + ": cannot write: " + std::strerror(errno));
+  write(static_cast<std::ostream&>(out));
+  out.close();
+  if (out.fail()) detail::fail_input(path + ": cannot write: " + std::strerror(errno));
 }
 
 }  // namespace hifes

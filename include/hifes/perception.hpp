@@ -7,4 +7,7 @@
 #include <hifes/perception/tracker.hpp>
 #include <hifes/perception/frame_dir.hpp>
 #include <hifes/perception/picture.hpp>
+#include <hifes/perception/scene.hpp>
 #include <hifes/perception/render.hpp>
+#include <hifes/perception/colors.hpp>
+#include <hifes/perception/demo_render.hpp>

@@ -3,6 +3,7 @@
 // solved from the zero seed: success rate and median, mean and p99 time; and, where KDL is
 // installed, KDL's ChainIkSolverPos_LMA and ChainIkSolverPos_NR_JL on the same targets.
 // A plain program (not Google Benchmark): it reports distributions, not a mean loop time.
+#include <hifes/detail/random.hpp>
 #include <hifes/motion/aero.hpp>
 #include <hifes/motion/ik.hpp>
 
@@ -10,7 +11,6 @@
 #include <chrono>
 #include <cstdio>
 #include <functional>
-#include <random>
 #include <vector>
 
 #ifdef HIFES_HAVE_KDL
@@ -49,12 +49,12 @@ struct Stats {
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 10000;
   const auto chain = hifes::aero_arm(hifes::Arm::Right, hifes::Tip::Grasp);
-  std::mt19937 rng(42);
+  hifes::detail::Rng rng(42);
   std::vector<Eigen::VectorXd> qs;
   std::vector<Eigen::Isometry3d> targets;
   for (int i = 0; i < n; ++i) {
     Eigen::VectorXd q(8);
-    for (int j = 0; j < 8; ++j) q[j] = std::uniform_real_distribution<double>(chain.lower()[j], chain.upper()[j])(rng);
+    for (int j = 0; j < 8; ++j) q[j] = static_cast<double>(rng.uniform(chain.lower()[j], chain.upper()[j]));
     qs.push_back(q);
     targets.push_back(chain.forward(q));
   }

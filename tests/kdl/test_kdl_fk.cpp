@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // FK against KDL (an independent implementation) on 1,000 random configurations per chain.
+#include <hifes/detail/random.hpp>
 #include <hifes/motion/aero.hpp>
 
 #include "../catch.hpp"
@@ -7,7 +8,6 @@
 
 #include <kdl/chainfksolverpos_recursive.hpp>
 
-#include <random>
 
 TEST_CASE("Aero FK agrees with KDL within 1e-9 m and 1e-9 rad", "[kinematics][kdl]") {
   for (auto arm : {hifes::Arm::Right, hifes::Arm::Left}) {
@@ -16,12 +16,12 @@ TEST_CASE("Aero FK agrees with KDL within 1e-9 m and 1e-9 rad", "[kinematics][kd
       const KDL::Chain k = to_kdl(c);
       REQUIRE(static_cast<int>(k.getNrOfJoints()) == c.dof());
       KDL::ChainFkSolverPos_recursive fk(k);
-      std::mt19937 rng(2024);
+      hifes::detail::Rng rng(2024);
       for (int i = 0; i < 1000; ++i) {
         Eigen::VectorXd q(8);
         KDL::JntArray jq(8);
         for (int j = 0; j < 8; ++j) {
-          q[j] = std::uniform_real_distribution<double>(c.lower()[j], c.upper()[j])(rng);
+          q[j] = static_cast<double>(rng.uniform(c.lower()[j], c.upper()[j]));
           jq(static_cast<unsigned>(j)) = q[j];
         }
         KDL::Frame F;

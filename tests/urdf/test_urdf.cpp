@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The URDF loader (urdfdom) against the built-in Aero chains.
+#include <hifes/detail/random.hpp>
 #include <hifes/motion/aero.hpp>
 #include <hifes/motion/urdf.hpp>
 
 #include "../catch.hpp"
 
 #include <fstream>
-#include <random>
 #include <sstream>
 
 TEST_CASE("a chain read from aero.urdf equals the built-in Aero arm", "[kinematics][urdf]") {
@@ -22,10 +22,10 @@ TEST_CASE("a chain read from aero.urdf equals the built-in Aero arm", "[kinemati
       REQUIRE(read.dof() == 8);
       CHECK(read.lower() == built.lower());
       CHECK(read.upper() == built.upper());
-      std::mt19937 rng(5);
+      hifes::detail::Rng rng(5);
       for (int i = 0; i < 200; ++i) {
         Eigen::VectorXd q(8);
-        for (int j = 0; j < 8; ++j) q[j] = std::uniform_real_distribution<double>(built.lower()[j], built.upper()[j])(rng);
+        for (int j = 0; j < 8; ++j) q[j] = static_cast<double>(rng.uniform(built.lower()[j], built.upper()[j]));
         CHECK((read.forward(q).matrix() - built.forward(q).matrix()).cwiseAbs().maxCoeff() < 1e-12);
       }
     }

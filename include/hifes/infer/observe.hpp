@@ -14,6 +14,7 @@
 #include <hifes/track/sequence.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,20 @@ struct ObserveOptions {
     o.rules.k6 = false;
     o.ext = Extensions::none();
     return o;
+  }
+  /// @brief Switches off what @p name names, case-insensitive: a rule "k1".."k6", "gate", or an
+  /// extension of Extensions::names (dashes or underscores). @return false when nothing has
+  /// that name (and nothing is changed).
+  [[nodiscard]] bool disable(const std::string& name) {
+    std::string low = name;
+    for (auto& c : low) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    bool* rule = low == "k1" ? &rules.k1 : low == "k2" ? &rules.k2 : low == "k3" ? &rules.k3 : low == "k4" ? &rules.k4
+               : low == "k5" ? &rules.k5 : low == "k6" ? &rules.k6 : low == "gate" ? &gate : nullptr;
+    if (rule != nullptr) {
+      *rule = false;
+      return true;
+    }
+    return ext.set(low.c_str(), false);
   }
   /// @brief True when these options are the paper's method (paper(), whatever the parameters).
   [[nodiscard]] bool is_paper() const {

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <deque>
 #include <functional>
 #include <limits>
@@ -63,6 +64,18 @@ struct PlannerOptions {
   bool tidy_bound = true;          ///< on TaskStructure::Tidy tasks, use the tidy bound (see TidyBound)
   std::size_t memory_limit_bytes = std::size_t{1} << 30;  ///< search memory budget (estimated)
 };
+
+/// @brief For people: where a search that reached its budget stopped and what it proved,
+/// "the search stopped at its time limit (60.00 s, 312 MiB, 1200000 states expanded, 900000
+/// stored): every plan has at least 14 actions, none was found". Empty unless LimitReached.
+[[nodiscard]] inline std::string limit_reason(const PlanResult& r) {
+  if (r.status != PlanStatus::LimitReached) return {};
+  char secs[32];
+  std::snprintf(secs, sizeof secs, "%.2f", r.seconds);
+  return "the search stopped at its " + r.limit + " limit (" + secs + " s, " + std::to_string(r.memory_bytes / (1024 * 1024)) +
+         " MiB, " + std::to_string(r.expanded) + " states expanded, " + std::to_string(r.stored) +
+         " stored): every plan has at least " + std::to_string(r.lower_bound) + " actions, none was found";
+}
 
 /// @brief A* for a plan with the fewest actions (see the file comment for the heuristic and the
 /// symmetry reduction). Optimal when it returns Solved.

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// @file
-/// @brief Checking a plan against a grounded task, and reading one from text.
+/// @brief Checking a plan against a grounded task; reading and writing plan files.
 
 #include <hifes/plan/grounding.hpp>
 #include <hifes/plan/heuristics.hpp>
@@ -16,6 +16,7 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <ostream>
 #include <queue>
 #include <set>
 #include <sstream>
@@ -89,6 +90,13 @@ inline std::vector<ActionId> parse_plan(const Task& task, const std::string& tex
     out.push_back(it->second);
   }
   return out;
+}
+
+/// @brief Writes @p plan as a plan file: one ground action per line, "(hold aero cup arm table)",
+/// then "; cost = N (unit cost)", the form VAL and parse_plan() read.
+inline void write_plan(std::ostream& out, const Task& task, const std::vector<ActionId>& plan) {
+  for (const auto a : plan) out << task.actions[a].text() << '\n';
+  out << "; cost = " << plan.size() << " (unit cost)\n";
 }
 
 }  // namespace hifes::plan

@@ -12,6 +12,7 @@
 /// dropped frames. Everything random comes from one seed through a portable generator, so a seed
 /// gives the same demonstration on every platform.
 
+#include <hifes/detail/random.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/track/names.hpp>
@@ -24,6 +25,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -126,6 +128,16 @@ struct GroundTruth {
   std::vector<std::vector<std::uint8_t>> inverted;
 };
 
+/// @brief Writes the goals and usages of @p truth as two comment lines of the track format:
+/// "# truth goals: (at cup shelf) ..." and "# truth usages: (as-mat tray) ...".
+inline void write_truth(std::ostream& out, const GroundTruth& truth) {
+  out << "# truth goals:";
+  for (const auto& g : truth.goals) out << ' ' << g;
+  out << "\n# truth usages:";
+  for (const auto& u : truth.usages) out << ' ' << u;
+  out << '\n';
+}
+
 /// @brief A generated demonstration: what the tracker reported and what really happened.
 struct Demonstration {
   TrackSequence<double> track;
@@ -142,27 +154,7 @@ struct GeneratorLimits {
 
 namespace detail {
 
-/// SplitMix64: tiny, portable, and the same sequence everywhere (std distributions are not).
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, 1).
-  double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
-  /// Standard normal (Box-Muller).
-  double normal() {
-    const double u1 = 1.0 - uniform(), u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
-  }
-
- private:
-  std::uint64_t s_;
-};
+using ::hifes::detail::Rng;
 
 inline double smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -183,33 +175,6 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
 
 /// A script that cannot be played as written: what is wrong, and in which object, action or
 /// frame-out (its index), so a reader can name the line.
-/// The range of the script setting @p setting ("duration", "rate", "jitter", "frame-drop",
-/// "noise", "dropout"): nullopt when @p v is in it (or the setting has none), else the message.
-inline std::optional<std::string> setting_fault(const std::string& setting, double v) {
-  const auto in = [&](bool ok, const char* range) -> std::optional<std::string> {
-    if (ok) return std::nullopt;
-    return "expected " + setting + " in " + range + ", found " + ::hifes::detail::format_number(v);
-  };
-  if (setting == "duration") return in(v > 0.0 && v <= 1e5, "(0, 1e5] s");
-  if (setting == "rate") return in(v > 0.0 && v <= 1000.0, "(0, 1000] Hz");
-  if (setting == "jitter" || setting == "frame-drop") return in(v >= 0.0 && v < 1.0, "[0, 1)");
-  if (setting == "noise") return in(v >= 0.0 && v < 1.0, "[0, 1) m");
-  if (setting == "dropout") return in(v >= 0.0 && v <= 1.0, "[0, 1]");
-  return std::nullopt;
-}
-
-/// The observations @p script would generate beyond GeneratorLimits: nullopt within them, else
-/// the message (duration, rate and object count are in it).
-inline std::optional<std::string> size_fault(const Script& script) {
-  const double frames = std::floor(script.duration * script.tracker.rate_hz) + 1.0;
-  const double n = frames * static_cast<double>(script.objects.size());
-  if (n <= static_cast<double>(GeneratorLimits::max_observations)) return std::nullopt;
-  const auto fmt = [](double v) { return ::hifes::detail::format_number(v); };
-  return "expected at most " + std::to_string(GeneratorLimits::max_observations) +
-         " observations (duration x rate x objects) from a script, found " + fmt(script.duration) + " s x " +
-         fmt(script.tracker.rate_hz) + " Hz x " + std::to_string(script.objects.size()) + " objects = " + fmt(n);
-}
-
 struct ScriptFault {
   enum class In : std::uint8_t { Object, Action, FrameOut } in = In::Action;
   std::size_t index = 0;
@@ -281,25 +246,52 @@ inline std::optional<ScriptFault> script_fault(const Script& script, bool within
 
 }  // namespace detail
 
+/// @brief The range of the script setting @p setting ("duration", "rate", "jitter", "frame-drop",
+/// "noise", "dropout"): nullopt when @p v is in it (or the setting has none), else the message.
+inline std::optional<std::string> setting_fault(const std::string& setting, double v) {
+  const auto in = [&](bool ok, const char* range) -> std::optional<std::string> {
+    if (ok) return std::nullopt;
+    return "expected " + setting + " in " + range + ", found " + ::hifes::detail::format_number(v);
+  };
+  if (setting == "duration") return in(v > 0.0 && v <= 1e5, "(0, 1e5] s");
+  if (setting == "rate") return in(v > 0.0 && v <= 1000.0, "(0, 1000] Hz");
+  if (setting == "jitter" || setting == "frame-drop") return in(v >= 0.0 && v < 1.0, "[0, 1)");
+  if (setting == "noise") return in(v >= 0.0 && v < 1.0, "[0, 1) m");
+  if (setting == "dropout") return in(v >= 0.0 && v <= 1.0, "[0, 1]");
+  return std::nullopt;
+}
+
+/// @brief The observations @p script would generate beyond GeneratorLimits: nullopt within them, else
+/// the message (duration, rate and object count are in it).
+inline std::optional<std::string> size_fault(const Script& script) {
+  const double frames = std::floor(script.duration * script.tracker.rate_hz) + 1.0;
+  const double n = frames * static_cast<double>(script.objects.size());
+  if (n <= static_cast<double>(GeneratorLimits::max_observations)) return std::nullopt;
+  const auto fmt = [](double v) { return ::hifes::detail::format_number(v); };
+  return "expected at most " + std::to_string(GeneratorLimits::max_observations) +
+         " observations (duration x rate x objects) from a script, found " + fmt(script.duration) + " s x " +
+         fmt(script.tracker.rate_hz) + " Hz x " + std::to_string(script.objects.size()) + " objects = " + fmt(n);
+}
+
 /// @brief Plays @p script with the randomness of @p seed.
 /// A duration shorter than the actions plays the script's first seconds.
 /// @throws InvalidArgument on an unknown object, a bad shape size, a non-positive duration or rate,
-///         a setting out of its range (detail::setting_fault), a fault of detail::script_fault
+///         a setting out of its range (setting_fault), a fault of detail::script_fault
 ///         (an object put on itself, a cycle, a reversed frame-out, a cover that does not fit);
-///         LimitError beyond GeneratorLimits (detail::size_fault).
+///         LimitError beyond GeneratorLimits (size_fault).
 [[nodiscard]] inline Demonstration generate(const Script& script, std::uint64_t seed) {
   const auto& tm = script.tracker;
   HIFES_REQUIRE(!script.objects.empty(), "a script needs at least one object");
   const std::pair<const char*, double> settings[] = {{"duration", script.duration}, {"rate", tm.rate_hz}, {"jitter", tm.time_jitter},
                                                      {"frame-drop", tm.frame_drop}, {"noise", tm.position_sigma}, {"dropout", tm.dropout}};
   for (const auto& [setting, value] : settings) {
-    if (const auto fault = detail::setting_fault(setting, value)) ::hifes::detail::fail_precondition("generate", *fault);
+    if (const auto fault = setting_fault(setting, value)) ::hifes::detail::fail_precondition("generate", *fault);
   }
   for (const auto& o : script.objects) {
     HIFES_REQUIRE(o.radius > 0.0 && o.height > 0.0 && o.position.allFinite(), "object '" + o.name + "' has a bad size or position");
   }
   if (const auto fault = detail::script_fault(script, false)) ::hifes::detail::fail_precondition("generate", fault->what);
-  if (const auto fault = detail::size_fault(script)) ::hifes::detail::fail_limit("script", 0, 0, *fault);
+  if (const auto fault = size_fault(script)) ::hifes::detail::fail_limit("script", 0, 0, *fault);
   const std::size_t no = script.objects.size();
   std::vector<std::string> names;
   std::map<std::string, std::size_t> index;

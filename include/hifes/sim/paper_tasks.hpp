@@ -7,6 +7,7 @@
 /// the shelf board at z = 1.00, both inside the camera's view region.
 
 #include <hifes/sim/demonstration.hpp>
+#include <hifes/sim/script_io.hpp>
 
 #include <string>
 
@@ -79,6 +80,17 @@ struct PaperTaskOptions {
       break;
   }
   return s;
+}
+
+/// @brief The script @p what names: "t1".."t4" (either case) are the paper's tasks
+/// (paper_task()), anything else a script file (read_script_file()). Without
+/// PaperTaskOptions::frame_out a file's frame-outs are dropped too.
+/// @throws ParseError (and what read_script_file() throws) on a bad file.
+[[nodiscard]] inline Script load_script(const std::string& what, const PaperTaskOptions& opt = {}) {
+  if (what.size() == 2 && (what[0] == 't' || what[0] == 'T') && what[1] >= '1' && what[1] <= '4') return paper_task(what[1] - '0', opt);
+  Script script = read_script_file(what);
+  if (!opt.frame_out) script.tracker.frame_outs.clear();
+  return script;
 }
 
 }  // namespace hifes::sim

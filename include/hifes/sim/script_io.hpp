@@ -79,11 +79,11 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
     };
     const auto vec = [&](std::size_t i) { return Eigen::Vector3d(num(i), num(i + 1), num(i + 2)); };
     auto& tm = s.tracker;
-    // A setting's value in its range (detail::setting_fault), checked where it is written.
+    // A setting's value in its range (setting_fault), checked where it is written.
     const auto setting = [&](double& into) {
       arity(2);
       into = num(1);
-      if (const auto fault = detail::setting_fault(kw, into)) fail(w[1].column, *fault);
+      if (const auto fault = setting_fault(kw, into)) fail(w[1].column, *fault);
     };
     if (kw == "duration") { setting(s.duration); size_line = no; }
     else if (kw == "rate") { setting(tm.rate_hz); size_line = no; }
@@ -150,7 +150,7 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
     no = (fault->in == In::Object ? object_lines : fault->in == In::Action ? action_lines : frame_out_lines)[fault->index];
     fail(1, fault->what);
   }
-  if (const auto fault = detail::size_fault(s)) ::hifes::detail::fail_limit(source, size_line, 1, *fault);
+  if (const auto fault = size_fault(s)) ::hifes::detail::fail_limit(source, size_line, 1, *fault);
   return s;
 }
 
