@@ -2,7 +2,10 @@
 // 01: feed tracks from code, as a live tracker would, and observe.
 // A toy is carried into a box that hides it, and the box is carried to the shelf: the penguin is
 // unseen from the moment it is inside, yet Hi-Fes learns (in toy box) and the box's usages.
-#include <hifes/hifes.hpp>
+#include <hifes/infer.hpp>
+#include <hifes/report.hpp>
+#include <hifes/sim.hpp>
+#include <hifes/track.hpp>
 
 #include <cmath>
 #include <iostream>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // 02: observe a demonstration file and write the PDDL domain and problem for a planner.
 // The problem's comments say where each fact came from: the first frame, or what was learned.
-#include <hifes/hifes.hpp>
+#include <hifes/infer/observe.hpp>
+#include <hifes/track/io.hpp>
 #include <hifes/plan/tidy_problem.hpp>
 
 #include <iostream>

@@ -4,7 +4,10 @@
 // K1..K5 switched off in turn. Prints, per rule set, the dropped-frame counts at which the LOAD
 // (Eq. 2) is found, and what the fixpoint filled per rule. Exits non-zero if the full method
 // misses the LOAD or the goal anywhere.
-#include <hifes/hifes.hpp>
+#include <hifes/infer.hpp>
+#include <hifes/report.hpp>
+#include <hifes/sim.hpp>
+#include <hifes/track.hpp>
 
 #include <algorithm>
 #include <cmath>

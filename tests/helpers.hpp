@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Small builders for hand-made sequences in tests.
-#include <hifes/hifes.hpp>
+#include <hifes/infer.hpp>
+#include <hifes/report.hpp>
+#include <hifes/sim.hpp>
+#include <hifes/track.hpp>
 
 #include "catch.hpp"
 

@@ -12,12 +12,15 @@ jobs=$(nproc 2>/dev/null || echo 2)
 run() {  # name, then cmake options
   local name=$1; shift
   local dir="$root/build/ci-$name"
+  local t0=$SECONDS
   echo "== $name: configure" >&2
   cmake -S "$root" -B "$dir" -G Ninja "$@" >/dev/null
   echo "== $name: build" >&2
   cmake --build "$dir" -j "$jobs"
+  local t1=$SECONDS
   echo "== $name: test" >&2
   (cd "$dir" && ctest -j "$jobs" --output-on-failure --timeout 600)
+  echo "== $name: built in $((t1 - t0)) s, tested in $((SECONDS - t1)) s" >&2
 }
 run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release
 # Under the sanitizers the rendered T1-T4 run 3 seeds each (the Release run above renders all 20).
@@ -26,5 +29,7 @@ run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SAN
     -DCMAKE_CXX_FLAGS="-O1"
 unset HIFES_RENDER_SEEDS
 # The fuzz targets (libFuzzer, clang), about a minute each; a finding fails CI.
+t0=$SECONDS
 bash "$root/tests/fuzz/run.sh" "${HIFES_FUZZ_SECONDS:-60}"
-echo "== all suites passed" >&2
+echo "== fuzzing: $((SECONDS - t0)) s" >&2
+echo "== all suites passed in $SECONDS s" >&2

@@ -32,7 +32,10 @@ TEST_CASE("IK on 10,000 reachable Aero targets from the zero seed: >= 99.5 % wit
     }
     INFO((arm == hifes::Arm::Right ? "right" : "left") << ": " << ok << " of " << n);
     CHECK(ok >= n * 995 / 1000);
-    CHECK(claimed == ok);
+    // ok() is claimed only below the solver's own tolerances (1e-6 m, 1e-5 rad), ten times
+    // tighter than this test's bound: an answer between the two is right but not claimed.
+    CHECK(claimed <= ok);
+    CHECK(claimed >= n * 995 / 1000);
   }
 }
 

@@ -3,7 +3,7 @@
 #include <hifes/infer/observe.hpp>
 #include <hifes/perception/frame_dir.hpp>
 #include <hifes/perception/picture.hpp>
-#include <hifes/perception/render.hpp>
+#include <hifes/perception/demo_render.hpp>
 #include <hifes/sim/paper_tasks.hpp>
 
 #include "catch.hpp"

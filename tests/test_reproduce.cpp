@@ -105,7 +105,7 @@ TEST_CASE("reproduce() with motion: one motion per object-handling step", "[repr
   REQUIRE(r.planned());
   REQUIRE(r.motion.has_value());
   std::size_t handling = 0;
-  for (const auto& s : r.steps()) handling += s.rfind("(MOVE", 0) == 0 ? 0 : 1;
+  for (const auto& s : r.steps()) handling += s.rfind("(MOVE", 0) == 0 ? 0U : 1U;
   CHECK(r.motion->steps.size() == handling);
   CHECK(r.motion->ok());
 }
@@ -163,7 +163,7 @@ TEST_CASE("write_state_table: a line per frame, a column group per object and pa
     std::size_t bars = 0;
     for (std::size_t p = line.find(" | "); p != std::string::npos; p = line.find(" | ", p + 1)) ++bars;
     CHECK(bars == r.objects.size() + r.state.states.pairs().size());
-    marked += line.find("[K") != std::string::npos ? 1 : 0;
+    marked += line.find("[K") != std::string::npos ? 1U : 0U;
   }
   CHECK(rows == r.state.frame_count());
   CHECK(header.rfind("# time | " + r.objects[0] + ": recog move", 0) == 0);
@@ -176,7 +176,7 @@ TEST_CASE("write_state_table: a line per frame, a column group per object and pa
     for (const auto& o : st.objects()) any = any || filled(o.movement.source(n));
     for (const auto& p : st.pairs())
       any = any || filled(p.distance.source(n)) || filled(p.co_movement.source(n)) || filled(p.hierarchy.source(n));
-    expected += any ? 1 : 0;
+    expected += any ? 1U : 0U;
   }
   CHECK(marked == expected);
   CHECK(marked > 0);  // t1 hides a dish under the other: K1..K6 fill values

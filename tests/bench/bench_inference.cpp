@@ -3,7 +3,10 @@
 // frames (ten minutes at 30 Hz), and its growth when the frames double and the objects double.
 // Report ratios from one run; the machine is shared.
 #include <benchmark/benchmark.h>
-#include <hifes/hifes.hpp>
+#include <hifes/infer.hpp>
+#include <hifes/report.hpp>
+#include <hifes/sim.hpp>
+#include <hifes/track.hpp>
 
 #include "scenarios.hpp"
 

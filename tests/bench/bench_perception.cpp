@@ -3,7 +3,7 @@
 // T4 (a penguin put into a box, the person's hands in view). The tracker's frames per second
 // are the "fps" counter; a 30 Hz camera gives 33 ms per frame.
 #include <benchmark/benchmark.h>
-#include <hifes/perception/render.hpp>
+#include <hifes/perception/demo_render.hpp>
 #include <hifes/sim/paper_tasks.hpp>
 
 namespace {

@@ -22,7 +22,8 @@ cat >"$tmp/include.cpp" <<'CPP'
 int main() { return 0; }
 CPP
 cat >"$tmp/observe.cpp" <<'CPP'
-#include <hifes/hifes.hpp>
+#include <hifes/infer/observe.hpp>
+#include <hifes/track/io.hpp>
 #include <iostream>
 int main(int argc, char** argv) {
   const auto seq = hifes::read_track_file(argc > 1 ? argv[1] : "t.csv");
@@ -32,21 +33,19 @@ int main(int argc, char** argv) {
 }
 CPP
 cat >"$tmp/pipeline.cpp" <<'CPP'
-#include <hifes/hifes.hpp>
 #include <hifes/motion/aero.hpp>
 #include <hifes/motion/ik.hpp>
-#include <hifes/plan/planner.hpp>
-#include <hifes/plan/tidy_problem.hpp>
+#include <hifes/reproduce.hpp>
+#include <hifes/track/io.hpp>
 #include <iostream>
 int main(int argc, char** argv) {
-  const auto seq = hifes::read_track_file(argc > 1 ? argv[1] : "t.csv");
-  const auto learned = hifes::observe(seq);
-  const auto task = hifes::plan::ground(hifes::tidy_domain(), hifes::tidy_problem(learned, seq, hifes::first_frame_state(learned, seq)));
-  const auto plan = hifes::plan::astar(task);
-  for (auto a : plan.plan) std::cout << hifes::paper_form(task.actions[a]) << '\n';
+  hifes::PipelineOptions opt;
+  opt.motion = true;
+  const auto r = hifes::reproduce(hifes::read_track_file(argc > 1 ? argv[1] : "t.csv"), opt);
+  for (const auto& s : r.steps()) std::cout << s << '\n';
   const auto arm = hifes::aero_arm(hifes::Arm::Right, hifes::Tip::Grasp);
   const auto ik = hifes::solve_ik(arm, arm.forward(Eigen::VectorXd::Constant(8, 0.1)), Eigen::VectorXd::Zero(8));
-  return ik.ok() ? 0 : 1;
+  return ik.ok() && r.planned() ? 0 : 1;
 }
 CPP
 
@@ -64,9 +63,9 @@ for cxx in g++ clang++; do
     done
     case $unit in
       eigen) what="\`<Eigen/Dense>\` alone" ;;
-      include) what="\`<hifes/hifes.hpp>\`, nothing used" ;;
+      include) what="\`<hifes/hifes.hpp>\` (every stage), nothing used" ;;
       observe) what="read a track + \`observe()\`" ;;
-      pipeline) what="observe + plan + IK (the pipeline)" ;;
+      pipeline) what="\`reproduce()\` with motion + IK (the pipeline)" ;;
     esac
     echo "| $what | $cxx | $best | $mib |"
   done

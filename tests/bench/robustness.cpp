@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // How often the learned goals and usages equal the ground truth, over seeds, drop-out rates and
 // frame rates: the table in docs/algorithm.md. Deterministic (fixed seeds).
-#include <hifes/hifes.hpp>
+#include <hifes/infer.hpp>
+#include <hifes/report.hpp>
+#include <hifes/sim.hpp>
+#include <hifes/track.hpp>
 
 #include "scenarios.hpp"
 

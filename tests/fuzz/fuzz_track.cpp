@@ -2,7 +2,10 @@
 // libFuzzer target: the track reader, then (for small sequences) the whole observation. Any
 // exception other than hifes::InvalidArgument (ParseError is one) is a bug, as is any crash,
 // sanitizer report, hang or leak.
-#include <hifes/hifes.hpp>
+#include <hifes/infer.hpp>
+#include <hifes/report.hpp>
+#include <hifes/sim.hpp>
+#include <hifes/track.hpp>
 
 #include <cstdint>
 #include <cstdlib>

@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.16)
 project(hifes_consumer_find_package LANGUAGES CXX)
 if(NOT DEFINED HIFES_WANTED_VERSION)
-  set(HIFES_WANTED_VERSION 0.1)
+  set(HIFES_WANTED_VERSION 0.2)
 endif()
 find_package(hifes ${HIFES_WANTED_VERSION} CONFIG REQUIRED)
 add_executable(consumer ../consumer.cpp)
