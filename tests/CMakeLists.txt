@@ -43,6 +43,14 @@ if(NOT TARGET hifes-cli)  # the command-line tests need the program (HIFES_BUILD
   list(FILTER _test_sources EXCLUDE REGEX "test_cli\\.cpp$")
 endif()
 add_executable(hifes_tests ${_test_sources})
+# The test files are compiled in batches (a unity build): what they share, the library's
+# templates and inline functions, is compiled once per batch instead of once per file. Names
+# private to a test file must differ from those of the other files (a file's anonymous
+# namespace is shared by its batch). HIFES_TEST_BATCH=1 compiles them one by one.
+set(HIFES_TEST_BATCH 7 CACHE STRING "test files per translation unit of hifes_tests (1: no unity build)")
+if(HIFES_TEST_BATCH GREATER 1)
+  set_target_properties(hifes_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${HIFES_TEST_BATCH})
+endif()
 target_link_libraries(hifes_tests PRIVATE hifes::hifes hifes_test_options Catch2::Catch2WithMain)
 target_compile_definitions(hifes_tests PRIVATE
   HIFES_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HIFES_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")

@@ -13,7 +13,7 @@
 
 namespace {
 
-struct Reproduced {
+struct WithMotion {
   hifes::ObserveResult r;
   hifes::plan::Task task;
   hifes::plan::PlanResult plan;
@@ -21,8 +21,8 @@ struct Reproduced {
   hifes::MotionPlan motion;
 };
 
-Reproduced reproduce(const test::Seq& seq, hifes::Hands hands) {
-  Reproduced out;
+WithMotion reproduce_with_motion(const test::Seq& seq, hifes::Hands hands) {
+  WithMotion out;
   out.r = hifes::observe(seq);
   hifes::ReproduceOptions ro;
   ro.hands = hands;
@@ -37,7 +37,7 @@ Reproduced reproduce(const test::Seq& seq, hifes::Hands hands) {
 /// Every promise of plan_motion() on one reproduction: the number of steps, one arm from grasp to
 /// release, every waypoint solved, within limits and at its target by FK (in body_link and, through
 /// the base pose, in the world), the base clear of every place and within the lifter's range.
-void check_executable(const Reproduced& x, const std::string& what) {
+void check_executable(const WithMotion& x, const std::string& what) {
   INFO(what);
   std::size_t handling = 0;
   for (auto a : x.plan.plan) handling += x.task.actions[a].name != "move";
@@ -87,7 +87,7 @@ void check_kind(const std::string& name, const std::function<hifes::sim::Script(
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     const auto d = hifes::sim::generate(make({}), seed);
     for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
-      const auto x = reproduce(d.track, hands);
+      const auto x = reproduce_with_motion(d.track, hands);
       check_executable(x, name + " seed " + std::to_string(seed) + (hands == hifes::Hands::TwoObjects ? " two hands" : ""));
       ++plans;
     }
@@ -115,7 +115,7 @@ TEST_CASE("motion: into and out, 20 seeds: every waypoint reached", "[motion]") 
 TEST_CASE("motion: the shipped demonstrations, with the arm on the object's side", "[motion]") {
   for (const char* file : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
     const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + file);
-    const auto x = reproduce(seq, hifes::Hands::OneObject);
+    const auto x = reproduce_with_motion(seq, hifes::Hands::OneObject);
     check_executable(x, file);
     // The first pick uses the arm on the object's side as seen from where the robot starts.
     const auto& first = x.motion.steps.front();
@@ -138,7 +138,7 @@ TEST_CASE("motion: a hand-written scene with a low table, a tall box and a shelf
     row(t, "cube", 0.5 + 0.1 * s, -0.2 - 1.0 * s, 0.48 + (0.87 - 0.48) * s + 0.2 * std::sin(3.14159 * s));
   }
   const auto seq = test::parse(text.str());
-  const auto x = reproduce(seq, hifes::Hands::OneObject);
+  const auto x = reproduce_with_motion(seq, hifes::Hands::OneObject);
   REQUIRE(x.r.goal_strings() == std::vector<std::string>{"(at cube rack)", "(at tall-box low)"});
   check_executable(x, "low table");
   // The estimated surfaces sit between the region's lower face and the lowest resting centre.
@@ -242,7 +242,7 @@ TEST_CASE("motion: an unreachable target says why: too high, too deep, through t
 
 TEST_CASE("motion: the base stays where it is when the next step is reachable from there", "[motion]") {
   const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/t4.csv");
-  const auto x = reproduce(seq, hifes::Hands::OneObject);
+  const auto x = reproduce_with_motion(seq, hifes::Hands::OneObject);
   const auto scene = x.scene;
   const auto& table = *scene.place("table");
   const auto first = hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, {0.5, -0.2, 0.73}, 0.06, 0.08, std::nullopt,
@@ -329,7 +329,7 @@ TEST_CASE("motion: the wheel base stands under a place only where the option all
 
 TEST_CASE("motion: bad plans and scenes are refused with what is wrong", "[motion]") {
   const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/t4.csv");
-  const auto x = reproduce(seq, hifes::Hands::OneObject);
+  const auto x = reproduce_with_motion(seq, hifes::Hands::OneObject);
   auto scene = x.scene;
   // A release with no pick before it.
   std::vector<hifes::plan::ActionId> late(x.plan.plan.begin() + 1, x.plan.plan.end());

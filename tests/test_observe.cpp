@@ -10,11 +10,11 @@ using Facts = std::vector<std::string>;
 
 namespace {
 
-struct Outcome {
+struct Learned {
   Facts goals, usages;
 };
 
-Outcome observe(const hifes::sim::Script& script, std::uint64_t seed, hifes::KnowledgeSwitches rules = {}) {
+Learned observe(const hifes::sim::Script& script, std::uint64_t seed, hifes::KnowledgeSwitches rules = {}) {
   const auto demo = hifes::sim::generate(script, seed);
   hifes::ObserveOptions opt;
   opt.params = hifes::parameters_for(demo.track);
@@ -60,7 +60,7 @@ TEST_CASE("T4: penguin in the box, box at the shelf, as-storage? and as-containe
 
 TEST_CASE("the shipped example tracks give the paper's results", "[observe][paper]") {
   const std::string dir = std::string(HIFES_SOURCE_DIR) + "/examples/data/";
-  const std::pair<const char*, Outcome> expect[] = {{"t1.csv", {t1_goals, {}}},
+  const std::pair<const char*, Learned> expect[] = {{"t1.csv", {t1_goals, {}}},
                                                     {"t2.csv", {t2_goals, t2_usages}},
                                                     {"t3.csv", {t3_goals, {}}},
                                                     {"t4.csv", {t4_goals, t4_usages}}};

@@ -15,12 +15,12 @@ std::vector<std::string> plan_text(const hifes::plan::Task& t, const hifes::plan
   return out;
 }
 
-struct Reproduced {
+struct Planned {
   hifes::plan::Task task;
   hifes::plan::PlanResult result;
 };
 
-Reproduced reproduce(const std::string& file, hifes::Hands hands = hifes::Hands::OneObject) {
+Planned plan_shipped(const std::string& file, hifes::Hands hands = hifes::Hands::OneObject) {
   const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + file);
   const auto r = hifes::observe(seq, {hifes::parameters_for(seq), {}});
   const auto domain = hifes::tidy_domain();
@@ -46,7 +46,7 @@ TEST_CASE("R1, R2 and R4: the paper's plans of Fig. 6 from the shipped T1, T2, T
   const std::pair<const char*, const std::vector<std::string>*> cases[] = {{"t1.csv", &r1}, {"t2.csv", &r2}, {"t4.csv", &r4}};
   for (const auto& [file, expected] : cases) {
     INFO(file);
-    const auto rep = reproduce(file);
+    const auto rep = plan_shipped(file);
     REQUIRE(rep.result.status == hifes::plan::PlanStatus::Solved);
     auto got = plan_text(rep.task, rep.result);
     CHECK(got.size() == expected->size());
@@ -59,7 +59,7 @@ TEST_CASE("R1, R2 and R4: the paper's plans of Fig. 6 from the shipped T1, T2, T
 }
 
 TEST_CASE("a usage not learned is never used: T1's learning never stacks or puts into", "[planner]") {
-  const auto rep = reproduce("t1.csv");
+  const auto rep = plan_shipped("t1.csv");
   for (const auto& a : rep.task.actions) {
     CHECK(a.name != "place-on-obj");
     CHECK(a.name != "put-into-obj");
@@ -69,8 +69,8 @@ TEST_CASE("a usage not learned is never used: T1's learning never stacks or puts
 }
 
 TEST_CASE("two hands: the robot carries two objects at once when it may", "[planner]") {
-  const auto one = reproduce("t1.csv");
-  const auto two = reproduce("t1.csv", hifes::Hands::TwoObjects);
+  const auto one = plan_shipped("t1.csv");
+  const auto two = plan_shipped("t1.csv", hifes::Hands::TwoObjects);
   CHECK(one.result.plan.size() == 7);
   CHECK(two.result.plan.size() == 5);  // hold, hold, move, place, place
   CHECK(hifes::plan::validate(two.task, two.result.plan).valid);
@@ -161,7 +161,7 @@ TEST_CASE("A* equals breadth-first search on random tidying problems", "[planner
 }
 
 TEST_CASE("the validator rejects plans that break a precondition or miss the goal", "[planner]") {
-  const auto rep = reproduce("t2.csv");
+  const auto rep = plan_shipped("t2.csv");
   auto plan = rep.result.plan;
   CHECK(hifes::plan::validate(rep.task, plan).valid);
   auto missing = plan;

@@ -47,7 +47,7 @@ hifes::pddl::Problem renamed(hifes::pddl::Problem p, Rng& rng) {
   return p;
 }
 
-std::string plan_text(const hifes::plan::Task& t, const hifes::plan::PlanResult& r) {
+std::string plan_lines(const hifes::plan::Task& t, const hifes::plan::PlanResult& r) {
   std::string s;
   for (auto a : r.plan) s += t.actions[a].text() + "\n";
   return s;
@@ -74,7 +74,7 @@ TEST_CASE("the grounded task is canonical: any order of objects, init and goal g
         REQUIRE(t.actions.size() == t0.actions.size());
         const auto r = hifes::plan::astar(t);
         CHECK(r.expanded == r0.expanded);
-        CHECK(plan_text(t, r) == plan_text(t0, r0));
+        CHECK(plan_lines(t, r) == plan_lines(t0, r0));
       }
     }
   }

@@ -20,13 +20,6 @@ hifes::TrackSequence<double> shipped(const std::string& name) {
   return hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + name);
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The plan of @p seq by the stages one at a time (the pipeline's documented composition).
 std::vector<std::string> by_stages(const hifes::TrackSequence<double>& seq) {
   const auto r = hifes::observe(seq);
@@ -117,11 +110,11 @@ TEST_CASE("write_reproduction(): domain, problem and a plan file that reads back
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   hifes::write_reproduction(dir, r);
-  CHECK(slurp(dir + "/domain.pddl") == hifes::tidy_domain_pddl());
-  CHECK(slurp(dir + "/problem.pddl") == r.problem_pddl);
-  const auto plan = hifes::plan::parse_plan(r.task, slurp(dir + "/plan.txt"), "plan.txt");
+  CHECK(test::slurp(dir + "/domain.pddl") == hifes::tidy_domain_pddl());
+  CHECK(test::slurp(dir + "/problem.pddl") == r.problem_pddl);
+  const auto plan = hifes::plan::parse_plan(r.task, test::slurp(dir + "/plan.txt"), "plan.txt");
   CHECK(plan == r.plan());
-  CHECK(slurp(dir + "/plan.txt").find("; cost = " + std::to_string(r.plan().size()) + " (unit cost)") != std::string::npos);
+  CHECK(test::slurp(dir + "/plan.txt").find("; cost = " + std::to_string(r.plan().size()) + " (unit cost)") != std::string::npos);
   // a folder that does not exist: the error names the file
   try {
     hifes::write_reproduction(dir + "/missing/below", r);

@@ -22,10 +22,6 @@ std::string svg_of(const hifes::ObserveResult& r, const std::string& title) {
   hifes::write_timeline_svg(out, r, opt);
   return out.str();
 }
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 }  // namespace
 
 TEST_CASE("T2 and T4 timelines are well-formed SVG with the expected rows and labels", "[timeline]") {
@@ -53,7 +49,7 @@ TEST_CASE("the timelines in docs/ are the ones the code draws now", "[timeline]"
   for (const char* name : {"t2", "t4"}) {
     INFO(name << ": regenerate with hifes observe examples/data/" << name << ".csv --svg docs/" << name << "-timeline.svg");
     const std::string fresh = svg_of(observe_file(std::string(name) + ".csv"), std::string("Hi-Fes timeline: ") + name + ".csv");
-    CHECK(slurp(std::string(HIFES_SOURCE_DIR) + "/docs/" + name + "-timeline.svg") == fresh);
+    CHECK(test::slurp(std::string(HIFES_SOURCE_DIR) + "/docs/" + name + "-timeline.svg") == fresh);
   }
 }
 

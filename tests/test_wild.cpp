@@ -18,7 +18,7 @@ using test::outcome;
 using test::scene;
 using test::script;
 
-HandScene cup_on_tray() {
+HandScene cup_on_tray_scene() {
   HandScene sc;
   sc.lower = "tray", sc.upper = "cup", sc.lower_height = 0.02, sc.upper_height = 0.09, sc.rise = 0.02, sc.lower_hidden = false;
   return sc;
@@ -55,7 +55,7 @@ TEST_CASE("visible support: a cup put on a tray that stays visible, then carried
   for (double hz : {10.0, 15.0, 30.0, 60.0}) {
     for (double tray : {0.015, 0.02, 0.04}) {
       for (double upper : {0.06, 0.09, 0.15}) {
-        auto sc = cup_on_tray();
+        auto sc = cup_on_tray_scene();
         sc.hz = hz, sc.lower_height = tray, sc.rise = tray, sc.upper_height = upper;
         sc.come = upper < 0.08 ? 1.2 : upper > 0.1 ? 3.0 : 2.0;  // slower and faster hands
         INFO(hz << " Hz, tray " << tray << " m, cup " << upper << " m, " << sc.come << " s to bring it");
@@ -66,7 +66,7 @@ TEST_CASE("visible support: a cup put on a tray that stays visible, then carried
     }
   }
   // The paper's method sees no hiding, so no LOAD; the switch alone turns it off too.
-  auto sc = cup_on_tray();
+  auto sc = cup_on_tray_scene();
   CHECK(outcome(test::hand_track(sc), hifes::ObserveOptions::paper()).goals == Facts{"(at cup shelf)", "(at tray shelf)"});
   hifes::ObserveOptions off;
   off.ext.visible_support = false;
@@ -74,7 +74,7 @@ TEST_CASE("visible support: a cup put on a tray that stays visible, then carried
   // Brought down from a shelf 0.3 m higher: the height cannot tell (it did not rise), the carry
   // that follows does: it rode on the tray. Left there, nothing confirms it (a stated limit).
   for (double hz : {15.0, 30.0}) {
-    auto high = cup_on_tray();
+    auto high = cup_on_tray_scene();
     high.hz = hz, high.upper_from = 0.30;
     INFO(hz << " Hz, from above");
     CHECK(outcome(test::hand_track(high)) == carried);
@@ -294,7 +294,7 @@ TEST_CASE("observe(seq) applies the track's # param lines, and explicit options 
 }
 
 TEST_CASE("why not: which condition failed, where, and what would have filled it", "[wild][why]") {
-  auto sc = cup_on_tray();
+  auto sc = cup_on_tray_scene();
   const auto seq = test::hand_track(sc);
   const auto paper = hifes::observe(seq, hifes::ObserveOptions::paper());
   const std::string on = hifes::why_not(paper, "(on cup tray)");
