@@ -84,13 +84,6 @@ hifes::TrackSequence<double> read_input(const std::string& path) {
   return path == "-" ? hifes::read_track(std::cin, "<stdin>", options) : hifes::read_track_file(path, options);
 }
 
-void make_directory(const std::string& dir) {  // with its parents, before anything is printed
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw hifes::InvalidArgument(dir + ": cannot create the directory" + (ec ? ": " + ec.message() : std::string()));
-}
-
 // --time-limit S and --memory-limit MIB of plan and reproduce; false when @p a is neither.
 bool budget_flag(const std::string& a, Args& args, hifes::plan::PlannerOptions& opt) {
   if (a != "--time-limit" && a != "--memory-limit") return false;
@@ -190,7 +183,7 @@ int no_plan(bool limit, const std::string& why) {
 int cmd_reproduce(Args& args) {
   const auto f = parse_observe_flags(args, true);
   if (f.json && !f.motion) throw UsageError("--json with reproduce needs --motion (the plan with its motion as one JSON object)");
-  if (f.out_dir) make_directory(*f.out_dir);
+  if (f.out_dir) hifes::make_directories(*f.out_dir);  // before anything is printed
   const auto seq = read_input(*f.file);
   hifes::PipelineOptions opt;
   opt.observe = observe_options(f, seq);
@@ -323,13 +316,7 @@ int cmd_track(Args& args) {
     const std::size_t i = frame.value_or(d.frames.size() / 2);
     if (i >= d.frames.size())
       throw UsageError("--frame: expected a frame index below " + std::to_string(d.frames.size()) + " (the frames listed), got " + std::to_string(i));
-    const auto f = d.load(i);
-    std::vector<hifes::perception::Detection> found;
-    {  // the tracker's per-pixel buffers are freed before the picture is written
-      hifes::perception::Tracker tracker(d.objects.models);
-      found = tracker.detect(f);
-    }
-    hifes::write_file(*svg, [&](std::ostream& os) { hifes::perception::write_detections_svg(os, f, found, d.objects.models); });
+    hifes::perception::write_frame_detections_svg(*svg, d, i);
   }
   const auto seq = hifes::perception::track_directory(d);
   if (out) hifes::write_track_file(*out, seq);
@@ -389,41 +376,14 @@ hifes::Chain<double> parse_arm(Args& args, bool* position_only) {
 }
 
 int cmd_fk(Args& args) {
-  const auto chain = parse_arm(args, nullptr);
-  hifes::for_each_number_line(std::cin, "<stdin>", 8, "8 joint angles in radians", [&](const std::vector<double>& v, std::size_t no) {
-    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(v.data(), 8);
-    if (!chain.within_limits(q)) throw hifes::ParseError("<stdin>", no, 1, "expected joints inside their limits");
-    const auto T = chain.forward(q);
-    Eigen::Quaterniond qt(T.linear());
-    if (qt.w() < 0) qt.coeffs() *= -1;
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "%.12f %.12f %.12f %.12f %.12f %.12f %.12f\n", T.translation().x(), T.translation().y(),
-                  T.translation().z(), qt.w(), qt.x(), qt.y(), qt.z());
-    std::cout << buf;
-  });
+  hifes::fk_lines(std::cin, std::cout, parse_arm(args, nullptr));
   return 0;
 }
 
 int cmd_ik(Args& args) {
   hifes::IkOptions opt;
   const auto chain = parse_arm(args, &opt.position_only);
-  const std::size_t n = opt.position_only ? 3 : 7;
-  hifes::for_each_number_line(std::cin, "<stdin>", n, opt.position_only ? "px py pz" : "px py pz qw qx qy qz", [&](const std::vector<double>& v, std::size_t no) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-    if (!opt.position_only) {
-      const Eigen::Quaterniond qt(v[3], v[4], v[5], v[6]);
-      if (std::abs(qt.norm() - 1.0) > 1e-6)
-        throw hifes::ParseError("<stdin>", no, 1, "expected a unit quaternion, found norm " + hifes::format_number(qt.norm()));
-      T.linear() = qt.toRotationMatrix();
-    }
-    const auto r = hifes::solve_ik(chain, T, Eigen::VectorXd::Zero(8), opt);
-    char buf[64];
-    std::cout << (r.ok() ? "ok" : "fail");
-    for (int j = 0; j < 8; ++j) std::snprintf(buf, sizeof buf, " %.12f", r.q[j]), std::cout << buf;
-    std::snprintf(buf, sizeof buf, " %.3e %.3e\n", r.position_error, r.rotation_error);
-    std::cout << buf;
-  });
+  hifes::ik_lines(std::cin, std::cout, chain, opt);
   return 0;
 }
 

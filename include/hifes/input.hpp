@@ -33,6 +33,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <vector>
 
 namespace hifes {
@@ -188,6 +189,16 @@ void write_file(const std::string& path, Write&& write) {
   write(static_cast<std::ostream&>(out));
   out.close();
   if (out.fail()) detail::fail_input(path + ": cannot write: " + std::strerror(errno));
+}
+
+/// @brief Makes the directory @p dir with its parents (nothing when it exists).
+/// @throws InvalidArgument "DIR: cannot create the directory: REASON".
+inline void make_directories(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    detail::fail_input(dir + ": cannot create the directory" + (ec ? ": " + ec.message() : std::string()));
+  }
 }
 
 }  // namespace hifes

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # Builds the libFuzzer targets with clang and runs each for SECONDS (default 50) from its seed
-# corpus (a working copy; the committed corpus is not changed). A crash, a sanitizer report, a
-# timeout or a leak fails the run and leaves the input in build/fuzz/artifacts: add it to
-# tests/fuzz/regressions/<target>/ so that the normal test suite replays it for ever.
+# corpus (a working copy; the committed corpus is not changed), as many at once as there are
+# cores. A crash, a sanitizer report, a timeout or a leak fails the run and leaves the input in
+# build/fuzz/artifacts: add it to tests/fuzz/regressions/<target>/ so that the normal test
+# suite replays it for ever.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 secs=${1:-50}
@@ -12,16 +13,31 @@ cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_T
       -DHIFES_BUILD_FUZZERS=ON -DHIFES_BUILD_EXAMPLES=OFF >/dev/null
 cmake --build "$dir" --target hifes_fuzz_track hifes_fuzz_pddl hifes_fuzz_cli hifes_fuzz_frames hifes_fuzz_script hifes_fuzz_plan
 mkdir -p "$dir/artifacts"
-for t in track pddl cli frames script plan; do
-  work="$dir/corpus-$t"
+# One target at a time on each core (nproc of them at once): the same fuzzing time per target.
+fuzz_one() {
+  local t=$1 work="$dir/corpus-$1"
   rm -rf "$work" && mkdir -p "$work" && cp "$root/tests/fuzz/corpus/$t"/* "$work"/
-  echo "== fuzz $t for ${secs}s" >&2
   (cd "$dir" && "$dir/tests/fuzz/hifes_fuzz_$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
-      -max_len=4096 -print_final_stats=1 -artifact_prefix="$dir/artifacts/$t-" "$work" 2>"$dir/fuzz-$t.log") || {
-    tail -40 "$dir/fuzz-$t.log" >&2
-    echo "== fuzz $t FAILED; the input is in $dir/artifacts" >&2
-    exit 1
-  }
-  grep -E "stat::number_of_executed_units|cov:" "$dir/fuzz-$t.log" | tail -2 >&2
+      -max_len=4096 -print_final_stats=1 -artifact_prefix="$dir/artifacts/$t-" "$work" 2>"$dir/fuzz-$t.log")
+}
+jobs=$(nproc 2>/dev/null || echo 2)
+targets=(track pddl cli frames script plan)
+failed=()
+for ((i = 0; i < ${#targets[@]}; i += jobs)); do
+  batch=("${targets[@]:i:jobs}")
+  echo "== fuzz ${batch[*]} for ${secs}s each" >&2
+  pids=()
+  for t in "${batch[@]}"; do fuzz_one "$t" & pids+=($!); done
+  for k in "${!pids[@]}"; do
+    t=${batch[$k]}
+    if wait "${pids[$k]}"; then
+      grep -E "stat::number_of_executed_units|cov:" "$dir/fuzz-$t.log" | tail -2 >&2
+    else
+      tail -40 "$dir/fuzz-$t.log" >&2
+      echo "== fuzz $t FAILED; the input is in $dir/artifacts" >&2
+      failed+=("$t")
+    fi
+  done
 done
+[ ${#failed[@]} -eq 0 ] || { echo "== fuzzing FAILED: ${failed[*]}" >&2; exit 1; }
 echo "== fuzzing passed" >&2

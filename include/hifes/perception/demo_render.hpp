@@ -263,11 +263,7 @@ inline std::size_t render_demonstration(const std::string& dir, sim::Script scri
                                                   std::to_string(h) + "; a shorter script or a smaller --size");
   }
   DemoRenderer renderer(script, demo, opt);
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    ::hifes::detail::fail_input(dir + ": cannot create the directory" + (ec ? ": " + ec.message() : std::string()));
-  }
+  ::hifes::make_directories(dir);
   ObjectsFile objects{renderer.models(), script.places};
   std::vector<FrameEntry> frames;
   for (std::size_t f = 0; f < renderer.frames(); ++f)

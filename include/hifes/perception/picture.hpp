@@ -4,6 +4,8 @@
 /// @brief Pictures of frames: a PNG encoder (fixed-code deflate, no zlib) and an SVG of a colour
 /// frame with the tracker's detections drawn over it (docs/perception.md shows one).
 
+#include <hifes/input.hpp>
+#include <hifes/perception/frame_dir.hpp>
 #include <hifes/perception/image.hpp>
 #include <hifes/perception/tracker.hpp>
 
@@ -244,6 +246,23 @@ inline void write_detections_svg(std::ostream& os, const RgbdFrame& frame, const
   std::ostringstream os;
   write_detections_svg(os, frame, d, models);
   return os.str();
+}
+
+/// @brief Writes to @p path the SVG of the tracker's detections in frame @p index of @p dir
+/// (write_detections_svg()): what `hifes track --svg` shows. The tracker's per-pixel buffers
+/// are freed before the picture is written.
+/// @throws InvalidArgument when @p index is not below the frames listed, or @p path cannot be
+///         written; what FrameDirectory::load() throws for a bad image.
+inline void write_frame_detections_svg(const std::string& path, const FrameDirectory& dir, std::size_t index) {
+  HIFES_REQUIRE(index < dir.frames.size(), "expected a frame index below " + std::to_string(dir.frames.size()) +
+                                               " (the frames listed), got " + std::to_string(index));
+  const auto f = dir.load(index);
+  std::vector<Detection> found;
+  {
+    Tracker tracker(dir.objects.models);
+    found = tracker.detect(f);
+  }
+  ::hifes::write_file(path, [&](std::ostream& os) { write_detections_svg(os, f, found, dir.objects.models); });
 }
 
 }  // namespace hifes::perception
