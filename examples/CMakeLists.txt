@@ -1,8 +1,13 @@
 # SPDX-License-Identifier: BSD-3-Clause
-add_executable(hifes-cli hifes_cli.cpp)
+# The program's commands, compiled once for the program and for the fuzz replay (tests/fuzz).
+add_library(hifes_cli_core OBJECT hifes_cli.cpp)
+target_link_libraries(hifes_cli_core PUBLIC hifes::hifes)
+target_include_directories(hifes_cli_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(hifes-cli hifes_main.cpp)
 set_target_properties(hifes-cli PROPERTIES OUTPUT_NAME hifes)
-target_link_libraries(hifes-cli PRIVATE hifes::hifes)
+target_link_libraries(hifes-cli PRIVATE hifes_cli_core)
 if(TARGET hifes_test_options)
+  target_link_libraries(hifes_cli_core PRIVATE hifes_test_options)
   target_link_libraries(hifes-cli PRIVATE hifes_test_options)
 endif()
 if(HIFES_INSTALL)

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The `hifes` command-line program: a thin layer over the library's calls (observe, the state
+// The commands of the `hifes` command-line program (hifes_main.cpp): a thin layer over the library's calls (observe, the state
 // table, reproduce, plan, validate, fk/ik, simulate, render, track). Exit codes: 0 success, 1 a
 // negative answer, 2 bad input or usage, 3 a limit reached (message on stderr); README.md.
+#include "hifes_cli.hpp"
+
 #include <hifes/hifes.hpp>
 
 #include <cerrno>
@@ -441,6 +443,4 @@ int hifes_main(int argc, char** argv) {
   return code;
 }
 
-#ifndef HIFES_CLI_NO_MAIN
-int main(int argc, char** argv) { return hifes_main(argc, argv); }
-#endif
+int hifes_internal_errors() { return internal_errors; }

@@ -6,23 +6,29 @@ if(EXISTS "${Catch2_DIR}/../../../share/Catch2")
 endif()
 include(Catch)
 
-# Every public header compiles on its own: one translation unit per header.
-file(GLOB_RECURSE _hdrs RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/include/hifes/*.hpp)
-set(_tus)
-find_package(urdfdom QUIET)
-foreach(h IN LISTS _hdrs)
-  if(h STREQUAL "hifes/motion/urdf.hpp" AND NOT urdfdom_FOUND)
-    continue()  # optional header: needs urdfdom
+# Every public header compiles on its own: one translation unit per header. Off in the
+# sanitizer build of the test command (tests/run.sh): what it checks does not depend on the
+# sanitizers, and clang sees every header with warnings as errors there through the README's
+# example, which includes <hifes/hifes.hpp>.
+find_package(urdfdom QUIET)  # the optional URDF loader: its header and its test
+option(HIFES_HEADER_CHECK "Compile every public header alone (self-containment)" ON)
+if(HIFES_HEADER_CHECK)
+  file(GLOB_RECURSE _hdrs RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
+       ${PROJECT_SOURCE_DIR}/include/hifes/*.hpp)
+  set(_tus)
+  foreach(h IN LISTS _hdrs)
+    if(h STREQUAL "hifes/motion/urdf.hpp" AND NOT urdfdom_FOUND)
+      continue()  # optional header: needs urdfdom
+    endif()
+    string(MAKE_C_IDENTIFIER "${h}" id)
+    file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp CONTENT "#include <${h}>\n")
+    list(APPEND _tus ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
+  endforeach()
+  add_library(hifes_header_check OBJECT ${_tus})
+  target_link_libraries(hifes_header_check PRIVATE hifes::hifes hifes_test_options)
+  if(urdfdom_FOUND)
+    target_include_directories(hifes_header_check SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
   endif()
-  string(MAKE_C_IDENTIFIER "${h}" id)
-  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp CONTENT "#include <${h}>\n")
-  list(APPEND _tus ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
-endforeach()
-add_library(hifes_header_check OBJECT ${_tus})
-target_link_libraries(hifes_header_check PRIVATE hifes::hifes hifes_test_options)
-if(urdfdom_FOUND)
-  target_include_directories(hifes_header_check SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 endif()
 
 # The README's usage example is compiled and run, so the README cannot drift from the API.

@@ -26,7 +26,7 @@ run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release
 # Under the sanitizers the rendered T1-T4 run 3 seeds each (the Release run above renders all 20).
 export HIFES_RENDER_SEEDS=3
 run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SANITIZE=ON \
-    -DCMAKE_CXX_FLAGS="-O1"
+    -DCMAKE_CXX_FLAGS="-O1" -DHIFES_HEADER_CHECK=OFF
 unset HIFES_RENDER_SEEDS
 # The fuzz targets (libFuzzer, clang), about a minute each; a finding fails CI.
 t0=$SECONDS

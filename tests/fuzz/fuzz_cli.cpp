@@ -5,13 +5,18 @@
 // fuzzer never opens or writes arbitrary files. An internal error (an exception that is not a
 // usage, input or limit error; counted by the program, since the input's own text may say
 // "internal error") or a status outside 0-3 is a bug.
-#define HIFES_CLI_NO_MAIN
-#include "../../examples/hifes_cli.cpp"
+#include "hifes_cli.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <iostream>
 #include <set>
+#include <sstream>
 #include <streambuf>
+#include <string>
+#include <vector>
 
 namespace {
 struct NullBuf : std::streambuf {
@@ -32,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static std::streambuf* const out = std::cout.rdbuf(&null);
   static std::streambuf* const err = std::cerr.rdbuf(&null);
   (void)out, (void)err;
-  const int internal_before = internal_errors;
+  const int internal_before = hifes_internal_errors();
   const std::string text(reinterpret_cast<const char*>(data), size);
   const auto blank = text.find("\n\n");
   const std::string head = text.substr(0, blank), body = blank == std::string::npos ? "" : text.substr(blank + 2);
@@ -58,6 +63,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (auto& a : args) argv.push_back(a.data());
   const int code = hifes_main(static_cast<int>(argv.size()), argv.data());
   std::cin.rdbuf(old_in);
-  if (code < 0 || code > 3 || internal_errors != internal_before) std::abort();
+  if (code < 0 || code > 3 || hifes_internal_errors() != internal_before) std::abort();
   return 0;
 }

@@ -5,10 +5,10 @@
 /// (Sugihara's damping, an active set for joints at their limits, deterministic restarts), for a
 /// full pose or a position only.
 
+#include <hifes/detail/random.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/motion/kinematics.hpp>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -54,19 +54,33 @@ struct [[nodiscard]] IkResult {
 };
 
 namespace detail {
-class SplitMix {
- public:
-  explicit SplitMix(std::uint64_t s) : s_(s) {}
-  double uniform() {
-    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * (1.0 / 9007199254740992.0);
+/// Solves H x = g in place (x holds g on entry) for a symmetric positive definite H of size n,
+/// by Cholesky without pivoting; H's lower triangle is overwritten by the factor. The damped
+/// normal equations of solve_ik() are positive definite (lambda > 0). Plain loops: Eigen's
+/// LDLT would cost seconds of compile time in every unit that uses IK, for an 8 x 8 system.
+template <typename Scalar, typename Matrix, typename Vector>
+void cholesky_solve(Matrix& H, Vector& x, int n) {
+  using std::sqrt;
+  for (int j = 0; j < n; ++j) {
+    Scalar d = H(j, j);
+    for (int k = 0; k < j; ++k) d -= H(j, k) * H(j, k);
+    d = sqrt(d);
+    H(j, j) = d;
+    for (int i = j + 1; i < n; ++i) {
+      Scalar v = H(i, j);
+      for (int k = 0; k < j; ++k) v -= H(i, k) * H(j, k);
+      H(i, j) = v / d;
+    }
   }
-
- private:
-  std::uint64_t s_;
-};
+  for (int i = 0; i < n; ++i) {  // L y = g
+    for (int k = 0; k < i; ++k) x[i] -= H(i, k) * x[k];
+    x[i] /= H(i, i);
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T x = y
+    for (int k = i + 1; k < n; ++k) x[i] -= H(k, i) * x[k];
+    x[i] /= H(i, i);
+  }
+}
 
 template <typename Scalar>
 Eigen::Matrix<Scalar, 3, 1> rotation_error_vector(const Eigen::Matrix<Scalar, 3, 3>& target, const Eigen::Matrix<Scalar, 3, 3>& R) {
@@ -106,7 +120,7 @@ IkResult<Scalar> solve_ik(const Chain<Scalar>& chain, const Eigen::Transform<Sca
   const VectorX lo = chain.lower(), hi = chain.upper();
   const int m = opt.position_only ? 3 : 6;
   const Scalar w = static_cast<Scalar>(opt.rotation_weight);
-  detail::SplitMix rng(opt.seed);
+  detail::Rng rng(opt.seed);
   const auto start = std::chrono::steady_clock::now();
   IkResult<Scalar> best;
   best.q = seed.cwiseMax(lo).cwiseMin(hi);
@@ -135,23 +149,24 @@ IkResult<Scalar> solve_ik(const Chain<Scalar>& chain, const Eigen::Transform<Sca
     if (cost < best.position_error + w * best.rotation_error) best.q = x, best.position_error = pe, best.rotation_error = re;
   };
   int total = 0;
+  const auto converged = [&](Scalar pe, Scalar re) {
+    return pe < Scalar(opt.position_tolerance) && re < Scalar(opt.rotation_tolerance);
+  };
+  // The answer: with @p at, the solution found there; else the best point seen.
+  const auto finish = [&](IkStatus status, const VectorX* at = nullptr, Scalar pe = 0, Scalar re = 0) {
+    if (at != nullptr) best.q = *at, best.position_error = pe, best.rotation_error = re;
+    best.status = status;
+    best.iterations = total;
+    return best;
+  };
   for (int attempt = 0;; ++attempt) {
     best.restarts = attempt;
     Scalar pe = 0, re = 0;
     Scalar E = error(q, &J, pe, re);
     record(q, pe, re);
     for (int it = 0; it < opt.iterations_per_attempt; ++it) {
-      if (pe < Scalar(opt.position_tolerance) && re < Scalar(opt.rotation_tolerance)) {
-        best.q = q, best.position_error = pe, best.rotation_error = re;
-        best.status = IkStatus::Converged;
-        best.iterations = total;
-        return best;
-      }
-      if (++total > opt.max_iterations) {
-        best.status = IkStatus::MaxIterations;
-        best.iterations = total;
-        return best;
-      }
+      if (converged(pe, re)) return finish(IkStatus::Converged, &q, pe, re);
+      if (++total > opt.max_iterations) return finish(IkStatus::MaxIterations);
       Jw = J.topRows(m);
       if (!opt.position_only) Jw.bottomRows(3) *= w;
       Scalar lambda = E + Scalar(1e-6);
@@ -160,9 +175,17 @@ IkResult<Scalar> solve_ik(const Chain<Scalar>& chain, const Eigen::Transform<Sca
         // Freeze joints at a limit whose step would leave it, then solve.
         Ja = Jw;
         for (int pass = 0; pass < 2; ++pass) {
-          H.noalias() = Ja.transpose() * Ja;
-          H.diagonal().array() += lambda;
-          dqn = H.ldlt().solve(Ja.transpose() * e);
+          for (int i = 0; i < n; ++i) {  // H = Ja^T Ja + lambda I (lower triangle), dqn = Ja^T e
+            for (int j = 0; j <= i; ++j) {
+              Scalar h = i == j ? lambda : Scalar(0);
+              for (int k = 0; k < m; ++k) h += Ja(k, i) * Ja(k, j);
+              H(i, j) = h;
+            }
+            Scalar g = 0;
+            for (int k = 0; k < m; ++k) g += Ja(k, i) * e[k];
+            dqn[i] = g;
+          }
+          detail::cholesky_solve<Scalar>(H, dqn, n);
           dq = dqn;
           bool froze = false;
           for (int i = 0; i < n; ++i) {
@@ -186,23 +209,12 @@ IkResult<Scalar> solve_ik(const Chain<Scalar>& chain, const Eigen::Transform<Sca
       E = error(q, &J, pe, re);
       record(q, pe, re);
     }
-    if (pe < Scalar(opt.position_tolerance) && re < Scalar(opt.rotation_tolerance)) {
-      best.q = q, best.position_error = pe, best.rotation_error = re;
-      best.status = IkStatus::Converged;
-      best.iterations = total;
-      return best;
-    }
+    if (converged(pe, re)) return finish(IkStatus::Converged, &q, pe, re);
     if (opt.time_budget_s > 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > opt.time_budget_s) {
-      best.status = IkStatus::TimeBudget;
-      best.iterations = total;
-      return best;
+      return finish(IkStatus::TimeBudget);
     }
-    if (total >= opt.max_iterations) {
-      best.status = IkStatus::MaxIterations;
-      best.iterations = total;
-      return best;
-    }
+    if (total >= opt.max_iterations) return finish(IkStatus::MaxIterations);
     for (int i = 0; i < n; ++i) q[i] = lo[i] + static_cast<Scalar>(rng.uniform()) * (hi[i] - lo[i]);
   }
 }
