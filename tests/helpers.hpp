@@ -9,6 +9,8 @@
 #include "catch.hpp"
 
 #include <sstream>
+#include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -51,6 +53,13 @@ inline std::string join(const std::vector<std::string>& v) {
   std::string out;
   for (const auto& s : v) out += (out.empty() ? "" : " ") + s;
   return out;
+}
+
+/// Seeds of the slow seed sweeps (rendered tasks, arm motions): 20, or HIFES_SWEEP_SEEDS where
+/// set (the sanitizer build of tests/run.sh runs 3; the Release build runs all 20).
+inline int sweep_seeds() {
+  const char* s = std::getenv("HIFES_SWEEP_SEEDS");
+  return s != nullptr ? std::max(1, std::atoi(s)) : 20;
 }
 
 /// The whole file at @p path as bytes ("" when it cannot be read).

@@ -4,7 +4,8 @@
 # the whole suite twice: g++ with warnings as errors, and clang with warnings as errors plus the
 # address and undefined-behaviour sanitizers. The ctest suites include the header
 # self-containment check, the README example, the examples and the three consumer projects.
-# Then the six fuzz targets run for about a minute each (HIFES_FUZZ_SECONDS).
+# Then the six fuzz targets, built in the sanitizer build, run for a minute each
+# (HIFES_FUZZ_SECONDS), one per core.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$root/cmake/install-deps.sh" test
@@ -23,13 +24,15 @@ run() {  # name, then cmake options
   echo "== $name: built in $((t1 - t0)) s, tested in $((SECONDS - t1)) s" >&2
 }
 run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release
-# Under the sanitizers the rendered T1-T4 run 3 seeds each (the Release run above renders all 20).
-export HIFES_RENDER_SEEDS=3
+# Under the sanitizers the seed sweeps (rendered T1-T4, arm motions) run 3 seeds each; the
+# Release run above runs all 20.
+export HIFES_SWEEP_SEEDS=3
 run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SANITIZE=ON \
-    -DCMAKE_CXX_FLAGS="-O1" -DHIFES_HEADER_CHECK=OFF
-unset HIFES_RENDER_SEEDS
-# The fuzz targets (libFuzzer, clang), about a minute each; a finding fails CI.
+    -DCMAKE_CXX_FLAGS="-O1" -DHIFES_HEADER_CHECK=OFF -DHIFES_BUILD_FUZZERS=ON
+unset HIFES_SWEEP_SEEDS
+# The fuzz targets (libFuzzer, built above with the sanitizers), a minute each, one per core; a
+# finding fails CI.
 t0=$SECONDS
-bash "$root/tests/fuzz/run.sh" "${HIFES_FUZZ_SECONDS:-60}"
+bash "$root/tests/fuzz/run.sh" "${HIFES_FUZZ_SECONDS:-60}" "$root/build/ci-clang-asan"
 echo "== fuzzing: $((SECONDS - t0)) s" >&2
 echo "== all suites passed in $SECONDS s" >&2

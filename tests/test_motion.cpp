@@ -84,7 +84,8 @@ void check_executable(const WithMotion& x, const std::string& what) {
 
 void check_kind(const std::string& name, const std::function<hifes::sim::Script(const hifes::sim::PaperTaskOptions&)>& make) {
   int plans = 0;
-  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+  const int seeds = test::sweep_seeds();  // 20; the sanitizer build runs fewer
+  for (std::uint64_t seed = 0; seed < static_cast<std::uint64_t>(seeds); ++seed) {
     const auto d = hifes::sim::generate(make({}), seed);
     for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
       const auto x = reproduce_with_motion(d.track, hands);
@@ -92,7 +93,7 @@ void check_kind(const std::string& name, const std::function<hifes::sim::Script(
       ++plans;
     }
   }
-  CHECK(plans == 40);
+  CHECK(plans == 2 * seeds);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <hifes/sim/paper_tasks.hpp>
 
 #include "catch.hpp"
+#include "helpers.hpp"
 #include "mini_xml.hpp"
 
 #include <cstdlib>
@@ -61,10 +62,7 @@ ObjectModel green_model() {
 constexpr Rgb green{40, 170, 60};
 constexpr Rgb grey{128, 128, 128};
 
-int seeds() {
-  const char* s = std::getenv("HIFES_RENDER_SEEDS");  // the sanitizer build renders fewer
-  return s ? std::max(1, std::atoi(s)) : 20;
-}
+int seeds() { return test::sweep_seeds(); }  // the sanitizer build renders fewer
 
 }  // namespace
 

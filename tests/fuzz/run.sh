@@ -8,9 +8,13 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 secs=${1:-50}
-dir="$root/build/fuzz"
-cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
-      -DHIFES_BUILD_FUZZERS=ON -DHIFES_BUILD_EXAMPLES=OFF >/dev/null
+# BUILD: a build configured with clang and -DHIFES_BUILD_FUZZERS=ON (tests/run.sh passes its
+# sanitizer build); without it, build/fuzz is configured here.
+dir=${2:-"$root/build/fuzz"}
+if [ -z "${2:-}" ]; then
+  cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
+        -DHIFES_BUILD_FUZZERS=ON -DHIFES_BUILD_EXAMPLES=OFF >/dev/null
+fi
 cmake --build "$dir" --target hifes_fuzz_track hifes_fuzz_pddl hifes_fuzz_cli hifes_fuzz_frames hifes_fuzz_script hifes_fuzz_plan
 mkdir -p "$dir/artifacts"
 # One target at a time on each core (nproc of them at once): the same fuzzing time per target.
