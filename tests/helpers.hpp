@@ -55,6 +55,11 @@ inline std::string join(const std::vector<std::string>& v) {
   return out;
 }
 
+/// The goals and usages of @p r are the generator's truth for @p d.
+inline bool matches_truth(const hifes::ObserveResult& r, const hifes::sim::Demonstration& d) {
+  return r.goal_strings() == d.truth.goals && r.usage_strings() == d.truth.usages;
+}
+
 /// Seeds of the slow seed sweeps (rendered tasks, arm motions): 20, or HIFES_SWEEP_SEEDS where
 /// set (the sanitizer build of tests/run.sh runs 3; the Release build runs all 20).
 inline int sweep_seeds() {
