@@ -27,7 +27,7 @@ constexpr const char* usage_text =
     "                              [--paper] [--without EXTENSION,...]   (docs/algorithm.md)\n"
     "                              [--strict]   any sanity warning (units, object order) is exit 2\n"
     "                              [--why \"(on cup tray)\"]   why an expected goal or usage was not learned\n"
-    "       hifes states FILE.csv    print every frame's state variables after K1..K5\n"
+    "       hifes states FILE.csv    print every frame's state variables after K1..K6\n"
     "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [--motion [--json]] [--strict] [observe flags]\n"
     "                              [--time-limit S] [--memory-limit MIB]\n"
     "                              observe, write the PDDL problem, plan with the fewest actions;\n"

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// @file
-/// @brief The knowledge K1..K5 (paper Sec. IV-D) as separate passes, and the fixpoint driver.
+/// @brief The knowledge K1..K5 (paper Sec. IV-D) and K6 (objects hidden from the start) as
+/// separate passes, and the fixpoint driver.
 
 #include <hifes/infer/extensions.hpp>
 #include <hifes/infer/parameters.hpp>

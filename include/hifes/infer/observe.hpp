@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// @file
-/// @brief The whole observation phase: track sequence -> state variables -> K1..K5 -> events ->
+/// @brief The whole observation phase: track sequence -> state variables -> K1..K6 -> events ->
 /// goals and usages, and their PDDL fact strings.
 
 #include <hifes/infer/events.hpp>
