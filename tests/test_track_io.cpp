@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "helpers.hpp"
 
+#include <charconv>
+#include <cmath>
+#include <cstring>
 #include <fstream>
 
 using Catch::Matchers::Contains;
@@ -176,4 +179,107 @@ TEST_CASE("track file read and write through the file system", "[track_io]") {
   hifes::write_track_file(path, s);
   CHECK(hifes::read_track_file(path) == s);
   CHECK_THROWS_AS(hifes::read_track_file(path + ".missing"), hifes::InvalidArgument);
+}
+
+TEST_CASE("numbers: the reader's fast path gives the double from_chars gives and refuses what it refuses",
+          "[track_io][numbers]") {
+  using hifes::detail::parse_decimal;
+  // from_chars (with is_decimal's grammar) is the reference the fast path must equal bit for bit
+  const auto reference = [](const std::string& s) -> std::optional<double> {
+    if (!hifes::detail::is_decimal(s)) return std::nullopt;
+    std::string_view t = s;
+    if (t.front() == '+') t.remove_prefix(1);
+    double v = 0.0;
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v)) return std::nullopt;
+    return v;
+  };
+  const auto same = [&](const std::string& s) {
+    const auto a = parse_decimal(s), b = reference(s);
+    if (a.has_value() != b.has_value()) return false;
+    return !a || std::memcmp(&*a, &*b, sizeof(double)) == 0;  // -0.0 and 0.0 differ
+  };
+  for (const char* s : {"0", "-0", "+0", "-0.0", "1.", ".5", "-.5", "0.1", "0.7100000000000001", "1e22", "1e-22",
+                        "1e23", "9e-23", "123456789012345", "1234567890123456", "123456789012345.6", "-5e-04",
+                        "2.5E+3", "1e0", "1e", "e5", ".", "-", "+-1", "--1", "1.2.3", "1e+", "1e5.5", "0x10", "nan",
+                        "inf", "1,5", " 1", "1 ", "", "00000000000000000001", "1e0000000000000000001"}) {
+    INFO(s);
+    CHECK(same(s));
+  }
+  hifes::detail::Rng rng(17);
+  const auto below = [&](std::uint64_t n) { return rng.next() % n; };
+  int checked = 0;
+  for (int i = 0; i < 100000; ++i) {
+    std::string s;
+    if (below(2) == 0) s += below(5) == 0 ? '+' : '-';
+    const std::uint64_t len = 1 + below(18), dot = below(len + 2);
+    for (std::uint64_t j = 0; j < len; ++j) {
+      if (j == dot) s += '.';
+      s += static_cast<char>('0' + below(10));
+    }
+    if (below(3) == 0) {
+      s += below(2) == 0 ? 'e' : 'E';
+      if (below(3) != 0) s += below(2) == 0 ? '-' : '+';
+      s += std::to_string(below(40));
+    }
+    if (below(5) == 0) {  // what the writer writes: the shortest round-trip text of a double
+      char buf[64];
+      const double d = std::ldexp(static_cast<double>(rng.next() >> 11), -static_cast<int>(below(80)));
+      s.assign(buf, std::to_chars(buf, buf + sizeof buf, below(2) == 0 ? d : -d).ptr);
+    }
+    INFO(s);
+    REQUIRE(same(s));
+    ++checked;
+  }
+  CHECK(checked == 100000);
+}
+
+TEST_CASE("track reader: rows in any order and names in any case with CRLF and lines across its read blocks",
+          "[track_io]") {
+  // 60 objects x 120 frames (> 4 of the reader's 64 KiB blocks): every frame lists the objects in a
+  // new order, in a mixed-case spelling, some unrecognized; the same frames written in canonical
+  // form must read back equal.
+  hifes::detail::Rng rng(5);
+  const std::size_t no = 60, nf = 120;
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < no; ++k) names.push_back("obj-" + std::to_string(k));
+  hifes::TrackSequence<double> expected(names);
+  std::string text = "# hifes-track 1\r\n# place table -1 -1 0 1 1 1\r\ntime,object,recognized,x,y,z\r\n";
+  for (std::size_t n = 0; n < nf; ++n) {
+    std::vector<hifes::Observation<double>> obs(no);
+    for (auto& o : obs) {
+      if (rng.uniform() < 0.8) o = hifes::Observation<double>::seen(Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.7));
+    }
+    const double t = 0.1 * static_cast<double>(n);
+    expected.append_frame(t, obs);
+    std::vector<std::size_t> order(no);
+    for (std::size_t k = 0; k < no; ++k) order[k] = k;
+    if (n > 0) rng.shuffle(order);  // the first frame defines the objects' order
+    for (std::size_t k : order) {
+      std::string name = names[k];
+      if (rng.uniform() < 0.5) name[0] = 'O';
+      text += hifes::format_number(t) + "," + name + ",";
+      const auto& o = obs[k];
+      text += o.recognized ? "1," + hifes::format_number(o.position.x()) + "," + hifes::format_number(o.position.y()) + "," +
+                                 hifes::format_number(o.position.z())
+                           : std::string("0,,,");
+      text += "\r\n";
+    }
+  }
+  REQUIRE(text.size() > 4 * 65536);
+  expected.add_place("table", Eigen::Vector3d(-1, -1, 0), Eigen::Vector3d(1, 1, 1));
+  const auto from_stream = parse(text);
+  CHECK(from_stream == expected);
+  // from a file, where the reader reserves room from the file's size
+  const std::string path = std::string(HIFES_TEST_TMP) + "/shuffled.csv";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+  }
+  CHECK(hifes::read_track_file(path) == expected);
+  // an unknown object late in the file is still named with its line
+  const std::string bad = text + "12.0,obj-0,0,,,\r\n12.0,nobody,0,,,\r\n";
+  const std::string msg = parse_error(bad);
+  CHECK_THAT(msg, Contains("unknown object 'nobody'"));
+  CHECK_THAT(msg, Contains(":" + std::to_string(3 + no * nf + 2) + ":"));
 }

@@ -6,6 +6,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -47,7 +49,47 @@ inline bool is_decimal(std::string_view s) {
 /// Parses a finite plain decimal number of up to 1024 characters (a value printed with all its
 /// digits, 0.1000...0001, is valid); nullopt for anything else (including overflow).
 inline std::optional<double> parse_decimal(std::string_view s) {
-  if (s.size() > 1024 || !is_decimal(s)) return std::nullopt;
+  if (s.size() > 1024) return std::nullopt;
+  // Clinger's fast path, for [+-]digits[.digits][e[+-]digits] with at most 15 digits and a
+  // power of ten within 10^+-22: the value is m * 10^e or m / 10^-e with both operands exact
+  // doubles, and one IEEE operation on exact operands is correctly rounded, as from_chars is,
+  // so both paths give the same double.
+  if (s.size() <= 24) {
+    static constexpr double pow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    std::size_t i = !s.empty() && (s[0] == '-' || s[0] == '+') ? 1 : 0;
+    std::uint64_t m = 0;
+    int digits = 0, decimals = -1;
+    for (; i < s.size(); ++i) {
+      const char c = s[i];
+      if (c >= '0' && c <= '9') {
+        m = m * 10 + static_cast<std::uint64_t>(c - '0');
+        ++digits;
+        if (decimals >= 0) ++decimals;
+      } else if (c == '.' && decimals < 0) {
+        decimals = 0;
+      } else {
+        break;
+      }
+    }
+    int e = decimals < 0 ? 0 : -decimals;
+    bool ok = digits >= 1 && digits <= 15;
+    if (ok && i < s.size()) {  // an exponent, or not a number
+      ok = s[i] == 'e' || s[i] == 'E';
+      ++i;
+      const bool neg = i < s.size() && s[i] == '-';
+      if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
+      int x = 0, xdigits = 0;
+      for (; ok && i < s.size() && s[i] >= '0' && s[i] <= '9' && xdigits < 4; ++i, ++xdigits) x = x * 10 + (s[i] - '0');
+      ok = ok && xdigits >= 1 && i == s.size();
+      e += neg ? -x : x;
+    }
+    if (ok && e >= -22 && e <= 22) {
+      const double v = e >= 0 ? static_cast<double>(m) * pow10[e] : static_cast<double>(m) / pow10[-e];
+      return s[0] == '-' ? -v : v;
+    }
+  }
+  if (!is_decimal(s)) return std::nullopt;
   if (s.front() == '+') s.remove_prefix(1);
   double v = 0.0;
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -70,18 +112,26 @@ struct Field {
 };
 
 /// Splits on ',' (no quoting: the track format has none), trimming spaces around each field.
+inline void split_fields_into(std::string_view line, std::vector<Field>& out) {
+  out.clear();
+  const char* const base = line.data();
+  const char* const end = base + line.size();
+  const char* p = base;
+  for (;;) {
+    const char* field_end = p;
+    while (field_end != end && *field_end != ',') ++field_end;  // fields are short: no memchr
+    const char* comma = field_end != end ? field_end : nullptr;
+    while (p < field_end && (*p == ' ' || *p == '\t')) ++p;
+    const char* text_end = field_end;
+    while (text_end > p && (text_end[-1] == ' ' || text_end[-1] == '\t')) --text_end;
+    out.push_back(Field{std::string_view(p, static_cast<std::size_t>(text_end - p)), static_cast<std::size_t>(p - base) + 1});
+    if (comma == nullptr) return;
+    p = comma + 1;
+  }
+}
 inline std::vector<Field> split_fields(std::string_view line) {
   std::vector<Field> out;
-  std::size_t start = 0;
-  for (std::size_t i = 0; i <= line.size(); ++i) {
-    if (i == line.size() || line[i] == ',') {
-      std::string_view raw = line.substr(start, i - start);
-      std::size_t lead = 0;
-      while (lead < raw.size() && (raw[lead] == ' ' || raw[lead] == '\t')) ++lead;
-      out.push_back(Field{trim(raw), start + lead + 1});
-      start = i + 1;
-    }
-  }
+  split_fields_into(line, out);
   return out;
 }
 

@@ -95,13 +95,14 @@ template <typename Scalar>
   params.validate();
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
   check_inference_size(no, nf);
+  const auto& obs = seq.observations();
   // keep[k][n]: the detection of k at n is accepted (only meaningful where recognized).
   std::vector<std::vector<std::uint8_t>> keep(no, std::vector<std::uint8_t>(nf, 0));
   std::vector<std::vector<std::uint8_t>> why(no, std::vector<std::uint8_t>(nf, 0));
-  const auto pos = [&](std::size_t n, ObjectIndex k) -> Eigen::Vector3d { return seq.at(n, k).position.template cast<double>(); };
+  const auto pos = [&](std::size_t n, ObjectIndex k) -> Eigen::Vector3d { return obs[n * no + k].position.template cast<double>(); };
   const auto t = [&](std::size_t n) { return static_cast<double>(seq.time(n)); };
   for (std::size_t n = 0; n < nf; ++n) {
-    for (ObjectIndex k = 0; k < no; ++k) keep[k][n] = seq.at(n, k).recognized ? 1 : 0;
+    for (ObjectIndex k = 0; k < no; ++k) keep[k][n] = obs[n * no + k].recognized ? 1 : 0;
   }
   const auto drop = [&](ObjectIndex k, std::size_t n, GateRule r) {
     keep[k][n] = 0;
@@ -110,6 +111,7 @@ template <typename Scalar>
   // Coincide: against the object's own last accepted detection.
   if (params.gate_coincide > 0.0) {
     std::vector<std::optional<Eigen::Vector3d>> last(no);
+    const double coincide2 = params.gate_coincide * params.gate_coincide * (1.0 + 1e-9);
     for (std::size_t n = 0; n < nf; ++n) {
       std::vector<ObjectIndex> bad;
       for (ObjectIndex k = 0; k < no; ++k) {
@@ -117,7 +119,10 @@ template <typename Scalar>
         const Eigen::Vector3d p = pos(n, k);
         bool shared = false;
         for (ObjectIndex j = 0; j < no && !shared; ++j) {
-          shared = j != k && seq.at(n, j).recognized && (pos(n, j) - p).norm() < params.gate_coincide;
+          if (j == k || !obs[n * no + j].recognized) continue;
+          const double d2 = (pos(n, j) - p).squaredNorm();
+          // norm() < gate_coincide, with the square root only near the bound (the same answer)
+          shared = d2 <= coincide2 && std::sqrt(d2) < params.gate_coincide;
         }
         if (shared && last[k] && (*last[k] - p).norm() > params.d_near) bad.push_back(k);
       }
@@ -175,7 +180,7 @@ template <typename Scalar>
     out.reserve_frames(nf);
     std::vector<Observation<Scalar>> f(no);
     for (std::size_t n = 0; n < nf; ++n) {
-      for (ObjectIndex k = 0; k < no; ++k) f[k] = keep[k][n] || !seq.at(n, k).recognized ? seq.at(n, k) : Observation<Scalar>::unseen();
+      for (ObjectIndex k = 0; k < no; ++k) f[k] = keep[k][n] || !obs[n * no + k].recognized ? obs[n * no + k] : Observation<Scalar>::unseen();
       out.append_frame(seq.time(n), f);
     }
     return out;

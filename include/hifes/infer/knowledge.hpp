@@ -100,8 +100,9 @@ struct InferenceState {
 
   [[nodiscard]] std::size_t frame_count() const noexcept { return states.frame_count(); }
   [[nodiscard]] std::size_t object_count() const noexcept { return states.object_count(); }
-  [[nodiscard]] bool rec(ObjectIndex k, std::size_t n) const {
-    return states.object(k).recognizability[n] == Recognizability::Rec;
+  /// @brief Whether k is recognized at n. Unchecked: k < object_count(), n < frame_count().
+  [[nodiscard]] bool rec(ObjectIndex k, std::size_t n) const noexcept {
+    return states.objects()[k].recognizability[n] == Recognizability::Rec;
   }
 };
 
@@ -115,11 +116,12 @@ template <typename Scalar>
   s.ext = ext;
   s.states = compute_raw_states(seq, params, &s.velocity, ext);
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
+  const auto& obs = seq.observations();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   s.position.assign(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
   for (std::size_t n = 0; n < nf; ++n) {
     for (std::size_t k = 0; k < no; ++k) {
-      const auto& o = seq.at(n, k);
+      const auto& o = obs[n * no + k];
       if (o.recognized) s.position[k][n] = o.position.template cast<double>();
     }
   }
@@ -620,22 +622,22 @@ inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches&
     estimate_positions(s);
     if (on.k4) changed += record(Source::K4, apply_k4(s));
     if (on.k5) changed += record(Source::K5, apply_k5(s));
-    if (changed == 0) break;
+    if (changed == 0) break;  // the estimate of this round is final: nothing changed after it
   }
-  estimate_positions(s);
   // Provenance counts, for reports and tests.
-  const auto count = [&r](Source src) {
-    if (src != Source::Observed && src != Source::Unknown) ++r.filled[fill_index(src)];
+  std::array<std::size_t, static_cast<std::size_t>(Source::Unknown) + 1> by_source{};
+  const auto count = [&by_source](const std::vector<Source>& sources) {
+    for (Source src : sources) ++by_source[static_cast<std::size_t>(src)];
   };
-  for (const auto& o : s.states.objects()) {
-    for (Source src : o.movement.sources()) count(src);
-  }
+  for (const auto& o : s.states.objects()) count(o.movement.sources());
   for (const auto& p : s.states.pairs()) {
-    for (std::size_t n = 0; n < s.frame_count(); ++n) {
-      count(p.distance.source(n));
-      count(p.co_movement.source(n));
-      count(p.hierarchy.source(n));
-    }
+    count(p.distance.sources());
+    count(p.co_movement.sources());
+    count(p.hierarchy.sources());
+  }
+  for (std::size_t i = 0; i < by_source.size(); ++i) {
+    const auto src = static_cast<Source>(i);
+    if (src != Source::Observed && src != Source::Unknown) r.filled[fill_index(src)] = by_source[i];
   }
   return r;
 }

@@ -34,26 +34,37 @@ template <typename Scalar>
   params.validate();
   const std::size_t nf = seq.frame_count();
   const std::size_t no = seq.object_count();
+  const auto& obs = seq.observations();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   VelocityTable vel(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
   std::vector<std::size_t> rec;  // recognized frames of one object
+  std::vector<Eigen::Vector3d> rp;  // ... and its positions there, contiguous (the track is frame-major)
+  std::vector<double> rt;           // ... and times
   rec.reserve(nf);
+  rp.reserve(nf);
+  rt.reserve(nf);
   for (std::size_t k = 0; k < no; ++k) {
     rec.clear();
+    rp.clear();
+    rt.clear();
     for (std::size_t n = 0; n < nf; ++n) {
-      if (seq.at(n, k).recognized) rec.push_back(n);
+      if (obs[n * no + k].recognized) {
+        rec.push_back(n);
+        rp.push_back(obs[n * no + k].position.template cast<double>());
+        rt.push_back(static_cast<double>(seq.times()[n]));
+      }
     }
     std::size_t lo = 0, hi = 0;  // window [lo, hi) in rec
     for (std::size_t i = 0; i < rec.size(); ++i) {
-      const double tn = static_cast<double>(seq.times()[rec[i]]);
-      while (static_cast<double>(seq.times()[rec[lo]]) < tn - params.v_window) ++lo;
+      const double tn = rt[i];
+      while (rt[lo] < tn - params.v_window) ++lo;
       if (hi < i + 1) hi = i + 1;
-      while (hi < rec.size() && static_cast<double>(seq.times()[rec[hi]]) <= tn + params.v_window) ++hi;
+      while (hi < rec.size() && rt[hi] <= tn + params.v_window) ++hi;
       std::size_t a = lo, b = hi;
       if (b - a < 2) {
         // An isolated detection: take the nearest recognized neighbours within twice the window.
-        if (a > 0 && static_cast<double>(seq.times()[rec[a - 1]]) >= tn - 2.0 * params.v_window) --a;
-        if (b < rec.size() && static_cast<double>(seq.times()[rec[b]]) <= tn + 2.0 * params.v_window) ++b;
+        if (a > 0 && rt[a - 1] >= tn - 2.0 * params.v_window) --a;
+        if (b < rec.size() && rt[b] <= tn + 2.0 * params.v_window) ++b;
       }
       const std::size_t lo_i = a, hi_i = b;
       const std::size_t m = hi_i - lo_i;
@@ -61,19 +72,19 @@ template <typename Scalar>
       // Centre times and positions on frame n for conditioning.
       double st = 0.0;
       Eigen::Vector3d sp = Eigen::Vector3d::Zero();
-      const Eigen::Vector3d pn = seq.at(rec[i], k).position.template cast<double>();
+      const Eigen::Vector3d pn = rp[i];
       for (std::size_t j = lo_i; j < hi_i; ++j) {
-        st += static_cast<double>(seq.times()[rec[j]]) - tn;
-        sp += seq.at(rec[j], k).position.template cast<double>() - pn;
+        st += rt[j] - tn;
+        sp += rp[j] - pn;
       }
       const double tm = st / static_cast<double>(m);
       const Eigen::Vector3d pm = sp / static_cast<double>(m);
       double stt = 0.0;
       Eigen::Vector3d stp = Eigen::Vector3d::Zero();
       for (std::size_t j = lo_i; j < hi_i; ++j) {
-        const double dt = static_cast<double>(seq.times()[rec[j]]) - tn - tm;
+        const double dt = rt[j] - tn - tm;
         stt += dt * dt;
-        stp += dt * (seq.at(rec[j], k).position.template cast<double>() - pn - pm);
+        stp += dt * (rp[j] - pn - pm);
       }
       if (stt > 0.0) vel[k][rec[i]] = stp / stt;
     }
@@ -123,28 +134,43 @@ template <typename Scalar>
   params.validate();
   const std::size_t nf = seq.frame_count();
   const std::size_t no = seq.object_count();
+  const auto& obs = seq.observations();
   std::vector<double> times(nf);
   for (std::size_t n = 0; n < nf; ++n) times[n] = static_cast<double>(seq.times()[n]);
   StateSet s(no, std::move(times));
   VelocityTable vel = estimate_velocities(seq, params);
+  // s_M per object and frame, computed once: co_movement_of() of every pair reads the same test.
+  std::vector<std::vector<Movement>> moving(no, std::vector<Movement>(nf));
   for (std::size_t k = 0; k < no; ++k) {
     auto& ok = s.object(k);
     for (std::size_t n = 0; n < nf; ++n) {
-      const bool r = seq.at(n, k).recognized;
+      const bool r = obs[n * no + k].recognized;
       ok.recognizability.observe(n, r ? Recognizability::Rec : Recognizability::Unrec);
       const auto& v = vel[k][n];
-      ok.movement.observe(n, !v.allFinite()              ? Movement::Unknown
-                             : v.norm() >= params.v_thr ? Movement::Yes
-                                                        : Movement::No);
+      moving[k][n] = !v.allFinite() ? Movement::Unknown : v.norm() >= params.v_thr ? Movement::Yes : Movement::No;
+      ok.movement.observe(n, moving[k][n]);
     }
   }
+  // co_movement_of(vel[a][n], vel[b][n]), with the two s_M above
+  const auto co_movement = [&](ObjectIndex a, ObjectIndex b, std::size_t n) {
+    const Movement ma = moving[a][n], mb = moving[b][n];
+    if (ma == Movement::Unknown || mb == Movement::Unknown || (ma == Movement::No && mb == Movement::No)) return CoMovement::Unknown;
+    if (ma != mb) return CoMovement::No;
+    const bool differ = (vel[a][n] - vel[b][n]).norm() >= params.e_a;
+    return differ != ext.co_movement_as_printed ? CoMovement::No : CoMovement::Yes;
+  };
   const double dn2 = params.d_near * params.d_near;
+  // Each object's observations, contiguous (the track is frame-major; the pairs read per object).
+  std::vector<std::vector<Observation<Scalar>>> by_object(no, std::vector<Observation<Scalar>>(nf));
+  for (std::size_t n = 0; n < nf; ++n) {
+    for (std::size_t k = 0; k < no; ++k) by_object[k][n] = obs[n * no + k];
+  }
   for (auto& ps : s.pairs()) {
     const ObjectIndex a = ps.pair.first, b = ps.pair.second;
     for (std::size_t n = 0; n < nf; ++n) {
-      const auto& oa = seq.at(n, a);
-      const auto& ob = seq.at(n, b);
-      ps.co_movement.observe(n, co_movement_of(vel[a][n], vel[b][n], params, ext.co_movement_as_printed));
+      const auto& oa = by_object[a][n];
+      const auto& ob = by_object[b][n];
+      ps.co_movement.observe(n, co_movement(a, b, n));
       if (oa.recognized && ob.recognized) {
         const double d2 = (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm();
         const bool near = d2 < dn2;

@@ -11,6 +11,8 @@
 #include <hifes/track/sequence.hpp>
 
 #include <cstddef>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <istream>
 #include <limits>
@@ -19,6 +21,7 @@
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 namespace hifes {
@@ -57,31 +60,48 @@ class TrackReader {
     fail_limit(source_, line_no_, column, what);
   }
 
-  // Reads the next line into line_; false at end of input. Strips a trailing CR.
+  // Reads the next line into line_; false at end of input. Strips a trailing CR. The stream is
+  // read in blocks of buffer_bytes (its own buffer may be small, as std::cin's is).
   bool next_line() {
     line_.clear();
-    if (!in_.good()) return false;
-    std::streambuf* sb = in_.rdbuf();
     bool any = false;
     for (;;) {
-      const int c = sb->sbumpc();
-      if (c == std::char_traits<char>::eof()) {
-        in_.setstate(std::ios::eofbit);
+      if (pos_ == end_ && !refill()) break;
+      any = true;
+      const char* b = buf_.data() + pos_;
+      const char* nl = static_cast<const char*>(std::memchr(b, '\n', end_ - pos_));
+      const std::size_t take = nl != nullptr ? static_cast<std::size_t>(nl - b) : end_ - pos_;
+      if (line_.size() + take > max_track_line_bytes) {
+        ++line_no_;
+        fail_at_limit(max_track_line_bytes + 1, "expected a line of at most " + std::to_string(max_track_line_bytes) +
+                                                    " bytes, found a longer one");
+      }
+      line_.append(b, take);
+      pos_ += take;
+      if (nl != nullptr) {
+        ++pos_;
         break;
       }
-      any = true;
-      if (c == '\n') break;
-      if (line_.size() >= max_track_line_bytes) {
-        ++line_no_;
-        fail_at_limit(line_.size() + 1, "expected a line of at most " + std::to_string(max_track_line_bytes) +
-                                   " bytes, found a longer one");
-      }
-      line_.push_back(static_cast<char>(c));
     }
     if (!any) return false;
     ++line_no_;
+    last_line_bytes_ = line_.size() + 1;
+    consumed_ += last_line_bytes_;
     if (!line_.empty() && line_.back() == '\r') line_.pop_back();
     return true;
+  }
+
+  bool refill() {
+    if (at_end_) return false;
+    if (buf_.empty()) buf_.resize(buffer_bytes);
+    const std::streamsize got = in_.rdbuf()->sgetn(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    pos_ = 0;
+    end_ = got > 0 ? static_cast<std::size_t>(got) : 0;
+    if (end_ == 0) {
+      at_end_ = true;
+      in_.setstate(std::ios::eofbit);
+    }
+    return end_ != 0;
   }
 
   static bool blank(std::string_view s) { return trim(s).empty(); }
@@ -108,6 +128,7 @@ class TrackReader {
         continue;
       }
       header();
+      header_bytes_ = consumed_;
       return;
     }
   }
@@ -223,7 +244,8 @@ class TrackReader {
   }
 
   void row() {
-    const auto fields = split_fields(line_);
+    split_fields_into(line_, fields_);
+    const auto& fields = fields_;
     if (fields.size() != col_count_) {
       const std::size_t col = fields.size() < col_count_ ? line_.size() + 1 : fields[col_count_].column;
       fail(col, "expected " + std::to_string(col_count_) + " fields (as the header), found " +
@@ -231,34 +253,42 @@ class TrackReader {
     }
     // time
     const Field& ft = fields[c_time_];
-    const auto t = parse_decimal(ft.text);
-    if (!t) fail(ft.column, "expected a time in seconds (a finite decimal number), found " + quote(ft.text));
-    const Scalar time = cast(*t, ft);
+    Scalar time = frame_time_;
+    if (!have_frame_ || ft.text != time_text_) {  // the rows of a frame repeat its time's text
+      const auto t = parse_decimal(ft.text);
+      if (!t) fail(ft.column, "expected a time in seconds (a finite decimal number), found " + quote(ft.text));
+      time = cast(*t, ft);
+    }
     if (have_frame_) {
       if (time < frame_time_) {
         fail(ft.column, "expected a time >= " + format_number(frame_time_) +
                             " (frames in increasing time), found " + quote(ft.text) + ": time goes back");
       }
-      if (time > frame_time_) close_frame(ft.column);
+      if (time > frame_time_) {
+        closed_by_row_ = true;
+        close_frame(ft.column);
+      }
     }
     if (!have_frame_) {
       have_frame_ = true;
       frame_time_ = time;
+      time_text_.assign(ft.text);
       frame_line_ = line_no_;
-      if (in_first_) {
-        // objects of the first frame define the set
-      } else {
-        current_.assign(seq_.object_count(), std::nullopt);
-      }
+      row_in_frame_ = 0;
+      if (!in_first_) seen_.assign(seq_.object_count(), 0);  // the first frame defines the objects
     }
     // object
     const Field& fo = fields[c_object_];
     if (!is_valid_name(fo.text)) {
       fail(fo.column, "expected an object name (a letter, then letters, digits, '-' or '_'), found " + quote(fo.text));
     }
-    const std::string name = to_lower_name(fo.text);
     std::size_t index = 0;
-    if (in_first_) {
+    if (!in_first_ && row_in_frame_ < first_names_.size() && same_name(first_names_[row_in_frame_], fo.text)) {
+      index = row_in_frame_;  // rows in the first frame's order: no lookup
+      if (seen_[index]) fail(fo.column, "expected each object once per frame, found '" + first_names_[index] +
+                                               "' twice in the frame at time " + format_number(frame_time_));
+    } else if (in_first_) {
+      const std::string name = to_lower_name(fo.text);
       for (std::size_t i = 0; i < first_names_.size(); ++i) {
         if (first_names_[i] == name) fail(fo.column, "expected each object once per frame, found '" + name +
                                                          "' twice in the frame at time " + format_number(frame_time_));
@@ -275,13 +305,16 @@ class TrackReader {
       index = first_names_.size();
       first_names_.push_back(name);
       current_.emplace_back();
+      seen_.push_back(0);
     } else {
-      const auto found = seq_.find_object(name);
-      if (!found) fail(fo.column, "expected an object of the first frame, found unknown object '" + name + "'");
-      index = *found;
-      if (current_[index]) fail(fo.column, "expected each object once per frame, found '" + name +
+      const std::string name = to_lower_name(fo.text);
+      const auto found = index_of_.find(name);
+      if (found == index_of_.end()) fail(fo.column, "expected an object of the first frame, found unknown object '" + name + "'");
+      index = found->second;
+      if (seen_[index]) fail(fo.column, "expected each object once per frame, found '" + name +
                                                "' twice in the frame at time " + format_number(frame_time_));
     }
+    ++row_in_frame_;
     // recognized
     const Field& fr = fields[c_rec_];
     if (fr.text != "0" && fr.text != "1") fail(fr.column, "expected recognized 0 or 1, found " + quote(fr.text));
@@ -306,6 +339,7 @@ class TrackReader {
       }
     }
     current_[index] = o;
+    seen_[index] = 1;
   }
 
   void close_frame(std::size_t column) {
@@ -313,23 +347,47 @@ class TrackReader {
     if (in_first_) {
       seq_ = rebuild_with_objects(first_names_);
       in_first_ = false;
+      for (std::size_t k = 0; k < first_names_.size(); ++k) index_of_.emplace(first_names_[k], k);
+      reserve_from_size_hint();
     }
-    std::vector<Observation<Scalar>> obs(seq_.object_count());
-    for (std::size_t k = 0; k < obs.size(); ++k) {
-      if (!current_[k]) {
+    for (std::size_t k = 0; k < seq_.object_count(); ++k) {
+      if (!seen_[k]) {
         fail(column, "expected a row for object '" + seq_.object_names()[k] + "' in the frame at time " +
                          format_number(frame_time_) + " (from line " + std::to_string(frame_line_) +
                          "), found none");
       }
-      obs[k] = *current_[k];
     }
     if ((seq_.frame_count() + 1) * seq_.object_count() > SequenceLimits::max_observations) {
       fail_at_limit(column, "expected at most " + std::to_string(SequenceLimits::max_observations) +
                        " observations (frames x objects), found more");
     }
     if (options_.within_inference_limits) check_inference_size(seq_.object_count(), seq_.frame_count() + 1, source_, frame_line_);
-    seq_.append_frame(frame_time_, obs);
+    seq_.append_frame(frame_time_, current_);
     have_frame_ = false;
+  }
+
+  // With the stream's size known (a file), room for the frames its first frame's bytes suggest,
+  // so that the sequence is not copied while it grows (which needs twice the memory at the end).
+  void reserve_from_size_hint() {
+    // the line that closed the first frame is the second frame's
+    const std::size_t first_end = consumed_ - (closed_by_row_ ? last_line_bytes_ : 0);
+    if (size_hint_ <= first_end || first_end <= header_bytes_) return;
+    const double frame_bytes = static_cast<double>(first_end - header_bytes_);
+    const double frames = static_cast<double>(size_hint_ - header_bytes_) / frame_bytes * 1.1 + 16.0;
+    const std::size_t n = seq_.object_count();
+    if (n == 0 || frames > static_cast<double>(SequenceLimits::max_observations / n)) return;
+    seq_.reserve_frames(static_cast<std::size_t>(frames));
+  }
+
+  // True when @p name (lower case) equals @p text case-insensitively.
+  static bool same_name(const std::string& name, std::string_view text) noexcept {
+    if (name.size() != text.size()) return false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      char c = text[i];
+      if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+      if (c != name[i]) return false;
+    }
+    return true;
   }
 
   // The sequence's places/params/frame were read before the object names were known.
@@ -358,7 +416,23 @@ class TrackReader {
   std::vector<std::string> first_names_;
   std::vector<std::pair<std::string, std::size_t>> place_lines_;  // each place and its line
   std::map<std::string, std::size_t> param_lines_;                 // each parameter and its line
-  std::vector<std::optional<Observation<Scalar>>> current_;
+  std::vector<Observation<Scalar>> current_;  // the frame being read, by object
+  std::vector<std::uint8_t> seen_;            // ... and which objects it has
+  std::vector<Field> fields_;                                      // row()'s, reused
+  std::unordered_map<std::string, std::size_t> index_of_;          // object name -> index
+  std::string time_text_;                                          // the current frame's time as written
+  std::size_t row_in_frame_ = 0;
+  static constexpr std::size_t buffer_bytes = std::size_t{1} << 16;
+  std::vector<char> buf_;
+  std::size_t pos_ = 0, end_ = 0;
+  bool at_end_ = false;
+  std::size_t consumed_ = 0;     // bytes of the lines read so far
+  std::size_t last_line_bytes_ = 0;
+  bool closed_by_row_ = false; // close_frame was called by a row of the next frame
+  std::size_t header_bytes_ = 0; // ... up to and including the header row
+
+ public:
+  std::size_t size_hint_ = 0;    // the stream's size in bytes, when known (read_track_file)
 };
 
 }  // namespace detail
@@ -380,7 +454,11 @@ template <typename Scalar = double>
 template <typename Scalar = double>
 [[nodiscard]] TrackSequence<Scalar> read_track_file(const std::string& path, const TrackReadOptions& options = {}) {
   std::ifstream in = open_input(path, input_limits::track);
-  return read_track<Scalar>(in, path, options);
+  detail::TrackReader<Scalar> reader(in, path, options);
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec) reader.size_hint_ = static_cast<std::size_t>(size);
+  return reader.read();
 }
 
 /// @brief Writes @p seq in track format version 1; read_track gives back an equal sequence.

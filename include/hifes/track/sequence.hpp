@@ -211,6 +211,9 @@ class TrackSequence {
                                               " objects)");
     return obs_[frame * names_.size() + object];
   }
+  /// @brief Every observation, frame-major: observations()[frame * object_count() + object],
+  /// for loops over the whole sequence that need no range check per access.
+  [[nodiscard]] const std::vector<ObservationType>& observations() const noexcept { return obs_; }
   [[nodiscard]] FrameView frame(std::size_t index) const {
     check_frame(index, "frame");
     return FrameView(this, index);
