@@ -100,7 +100,7 @@ template <typename Scalar>
   std::vector<std::vector<std::uint8_t>> keep(no, std::vector<std::uint8_t>(nf, 0));
   std::vector<std::vector<std::uint8_t>> why(no, std::vector<std::uint8_t>(nf, 0));
   const auto pos = [&](std::size_t n, ObjectIndex k) -> Eigen::Vector3d { return obs[n * no + k].position.template cast<double>(); };
-  const auto t = [&](std::size_t n) { return static_cast<double>(seq.time(n)); };
+  const auto t = [&](std::size_t n) { return static_cast<double>(seq.times()[n]); };
   for (std::size_t n = 0; n < nf; ++n) {
     for (ObjectIndex k = 0; k < no; ++k) keep[k][n] = obs[n * no + k].recognized ? 1 : 0;
   }
@@ -203,6 +203,11 @@ template <typename Scalar>
         }
         std::size_t b = a;
         while (b < nf && keep[k][b]) ++b;  // the run [a, b)
+        const bool short_run = t(b - 1) - t(a) <= params.gate_blip;
+        if (!short_run) {  // only a short run can be a blip
+          a = b;
+          continue;
+        }
         std::optional<std::size_t> before, after;
         for (std::size_t m = a; m-- > 0;) {
           if (keep[k][m]) {
@@ -216,7 +221,6 @@ template <typename Scalar>
             break;
           }
         }
-        const bool short_run = t(b - 1) - t(a) <= params.gate_blip;
         // Hidden, or vanished beside another object (K1's premise; K1 itself may not fire, as the
         // blip makes the vanishing look like a missed detection).
         bool hidden_before = a > 0 && st.occluder[k][a - 1] != no_object;
@@ -243,7 +247,7 @@ template <typename Scalar>
         const bool has_ref = a > 0 && st.estimate[k][a - 1].allFinite();
         const bool away = (has_ref || next_run) && (!has_ref || (st.estimate[k][a - 1] - mean).norm() > params.d_near) &&
                           (!next_run || (pos(*next_run, k) - mean).norm() > params.d_near);
-        if (short_run && isolated && away) {
+        if (isolated && away) {
           for (std::size_t m = a; m < b; ++m) drop(k, m, GateRule::Blip);
           any = dropped_any = true;
         }

@@ -285,12 +285,20 @@ inline std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size_t* ea
 inline std::size_t apply_k2_at(InferenceState& s, std::size_t n) {
   if (n == 0) return 0;
   std::size_t changed = 0;
-  for (auto& ps : s.states.pairs()) {
-    const Hierarchy h = ps.hierarchy[n - 1];
-    if (!h.is_one_way()) continue;
-    const ObjectIndex f = h.front, b = ps.pair.other(h.front);
-    if (s.rec(f, n) || s.rec(b, n)) continue;
-    changed += detail::set_one_way(s, f, b, n, Source::K2);
+  const std::size_t no = s.object_count();
+  auto& pairs = s.states.pairs();
+  // Only pairs unrecognized both at n can fire; visited in pair order (which pair claims a hidden
+  // object first matters to set_one_way).
+  for (ObjectIndex a = 0; a < no; ++a) {
+    if (s.rec(a, n)) continue;
+    for (ObjectIndex b = a + 1; b < no; ++b) {
+      if (s.rec(b, n)) continue;
+      auto& ps = pairs[pair_index(ObjectPair{a, b}, no)];
+      const Hierarchy h = ps.hierarchy[n - 1];
+      if (!h.is_one_way()) continue;
+      const ObjectIndex f = h.front;
+      changed += detail::set_one_way(s, f, ps.pair.other(f), n, Source::K2);
+    }
   }
   return changed;
 }
@@ -302,9 +310,18 @@ inline std::size_t apply_k2_at(InferenceState& s, std::size_t n) {
 inline std::size_t apply_k3_at(InferenceState& s, std::size_t n) {
   if (n == 0) return 0;
   std::size_t changed = 0;
-  for (auto& ps : s.states.pairs()) {
-    if (ps.hierarchy[n].is_one_way() && ps.distance[n - 1] == Distance::Near) {
-      changed += ps.distance.fill(n, Distance::Near, Source::K3);
+  const std::size_t no = s.object_count();
+  auto& pairs = s.states.pairs();
+  // A pair recognized both at n has its S_D(n) observed, which K3 cannot change: only the pairs
+  // with a member unrecognized at n are visited (each fill reads only its own pair).
+  for (ObjectIndex a = 0; a < no; ++a) {
+    const bool seen_a = s.rec(a, n);
+    for (ObjectIndex b = a + 1; b < no; ++b) {
+      if (seen_a && s.rec(b, n)) continue;
+      auto& ps = pairs[pair_index(ObjectPair{a, b}, no)];
+      if (ps.hierarchy[n].is_one_way() && ps.distance[n - 1] == Distance::Near) {
+        changed += ps.distance.fill(n, Distance::Near, Source::K3);
+      }
     }
   }
   return changed;
@@ -627,7 +644,16 @@ inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches&
   // Provenance counts, for reports and tests.
   std::array<std::size_t, static_cast<std::size_t>(Source::Unknown) + 1> by_source{};
   const auto count = [&by_source](const std::vector<Source>& sources) {
-    for (Source src : sources) ++by_source[static_cast<std::size_t>(src)];
+    // four tallies, summed at the end: consecutive equal sources do not wait on one counter
+    std::array<std::array<std::size_t, static_cast<std::size_t>(Source::Unknown) + 1>, 4> lane{};
+    std::size_t i = 0;
+    for (; i + 4 <= sources.size(); i += 4) {
+      for (std::size_t j = 0; j < 4; ++j) ++lane[j][static_cast<std::size_t>(sources[i + j])];
+    }
+    for (; i < sources.size(); ++i) ++lane[0][static_cast<std::size_t>(sources[i])];
+    for (const auto& l : lane) {
+      for (std::size_t v = 0; v < l.size(); ++v) by_source[v] += l[v];
+    }
   };
   for (const auto& o : s.states.objects()) count(o.movement.sources());
   for (const auto& p : s.states.pairs()) {

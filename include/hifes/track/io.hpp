@@ -279,11 +279,13 @@ class TrackReader {
     }
     // object
     const Field& fo = fields[c_object_];
-    if (!is_valid_name(fo.text)) {
+    // The name of an object of the first frame, in that frame's order, is valid: no check.
+    const bool in_order = !in_first_ && row_in_frame_ < first_names_.size() && same_name(first_names_[row_in_frame_], fo.text);
+    if (!in_order && !is_valid_name(fo.text)) {
       fail(fo.column, "expected an object name (a letter, then letters, digits, '-' or '_'), found " + quote(fo.text));
     }
     std::size_t index = 0;
-    if (!in_first_ && row_in_frame_ < first_names_.size() && same_name(first_names_[row_in_frame_], fo.text)) {
+    if (in_order) {
       index = row_in_frame_;  // rows in the first frame's order: no lookup
       if (seen_[index]) fail(fo.column, "expected each object once per frame, found '" + first_names_[index] +
                                                "' twice in the frame at time " + format_number(frame_time_));
