@@ -160,18 +160,19 @@ template <typename Scalar>
     return differ != ext.co_movement_as_printed ? CoMovement::No : CoMovement::Yes;
   };
   const double dn2 = params.d_near * params.d_near;
-  // Each object's observations, contiguous (the track is frame-major; the pairs read per object).
-  std::vector<std::vector<Observation<Scalar>>> by_object(no, std::vector<Observation<Scalar>>(nf));
+  // Frame by frame (the track is frame-major), every pair in pair_index order: each pair's
+  // timelines are written in order, so the writes stream too.
+  auto& pairs = s.pairs();
   for (std::size_t n = 0; n < nf; ++n) {
-    for (std::size_t k = 0; k < no; ++k) by_object[k][n] = obs[n * no + k];
-  }
-  for (auto& ps : s.pairs()) {
-    const ObjectIndex a = ps.pair.first, b = ps.pair.second;
-    for (std::size_t n = 0; n < nf; ++n) {
-      const auto& oa = by_object[a][n];
-      const auto& ob = by_object[b][n];
-      ps.co_movement.observe(n, co_movement(a, b, n));
-      if (oa.recognized && ob.recognized) {
+    const Observation<Scalar>* row = obs.data() + n * no;
+    std::size_t i = 0;
+    for (ObjectIndex a = 0; a < no; ++a) {
+      const auto& oa = row[a];
+      for (ObjectIndex b = a + 1; b < no; ++b, ++i) {
+        auto& ps = pairs[i];
+        const auto& ob = row[b];
+        ps.co_movement.observe(n, co_movement(a, b, n));
+        if (!(oa.recognized && ob.recognized)) continue;
         const double d2 = (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm();
         const bool near = d2 < dn2;
         ps.distance.observe(n, near ? Distance::Near : Distance::Far);
