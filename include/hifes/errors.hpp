@@ -18,7 +18,9 @@ namespace hifes {
 /// fault at its own place (a reader at the line that gave the value).
 class InvalidArgument : public std::invalid_argument {
  public:
+  /// @brief what() and message() are both @p what.
   explicit InvalidArgument(const std::string& what) : std::invalid_argument(what), message_(what) {}
+  /// @brief what() and message() are both @p what.
   explicit InvalidArgument(const char* what) : InvalidArgument(std::string(what)) {}
   /// @brief what() is @p what, message() is @p message.
   InvalidArgument(const std::string& what, std::string message)
@@ -37,6 +39,7 @@ class InvalidArgument : public std::invalid_argument {
 /// fault of the whole input, such as its size).
 class ParseError : public InvalidArgument {
  public:
+  /// @brief The fault @p message at @p line and @p column of @p source (0: not known).
   ParseError(std::string source, std::size_t line, std::size_t column, const std::string& message)
       : InvalidArgument(located(source, line, column) + message, message),
         source_(std::move(source)),
@@ -67,6 +70,7 @@ class ParseError : public InvalidArgument {
 /// Located like every ParseError (line 0: the whole input). The command-line program exits 3.
 class LimitError : public ParseError {
  public:
+  /// @brief As ParseError's: the limit's fault @p message at @p line and @p column of @p source.
   using ParseError::ParseError;
 };
 

@@ -47,12 +47,19 @@ struct InputLimits {
 
 /// @brief The limits of each kind of input (see the file comment).
 namespace input_limits {
+/// @brief Track files: 4 GiB, lines of 64 KiB.
 inline constexpr InputLimits track{std::size_t{4} << 30, std::size_t{1} << 16, "track file"};
+/// @brief Demonstration scripts: 16 MiB, lines of 4 KiB.
 inline constexpr InputLimits script{std::size_t{16} << 20, 4096, "script"};
+/// @brief PDDL domains and problems: 64 MiB, lines of 1 MiB.
 inline constexpr InputLimits pddl{std::size_t{64} << 20, std::size_t{1} << 20, "PDDL file"};
+/// @brief Plan files: 16 MiB, lines of 64 KiB.
 inline constexpr InputLimits plan{std::size_t{16} << 20, std::size_t{64} << 10, "plan"};
+/// @brief The text files of a frame directory: 16 MiB, lines of 4 KiB.
 inline constexpr InputLimits frame_text{std::size_t{16} << 20, 4096, "frame directory file"};
+/// @brief Images (PPM, PGM): 256 MiB.
 inline constexpr InputLimits image{std::size_t{256} << 20, 0, "image"};
+/// @brief FK and IK line input: 1 TiB (a stream), lines of 4 KiB.
 inline constexpr InputLimits kinematics{std::size_t{1} << 40, 4096, "kinematics input"};
 }  // namespace input_limits
 

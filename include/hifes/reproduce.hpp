@@ -55,7 +55,7 @@ enum class PipelineStatus : std::uint8_t {
 
 /// @brief Everything reproduce() made, stage by stage.
 struct Reproduction {
-  PipelineStatus status = PipelineStatus::LimitReached;
+  PipelineStatus status = PipelineStatus::LimitReached;  ///< Planned, or why not
   ObserveResult observed;      ///< the observation (goals, usages, timelines, warnings)
   TidyState start;             ///< the first frame's state the plan starts from
   std::string problem_pddl;    ///< the PDDL problem as written (`problem.pddl`)
@@ -64,6 +64,7 @@ struct Reproduction {
   std::string why;             ///< for people: why no plan (Unplannable, Unsolvable, LimitReached)
   std::optional<MotionPlan> motion;  ///< with PipelineOptions::motion, when Planned
 
+  /// @brief True when a plan was found (and validated).
   [[nodiscard]] bool planned() const noexcept { return status == PipelineStatus::Planned; }
   /// @brief The plan's actions (ids into task.actions); empty unless Planned.
   [[nodiscard]] const std::vector<plan::ActionId>& plan() const noexcept { return search.plan; }

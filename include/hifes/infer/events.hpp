@@ -20,6 +20,7 @@ namespace hifes {
 /// @brief The kind of an event.
 enum class EventType : std::uint8_t { Start, Stop, Load, Box };
 
+/// @brief The name of an EventType as reports and JSON print it.
 [[nodiscard]] constexpr const char* to_string(EventType t) noexcept {
   switch (t) {
     case EventType::Start: return "start";
@@ -32,12 +33,13 @@ enum class EventType : std::uint8_t { Start, Stop, Load, Box };
 
 /// @brief An event at a frame: @c object starts, stops, is put on (Load) or into (Box) @c other.
 struct Event {
-  EventType type = EventType::Start;
-  ObjectIndex object = 0;
+  EventType type = EventType::Start;  ///< start, stop, put on (Load) or put into (Box)
+  ObjectIndex object = 0;  ///< the object that started, stopped, or was put
   std::optional<ObjectIndex> other;  ///< the object below (Load) or around (Box); none for start/stop
-  std::size_t frame = 0;
-  double time = 0.0;
+  std::size_t frame = 0;  ///< the frame of the event (for Load and Box: the frame the object stopped)
+  double time = 0.0;  ///< the time of that frame (s)
 
+  /// @brief Equal type, objects and frame (the time follows from the frame).
   friend bool operator==(const Event& a, const Event& b) {
     return a.type == b.type && a.object == b.object && a.other == b.other && a.frame == b.frame;
   }

@@ -77,6 +77,7 @@ struct Extensions {
     return e;
   }
 
+  /// @brief Equal when every field is equal.
   friend constexpr bool operator==(const Extensions& a, const Extensions& b) noexcept {
     return a.partial_occlusion == b.partial_occlusion && a.k1_bridge == b.k1_bridge && a.k1_held == b.k1_held &&
            a.k1_missed == b.k1_missed && a.k1_swap == b.k1_swap && a.k4_through == b.k4_through &&
@@ -85,6 +86,7 @@ struct Extensions {
            a.moves_away == b.moves_away && a.carrier_leaves == b.carrier_leaves &&
            a.co_movement_as_printed == b.co_movement_as_printed;
   }
+  /// @brief Not operator==.
   friend constexpr bool operator!=(const Extensions& a, const Extensions& b) noexcept { return !(a == b); }
 
   /// @brief Sets the switch named @p name ("partial_occlusion", "k1_bridge", ...; dashes or

@@ -42,6 +42,7 @@ namespace hifes {
 /// @brief Why the gate dropped a detection.
 enum class GateRule : std::uint8_t { Coincide, Speed, Blip };
 
+/// @brief The name of a GateRule as reports and JSON print it.
 [[nodiscard]] constexpr const char* to_string(GateRule g) noexcept {
   switch (g) {
     case GateRule::Coincide: return "coincide";
@@ -53,16 +54,16 @@ enum class GateRule : std::uint8_t { Coincide, Speed, Blip };
 
 /// @brief One dropped detection: which object, where and when, and why.
 struct DroppedDetection {
-  ObjectIndex object = 0;
-  std::size_t frame = 0;
-  double time = 0.0;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  GateRule rule = GateRule::Speed;
+  ObjectIndex object = 0;  ///< the object whose detection was dropped
+  std::size_t frame = 0;  ///< the frame of the detection
+  double time = 0.0;  ///< the time of that frame (s)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< the position the tracker gave (m)
+  GateRule rule = GateRule::Speed;  ///< the rule that dropped it
 };
 
 /// @brief What the gate did, in frame order.
 struct GateReport {
-  std::vector<DroppedDetection> dropped;
+  std::vector<DroppedDetection> dropped;  ///< the dropped detections, in frame order then object order
 };
 
 namespace detail {

@@ -21,11 +21,11 @@ enum class RelationKind : std::uint8_t { On, In };
 
 /// @brief "object is on/in carrier" from start_frame until end_frame (exclusive; none = the end).
 struct Relation {
-  RelationKind kind = RelationKind::On;
-  ObjectIndex object = 0;
-  ObjectIndex carrier = 0;
+  RelationKind kind = RelationKind::On;  ///< on (a LOAD) or in (a BOX)
+  ObjectIndex object = 0;  ///< the object put on or into the carrier
+  ObjectIndex carrier = 0;  ///< the object below (On) or around (In)
   std::size_t start_frame = 0;  ///< the frame of the LOAD or BOX event
-  std::optional<std::size_t> end_frame;
+  std::optional<std::size_t> end_frame;  ///< the first frame the relation no longer holds (the object taken off or out), if any
   /// First frame at which the carrier moved with the object riding (S_C = Yes), if any.
   std::optional<std::size_t> carried_frame;
   /// Ended within gap_max of its start: a missed detection (A2), not a state change. It shows
@@ -45,6 +45,7 @@ struct Relation {
 /// @brief The four usages; PDDL spells them without '?': as-mat, as-storage, as-tray, as-container.
 enum class UsageKind : std::uint8_t { Mat, Storage, Tray, Container };
 
+/// @brief The name of an UsageKind as reports and JSON print it.
 [[nodiscard]] constexpr const char* to_string(UsageKind u) noexcept {
   switch (u) {
     case UsageKind::Mat: return "as-mat";
@@ -57,8 +58,8 @@ enum class UsageKind : std::uint8_t { Mat, Storage, Tray, Container };
 
 /// @brief A learned usage of an object, with the relation that showed it.
 struct Usage {
-  UsageKind kind = UsageKind::Mat;
-  ObjectIndex object = 0;
+  UsageKind kind = UsageKind::Mat;  ///< what the object was used as
+  ObjectIndex object = 0;  ///< the object
   std::size_t relation = 0;  ///< index into LearnedTask::relations
   std::size_t frame = 0;     ///< the frame that showed it (the event, or the first carried frame)
 };
@@ -68,8 +69,8 @@ enum class GoalKind : std::uint8_t { At, On, In };
 
 /// @brief A goal fact: (at object place), (on object other) or (in object other).
 struct Goal {
-  GoalKind kind = GoalKind::At;
-  ObjectIndex object = 0;
+  GoalKind kind = GoalKind::At;  ///< at a place, on an object, or in an object
+  ObjectIndex object = 0;  ///< the object the goal is about
   std::optional<ObjectIndex> other;  ///< for on / in
   std::string place;                 ///< for at
   std::optional<std::size_t> relation;  ///< for on / in: index into LearnedTask::relations
@@ -77,9 +78,9 @@ struct Goal {
 
 /// @brief What a demonstration teaches: relations over time, the goal, and the usages.
 struct LearnedTask {
-  std::vector<Relation> relations;
-  std::vector<Goal> goals;
-  std::vector<Usage> usages;
+  std::vector<Relation> relations;  ///< every relation that began, in the order of their LOAD and BOX events
+  std::vector<Goal> goals;  ///< the goal facts: the relations that hold at the end, and the places of the rest
+  std::vector<Usage> usages;  ///< what objects were used as (mat, storage, tray, container)
   /// Objects at the end that no place contains and nothing carries (no at goal for them).
   std::vector<ObjectIndex> unplaced;
 };

@@ -30,17 +30,19 @@ inline constexpr std::uint32_t no_object = std::numeric_limits<std::uint32_t>::m
 /// have their own switches in Extensions, so switching a rule off switches off only that rule
 /// (and its extensions, which cannot run without it).
 struct KnowledgeSwitches {
-  bool k1 = true;
-  bool k2 = true;
-  bool k3 = true;
-  bool k4 = true;
-  bool k5 = true;
+  bool k1 = true;  ///< K1: One-way hierarchy when one of two close objects vanishes
+  bool k2 = true;  ///< K2: both unseen after One-way: the front one was missed
+  bool k3 = true;  ///< K3: One-way after close: they stay close
+  bool k4 = true;  ///< K4: the tunnel effect (moved while unseen, from the positions before and after)
+  bool k5 = true;  ///< K5: object permanence (a hidden object moves with what hides it)
   /// K6 (not in the paper; it lifts assumption A1): an object unseen from the first frame that
   /// first appears Near another was hidden by it until then.
   bool k6 = true;
+  /// @brief Equal when every field is equal.
   friend constexpr bool operator==(const KnowledgeSwitches& a, const KnowledgeSwitches& b) noexcept {
     return a.k1 == b.k1 && a.k2 == b.k2 && a.k3 == b.k3 && a.k4 == b.k4 && a.k5 == b.k5 && a.k6 == b.k6;
   }
+  /// @brief Not operator==.
   friend constexpr bool operator!=(const KnowledgeSwitches& a, const KnowledgeSwitches& b) noexcept { return !(a == b); }
 };
 
@@ -54,6 +56,7 @@ enum class EstimateKind : std::uint8_t {
   None       ///< never estimated (never seen)
 };
 
+/// @brief The name of an EstimateKind as reports and JSON print it.
 [[nodiscard]] constexpr const char* to_string(EstimateKind k) noexcept {
   switch (k) {
     case EstimateKind::Observed: return "observed";
@@ -68,9 +71,11 @@ enum class EstimateKind : std::uint8_t {
 
 /// @brief The origin of one estimate: its kind and, for Carried and K6, the object it moved with.
 struct EstimateOrigin {
-  EstimateKind kind = EstimateKind::None;
-  std::uint32_t by = std::numeric_limits<std::uint32_t>::max();
+  EstimateKind kind = EstimateKind::None;  ///< how the estimate was made
+  std::uint32_t by = std::numeric_limits<std::uint32_t>::max();  ///< the object it moved with (Carried, K6), else no_object
+  /// @brief Equal when every field is equal.
   friend constexpr bool operator==(EstimateOrigin a, EstimateOrigin b) noexcept { return a.kind == b.kind && a.by == b.by; }
+  /// @brief Not operator==.
   friend constexpr bool operator!=(EstimateOrigin a, EstimateOrigin b) noexcept { return !(a == b); }
 };
 
@@ -80,8 +85,8 @@ struct EstimateOrigin {
 /// One-way(f) at frame n, or no_object; at most one such pair exists per hidden object per frame
 /// (the N-object consistency rule); every vector has frame_count() entries.
 struct InferenceState {
-  StateSet states;
-  Parameters params;
+  StateSet states;  ///< the five state variables with their sources
+  Parameters params;  ///< the parameters the passes use
   /// The departures from the paper's text in force (raw S_H, K1's and K4's extensions).
   Extensions ext;
   /// Observed positions (m), NaN where unrecognized: position[k][n].
@@ -98,7 +103,9 @@ struct InferenceState {
   /// Where each estimate came from: estimate_origin[k][n].
   std::vector<std::vector<EstimateOrigin>> estimate_origin;
 
+  /// @brief Frames of the sequence.
   [[nodiscard]] std::size_t frame_count() const noexcept { return states.frame_count(); }
+  /// @brief Objects of the sequence.
   [[nodiscard]] std::size_t object_count() const noexcept { return states.object_count(); }
   /// @brief Whether k is recognized at n. Unchecked: k < object_count(), n < frame_count().
   [[nodiscard]] bool rec(ObjectIndex k, std::size_t n) const noexcept {

@@ -26,7 +26,7 @@ struct ObserveOptions {
   /// The parameters. Precedence, lowest first: the defaults; the track's `# param` lines (with
   /// track_params); every parameter here that differs from its default (explicit, so it wins).
   Parameters params;
-  KnowledgeSwitches rules;
+  KnowledgeSwitches rules;  ///< which of K1..K6 run (all by default)
   /// Run the detection gate (gate.hpp) first. On by default; off in paper().
   bool gate = true;
   /// The readings and extensions past the paper's text (docs/algorithm.md, "Departures").
@@ -74,8 +74,8 @@ struct ObserveOptions {
 
 /// @brief Everything observe() found, including the full state for timelines and explanations.
 struct ObserveResult {
-  std::vector<std::string> objects;
-  InferenceState state;
+  std::vector<std::string> objects;  ///< the object names, in the track's order (the indices of everything else)
+  InferenceState state;  ///< the state variables after the knowledge, positions, velocities and estimates
   /// With ObserveOptions::keep_raw: the state before the knowledge passes (the raw state
   /// variables of the gated track, its positions and velocities).
   std::optional<InferenceState> raw;
@@ -83,9 +83,9 @@ struct ObserveResult {
   GateReport gate;
   /// Units and order mistakes and other implausible input (sanity_warnings()).
   std::vector<Warning> warnings;
-  KnowledgeReport knowledge;
-  std::vector<Event> events;
-  LearnedTask task;
+  KnowledgeReport knowledge;  ///< what the fixpoint of K1..K6 did (rounds, values filled per rule)
+  std::vector<Event> events;  ///< the events (start, stop, put on, put into), in frame order
+  LearnedTask task;  ///< the relations, goals and usages learned
 
   /// @brief The goal facts as sorted, lower-case PDDL: "(at dish-green shelf)", "(on a b)".
   [[nodiscard]] std::vector<std::string> goal_strings() const {

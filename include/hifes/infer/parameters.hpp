@@ -112,6 +112,7 @@ struct Parameters {
     return nullptr;
   }
 
+  /// @brief Throws InvalidArgument naming @p name and the known parameters.
   [[noreturn]] static void unknown(const std::string& name) {
     detail::fail_precondition("Parameters::set", "unknown parameter '" + name.substr(0, 64) + "' (known: " + names + ")");
   }

@@ -30,6 +30,7 @@ enum class WarningCode : std::uint8_t {
   SwappedIdentities  ///< two objects exchange positions between two frames
 };
 
+/// @brief The name of a WarningCode as reports and JSON print it.
 [[nodiscard]] constexpr const char* to_string(WarningCode c) noexcept {
   switch (c) {
     case WarningCode::FramePeriod: return "frame-period";
@@ -44,11 +45,11 @@ enum class WarningCode : std::uint8_t {
 
 /// @brief One diagnostic: its code, a message for people, and where (each when it applies).
 struct Warning {
-  WarningCode code = WarningCode::FramePeriod;
-  std::string message;
-  std::optional<std::size_t> object;
-  std::optional<std::size_t> frame;
-  std::optional<double> time;
+  WarningCode code = WarningCode::FramePeriod;  ///< what kind of implausibility
+  std::string message;  ///< one line for a person: what was found, where, and what it suggests
+  std::optional<std::size_t> object;  ///< the object it is about, if one
+  std::optional<std::size_t> frame;  ///< the frame where it was found, if one
+  std::optional<double> time;  ///< the time of that frame (s), if one
 };
 
 /// @brief The plausibility limits of sanity_warnings(): a tabletop filmed by a camera.

@@ -12,6 +12,7 @@
 
 namespace hifes {
 
+/// @brief Aero's right or left arm.
 enum class Arm : std::uint8_t { Right, Left };
 /// @brief The chain's tip: the hand link, or the fixed grasp frame `*_eef_grasp_link`.
 enum class Tip : std::uint8_t { Hand, Grasp };

@@ -23,13 +23,14 @@ namespace hifes {
 /// @brief Why the solver stopped.
 enum class IkStatus : std::uint8_t { Converged, MaxIterations, TimeBudget };
 
+/// @brief The name of an IkStatus as reports and JSON print it.
 [[nodiscard]] constexpr const char* to_string(IkStatus s) noexcept {
   return s == IkStatus::Converged ? "converged" : s == IkStatus::MaxIterations ? "max-iterations" : "time-budget";
 }
 
 /// @brief Options of solve_ik().
 struct IkOptions {
-  bool position_only = false;
+  bool position_only = false;  ///< solve for the position of the tip only (3 of the 6 pose coordinates)
   double position_tolerance = 1e-6;  ///< m: converged below this...
   double rotation_tolerance = 1e-5;  ///< rad: ...and this (full pose only)
   double rotation_weight = 0.25;     ///< m per rad in the error norm (an arm-length scale)
@@ -44,12 +45,13 @@ struct IkOptions {
 /// @brief The answer: joints always inside their limits; ok() only when Converged.
 template <typename Scalar>
 struct [[nodiscard]] IkResult {
-  IkStatus status = IkStatus::MaxIterations;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> q;
+  IkStatus status = IkStatus::MaxIterations;  ///< Converged, or why not
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> q;  ///< the joint values found (the best, when not converged)
   Scalar position_error = std::numeric_limits<Scalar>::infinity();  ///< m
   Scalar rotation_error = std::numeric_limits<Scalar>::infinity();  ///< rad (0 for position only)
-  int iterations = 0;
-  int restarts = 0;
+  int iterations = 0;  ///< damped least-squares iterations over all starts
+  int restarts = 0;  ///< random restarts used
+  /// @brief True when the solver converged within its tolerances.
   [[nodiscard]] bool ok() const noexcept { return status == IkStatus::Converged; }
 };
 

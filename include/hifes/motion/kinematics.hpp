@@ -16,20 +16,23 @@
 
 namespace hifes {
 
+/// @brief How a joint moves: about its axis, along it, or not at all.
 enum class JointType : std::uint8_t { Revolute, Prismatic, Fixed };
 
 /// @brief One joint: parent -> child transform `origin * motion(q)`, as URDF.
 template <typename Scalar>
 struct Joint {
+  /// @brief A 3-vector of the scalar type.
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  std::string name;
-  JointType type = JointType::Fixed;
+  std::string name;  ///< the joint's name (as in the URDF)
+  JointType type = JointType::Fixed;  ///< Revolute, Prismatic or Fixed
   Vector3 xyz = Vector3::Zero();   ///< origin translation (m)
   Vector3 rpy = Vector3::Zero();   ///< origin fixed-axis roll, pitch, yaw (rad)
   /// If set, the origin rotation instead of rpy (exact where rpy is near gimbal lock).
   std::optional<Eigen::Quaternion<Scalar>> rotation;
   Vector3 axis = Vector3::UnitZ(); ///< in the joint (child) frame, unit
-  Scalar lower = 0, upper = 0;     ///< limits (rad or m); ignored for Fixed
+  Scalar lower = 0;                ///< lower limit (rad or m); ignored for Fixed
+  Scalar upper = 0;                ///< upper limit (rad or m); ignored for Fixed
 };
 
 /// @brief URDF rpy (fixed axes X, then Y, then Z) as a rotation: Rz(yaw) Ry(pitch) Rx(roll).
@@ -50,10 +53,15 @@ inline constexpr int max_chain_dof = 32;
 template <typename Scalar>
 class Chain {
  public:
+  /// @brief A 3-vector of the scalar type.
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  /// @brief A 3 x 3 matrix of the scalar type.
   using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
+  /// @brief A rigid transform of the scalar type.
   using Isometry = Eigen::Transform<Scalar, 3, Eigen::Isometry>;
+  /// @brief A vector of joint values (dof() of them).
   using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  /// @brief The 6 x dof() geometric Jacobian (linear rows first).
   using Jacobian = Eigen::Matrix<Scalar, 6, Eigen::Dynamic>;
 
   Chain() = default;
@@ -75,12 +83,17 @@ class Chain {
     HIFES_REQUIRE(dof_ <= max_chain_dof, "a chain has at most " + std::to_string(max_chain_dof) + " movable joints");
   }
 
+  /// @brief The number of moving joints.
   [[nodiscard]] int dof() const noexcept { return dof_; }
+  /// @brief Every joint, fixed ones included, from the base.
   [[nodiscard]] const std::vector<Joint<Scalar>>& joints() const noexcept { return joints_; }
+  /// @brief The link the chain starts from.
   [[nodiscard]] const std::string& root() const noexcept { return root_; }
+  /// @brief The link at the chain's end.
   [[nodiscard]] const std::string& tip() const noexcept { return tip_; }
   /// @brief Lower and upper limits of the movable joints, in chain order.
   [[nodiscard]] VectorX lower() const { return limits(true); }
+  /// @brief The upper limits of the moving joints.
   [[nodiscard]] VectorX upper() const { return limits(false); }
   /// @brief True when every entry of @p q is finite and inside its limits.
   [[nodiscard]] bool within_limits(const VectorX& q) const {

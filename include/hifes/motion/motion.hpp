@@ -46,7 +46,9 @@ struct AeroBase {
   static constexpr double lifter_max = 1.5707;  ///< ankle_joint upper limit = -knee_joint lower limit (rad)
   /// The wheel base's collision box (wheel_base_link: box 0.72 x 0.52 m centred 0.018 m ahead of
   /// base_link): its extent ahead of, behind and beside base_link on the floor.
-  static constexpr double foot_front = 0.018 + 0.36, foot_back = 0.36 - 0.018, foot_half_width = 0.26;
+  static constexpr double foot_front = 0.018 + 0.36;  ///< the extent ahead of base_link (m)
+  static constexpr double foot_back = 0.36 - 0.018;  ///< behind it (m)
+  static constexpr double foot_half_width = 0.26;  ///< to either side (m)
   /// Top of that box above the floor: 0.075 + 0.0375 + 0.149 / 2.
   static constexpr double base_top = 0.075 + 0.0375 + 0.0745;
   /// The upper body (torso, shoulders, lifter) fits in a vertical cylinder of this radius around
@@ -69,8 +71,10 @@ struct AeroBase {
 /// @brief Where the robot stands for a step: base_link on the floor at (x, y) facing yaw (rad,
 /// about the world's vertical; 0 faces +x), and body_link @c height m above the floor.
 struct BasePose {
-  double x = 0.0, y = 0.0, yaw = 0.0;
-  double height = AeroBase::body_stretched;
+  double x = 0.0;  ///< position of base_link on the floor (m)
+  double y = 0.0;  ///< position of base_link on the floor (m)
+  double yaw = 0.0;  ///< heading about the vertical (rad)
+  double height = AeroBase::body_stretched;  ///< the lifter's body height (m)
   /// @brief The lifter's ankle_joint angle (knee_joint is its negative), rad.
   [[nodiscard]] double lifter() const { return AeroBase::lifter_angle(height); }
   /// @brief world_T_body_link with the floor at world z = @p floor_z.
@@ -79,37 +83,43 @@ struct BasePose {
     T.translation() = Eigen::Vector3d(x, y, floor_z + height);
     return T;
   }
+  /// @brief Equal when every field is equal.
   friend bool operator==(const BasePose& a, const BasePose& b) {
     return a.x == b.x && a.y == b.y && a.yaw == b.yaw && a.height == b.height;
   }
+  /// @brief Not operator==.
   friend bool operator!=(const BasePose& a, const BasePose& b) { return !(a == b); }
 };
 
 /// @brief An object of the scene: its centre at the start and at the end of the demonstration
 /// (the inference's estimates) and its half height (m), estimated by motion_scene().
 struct SceneObject {
-  std::string name;
-  Eigen::Vector3d start = Eigen::Vector3d::Zero(), end = Eigen::Vector3d::Zero();
-  double half_height = 0.03;
+  std::string name;  ///< the object's name, as in the plan
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();  ///< its centre at the first frame (m)
+  Eigen::Vector3d end = Eigen::Vector3d::Zero();  ///< its centre at the last frame (m)
+  double half_height = 0.03;  ///< half its height (m)
   bool end_on_surface = true;  ///< at the end it rests on its place's surface (not on or in an object)
-  bool start_seen = true, end_seen = true;  ///< recognised at the first / last frame (else estimated)
+  bool start_seen = true;  ///< recognised at the first frame (else estimated)
+  bool end_seen = true;  ///< recognised at the last frame (else estimated)
 };
 
 /// @brief A place of the scene: its region and the height of its surface (world z, m).
 struct ScenePlace {
-  Place<double> region;
-  double surface = 0.0;
+  Place<double> region;  ///< the place's region, as in the track
+  double surface = 0.0;  ///< the height of its surface (m)
 };
 
 /// @brief What the motion planner knows of the world.
 struct MotionScene {
-  std::vector<SceneObject> objects;
-  std::vector<ScenePlace> places;
+  std::vector<SceneObject> objects;  ///< every object, in the track's order
+  std::vector<ScenePlace> places;  ///< every place
+  /// @brief The object named @p n, or null.
   [[nodiscard]] const SceneObject* object(const std::string& n) const {
     for (const auto& o : objects)
       if (o.name == n) return &o;
     return nullptr;
   }
+  /// @brief The place named @p n, or null.
   [[nodiscard]] const ScenePlace* place(const std::string& n) const {
     for (const auto& p : places)
       if (p.region.name == n) return &p;
@@ -153,6 +163,7 @@ enum class ReachStatus : std::uint8_t {
   NoSolution,  ///< within the envelope, but no base pose tried lets IK reach all waypoints
 };
 
+/// @brief The name of a ReachStatus as reports and JSON print it.
 [[nodiscard]] constexpr const char* to_string(ReachStatus s) noexcept {
   switch (s) {
     case ReachStatus::Ok: return "ok";
@@ -165,7 +176,9 @@ enum class ReachStatus : std::uint8_t {
   return "?";
 }
 
+/// @brief The name of an Arm as reports and JSON print it.
 [[nodiscard]] inline const char* to_string(Arm a) noexcept { return a == Arm::Right ? "right" : "left"; }
+/// @brief The name of a StepKind as reports and JSON print it.
 [[nodiscard]] inline const char* to_string(StepKind k) noexcept { return k == StepKind::Pick ? "pick" : "place"; }
 
 /// @brief One pose of a step and its IK answer.
@@ -180,24 +193,28 @@ struct Waypoint {
 struct StepMotion {
   std::size_t step = 0;  ///< index into the plan
   std::string action;    ///< the ground action, "(hold aero dish-green arm table)"
-  std::string object, place;
-  StepKind kind = StepKind::Pick;
-  Arm arm = Arm::Right;
-  BasePose base;
+  std::string object;  ///< the object handled
+  std::string place;  ///< the place it is picked from or put at
+  StepKind kind = StepKind::Pick;  ///< pick or place
+  Arm arm = Arm::Right;  ///< the arm that does it
+  BasePose base;  ///< where the base stands for it
   bool base_moved = true;  ///< the base differs from the previous step's (always for the first)
-  std::vector<Waypoint> waypoints;
-  ReachStatus status = ReachStatus::NoSolution;
+  std::vector<Waypoint> waypoints;  ///< the arm's poses and joints, approach to retreat
+  ReachStatus status = ReachStatus::NoSolution;  ///< Ok, or why the arm cannot do it
   std::string reason;  ///< for people; empty when Ok
   int ik_calls = 0;    ///< IK solves of this step's base search (not the arm choice's trial of its release)
+  /// @brief True when every waypoint was reached.
   [[nodiscard]] bool reachable() const { return status == ReachStatus::Ok; }
 };
 
 /// @brief The motion of a whole plan.
 struct MotionPlan {
   std::vector<StepMotion> steps;  ///< the object-handling steps, in plan order
+  /// @brief The number of steps the arm cannot do.
   [[nodiscard]] std::size_t unreachable() const {
     return static_cast<std::size_t>(std::count_if(steps.begin(), steps.end(), [](const StepMotion& s) { return !s.reachable(); }));
   }
+  /// @brief True when every step can be done.
   [[nodiscard]] bool ok() const { return unreachable() == 0; }
   /// @brief The motion of plan step @p i, or nullptr (a move, or out of range).
   [[nodiscard]] const StepMotion* at_step(std::size_t i) const {

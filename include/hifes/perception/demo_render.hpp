@@ -48,7 +48,9 @@ class DemoRenderer {
     renderer_.set_background(background());
   }
 
+  /// @brief The number of frames of the demonstration.
   [[nodiscard]] std::size_t frames() const noexcept { return demo_.track.frame_count(); }
+  /// @brief The head camera (its pose at the first frame).
   [[nodiscard]] const Camera& camera() const noexcept { return camera_; }
   /// @brief The tracker models of the script's objects, matching the colours drawn.
   [[nodiscard]] std::vector<ObjectModel> models() const {
@@ -56,6 +58,7 @@ class DemoRenderer {
     for (std::size_t k = 0; k < script_.objects.size(); ++k) m.push_back(model_for(script_.objects[k], colors_[k]));
     return m;
   }
+  /// @brief The colour of each object, in the demonstration's object order.
   [[nodiscard]] const std::vector<Rgb>& colors() const noexcept { return colors_; }
 
   /// @brief The camera of frame @p f (turned away during a frame-out).

@@ -21,14 +21,15 @@ namespace hifes::perception {
 
 /// @brief The objects file: models and places.
 struct ObjectsFile {
-  std::vector<ObjectModel> models;
-  std::vector<Place<double>> places;
+  std::vector<ObjectModel> models;  ///< the tracker's object models, in objects.txt order
+  std::vector<Place<double>> places;  ///< the places, as a track's
 };
 
 /// @brief One line of frames.txt.
 struct FrameEntry {
-  double time = 0.0;
-  std::string color, depth;                        ///< file names, relative to the directory
+  double time = 0.0;  ///< the frame's time (s)
+  std::string color;  ///< the colour image's file name, relative to the directory
+  std::string depth;  ///< the depth image's file name, relative to the directory
   std::optional<Eigen::Isometry3d> world_T_camera;  ///< this frame's pose, if not the camera file's
   std::size_t line = 0;                            ///< its line in frames.txt (0: not read from one)
 };
@@ -174,10 +175,10 @@ struct FrameEntry {
 
 /// @brief A frame directory, read: its camera, objects and frame list.
 struct FrameDirectory {
-  std::string path;
-  Camera camera;
-  ObjectsFile objects;
-  std::vector<FrameEntry> frames;
+  std::string path;  ///< the directory
+  Camera camera;  ///< its camera.txt
+  ObjectsFile objects;  ///< its objects.txt
+  std::vector<FrameEntry> frames;  ///< its frames.txt, in time order
 
   /// @brief Loads frame @p i (images and pose). @throws InvalidArgument / ParseError on a bad
   /// file, or when the images do not fit the camera (check_frame()).

@@ -32,8 +32,12 @@ namespace hifes::perception {
 
 /// @brief One 8-bit RGB pixel.
 struct Rgb {
-  std::uint8_t r = 0, g = 0, b = 0;
+  std::uint8_t r = 0;  ///< red
+  std::uint8_t g = 0;  ///< green
+  std::uint8_t b = 0;  ///< blue
+  /// @brief Equal when every field is equal.
   friend bool operator==(Rgb x, Rgb y) { return x.r == y.r && x.g == y.g && x.b == y.b; }
+  /// @brief Not operator==.
   friend bool operator!=(Rgb x, Rgb y) { return !(x == y); }
 };
 
@@ -45,7 +49,8 @@ inline constexpr std::size_t max_image_pixels = std::size_t{1} << 23;
 /// @brief A row-major image of @p T.
 template <typename T>
 struct Image {
-  int width = 0, height = 0;
+  int width = 0;  ///< pixels per row
+  int height = 0;  ///< rows
   std::vector<T> data;  ///< width * height, row by row
 
   Image() = default;
@@ -56,20 +61,28 @@ struct Image {
                       std::to_string(max_image_pixels) + " pixels");
     data.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), fill);
   }
+  /// @brief width x height.
   [[nodiscard]] std::size_t size() const noexcept { return data.size(); }
+  /// @brief The pixel at column @p u, row @p v (unchecked).
   [[nodiscard]] T& at(int u, int v) { return data[static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u)]; }
+  /// @brief The pixel at column @p u, row @p v (unchecked).
   [[nodiscard]] const T& at(int u, int v) const {
     return data[static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u)];
   }
 };
 
+/// @brief An 8-bit RGB image.
 using ColorImage = Image<Rgb>;
 using DepthImage = Image<float>;  ///< metres; 0 = no return
 
 /// @brief Pinhole intrinsics (no distortion: rectify first).
 struct Intrinsics {
-  int width = 640, height = 480;
-  double fx = 0, fy = 0, cx = 0, cy = 0;
+  int width = 640;  ///< pixels per row
+  int height = 480;  ///< rows
+  double fx = 0;  ///< focal length in pixels along u
+  double fy = 0;  ///< focal length in pixels along v
+  double cx = 0;  ///< principal point, column
+  double cy = 0;  ///< principal point, row
 
   /// @brief A camera of @p w x @p h pixels with horizontal field of view @p hfov_rad, square
   /// pixels and the principal point at the centre.
@@ -101,8 +114,8 @@ struct Intrinsics {
 
 /// @brief Intrinsics and the pose of the optical frame in the world.
 struct Camera {
-  Intrinsics intrinsics;
-  Eigen::Isometry3d world_T_camera = Eigen::Isometry3d::Identity();
+  Intrinsics intrinsics;  ///< the pinhole model
+  Eigen::Isometry3d world_T_camera = Eigen::Isometry3d::Identity();  ///< the camera's pose in the world (z forward, x right, y down)
   /// @throws InvalidArgument on bad intrinsics or a pose that is not finite and rigid.
   void check() const {
     intrinsics.check();
@@ -116,9 +129,9 @@ struct Camera {
 /// @brief One RGB-D frame.
 struct RgbdFrame {
   double time = 0.0;  ///< s
-  ColorImage color;
-  DepthImage depth;
-  Camera camera;
+  ColorImage color;  ///< the colour image
+  DepthImage depth;  ///< the depth image (m; 0 where nothing was measured)
+  Camera camera;  ///< the camera that took both
 };
 
 /// @brief Checks that @p color and @p depth fit @p camera: same size as the intrinsics, every
@@ -315,7 +328,9 @@ inline std::string read_pnm(const std::string& path, const char* magic) {
 [[nodiscard]] inline ColorImage read_ppm(const std::string& path) { return parse_ppm(detail::read_pnm(path, "P6"), path); }
 /// @brief Reads a 16-bit depth PGM file (millimetres). @throws InvalidArgument / ParseError.
 [[nodiscard]] inline DepthImage read_depth_pgm(const std::string& path) { return parse_depth_pgm(detail::read_pnm(path, "P5"), path); }
+/// @brief Writes @p img as a binary PPM (P6). @throws InvalidArgument if it cannot be written.
 inline void write_ppm(const std::string& path, const ColorImage& img) { detail::write_binary(path, format_ppm(img)); }
+/// @brief Writes @p d as a 16-bit PGM in millimetres. @throws InvalidArgument if it cannot be written.
 inline void write_depth_pgm(const std::string& path, const DepthImage& d) { detail::write_binary(path, format_depth_pgm(d)); }
 
 // --- the camera file ------------------------------------------------------------------------

@@ -35,25 +35,27 @@ namespace hifes::perception {
 
 /// @brief A rendered frame and the renderer's truth about it.
 struct RenderedFrame {
-  RgbdFrame frame;
+  RgbdFrame frame;  ///< the rendered colour and depth
   std::vector<std::size_t> visible_pixels;  ///< per scene object
   std::vector<std::int16_t> object_at;      ///< per pixel: the scene object seen there, or -1
 };
 
 /// @brief Options of the renderer.
 struct RenderOptions {
-  Intrinsics intrinsics = Intrinsics::from_fov(640, 480, 1.4);
-  AeroView view;
+  Intrinsics intrinsics = Intrinsics::from_fov(640, 480, 1.4);  ///< the camera model
+  AeroView view;  ///< where Aero's head looks
   double look_away_yaw = -1.3;  ///< rad added to the neck yaw during a frame-out
   bool hands = true;            ///< draw the person's hands and arms
   double depth_noise = 0.001;   ///< m of Gaussian depth noise at 1 m, growing with z^2
   double color_noise = 2.0;     ///< 8-bit levels of Gaussian colour noise
-  double near_clip = 0.15, far_clip = 10.0;  ///< m, as the camera's sensor
+  double near_clip = 0.15;  ///< nearest depth the sensor measures (m)
+  double far_clip = 10.0;  ///< farthest depth it measures (m)
 };
 
 /// @brief Renders @p solids as seen by @p camera.
 class Renderer {
  public:
+  /// @brief A renderer with @p opt. @throws InvalidArgument if the options are out of range.
   explicit Renderer(const RenderOptions& opt = {}) : opt_(opt) {
     opt_.intrinsics.check();
     HIFES_REQUIRE(std::isfinite(opt_.depth_noise) && opt_.depth_noise >= 0 && std::isfinite(opt_.color_noise) && opt_.color_noise >= 0,
@@ -61,6 +63,7 @@ class Renderer {
     HIFES_REQUIRE(opt_.near_clip > 0 && opt_.far_clip > opt_.near_clip && opt_.far_clip <= 65.0, "render clip range must be 0 < near < far <= 65 m");
   }
 
+  /// @brief The options it renders with.
   [[nodiscard]] const RenderOptions& options() const noexcept { return opt_; }
 
   /// @brief Sets the solids that do not move (furniture): they are cast once per camera pose.

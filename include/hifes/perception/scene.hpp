@@ -31,7 +31,9 @@ struct AeroView {
   Eigen::Vector3d body = Eigen::Vector3d(-0.70, 0.45, 0.95);  ///< body_link position, world (facing +x)
   /// If set, the neck yaw and pitch are solved so that the optical axis passes through it.
   std::optional<Eigen::Vector3d> look_at = Eigen::Vector3d(0.65, 0.55, 0.85);
-  double neck_y = 0.0, neck_p = 0.0, neck_r = 0.0;  ///< rad, used when look_at is not set
+  double neck_y = 0.0;  ///< neck yaw (rad), used when look_at is not set
+  double neck_p = 0.0;  ///< neck pitch (rad), used when look_at is not set
+  double neck_r = 0.0;  ///< neck roll (rad), used when look_at is not set
 };
 
 /// @brief The camera of Aero's head for @p view, with @p extra_yaw added to the neck yaw (to look
@@ -70,18 +72,21 @@ struct AeroView {
 
 /// @brief A solid of the scene.
 struct Solid {
+  /// @brief The shape of a solid.
   enum class Kind : std::uint8_t { Box, Cylinder, Ellipsoid, Capsule };
-  Kind kind = Kind::Box;
+  Kind kind = Kind::Box;  ///< its shape
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< capsule: one end
   Eigen::Vector3d half = Eigen::Vector3d::Zero();    ///< box: half sizes; cylinder: (r, r, h/2); ellipsoid: radii
   Eigen::Vector3d end = Eigen::Vector3d::Zero();     ///< capsule: the other end
   double radius = 0.0;                               ///< capsule
-  Rgb color;
+  Rgb color;  ///< its colour
   int object = -1;  ///< index of the scene object it belongs to, -1 for furniture and hands
 
+  /// @brief The radius of a sphere about middle() that contains it (m).
   [[nodiscard]] double bound() const {
     return kind == Kind::Capsule ? 0.5 * (end - centre).norm() + radius : half.norm();
   }
+  /// @brief Its centre (for a capsule: the middle of its axis).
   [[nodiscard]] Eigen::Vector3d middle() const { return kind == Kind::Capsule ? Eigen::Vector3d(0.5 * (centre + end)) : centre; }
 
   /// The first hit at t in (t_min, t_max) along o + t d (|d| = 1), or infinity; the normal at it.

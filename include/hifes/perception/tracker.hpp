@@ -43,10 +43,14 @@ namespace hifes::perception {
 /// @brief A box in HSV: hue in degrees [0, 360) (hue_min > hue_max wraps through 0, so red is
 /// 340..20), saturation and value in [0, 1].
 struct HsvRange {
-  double hue_min = 0.0, hue_max = 360.0;
-  double sat_min = 0.0, sat_max = 1.0;
-  double val_min = 0.0, val_max = 1.0;
+  double hue_min = 0.0;  ///< lowest hue (degrees; hue_min > hue_max wraps through 0)
+  double hue_max = 360.0;  ///< highest hue (degrees)
+  double sat_min = 0.0;  ///< lowest saturation (0..1)
+  double sat_max = 1.0;  ///< highest saturation (0..1)
+  double val_min = 0.0;  ///< lowest value (0..1)
+  double val_max = 1.0;  ///< highest value (0..1)
 
+  /// @brief True when the colour (@p h degrees, @p s and @p v in 0..1) is in the range.
   [[nodiscard]] bool contains(float h, float s, float v) const noexcept {
     const bool hue = hue_min <= hue_max ? (h >= hue_min && h <= hue_max) : (h >= hue_min || h <= hue_max);
     return hue && s >= sat_min && s <= sat_max && v >= val_min && v <= val_max;
@@ -88,6 +92,7 @@ struct SizeGate {
   double min_extent = 0.0;      ///< m, the largest side of the cluster's world bounding box
   double max_extent = 0.5;      ///< m
   double min_area = 0.0;        ///< m^2 shown to the camera (0: no area gate)
+  /// @brief Throws InvalidArgument naming @p who if a bound is out of range (not finite, negative, or min above max).
   void check(const std::string& who) const {
     HIFES_REQUIRE(min_points >= 1, "size gate of '" + who + "': min_points must be at least 1");
     HIFES_REQUIRE(std::isfinite(min_extent) && std::isfinite(max_extent) && min_extent >= 0.0 && min_extent <= max_extent,
@@ -98,9 +103,9 @@ struct SizeGate {
 
 /// @brief What the tracker looks for: a named object's color and size.
 struct ObjectModel {
-  std::string name;
-  HsvRange color;
-  SizeGate size;
+  std::string name;  ///< the object's name, as in the track
+  HsvRange color;  ///< the colours its pixels have
+  SizeGate size;  ///< the sizes its cluster may have
 };
 
 /// @brief Options of the tracker.
@@ -119,6 +124,7 @@ struct TrackerOptions {
 /// @brief Why an object was not reported.
 enum class Rejection : std::uint8_t { None, NoPoints, TooFewPoints, TooSmall, TooLarge, TooLittleArea, AtBorder, Occluded };
 
+/// @brief The name of a Rejection as reports and JSON print it.
 [[nodiscard]] inline const char* to_string(Rejection r) noexcept {
   switch (r) {
     case Rejection::None: return "recognized";
@@ -135,14 +141,17 @@ enum class Rejection : std::uint8_t { None, NoPoints, TooFewPoints, TooSmall, To
 
 /// @brief One object in one frame: what the largest cluster of its color was, and the verdict.
 struct Detection {
-  bool recognized = false;
-  Rejection why = Rejection::NoPoints;
+  bool recognized = false;  ///< the object was found
+  Rejection why = Rejection::NoPoints;  ///< why not, when it was not
   Eigen::Vector3d position = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  ///< world centroid
   std::size_t points = 0;        ///< in the largest cluster
   std::size_t color_points = 0;  ///< of the object's color in the whole frame
   double extent = 0.0;           ///< m
   double area = 0.0;             ///< m^2
-  int u_min = -1, v_min = -1, u_max = -1, v_max = -1;  ///< the cluster's pixel box (images only)
+  int u_min = -1;  ///< the cluster's leftmost column (images only)
+  int v_min = -1;  ///< its top row
+  int u_max = -1;  ///< its rightmost column
+  int v_max = -1;  ///< its bottom row
   double occluded = 0.0;  ///< share of the cluster's outline that borders something nearer (images only)
 };
 
@@ -165,7 +174,9 @@ class Tracker {
       for (std::size_t j = 0; j < i; ++j) HIFES_REQUIRE(models_[i].name != models_[j].name, "object '" + models_[i].name + "' is modelled twice");
   }
 
+  /// @brief The object models, in order.
   [[nodiscard]] const std::vector<ObjectModel>& models() const noexcept { return models_; }
+  /// @brief The object names, in the models' order.
   [[nodiscard]] std::vector<std::string> names() const {
     std::vector<std::string> n;
     for (const auto& m : models_) n.push_back(m.name);

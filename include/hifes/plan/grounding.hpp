@@ -38,14 +38,18 @@
 
 namespace hifes::plan {
 
+/// @brief Index of a ground fact in a Task.
 using FactId = std::uint32_t;
+/// @brief Index of a ground action in Task::actions.
 using ActionId = std::uint32_t;
 
 /// @brief A ground action: its name and arguments, and fact ids (fluents only).
 struct GroundAction {
-  std::string name;
-  std::vector<std::string> args;
-  std::vector<FactId> pre, add, del;
+  std::string name;  ///< the action schema's name
+  std::vector<std::string> args;  ///< the objects bound to its parameters, in order
+  std::vector<FactId> pre;  ///< preconditions
+  std::vector<FactId> add;  ///< facts it adds
+  std::vector<FactId> del;  ///< facts it deletes
   /// "(name arg ...)" in lower case.
   [[nodiscard]] std::string text() const {
     std::string s = "(" + name;
@@ -80,17 +84,19 @@ struct Task {
   std::vector<std::string> object_type;                ///< the declared type of each object
   std::vector<std::string> fact_predicate;             ///< predicate of each fluent fact
   std::vector<std::vector<std::uint32_t>> fact_args;   ///< object ids of each fluent fact
-  std::vector<GroundAction> actions;
-  std::vector<FactId> init;
-  std::vector<FactId> goal;
+  std::vector<GroundAction> actions;  ///< every ground action that can ever apply
+  std::vector<FactId> init;  ///< the facts true at the start
+  std::vector<FactId> goal;  ///< the facts to make true
   bool trivially_unsolvable = false;  ///< shown unsolvable before search (see unreachable_goals)
   /// Why it is trivially unsolvable: goal facts that are static-false or unreachable even ignoring
   /// delete effects, "(in a b)", or two goal facts that can never hold together, "(a) and (b)".
   std::vector<std::string> unreachable_goals;
   std::vector<std::uint32_t> object_class;  ///< interchangeable objects share a class id
-  TaskStructure structure = TaskStructure::General;
+  TaskStructure structure = TaskStructure::General;  ///< the shape of the task, for the tidying bound (General when not recognised)
 
+  /// @brief The number of ground facts.
   [[nodiscard]] std::size_t fact_count() const noexcept { return fact_predicate.size(); }
+  /// @brief Fact @p f as PDDL text, "(on a b)".
   [[nodiscard]] std::string fact_text(FactId f) const {
     std::string s = "(" + fact_predicate[f];
     for (auto a : fact_args[f]) s += " " + objects[a];

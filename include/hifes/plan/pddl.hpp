@@ -26,53 +26,58 @@ namespace hifes::pddl {
 
 /// @brief A position in a PDDL text (1-based).
 struct Location {
-  std::size_t line = 0;
-  std::size_t column = 0;
+  std::size_t line = 0;  ///< 1-based line in the source (0: not from a file)
+  std::size_t column = 0;  ///< 1-based column
 };
 
 /// @brief A name with a type ("?x - dish" or "dish-green - item").
 struct TypedName {
-  std::string name;
-  std::string type = "object";
+  std::string name;  ///< the name
+  std::string type = "object";  ///< its type ("object" when none is given)
   Location where;       ///< of the name
   Location type_where;  ///< of the type (the name's, when no type is written)
 };
 
 /// @brief An atom: a predicate applied to variables (?x) or names. A comment is written after it.
 struct Atom {
-  std::string predicate;
-  std::vector<std::string> args;
-  Location where;
-  std::string comment;
+  std::string predicate;  ///< the predicate's name
+  std::vector<std::string> args;  ///< its arguments: objects, constants or ?variables
+  Location where;  ///< where it was read
+  std::string comment;  ///< a comment to print after it (the emitter's provenance), or empty
+  /// @brief Equal predicate and arguments (the location and comment are not compared).
   friend bool operator==(const Atom& a, const Atom& b) { return a.predicate == b.predicate && a.args == b.args; }
+  /// @brief Order by predicate, then arguments (for sorted, duplicate-free lists).
   friend bool operator<(const Atom& a, const Atom& b) {
     return std::tie(a.predicate, a.args) < std::tie(b.predicate, b.args);
   }
 };
 
+/// @brief A predicate of a domain: its name and typed parameters.
 struct Predicate {
-  std::string name;
-  std::vector<TypedName> params;
-  std::string comment;
+  std::string name;  ///< its name
+  std::vector<TypedName> params;  ///< its parameters
+  std::string comment;  ///< a comment to print after it, or empty
 };
 
+/// @brief A STRIPS action schema: typed parameters, a conjunctive precondition, add and delete lists.
 struct Action {
-  std::string name;
-  std::vector<TypedName> params;
-  std::vector<Atom> precondition;
-  std::vector<Atom> add;
-  std::vector<Atom> del;
-  std::string comment;
-  Location where;
+  std::string name;  ///< its name
+  std::vector<TypedName> params;  ///< its parameters
+  std::vector<Atom> precondition;  ///< the atoms that must hold (a conjunction)
+  std::vector<Atom> add;  ///< the atoms it makes true
+  std::vector<Atom> del;  ///< the atoms it makes false (the (not ...) effects)
+  std::string comment;  ///< a comment to print before it, or empty
+  Location where;  ///< where it was read
 };
 
+/// @brief A PDDL domain (STRIPS with types and constants).
 struct Domain {
-  std::string name;
-  std::vector<std::string> requirements;
+  std::string name;  ///< its name
+  std::vector<std::string> requirements;  ///< its :requirements, as written
   std::vector<TypedName> types;  ///< each type with its parent ("object" at the root)
-  std::vector<TypedName> constants;
-  std::vector<Predicate> predicates;
-  std::vector<Action> actions;
+  std::vector<TypedName> constants;  ///< its :constants
+  std::vector<Predicate> predicates;  ///< its :predicates
+  std::vector<Action> actions;  ///< its actions, in order
   std::string comment;  ///< written at the top
   std::string source;   ///< the name it was read from (for messages), empty when built in code
 
@@ -87,6 +92,7 @@ struct Domain {
     }
     return false;
   }
+  /// @brief The predicate named @p n, or null.
   [[nodiscard]] const Predicate* predicate(const std::string& n) const {
     for (const auto& p : predicates)
       if (p.name == n) return &p;
@@ -94,12 +100,13 @@ struct Domain {
   }
 };
 
+/// @brief A PDDL problem: objects, the initial state and a conjunctive goal.
 struct Problem {
-  std::string name;
-  std::string domain;
-  std::vector<TypedName> objects;
-  std::vector<Atom> init;
-  std::vector<Atom> goal;
+  std::string name;  ///< its name
+  std::string domain;  ///< the domain it is for
+  std::vector<TypedName> objects;  ///< its :objects
+  std::vector<Atom> init;  ///< the atoms true at the start
+  std::vector<Atom> goal;  ///< the atoms to make true
   std::string comment;  ///< written at the top
   std::string source;   ///< the name it was read from (for messages), empty when built in code
 };

@@ -34,18 +34,19 @@ namespace hifes::plan {
 /// @brief Why a search ended.
 enum class PlanStatus : std::uint8_t { Solved, Unsolvable, LimitReached };
 
+/// @brief The name of a PlanStatus as reports and JSON print it.
 [[nodiscard]] constexpr const char* to_string(PlanStatus s) noexcept {
   return s == PlanStatus::Solved ? "solved" : s == PlanStatus::Unsolvable ? "unsolvable" : "limit reached";
 }
 
 /// @brief The outcome of a search.
 struct [[nodiscard]] PlanResult {
-  PlanStatus status = PlanStatus::LimitReached;
+  PlanStatus status = PlanStatus::LimitReached;  ///< Solved, Unsolvable or LimitReached
   std::vector<ActionId> plan;  ///< action ids into Task::actions
-  std::size_t expanded = 0;
-  std::size_t generated = 0;
+  std::size_t expanded = 0;  ///< states expanded
+  std::size_t generated = 0;  ///< states generated
   std::size_t stored = 0;   ///< distinct states kept
-  int initial_h = 0;
+  int initial_h = 0;  ///< the heuristic's value at the start
   /// No plan has fewer actions (the lowest f left open; the plan's length when solved).
   int lower_bound = 0;
   double seconds = 0.0;          ///< time spent searching
@@ -59,7 +60,7 @@ struct [[nodiscard]] PlanResult {
 struct PlannerOptions {
   bool symmetry = true;            ///< merge states that differ by interchangeable objects
   bool landmarks = true;           ///< use the landmark heuristic where the tidy bound is not used (else h^max alone)
-  std::size_t max_expansions = 20'000'000;
+  std::size_t max_expansions = 20'000'000;  ///< the search stops (LimitReached) after this many expansions
   double time_limit_s = 60.0;      ///< search time budget
   bool tidy_bound = true;          ///< on TaskStructure::Tidy tasks, use the tidy bound (see TidyBound)
   std::size_t memory_limit_bytes = std::size_t{1} << 30;  ///< search memory budget (estimated)

@@ -30,15 +30,16 @@ namespace hifes {
 /// @brief A state to plan from: where each item rests, what is on or in what, where the robot is.
 struct TidyState {
   std::map<std::string, std::string> at;       ///< item -> place
-  std::map<std::string, std::string> on, in;  ///< item -> the item below / around it
+  std::map<std::string, std::string> on;  ///< item -> the item below it
+  std::map<std::string, std::string> in;  ///< item -> the item around it
   std::string robot_at;                        ///< a place
   std::map<std::string, std::string> why;      ///< fact text -> where it came from (comments)
 };
 
 /// @brief Options of the problem.
 struct ReproduceOptions {
-  Hands hands = Hands::OneObject;
-  std::string robot = "aero";
+  Hands hands = Hands::OneObject;  ///< one object per hand, or two hands
+  std::string robot = "aero";  ///< the robot's name in the problem
 };
 
 /// @brief The state of the demonstration's first frame: each object at the place containing it

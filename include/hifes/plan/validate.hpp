@@ -29,9 +29,9 @@ namespace hifes::plan {
 
 /// @brief The result of checking a plan.
 struct [[nodiscard]] Validation {
-  bool valid = false;
+  bool valid = false;  ///< the plan applies step by step and reaches the goal
   std::size_t failed_step = 0;  ///< 0-based step that failed (or plan size when the goal is not reached)
-  std::string message;
+  std::string message;  ///< why not, for people (empty when valid)
 };
 
 /// @brief Simulates @p plan from the initial state: every precondition must hold, and the goal at the end.

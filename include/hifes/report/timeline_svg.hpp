@@ -27,7 +27,7 @@ struct TimelineOptions {
   /// Pairs shown: all when there are at most this many objects, else only pairs that interact
   /// (Near, One-way or co-moving at some frame).
   std::size_t all_pairs_up_to = 3;
-  std::string title;
+  std::string title;  ///< the title at the top (empty: none)
 };
 
 namespace detail {

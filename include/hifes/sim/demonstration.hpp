@@ -34,6 +34,7 @@ namespace hifes::sim {
 /// @brief Simple solids; a Box is open at the top and hides what is inside it.
 enum class Shape : std::uint8_t { Dish, Box, Toy, Cup };
 
+/// @brief The name of a Shape as reports and JSON print it.
 [[nodiscard]] inline const char* to_string(Shape s) noexcept {
   switch (s) {
     case Shape::Dish: return "dish";
@@ -47,11 +48,11 @@ enum class Shape : std::uint8_t { Dish, Box, Toy, Cup };
 /// @brief A rigid object: a solid of the given radius (half-width for a box) and height (m),
 /// whose tracked position is its centre.
 struct SimObject {
-  std::string name;
-  Shape shape = Shape::Dish;
-  double radius = 0.09;
-  double height = 0.02;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  std::string name;  ///< the object's name
+  Shape shape = Shape::Dish;  ///< its shape (as the renderer draws it)
+  double radius = 0.09;  ///< its radius (m)
+  double height = 0.02;  ///< its height (m)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< its centre at the start (m)
   std::size_t line = 0;  ///< its line in the script file (0: built in code), for located messages
 };
 
@@ -65,12 +66,12 @@ enum class ActionKind : std::uint8_t { Move, PutOn, PutInto, Cover, LiftOff };
 /// @brief One hand action, from @c start for @c duration seconds. Objects resting on or in the
 /// moved object ride along.
 struct Action {
-  ActionKind kind = ActionKind::Move;
-  std::string object;
+  ActionKind kind = ActionKind::Move;  ///< what the hand does
+  std::string object;  ///< the object it does it to
   std::string target;                          ///< for PutOn / PutInto
   Eigen::Vector3d to = Eigen::Vector3d::Zero();  ///< for Move: the final centre
-  double start = 0.0;
-  double duration = 2.0;
+  double start = 0.0;  ///< when it begins (s)
+  double duration = 2.0;  ///< how long it takes (s)
   double clearance = 0.15;  ///< lift height above the higher end point (m)
   /// For PutOn: how far (m) the object sinks into the one below, as dishes of one kind nest
   /// (0: it rests on the other's top; the other's height minus this is how much higher it rests).
@@ -80,9 +81,9 @@ struct Action {
 /// @brief Frames [from, to) (by index in the generated track) in which @c object (all objects
 /// when empty) is not detected: a chosen drop-out, for studies.
 struct FrameDrop {
-  std::size_t from = 0;
-  std::size_t to = 0;
-  std::string object;
+  std::size_t from = 0;  ///< the first frame of the drop-out
+  std::size_t to = 0;  ///< the frame after its last
+  std::string object;  ///< the object missed
 };
 
 /// @brief The tracker and camera model.
@@ -94,7 +95,7 @@ struct TrackerModel {
   double dropout = 0.02;         ///< probability per object per frame of a missed detection
   /// Camera view region (world AABB): objects outside are not seen.
   Eigen::Vector3d view_min = Eigen::Vector3d(-10, -10, -10);
-  Eigen::Vector3d view_max = Eigen::Vector3d(10, 10, 10);
+  Eigen::Vector3d view_max = Eigen::Vector3d(10, 10, 10);  ///< the upper corner of the camera's view box (m); outside it, objects are out of frame
   /// Intervals [from, to) in seconds where the camera sees nothing (it looks away).
   std::vector<std::pair<double, double>> frame_outs;
   /// Chosen drop-outs by frame index (Visibility::Dropout), besides the random ones.
@@ -106,11 +107,11 @@ struct TrackerModel {
 
 /// @brief A whole demonstration to play.
 struct Script {
-  std::vector<SimObject> objects;
-  std::vector<Place<double>> places;
-  std::vector<Action> actions;
-  double duration = 10.0;
-  TrackerModel tracker;
+  std::vector<SimObject> objects;  ///< the objects, in the track's order
+  std::vector<Place<double>> places;  ///< the places
+  std::vector<Action> actions;  ///< what the person does, in any order (sorted by start time)
+  double duration = 10.0;  ///< the length of the demonstration (s)
+  TrackerModel tracker;  ///< how the tracker sees it
 };
 
 /// @brief Why an object was unseen in a frame.
@@ -140,8 +141,8 @@ inline void write_truth(std::ostream& out, const GroundTruth& truth) {
 
 /// @brief A generated demonstration: what the tracker reported and what really happened.
 struct Demonstration {
-  TrackSequence<double> track;
-  GroundTruth truth;
+  TrackSequence<double> track;  ///< what the tracker gave
+  GroundTruth truth;  ///< what really happened
 };
 
 /// @brief What a script may generate: observations are frames (duration x rate) x objects.

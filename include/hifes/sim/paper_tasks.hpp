@@ -17,8 +17,8 @@ namespace hifes::sim {
 struct PaperTaskOptions {
   bool frame_out = true;   ///< the camera looks away for a few seconds while objects are carried
   double dropout = 0.02;   ///< random tracker drop-outs per object per frame
-  double rate_hz = 15.0;
-  double position_sigma = 0.002;
+  double rate_hz = 15.0;  ///< the tracker's frame rate (Hz)
+  double position_sigma = 0.002;  ///< the tracker's position noise (m, standard deviation)
 };
 
 /// @brief The scene of every paper task: table and shelf regions and the camera's view.

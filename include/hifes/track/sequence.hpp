@@ -26,39 +26,45 @@ namespace hifes {
 /// empty; neither carries meaning.
 template <typename Scalar>
 struct Observation {
+  /// @brief A position of the scalar type.
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  Vector3 position = Vector3::Zero();
+  Vector3 position = Vector3::Zero();  ///< the object's position (m); zero when not recognized
   /// Fraction of the object the tracker saw (0..1), where the tracker reports it (an extension).
   std::optional<Scalar> visible_fraction;
-  bool recognized = false;
+  bool recognized = false;  ///< the tracker detected the object in this frame
 
   /// @brief A detection at @p p.
   [[nodiscard]] static Observation seen(const Vector3& p) { return Observation{p, std::nullopt, true}; }
   /// @brief No detection.
   [[nodiscard]] static Observation unseen() { return Observation{}; }
 
+  /// @brief Equal when every field is equal.
   friend bool operator==(const Observation& a, const Observation& b) {
     return a.recognized == b.recognized && a.position == b.position &&
            a.visible_fraction == b.visible_fraction;
   }
+  /// @brief Not operator==.
   friend bool operator!=(const Observation& a, const Observation& b) { return !(a == b); }
 };
 
 /// @brief An axis-aligned region known in advance (a table, a shelf): the `at` places.
 template <typename Scalar>
 struct Place {
+  /// @brief A position of the scalar type.
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  std::string name;
-  Vector3 min = Vector3::Zero();
-  Vector3 max = Vector3::Zero();
+  std::string name;  ///< the place's name (lower case)
+  Vector3 min = Vector3::Zero();  ///< the region's lower corner (m)
+  Vector3 max = Vector3::Zero();  ///< the region's upper corner (m)
 
   /// @brief True when @p p lies inside the closed box [min, max].
   [[nodiscard]] bool contains(const Vector3& p) const {
     return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
   }
+  /// @brief Equal when every field is equal.
   friend bool operator==(const Place& a, const Place& b) {
     return a.name == b.name && a.min == b.min && a.max == b.max;
   }
+  /// @brief Not operator==.
   friend bool operator!=(const Place& a, const Place& b) { return !(a == b); }
 };
 
@@ -108,21 +114,31 @@ inline void check_inference_size(std::size_t objects, std::size_t frames, const 
 template <typename Scalar = double>
 class TrackSequence {
  public:
+  /// @brief A position of the scalar type.
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+  /// @brief An observation of the scalar type.
   using ObservationType = Observation<Scalar>;
+  /// @brief A place of the scalar type.
   using PlaceType = Place<Scalar>;
 
   /// @brief A read-only view of one frame: its time and one observation per object.
   class FrameView {
    public:
+    /// @brief Frame @p index of @p seq (the sequence must outlive the view).
     FrameView(const TrackSequence* seq, std::size_t index) : seq_(seq), index_(index) {}
+    /// @brief The frame's index.
     [[nodiscard]] std::size_t index() const noexcept { return index_; }
+    /// @brief The frame's time (s).
     [[nodiscard]] Scalar time() const { return seq_->times_[index_]; }
+    /// @brief The number of observations: one per object.
     [[nodiscard]] std::size_t size() const noexcept { return seq_->names_.size(); }
+    /// @brief The observation of @p object. @throws InvalidArgument if out of range.
     [[nodiscard]] const ObservationType& operator[](std::size_t object) const {
       return seq_->at(index_, object);
     }
+    /// @brief The first observation (object 0).
     [[nodiscard]] const ObservationType* begin() const { return data(); }
+    /// @brief Past the last observation.
     [[nodiscard]] const ObservationType* end() const { return data() + size(); }
 
    private:
@@ -136,15 +152,22 @@ class TrackSequence {
   /// @brief Iterates over the frames of a sequence.
   class FrameIterator {
    public:
+    /// @brief What the iterator gives.
     using value_type = FrameView;
+    /// @brief The distance between two iterators.
     using difference_type = std::ptrdiff_t;
+    /// @brief At frame @p i of @p seq.
     FrameIterator(const TrackSequence* seq, std::size_t i) : seq_(seq), i_(i) {}
+    /// @brief The frame it is at.
     FrameView operator*() const { return FrameView(seq_, i_); }
+    /// @brief To the next frame.
     FrameIterator& operator++() {
       ++i_;
       return *this;
     }
+    /// @brief At the same frame of the same sequence.
     bool operator==(const FrameIterator& o) const { return i_ == o.i_ && seq_ == o.seq_; }
+    /// @brief Not operator==.
     bool operator!=(const FrameIterator& o) const { return !(*this == o); }
 
    private:
@@ -172,8 +195,11 @@ class TrackSequence {
   }
 
   // --- objects -------------------------------------------------------------------------------
+  /// @brief The number of objects.
   [[nodiscard]] std::size_t object_count() const noexcept { return names_.size(); }
+  /// @brief The object names (lower case), in order.
   [[nodiscard]] const std::vector<std::string>& object_names() const noexcept { return names_; }
+  /// @brief The name of @p object. @throws InvalidArgument if out of range.
   [[nodiscard]] const std::string& object_name(std::size_t object) const {
     HIFES_REQUIRE(object < names_.size(), "object index " + std::to_string(object) +
                                               " out of range (" + std::to_string(names_.size()) +
@@ -196,12 +222,16 @@ class TrackSequence {
   }
 
   // --- frames --------------------------------------------------------------------------------
+  /// @brief The number of frames.
   [[nodiscard]] std::size_t frame_count() const noexcept { return times_.size(); }
+  /// @brief True when there is no frame.
   [[nodiscard]] bool empty() const noexcept { return times_.empty(); }
+  /// @brief The time of @p frame (s). @throws InvalidArgument if out of range.
   [[nodiscard]] Scalar time(std::size_t frame) const {
     check_frame(frame, "time");
     return times_[frame];
   }
+  /// @brief The time of every frame (s), increasing.
   [[nodiscard]] const std::vector<Scalar>& times() const noexcept { return times_; }
   /// @brief The observation of @p object in @p frame. @throws InvalidArgument when out of range.
   [[nodiscard]] const ObservationType& at(std::size_t frame, std::size_t object) const {
@@ -214,11 +244,14 @@ class TrackSequence {
   /// @brief Every observation, frame-major: observations()[frame * object_count() + object],
   /// for loops over the whole sequence that need no range check per access.
   [[nodiscard]] const std::vector<ObservationType>& observations() const noexcept { return obs_; }
+  /// @brief A view of frame @p index. @throws InvalidArgument if out of range.
   [[nodiscard]] FrameView frame(std::size_t index) const {
     check_frame(index, "frame");
     return FrameView(this, index);
   }
+  /// @brief The first frame.
   [[nodiscard]] FrameIterator begin() const { return FrameIterator(this, 0); }
+  /// @brief Past the last frame.
   [[nodiscard]] FrameIterator end() const { return FrameIterator(this, times_.size()); }
 
   /// @brief Appends one frame: @p observations holds one entry per object, in object order.
@@ -281,6 +314,7 @@ class TrackSequence {
   }
 
   // --- places, parameters, frame name --------------------------------------------------------
+  /// @brief The places, in the order given.
   [[nodiscard]] const std::vector<PlaceType>& places() const noexcept { return places_; }
   /// @brief Adds a place. @throws InvalidArgument on a bad or repeated name, non-finite or min > max.
   void add_place(const std::string& name, const Vector3& min, const Vector3& max) {
@@ -309,6 +343,7 @@ class TrackSequence {
 
   /// @brief The coordinate frame the positions are given in ("" when not declared).
   [[nodiscard]] const std::string& frame_name() const noexcept { return frame_; }
+  /// @brief Names the coordinate frame of the positions ("": none). @throws InvalidArgument if @p name is not a valid name.
   void set_frame_name(const std::string& name) {
     HIFES_REQUIRE(name.empty() || is_valid_name(name), "invalid frame name '" + name.substr(0, 64) + "'");
     frame_ = name;
@@ -320,10 +355,12 @@ class TrackSequence {
                        [](const ObservationType& o) { return o.visible_fraction.has_value(); });
   }
 
+  /// @brief Equal when every field is equal.
   friend bool operator==(const TrackSequence& a, const TrackSequence& b) {
     return a.names_ == b.names_ && a.times_ == b.times_ && a.obs_ == b.obs_ &&
            a.places_ == b.places_ && a.params_ == b.params_ && a.frame_ == b.frame_;
   }
+  /// @brief Not operator==.
   friend bool operator!=(const TrackSequence& a, const TrackSequence& b) { return !(a == b); }
 
  private:
@@ -342,7 +379,9 @@ class TrackSequence {
   std::string frame_;
 };
 
+/// @brief A track of doubles.
 using TrackSequenced = TrackSequence<double>;
+/// @brief A track of floats.
 using TrackSequencef = TrackSequence<float>;
 
 }  // namespace hifes
