@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # Installs what hifes needs from Debian when it is missing: a C++17 compiler, CMake, Ninja, Eigen,
-# and (with "test") Catch2, clang, pkg-config, KDL and urdfdom (cross-checks) and Doxygen. Fails loudly when it cannot.
+# and (with "test") Catch2, clang, clang-format 14, pkg-config, KDL and urdfdom (cross-checks) and Doxygen. Fails loudly when it cannot.
 set -euo pipefail
 want=(g++ cmake ninja-build libeigen3-dev)
-if [[ "${1:-}" == "test" ]]; then want+=(catch2 clang pkg-config liborocos-kdl-dev liburdfdom-dev doxygen); fi
+if [[ "${1:-}" == "test" ]]; then want+=(catch2 clang clang-format-14 pkg-config liborocos-kdl-dev liburdfdom-dev doxygen); fi
 if [[ "${1:-}" == "bench" ]]; then want+=(libbenchmark-dev liborocos-kdl-dev); fi
 missing=()
 for p in "${want[@]}"; do

@@ -2,8 +2,8 @@
 // 02: observe a demonstration file and write the PDDL domain and problem for a planner.
 // The problem's comments say where each fact came from: the first frame, or what was learned.
 #include <hifes/infer/observe.hpp>
-#include <hifes/track/io.hpp>
 #include <hifes/plan/tidy_problem.hpp>
+#include <hifes/track/io.hpp>
 
 #include <iostream>
 

@@ -14,7 +14,8 @@ int main() {
   const Eigen::Isometry3d target = arm.forward(q);
   std::cout << "target position (body_link): " << target.translation().transpose() << '\n';
   const auto r = hifes::solve_ik(arm, target, Eigen::VectorXd::Zero(8));
-  std::cout << hifes::to_string(r.status) << " after " << r.iterations << " iterations, position error " << r.position_error
-            << " m, rotation error " << r.rotation_error << " rad\njoints: " << r.q.transpose() << '\n';
+  std::cout << hifes::to_string(r.status) << " after " << r.iterations << " iterations, position error "
+            << r.position_error << " m, rotation error " << r.rotation_error
+            << " rad\njoints: " << r.q.transpose() << '\n';
   return r.ok() && arm.within_limits(r.q) ? 0 : 1;
 }

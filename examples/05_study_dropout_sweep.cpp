@@ -28,10 +28,14 @@ hifes::TrackSequence<double> demonstration(std::size_t* rest) {
   seq.add_place("shelf", {0.30, 0.85, 0.95}, {0.95, 1.55, 1.30});
   using Obs = hifes::Observation<double>;
   for (int i = 0; i <= 150; ++i) {
-    const double t = i / 15.0, across = ramp(t, 1.4, 2.6), down = ramp(t, 2.4, 3.0), carry = ramp(t, 5.0, 8.0);
+    const double t = i / 15.0, across = ramp(t, 1.4, 2.6), down = ramp(t, 2.4, 3.0),
+                 carry = ramp(t, 5.0, 8.0);
     const Eigen::Vector3d lift(0.05 * carry, 1.3 * carry, 0.30 * carry);
     const Eigen::Vector3d green = Eigen::Vector3d(0.55, -0.15, 0.71) + lift;
-    const Eigen::Vector3d orange = Eigen::Vector3d(0.55, 0.20 - 0.35 * across, 0.71 + 0.15 * ramp(t, 1.0, 1.6) * (1 - down) + 0.02 * down) + lift;
+    const Eigen::Vector3d orange =
+        Eigen::Vector3d(0.55, 0.20 - 0.35 * across,
+                        0.71 + 0.15 * ramp(t, 1.0, 1.6) * (1 - down) + 0.02 * down) +
+        lift;
     const bool covered = across > 0.97 && down > 0.6;
     seq.append_frame(t, {covered ? Obs::unseen() : Obs::seen(green), Obs::seen(orange)});
     if (*rest == 0 && t >= 3.0) *rest = static_cast<std::size_t>(i);
@@ -58,7 +62,8 @@ int main() {
       if (off == 4) o.rules.k4 = false;
       if (off == 5) o.rules.k5 = false;
       const auto r = hifes::observe(seq, o);
-      const bool load = std::any_of(r.events.begin(), r.events.end(), [](const hifes::Event& e) { return e.type == hifes::EventType::Load; });
+      const bool load = std::any_of(r.events.begin(), r.events.end(),
+                                    [](const hifes::Event& e) { return e.type == hifes::EventType::Load; });
       if (load) found += " " + std::to_string(drop);
       if (off == 0) {
         const std::vector<std::string> goal{"(at dish-green shelf)", "(on dish-orange dish-green)"};
@@ -73,9 +78,11 @@ int main() {
   for (std::size_t n = rest; n < rest + 4; ++n) seq.mask_frame(n);
   hifes::ObserveOptions o;
   o.hook = [](const hifes::PassRecord& p, const hifes::InferenceState&) {
-    if (p.filled > 0) std::cout << "round " << p.round << ", " << hifes::to_string(p.rule) << ": " << p.filled << " values\n";
+    if (p.filled > 0)
+      std::cout << "round " << p.round << ", " << hifes::to_string(p.rule) << ": " << p.filled << " values\n";
   };
   const auto r = hifes::observe(seq, o);
-  std::cout << "bridge " << r.knowledge.filled_by(hifes::Source::Bridge) << ", held " << r.knowledge.filled_by(hifes::Source::Held) << '\n';
+  std::cout << "bridge " << r.knowledge.filled_by(hifes::Source::Bridge) << ", held "
+            << r.knowledge.filled_by(hifes::Source::Held) << '\n';
   return failures == 0 ? 0 : 1;
 }

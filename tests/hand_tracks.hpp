@@ -7,8 +7,8 @@
 
 #include <hifes/sim/script_io.hpp>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <ostream>
@@ -21,8 +21,12 @@ namespace test {
 /// What a person would state: the goal and the usages, as sorted PDDL facts.
 struct Outcome {
   std::vector<std::string> goals, usages;
-  friend bool operator==(const Outcome& a, const Outcome& b) { return a.goals == b.goals && a.usages == b.usages; }
-  friend std::ostream& operator<<(std::ostream& o, const Outcome& x) { return o << join(x.goals) << " | " << join(x.usages); }
+  friend bool operator==(const Outcome& a, const Outcome& b) {
+    return a.goals == b.goals && a.usages == b.usages;
+  }
+  friend std::ostream& operator<<(std::ostream& o, const Outcome& x) {
+    return o << join(x.goals) << " | " << join(x.usages);
+  }
 };
 
 /// observe() with @p o (the track's own # param lines apply), as an Outcome.
@@ -66,23 +70,23 @@ enum class Bring { On, Over, Into };
 struct HandScene {
   double hz = 15.0;
   std::string lower = "dish-green", upper = "dish-orange";
-  double table = 0.70;             // table top (m)
-  double lower_height = 0.02;      // the lower object's height
-  double upper_height = 0.02;      // the upper object's height
+  double table = 0.70;         // table top (m)
+  double lower_height = 0.02;  // the lower object's height
+  double upper_height = 0.02;  // the upper object's height
   Bring bring = Bring::On;
   /// For On: how much higher the upper object rests than it rested before (its resting centre
   /// rises by this); the lower object's height for a plain stack, a few mm for nested dishes.
   double rise = 0.02;
-  double come = 2.0;               // seconds the hand takes to bring the upper object (1 s start)
-  int dropped = 0;                 // frames in which both are missed, from the upper's rest on
-  double noise = 0.001;            // m, per axis
-  bool carry = true;               // then the lower one is carried to the shelf with the other
-  bool lower_hidden = true;        // On / Over: the lower one is hidden once the upper one is on it
-  bool lift_off = false;           // instead of the carry: the upper one is lifted off, to the side
-  double lift = 0.15;              // how high the hand lifts the upper object on its way (0: a slide)
-  double upper_from = 0.0;         // the upper object starts this much higher (m): taken from a shelf
-  bool visible_fraction = false;   // report visible fractions (Into: the upper partly hidden)
-  bool miss_at_stop = false;       // the upper object is missed for 2 frames as it comes to rest
+  double come = 2.0;              // seconds the hand takes to bring the upper object (1 s start)
+  int dropped = 0;                // frames in which both are missed, from the upper's rest on
+  double noise = 0.001;           // m, per axis
+  bool carry = true;              // then the lower one is carried to the shelf with the other
+  bool lower_hidden = true;       // On / Over: the lower one is hidden once the upper one is on it
+  bool lift_off = false;          // instead of the carry: the upper one is lifted off, to the side
+  double lift = 0.15;             // how high the hand lifts the upper object on its way (0: a slide)
+  double upper_from = 0.0;        // the upper object starts this much higher (m): taken from a shelf
+  bool visible_fraction = false;  // report visible fractions (Into: the upper partly hidden)
+  bool miss_at_stop = false;      // the upper object is missed for 2 frames as it comes to rest
   double duration = 10.0;
 };
 
@@ -92,7 +96,7 @@ inline Seq hand_track(const HandScene& sc, std::size_t* rest_frame = nullptr) {
   s.add_place("table", {0.25, -0.55, 0.65}, {0.95, 0.55, 0.95});
   s.add_place("shelf", {0.30, 0.85, 0.95}, {0.95, 1.55, 1.30});
   const double zl = sc.table + 0.5 * sc.lower_height, zu0 = sc.table + 0.5 * sc.upper_height;
-  double zu1 = zu0 + sc.rise;  // On
+  double zu1 = zu0 + sc.rise;              // On
   if (sc.bring == Bring::Over) zu1 = zu0;  // turned over the lower one: it rests on the table again
   if (sc.bring == Bring::Into) zu1 = sc.table + 0.5 * sc.upper_height + 0.005;  // on the box's floor
   const Eigen::Vector3d l0(0.55, -0.15, zl), u0(0.55, 0.20, zu0 + sc.upper_from);
@@ -104,9 +108,11 @@ inline Seq hand_track(const HandScene& sc, std::size_t* rest_frame = nullptr) {
   for (int i = 0; i < frames; ++i) {
     const double t = i / sc.hz;
     // the upper object: up, across, down onto / over / into the lower one
-    const double up = ramp(t, 1.0, 1.0 + 0.3 * sc.come), across = ramp(t, 1.0 + 0.2 * sc.come, 1.0 + 0.8 * sc.come),
+    const double up = ramp(t, 1.0, 1.0 + 0.3 * sc.come),
+                 across = ramp(t, 1.0 + 0.2 * sc.come, 1.0 + 0.8 * sc.come),
                  down = ramp(t, 1.0 + 0.7 * sc.come, t_rest);
-    Eigen::Vector3d u = u0 + across * (Eigen::Vector3d(l0.x(), l0.y(), 0) - Eigen::Vector3d(u0.x(), u0.y(), 0));
+    Eigen::Vector3d u =
+        u0 + across * (Eigen::Vector3d(l0.x(), l0.y(), 0) - Eigen::Vector3d(u0.x(), u0.y(), 0));
     u.z() = (1.0 - down) * (u0.z() + sc.lift * up) + down * zu1;
     const double c = sc.carry && !sc.lift_off ? ramp(t, 5.0, 8.0) : 0.0;
     const Eigen::Vector3d l = l0 + c * (shelf - l0);
@@ -137,9 +143,10 @@ inline Seq hand_track(const HandScene& sc, std::size_t* rest_frame = nullptr) {
     }
     if (sc.miss_at_stop && t >= t_rest - 1.0 / sc.hz && t < t_rest + 1.5 / sc.hz) upper_seen = false;
     const auto noisy = [&](const Eigen::Vector3d& p, std::uint64_t k) {
-      return Eigen::Vector3d(p + sc.noise * Eigen::Vector3d(hand_noise(6 * static_cast<std::uint64_t>(i) + 3 * k),
-                                                             hand_noise(6 * static_cast<std::uint64_t>(i) + 3 * k + 1),
-                                                             hand_noise(6 * static_cast<std::uint64_t>(i) + 3 * k + 2)));
+      return Eigen::Vector3d(
+          p + sc.noise * Eigen::Vector3d(hand_noise(6 * static_cast<std::uint64_t>(i) + 3 * k),
+                                         hand_noise(6 * static_cast<std::uint64_t>(i) + 3 * k + 1),
+                                         hand_noise(6 * static_cast<std::uint64_t>(i) + 3 * k + 2)));
     };
     Obs lo = lower_seen ? Obs::seen(noisy(l, 0)) : Obs::unseen();
     Obs hi = upper_seen ? Obs::seen(noisy(u, 1)) : Obs::unseen();

@@ -8,11 +8,11 @@
 
 #include "catch.hpp"
 
-#include <sstream>
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 

@@ -35,10 +35,23 @@ class Parser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& what) { throw std::runtime_error("json: " + what + " at " + std::to_string(i_)); }
-  void ws() { while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_; }
-  bool eat(char c) { ws(); if (i_ < s_.size() && s_[i_] == c) { ++i_; return true; } return false; }
-  void expect(char c) { if (!eat(c)) fail(std::string("expected ") + c); }
+  [[noreturn]] void fail(const std::string& what) {
+    throw std::runtime_error("json: " + what + " at " + std::to_string(i_));
+  }
+  void ws() {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+  }
+  bool eat(char c) {
+    ws();
+    if (i_ < s_.size() && s_[i_] == c) {
+      ++i_;
+      return true;
+    }
+    return false;
+  }
+  void expect(char c) {
+    if (!eat(c)) fail(std::string("expected ") + c);
+  }
   std::string string() {
     expect('"');
     std::string out;
@@ -48,9 +61,14 @@ class Parser {
       if (c == '\\') {
         if (i_ >= s_.size()) fail("bad escape");
         const char e = s_[i_++];
-        if (e == 'u') { if (i_ + 4 > s_.size()) fail("bad \\u"); i_ += 4; c = '?'; }
-        else if (std::string("\"\\/bfnrt").find(e) == std::string::npos) fail("bad escape");
-        else c = e == 'n' ? '\n' : e == 't' ? '\t' : e;
+        if (e == 'u') {
+          if (i_ + 4 > s_.size()) fail("bad \\u");
+          i_ += 4;
+          c = '?';
+        } else if (std::string("\"\\/bfnrt").find(e) == std::string::npos)
+          fail("bad escape");
+        else
+          c = e == 'n' ? '\n' : e == 't' ? '\t' : e;
       }
       out += c;
     }
@@ -77,7 +95,8 @@ class Parser {
       ++i_;
       v.kind = Value::Array;
       if (eat(']')) return v;
-      do v.arr.push_back(value()); while (eat(','));
+      do v.arr.push_back(value());
+      while (eat(','));
       expect(']');
     } else if (c == '"') {
       v.kind = Value::String;

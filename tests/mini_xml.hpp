@@ -29,7 +29,9 @@ inline std::string check(const std::string& s) {
       const bool closing = i + 1 < s.size() && s[i + 1] == '/';
       std::size_t j = i + (closing ? 2 : 1);
       std::string name;
-      while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '-' || s[j] == ':' || s[j] == '_')) name += s[j++];
+      while (j < s.size() &&
+             (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '-' || s[j] == ':' || s[j] == '_'))
+        name += s[j++];
       if (name.empty()) return err("tag without a name");
       bool self = false;
       while (j < s.size() && s[j] != '>') {
@@ -67,10 +69,12 @@ inline std::string check(const std::string& s) {
     } else if (s[i] == '&') {
       const auto e = s.find(';', i);
       const std::string ent = e == std::string::npos ? "" : s.substr(i, e - i + 1);
-      if (ent != "&amp;" && ent != "&lt;" && ent != "&gt;" && ent != "&quot;" && ent != "&apos;") return err("unknown entity");
+      if (ent != "&amp;" && ent != "&lt;" && ent != "&gt;" && ent != "&quot;" && ent != "&apos;")
+        return err("unknown entity");
       i = e + 1;
     } else {
-      if (stack.empty() && !std::isspace(static_cast<unsigned char>(s[i]))) return err("text outside the root");
+      if (stack.empty() && !std::isspace(static_cast<unsigned char>(s[i])))
+        return err("text outside the root");
       ++i;
     }
   }

@@ -11,10 +11,14 @@ namespace test {
 enum class Family { Independent, Stacked, Container, Pairs };
 
 inline const char* family_name(Family f) {
-  return f == Family::Independent ? "independent" : f == Family::Stacked ? "stacked" : f == Family::Container ? "container" : "pairs";
+  return f == Family::Independent ? "independent"
+         : f == Family::Stacked   ? "stacked"
+         : f == Family::Container ? "container"
+                                  : "pairs";
 }
 
-inline constexpr Family all_families[] = {Family::Independent, Family::Stacked, Family::Container, Family::Pairs};
+inline constexpr Family all_families[] = {Family::Independent, Family::Stacked, Family::Container,
+                                          Family::Pairs};
 
 /// n objects on the table, robot at the table, goal on the shelf:
 /// - Independent: n dishes, no usage learned, each to the shelf;
@@ -23,14 +27,17 @@ inline constexpr Family all_families[] = {Family::Independent, Family::Stacked, 
 /// - Pairs: n/2 learned trays, each with a dish of its own to put on it, every tray then on the shelf.
 /// Objects are declared dish-1, dish-2, ... (numeric order); string_order declares them sorted as
 /// strings (dish-1, dish-10, dish-11, ..., dish-2), as hifes's emitter writes them.
-inline hifes::pddl::Problem tidy_family(Family f, int n, hifes::Hands hands = hifes::Hands::OneObject, bool string_order = false) {
+inline hifes::pddl::Problem tidy_family(Family f, int n, hifes::Hands hands = hifes::Hands::OneObject,
+                                        bool string_order = false) {
   using hifes::pddl::Atom;
   hifes::pddl::Problem p;
   p.name = std::string(family_name(f)) + "-" + std::to_string(n);
   p.domain = "hifes-tidy";
   p.objects = {{"aero", "robot", {}, {}}, {"table", "place", {}, {}}, {"shelf", "place", {}, {}}};
-  if (hands == hifes::Hands::OneObject) p.objects.push_back({"arm", "arm", {}, {}});
-  else p.objects.push_back({"left-arm", "arm", {}, {}}), p.objects.push_back({"right-arm", "arm", {}, {}});
+  if (hands == hifes::Hands::OneObject)
+    p.objects.push_back({"arm", "arm", {}, {}});
+  else
+    p.objects.push_back({"left-arm", "arm", {}, {}}), p.objects.push_back({"right-arm", "arm", {}, {}});
   p.init.push_back({"robot-at", {"aero", "table"}, {}, ""});
   for (const auto& o : p.objects)
     if (o.type == "arm") p.init.push_back({"free", {o.name}, {}, ""});
@@ -68,13 +75,16 @@ inline hifes::pddl::Problem tidy_family(Family f, int n, hifes::Hands hands = hi
       } else {
         p.init.push_back({"as-mat", {d}, {}, ""});
         p.init.push_back({"as-tray", {d}, {}, ""});
-        if (i == 1) p.goal.push_back({"at", {d, "shelf"}, {}, ""});
-        else p.goal.push_back({"on", {d, "dish-" + std::to_string(i - 1)}, {}, ""});
+        if (i == 1)
+          p.goal.push_back({"at", {d, "shelf"}, {}, ""});
+        else
+          p.goal.push_back({"on", {d, "dish-" + std::to_string(i - 1)}, {}, ""});
       }
     }
   }
   if (string_order) {
-    std::sort(p.objects.begin(), p.objects.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+    std::sort(p.objects.begin(), p.objects.end(),
+              [](const auto& a, const auto& b) { return a.name < b.name; });
     std::sort(p.init.begin(), p.init.end());
     std::sort(p.goal.begin(), p.goal.end());
   }

@@ -5,10 +5,12 @@
 # address and undefined-behaviour sanitizers. The ctest suites include the header
 # self-containment check, the README example, the examples and the three consumer projects.
 # Then the six fuzz targets, built in the sanitizer build, run for a minute each
-# (HIFES_FUZZ_SECONDS), one per core.
+# (HIFES_FUZZ_SECONDS), one per core. Before all, the format check (tests/format.sh).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$root/cmake/install-deps.sh" test
+# Formatting first: it takes a second and needs no build.
+bash "$root/tests/format.sh"
 jobs=$(nproc 2>/dev/null || echo 2)
 run() {  # name, then cmake options
   local name=$1; shift

@@ -11,7 +11,9 @@ using hifes::sim::Script;
 using hifes::sim::Shape;
 using hifes::sim::SimObject;
 
-inline SimObject dish(const char* n, double x, double y) { return {n, Shape::Dish, 0.09, 0.02, {x, y, 0.71}}; }
+inline SimObject dish(const char* n, double x, double y) {
+  return {n, Shape::Dish, 0.09, 0.02, {x, y, 0.71}};
+}
 inline SimObject toy(const char* n, double x, double y) { return {n, Shape::Toy, 0.04, 0.10, {x, y, 0.75}}; }
 inline SimObject box(const char* n, double x, double y) { return {n, Shape::Box, 0.09, 0.12, {x, y, 0.76}}; }
 inline SimObject cup(const char* n, double x, double y) { return {n, Shape::Cup, 0.04, 0.08, {x, y, 0.74}}; }
@@ -29,7 +31,8 @@ inline Action put_into(const char* o, const char* t, double start, double dur = 
 inline Script stack_of_three(const hifes::sim::PaperTaskOptions& o = {}) {
   Script s = hifes::sim::paper_scene(o);
   s.objects = {dish("dish-a", 0.55, -0.25), dish("dish-b", 0.55, 0.0), dish("dish-c", 0.55, 0.25)};
-  s.actions = {put_on("dish-b", "dish-a", 1.0), put_on("dish-c", "dish-b", 4.0), move("dish-a", {0.6, 1.15, 1.01}, 7.5, 4.0)};
+  s.actions = {put_on("dish-b", "dish-a", 1.0), put_on("dish-c", "dish-b", 4.0),
+               move("dish-a", {0.6, 1.15, 1.01}, 7.5, 4.0)};
   s.duration = 13.0;
   if (o.frame_out) s.tracker.frame_outs.push_back({8.5, 10.0});
   return s;
@@ -38,8 +41,8 @@ inline Script stack_of_three(const hifes::sim::PaperTaskOptions& o = {}) {
 /// A penguin put into a box and a dish stacked on another used as a tray; both carriers carried.
 inline Script two_carriers(const hifes::sim::PaperTaskOptions& o = {}) {
   Script s = hifes::sim::paper_scene(o);
-  s.objects = {toy("red-penguin", 0.45, 0.30), box("orange-box", 0.45, -0.05), dish("dish-orange", 0.75, 0.30),
-               dish("dish-green", 0.75, -0.20)};
+  s.objects = {toy("red-penguin", 0.45, 0.30), box("orange-box", 0.45, -0.05),
+               dish("dish-orange", 0.75, 0.30), dish("dish-green", 0.75, -0.20)};
   s.actions = {put_into("red-penguin", "orange-box", 1.0), put_on("dish-orange", "dish-green", 4.0),
                move("orange-box", {0.50, 1.05, 1.06}, 7.0), move("dish-green", {0.75, 1.35, 1.01}, 11.0)};
   s.duration = 15.5;
@@ -89,7 +92,8 @@ inline Script long_session(int objects, double duration, double rate_hz = 30.0) 
   std::vector<Eigen::Vector3d> home(static_cast<std::size_t>(objects));
   for (int i = 0; i < objects; ++i) {
     home[static_cast<std::size_t>(i)] = Eigen::Vector3d(0.6 * (i / 2), 0.4 * (i % 2), 0.71);
-    s.objects.push_back({"dish-" + std::to_string(i), Shape::Dish, 0.09, 0.02, home[static_cast<std::size_t>(i)]});
+    s.objects.push_back(
+        {"dish-" + std::to_string(i), Shape::Dish, 0.09, 0.02, home[static_cast<std::size_t>(i)]});
   }
   double t = 0.5;
   int round = 0;

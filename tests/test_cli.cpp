@@ -6,12 +6,12 @@
 
 #include <hifes/motion/motion.hpp>
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sys/wait.h>
 
 namespace {
 
@@ -21,9 +21,11 @@ struct Run {
 };
 
 Run run(const std::string& args, const std::string& stdin_text = "") {
-  const std::string tmp = std::string(HIFES_TEST_TMP) + "/cli_" + std::to_string(std::hash<std::string>{}(args));
+  const std::string tmp =
+      std::string(HIFES_TEST_TMP) + "/cli_" + std::to_string(std::hash<std::string>{}(args));
   std::ofstream(tmp + ".in") << stdin_text;
-  const std::string cmd = std::string(HIFES_CLI) + " " + args + " <" + tmp + ".in >" + tmp + ".out 2>" + tmp + ".err";
+  const std::string cmd =
+      std::string(HIFES_CLI) + " " + args + " <" + tmp + ".in >" + tmp + ".out 2>" + tmp + ".err";
   const int status = std::system(cmd.c_str());
   Run r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -134,7 +136,8 @@ TEST_CASE("hifes fk and ik: batch poses in the documented form, errors for bad l
   std::getline(lines, first);
   std::getline(lines, second);
   double v[7];
-  REQUIRE(std::sscanf(first.c_str(), "%lf %lf %lf %lf %lf %lf %lf", v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6) == 7);
+  REQUIRE(std::sscanf(first.c_str(), "%lf %lf %lf %lf %lf %lf %lf", v, v + 1, v + 2, v + 3, v + 4, v + 5,
+                      v + 6) == 7);
   CHECK_THAT(v[0], Catch::Matchers::WithinAbs(-0.01815, 1e-9));
   CHECK_THAT(v[2], Catch::Matchers::WithinAbs(-0.342054, 1e-9));
   CHECK(v[3] >= 0.0);
@@ -164,12 +167,13 @@ TEST_CASE("hifes fk and ik: batch poses in the documented form, errors for bad l
   CHECK(back.code == 0);
   const Run far = run("ik --arm left --position-only", "2 0 0\n");
   CHECK(far.code == 0);
-  CHECK(far.out.rfind("fail ", 0) == 0);  // unreachable: fail, never a wrong ok
-  CHECK(run("ik --arm left", "1 2 3 1 1 0 0\n").code == 2);            // not a unit quaternion
-  CHECK(run("ik --arm left", "1 2 nan 1 0 0 0\n").code == 2);          // NaN
-  CHECK_THAT(run("fk --arm left", "0 0 0\n").err, Catch::Matchers::Contains("<stdin>:1:1:") && Catch::Matchers::Contains("8 numbers"));
-  CHECK(run("fk --arm up", "").code == 2);                             // unknown arm
-  CHECK(run("fk --arm right", "0 0 0 0 0 0 0 5\n").code == 2);         // outside the limits
+  CHECK(far.out.rfind("fail ", 0) == 0);                       // unreachable: fail, never a wrong ok
+  CHECK(run("ik --arm left", "1 2 3 1 1 0 0\n").code == 2);    // not a unit quaternion
+  CHECK(run("ik --arm left", "1 2 nan 1 0 0 0\n").code == 2);  // NaN
+  CHECK_THAT(run("fk --arm left", "0 0 0\n").err,
+             Catch::Matchers::Contains("<stdin>:1:1:") && Catch::Matchers::Contains("8 numbers"));
+  CHECK(run("fk --arm up", "").code == 2);                      // unknown arm
+  CHECK(run("fk --arm right", "0 0 0 0 0 0 0 5\n").code == 2);  // outside the limits
 }
 
 TEST_CASE("hifes reproduce --motion prints joint targets or says unreachable", "[cli][motion]") {
@@ -181,7 +185,8 @@ TEST_CASE("hifes reproduce --motion prints joint targets or says unreachable", "
   const std::string out_dir = std::string(HIFES_TEST_TMP) + "/reproduce_out/new";  // made by --out
   const Run files = run("reproduce " + data + "t1.csv --out " + out_dir);
   REQUIRE(files.code == 0);
-  const Run val = run("validate " + out_dir + "/domain.pddl " + out_dir + "/problem.pddl " + out_dir + "/plan.txt");
+  const Run val =
+      run("validate " + out_dir + "/domain.pddl " + out_dir + "/problem.pddl " + out_dir + "/plan.txt");
   CHECK(val.code == 0);
   CHECK(val.out == "valid\n");
   const Run plan = run("plan " + out_dir + "/domain.pddl " + out_dir + "/problem.pddl");
@@ -194,13 +199,16 @@ TEST_CASE("hifes reproduce --motion prints joint targets or says unreachable", "
   CHECK_THAT(bad.err, Catch::Matchers::Contains("cannot create the directory"));
 }
 
-TEST_CASE("hifes reproduce --motion: the arm of every step and a base line where the base moves", "[cli][motion]") {
+TEST_CASE("hifes reproduce --motion: the arm of every step and a base line where the base moves",
+          "[cli][motion]") {
   const Run r = run("reproduce " + data + "t4.csv --motion");
   REQUIRE(r.code == 0);
   CHECK(r.err.empty());
   CHECK_THAT(r.out, Catch::Matchers::Contains("(HOLD AERO RED-PENGUIN ARM TABLE)  left arm"));
-  CHECK_THAT(r.out, Catch::Matchers::Contains("(PUT-INTO-OBJ AERO RED-PENGUIN ARM ORANGE-BOX TABLE)  left arm"));
-  CHECK_THAT(r.out, Catch::Matchers::Contains("  base ") && Catch::Matchers::Contains("pre-place") && Catch::Matchers::Contains("release"));
+  CHECK_THAT(r.out,
+             Catch::Matchers::Contains("(PUT-INTO-OBJ AERO RED-PENGUIN ARM ORANGE-BOX TABLE)  left arm"));
+  CHECK_THAT(r.out, Catch::Matchers::Contains("  base ") && Catch::Matchers::Contains("pre-place") &&
+                        Catch::Matchers::Contains("release"));
   CHECK(r.out.find("UNREACHABLE") == std::string::npos);
 }
 
@@ -224,9 +232,12 @@ TEST_CASE("hifes reproduce --motion --json: every joint vector reaches its targe
       }
       ++handled;
       const std::string arm = st["arm"].str;
-      if (st["kind"].str == "pick") held[st["object"].str] = arm;
-      else CHECK(held[st["object"].str] == arm);
-      const auto chain = hifes::aero_arm(arm == "right" ? hifes::Arm::Right : hifes::Arm::Left, hifes::Tip::Grasp);
+      if (st["kind"].str == "pick")
+        held[st["object"].str] = arm;
+      else
+        CHECK(held[st["object"].str] == arm);
+      const auto chain =
+          hifes::aero_arm(arm == "right" ? hifes::Arm::Right : hifes::Arm::Left, hifes::Tip::Grasp);
       const auto& b = st["base"];
       hifes::BasePose base;
       base.x = b["x"].num, base.y = b["y"].num, base.yaw = b["yaw"].num, base.height = b["body_height"].num;
@@ -261,15 +272,18 @@ TEST_CASE("hifes reproduce --motion --json: every joint vector reaches its targe
   CHECK_THAT(bare.err, Catch::Matchers::Contains("--json with reproduce needs --motion"));
 }
 
-TEST_CASE("hifes reproduce --motion: an unreachable target is reported, and is exit 1 only with --strict", "[cli][motion]") {
+TEST_CASE("hifes reproduce --motion: an unreachable target is reported, and is exit 1 only with --strict",
+          "[cli][motion]") {
   // A 2 m deep table: the dish is carried from a shelf to the table's middle, 1 m from every edge.
   const std::string file = std::string(HIFES_TEST_TMP) + "/deep_table.csv";
   {
     std::ofstream out(file);
-    out << "# hifes-track 1\n# place deep 0.25 -1.0 0.65 2.25 1.0 0.95\n# place side 0.3 1.3 0.95 0.95 1.9 1.3\ntime,object,recognized,x,y,z\n";
+    out << "# hifes-track 1\n# place deep 0.25 -1.0 0.65 2.25 1.0 0.95\n# place side 0.3 1.3 0.95 0.95 1.9 "
+           "1.3\ntime,object,recognized,x,y,z\n";
     for (int f = 0; f <= 150; ++f) {
       const double t = f / 15.0, s = std::clamp((t - 2.0) / 5.0, 0.0, 1.0);
-      out << t << ",dish,1," << 0.6 + 0.65 * s << ',' << 1.5 - 1.5 * s << ',' << 1.01 - 0.3 * s + 0.15 * std::sin(3.14159 * s) << '\n';
+      out << t << ",dish,1," << 0.6 + 0.65 * s << ',' << 1.5 - 1.5 * s << ','
+          << 1.01 - 0.3 * s + 0.15 * std::sin(3.14159 * s) << '\n';
       out << t << ",cup,1,0.6,1.75,1.04\n";
     }
   }
@@ -304,10 +318,12 @@ TEST_CASE("hifes observe --svg writes a well-formed timeline and still prints th
   CHECK(bad.out.empty());
 }
 
-TEST_CASE("hifes observe --explain prints the evidence, and --explain with --json is refused", "[cli][explain]") {
+TEST_CASE("hifes observe --explain prints the evidence, and --explain with --json is refused",
+          "[cli][explain]") {
   const Run r = run("observe " + data + "t4.csv --explain");
   REQUIRE(r.code == 0);
-  CHECK(r.out.find("(in red-penguin orange-box)\n  BOX (Eq. 3): red-penguin stops at frame") != std::string::npos);
+  CHECK(r.out.find("(in red-penguin orange-box)\n  BOX (Eq. 3): red-penguin stops at frame") !=
+        std::string::npos);
   const Run both = run("observe " + data + "t4.csv --explain --json");
   CHECK(both.code == 2);
   CHECK(both.err.find("--json and --explain") != std::string::npos);
@@ -351,7 +367,8 @@ TEST_CASE("hifes render and track refuse bad arguments and directories", "[cli][
   CHECK_THAT(r.err, Catch::Contains("--frame picks the frame for --svg"));
   const std::string dir = std::string(HIFES_TEST_TMP) + "/cli_bad_frames";
   std::filesystem::create_directories(dir);
-  std::ofstream(dir + "/camera.txt") << "width 4\nheight 3\nfx 2\nfy 2\ncx 1\ncy 1\nposition 0 0 0\norientation 1 0 0 0\n";
+  std::ofstream(dir + "/camera.txt")
+      << "width 4\nheight 3\nfx 2\nfy 2\ncx 1\ncy 1\nposition 0 0 0\norientation 1 0 0 0\n";
   std::ofstream(dir + "/objects.txt") << "object a hue 0 10 sat 0.5 1 val 0.2 1 points 1 extent 0 1 area 0\n";
   std::ofstream(dir + "/frames.txt") << "0.1 a.ppm a.pgm\n0.05 b.ppm b.pgm\n";
   r = run("track " + dir);
@@ -359,7 +376,8 @@ TEST_CASE("hifes render and track refuse bad arguments and directories", "[cli][
   CHECK_THAT(r.err, Catch::Contains("frames.txt:2:1: time 0.05 does not come after"));
 }
 
-TEST_CASE("hifes observe --paper and --without EXTENSION switch the departures from the paper", "[cli][fidelity]") {
+TEST_CASE("hifes observe --paper and --without EXTENSION switch the departures from the paper",
+          "[cli][fidelity]") {
   const Run def = run("observe " + data + "t2.csv");
   REQUIRE(def.code == 0);
   CHECK(def.out.find("put into") == std::string::npos);
@@ -380,14 +398,16 @@ TEST_CASE("hifes observe --paper and --without EXTENSION switch the departures f
   CHECK(bad.err.find("'k1-brige'") != std::string::npos);
 }
 
-TEST_CASE("hifes observe --json carries relations, initial facts, drops and warnings for every shipped track", "[cli][json]") {
+TEST_CASE("hifes observe --json carries relations, initial facts, drops and warnings for every shipped track",
+          "[cli][json]") {
   for (const char* f : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
     INFO(f);
     const Run r = run("observe " + data + f + " --json");
     REQUIRE(r.code == 0);
     const auto v = test::json::parse(r.out);
     REQUIRE(v.kind == test::json::Value::Object);
-    for (const char* key : {"format", "objects", "events", "goals", "usages", "relations", "initial", "dropped", "warnings"}) {
+    for (const char* key :
+         {"format", "objects", "events", "goals", "usages", "relations", "initial", "dropped", "warnings"}) {
       CHECK(v.obj.count(key) == 1);
     }
     CHECK(v["format"].str == "hifes-observe-2");
@@ -397,9 +417,11 @@ TEST_CASE("hifes observe --json carries relations, initial facts, drops and warn
     for (const auto& rel : v["relations"].arr) {
       CHECK((rel["kind"].str == "on" || rel["kind"].str == "in"));
       CHECK(rel["start"].kind == test::json::Value::Number);
-      CHECK((rel["end"].kind == test::json::Value::Null) == (rel["holding"].kind == test::json::Value::Bool && rel["holding"].b));
+      CHECK((rel["end"].kind == test::json::Value::Null) ==
+            (rel["holding"].kind == test::json::Value::Bool && rel["holding"].b));
       holding += rel["end"].kind == test::json::Value::Null;
-      for (const char* key : {"object", "other", "covered", "transient", "initial"}) CHECK(rel.obj.count(key) == 1);
+      for (const char* key : {"object", "other", "covered", "transient", "initial"})
+        CHECK(rel.obj.count(key) == 1);
     }
     // every on/in goal is a relation holding at the end
     std::size_t relational = 0;
@@ -412,7 +434,8 @@ TEST_CASE("hifes observe --json carries relations, initial facts, drops and warn
   }
 }
 
-TEST_CASE("hifes observe --strict refuses a track in milliseconds, --why says why a fact was not learned", "[cli][warnings]") {
+TEST_CASE("hifes observe --strict refuses a track in milliseconds, --why says why a fact was not learned",
+          "[cli][warnings]") {
   const std::string dir = std::string(HIFES_TEST_TMP) + "/strict";
   std::filesystem::create_directories(dir);
   {
@@ -437,23 +460,31 @@ TEST_CASE("hifes observe --strict refuses a track in milliseconds, --why says wh
   const Run why = run("observe " + data + "t2.csv --why \"(in dish-orange dish-green)\"");
   CHECK(why.code == 0);
   CHECK_THAT(why.out, Catch::Matchers::Contains("was not learned"));
-  CHECK_THAT(run("observe " + data + "t2.csv --why \"(on dish-orange dish-green)\"").out, Catch::Matchers::Contains("holds"));
+  CHECK_THAT(run("observe " + data + "t2.csv --why \"(on dish-orange dish-green)\"").out,
+             Catch::Matchers::Contains("holds"));
   CHECK(run("observe " + data + "t2.csv --why \"(on dish-orange nobody)\"").code == 2);
 }
 
-TEST_CASE("hifes plan and validate: exit 1 for no plan or an invalid plan, 3 for a spent budget or a refused grounding", "[cli][planner]") {
+TEST_CASE(
+    "hifes plan and validate: exit 1 for no plan or an invalid plan, 3 for a spent budget or a refused "
+    "grounding",
+    "[cli][planner]") {
   using Catch::Matchers::Contains;
   using Catch::Matchers::StartsWith;
   const std::string dir = std::string(HIFES_TEST_TMP) + "/plan_exit";
   std::filesystem::create_directories(dir);
-  std::ofstream(dir + "/toggles.pddl")
-      << "(define (domain toggles) (:requirements :strips :typing) (:types toggle) (:predicates (on ?t - toggle) (off ?t - toggle))\n"
-         "  (:action flip-on :parameters (?t - toggle) :precondition (and (off ?t)) :effect (and (on ?t) (not (off ?t))))\n"
-         "  (:action flip-off :parameters (?t - toggle) :precondition (and (on ?t)) :effect (and (off ?t) (not (on ?t)))))\n";
-  std::ofstream(dir + "/both.pddl") << "(define (problem p) (:domain toggles) (:objects a b - toggle) (:init (off a) (off b))\n"
-                                       "  (:goal (and (on a) (off a))))\n";
-  std::ofstream(dir + "/one.pddl") << "(define (problem p) (:domain toggles) (:objects a b - toggle) (:init (off a) (off b))\n"
-                                      "  (:goal (and (on a) (on b))))\n";
+  std::ofstream(dir + "/toggles.pddl") << "(define (domain toggles) (:requirements :strips :typing) (:types "
+                                          "toggle) (:predicates (on ?t - toggle) (off ?t - toggle))\n"
+                                          "  (:action flip-on :parameters (?t - toggle) :precondition (and "
+                                          "(off ?t)) :effect (and (on ?t) (not (off ?t))))\n"
+                                          "  (:action flip-off :parameters (?t - toggle) :precondition (and "
+                                          "(on ?t)) :effect (and (off ?t) (not (on ?t)))))\n";
+  std::ofstream(dir + "/both.pddl")
+      << "(define (problem p) (:domain toggles) (:objects a b - toggle) (:init (off a) (off b))\n"
+         "  (:goal (and (on a) (off a))))\n";
+  std::ofstream(dir + "/one.pddl")
+      << "(define (problem p) (:domain toggles) (:objects a b - toggle) (:init (off a) (off b))\n"
+         "  (:goal (and (on a) (on b))))\n";
   std::ofstream(dir + "/wrong-plan.txt") << "(flip-on a)\n";
   std::ofstream(dir + "/right-plan.txt") << "(flip-on b)\n(flip-on a)\n";
   const Run none = run("plan " + dir + "/toggles.pddl " + dir + "/both.pddl");
@@ -463,14 +494,16 @@ TEST_CASE("hifes plan and validate: exit 1 for no plan or an invalid plan, 3 for
   const Run ok = run("plan " + dir + "/toggles.pddl " + dir + "/one.pddl");
   CHECK(ok.code == 0);
   CHECK((ok.out == "(FLIP-ON A)\n(FLIP-ON B)\n" || ok.out == "(FLIP-ON B)\n(FLIP-ON A)\n"));
-  const Run invalid = run("validate " + dir + "/toggles.pddl " + dir + "/one.pddl " + dir + "/wrong-plan.txt");
+  const Run invalid =
+      run("validate " + dir + "/toggles.pddl " + dir + "/one.pddl " + dir + "/wrong-plan.txt");
   CHECK(invalid.code == 1);
   CHECK_THAT(invalid.out, StartsWith("invalid: the goal (on b) is false after the plan"));
   CHECK(run("validate " + dir + "/toggles.pddl " + dir + "/one.pddl " + dir + "/right-plan.txt").code == 0);
   // The budget: no time at all is exit 3 (a limit reached) with what was proved.
   const Run spent = run("plan " + dir + "/toggles.pddl " + dir + "/one.pddl --time-limit 0.000000001");
   CHECK(spent.code == 3);
-  CHECK_THAT(spent.err, Contains("the search stopped at its time limit") && Contains("every plan has at least 2 actions"));
+  CHECK_THAT(spent.err, Contains("the search stopped at its time limit") &&
+                            Contains("every plan has at least 2 actions"));
   for (const char* bad : {"--time-limit 0", "--time-limit -3", "--memory-limit nan", "--memory-limit"}) {
     INFO(bad);
     const Run r = run("plan " + dir + "/toggles.pddl " + dir + "/one.pddl " + bad);
@@ -481,24 +514,37 @@ TEST_CASE("hifes plan and validate: exit 1 for no plan or an invalid plan, 3 for
   std::string params, objects;
   for (int i = 0; i < 8; ++i) params += " ?x" + std::to_string(i);
   for (int i = 0; i < 20; ++i) objects += " o" + std::to_string(i);
-  std::ofstream(dir + "/eight.pddl") << "(define (domain d) (:requirements :strips :typing) (:types obj)\n"
-                                        "  (:predicates (p ?a - obj) (link ?a - obj ?b - obj) (done))\n"
-                                        "  (:action a :parameters (" + params + " - obj) :precondition (and (link ?x7 ?x7)) :effect (and (done))))\n";
-  std::ofstream(dir + "/eight-problem.pddl") << "(define (problem x) (:domain d) (:objects" + objects + " - obj) (:init (link o0 o1)) (:goal (and (done))))\n";
+  std::ofstream(dir + "/eight.pddl")
+      << "(define (domain d) (:requirements :strips :typing) (:types obj)\n"
+         "  (:predicates (p ?a - obj) (link ?a - obj ?b - obj) (done))\n"
+         "  (:action a :parameters (" +
+             params + " - obj) :precondition (and (link ?x7 ?x7)) :effect (and (done))))\n";
+  std::ofstream(dir + "/eight-problem.pddl") << "(define (problem x) (:domain d) (:objects" + objects +
+                                                    " - obj) (:init (link o0 o1)) (:goal (and (done))))\n";
   const Run big = run("plan " + dir + "/eight.pddl " + dir + "/eight-problem.pddl");
   CHECK(big.code == 3);
-  CHECK_THAT(big.err, StartsWith(dir + "/eight.pddl:3:3: expected at most") && Contains("GroundingLimits::max_bindings"));
+  CHECK_THAT(big.err, StartsWith(dir + "/eight.pddl:3:3: expected at most") &&
+                          Contains("GroundingLimits::max_bindings"));
 }
 
-TEST_CASE("every command on a directory, /dev/zero and an empty file: exit 2 naming the input, never an internal error, and endless standard input is exit 3", "[cli][errors][hostile]") {
+TEST_CASE(
+    "every command on a directory, /dev/zero and an empty file: exit 2 naming the input, never an internal "
+    "error, and endless standard input is exit 3",
+    "[cli][errors][hostile]") {
   using Catch::Matchers::Contains;
   const std::string dir = std::string(HIFES_TEST_TMP) + "/hostile";
   std::filesystem::create_directories(dir + "/a-directory");
   std::ofstream(dir + "/empty.txt").close();
   const std::string d = dir + "/a-directory", z = "/dev/zero", e = dir + "/empty.txt";
   // The command with the input in each place a file is read; the message must name the input.
-  const std::vector<std::string> commands = {"observe X",   "states X",          "reproduce X", "plan X X", "validate X X X",
-                                             "simulate X",  "render X " + dir + "/frames", "track X"};
+  const std::vector<std::string> commands = {"observe X",
+                                             "states X",
+                                             "reproduce X",
+                                             "plan X X",
+                                             "validate X X X",
+                                             "simulate X",
+                                             "render X " + dir + "/frames",
+                                             "track X"};
   for (const auto& input : {d, z, e}) {
     for (auto cmd : commands) {
       for (std::size_t at; (at = cmd.find('X')) != std::string::npos;) cmd.replace(at, 1, input);
@@ -513,7 +559,8 @@ TEST_CASE("every command on a directory, /dev/zero and an empty file: exit 2 nam
   for (const char* cmd : {"fk --arm right", "ik --arm right"}) {
     INFO(cmd);
     const std::string tmp = dir + "/zero-out";
-    const int status = std::system((std::string(HIFES_CLI) + " " + cmd + " < /dev/zero > " + tmp + " 2> " + tmp + ".err").c_str());
+    const int status = std::system(
+        (std::string(HIFES_CLI) + " " + cmd + " < /dev/zero > " + tmp + " 2> " + tmp + ".err").c_str());
     REQUIRE(WIFEXITED(status));
     CHECK(WEXITSTATUS(status) == 3);
     std::ifstream err(tmp + ".err");
@@ -526,14 +573,18 @@ TEST_CASE("every command on a directory, /dev/zero and an empty file: exit 2 nam
   CHECK(std::count(crlf.out.begin(), crlf.out.end(), '\n') == 2);
 }
 
-TEST_CASE("output that cannot be written is exit 2: standard output on /dev/full, reproduce --out into a file", "[cli][errors][hostile]") {
+TEST_CASE(
+    "output that cannot be written is exit 2: standard output on /dev/full, reproduce --out into a file",
+    "[cli][errors][hostile]") {
   using Catch::Matchers::Contains;
   const std::string dir = std::string(HIFES_TEST_TMP) + "/full";
   std::filesystem::create_directories(dir);
-  for (const std::string& cmd : {"observe " + data + "t1.csv", "observe " + data + "t1.csv --json", std::string("simulate t1"), "reproduce " + data + "t2.csv",
-                                "states " + data + "t1.csv"}) {
+  for (const std::string& cmd :
+       {"observe " + data + "t1.csv", "observe " + data + "t1.csv --json", std::string("simulate t1"),
+        "reproduce " + data + "t2.csv", "states " + data + "t1.csv"}) {
     INFO(cmd);
-    const int status = std::system((std::string(HIFES_CLI) + " " + cmd + " > /dev/full 2> " + dir + "/err").c_str());
+    const int status =
+        std::system((std::string(HIFES_CLI) + " " + cmd + " > /dev/full 2> " + dir + "/err").c_str());
     REQUIRE(WIFEXITED(status));
     CHECK(WEXITSTATUS(status) == 2);
     std::ifstream err(dir + "/err");
@@ -547,7 +598,8 @@ TEST_CASE("output that cannot be written is exit 2: standard output on /dev/full
   CHECK(r.out.empty());
 }
 
-TEST_CASE("hifes's own PDDL names never clash with the track's: objects named aero, arm, left-arm", "[cli][planner][hostile]") {
+TEST_CASE("hifes's own PDDL names never clash with the track's: objects named aero, arm, left-arm",
+          "[cli][planner][hostile]") {
   using Catch::Matchers::Contains;
   const std::string dir = std::string(HIFES_TEST_TMP) + "/names";
   std::filesystem::create_directories(dir);
@@ -555,7 +607,8 @@ TEST_CASE("hifes's own PDDL names never clash with the track's: objects named ae
   std::ifstream in(data + "t2.csv");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const auto rename = [&](const std::string& from, const std::string& to) {
-    for (std::size_t at = 0; (at = text.find(from, at)) != std::string::npos; at += to.size()) text.replace(at, from.size(), to);
+    for (std::size_t at = 0; (at = text.find(from, at)) != std::string::npos; at += to.size())
+      text.replace(at, from.size(), to);
   };
   rename("dish-orange", "aero");
   rename("dish-green", "left-arm");
@@ -575,5 +628,7 @@ TEST_CASE("hifes's own PDDL names never clash with the track's: objects named ae
   std::ofstream(dir + "/t2-clash.csv") << text;
   const Run c = run("observe " + dir + "/t2-clash.csv");
   CHECK(c.code == 2);
-  CHECK_THAT(c.err, Contains("t2-clash.csv:") && Contains("expected an object name that no place has, found 'table', the place of line"));
+  CHECK_THAT(c.err,
+             Contains("t2-clash.csv:") &&
+                 Contains("expected an object name that no place has, found 'table', the place of line"));
 }

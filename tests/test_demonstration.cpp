@@ -65,12 +65,15 @@ TEST_CASE("generator: visibility inside a box, under a stacked dish, out of view
 
 TEST_CASE("generator: ground truth comes from the script's own semantics", "[sim]") {
   const auto d = hifes::sim::generate(test::stack_of_three(), 0);
-  CHECK(d.truth.goals == std::vector<std::string>{"(at dish-a shelf)", "(on dish-b dish-a)", "(on dish-c dish-b)"});
-  CHECK(d.truth.usages == std::vector<std::string>{"(as-mat dish-a)", "(as-mat dish-b)", "(as-tray dish-a)", "(as-tray dish-b)"});
+  CHECK(d.truth.goals ==
+        std::vector<std::string>{"(at dish-a shelf)", "(on dish-b dish-a)", "(on dish-c dish-b)"});
+  CHECK(d.truth.usages == std::vector<std::string>{"(as-mat dish-a)", "(as-mat dish-b)", "(as-tray dish-a)",
+                                                   "(as-tray dish-b)"});
   const auto io = hifes::sim::generate(test::into_and_out(), 0);
   CHECK(io.truth.usages == std::vector<std::string>{"(as-storage orange-box)"});
   // riders move with their carrier
-  CHECK((d.truth.position[2].back() - d.truth.position[0].back() - Eigen::Vector3d(0, 0, 0.04)).norm() < 1e-9);
+  CHECK((d.truth.position[2].back() - d.truth.position[0].back() - Eigen::Vector3d(0, 0, 0.04)).norm() <
+        1e-9);
 }
 
 TEST_CASE("generator rejects bad scripts clearly", "[sim][errors]") {
@@ -96,7 +99,8 @@ TEST_CASE("script files describe demonstrations and report faults by line and co
   const auto d = hifes::sim::generate(script, 1);
   const auto r = hifes::observe(d.track);
   CHECK(r.goal_strings() == d.truth.goals);
-  CHECK(r.usage_strings() == std::vector<std::string>{"(as-container orange-box)", "(as-storage orange-box)"});
+  CHECK(r.usage_strings() ==
+        std::vector<std::string>{"(as-container orange-box)", "(as-storage orange-box)"});
   const auto err = [](const std::string& text) {
     std::istringstream s(text);
     try {
@@ -108,44 +112,65 @@ TEST_CASE("script files describe demonstrations and report faults by line and co
   };
   using Catch::Matchers::Contains;
   CHECK_THAT(err(""), Contains("x.script:1:1:"));
-  CHECK_THAT(err("# hifes-script 1\nobject a spoon 1 1 0 0 0\n"), Contains("x.script:2:10:") && Contains("shape"));
+  CHECK_THAT(err("# hifes-script 1\nobject a spoon 1 1 0 0 0\n"),
+             Contains("x.script:2:10:") && Contains("shape"));
   CHECK_THAT(err("# hifes-script 1\nobject a dish 1 1 0 0 zero\n"), Contains("x.script:2:23:"));
   CHECK_THAT(err("# hifes-script 1\nwiggle 1\n"), Contains("x.script:2:1:"));
   CHECK_THAT(err("# hifes-script 1\nrate 15 16\n"), Contains("x.script:2:9:"));
   CHECK_THAT(err("# hifes-script 1\nrate 15\n"), Contains("at least one 'object'"));
   // What only the whole script shows, at the line it concerns.
-  const std::string two = "# hifes-script 1\nduration 10\nobject a dish 0.1 0.02 0 0 0\nobject b dish 0.1 0.02 0.5 0 0\n";
-  CHECK_THAT(err(two + "put-on 1 2 a a\n"), Contains("x.script:5:1: expected two objects, found 'a' put on itself"));
+  const std::string two =
+      "# hifes-script 1\nduration 10\nobject a dish 0.1 0.02 0 0 0\nobject b dish 0.1 0.02 0.5 0 0\n";
+  CHECK_THAT(err(two + "put-on 1 2 a a\n"),
+             Contains("x.script:5:1: expected two objects, found 'a' put on itself"));
   CHECK_THAT(err(two + "put-into 1 2 b b\n"), Contains("x.script:5:1:") && Contains("put into itself"));
-  CHECK_THAT(err(two + "put-on 1 2 a b\nput-on 4 2 b a\nmove 7 2 a 1 1 1\n"),
-             Contains("x.script:6:1: expected no cycle, found 'b' put on 'a', which already rests on or in it"));
-  CHECK_THAT(err(two + "frame-out 8 6\n"), Contains("x.script:5:1: expected a frame-out that ends after it starts, found 8 to 6"));
-  CHECK_THAT(err(two + "frame-out 8 12\n"), Contains("x.script:5:1: expected a frame-out inside the duration"));
-  CHECK_THAT(err(two + "move 9 2 a 1 1 1\n"), Contains("x.script:5:1: expected an action that ends by the script's duration (10 s), found one ending at 11 s"));
-  CHECK_THAT(err(two + "object A dish 0.1 0.02 1 0 0\n"), Contains("x.script:5:1: expected each object once, found 'a' again"));
-  CHECK_THAT(err(two + "put-on 1 2 a spoon\n"), Contains("x.script:5:1: expected an object of the script, found unknown 'spoon'"));
+  CHECK_THAT(
+      err(two + "put-on 1 2 a b\nput-on 4 2 b a\nmove 7 2 a 1 1 1\n"),
+      Contains("x.script:6:1: expected no cycle, found 'b' put on 'a', which already rests on or in it"));
+  CHECK_THAT(err(two + "frame-out 8 6\n"),
+             Contains("x.script:5:1: expected a frame-out that ends after it starts, found 8 to 6"));
+  CHECK_THAT(err(two + "frame-out 8 12\n"),
+             Contains("x.script:5:1: expected a frame-out inside the duration"));
+  CHECK_THAT(err(two + "move 9 2 a 1 1 1\n"), Contains("x.script:5:1: expected an action that ends by the "
+                                                       "script's duration (10 s), found one ending at 11 s"));
+  CHECK_THAT(err(two + "object A dish 0.1 0.02 1 0 0\n"),
+             Contains("x.script:5:1: expected each object once, found 'a' again"));
+  CHECK_THAT(err(two + "put-on 1 2 a spoon\n"),
+             Contains("x.script:5:1: expected an object of the script, found unknown 'spoon'"));
   // A cycle that only the geometry shows (a 504 m toy under the box it is then put into): the
   // generator refuses it instead of walking the cycle for ever (found by the fuzzer).
   {
-    std::istringstream huge("# hifes-script 1\nduration 4\nrate 5\nobject toy toy 504 0.10 0.55 0.20 0.65\n"
-                            "object box box 0.09 0.12 0.55 -0.15 0.76\nput-into 0.0 2.5 toy box\n");
+    std::istringstream huge(
+        "# hifes-script 1\nduration 4\nrate 5\nobject toy toy 504 0.10 0.55 0.20 0.65\n"
+        "object box box 0.09 0.12 0.55 -0.15 0.76\nput-into 0.0 2.5 toy box\n");
     const auto huge_script = hifes::sim::read_script(huge, "huge.script");
-    CHECK_THROWS_WITH(hifes::sim::generate(huge_script, 1), Contains("'toy' would rest on or in 'box', which rests on or in it"));
+    CHECK_THROWS_WITH(hifes::sim::generate(huge_script, 1),
+                      Contains("'toy' would rest on or in 'box', which rests on or in it"));
   }
   // Settings in their range, at their value; cover and sink faults at their action's line.
-  CHECK_THAT(err("# hifes-script 1\nrate 5000\n"), Contains("x.script:2:6: expected rate in (0, 1000] Hz, found 5000"));
-  CHECK_THAT(err("# hifes-script 1\nduration 0\n"), Contains("x.script:2:10: expected duration in (0, 1e5] s, found 0"));
-  CHECK_THAT(err("# hifes-script 1\ndropout 1.5\n"), Contains("x.script:2:9: expected dropout in [0, 1], found 1.5"));
-  CHECK_THAT(err("# hifes-script 1\njitter 1\n"), Contains("x.script:2:8: expected jitter in [0, 1), found 1"));
-  CHECK_THAT(err(two + "cover 1 2 a b\n"), Contains("x.script:5:1: expected a box or a cup to turn over, found 'a'"));
-  CHECK_THAT(err(two + "object c box 0.05 0.01 1 0 0\ncover 1 2 c a\n"), Contains("x.script:6:1: expected 'a' to fit under 'c'"));
-  CHECK_THAT(err(two + "put-on 1 2 a b 0.5\n"), Contains("x.script:5:1: expected a sink less than the height of 'b' (0.02 m), found 0.5"));
+  CHECK_THAT(err("# hifes-script 1\nrate 5000\n"),
+             Contains("x.script:2:6: expected rate in (0, 1000] Hz, found 5000"));
+  CHECK_THAT(err("# hifes-script 1\nduration 0\n"),
+             Contains("x.script:2:10: expected duration in (0, 1e5] s, found 0"));
+  CHECK_THAT(err("# hifes-script 1\ndropout 1.5\n"),
+             Contains("x.script:2:9: expected dropout in [0, 1], found 1.5"));
+  CHECK_THAT(err("# hifes-script 1\njitter 1\n"),
+             Contains("x.script:2:8: expected jitter in [0, 1), found 1"));
+  CHECK_THAT(err(two + "cover 1 2 a b\n"),
+             Contains("x.script:5:1: expected a box or a cup to turn over, found 'a'"));
+  CHECK_THAT(err(two + "object c box 0.05 0.01 1 0 0\ncover 1 2 c a\n"),
+             Contains("x.script:6:1: expected 'a' to fit under 'c'"));
+  CHECK_THAT(err(two + "put-on 1 2 a b 0.5\n"),
+             Contains("x.script:5:1: expected a sink less than the height of 'b' (0.02 m), found 0.5"));
   CHECK_THAT(err(two + "put-into 1 2 a b 0.01\n"), Contains("x.script:5:"));
   // Moving a away from b ends the relation, so putting b on a afterwards is no cycle.
   CHECK(err(two + "put-on 1 2 a b\nmove 4 2 a 1 0 0\nput-on 7 2 b a\n").empty());
 }
 
-TEST_CASE("a script beyond GeneratorLimits is a LimitError at its rate or duration line, before anything is generated", "[sim][script][limits]") {
+TEST_CASE(
+    "a script beyond GeneratorLimits is a LimitError at its rate or duration line, before anything is "
+    "generated",
+    "[sim][script][limits]") {
   using Catch::Matchers::Contains;
   using hifes::sim::GeneratorLimits;
   // frames = floor(duration x rate) + 1, so duration = (limit / objects - 1) / rate is the
@@ -168,7 +193,8 @@ TEST_CASE("a script beyond GeneratorLimits is a LimitError at its rate or durati
     FAIL("a script beyond the limit was read");
   } catch (const hifes::LimitError& e) {
     CHECK(e.line() == 3);  // the duration line, the later of the two
-    CHECK_THAT(std::string(e.what()), Contains("big.script:3:1: expected at most " + std::to_string(GeneratorLimits::max_observations) +
+    CHECK_THAT(std::string(e.what()), Contains("big.script:3:1: expected at most " +
+                                               std::to_string(GeneratorLimits::max_observations) +
                                                " observations (duration x rate x objects)"));
   }
   // In code, generate() refuses it the same way, as a LimitError.

@@ -27,14 +27,14 @@ TEST_CASE("Eq. 1: starts are No -> Yes and stops Yes -> No between consecutive f
 }
 
 TEST_CASE("Eq. 2 and Eq. 3 as set definitions", "[events][eq2][eq3]") {
-  hifes::PairStates p{hifes::ObjectPair::of(0, 1), hifes::Timeline<Distance>(3), hifes::Timeline<CoMovement>(3),
-                      hifes::Timeline<Hierarchy>(3)};
+  hifes::PairStates p{hifes::ObjectPair::of(0, 1), hifes::Timeline<Distance>(3),
+                      hifes::Timeline<CoMovement>(3), hifes::Timeline<Hierarchy>(3)};
   p.distance.observe(2, Distance::Near);
   p.hierarchy.observe(2, Hierarchy::one_way(0));
   // S_C(T_{n-1}) Unknown: != Yes
-  CHECK(hifes::is_load(p, 0, 2));   // 0 stops in front: 0 put ON 1
+  CHECK(hifes::is_load(p, 0, 2));  // 0 stops in front: 0 put ON 1
   CHECK_FALSE(hifes::is_box(p, 0, 2));
-  CHECK(hifes::is_box(p, 1, 2));    // 1 stops behind 0: 1 put INTO 0
+  CHECK(hifes::is_box(p, 1, 2));  // 1 stops behind 0: 1 put INTO 0
   CHECK_FALSE(hifes::is_load(p, 1, 2));
   p.co_movement.observe(1, CoMovement::No);
   CHECK(hifes::is_load(p, 0, 2));
@@ -69,5 +69,6 @@ TEST_CASE("extract_events: a dish put on another and a toy put into a box", "[ev
   CHECK(loads[0].object == 1);
   CHECK(*loads[0].other == 0);
   CHECK(loads[0].frame >= 20);
-  CHECK(std::is_sorted(ev.begin(), ev.end(), [](const hifes::Event& x, const hifes::Event& y) { return x.frame < y.frame; }));
+  CHECK(std::is_sorted(ev.begin(), ev.end(),
+                       [](const hifes::Event& x, const hifes::Event& y) { return x.frame < y.frame; }));
 }

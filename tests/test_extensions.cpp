@@ -64,14 +64,16 @@ TEST_CASE("partial occlusion: a cup on a visible tray then carried over 20 seeds
     }
     stripped.append_frame(plain.track.time(n), f);
   }
-  CHECK(hifes::observe(stripped).goal_strings() == std::vector<std::string>{"(at tray-big shelf)", "(on cup-blue tray-big)"});
+  CHECK(hifes::observe(stripped).goal_strings() ==
+        std::vector<std::string>{"(at tray-big shelf)", "(on cup-blue tray-big)"});
   hifes::ObserveOptions no_support;
   no_support.ext.visible_support = false;
   const auto r = hifes::observe(stripped, no_support);
   CHECK(r.goal_strings() == std::vector<std::string>{"(at cup-blue shelf)", "(at tray-big shelf)"});
 }
 
-TEST_CASE("partial occlusion in the raw state: one partly hidden is One-way and both is Mutual", "[partial]") {
+TEST_CASE("partial occlusion in the raw state: one partly hidden is One-way and both is Mutual",
+          "[partial]") {
   const auto seq = test::parse(
       "# hifes-track 1\ntime,object,recognized,x,y,z,visible_fraction\n"
       "0,a,1,0,0,0.7,1\n0,b,1,0.05,0,0.7,0.6\n"
@@ -85,7 +87,8 @@ TEST_CASE("partial occlusion in the raw state: one partly hidden is One-way and 
   CHECK(h[2] == hifes::Hierarchy::independent());  // Far: no occlusion between them
 }
 
-TEST_CASE("K6: a cup inside a box from the start and taken out to the shelf over 20 seeds", "[k6][extensions]") {
+TEST_CASE("K6: a cup inside a box from the start and taken out to the shelf over 20 seeds",
+          "[k6][extensions]") {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     const auto d = hifes::sim::generate(script(cup_in_box_at_start), seed);
     REQUIRE(d.truth.visibility[0][0] == Visibility::InsideBox);
@@ -112,25 +115,36 @@ TEST_CASE("K6 has its own switch and fills nothing when an object is seen from t
   CHECK(r.state.states.pair(0, 1).hierarchy[0] == hifes::Hierarchy::unknown());
   CHECK(hifes::first_frame_state(r, d.track).in.empty());
   // A first sighting within gap_max of the start is a missed detection, not a hiding.
-  auto s = hifes::make_inference_state(test::frames({"a", "b"}, 30, 10.0, [](int i, double) {
-    return std::vector<test::Obs>{i < 3 ? test::gone() : test::at(0, 0, 0.7), test::at(0.05, 0, 0.7)};
-  }), hifes::Parameters{});
+  auto s = hifes::make_inference_state(
+      test::frames(
+          {"a", "b"}, 30, 10.0,
+          [](int i, double) {
+            return std::vector<test::Obs>{i < 3 ? test::gone() : test::at(0, 0, 0.7), test::at(0.05, 0, 0.7)};
+          }),
+      hifes::Parameters{});
   CHECK_FALSE(hifes::apply_k6(s));
   // Seen late (2 s) beside b: K6 fills [0, 20) and nothing after.
-  auto t = hifes::make_inference_state(test::frames({"a", "b"}, 30, 10.0, [](int i, double) {
-    return std::vector<test::Obs>{i < 20 ? test::gone() : test::at(0, 0, 0.7), test::at(0.05, 0, 0.7)};
-  }), hifes::Parameters{});
+  auto t = hifes::make_inference_state(test::frames({"a", "b"}, 30, 10.0,
+                                                    [](int i, double) {
+                                                      return std::vector<test::Obs>{
+                                                          i < 20 ? test::gone() : test::at(0, 0, 0.7),
+                                                          test::at(0.05, 0, 0.7)};
+                                                    }),
+                                       hifes::Parameters{});
   CHECK(hifes::apply_k6(t));
   CHECK(t.states.pair(0, 1).hierarchy[19].is_one_way(1));
   CHECK(t.states.pair(0, 1).hierarchy[20] == hifes::Hierarchy::independent());
   CHECK_FALSE(hifes::apply_k6(t));  // monotone: a second pass changes nothing
 }
 
-TEST_CASE("a container moved over a toy and then carried gives in, as-storage and as-container over 20 seeds", "[cover][extensions]") {
+TEST_CASE("a container moved over a toy and then carried gives in, as-storage and as-container over 20 seeds",
+          "[cover][extensions]") {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     const auto d = hifes::sim::generate(script(cone_over_toy), seed);
-    REQUIRE(d.truth.goals == std::vector<std::string>{"(at cone-green shelf)", "(in red-penguin cone-green)"});
-    REQUIRE(d.truth.usages == std::vector<std::string>{"(as-container cone-green)", "(as-storage cone-green)"});
+    REQUIRE(d.truth.goals ==
+            std::vector<std::string>{"(at cone-green shelf)", "(in red-penguin cone-green)"});
+    REQUIRE(d.truth.usages ==
+            std::vector<std::string>{"(as-container cone-green)", "(as-storage cone-green)"});
     const auto r = hifes::observe(d.track);
     INFO("seed " << seed << ": " << test::join(r.goal_strings()) << " " << test::join(r.usage_strings()));
     CHECK(test::matches_truth(r, d));
@@ -139,12 +153,12 @@ TEST_CASE("a container moved over a toy and then carried gives in, as-storage an
     CHECK(covered);
   }
   // The same cone put ON the toy (resting on its top) stays (on cone toy): the height decides.
-  const auto on = hifes::sim::generate(script(std::string(scene) +
-                                              "duration 11\n"
-                                              "object red-penguin toy 0.04 0.06 0.45 0.25 0.73\n"
-                                              "object dish-green dish 0.07 0.02 0.60 -0.20 0.71\n"
-                                              "put-on 1.0 2.5 dish-green red-penguin\n"),
-                                       2);
+  const auto on =
+      hifes::sim::generate(script(std::string(scene) + "duration 11\n"
+                                                       "object red-penguin toy 0.04 0.06 0.45 0.25 0.73\n"
+                                                       "object dish-green dish 0.07 0.02 0.60 -0.20 0.71\n"
+                                                       "put-on 1.0 2.5 dish-green red-penguin\n"),
+                           2);
   const auto r = hifes::observe(on.track);
   CHECK(r.goal_strings() == on.truth.goals);
 }

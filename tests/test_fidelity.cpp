@@ -38,11 +38,13 @@ HandScene cover_scene() {
 HandScene into_scene() {
   HandScene sc;
   sc.bring = Bring::Into;
-  sc.lower = "box", sc.upper = "toy", sc.lower_height = 0.12, sc.upper_height = 0.10, sc.visible_fraction = true;
+  sc.lower = "box", sc.upper = "toy", sc.lower_height = 0.12, sc.upper_height = 0.10,
+  sc.visible_fraction = true;
   return sc;
 }
 
-const Outcome stacked{{"(at dish-green shelf)", "(on dish-orange dish-green)"}, {"(as-mat dish-green)", "(as-tray dish-green)"}};
+const Outcome stacked{{"(at dish-green shelf)", "(on dish-orange dish-green)"},
+                      {"(as-mat dish-green)", "(as-tray dish-green)"}};
 
 }  // namespace
 
@@ -82,7 +84,8 @@ TEST_CASE("paper mode: the paper's method alone gives the paper's T1-T4 results"
   }
 }
 
-TEST_CASE("paper mode gets these N-object demonstrations wrong, for the reasons docs/algorithm.md gives", "[fidelity][paper]") {
+TEST_CASE("paper mode gets these N-object demonstrations wrong, for the reasons docs/algorithm.md gives",
+          "[fidelity][paper]") {
   const auto paper = hifes::ObserveOptions::paper();
   // A cover reads as a put-on (no cover reading in the paper): (on cup ball), as-mat of the ball.
   CHECK(outcome(test::hand_track(cover_scene()), paper).goals == Facts{"(at ball shelf)", "(on cup ball)"});
@@ -99,7 +102,8 @@ TEST_CASE("paper mode gets these N-object demonstrations wrong, for the reasons 
   }
 }
 
-TEST_CASE("every departure has a switch that works: turning it off changes the outcome where it matters", "[fidelity][switches]") {
+TEST_CASE("every departure has a switch that works: turning it off changes the outcome where it matters",
+          "[fidelity][switches]") {
   // covers: a cup turned over a ball is (in ball cup); without the reading, (on cup ball).
   const auto cover = test::hand_track(cover_scene());
   CHECK(outcome(cover).goals == Facts{"(at cup shelf)", "(in ball cup)"});
@@ -129,7 +133,8 @@ TEST_CASE("every departure has a switch that works: turning it off changes the o
     auto s = test::stack_of_three();
     s.objects = {{"cup-blue", hifes::sim::Shape::Cup, 0.05, 0.09, {0.55, -0.25, 0.745}},
                  {"tray-big", hifes::sim::Shape::Dish, 0.12, 0.02, {0.55, 0.20, 0.71}}};
-    s.actions = {test::put_on("cup-blue", "tray-big", 1.0, 2.5), test::move("tray-big", {0.60, 1.15, 1.01}, 5.0, 4.0)};
+    s.actions = {test::put_on("cup-blue", "tray-big", 1.0, 2.5),
+                 test::move("tray-big", {0.60, 1.15, 1.01}, 5.0, 4.0)};
     s.duration = 11.0;
     s.tracker.frame_outs.clear();
     s.tracker.visible_fraction = true;
@@ -140,13 +145,16 @@ TEST_CASE("every departure has a switch that works: turning it off changes the o
   CHECK(ended_without > 0);
 }
 
-TEST_CASE("switches of K1 and K4's extensions: each changes what its rule fills", "[fidelity][switches][knowledge]") {
+TEST_CASE("switches of K1 and K4's extensions: each changes what its rule fills",
+          "[fidelity][switches][knowledge]") {
   using test::at;
   using test::gone;
-  const auto fill = [](const test::Seq& seq, const char* ext, std::function<bool(const hifes::InferenceState&)> probe,
+  const auto fill = [](const test::Seq& seq, const char* ext,
+                       std::function<bool(const hifes::InferenceState&)> probe,
                        const char* also_off = nullptr) {
     hifes::Extensions x;
-    if (also_off != nullptr) REQUIRE(x.set(also_off, false));  // isolate the switch from one that would cover for it
+    if (also_off != nullptr)
+      REQUIRE(x.set(also_off, false));  // isolate the switch from one that would cover for it
     auto on = hifes::make_inference_state(seq, {}, x);
     hifes::run_knowledge(on);
     REQUIRE(x.set(ext, false));
@@ -159,46 +167,59 @@ TEST_CASE("switches of K1 and K4's extensions: each changes what its rule fills"
     const bool gap = i == 10 || i == 11;
     return std::vector<test::Obs>{gap ? gone() : at(0.02, 0, 0.73), i >= 10 ? gone() : at(0, 0, 0.71)};
   });
-  const auto b = fill(bridge, "k1_bridge", [](const hifes::InferenceState& s) { return s.states.pair(0, 1).hierarchy[15].is_one_way(0); },
-                      "k1_held");
+  const auto b = fill(
+      bridge, "k1_bridge",
+      [](const hifes::InferenceState& s) { return s.states.pair(0, 1).hierarchy[15].is_one_way(0); },
+      "k1_held");
   CHECK(b.first);
   CHECK_FALSE(b.second);
   // k1_held: b (still) is missed from frame 6 on, while a is still Far; a then comes over it.
   const auto held = test::frames({"a", "b"}, 30, 15.0, [](int i, double) {
-    return std::vector<test::Obs>{at(i < 10 ? 0.3 - 0.03 * i : 0.0, 0, 0.73), i >= 6 ? gone() : at(0, 0, 0.71)};
+    return std::vector<test::Obs>{at(i < 10 ? 0.3 - 0.03 * i : 0.0, 0, 0.73),
+                                  i >= 6 ? gone() : at(0, 0, 0.71)};
   });
-  const auto h = fill(held, "k1_held", [](const hifes::InferenceState& s) { return s.states.pair(0, 1).hierarchy[15].is_one_way(0); });
+  const auto h = fill(held, "k1_held", [](const hifes::InferenceState& s) {
+    return s.states.pair(0, 1).hierarchy[15].is_one_way(0);
+  });
   CHECK(h.first);
   CHECK_FALSE(h.second);
   // k1_missed: b missed for 2 frames beside a is no hiding.
   const auto missed = test::frames({"a", "b"}, 30, 15.0, [](int i, double) {
     return std::vector<test::Obs>{at(0.05, 0, 0.71), i == 10 || i == 11 ? gone() : at(0, 0, 0.71)};
   });
-  const auto m = fill(missed, "k1_missed", [](const hifes::InferenceState& s) { return s.states.pair(0, 1).hierarchy[10].is_one_way(); });
+  const auto m = fill(missed, "k1_missed", [](const hifes::InferenceState& s) {
+    return s.states.pair(0, 1).hierarchy[10].is_one_way();
+  });
   CHECK_FALSE(m.first);
   CHECK(m.second);
   // k1_swap: b (the box) missed for one frame while a (the penguin) goes into it.
   const auto swap = test::frames({"a", "b"}, 30, 15.0, [](int i, double) {
     return std::vector<test::Obs>{i >= 11 ? gone() : at(0.03, 0, 0.76), i == 10 ? gone() : at(0, 0, 0.76)};
   });
-  const auto w = fill(swap, "k1_swap", [](const hifes::InferenceState& s) { return s.states.pair(0, 1).hierarchy[10].is_one_way(0); },
-                      "k1_missed");
+  const auto w = fill(
+      swap, "k1_swap",
+      [](const hifes::InferenceState& s) { return s.states.pair(0, 1).hierarchy[10].is_one_way(0); },
+      "k1_missed");
   CHECK_FALSE(w.first);
   CHECK(w.second);
   // k4_through: missed for 2 frames in mid-motion, 4 cm apart (< a_disp): Yes with it, No without.
   const auto through = test::frames({"a"}, 30, 15.0, [](int i, double t) {
     return std::vector<test::Obs>{i == 10 || i == 11 ? gone() : at(0.3 * t, 0, 0.71)};
   });
-  const auto k4 = fill(through, "k4_through", [](const hifes::InferenceState& s) { return s.states.object(0).movement[10] == hifes::Movement::Yes; });
+  const auto k4 = fill(through, "k4_through", [](const hifes::InferenceState& s) {
+    return s.states.object(0).movement[10] == hifes::Movement::Yes;
+  });
   CHECK(k4.first);
   CHECK_FALSE(k4.second);
 }
 
-TEST_CASE("transient relations: one ended within gap_max shows no usage, unless switched off", "[fidelity][switches]") {
+TEST_CASE("transient relations: one ended within gap_max shows no usage, unless switched off",
+          "[fidelity][switches]") {
   // a comes onto b and rests 0.6 s, then leaves: b hidden 0.75 s; the relation lasts < gap_max.
   const auto seq = test::frames({"a", "b"}, 60, 15.0, [](int, double t) {
     const double x = t < 1.0 ? 0.3 * (1.0 - t) : t < 1.6 ? 0.0 : std::min(0.3, 0.3 * (t - 1.6));
-    return std::vector<test::Obs>{test::at(x, 0, 0.73), t >= 0.9 && t < 1.65 ? test::gone() : test::at(0, 0, 0.71)};
+    return std::vector<test::Obs>{test::at(x, 0, 0.73),
+                                  t >= 0.9 && t < 1.65 ? test::gone() : test::at(0, 0, 0.71)};
   });
   hifes::ObserveOptions o;
   const auto with = hifes::observe(seq, o);
@@ -220,7 +241,8 @@ TEST_CASE("Eq. 3 with partial occlusion: a toy put partly into a box, 10 to 60 H
       CHECK(r.goal_strings() == Facts{"(at box shelf)", "(in toy box)"});
       CHECK(r.usage_strings() == Facts{"(as-container box)", "(as-storage box)"});
       bool box = false;
-      for (const auto& e : r.events) box |= e.type == hifes::EventType::Box && e.object == 1 && e.other == std::optional<std::size_t>(0);
+      for (const auto& e : r.events)
+        box |= e.type == hifes::EventType::Box && e.object == 1 && e.other == std::optional<std::size_t>(0);
       CHECK(box);
     }
   }
@@ -228,7 +250,8 @@ TEST_CASE("Eq. 3 with partial occlusion: a toy put partly into a box, 10 to 60 H
   auto sc = into_scene();
   const auto r = hifes::observe(test::hand_track(sc));
   int events = 0;
-  for (const auto& e : r.events) events += e.type == hifes::EventType::Box || e.type == hifes::EventType::Load;
+  for (const auto& e : r.events)
+    events += e.type == hifes::EventType::Box || e.type == hifes::EventType::Load;
   CHECK(events == 1);
 }
 
@@ -271,9 +294,13 @@ TEST_CASE("a learned goal no action can reach is reported with the usage it need
   const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/t2.csv");
   auto r = hifes::observe(seq, {hifes::parameters_for(seq), {}});
   const auto domain = hifes::tidy_domain();
-  CHECK_FALSE(hifes::why_unplannable(hifes::plan::ground(domain, hifes::tidy_problem(r, seq, hifes::first_frame_state(r, seq))), r).has_value());
+  CHECK_FALSE(
+      hifes::why_unplannable(
+          hifes::plan::ground(domain, hifes::tidy_problem(r, seq, hifes::first_frame_state(r, seq))), r)
+          .has_value());
   r.task.usages.clear();  // as if the demonstration had shown no as-mat
-  const auto why = hifes::why_unplannable(hifes::plan::ground(domain, hifes::tidy_problem(r, seq, hifes::first_frame_state(r, seq))), r);
+  const auto why = hifes::why_unplannable(
+      hifes::plan::ground(domain, hifes::tidy_problem(r, seq, hifes::first_frame_state(r, seq))), r);
   REQUIRE(why.has_value());
   CHECK(why->find("(on dish-orange dish-green)") != std::string::npos);
   CHECK(why->find("needs (as-mat dish-green)") != std::string::npos);

@@ -15,8 +15,9 @@ using hifes::sim::Visibility;
 /// @p seq with false detections of @p object added at @p count random frames where the truth
 /// has it hidden inside something, each at a uniform random place over the table at least
 /// 0.15 m from where the object really is.
-hifes::TrackSequence<double> with_false_detections(const hifes::sim::Demonstration& d, hifes::ObjectIndex object, int count,
-                                                   std::uint64_t seed, std::vector<std::size_t>* frames = nullptr) {
+hifes::TrackSequence<double> with_false_detections(const hifes::sim::Demonstration& d,
+                                                   hifes::ObjectIndex object, int count, std::uint64_t seed,
+                                                   std::vector<std::size_t>* frames = nullptr) {
   hifes::detail::Rng rng(seed * 7919 + 13);
   std::vector<std::size_t> hidden;
   for (std::size_t n = 0; n < d.track.frame_count(); ++n) {
@@ -30,7 +31,8 @@ hifes::TrackSequence<double> with_false_detections(const hifes::sim::Demonstrati
     const std::size_t lo = hidden.size() * static_cast<std::size_t>(i) / static_cast<std::size_t>(count);
     const std::size_t hi = hidden.size() * static_cast<std::size_t>(i + 1) / static_cast<std::size_t>(count);
     for (int attempt = 0; attempt < 100; ++attempt) {
-      const std::size_t n = hidden[lo + static_cast<std::size_t>(rng.uniform() * static_cast<double>(hi - lo))];
+      const std::size_t n =
+          hidden[lo + static_cast<std::size_t>(rng.uniform() * static_cast<double>(hi - lo))];
       if (pick.empty() || d.track.time(n) - d.track.time(pick.back()) > 1.2) {
         pick.push_back(n);
         break;
@@ -47,7 +49,8 @@ hifes::TrackSequence<double> with_false_detections(const hifes::sim::Demonstrati
       // somewhere over the table, but not where the object really is (that would be no lie)
       Eigen::Vector3d p;
       do {
-        p = Eigen::Vector3d(0.25 + 0.7 * rng.uniform(), -0.55 + 1.1 * rng.uniform(), 0.70 + 0.1 * rng.uniform());
+        p = Eigen::Vector3d(0.25 + 0.7 * rng.uniform(), -0.55 + 1.1 * rng.uniform(),
+                            0.70 + 0.1 * rng.uniform());
       } while ((p - d.truth.position[object][n]).norm() < 0.15);
       frame[object] = hifes::Observation<double>::seen(p);
     }
@@ -59,7 +62,8 @@ hifes::TrackSequence<double> with_false_detections(const hifes::sim::Demonstrati
 
 }  // namespace
 
-TEST_CASE("gate: T4 with single-frame false detections of the hidden penguin over 50 seeds", "[gate][extensions]") {
+TEST_CASE("gate: T4 with single-frame false detections of the hidden penguin over 50 seeds",
+          "[gate][extensions]") {
   int right = 0, right_without_gate = 0, dropped_true = 0;
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
     const auto d = hifes::sim::generate(hifes::sim::paper_task(4), seed);
@@ -71,13 +75,14 @@ TEST_CASE("gate: T4 with single-frame false detections of the hidden penguin ove
     right += test::matches_truth(r, d);
     // Every injected detection is in the report, with its frame; nothing is lost silently.
     for (std::size_t n : injected) {
-      INFO("injected at frame " << n << " (" << noisy.time(n) << " s) " << noisy.at(n, 0).position.transpose() << "; dropped "
-                                 << r.gate.dropped.size());
+      INFO("injected at frame " << n << " (" << noisy.time(n) << " s) " << noisy.at(n, 0).position.transpose()
+                                << "; dropped " << r.gate.dropped.size());
       bool found = false;
       for (const auto& x : r.gate.dropped) found |= x.object == 0 && x.frame == n;
       CHECK(found);
     }
-    for (const auto& x : r.gate.dropped) dropped_true += std::find(injected.begin(), injected.end(), x.frame) == injected.end();
+    for (const auto& x : r.gate.dropped)
+      dropped_true += std::find(injected.begin(), injected.end(), x.frame) == injected.end();
     hifes::ObserveOptions off;
     off.gate = false;
     right_without_gate += test::matches_truth(hifes::observe(noisy, off), d);
@@ -87,12 +92,17 @@ TEST_CASE("gate: T4 with single-frame false detections of the hidden penguin ove
   CHECK(dropped_true == 0);        // no true detection of the penguin was dropped
 }
 
-TEST_CASE("gate: without false detections the results are exactly those without the gate", "[gate][extensions]") {
+TEST_CASE("gate: without false detections the results are exactly those without the gate",
+          "[gate][extensions]") {
   using Make = std::function<hifes::sim::Script(const hifes::sim::PaperTaskOptions&)>;
-  const std::vector<Make> cases = {
-      [](const auto& o) { return hifes::sim::paper_task(1, o); }, [](const auto& o) { return hifes::sim::paper_task(2, o); },
-      [](const auto& o) { return hifes::sim::paper_task(3, o); }, [](const auto& o) { return hifes::sim::paper_task(4, o); },
-      test::stack_of_three, test::two_carriers, test::passing_by, test::into_and_out};
+  const std::vector<Make> cases = {[](const auto& o) { return hifes::sim::paper_task(1, o); },
+                                   [](const auto& o) { return hifes::sim::paper_task(2, o); },
+                                   [](const auto& o) { return hifes::sim::paper_task(3, o); },
+                                   [](const auto& o) { return hifes::sim::paper_task(4, o); },
+                                   test::stack_of_three,
+                                   test::two_carriers,
+                                   test::passing_by,
+                                   test::into_and_out};
   hifes::ObserveOptions off;
   off.gate = false;
   std::size_t dropped = 0;
@@ -126,24 +136,33 @@ TEST_CASE("gate rules one by one: a speed spike, a coincident blob, an isolated 
   hifes::Parameters p;
   hifes::GateReport rep;
   // Speed: a jumps 0.4 m for one frame (0.1 s): 4 m/s > gate_speed.
-  (void)hifes::gate_detections(make([](int i, auto& f) { if (i == 20) f[0] = test::at(0.4, 0.2, 0.7); }), p, &rep);
+  (void)hifes::gate_detections(make([](int i, auto& f) {
+                                 if (i == 20) f[0] = test::at(0.4, 0.2, 0.7);
+                               }),
+                               p, &rep);
   REQUIRE(rep.dropped.size() == 1);
   CHECK(rep.dropped[0].rule == hifes::GateRule::Speed);
   CHECK(rep.dropped[0].frame == 20);
   CHECK(rep.dropped[0].position.isApprox(Eigen::Vector3d(0.4, 0.2, 0.7)));
   // A real fast carry (a moves 0.1 m per frame, 1 m/s, for 2 s) is kept.
   rep = {};
-  (void)hifes::gate_detections(make([](int i, auto& f) { f[0] = test::at(0.1 * std::clamp(i - 20, 0, 20), 0, 0.7); }), p, &rep);
+  (void)hifes::gate_detections(
+      make([](int i, auto& f) { f[0] = test::at(0.1 * std::clamp(i - 20, 0, 20), 0, 0.7); }), p, &rep);
   CHECK(rep.dropped.empty());
   // Coincide: a reported at b's centre (the tracker took b's blob), a's last position 0.5 m away.
   rep = {};
-  (void)hifes::gate_detections(make([](int i, auto& f) { if (i >= 30 && i < 33) f[0] = test::at(0.5, 0.003, 0.7); }), p, &rep);
+  (void)hifes::gate_detections(make([](int i, auto& f) {
+                                 if (i >= 30 && i < 33) f[0] = test::at(0.5, 0.003, 0.7);
+                               }),
+                               p, &rep);
   REQUIRE(!rep.dropped.empty());
   CHECK(rep.dropped[0].rule == hifes::GateRule::Coincide);
   CHECK(rep.dropped[0].object == 0);
   // Blip: a unseen from 1 s on, except one frame at 3 s far from where it was last seen.
   rep = {};
-  const auto blip = make([](int i, auto& f) { f[0] = i < 10 ? test::at(0, 0, 0.7) : i == 30 ? test::at(0.3, 0.3, 0.7) : test::gone(); });
+  const auto blip = make([](int i, auto& f) {
+    f[0] = i < 10 ? test::at(0, 0, 0.7) : i == 30 ? test::at(0.3, 0.3, 0.7) : test::gone();
+  });
   const auto gated = hifes::gate_detections(blip, p, &rep);
   REQUIRE(rep.dropped.size() == 1);
   CHECK(rep.dropped[0].rule == hifes::GateRule::Blip);
@@ -151,7 +170,8 @@ TEST_CASE("gate rules one by one: a speed spike, a coincident blob, an isolated 
   CHECK(gated.at(9, 0).recognized);  // everything else is untouched
   // The same glimpse where it was last seen (through a box's opening) is kept.
   rep = {};
-  (void)hifes::gate_detections(make([](int i, auto& f) { f[0] = i < 10 || i == 30 ? test::at(0, 0, 0.7) : test::gone(); }), p, &rep);
+  (void)hifes::gate_detections(
+      make([](int i, auto& f) { f[0] = i < 10 || i == 30 ? test::at(0, 0, 0.7) : test::gone(); }), p, &rep);
   CHECK(rep.dropped.empty());
 }
 

@@ -31,13 +31,16 @@ test::HandScene into_box(double hz) {
 }
 
 std::vector<hifes::Event> without(std::vector<hifes::Event> events, hifes::EventType type) {
-  events.erase(std::remove_if(events.begin(), events.end(), [&](const hifes::Event& e) { return e.type == type; }), events.end());
+  events.erase(
+      std::remove_if(events.begin(), events.end(), [&](const hifes::Event& e) { return e.type == type; }),
+      events.end());
   return events;
 }
 
 }  // namespace
 
-TEST_CASE("learn_task on observe()'s own state and events gives observe()'s task, at 10 to 30 Hz", "[goals]") {
+TEST_CASE("learn_task on observe()'s own state and events gives observe()'s task, at 10 to 30 Hz",
+          "[goals]") {
   for (double hz : {10.0, 15.0, 30.0}) {
     test::HandScene stack;
     stack.hz = hz;
@@ -53,7 +56,8 @@ TEST_CASE("learn_task on observe()'s own state and events gives observe()'s task
   }
 }
 
-TEST_CASE("a LOAD gives (on k j) and as-mat, carried together as-tray, and without it both are at the shelf", "[goals]") {
+TEST_CASE("a LOAD gives (on k j) and as-mat, carried together as-tray, and without it both are at the shelf",
+          "[goals]") {
   for (double hz : {10.0, 30.0}) {
     INFO(hz << " Hz");
     test::HandScene sc;
@@ -64,20 +68,25 @@ TEST_CASE("a LOAD gives (on k j) and as-mat, carried together as-tray, and witho
     CHECK(r.usage_strings() == Facts{"(as-mat dish-green)", "(as-tray dish-green)"});
     REQUIRE(r.task.relations.size() == 1);
     CHECK(r.task.relations[0].carried_frame.has_value());  // the tray usage came from the carry
-    const auto [goals, usages] = facts_of(r, hifes::learn_task(r.state, without(r.events, hifes::EventType::Load), seq.places()));
+    const auto [goals, usages] =
+        facts_of(r, hifes::learn_task(r.state, without(r.events, hifes::EventType::Load), seq.places()));
     CHECK(goals == Facts{"(at dish-green shelf)", "(at dish-orange shelf)"});
     CHECK(usages.empty());
   }
 }
 
-TEST_CASE("a BOX gives (in k j) and as-storage, carried together as-container, and without it both are at the shelf", "[goals]") {
+TEST_CASE(
+    "a BOX gives (in k j) and as-storage, carried together as-container, and without it both are at the "
+    "shelf",
+    "[goals]") {
   for (double hz : {10.0, 30.0}) {
     INFO(hz << " Hz");
     const auto seq = test::hand_track(into_box(hz));
     const auto r = hifes::observe(seq);
     REQUIRE(r.goal_strings() == Facts{"(at box shelf)", "(in toy box)"});
     CHECK(r.usage_strings() == Facts{"(as-container box)", "(as-storage box)"});
-    const auto [goals, usages] = facts_of(r, hifes::learn_task(r.state, without(r.events, hifes::EventType::Box), seq.places()));
+    const auto [goals, usages] =
+        facts_of(r, hifes::learn_task(r.state, without(r.events, hifes::EventType::Box), seq.places()));
     CHECK(goals == Facts{"(at box shelf)", "(at toy shelf)"});
     CHECK(usages.empty());
   }

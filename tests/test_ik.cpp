@@ -5,8 +5,8 @@
 #include <hifes/motion/aero.hpp>
 #include <hifes/motion/ik.hpp>
 
-
-TEST_CASE("IK on 10,000 reachable Aero targets from the zero seed: >= 99.5 % within 1e-5 m and 1e-4 rad", "[ik]") {
+TEST_CASE("IK on 10,000 reachable Aero targets from the zero seed: >= 99.5 % within 1e-5 m and 1e-4 rad",
+          "[ik]") {
   for (auto arm : {hifes::Arm::Right, hifes::Arm::Left}) {
     const auto c = hifes::aero_arm(arm, hifes::Tip::Grasp);
     hifes::detail::Rng rng(42);

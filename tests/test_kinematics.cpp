@@ -5,7 +5,6 @@
 #include <hifes/motion/aero.hpp>
 #include <hifes/motion/kinematics.hpp>
 
-
 using Catch::Matchers::WithinAbs;
 
 namespace {
@@ -24,7 +23,8 @@ TEST_CASE("Aero right hand at the zero pose is the sum of the URDF offsets", "[k
   CHECK(c.root() == "body_link");
   CHECK(c.tip() == "r_hand_link");
   const auto T = c.forward(Eigen::VectorXd::Zero(8));
-  // x: -0.01815 + 0.035 - 0.035; y: -0.1342 - 0.059778 + 0.010; z: 0.3049 + 0.028046 - 0.127 - 0.1625 - 0.070 - 0.1955 - 0.04
+  // x: -0.01815 + 0.035 - 0.035; y: -0.1342 - 0.059778 + 0.010; z: 0.3049 + 0.028046 - 0.127 - 0.1625 - 0.070
+  // - 0.1955 - 0.04
   CHECK(max_abs(T.translation(), Eigen::Vector3d(-0.01815, -0.183978, -0.262054)) < 1e-12);
   CHECK(max_abs(T.linear(), Eigen::Matrix3d::Identity()) < 1e-12);
   const auto l = hifes::aero_arm(hifes::Arm::Left).forward(Eigen::VectorXd::Zero(8));
@@ -52,7 +52,8 @@ TEST_CASE("Aero grasp frame and a bent elbow, computed by hand", "[kinematics]")
 
 TEST_CASE("a chain built from code: a planar two-link arm and a slider", "[kinematics]") {
   std::vector<hifes::Joint<double>> js(3);
-  const auto joint = [](const char* n, hifes::JointType t, Eigen::Vector3d xyz, Eigen::Vector3d axis, double lo, double hi) {
+  const auto joint = [](const char* n, hifes::JointType t, Eigen::Vector3d xyz, Eigen::Vector3d axis,
+                        double lo, double hi) {
     hifes::Joint<double> j;
     j.name = n, j.type = t, j.xyz = xyz, j.axis = axis, j.lower = lo, j.upper = hi;
     return j;
@@ -66,7 +67,8 @@ TEST_CASE("a chain built from code: a planar two-link arm and a slider", "[kinem
   std::vector<hifes::Joint<double>> slide(1);
   slide[0] = joint("s", hifes::JointType::Prismatic, {0, 0, 1}, {1, 0, 0}, 0, 1);
   const hifes::Chain<double> p("base", "s", slide);
-  CHECK(max_abs(p.forward(Eigen::VectorXd::Constant(1, 0.25)).translation(), Eigen::Vector3d(0.25, 0, 1)) < 1e-15);
+  CHECK(max_abs(p.forward(Eigen::VectorXd::Constant(1, 0.25)).translation(), Eigen::Vector3d(0.25, 0, 1)) <
+        1e-15);
   Eigen::Matrix<double, 6, 1> col;
   col << 1, 0, 0, 0, 0, 0;
   CHECK(max_abs(p.jacobian(Eigen::VectorXd::Constant(1, 0.25)).col(0), col) < 1e-15);

@@ -16,7 +16,9 @@ using test::gone;
 
 namespace {
 
-hifes::InferenceState state_of(const test::Seq& s) { return hifes::make_inference_state(s, hifes::Parameters{}); }
+hifes::InferenceState state_of(const test::Seq& s) {
+  return hifes::make_inference_state(s, hifes::Parameters{});
+}
 
 /// Two objects at 10 Hz: a rests at x = 0; b rests at 0.05 (Near). b is unseen in frames
 /// [from, to) and a is unseen in frames [a_from, a_to).
@@ -29,7 +31,8 @@ test::Seq near_pair(int frames, int from, int to, int a_from = -1, int a_to = -1
 
 }  // namespace
 
-TEST_CASE("K1: b vanishing right after being Near a gives One-way(a) until b appears again", "[knowledge][k1]") {
+TEST_CASE("K1: b vanishing right after being Near a gives One-way(a) until b appears again",
+          "[knowledge][k1]") {
   auto s = state_of(near_pair(30, 10, 20));
   CHECK(hifes::apply_k1(s));
   const auto& h = s.states.pair(0, 1).hierarchy;
@@ -43,7 +46,8 @@ TEST_CASE("K1: b vanishing right after being Near a gives One-way(a) until b app
   CHECK_FALSE(hifes::apply_k1(s));  // a second pass changes nothing
 }
 
-TEST_CASE("K1: a vanishing shorter than gap_max that ends with b seen again is a missed detection", "[knowledge][k1]") {
+TEST_CASE("K1: a vanishing shorter than gap_max that ends with b seen again is a missed detection",
+          "[knowledge][k1]") {
   // b is missed for 3 frames (0.3 s < gap_max 0.5 s) beside a: no hiding, so nothing for Eq. 3 to read.
   auto s = state_of(near_pair(30, 10, 13));
   hifes::run_knowledge(s);
@@ -57,7 +61,8 @@ TEST_CASE("K1: a vanishing shorter than gap_max that ends with b seen again is a
   for (std::size_t n = 10; n < 16; ++n) CHECK(t.states.pair(0, 1).hierarchy[n].is_one_way(0));
 }
 
-TEST_CASE("six objects: a dish missed for a frame as it stops beside another is not put into it", "[knowledge][events]") {
+TEST_CASE("six objects: a dish missed for a frame as it stops beside another is not put into it",
+          "[knowledge][events]") {
   // Found by the 6-object timeline: at seed 3, dish-green (carrying the smaller dish-orange, both
   // in view) is missed as it stops on the shelf; K1 read that as dish-orange hiding it, and Eq. 3
   // then gave (in dish-green dish-orange).
@@ -130,7 +135,8 @@ TEST_CASE("K3: One-way after Near keeps the pair Near", "[knowledge][k3]") {
   }
 }
 
-TEST_CASE("K1 -> K2 -> K1: the hiding continues across frames where both are missed, without K3", "[knowledge][k1][k3]") {
+TEST_CASE("K1 -> K2 -> K1: the hiding continues across frames where both are missed, without K3",
+          "[knowledge][k1][k3]") {
   // b hidden from 10 on; a missed at 15..16 (K2); a seen again at 17: K1 continues ("until the
   // occluded target appears again"), whether or not K3 kept the pair Near.
   hifes::KnowledgeSwitches without_k3;
@@ -173,9 +179,8 @@ TEST_CASE("K4: never across a gap in which something hides the object, nor an op
   hifes::estimate_positions(s);
   CHECK_FALSE(hifes::apply_k4(s));
   CHECK(s.states.object(1).movement[15] == Movement::Unknown);
-  auto open = state_of(test::frames({"a"}, 20, 10.0, [](int i, double) {
-    return std::vector<test::Obs>{i < 10 ? at(0, 0, 0) : gone()};
-  }));
+  auto open = state_of(test::frames(
+      {"a"}, 20, 10.0, [](int i, double) { return std::vector<test::Obs>{i < 10 ? at(0, 0, 0) : gone()}; }));
   hifes::estimate_positions(open);
   CHECK_FALSE(hifes::apply_k4(open));
 }
@@ -228,7 +233,8 @@ TEST_CASE("K5: nothing is filled while the occluder is still coming to rest", "[
 
 TEST_CASE("passes never overwrite an observed value", "[knowledge]") {
   const auto seq = test::frames({"a", "b", "c"}, 80, 15.0, [](int i, double t) {
-    return std::vector<test::Obs>{at(0.02 * t, 0, 0.7), i % 7 == 3 || (i > 30 && i < 50) ? gone() : at(0.05, 0, 0.7),
+    return std::vector<test::Obs>{at(0.02 * t, 0, 0.7),
+                                  i % 7 == 3 || (i > 30 && i < 50) ? gone() : at(0.05, 0, 0.7),
                                   i % 5 == 1 ? gone() : at(0.3 * t, 0.04, 0.7)};
   });
   auto s = state_of(seq);
@@ -253,7 +259,8 @@ TEST_CASE("passes never overwrite an observed value", "[knowledge]") {
   }
 }
 
-TEST_CASE("fixpoint rounds: 1 with nothing to fill, 2 for a hiding, 3 for a frame-out over a stack", "[knowledge][fixpoint]") {
+TEST_CASE("fixpoint rounds: 1 with nothing to fill, 2 for a hiding, 3 for a frame-out over a stack",
+          "[knowledge][fixpoint]") {
   auto all_seen = state_of(test::frames({"a", "b"}, 20, 10.0, [](int, double t) {
     return std::vector<test::Obs>{at(t, 0, 0), at(0, t, 0)};
   }));
@@ -261,7 +268,7 @@ TEST_CASE("fixpoint rounds: 1 with nothing to fill, 2 for a hiding, 3 for a fram
 
   auto hidden = state_of(near_pair(40, 10, 40));
   const auto r = hifes::run_knowledge(hidden);
-  CHECK(r.rounds == 2);  // round 1 fills, round 2 finds nothing
+  CHECK(r.rounds == 2);      // round 1 fills, round 2 finds nothing
   CHECK(r.filled[0] == 30);  // K1
   CHECK(r.filled[2] == 30);  // K3
   CHECK(r.filled[4] == 30);  // K5

@@ -20,18 +20,24 @@ std::string many_objects(std::size_t n) {
 TEST_CASE("an absurd or unknown # param is refused at its line and column", "[limits]") {
   const std::string head = "# hifes-track 1\n";
   const std::string rows = "time,object,recognized,x,y,z\n0,a,1,0,0,0\n";
-  CHECK_THAT(test::parse_error(head + "# param d_near 1e300\n" + rows), Contains("t.csv:2:16: d_near must be in (0, 100] m"));
-  CHECK_THAT(test::parse_error(head + "# param gap_max -5\n" + rows), Contains("t.csv:2:17: gap_max must be in [0, 60] s"));
-  CHECK_THAT(test::parse_error(head + "# param warp_speed 9\n" + rows), Contains("t.csv:2:9: unknown parameter 'warp_speed'"));
-  CHECK_THAT(test::parse_error(head + "# param v_thr 1e999\n" + rows), Contains("t.csv:2:15: expected a finite decimal number"));
+  CHECK_THAT(test::parse_error(head + "# param d_near 1e300\n" + rows),
+             Contains("t.csv:2:16: d_near must be in (0, 100] m"));
+  CHECK_THAT(test::parse_error(head + "# param gap_max -5\n" + rows),
+             Contains("t.csv:2:17: gap_max must be in [0, 60] s"));
+  CHECK_THAT(test::parse_error(head + "# param warp_speed 9\n" + rows),
+             Contains("t.csv:2:9: unknown parameter 'warp_speed'"));
+  CHECK_THAT(test::parse_error(head + "# param v_thr 1e999\n" + rows),
+             Contains("t.csv:2:15: expected a finite decimal number"));
 }
 
 TEST_CASE("10^4 objects: read, then refused for inference with the pair count", "[limits]") {
   const auto seq = test::parse(many_objects(10000));
   CHECK(seq.object_count() == 10000);
-  CHECK_THROWS_WITH(hifes::observe(seq), Contains("expected at most 1048576 object pairs") && Contains("10000 objects, 49995000 pairs"));
+  CHECK_THROWS_WITH(hifes::observe(seq), Contains("expected at most 1048576 object pairs") &&
+                                             Contains("10000 objects, 49995000 pairs"));
   // One more object is refused by the reader, at the row that names it.
-  CHECK_THAT(test::parse_error(many_objects(10001)), Contains("t.csv:10003:") && Contains("at most 10000 objects"));
+  CHECK_THAT(test::parse_error(many_objects(10001)),
+             Contains("t.csv:10003:") && Contains("at most 10000 objects"));
   // The largest that inference takes runs (1448 objects, one frame).
   const auto big = test::parse(many_objects(1448));
   CHECK_NOTHROW(hifes::check_inference_size(big.object_count(), big.frame_count()));
@@ -44,12 +50,14 @@ TEST_CASE("pairs x frames beyond the inference limit are refused before any allo
   hifes::TrackSequence<double> seq(names);
   std::vector<hifes::Observation<double>> frame(names.size(), hifes::Observation<double>::unseen());
   for (int n = 0; n < 100; ++n) seq.append_frame(0.1 * n, frame);
-  CHECK_THROWS_WITH(hifes::observe(seq), Contains("pairs x frames for inference") && Contains("719400 pairs x 100 frames"));
+  CHECK_THROWS_WITH(hifes::observe(seq),
+                    Contains("pairs x frames for inference") && Contains("719400 pairs x 100 frames"));
   CHECK_THROWS_WITH(hifes::gate_detections(seq, hifes::Parameters{}), Contains("719400 pairs x 100 frames"));
   CHECK_THROWS_AS(hifes::compute_raw_states(seq, hifes::Parameters{}), hifes::InvalidArgument);
 }
 
-TEST_CASE("observations beyond SequenceLimits are refused by append_frame, and the sequence is unchanged", "[limits]") {
+TEST_CASE("observations beyond SequenceLimits are refused by append_frame, and the sequence is unchanged",
+          "[limits]") {
   // 10^4 objects: 13421 frames fit in 2^27 observations; check the arithmetic, not the memory.
   CHECK(hifes::SequenceLimits::max_observations / hifes::SequenceLimits::max_objects == 13421);
   std::vector<std::string> names;
@@ -59,7 +67,8 @@ TEST_CASE("observations beyond SequenceLimits are refused by append_frame, and t
   CHECK(seq.frame_count() == 0);
 }
 
-TEST_CASE("read_track within_inference_limits refuses at the first row of the frame that goes beyond", "[limits][io]") {
+TEST_CASE("read_track within_inference_limits refuses at the first row of the frame that goes beyond",
+          "[limits][io]") {
   using hifes::InferenceLimits;
   // 1448 objects (1,047,628 pairs, the most the inference takes): frame number
   // max_pair_frames / pairs (from 0) is the first beyond; its first row is the line refused.
@@ -77,7 +86,9 @@ TEST_CASE("read_track within_inference_limits refuses at the first row of the fr
     FAIL("read beyond the inference's limit");
   } catch (const hifes::LimitError& e) {
     CHECK(e.line() == 3 + beyond * n);
-    CHECK_THAT(std::string(e.what()), Contains("pairs x frames for inference") && Contains(std::to_string(pairs) + " pairs x " + std::to_string(beyond + 1) + " frames"));
+    CHECK_THAT(std::string(e.what()),
+               Contains("pairs x frames for inference") &&
+                   Contains(std::to_string(pairs) + " pairs x " + std::to_string(beyond + 1) + " frames"));
   }
   // Without the option the whole file is read; observe() then refuses it, also as a LimitError.
   std::istringstream whole(text.str());
@@ -89,10 +100,13 @@ TEST_CASE("read_track within_inference_limits refuses at the first row of the fr
   wide << "# hifes-track 1\ntime,object,recognized,x,y,z\n";
   for (std::size_t k = 0; k < n + 1; ++k) wide << "0,o" << k << ",0,,,\n";
   std::istringstream wide_in(wide.str());
-  CHECK_THROWS_WITH(hifes::read_track(wide_in, "w.csv", opt), Contains("w.csv:3: expected at most 1048576 object pairs"));
+  CHECK_THROWS_WITH(hifes::read_track(wide_in, "w.csv", opt),
+                    Contains("w.csv:3: expected at most 1048576 object pairs"));
 }
 
-TEST_CASE("error texts: ParseError at a line, a column or the whole input, and message() without prefix or place", "[limits][errors]") {
+TEST_CASE(
+    "error texts: ParseError at a line, a column or the whole input, and message() without prefix or place",
+    "[limits][errors]") {
   CHECK(std::string(hifes::ParseError("f", 3, 7, "m").what()) == "f:3:7: m");
   CHECK(std::string(hifes::ParseError("f", 3, 0, "m").what()) == "f:3: m");
   CHECK(std::string(hifes::ParseError("f", 0, 0, "m").what()) == "f: m");

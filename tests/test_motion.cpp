@@ -26,7 +26,8 @@ WithMotion reproduce_with_motion(const test::Seq& seq, hifes::Hands hands) {
   out.r = hifes::observe(seq);
   hifes::ReproduceOptions ro;
   ro.hands = hands;
-  out.task = hifes::plan::ground(hifes::tidy_domain(), hifes::tidy_problem(out.r, seq, hifes::first_frame_state(out.r, seq), ro));
+  out.task = hifes::plan::ground(hifes::tidy_domain(),
+                                 hifes::tidy_problem(out.r, seq, hifes::first_frame_state(out.r, seq), ro));
   out.plan = hifes::plan::astar(out.task);
   REQUIRE(out.plan.status == hifes::plan::PlanStatus::Solved);
   out.scene = hifes::motion_scene(out.r, seq);
@@ -55,7 +56,8 @@ void check_executable(const WithMotion& x, const std::string& what) {
       CHECK(held[m.object] == m.arm);  // released by the arm that grasped it
       held.erase(m.object);
     }
-    if (const auto named = hifes::detail::named_arm(x.task.actions[x.plan.plan[m.step]].args.at(2))) CHECK(*named == m.arm);
+    if (const auto named = hifes::detail::named_arm(x.task.actions[x.plan.plan[m.step]].args.at(2)))
+      CHECK(*named == m.arm);
     CHECK(m.base.height >= hifes::AeroBase::body_min() - 1e-12);
     CHECK(m.base.height <= hifes::AeroBase::body_max() + 1e-12);
     const auto* place = x.scene.place(m.place);
@@ -82,14 +84,16 @@ void check_executable(const WithMotion& x, const std::string& what) {
   CHECK(held.empty());
 }
 
-void check_kind(const std::string& name, const std::function<hifes::sim::Script(const hifes::sim::PaperTaskOptions&)>& make) {
+void check_kind(const std::string& name,
+                const std::function<hifes::sim::Script(const hifes::sim::PaperTaskOptions&)>& make) {
   int plans = 0;
   const int seeds = test::sweep_seeds();  // 20; the sanitizer build runs fewer
   for (std::uint64_t seed = 0; seed < static_cast<std::uint64_t>(seeds); ++seed) {
     const auto d = hifes::sim::generate(make({}), seed);
     for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
       const auto x = reproduce_with_motion(d.track, hands);
-      check_executable(x, name + " seed " + std::to_string(seed) + (hands == hifes::Hands::TwoObjects ? " two hands" : ""));
+      check_executable(x, name + " seed " + std::to_string(seed) +
+                              (hands == hifes::Hands::TwoObjects ? " two hands" : ""));
       ++plans;
     }
   }
@@ -98,12 +102,16 @@ void check_kind(const std::string& name, const std::function<hifes::sim::Script(
 
 }  // namespace
 
-TEST_CASE("motion: T1 and T2, 20 seeds, one and two hands: one arm per held object, every waypoint reached", "[motion]") {
-  for (int t : {1, 2}) check_kind("T" + std::to_string(t), [t](const auto& o) { return hifes::sim::paper_task(t, o); });
+TEST_CASE("motion: T1 and T2, 20 seeds, one and two hands: one arm per held object, every waypoint reached",
+          "[motion]") {
+  for (int t : {1, 2})
+    check_kind("T" + std::to_string(t), [t](const auto& o) { return hifes::sim::paper_task(t, o); });
 }
 
-TEST_CASE("motion: T3 and T4, 20 seeds, one and two hands: one arm per held object, every waypoint reached", "[motion]") {
-  for (int t : {3, 4}) check_kind("T" + std::to_string(t), [t](const auto& o) { return hifes::sim::paper_task(t, o); });
+TEST_CASE("motion: T3 and T4, 20 seeds, one and two hands: one arm per held object, every waypoint reached",
+          "[motion]") {
+  for (int t : {3, 4})
+    check_kind("T" + std::to_string(t), [t](const auto& o) { return hifes::sim::paper_task(t, o); });
 }
 
 TEST_CASE("motion: a stack of three and two carriers, 20 seeds: every waypoint reached", "[motion]") {
@@ -111,7 +119,9 @@ TEST_CASE("motion: a stack of three and two carriers, 20 seeds: every waypoint r
   check_kind("two carriers", test::two_carriers);
 }
 
-TEST_CASE("motion: into and out, 20 seeds: every waypoint reached", "[motion]") { check_kind("into and out", test::into_and_out); }
+TEST_CASE("motion: into and out, 20 seeds: every waypoint reached", "[motion]") {
+  check_kind("into and out", test::into_and_out);
+}
 
 TEST_CASE("motion: the shipped demonstrations, with the arm on the object's side", "[motion]") {
   for (const char* file : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
@@ -130,8 +140,11 @@ TEST_CASE("motion: a hand-written scene with a low table, a tall box and a shelf
   // Other heights, sizes and sides than the generator's: a coffee table at 0.45 m (region from
   // 0.42), a 20 cm box, a cube, and a shelf at y < 0 at 0.85 m.
   std::ostringstream text;
-  text << "# hifes-track 1\n# place low 0.3 -0.4 0.42 1.0 0.4 0.8\n# place rack 0.2 -1.6 0.82 0.8 -0.9 1.2\ntime,object,recognized,x,y,z\n";
-  const auto row = [&](double t, const char* o, double x, double y, double z) { text << t << ',' << o << ",1," << x << ',' << y << ',' << z << '\n'; };
+  text << "# hifes-track 1\n# place low 0.3 -0.4 0.42 1.0 0.4 0.8\n# place rack 0.2 -1.6 0.82 0.8 -0.9 "
+          "1.2\ntime,object,recognized,x,y,z\n";
+  const auto row = [&](double t, const char* o, double x, double y, double z) {
+    text << t << ',' << o << ",1," << x << ',' << y << ',' << z << '\n';
+  };
   for (int f = 0; f <= 200; ++f) {
     const double t = f / 20.0;
     const double s = std::clamp((t - 2.0) / 4.0, 0.0, 1.0);  // the cube is carried from 2 s to 6 s
@@ -148,7 +161,8 @@ TEST_CASE("motion: a hand-written scene with a low table, a tall box and a shelf
   CHECK(x.scene.place("rack")->surface < 0.87 - 0.01);
 }
 
-TEST_CASE("motion: sizes and surfaces from a stack: the dishes' half heights and the table's surface", "[motion]") {
+TEST_CASE("motion: sizes and surfaces from a stack: the dishes' half heights and the table's surface",
+          "[motion]") {
   // 2 cm dishes (half height 0.01) on a table at 0.70 and a shelf at 1.00; tracker noise 2 mm.
   double worst_size = 0, worst_surface = 0, sum = 0;
   int n = 0;
@@ -160,9 +174,11 @@ TEST_CASE("motion: sizes and surfaces from a stack: the dishes' half heights and
       sum += std::abs(o.half_height - 0.01);
       ++n;
     }
-    worst_surface = std::max({worst_surface, std::abs(scene.place("table")->surface - 0.70), std::abs(scene.place("shelf")->surface - 1.00)});
+    worst_surface = std::max({worst_surface, std::abs(scene.place("table")->surface - 0.70),
+                              std::abs(scene.place("shelf")->surface - 1.00)});
   }
-  INFO("worst half height error " << worst_size << ", mean " << sum / n << ", worst surface error " << worst_surface);
+  INFO("worst half height error " << worst_size << ", mean " << sum / n << ", worst surface error "
+                                  << worst_surface);
   // Measured: mean 3.1 mm, worst 8.9 mm, surfaces 16.5 mm; the hidden dishes' end estimates (K5)
   // are about 1 cm high, which is where the error comes from (docs/motion.md).
   CHECK(sum / n < 0.004);
@@ -170,18 +186,24 @@ TEST_CASE("motion: sizes and surfaces from a stack: the dishes' half heights and
   CHECK(worst_surface < 0.02);
 }
 
-TEST_CASE("motion: every position of the shipped places up to 0.45 m in from the front edge is reachable for pick and place", "[motion]") {
+TEST_CASE(
+    "motion: every position of the shipped places up to 0.45 m in from the front edge is reachable for pick "
+    "and place",
+    "[motion]") {
   const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/t4.csv");
   const auto r = hifes::observe(seq);
   const auto scene = hifes::motion_scene(r, seq);
   std::mt19937_64 gen(7);  // only the bit stream is used: the same on every standard library
-  const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * static_cast<double>(gen() >> 11) * 0x1.0p-53; };
+  const auto uniform = [&](double lo, double hi) {
+    return lo + (hi - lo) * static_cast<double>(gen() >> 11) * 0x1.0p-53;
+  };
   const double depth = 0.45;
   for (const auto& place : scene.places) {
     // The front edge: the side of the footprint nearest the robot's start at the world origin.
     const auto& lo = place.region.min;
     const auto& hi = place.region.max;
-    const std::array<double, 4> dist = {std::abs(lo.x()), std::abs(hi.x()), std::abs(lo.y()), std::abs(hi.y())};
+    const std::array<double, 4> dist = {std::abs(lo.x()), std::abs(hi.x()), std::abs(lo.y()),
+                                        std::abs(hi.y())};
     const auto side = static_cast<std::size_t>(std::min_element(dist.begin(), dist.end()) - dist.begin());
     int failures = 0;
     for (int i = 0; i < 1000; ++i) {
@@ -197,19 +219,22 @@ TEST_CASE("motion: every position of the shipped places up to 0.45 m in from the
       for (auto kind : {hifes::StepKind::Pick, hifes::StepKind::Place}) {
         bool ok = false;
         for (auto arm : {hifes::Arm::Right, hifes::Arm::Left}) {
-          const auto m = hifes::step_motion(scene, place, kind, arm, grasp, 0.06, 0.08, std::nullopt, Eigen::VectorXd::Zero(8));
+          const auto m = hifes::step_motion(scene, place, kind, arm, grasp, 0.06, 0.08, std::nullopt,
+                                            Eigen::VectorXd::Zero(8));
           if (!m.reachable()) continue;
           ok = true;
           const auto chain = hifes::aero_arm(arm, hifes::Tip::Grasp);
           for (const auto& w : m.waypoints) {
             CHECK(chain.within_limits(w.ik.q));
-            CHECK(((m.base.body() * chain.forward(w.ik.q)).translation() - w.world.translation()).norm() < 1e-5);
+            CHECK(((m.base.body() * chain.forward(w.ik.q)).translation() - w.world.translation()).norm() <
+                  1e-5);
           }
           break;
         }
         if (!ok) {
           ++failures;
-          UNSCOPED_INFO(place.region.name << ": " << p.transpose() << (kind == hifes::StepKind::Pick ? " pick" : " place"));
+          UNSCOPED_INFO(place.region.name << ": " << p.transpose()
+                                          << (kind == hifes::StepKind::Pick ? " pick" : " place"));
         }
       }
     }
@@ -224,12 +249,15 @@ TEST_CASE("motion: an unreachable target says why: too high, too deep, through t
   const auto& deep = scene.places[0];
   const auto& attic = scene.places[1];
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(8);
-  const auto centre = hifes::step_motion(scene, deep, hifes::StepKind::Place, hifes::Arm::Right, {1.25, 0.0, 0.72}, 0.06, 0.08, std::nullopt, zero);
+  const auto centre = hifes::step_motion(scene, deep, hifes::StepKind::Place, hifes::Arm::Right,
+                                         {1.25, 0.0, 0.72}, 0.06, 0.08, std::nullopt, zero);
   CHECK(centre.status == hifes::ReachStatus::TooDeep);
   CHECK(centre.reason.find("too far inside deep") != std::string::npos);
-  const auto high = hifes::step_motion(scene, attic, hifes::StepKind::Pick, hifes::Arm::Left, {0.5, 2.2, 2.02}, 0.06, 0.08, std::nullopt, zero);
+  const auto high = hifes::step_motion(scene, attic, hifes::StepKind::Pick, hifes::Arm::Left,
+                                       {0.5, 2.2, 2.02}, 0.06, 0.08, std::nullopt, zero);
   CHECK(high.status == hifes::ReachStatus::TooHigh);
-  const auto sunk = hifes::step_motion(scene, deep, hifes::StepKind::Pick, hifes::Arm::Left, {0.4, 0.0, 0.6}, 0.06, 0.08, std::nullopt, zero);
+  const auto sunk = hifes::step_motion(scene, deep, hifes::StepKind::Pick, hifes::Arm::Left, {0.4, 0.0, 0.6},
+                                       0.06, 0.08, std::nullopt, zero);
   CHECK(sunk.status == hifes::ReachStatus::Surface);
   for (const auto* m : {&centre, &high, &sunk}) {
     CHECK_FALSE(m->reachable());
@@ -237,7 +265,8 @@ TEST_CASE("motion: an unreachable target says why: too high, too deep, through t
     for (const auto& w : m->waypoints) CHECK_FALSE(w.ik.ok());  // no joints claimed
   }
   // Near the edge of the same deep table it is reachable.
-  const auto edge = hifes::step_motion(scene, deep, hifes::StepKind::Place, hifes::Arm::Right, {0.45, 0.0, 0.72}, 0.06, 0.08, std::nullopt, zero);
+  const auto edge = hifes::step_motion(scene, deep, hifes::StepKind::Place, hifes::Arm::Right,
+                                       {0.45, 0.0, 0.72}, 0.06, 0.08, std::nullopt, zero);
   CHECK(edge.reachable());
 }
 
@@ -246,12 +275,14 @@ TEST_CASE("motion: the base stays where it is when the next step is reachable fr
   const auto x = reproduce_with_motion(seq, hifes::Hands::OneObject);
   const auto scene = x.scene;
   const auto& table = *scene.place("table");
-  const auto first = hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, {0.5, -0.2, 0.73}, 0.06, 0.08, std::nullopt,
-                                        Eigen::VectorXd::Zero(8));
+  const auto first =
+      hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, {0.5, -0.2, 0.73}, 0.06,
+                         0.08, std::nullopt, Eigen::VectorXd::Zero(8));
   REQUIRE(first.reachable());
   // 3 cm away: no base motion needed
-  const auto next = hifes::step_motion(scene, table, hifes::StepKind::Place, hifes::Arm::Right, {0.5, -0.17, 0.73}, 0.06, 0.08, first.base,
-                                       first.waypoints.back().ik.q);
+  const auto next =
+      hifes::step_motion(scene, table, hifes::StepKind::Place, hifes::Arm::Right, {0.5, -0.17, 0.73}, 0.06,
+                         0.08, first.base, first.waypoints.back().ik.q);
   REQUIRE(next.reachable());
   CHECK(next.base == first.base);
 }
@@ -295,7 +326,10 @@ TEST_CASE("motion: the lifter's height formula agrees with the URDF's leg chain"
   CHECK_THROWS_AS(hifes::AeroBase::lifter_angle(0.5), hifes::InvalidArgument);
 }
 
-TEST_CASE("motion: the wheel base stands under a place only where the option allows and the place starts high enough", "[motion]") {
+TEST_CASE(
+    "motion: the wheel base stands under a place only where the option allows and the place starts high "
+    "enough",
+    "[motion]") {
   hifes::MotionScene scene;
   // A 2 m deep table, so that the only edge near the grasp point is the front one.
   scene.places.push_back({hifes::Place<double>{"table", {0.25, -1.0, 0.65}, {2.25, 1.0, 0.95}}, 0.70});
@@ -304,26 +338,30 @@ TEST_CASE("motion: the wheel base stands under a place only where the option all
   const Eigen::Vector3d grasp(0.67, 0.0, 0.72);  // 0.42 m in from the front edge
   hifes::MotionOptions out;
   out.base_under_places = false;
-  const auto under = hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, grasp, 0.06, 0.08, std::nullopt,
-                                        Eigen::VectorXd::Zero(8));
+  const auto under = hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, grasp, 0.06,
+                                        0.08, std::nullopt, Eigen::VectorXd::Zero(8));
   REQUIRE(under.reachable());
   CHECK(hifes::detail::clear_of_places(under.base, scene, table, {}));
-  CHECK_FALSE(hifes::detail::clear_of_places(under.base, scene, table, out));  // it does stand under the table
-  const auto kept_out = hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, grasp, 0.06, 0.08, std::nullopt,
-                                           Eigen::VectorXd::Zero(8), out);
+  CHECK_FALSE(
+      hifes::detail::clear_of_places(under.base, scene, table, out));  // it does stand under the table
+  const auto kept_out = hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, grasp,
+                                           0.06, 0.08, std::nullopt, Eigen::VectorXd::Zero(8), out);
   CHECK_FALSE(kept_out.reachable());
   // 0.45 m in: reachable standing under the table, too deep with the wheel base kept out.
   const Eigen::Vector3d deeper(0.70, 0.0, 0.72);
-  CHECK(hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, deeper, 0.06, 0.08, std::nullopt, Eigen::VectorXd::Zero(8))
+  CHECK(hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, deeper, 0.06, 0.08,
+                           std::nullopt, Eigen::VectorXd::Zero(8))
             .reachable());
-  CHECK(hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, deeper, 0.06, 0.08, std::nullopt, Eigen::VectorXd::Zero(8), out)
+  CHECK(hifes::step_motion(scene, table, hifes::StepKind::Pick, hifes::Arm::Right, deeper, 0.06, 0.08,
+                           std::nullopt, Eigen::VectorXd::Zero(8), out)
             .status == hifes::ReachStatus::TooDeep);
   // A place that reaches down to the floor keeps the wheel base out whatever the option.
   hifes::BasePose on_bin;
   on_bin.x = -0.7, on_bin.y = -1.7;
   CHECK_FALSE(hifes::detail::clear_of_places(on_bin, scene, table, {}));
   hifes::BasePose beside = on_bin;
-  beside.x = -0.7 + 0.3 + 0.02 + 0.378 + 0.01;  // facing +x, its back 0.01 m more than the clearance from the bin
+  beside.x =
+      -0.7 + 0.3 + 0.02 + 0.378 + 0.01;  // facing +x, its back 0.01 m more than the clearance from the bin
   beside.yaw = 0.0;
   CHECK(hifes::detail::clear_of_places(beside, scene, table, {}));
 }
@@ -334,16 +372,20 @@ TEST_CASE("motion: bad plans and scenes are refused with what is wrong", "[motio
   auto scene = x.scene;
   // A release with no pick before it.
   std::vector<hifes::plan::ActionId> late(x.plan.plan.begin() + 1, x.plan.plan.end());
-  CHECK_THROWS_WITH(hifes::plan_motion(x.task, late, scene), Catch::Matchers::Contains("releases an object no step picked up"));
+  CHECK_THROWS_WITH(hifes::plan_motion(x.task, late, scene),
+                    Catch::Matchers::Contains("releases an object no step picked up"));
   // A scene without one of the plan's objects, or without its place.
   auto missing = scene;
   missing.objects.erase(missing.objects.begin());
-  CHECK_THROWS_WITH(hifes::plan_motion(x.task, x.plan.plan, missing), Catch::Matchers::Contains("no position for item"));
+  CHECK_THROWS_WITH(hifes::plan_motion(x.task, x.plan.plan, missing),
+                    Catch::Matchers::Contains("no position for item"));
   auto no_place = scene;
   no_place.places.clear();
-  CHECK_THROWS_WITH(hifes::plan_motion(x.task, x.plan.plan, no_place), Catch::Matchers::Contains("unknown place 'table'"));
+  CHECK_THROWS_WITH(hifes::plan_motion(x.task, x.plan.plan, no_place),
+                    Catch::Matchers::Contains("unknown place 'table'"));
   // A target that is not a number.
   CHECK_THROWS_AS(hifes::step_motion(scene, scene.places[0], hifes::StepKind::Pick, hifes::Arm::Left,
-                                     Eigen::Vector3d(std::nan(""), 0, 0.7), 0.06, 0.08, std::nullopt, Eigen::VectorXd::Zero(8)),
+                                     Eigen::Vector3d(std::nan(""), 0, 0.7), 0.06, 0.08, std::nullopt,
+                                     Eigen::VectorXd::Zero(8)),
                   hifes::InvalidArgument);
 }

@@ -39,7 +39,8 @@ void check_task(int task, const Facts& goals, const Facts& usages) {
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
     const auto demo = hifes::sim::generate(script, seed);
     const auto r = hifes::observe(demo.track);
-    INFO("T" << task << " seed " << seed << ": " << test::join(r.goal_strings()) << " | " << test::join(r.usage_strings()));
+    INFO("T" << task << " seed " << seed << ": " << test::join(r.goal_strings()) << " | "
+             << test::join(r.usage_strings()));
     CHECK(r.goal_strings() == goals);
     CHECK(r.usage_strings() == usages);
     CHECK(demo.truth.goals == goals);  // the generator agrees with the paper
@@ -49,12 +50,18 @@ void check_task(int task, const Facts& goals, const Facts& usages) {
 
 }  // namespace
 
-TEST_CASE("T1: both dishes at the shelf, no usage (50 seeds)", "[observe][paper]") { check_task(1, t1_goals, {}); }
-TEST_CASE("T2: orange on green, green at the shelf, as-mat? and as-tray? of green (50 seeds)", "[observe][paper]") {
+TEST_CASE("T1: both dishes at the shelf, no usage (50 seeds)", "[observe][paper]") {
+  check_task(1, t1_goals, {});
+}
+TEST_CASE("T2: orange on green, green at the shelf, as-mat? and as-tray? of green (50 seeds)",
+          "[observe][paper]") {
   check_task(2, t2_goals, t2_usages);
 }
-TEST_CASE("T3: the penguin and the box at the shelf (50 seeds)", "[observe][paper]") { check_task(3, t3_goals, {}); }
-TEST_CASE("T4: penguin in the box, box at the shelf, as-storage? and as-container? (50 seeds)", "[observe][paper]") {
+TEST_CASE("T3: the penguin and the box at the shelf (50 seeds)", "[observe][paper]") {
+  check_task(3, t3_goals, {});
+}
+TEST_CASE("T4: penguin in the box, box at the shelf, as-storage? and as-container? (50 seeds)",
+          "[observe][paper]") {
   check_task(4, t4_goals, t4_usages);
 }
 
@@ -73,7 +80,8 @@ TEST_CASE("the shipped example tracks give the paper's results", "[observe][pape
   }
 }
 
-TEST_CASE("ablation: each of K1..K5 off gives a wrong goal or usage, on gives the right one", "[observe][ablation]") {
+TEST_CASE("ablation: each of K1..K5 off gives a wrong goal or usage, on gives the right one",
+          "[observe][ablation]") {
   struct Case {
     int rule;
     hifes::sim::Script script;
@@ -88,7 +96,11 @@ TEST_CASE("ablation: each of K1..K5 off gives a wrong goal or usage, on gives th
   };
   for (const auto& c : cases) {
     hifes::KnowledgeSwitches off;
-    (c.rule == 1 ? off.k1 : c.rule == 2 ? off.k2 : c.rule == 3 ? off.k3 : c.rule == 4 ? off.k4 : off.k5) = false;
+    (c.rule == 1   ? off.k1
+     : c.rule == 2 ? off.k2
+     : c.rule == 3 ? off.k3
+     : c.rule == 4 ? off.k4
+                   : off.k5) = false;
     for (std::uint64_t seed = 0; seed < 10; ++seed) {
       INFO("K" << c.rule << " seed " << seed);
       const auto with = observe(c.script, seed);
@@ -123,15 +135,17 @@ void check_scenario(hifes::sim::Script (*make)(const hifes::sim::PaperTaskOption
 }  // namespace
 
 TEST_CASE("a stack of three dishes carried to the shelf", "[observe][n-objects]") {
-  check_scenario(test::stack_of_three,
-                 {"(at dish-a shelf)", "(on dish-b dish-a)", "(on dish-c dish-b)"},
+  check_scenario(test::stack_of_three, {"(at dish-a shelf)", "(on dish-b dish-a)", "(on dish-c dish-b)"},
                  {"(as-mat dish-a)", "(as-mat dish-b)", "(as-tray dish-a)", "(as-tray dish-b)"}, 97);
 }
 
 TEST_CASE("a box and a second carrier used in one demonstration", "[observe][n-objects]") {
-  check_scenario(test::two_carriers,
-                 {"(at dish-green shelf)", "(at orange-box shelf)", "(in red-penguin orange-box)", "(on dish-orange dish-green)"},
-                 {"(as-container orange-box)", "(as-mat dish-green)", "(as-storage orange-box)", "(as-tray dish-green)"}, 96);
+  check_scenario(
+      test::two_carriers,
+      {"(at dish-green shelf)", "(at orange-box shelf)", "(in red-penguin orange-box)",
+       "(on dish-orange dish-green)"},
+      {"(as-container orange-box)", "(as-mat dish-green)", "(as-storage orange-box)", "(as-tray dish-green)"},
+      96);
 }
 
 TEST_CASE("an object that passes close to another is not put on it", "[observe][n-objects]") {
@@ -139,7 +153,8 @@ TEST_CASE("an object that passes close to another is not put on it", "[observe][
 }
 
 TEST_CASE("an object put into a box and taken out again", "[observe][n-objects]") {
-  check_scenario(test::into_and_out, {"(at orange-box table)", "(at red-penguin shelf)"}, {"(as-storage orange-box)"}, 100);
+  check_scenario(test::into_and_out, {"(at orange-box table)", "(at red-penguin shelf)"},
+                 {"(as-storage orange-box)"}, 100);
 }
 
 TEST_CASE("observe refuses empty sequences and bad parameters from the file", "[observe][errors]") {
@@ -147,7 +162,9 @@ TEST_CASE("observe refuses empty sequences and bad parameters from the file", "[
   CHECK_THROWS_AS(hifes::observe(empty), hifes::InvalidArgument);
   // The reader refuses them where they are written (test_limits.cpp); a sequence built in code
   // with a bad parameter is refused by parameters_for().
-  CHECK_THROWS_AS(test::parse("# hifes-track 1\n# param d_nearr 0.2\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n"), hifes::ParseError);
+  CHECK_THROWS_AS(
+      test::parse("# hifes-track 1\n# param d_nearr 0.2\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n"),
+      hifes::ParseError);
   auto seq = test::parse("# hifes-track 1\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n");
   seq.set_param("d_nearr", 0.2);
   CHECK_THROWS_AS(hifes::parameters_for(seq), hifes::InvalidArgument);

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The RGB-D tracker, the renderer and their files: from pixels to goals.
 #include <hifes/infer/observe.hpp>
+#include <hifes/perception/demo_render.hpp>
 #include <hifes/perception/frame_dir.hpp>
 #include <hifes/perception/picture.hpp>
-#include <hifes/perception/demo_render.hpp>
 #include <hifes/sim/paper_tasks.hpp>
 
 #include "catch.hpp"
@@ -77,7 +77,8 @@ TEST_CASE("PPM and 16-bit PGM round trip, depth in millimetres", "[perception][i
   ColorImage c(7, 5);
   DepthImage d(7, 5);
   for (std::size_t i = 0; i < c.size(); ++i) {
-    c.data[i] = Rgb{static_cast<std::uint8_t>(i * 7), static_cast<std::uint8_t>(255 - i), static_cast<std::uint8_t>(i * 3)};
+    c.data[i] = Rgb{static_cast<std::uint8_t>(i * 7), static_cast<std::uint8_t>(255 - i),
+                    static_cast<std::uint8_t>(i * 3)};
     d.data[i] = static_cast<float>(i) * 0.123f;
   }
   const auto c2 = parse_ppm(format_ppm(c));
@@ -88,10 +89,12 @@ TEST_CASE("PPM and 16-bit PGM round trip, depth in millimetres", "[perception][i
   for (std::size_t i = 0; i < d.size(); ++i) CHECK(std::abs(d2.data[i] - d.data[i]) <= 0.0005f);
   const char raw[] = "P5\n# a comment\n2 1\n65535\n\x01\x02\x00\x00";
   CHECK(parse_depth_pgm(std::string(raw, sizeof raw - 1)).data[0] == Approx(0.258).margin(1e-6));
-  CHECK_THROWS_WITH(format_depth_pgm(DepthImage(1, 1, 70.0f)), Catch::Contains("cannot be written in millimetres"));
+  CHECK_THROWS_WITH(format_depth_pgm(DepthImage(1, 1, 70.0f)),
+                    Catch::Contains("cannot be written in millimetres"));
 }
 
-TEST_CASE("an image file over max_image_pixels is a LimitError from its header, before its raster is read", "[perception][io][limits]") {
+TEST_CASE("an image file over max_image_pixels is a LimitError from its header, before its raster is read",
+          "[perception][io][limits]") {
   const std::string dir = std::string(HIFES_TEST_TMP) + "/huge_image";
   std::filesystem::create_directories(dir);
   // The header says 4096 x 4096 (2^24 pixels, twice the limit); the file holds no raster, so a
@@ -99,13 +102,17 @@ TEST_CASE("an image file over max_image_pixels is a LimitError from its header, 
   std::ofstream(dir + "/big.ppm", std::ios::binary) << "P6\n4096 4096\n255\n";
   std::ofstream(dir + "/big.pgm", std::ios::binary) << "P5\n4096 4096\n65535\n";
   CHECK_THROWS_AS(read_ppm(dir + "/big.ppm"), hifes::LimitError);
-  CHECK_THROWS_WITH(read_ppm(dir + "/big.ppm"), Catch::Contains("big.ppm:1:17: expected an image of at most 8388608 pixels, found 4096 x 4096"));
+  CHECK_THROWS_WITH(
+      read_ppm(dir + "/big.ppm"),
+      Catch::Contains("big.ppm:1:17: expected an image of at most 8388608 pixels, found 4096 x 4096"));
   CHECK_THROWS_AS(read_depth_pgm(dir + "/big.pgm"), hifes::LimitError);
   // The largest side that fits, whole: read.
-  std::ofstream(dir + "/fits.pgm", std::ios::binary) << "P5\n2896 2896\n255\n" << std::string(2896u * 2896u, '\x01');
+  std::ofstream(dir + "/fits.pgm", std::ios::binary) << "P5\n2896 2896\n255\n"
+                                                     << std::string(2896u * 2896u, '\x01');
   CHECK(read_depth_pgm(dir + "/fits.pgm").size() == 2896u * 2896u);
   // A header longer than the first KiB (a long comment) is still read whole.
-  std::ofstream(dir + "/comment.pgm", std::ios::binary) << "P5\n#" << std::string(2000, 'c') << "\n2 1\n255\n" << std::string(2, '\x02');
+  std::ofstream(dir + "/comment.pgm", std::ios::binary) << "P5\n#" << std::string(2000, 'c') << "\n2 1\n255\n"
+                                                        << std::string(2, '\x02');
   CHECK(read_depth_pgm(dir + "/comment.pgm").data[1] == Approx(0.002).margin(1e-6));
 }
 
@@ -113,24 +120,29 @@ TEST_CASE("malformed image files are refused with where and what", "[perception]
   const auto ppm = [](const std::string& t) { (void)parse_ppm(t, "x.ppm"); };
   const auto pgm = [](const std::string& t) { (void)parse_depth_pgm(t, "x.pgm"); };
   CHECK_THAT(parse_error_of(ppm, "P3\n1 1\n255\n"), Catch::Contains("x.ppm:1:1: not a binary PPM (P6)"));
-  CHECK_THAT(parse_error_of(ppm, "P6\n2 2\n255\nabc"), Catch::Contains("the raster is truncated: 3 bytes for 12"));
-  CHECK_THAT(parse_error_of(ppm, "P6\n100000 100000\n255\n"), Catch::Contains("expected an image of at most 8388608 pixels, found 100000 x 100000"));
+  CHECK_THAT(parse_error_of(ppm, "P6\n2 2\n255\nabc"),
+             Catch::Contains("the raster is truncated: 3 bytes for 12"));
+  CHECK_THAT(parse_error_of(ppm, "P6\n100000 100000\n255\n"),
+             Catch::Contains("expected an image of at most 8388608 pixels, found 100000 x 100000"));
   CHECK_THAT(parse_error_of(ppm, "P6\n0 4\n255\n"), Catch::Contains("is empty"));
   CHECK_THAT(parse_error_of(ppm, "P6\n1 1\n65535\n"), Catch::Contains("maxval <= 255"));
   CHECK_THAT(parse_error_of(ppm, "P6\nx"), Catch::Contains("expected the width"));
   CHECK_THAT(parse_error_of(ppm, "P6\n1 1\n255"), Catch::Contains("one whitespace byte after maxval"));
-  CHECK_THAT(parse_error_of(pgm, "P5\n1 1\n1000\n\x03\xe9"), Catch::Contains("sample 1001 is above maxval 1000"));
+  CHECK_THAT(parse_error_of(pgm, "P5\n1 1\n1000\n\x03\xe9"),
+             Catch::Contains("sample 1001 is above maxval 1000"));
   CHECK_THAT(parse_error_of(pgm, "P5\n1 1\n0\n"), Catch::Contains("maxval must be in 1..65535"));
   CHECK_THAT(parse_error_of(pgm, "P5\n1 1\n99999999\n"), Catch::Contains("maxval is larger than 65535"));
   CHECK_THROWS_WITH(read_ppm("/nonexistent/x.ppm"), Catch::Contains("/nonexistent/x.ppm: cannot open"));
-  CHECK_THAT(parse_error_of(ppm, "P6\n1 1\n255\nabcd"), Catch::Contains("expected the end of the file after the raster, found 1 more bytes"));
+  CHECK_THAT(parse_error_of(ppm, "P6\n1 1\n255\nabcd"),
+             Catch::Contains("expected the end of the file after the raster, found 1 more bytes"));
   CHECK_THAT(parse_error_of(pgm, "P5\n1 1\n255\n\x01\x02"), Catch::Contains("found 1 more bytes"));
 }
 
 TEST_CASE("the camera file round trips and names its faults", "[perception][io][errors]") {
   Camera c;
   c.intrinsics = Intrinsics::from_fov(320, 240, 1.4);
-  c.world_T_camera = Eigen::Translation3d(1, 2, 3) * Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized());
+  c.world_T_camera =
+      Eigen::Translation3d(1, 2, 3) * Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized());
   const Camera back = parse_camera(format_camera(c));
   CHECK(back.intrinsics.fx == c.intrinsics.fx);
   CHECK(back.intrinsics.cy == c.intrinsics.cy);
@@ -138,16 +150,20 @@ TEST_CASE("the camera file round trips and names its faults", "[perception][io][
   const auto cam = [](const std::string& t) { (void)parse_camera(t, "cam.txt"); };
   const std::string ok = "width 4\nheight 3\nfx 2\nfy 2\ncx 1\ncy 1\nposition 0 0 0\norientation 1 0 0 0\n";
   CHECK(parse_error_of(cam, ok).empty());
-  CHECK_THAT(parse_error_of(cam, "width 4\nheight 3\nfx 0\n"), Catch::Contains("cam.txt:3:4: focal length fx must be positive"));
+  CHECK_THAT(parse_error_of(cam, "width 4\nheight 3\nfx 0\n"),
+             Catch::Contains("cam.txt:3:4: focal length fx must be positive"));
   CHECK_THAT(parse_error_of(cam, "width 4\nheight 3\nfx -2\n"), Catch::Contains("must be positive"));
-  CHECK_THAT(parse_error_of(cam, "width 4\nwidth 4\n"), Catch::Contains("cam.txt:2:1: 'width' is given twice"));
+  CHECK_THAT(parse_error_of(cam, "width 4\nwidth 4\n"),
+             Catch::Contains("cam.txt:2:1: 'width' is given twice"));
   CHECK_THAT(parse_error_of(cam, "width 4.5\n"), Catch::Contains("whole number"));
-  CHECK_THAT(parse_error_of(cam, "fx nan\n"), Catch::Contains("cam.txt:1:4: expected a finite decimal number"));
+  CHECK_THAT(parse_error_of(cam, "fx nan\n"),
+             Catch::Contains("cam.txt:1:4: expected a finite decimal number"));
   CHECK_THAT(parse_error_of(cam, "zoom 3\n"), Catch::Contains("unknown key 'zoom'"));
   CHECK_THAT(parse_error_of(cam, "width 4\n"), Catch::Contains("the camera file has no 'height'"));
   CHECK_THAT(parse_error_of(cam, ok + "position 1 2\n"), Catch::Contains("given twice"));
   CHECK_THAT(parse_error_of(cam, "position 1 2\n"), Catch::Contains("'position' takes 3 numbers, found 2"));
-  CHECK_THAT(parse_error_of(cam, "orientation 0 0 0 0\n"), Catch::Contains("expected a unit quaternion (norm within 1e-3 of 1), found norm 0"));
+  CHECK_THAT(parse_error_of(cam, "orientation 0 0 0 0\n"),
+             Catch::Contains("expected a unit quaternion (norm within 1e-3 of 1), found norm 0"));
   CHECK_THAT(parse_error_of(cam, "orientation 2 0 0 0\n"), Catch::Contains("found norm 2"));
 }
 
@@ -205,7 +221,8 @@ TEST_CASE("bad frames are refused clearly", "[perception][errors]") {
   CHECK(d.data[1] == 0.0f);
 }
 
-TEST_CASE("the tracker reports the centroid of the largest cluster that passes the gate", "[perception][tracker]") {
+TEST_CASE("the tracker reports the centroid of the largest cluster that passes the gate",
+          "[perception][tracker]") {
   Tracker tracker({green_model()});
   // a 20x20 patch at 0.9 m (0.1 m above the floor), and a smaller one elsewhere
   const auto f = synthetic({{40, 30, 20, green, 0.9f}, {110, 80, 8, green, 0.9f}});
@@ -238,7 +255,8 @@ TEST_CASE("the tracker reports the centroid of the largest cluster that passes t
   CHECK(none[0].why == Rejection::NoPoints);
   CHECK_FALSE(none[0].position.allFinite());
   // skin is not green, nor is grey
-  CHECK_FALSE(tracker.detect(synthetic({{40, 30, 20, skin_color, 0.9f}, {10, 10, 30, grey, 0.8f}}))[0].recognized);
+  CHECK_FALSE(
+      tracker.detect(synthetic({{40, 30, 20, skin_color, 0.9f}, {10, 10, 30, grey, 0.8f}}))[0].recognized);
 }
 
 TEST_CASE("the tracker refuses objects cut by the border or partly hidden", "[perception][tracker]") {
@@ -273,7 +291,8 @@ TEST_CASE("a point cloud gives the same detection as the image it came from", "[
   std::vector<Rgb> cols;
   for (int v = 0; v < f.depth.height; ++v)
     for (int u = 0; u < f.depth.width; ++u) {
-      pts.col(static_cast<Eigen::Index>(cols.size())) = f.camera.world_T_camera * f.camera.intrinsics.unproject(u, v, f.depth.at(u, v));
+      pts.col(static_cast<Eigen::Index>(cols.size())) =
+          f.camera.world_T_camera * f.camera.intrinsics.unproject(u, v, f.depth.at(u, v));
       cols.push_back(f.color.at(u, v));
     }
   const auto a = tracker.detect(f)[0];
@@ -332,28 +351,39 @@ TEST_CASE("frames.txt and objects.txt name their faults", "[perception][io][erro
   const auto frames = [](const std::string& t) { (void)parse_frames(t, "frames.txt"); };
   const auto objects = [](const std::string& t) { (void)parse_objects(t, "objects.txt"); };
   CHECK(parse_error_of(frames, "0 a.ppm a.pgm\n0.1 b.ppm b.pgm 0 0 1 1 0 0 0\n").empty());
-  CHECK_THAT(parse_error_of(frames, "0.2 a.ppm a.pgm\n0.1 b.ppm b.pgm\n"), Catch::Contains("frames.txt:2:1: time 0.1 does not come after"));
-  CHECK_THAT(parse_error_of(frames, "0 ../a.ppm a.pgm\n"), Catch::Contains("frames.txt:1:3: image file '../a.ppm' must be a plain name"));
+  CHECK_THAT(parse_error_of(frames, "0.2 a.ppm a.pgm\n0.1 b.ppm b.pgm\n"),
+             Catch::Contains("frames.txt:2:1: time 0.1 does not come after"));
+  CHECK_THAT(parse_error_of(frames, "0 ../a.ppm a.pgm\n"),
+             Catch::Contains("frames.txt:1:3: image file '../a.ppm' must be a plain name"));
   CHECK_THAT(parse_error_of(frames, "0 a.ppm\n"), Catch::Contains("a frame line is"));
   CHECK_THAT(parse_error_of(frames, "nan a.ppm a.pgm\n"), Catch::Contains("expected the time"));
   CHECK_THAT(parse_error_of(frames, "# nothing\n"), Catch::Contains("lists no frame"));
-  CHECK_THAT(parse_error_of(frames, "0 a.ppm a.pgm 0 0 1 0 0 0 0\n"), Catch::Contains("expected a unit quaternion"));
+  CHECK_THAT(parse_error_of(frames, "0 a.ppm a.pgm 0 0 1 0 0 0 0\n"),
+             Catch::Contains("expected a unit quaternion"));
   // Not silently normalised: a pose written with a wrong quaternion is refused where it is.
-  CHECK_THAT(parse_error_of(frames, "0 a.ppm a.pgm 0 0 1 0.5 0.5 0.5 0.1\n"), Catch::Contains(":1:") && Catch::Contains("found norm 0.87"));
+  CHECK_THAT(parse_error_of(frames, "0 a.ppm a.pgm 0 0 1 0.5 0.5 0.5 0.1\n"),
+             Catch::Contains(":1:") && Catch::Contains("found norm 0.87"));
   const std::string ok = "object dish-green hue 110 150 sat 0.5 1 val 0.2 1 points 15 extent 0 0.3 area 0\n";
   CHECK(parse_error_of(objects, ok + "place table 0 0 0 1 1 1\n").empty());
-  CHECK_THAT(parse_error_of(objects, ok + ok), Catch::Contains("objects.txt:2:8: object 'dish-green' is given twice"));
+  CHECK_THAT(parse_error_of(objects, ok + ok),
+             Catch::Contains("objects.txt:2:8: object 'dish-green' is given twice"));
   CHECK_THAT(parse_error_of(objects, ok + "place table 0 0 0 1 1 1\nplace table 0 0 0 2 2 2\n"),
              Catch::Contains("objects.txt:3:7: place 'table' is given twice"));
   {
     std::string many;
-    for (int i = 0; i < 257; ++i) many += "object d" + std::to_string(i) + " hue 110 150 sat 0.5 1 val 0.2 1 points 15 extent 0 0.3 area 0\n";
-    CHECK_THAT(parse_error_of(objects, many), Catch::Contains("objects.txt:257:1: expected at most 256 object models"));
+    for (int i = 0; i < 257; ++i)
+      many +=
+          "object d" + std::to_string(i) + " hue 110 150 sat 0.5 1 val 0.2 1 points 15 extent 0 0.3 area 0\n";
+    CHECK_THAT(parse_error_of(objects, many),
+               Catch::Contains("objects.txt:257:1: expected at most 256 object models"));
   }
-  CHECK_THAT(parse_error_of(objects, "object d hue 1 2 sat 0.9 0.1 val 0 1 points 1 extent 0 1 area 0\n"), Catch::Contains("is empty"));
-  CHECK_THAT(parse_error_of(objects, "object d hue 1 2 sat 0 1 value 0 1 points 1 extent 0 1 area 0\n"), Catch::Contains("expected 'val'"));
+  CHECK_THAT(parse_error_of(objects, "object d hue 1 2 sat 0.9 0.1 val 0 1 points 1 extent 0 1 area 0\n"),
+             Catch::Contains("is empty"));
+  CHECK_THAT(parse_error_of(objects, "object d hue 1 2 sat 0 1 value 0 1 points 1 extent 0 1 area 0\n"),
+             Catch::Contains("expected 'val'"));
   CHECK_THAT(parse_error_of(objects, "object d hue 1 2\n"), Catch::Contains("18 words"));
-  CHECK_THAT(parse_error_of(objects, "object d hue 1 2 sat 0 1 val 0 1 points 0 extent 0 1 area 0\n"), Catch::Contains("points must be"));
+  CHECK_THAT(parse_error_of(objects, "object d hue 1 2 sat 0 1 val 0 1 points 0 extent 0 1 area 0\n"),
+             Catch::Contains("points must be"));
   CHECK_THAT(parse_error_of(objects, "place t 0 0 0 1 -1 1\n" + ok), Catch::Contains("min < max"));
   CHECK_THAT(parse_error_of(objects, "camera 1\n"), Catch::Contains("unknown keyword 'camera'"));
   CHECK_THAT(parse_error_of(objects, "place t 0 0 0 1 1 1\n"), Catch::Contains("models no object"));
@@ -365,17 +395,20 @@ namespace {
 // the formats and not against itself. Returns the RGB bytes, or "" on any fault.
 std::string decode_png(const std::string& png, int& width, int& height) {
   const auto be32 = [&](std::size_t at) {
-    return static_cast<std::uint32_t>(static_cast<unsigned char>(png[at])) << 24 | static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 1])) << 16 |
-           static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 2])) << 8 | static_cast<unsigned char>(png[at + 3]);
+    return static_cast<std::uint32_t>(static_cast<unsigned char>(png[at])) << 24 |
+           static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 1])) << 16 |
+           static_cast<std::uint32_t>(static_cast<unsigned char>(png[at + 2])) << 8 |
+           static_cast<unsigned char>(png[at + 3]);
   };
   width = static_cast<int>(be32(16)), height = static_cast<int>(be32(20));
   const std::size_t idat = png.find("IDAT");
   if (idat == std::string::npos) return "";
   const std::string z = png.substr(idat + 4, be32(idat - 4));
-  std::size_t bit = 16;  // after the 2-byte zlib header
+  std::size_t bit = 16;          // after the 2-byte zlib header
   const auto get = [&](int n) {  // n bits, LSB first
     std::uint32_t v = 0;
-    for (int k = 0; k < n; ++k, ++bit) v |= static_cast<std::uint32_t>((static_cast<unsigned char>(z[bit / 8]) >> (bit % 8)) & 1u) << k;
+    for (int k = 0; k < n; ++k, ++bit)
+      v |= static_cast<std::uint32_t>((static_cast<unsigned char>(z[bit / 8]) >> (bit % 8)) & 1u) << k;
     return v;
   };
   const auto code = [&](int n, std::uint32_t c) {  // n more bits of a Huffman code, MSB first
@@ -383,19 +416,30 @@ std::string decode_png(const std::string& png, int& width, int& height) {
     return c;
   };
   if (get(1) != 1 || get(2) != 1) return "";  // one final block, fixed codes
-  static const unsigned len_base[29] = {3, 4, 5, 6, 7, 8, 9, 10, 11, 13, 15, 17, 19, 23, 27, 31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
-  static const int len_extra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
-  static const unsigned dist_base[30] = {1, 2, 3, 4, 5, 7, 9, 13, 17, 25, 33, 49, 65, 97, 129, 193, 257, 385, 513, 769, 1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
-  static const int dist_extra[30] = {0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
+  static const unsigned len_base[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
+                                        31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
+  static const int len_extra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
+                                    2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+  static const unsigned dist_base[30] = {1,    2,    3,    4,    5,    7,    9,    13,    17,    25,
+                                         33,   49,   65,   97,   129,  193,  257,  385,   513,   769,
+                                         1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
+  static const int dist_extra[30] = {0, 0, 0, 0, 1, 1, 2, 2,  3,  3,  4,  4,  5,  5,  6,
+                                     6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
   std::string raw;
   while (bit / 8 < z.size()) {
     std::uint32_t c = code(7, 0), sym;
-    if (c <= 0x17) sym = 256 + c;
-    else if ((c = code(1, c)) >= 0x30 && c <= 0xbf) sym = c - 0x30;
-    else if (c >= 0xc0 && c <= 0xc7) sym = 280 + c - 0xc0;
-    else sym = 144 + code(1, c) - 0x190;
-    if (sym < 256) raw.push_back(static_cast<char>(sym));
-    else if (sym == 256) break;
+    if (c <= 0x17)
+      sym = 256 + c;
+    else if ((c = code(1, c)) >= 0x30 && c <= 0xbf)
+      sym = c - 0x30;
+    else if (c >= 0xc0 && c <= 0xc7)
+      sym = 280 + c - 0xc0;
+    else
+      sym = 144 + code(1, c) - 0x190;
+    if (sym < 256)
+      raw.push_back(static_cast<char>(sym));
+    else if (sym == 256)
+      break;
     else {
       const std::size_t l = len_base[sym - 257] + get(len_extra[sym - 257]);
       const std::uint32_t dc = code(5, 0);
@@ -412,7 +456,9 @@ std::string decode_png(const std::string& png, int& width, int& height) {
     const char f = raw[static_cast<std::size_t>(v) * (stride + 1)];
     std::string row = raw.substr(static_cast<std::size_t>(v) * (stride + 1) + 1, stride);
     for (std::size_t k = 0; k < stride; ++k) {
-      const auto pred = f == 0 ? 0 : f == 1 ? (k >= 3 ? static_cast<unsigned char>(row[k - 3]) : 0) : static_cast<unsigned char>(above[k]);
+      const auto pred = f == 0   ? 0
+                        : f == 1 ? (k >= 3 ? static_cast<unsigned char>(row[k - 3]) : 0)
+                                 : static_cast<unsigned char>(above[k]);
       if (f < 0 || f > 2) return "";
       row[k] = static_cast<char>(static_cast<unsigned char>(row[k]) + pred);
     }
@@ -423,7 +469,8 @@ std::string decode_png(const std::string& png, int& width, int& height) {
 }
 }  // namespace
 
-TEST_CASE("format_png decodes to the image: long matches over the 32 KiB window, all three filters", "[perception][picture]") {
+TEST_CASE("format_png decodes to the image: long matches over the 32 KiB window, all three filters",
+          "[perception][picture]") {
   // A 400 x 300 image (360 KB of pixels, many windows): a gradient, a repeated tile and noise.
   ColorImage img(400, 300);
   std::uint32_t x = 12345;
@@ -431,9 +478,11 @@ TEST_CASE("format_png decodes to the image: long matches over the 32 KiB window,
     for (int u = 0; u < img.width; ++u) {
       x = x * 1664525u + 1013904223u;
       const auto b = static_cast<std::uint8_t>(x >> 24);
-      img.at(u, v) = v < 100 ? Rgb{static_cast<std::uint8_t>(u), static_cast<std::uint8_t>(v), 7}
-                   : v < 200 ? Rgb{static_cast<std::uint8_t>((u % 37) * 5), static_cast<std::uint8_t>((v % 11) * 20), 99}
-                             : Rgb{b, static_cast<std::uint8_t>(b ^ 0x5a), static_cast<std::uint8_t>(u ^ v)};
+      img.at(u, v) =
+          v < 100 ? Rgb{static_cast<std::uint8_t>(u), static_cast<std::uint8_t>(v), 7}
+          : v < 200
+              ? Rgb{static_cast<std::uint8_t>((u % 37) * 5), static_cast<std::uint8_t>((v % 11) * 20), 99}
+              : Rgb{b, static_cast<std::uint8_t>(b ^ 0x5a), static_cast<std::uint8_t>(u ^ v)};
     }
   int w = 0, h = 0;
   const std::string rgb = decode_png(format_png(img), w, h);
@@ -442,16 +491,19 @@ TEST_CASE("format_png decodes to the image: long matches over the 32 KiB window,
   REQUIRE(rgb.size() == 3u * 400u * 300u);
   std::size_t wrong = 0;
   for (std::size_t i = 0; i < img.size(); ++i)
-    wrong += rgb[3 * i] != static_cast<char>(img.data[i].r) || rgb[3 * i + 1] != static_cast<char>(img.data[i].g) ||
+    wrong += rgb[3 * i] != static_cast<char>(img.data[i].r) ||
+             rgb[3 * i + 1] != static_cast<char>(img.data[i].g) ||
              rgb[3 * i + 2] != static_cast<char>(img.data[i].b);
   CHECK(wrong == 0);
 }
 
-TEST_CASE("the detections picture is well-formed SVG with the frame and a box per object", "[perception][picture]") {
+TEST_CASE("the detections picture is well-formed SVG with the frame and a box per object",
+          "[perception][picture]") {
   auto script = hifes::sim::paper_task(2);
   RenderOptions ro;
   ro.intrinsics = Intrinsics::from_fov(160, 120, 1.4);
-  DemoRenderer renderer(script, hifes::sim::generate(script, 1), ro);  // a temporary: the renderer keeps its own copy
+  DemoRenderer renderer(script, hifes::sim::generate(script, 1),
+                        ro);  // a temporary: the renderer keeps its own copy
   Tracker tracker(renderer.models());
   const auto r = renderer.render(10, 1);
   const auto d = tracker.detect(r.frame);
@@ -479,4 +531,3 @@ TEST_CASE("the detections picture is well-formed SVG with the frame and a box pe
   CHECK(b64.str() == base64(bytes));
   CHECK(b64.str().find('=') == b64.str().size() - 2);
 }
-

@@ -27,7 +27,8 @@ Planned plan_shipped(const std::string& file, hifes::Hands hands = hifes::Hands:
   hifes::ReproduceOptions opt;
   opt.hands = hifes::Hands(hands);
   const auto problem = hifes::tidy_problem(r, seq, hifes::first_frame_state(r, seq), opt);
-  const auto task = hifes::plan::ground(domain, hifes::pddl::parse_problem(hifes::pddl::to_pddl(problem), domain));
+  const auto task =
+      hifes::plan::ground(domain, hifes::pddl::parse_problem(hifes::pddl::to_pddl(problem), domain));
   auto result = hifes::plan::astar(task);
   return {task, std::move(result)};
 }
@@ -36,14 +37,18 @@ Planned plan_shipped(const std::string& file, hifes::Hands hands = hifes::Hands:
 
 TEST_CASE("R1, R2 and R4: the paper's plans of Fig. 6 from the shipped T1, T2, T4", "[planner][paper]") {
   // Fig. 6, as multisets of actions (order of independent steps may differ).
-  const std::vector<std::string> r1{"(HOLD AERO DISH-GREEN ARM TABLE)", "(MOVE AERO TABLE SHELF)", "(PLACE AERO DISH-GREEN ARM SHELF)",
-                                    "(MOVE AERO SHELF TABLE)", "(HOLD AERO DISH-ORANGE ARM TABLE)", "(MOVE AERO TABLE SHELF)",
+  const std::vector<std::string> r1{"(HOLD AERO DISH-GREEN ARM TABLE)",  "(MOVE AERO TABLE SHELF)",
+                                    "(PLACE AERO DISH-GREEN ARM SHELF)", "(MOVE AERO SHELF TABLE)",
+                                    "(HOLD AERO DISH-ORANGE ARM TABLE)", "(MOVE AERO TABLE SHELF)",
                                     "(PLACE AERO DISH-ORANGE ARM SHELF)"};
-  const std::vector<std::string> r2{"(HOLD AERO DISH-ORANGE ARM TABLE)", "(PLACE-ON-OBJ AERO DISH-ORANGE ARM DISH-GREEN TABLE)",
-                                    "(HOLD AERO DISH-GREEN ARM TABLE)", "(MOVE AERO TABLE SHELF)", "(PLACE AERO DISH-GREEN ARM SHELF)"};
-  const std::vector<std::string> r4{"(HOLD AERO RED-PENGUIN ARM TABLE)", "(PUT-INTO-OBJ AERO RED-PENGUIN ARM ORANGE-BOX TABLE)",
-                                    "(HOLD AERO ORANGE-BOX ARM TABLE)", "(MOVE AERO TABLE SHELF)", "(PLACE AERO ORANGE-BOX ARM SHELF)"};
-  const std::pair<const char*, const std::vector<std::string>*> cases[] = {{"t1.csv", &r1}, {"t2.csv", &r2}, {"t4.csv", &r4}};
+  const std::vector<std::string> r2{
+      "(HOLD AERO DISH-ORANGE ARM TABLE)", "(PLACE-ON-OBJ AERO DISH-ORANGE ARM DISH-GREEN TABLE)",
+      "(HOLD AERO DISH-GREEN ARM TABLE)", "(MOVE AERO TABLE SHELF)", "(PLACE AERO DISH-GREEN ARM SHELF)"};
+  const std::vector<std::string> r4{
+      "(HOLD AERO RED-PENGUIN ARM TABLE)", "(PUT-INTO-OBJ AERO RED-PENGUIN ARM ORANGE-BOX TABLE)",
+      "(HOLD AERO ORANGE-BOX ARM TABLE)", "(MOVE AERO TABLE SHELF)", "(PLACE AERO ORANGE-BOX ARM SHELF)"};
+  const std::pair<const char*, const std::vector<std::string>*> cases[] = {
+      {"t1.csv", &r1}, {"t2.csv", &r2}, {"t4.csv", &r4}};
   for (const auto& [file, expected] : cases) {
     INFO(file);
     const auto rep = plan_shipped(file);
@@ -76,7 +81,8 @@ TEST_CASE("two hands: the robot carries two objects at once when it may", "[plan
   CHECK(hifes::plan::validate(two.task, two.result.plan).valid);
 }
 
-TEST_CASE("A* is optimal: its plans are as short as breadth-first search's, and valid", "[planner][optimal]") {
+TEST_CASE("A* is optimal: its plans are as short as breadth-first search's, and valid",
+          "[planner][optimal]") {
   const auto domain = hifes::tidy_domain();
   for (auto f : test::all_families) {
     for (int n = 2; n <= (f == test::Family::Independent ? 8 : 5); n += f == test::Family::Pairs ? 2 : 1) {
@@ -97,7 +103,8 @@ TEST_CASE("A* is optimal: its plans are as short as breadth-first search's, and 
   }
 }
 
-TEST_CASE("large tidying problems: 16 and 32 objects, optimal, without sweeping plateaus", "[planner][optimal]") {
+TEST_CASE("large tidying problems: 16 and 32 objects, optimal, without sweeping plateaus",
+          "[planner][optimal]") {
   // The optimal lengths are known in closed form (4n - 1 carrying one at a time, 2n + 1 stacking
   // or putting into; each action counted is needed). Stacking distinct trays has 2^(n-1) partial
   // stacks of equal f; the expansion bound fails if the search sweeps them.
@@ -124,7 +131,10 @@ TEST_CASE("A* equals breadth-first search on random tidying problems", "[planner
     hifes::pddl::Problem p;
     p.name = "random";
     p.domain = "hifes-tidy";
-    p.objects = {{"aero", "robot", {}, {}}, {"arm", "arm", {}, {}}, {"table", "place", {}, {}}, {"shelf", "place", {}, {}}};
+    p.objects = {{"aero", "robot", {}, {}},
+                 {"arm", "arm", {}, {}},
+                 {"table", "place", {}, {}},
+                 {"shelf", "place", {}, {}}};
     p.init = {{"robot-at", {"aero", trial % 2 ? "table" : "shelf"}, {}, ""}, {"free", {"arm"}, {}, ""}};
     std::vector<std::string> items;
     for (int i = 0; i < n; ++i) {
@@ -136,7 +146,8 @@ TEST_CASE("A* equals breadth-first search on random tidying problems", "[planner
       p.init.push_back({"liftable", {o}, {}, ""});
       const unsigned u = rng() % 4;
       if (u == 1) p.init.push_back({"as-mat", {o}, {}, ""}), p.init.push_back({"as-tray", {o}, {}, ""});
-      if (u == 2) p.init.push_back({"as-storage", {o}, {}, ""}), p.init.push_back({"as-container", {o}, {}, ""});
+      if (u == 2)
+        p.init.push_back({"as-storage", {o}, {}, ""}), p.init.push_back({"as-container", {o}, {}, ""});
       if (u == 3) p.init.push_back({"as-mat", {o}, {}, ""}), p.init.push_back({"mat-only", {o}, {}, ""});
     }
     for (int i = 0; i < n; ++i) {
@@ -217,7 +228,9 @@ TEST_CASE("the emitted problem is sorted, commented and deterministic", "[planne
   CHECK_THROWS_AS(hifes::tidy_problem(r, seq, s), hifes::InvalidArgument);
 }
 
-TEST_CASE("the shipped demonstrations' problems: any order of their objects and facts, the same plan and work", "[planner][order]") {
+TEST_CASE(
+    "the shipped demonstrations' problems: any order of their objects and facts, the same plan and work",
+    "[planner][order]") {
   // The emitter sorts what it writes; a problem written by hand need not be. 50 orders each.
   const auto domain = hifes::tidy_domain();
   std::mt19937_64 rng(5);

@@ -55,7 +55,9 @@ std::string plan_lines(const hifes::plan::Task& t, const hifes::plan::PlanResult
 
 }  // namespace
 
-TEST_CASE("the grounded task is canonical: any order of objects, init and goal gives the same task and search", "[planner][order]") {
+TEST_CASE(
+    "the grounded task is canonical: any order of objects, init and goal gives the same task and search",
+    "[planner][order]") {
   const auto domain = hifes::tidy_domain();
   Rng rng(7);
   for (auto f : test::all_families) {
@@ -80,7 +82,8 @@ TEST_CASE("the grounded task is canonical: any order of objects, init and goal g
   }
 }
 
-TEST_CASE("object names do not decide the work: 20 random renamings of each family, 16 objects", "[planner][order]") {
+TEST_CASE("object names do not decide the work: 20 random renamings of each family, 16 objects",
+          "[planner][order]") {
   // Renaming changes the canonical order itself, so it is the structure of the search (the tidy
   // bound and its tie-breaking), not a lucky order, that keeps the work near the plan's length.
   const auto domain = hifes::tidy_domain();
@@ -89,8 +92,10 @@ TEST_CASE("object names do not decide the work: 20 random renamings of each fami
     for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
       const int optimal = test::optimal_length(f, 16, hands);
       for (int k = 0; k < 20; ++k) {
-        INFO(test::family_name(f) << (hands == hifes::Hands::TwoObjects ? " two hands" : "") << " renaming " << k);
-        const auto t = hifes::plan::ground(domain, permuted(renamed(test::tidy_family(f, 16, hands), rng), rng));
+        INFO(test::family_name(f) << (hands == hifes::Hands::TwoObjects ? " two hands" : "") << " renaming "
+                                  << k);
+        const auto t =
+            hifes::plan::ground(domain, permuted(renamed(test::tidy_family(f, 16, hands), rng), rng));
         const auto r = hifes::plan::astar(t);
         REQUIRE(r.status == PlanStatus::Solved);
         CHECK(static_cast<int>(r.plan.size()) == optimal);
@@ -101,12 +106,14 @@ TEST_CASE("object names do not decide the work: 20 random renamings of each fami
   }
 }
 
-TEST_CASE("the four families at 32 objects, both object orders, one and two hands: optimal in closed form", "[planner][optimal]") {
+TEST_CASE("the four families at 32 objects, both object orders, one and two hands: optimal in closed form",
+          "[planner][optimal]") {
   const auto domain = hifes::tidy_domain();
   for (auto f : test::all_families) {
     for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
       for (bool string_order : {false, true}) {
-        INFO(test::family_name(f) << (hands == hifes::Hands::TwoObjects ? " two hands" : "") << (string_order ? " string order" : ""));
+        INFO(test::family_name(f) << (hands == hifes::Hands::TwoObjects ? " two hands" : "")
+                                  << (string_order ? " string order" : ""));
         const auto t = hifes::plan::ground(domain, test::tidy_family(f, 32, hands, string_order));
         CHECK(t.structure == hifes::plan::TaskStructure::Tidy);
         const auto r = hifes::plan::astar(t);
@@ -120,7 +127,8 @@ TEST_CASE("the four families at 32 objects, both object orders, one and two hand
   }
 }
 
-TEST_CASE("the tidy bound never overestimates: every reachable state of 200 random tidying problems", "[planner][optimal]") {
+TEST_CASE("the tidy bound never overestimates: every reachable state of 200 random tidying problems",
+          "[planner][optimal]") {
   // Exhaustive: the true distance to the goal (breadth-first search backwards over the whole
   // reachable graph) against the bound, state by state, with random usages, places and goals.
   const auto domain = hifes::tidy_domain();
@@ -132,10 +140,15 @@ TEST_CASE("the tidy bound never overestimates: every reachable state of 200 rand
     hifes::pddl::Problem p;
     p.name = "random";
     p.domain = "hifes-tidy";
-    p.objects = {{"aero", "robot", {}, {}}, {"table", "place", {}, {}}, {"shelf", "place", {}, {}}, {"rack", "place", {}, {}}};
+    p.objects = {{"aero", "robot", {}, {}},
+                 {"table", "place", {}, {}},
+                 {"shelf", "place", {}, {}},
+                 {"rack", "place", {}, {}}};
     const std::vector<std::string> places{"table", "shelf", "rack"};
-    if (two) p.objects.push_back({"left-arm", "arm", {}, {}}), p.objects.push_back({"right-arm", "arm", {}, {}});
-    else p.objects.push_back({"arm", "arm", {}, {}});
+    if (two)
+      p.objects.push_back({"left-arm", "arm", {}, {}}), p.objects.push_back({"right-arm", "arm", {}, {}});
+    else
+      p.objects.push_back({"arm", "arm", {}, {}});
     for (const auto& o : p.objects)
       if (o.type == "arm") p.init.push_back({"free", {o.name}, {}, ""});
     p.init.push_back({"robot-at", {"aero", places[rng.next() % 3]}, {}, ""});
@@ -148,14 +161,18 @@ TEST_CASE("the tidy bound never overestimates: every reachable state of 200 rand
       p.init.push_back({"clear", {o}, {}, ""});
       p.init.push_back({"liftable", {o}, {}, ""});
       const auto u = rng.next() % 5;
-      if (u == 1 || u == 4) p.init.push_back({"as-mat", {o}, {}, ""}), p.init.push_back({"as-tray", {o}, {}, ""});
-      if (u == 2 || u == 4) p.init.push_back({"as-storage", {o}, {}, ""}), p.init.push_back({"as-container", {o}, {}, ""});
+      if (u == 1 || u == 4)
+        p.init.push_back({"as-mat", {o}, {}, ""}), p.init.push_back({"as-tray", {o}, {}, ""});
+      if (u == 2 || u == 4)
+        p.init.push_back({"as-storage", {o}, {}, ""}), p.init.push_back({"as-container", {o}, {}, ""});
       if (u == 3) p.init.push_back({"as-mat", {o}, {}, ""}), p.init.push_back({"mat-only", {o}, {}, ""});
     }
     for (int i = 0; i < n; ++i) {
       const auto g = rng.next() % 5;
       const std::string& o = items[static_cast<std::size_t>(i)];
-      const std::string& other = items[(static_cast<std::size_t>(i) + 1 + rng.next() % static_cast<std::uint64_t>(n - 1)) % items.size()];
+      const std::string& other =
+          items[(static_cast<std::size_t>(i) + 1 + rng.next() % static_cast<std::uint64_t>(n - 1)) %
+                items.size()];
       if (g <= 1) p.goal.push_back({"at", {o, places[rng.next() % 3]}, {}, ""});
       if (g == 2) p.goal.push_back({"on", {o, other}, {}, ""});
       if (g == 3) p.goal.push_back({"in", {o, other}, {}, ""});
@@ -202,7 +219,8 @@ TEST_CASE("the tidy bound never overestimates: every reachable state of 200 rand
   CHECK(exact * 4 > states);  // and it is not trivially low: exact on more than a quarter of them
 }
 
-TEST_CASE("A* with the tidy bound equals breadth-first search on the pairs family, one and two hands", "[planner][optimal]") {
+TEST_CASE("A* with the tidy bound equals breadth-first search on the pairs family, one and two hands",
+          "[planner][optimal]") {
   const auto domain = hifes::tidy_domain();
   for (int n : {2, 4, 6}) {
     for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
@@ -258,34 +276,52 @@ TEST_CASE("grounding that would run away is refused at the action's file:line:co
   // 8 parameters over 20 objects and a static precondition that never holds (no object links to
   // itself), checked when the last parameter is bound: 20^8 bindings to examine and none to
   // keep. Refused by the work count, not by memory.
-  const std::string eight = domain_with("  (:action a :parameters (" + params(8) + ")\n    :precondition (and (link ?x0 ?x1) (link ?x7 ?x7))\n    :effect (and (p ?x0)))");
+  const std::string eight =
+      domain_with("  (:action a :parameters (" + params(8) +
+                  ")\n    :precondition (and (link ?x0 ?x1) (link ?x7 ?x7))\n    :effect (and (p ?x0)))");
   std::string links;
-  for (int i = 0; i < 20; ++i) links += " (link o" + std::to_string(i) + " o" + std::to_string((i + 1) % 20) + ")";
-  const auto e1 = grounding_error(eight, "(define (problem x) (:domain d) (:objects" + objects(20) + ") (:init" + links + ") (:goal (and (done))))");
+  for (int i = 0; i < 20; ++i)
+    links += " (link o" + std::to_string(i) + " o" + std::to_string((i + 1) % 20) + ")";
+  const auto e1 = grounding_error(eight, "(define (problem x) (:domain d) (:objects" + objects(20) +
+                                             ") (:init" + links + ") (:goal (and (done))))");
   CHECK_THAT(e1, StartsWith("big.pddl:3:3: ") && Contains("max_bindings"));
   // 4 parameters, 12 add effects, 37 objects: 1.9 million ground actions.
   std::string adds;
-  for (int i = 0; i < 12; ++i) adds += " (q ?x" + std::to_string(i % 4) + " ?x" + std::to_string((i + 1) % 4) + ")";
-  const std::string four = domain_with("  (:action b :parameters (" + params(4) + ")\n    :precondition (and)\n    :effect (and" + adds + "))");
-  const auto e2 = grounding_error(four, "(define (problem x) (:domain d) (:objects" + objects(37) + ") (:init) (:goal (and (done))))");
+  for (int i = 0; i < 12; ++i)
+    adds += " (q ?x" + std::to_string(i % 4) + " ?x" + std::to_string((i + 1) % 4) + ")";
+  const std::string four = domain_with("  (:action b :parameters (" + params(4) +
+                                       ")\n    :precondition (and)\n    :effect (and" + adds + "))");
+  const auto e2 = grounding_error(
+      four, "(define (problem x) (:domain d) (:objects" + objects(37) + ") (:init) (:goal (and (done))))");
   CHECK_THAT(e2, StartsWith("big.pddl:3:3: ") && Contains("max_actions"));
   // 25,000 parameters: grounded without recursion over one object, refused over two.
-  const std::string wide = domain_with("  (:action c :parameters (" + params(25'000) + ")\n    :precondition (and (p ?x0))\n    :effect (and (done)))");
+  const std::string wide = domain_with("  (:action c :parameters (" + params(25'000) +
+                                       ")\n    :precondition (and (p ?x0))\n    :effect (and (done)))");
   const auto d = hifes::pddl::parse_domain(wide, "wide.pddl");
-  const auto t = hifes::plan::ground(d, hifes::pddl::parse_problem("(define (problem x) (:domain d) (:objects o0 - obj) (:init (p o0)) (:goal (and (done))))", d));
+  const auto t = hifes::plan::ground(
+      d, hifes::pddl::parse_problem(
+             "(define (problem x) (:domain d) (:objects o0 - obj) (:init (p o0)) (:goal (and (done))))", d));
   REQUIRE(t.actions.size() == 1);
   CHECK(t.actions[0].args.size() == 25'000);
   CHECK(hifes::plan::astar(t).plan.size() == 1);
-  CHECK_THAT(grounding_error(wide, "(define (problem x) (:domain d) (:objects" + objects(2) + ") (:init (p o0)) (:goal (and (done))))"),
+  CHECK_THAT(grounding_error(wide, "(define (problem x) (:domain d) (:objects" + objects(2) +
+                                       ") (:init (p o0)) (:goal (and (done))))"),
              StartsWith("big.pddl:3:3: ") && Contains("refusing to ground"));
 }
 
-TEST_CASE("interchangeable objects are found in near-linear time: 2,000 objects in a chain of 1,999 facts", "[planner][limits]") {
-  const std::string dom = domain_with("  (:action a :parameters (?x - obj ?y - obj)\n    :precondition (and (link ?x ?y) (p ?x))\n    :effect (and (p ?y) (not (p ?x))))");
+TEST_CASE("interchangeable objects are found in near-linear time: 2,000 objects in a chain of 1,999 facts",
+          "[planner][limits]") {
+  const std::string dom = domain_with(
+      "  (:action a :parameters (?x - obj ?y - obj)\n    :precondition (and (link ?x ?y) (p ?x))\n    "
+      ":effect (and (p ?y) (not (p ?x))))");
   std::string init = " (p o0)";
-  for (int i = 0; i + 1 < 2000; ++i) init += " (link o" + std::to_string(i) + " o" + std::to_string(i + 1) + ")";
+  for (int i = 0; i + 1 < 2000; ++i)
+    init += " (link o" + std::to_string(i) + " o" + std::to_string(i + 1) + ")";
   const auto d = hifes::pddl::parse_domain(dom);
-  const auto t = hifes::plan::ground(d, hifes::pddl::parse_problem("(define (problem x) (:domain d) (:objects" + objects(2000) + ") (:init" + init + ") (:goal (and (p o1999))))", d));
+  const auto t = hifes::plan::ground(
+      d, hifes::pddl::parse_problem("(define (problem x) (:domain d) (:objects" + objects(2000) + ") (:init" +
+                                        init + ") (:goal (and (p o1999))))",
+                                    d));
   // A chain has no interchangeable objects: every object keeps a class of its own.
   std::vector<std::uint32_t> cls = t.object_class;
   std::sort(cls.begin(), cls.end());
@@ -297,18 +333,25 @@ TEST_CASE("interchangeable objects are found in near-linear time: 2,000 objects 
   CHECK(r.plan.size() == 1999);
 }
 
-TEST_CASE("goal facts that can never hold together are unsolvable before any search: 20 toggles", "[planner][unsolvable]") {
+TEST_CASE("goal facts that can never hold together are unsolvable before any search: 20 toggles",
+          "[planner][unsolvable]") {
   const std::string dom =
-      "(define (domain toggles) (:requirements :strips :typing) (:types toggle) (:predicates (on ?t - toggle) (off ?t - toggle))\n"
-      "  (:action flip-on :parameters (?t - toggle) :precondition (and (off ?t)) :effect (and (on ?t) (not (off ?t))))\n"
-      "  (:action flip-off :parameters (?t - toggle) :precondition (and (on ?t)) :effect (and (off ?t) (not (on ?t)))))";
+      "(define (domain toggles) (:requirements :strips :typing) (:types toggle) (:predicates (on ?t - "
+      "toggle) (off ?t - toggle))\n"
+      "  (:action flip-on :parameters (?t - toggle) :precondition (and (off ?t)) :effect (and (on ?t) (not "
+      "(off ?t))))\n"
+      "  (:action flip-off :parameters (?t - toggle) :precondition (and (on ?t)) :effect (and (off ?t) (not "
+      "(on ?t)))))";
   std::string objs, init, goal;
   for (int i = 0; i < 20; ++i) {
     const std::string t = "t" + std::to_string(i);
     objs += " " + t, init += " (off " + t + ")", goal += " (on " + t + ") (off " + t + ")";
   }
   const auto d = hifes::pddl::parse_domain(dom);
-  const auto t = hifes::plan::ground(d, hifes::pddl::parse_problem("(define (problem x) (:domain toggles) (:objects" + objs + " - toggle) (:init" + init + ") (:goal (and" + goal + ")))", d));
+  const auto t = hifes::plan::ground(
+      d, hifes::pddl::parse_problem("(define (problem x) (:domain toggles) (:objects" + objs +
+                                        " - toggle) (:init" + init + ") (:goal (and" + goal + ")))",
+                                    d));
   CHECK(t.trivially_unsolvable);
   REQUIRE_FALSE(t.unreachable_goals.empty());
   CHECK(t.unreachable_goals[0] == "(off t0) and (on t0)");
@@ -316,7 +359,10 @@ TEST_CASE("goal facts that can never hold together are unsolvable before any sea
   CHECK(r.status == PlanStatus::Unsolvable);
   CHECK(r.expanded == 0);
   // One toggle needing one value stays solvable: the check is about pairs that exclude each other.
-  const auto t1 = hifes::plan::ground(d, hifes::pddl::parse_problem("(define (problem x) (:domain toggles) (:objects a b - toggle) (:init (off a) (off b)) (:goal (and (on a) (off b))))", d));
+  const auto t1 = hifes::plan::ground(
+      d, hifes::pddl::parse_problem("(define (problem x) (:domain toggles) (:objects a b - toggle) (:init "
+                                    "(off a) (off b)) (:goal (and (on a) (off b))))",
+                                    d));
   CHECK_FALSE(t1.trivially_unsolvable);
   CHECK(hifes::plan::astar(t1).plan.size() == 1);
 }

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "helpers.hpp"
 #include <hifes/detail/random.hpp>
-
+#include "helpers.hpp"
 
 using hifes::CoMovement;
 using hifes::Distance;
@@ -82,7 +81,7 @@ TEST_CASE("distance, co-movement and hierarchy as observed", "[raw_state]") {
   const auto st = hifes::compute_raw_states(s, {});
   const auto& ab = st.pair(0, 1);
   CHECK(ab.distance[0] == Distance::Far);
-  CHECK(ab.distance[9] == Distance::Near);   // 0.095 m
+  CHECK(ab.distance[9] == Distance::Near);  // 0.095 m
   CHECK(ab.distance[10] == Distance::Unknown);
   CHECK(ab.hierarchy[0].kind == HierarchyKind::Independent);
   CHECK(ab.hierarchy[10].kind == HierarchyKind::Unknown);

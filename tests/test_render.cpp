@@ -58,8 +58,10 @@ TEST_CASE("the renderer's occlusion is real: a box hides what is behind it", "[p
   CHECK(nearest <= dist + 0.1);
 }
 
-TEST_CASE("rendered T1-T4 with the hand: tracked and observed give the paper's goals and usages, and no hidden object is reported",
-          "[perception][paper][slow]") {
+TEST_CASE(
+    "rendered T1-T4 with the hand: tracked and observed give the paper's goals and usages, and no hidden "
+    "object is reported",
+    "[perception][paper][slow]") {
   const int n = seeds();
   for (int task = 1; task <= 4; ++task) {
     DYNAMIC_SECTION("T" << task) {
@@ -116,20 +118,22 @@ TEST_CASE("rendered T1-T4 with the hand: tracked and observed give the paper's g
         correct += ok;
       }
       CHECK(correct == n);
-      CHECK(hidden > 0);              // the demonstrations do hide objects (T2, T4), and frame-outs
+      CHECK(hidden > 0);             // the demonstrations do hide objects (T2, T4), and frame-outs
       CHECK(reported > frames / 2);  // and the tracker sees them most of the time
     }
   }
 }
 
-TEST_CASE("renderer colours: from the name's colour word, distinct otherwise, one colour per object", "[perception][render][errors]") {
+TEST_CASE("renderer colours: from the name's colour word, distinct otherwise, one colour per object",
+          "[perception][render][errors]") {
   const auto c = object_colors({"dish-green", "thing", "red-penguin", "other"});
   REQUIRE(c.size() == 4);
   CHECK(c[0] == Rgb{40, 170, 60});   // green
   CHECK(c[2] == Rgb{220, 30, 30});   // red
   CHECK(c[1] == Rgb{240, 140, 20});  // the first colour no other object uses: orange
   CHECK(c[3] == Rgb{230, 210, 30});  // then yellow
-  CHECK_THROWS_WITH(object_colors({"dish-orange", "orange-box"}), Catch::Contains("of the same colour (orange)"));
+  CHECK_THROWS_WITH(object_colors({"dish-orange", "orange-box"}),
+                    Catch::Contains("of the same colour (orange)"));
   std::vector<std::string> many;
   for (int i = 0; i < 9; ++i) many.push_back("o" + std::to_string(i));
   CHECK_THROWS_WITH(object_colors(many), Catch::Contains("at most 8 objects without a colour word"));
@@ -144,7 +148,8 @@ TEST_CASE("renderer colours: from the name's colour word, distinct otherwise, on
   CHECK_THROWS_WITH(Intrinsics::from_fov(0, 240, 1.0), Catch::Contains("image size 0 x 240"));
 }
 
-TEST_CASE("the hands are drawn only when asked, and the camera looks away in a frame-out", "[perception][render]") {
+TEST_CASE("the hands are drawn only when asked, and the camera looks away in a frame-out",
+          "[perception][render]") {
   const auto script = hifes::sim::paper_task(2);  // frame-out from 5.6 s to 7.6 s
   const auto demo = hifes::sim::generate(script, 1);
   RenderOptions ro;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The pipeline as one library call: hifes::reproduce() against the same stages called one by one,
 // on the shipped demonstrations and on hand-written tracks; its negative answers; its writers.
-#include <hifes/reproduce.hpp>
 #include <hifes/report/states.hpp>
+#include <hifes/reproduce.hpp>
 #include <hifes/track/io.hpp>
 
 #include "catch.hpp"
@@ -23,7 +23,8 @@ hifes::TrackSequence<double> shipped(const std::string& name) {
 // The plan of @p seq by the stages one at a time (the pipeline's documented composition).
 std::vector<std::string> by_stages(const hifes::TrackSequence<double>& seq) {
   const auto r = hifes::observe(seq);
-  const auto task = hifes::plan::ground(hifes::tidy_domain(), hifes::tidy_problem(r, seq, hifes::first_frame_state(r, seq)));
+  const auto task = hifes::plan::ground(hifes::tidy_domain(),
+                                        hifes::tidy_problem(r, seq, hifes::first_frame_state(r, seq)));
   const auto result = hifes::plan::astar(task);
   std::vector<std::string> out;
   for (auto a : result.plan) out.push_back(hifes::paper_form(task.actions[a]));
@@ -32,7 +33,9 @@ std::vector<std::string> by_stages(const hifes::TrackSequence<double>& seq) {
 
 }  // namespace
 
-TEST_CASE("reproduce() on the shipped demonstrations: the stages' plan, validated, reaching the learned goals", "[reproduce]") {
+TEST_CASE(
+    "reproduce() on the shipped demonstrations: the stages' plan, validated, reaching the learned goals",
+    "[reproduce]") {
   for (const char* file : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
     INFO(file);
     const auto seq = shipped(file);
@@ -43,13 +46,15 @@ TEST_CASE("reproduce() on the shipped demonstrations: the stages' plan, validate
     CHECK(r.observed.goal_strings() == hifes::observe(seq).goal_strings());
     CHECK(hifes::plan::validate(r.task, r.plan()).valid);
     // the task is the one of the problem text: it parses to the same ground task
-    const auto again = hifes::plan::ground(hifes::tidy_domain(), hifes::pddl::parse_problem(r.problem_pddl, hifes::tidy_domain(), "p"));
+    const auto again = hifes::plan::ground(
+        hifes::tidy_domain(), hifes::pddl::parse_problem(r.problem_pddl, hifes::tidy_domain(), "p"));
     CHECK(again.actions.size() == r.task.actions.size());
     CHECK(!r.motion.has_value());
   }
 }
 
-TEST_CASE("reproduce() on hand-written tracks: a stack at 10 and 30 Hz is planned as the stages plan it", "[reproduce]") {
+TEST_CASE("reproduce() on hand-written tracks: a stack at 10 and 30 Hz is planned as the stages plan it",
+          "[reproduce]") {
   for (double hz : {10.0, 30.0}) {
     INFO(hz);
     test::HandScene sc;
@@ -78,7 +83,8 @@ TEST_CASE("reproduce() passes its options to each stage", "[reproduce]") {
   CHECK(two.plan().size() <= hifes::reproduce(seq).plan().size());  // two hands never need more actions
 }
 
-TEST_CASE("reproduce(): a budget reached is a status with what the search proved, not an error", "[reproduce]") {
+TEST_CASE("reproduce(): a budget reached is a status with what the search proved, not an error",
+          "[reproduce]") {
   hifes::PipelineOptions opt;
   opt.planner.max_expansions = 1;
   const auto r = hifes::reproduce(shipped("t2.csv"), opt);
@@ -103,7 +109,8 @@ TEST_CASE("reproduce() with motion: one motion per object-handling step", "[repr
   CHECK(r.motion->ok());
 }
 
-TEST_CASE("write_reproduction(): domain, problem and a plan file that reads back and validates", "[reproduce]") {
+TEST_CASE("write_reproduction(): domain, problem and a plan file that reads back and validates",
+          "[reproduce]") {
   const auto r = hifes::reproduce(shipped("t3.csv"));
   REQUIRE(r.planned());
   const std::string dir = std::string(HIFES_TEST_TMP) + "/write_reproduction";
@@ -114,7 +121,8 @@ TEST_CASE("write_reproduction(): domain, problem and a plan file that reads back
   CHECK(test::slurp(dir + "/problem.pddl") == r.problem_pddl);
   const auto plan = hifes::plan::parse_plan(r.task, test::slurp(dir + "/plan.txt"), "plan.txt");
   CHECK(plan == r.plan());
-  CHECK(test::slurp(dir + "/plan.txt").find("; cost = " + std::to_string(r.plan().size()) + " (unit cost)") != std::string::npos);
+  CHECK(test::slurp(dir + "/plan.txt").find("; cost = " + std::to_string(r.plan().size()) + " (unit cost)") !=
+        std::string::npos);
   // a folder that does not exist: the error names the file
   try {
     hifes::write_reproduction(dir + "/missing/below", r);
@@ -140,7 +148,8 @@ TEST_CASE("ObserveOptions::disable names rules, the gate and extensions, any cas
   CHECK_FALSE(o.ext.partial_occlusion);
 }
 
-TEST_CASE("write_state_table: a line per frame, a column group per object and pair, rule marks", "[reproduce][report]") {
+TEST_CASE("write_state_table: a line per frame, a column group per object and pair, rule marks",
+          "[reproduce][report]") {
   const auto seq = shipped("t1.csv");
   const auto r = hifes::observe(seq);
   std::ostringstream out;
@@ -161,14 +170,17 @@ TEST_CASE("write_state_table: a line per frame, a column group per object and pa
   CHECK(rows == r.state.frame_count());
   CHECK(header.rfind("# time | " + r.objects[0] + ": recog move", 0) == 0);
   // a line is marked exactly when a value of its frame was filled by a rule
-  const auto filled = [](hifes::Source src) { return src != hifes::Source::Observed && src != hifes::Source::Unknown; };
+  const auto filled = [](hifes::Source src) {
+    return src != hifes::Source::Observed && src != hifes::Source::Unknown;
+  };
   std::size_t expected = 0;
   const auto& st = r.state.states;
   for (std::size_t n = 0; n < st.frame_count(); ++n) {
     bool any = false;
     for (const auto& o : st.objects()) any = any || filled(o.movement.source(n));
     for (const auto& p : st.pairs())
-      any = any || filled(p.distance.source(n)) || filled(p.co_movement.source(n)) || filled(p.hierarchy.source(n));
+      any = any || filled(p.distance.source(n)) || filled(p.co_movement.source(n)) ||
+            filled(p.hierarchy.source(n));
     expected += any ? 1U : 0U;
   }
   CHECK(marked == expected);

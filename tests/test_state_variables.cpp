@@ -14,7 +14,7 @@ TEST_CASE("Timeline fills only Unknown values and records the rule", "[state_var
   CHECK(m.fill(1, hifes::Movement::No, hifes::Source::K4));
   CHECK(m.source(1) == hifes::Source::K4);
   CHECK(m.is_filled(1));
-  CHECK_FALSE(m.fill(1, hifes::Movement::Yes, hifes::Source::K5));  // filled once: kept
+  CHECK_FALSE(m.fill(1, hifes::Movement::Yes, hifes::Source::K5));      // filled once: kept
   CHECK_FALSE(m.fill(2, hifes::Movement::Unknown, hifes::Source::K5));  // filling Unknown is a no-op
   CHECK(m.is_unknown(2));
   CHECK_THROWS_AS(m.at(3), hifes::InvalidArgument);

@@ -31,7 +31,8 @@ hifes::ObserveOptions rule_set(int off) {  // 0: all on; 1..5: that rule off
 
 bool has_load(const hifes::ObserveResult& r) {
   for (const auto& e : r.events) {
-    if (e.type == hifes::EventType::Load && e.object == 1 && e.other == std::optional<std::size_t>(0)) return true;
+    if (e.type == hifes::EventType::Load && e.object == 1 && e.other == std::optional<std::size_t>(0))
+      return true;
   }
   return false;
 }
@@ -40,7 +41,8 @@ bool has_load(const hifes::ObserveResult& r) {
 /// (0..6) at which the LOAD is found.
 std::string sweep_table() {
   std::ostringstream out;
-  out << "| rule set | 15 Hz: LOAD found with frames dropped | 30 Hz: LOAD found with frames dropped |\n|---|---|---|\n";
+  out << "| rule set | 15 Hz: LOAD found with frames dropped | 30 Hz: LOAD found with frames dropped "
+         "|\n|---|---|---|\n";
   for (int off = 0; off <= 5; ++off) {
     out << "| " << (off == 0 ? std::string("K1..K5") : "without K" + std::to_string(off));
     for (double hz : {15.0, 30.0}) {
@@ -48,7 +50,8 @@ std::string sweep_table() {
       for (int drop = 0; drop <= 6; ++drop) {
         test::HandScene sc;
         sc.hz = hz, sc.dropped = drop;
-        if (has_load(hifes::observe(test::hand_track(sc), rule_set(off)))) found += (found.empty() ? "" : " ") + std::to_string(drop);
+        if (has_load(hifes::observe(test::hand_track(sc), rule_set(off))))
+          found += (found.empty() ? "" : " ") + std::to_string(drop);
       }
       out << " | " << (found.empty() ? "none" : found);
     }
@@ -69,7 +72,8 @@ std::string doc_block(const std::string& file, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("drop-out sweep: two dishes, 0-6 frames dropped as the upper comes to rest, 15 and 30 Hz", "[study][sweep]") {
+TEST_CASE("drop-out sweep: two dishes, 0-6 frames dropped as the upper comes to rest, 15 and 30 Hz",
+          "[study][sweep]") {
   for (double hz : {15.0, 30.0}) {
     for (int drop = 0; drop <= 6; ++drop) {
       for (int off = 0; off <= 5; ++off) {
@@ -115,7 +119,8 @@ namespace {
 // rule reads; K4 writes s_M of an unhidden object, which K5 reads of the occluder; K5 writes
 // s_M of a hidden object and S_C, which only K5 reads, of a stack's middle object).
 std::set<Source> closure(int x) {
-  const std::set<Source> all{Source::K1, Source::K2, Source::K3, Source::K4, Source::K5, Source::K6, Source::Bridge, Source::Held};
+  const std::set<Source> all{Source::K1, Source::K2, Source::K3,     Source::K4,
+                             Source::K5, Source::K6, Source::Bridge, Source::Held};
   if (x == 1 || x == 2) return all;
   if (x == 3) return {Source::K3};
   if (x == 4) return {Source::K4, Source::K5};
@@ -123,12 +128,13 @@ std::set<Source> closure(int x) {
 }
 
 template <typename V>
-void check_changes(const hifes::Timeline<V>& full, const hifes::Timeline<V>& off, const std::set<Source>& c, Source x,
-                   const char* what) {
+void check_changes(const hifes::Timeline<V>& full, const hifes::Timeline<V>& off, const std::set<Source>& c,
+                   Source x, const char* what) {
   for (std::size_t n = 0; n < full.size(); ++n) {
     CHECK(off.source(n) != x);
     if (full[n] == off[n] && full.source(n) == off.source(n)) continue;
-    INFO(what << " at frame " << n << ": " << hifes::to_string(full.source(n)) << " -> " << hifes::to_string(off.source(n)));
+    INFO(what << " at frame " << n << ": " << hifes::to_string(full.source(n)) << " -> "
+              << hifes::to_string(off.source(n)));
     CHECK((full.source(n) == Source::Unknown || c.count(full.source(n)) == 1));
     CHECK((off.source(n) == Source::Unknown || (c.count(off.source(n)) == 1 && off.source(n) != x)));
   }
@@ -141,8 +147,10 @@ std::vector<test::Seq> ablation_tracks() {
   std::vector<test::Seq> tracks;
   hifes::sim::PaperTaskOptions po;
   for (std::uint64_t seed = 0; seed < 3; ++seed) {
-    for (int t = 1; t <= 4; ++t) tracks.push_back(hifes::sim::generate(hifes::sim::paper_task(t, po), seed).track);
-    for (auto make : {test::stack_of_three, test::two_carriers, test::into_and_out, test::t4_carried_unseen}) {
+    for (int t = 1; t <= 4; ++t)
+      tracks.push_back(hifes::sim::generate(hifes::sim::paper_task(t, po), seed).track);
+    for (auto make :
+         {test::stack_of_three, test::two_carriers, test::into_and_out, test::t4_carried_unseen}) {
       tracks.push_back(hifes::sim::generate(make(po), seed).track);
     }
   }
@@ -185,10 +193,19 @@ void check_ablation(int x) {
 }
 }  // namespace
 
-TEST_CASE("ablation of K1: only K1 and the rules downstream of S_H change", "[study][ablation]") { check_ablation(1); }
-TEST_CASE("ablation of K2: only K2 and the rules downstream of S_H change", "[study][ablation]") { check_ablation(2); }
-TEST_CASE("ablation of K3: exactly the values K3 filled change, to Unknown", "[study][ablation]") { check_ablation(3); }
-TEST_CASE("ablation of K4: only K4 and K5 (which reads the occluder's movement) change", "[study][ablation]") { check_ablation(4); }
+TEST_CASE("ablation of K1: only K1 and the rules downstream of S_H change", "[study][ablation]") {
+  check_ablation(1);
+}
+TEST_CASE("ablation of K2: only K2 and the rules downstream of S_H change", "[study][ablation]") {
+  check_ablation(2);
+}
+TEST_CASE("ablation of K3: exactly the values K3 filled change, to Unknown", "[study][ablation]") {
+  check_ablation(3);
+}
+TEST_CASE("ablation of K4: only K4 and K5 (which reads the occluder's movement) change",
+          "[study][ablation]") {
+  check_ablation(4);
+}
 TEST_CASE("ablation of K5: exactly the values K5 filled change", "[study][ablation]") { check_ablation(5); }
 
 TEST_CASE("which rule each scenario needs: the table in docs/algorithm.md", "[study][ablation]") {
@@ -197,13 +214,18 @@ TEST_CASE("which rule each scenario needs: the table in docs/algorithm.md", "[st
     hifes::sim::Script (*make)(const hifes::sim::PaperTaskOptions&);
     int task;
   };
-  const Scenario scenarios[] = {{"T1", nullptr, 1},          {"T2", nullptr, 2},
-                                {"T3", nullptr, 3},          {"T4", nullptr, 4},
-                                {"stack of three", test::stack_of_three, 0}, {"two carriers", test::two_carriers, 0},
-                                {"passing by", test::passing_by, 0},         {"into and out", test::into_and_out, 0},
+  const Scenario scenarios[] = {{"T1", nullptr, 1},
+                                {"T2", nullptr, 2},
+                                {"T3", nullptr, 3},
+                                {"T4", nullptr, 4},
+                                {"stack of three", test::stack_of_three, 0},
+                                {"two carriers", test::two_carriers, 0},
+                                {"passing by", test::passing_by, 0},
+                                {"into and out", test::into_and_out, 0},
                                 {"T4 carried unseen", test::t4_carried_unseen, 0}};
   std::ostringstream out;
-  out << "| demonstration (10 seeds, no drop-outs) | K1..K5 | without K1 | without K2 | without K3 | without K4 | without K5 |\n"
+  out << "| demonstration (10 seeds, no drop-outs) | K1..K5 | without K1 | without K2 | without K3 | without "
+         "K4 | without K5 |\n"
          "|---|---|---|---|---|---|---|\n";
   hifes::sim::PaperTaskOptions clean;
   clean.dropout = 0.0;
@@ -231,16 +253,17 @@ TEST_CASE("each rule writes only the variables the paper gives it", "[study][abl
       const auto r = hifes::observe(hifes::sim::generate(make(po), seed).track);
       const auto& st = r.state.states;
       for (const auto& o : st.objects()) {
-        for (Source s : o.movement.sources()) CHECK((s == Source::Observed || s == Source::Unknown || s == Source::K4 || s == Source::K5));
+        for (Source s : o.movement.sources())
+          CHECK((s == Source::Observed || s == Source::Unknown || s == Source::K4 || s == Source::K5));
       }
       for (const auto& p : st.pairs()) {
         for (std::size_t n = 0; n < st.frame_count(); ++n) {
           const Source d = p.distance.source(n), c = p.co_movement.source(n), h = p.hierarchy.source(n);
-          CHECK((d == Source::Observed || d == Source::Unknown || d == Source::K3 || d == Source::K6 || d == Source::Bridge ||
-                 d == Source::Held));
+          CHECK((d == Source::Observed || d == Source::Unknown || d == Source::K3 || d == Source::K6 ||
+                 d == Source::Bridge || d == Source::Held));
           CHECK((c == Source::Observed || c == Source::Unknown || c == Source::K5));
-          CHECK((h == Source::Observed || h == Source::Unknown || h == Source::K1 || h == Source::K2 || h == Source::K6 ||
-                 h == Source::Bridge));
+          CHECK((h == Source::Observed || h == Source::Unknown || h == Source::K1 || h == Source::K2 ||
+                 h == Source::K6 || h == Source::Bridge));
         }
       }
     }
@@ -265,11 +288,13 @@ TEST_CASE("provenance says Unknown exactly where a value is Unknown", "[study][p
   CHECK(unknown > 0);
   // Estimates say where they came from: the hidden penguin is carried by the box.
   bool carried_by_box = false;
-  for (const auto& o : r.state.estimate_origin[penguin]) carried_by_box |= o.kind == hifes::EstimateKind::Carried && o.by == box;
+  for (const auto& o : r.state.estimate_origin[penguin])
+    carried_by_box |= o.kind == hifes::EstimateKind::Carried && o.by == box;
   CHECK(carried_by_box);
 }
 
-TEST_CASE("study API: raw states, per-pass records and hook, operator==, masking, chosen drop-outs", "[study][api]") {
+TEST_CASE("study API: raw states, per-pass records and hook, operator==, masking, chosen drop-outs",
+          "[study][api]") {
   const auto seq = test::hand_track({});
   hifes::ObserveOptions o;
   o.keep_raw = true;

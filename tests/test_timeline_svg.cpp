@@ -3,8 +3,8 @@
 #include "mini_xml.hpp"
 #include "scenarios.hpp"
 
-#include <hifes/report/write.hpp>
 #include <hifes/report/timeline_svg.hpp>
+#include <hifes/report/write.hpp>
 
 #include <fstream>
 
@@ -35,9 +35,11 @@ TEST_CASE("T2 and T4 timelines are well-formed SVG with the expected rows and la
       CHECK_THAT(svg, Contains(">" + o + "  Recog.<") && Contains(">" + o + "  Move.<"));
     }
     const std::string pair = r.objects[0] + " ~ " + r.objects[1];
-    CHECK_THAT(svg, Contains(pair + "  Distance") && Contains(pair + "  Co-move.") && Contains(pair + "  Hierarchy"));
+    CHECK_THAT(svg, Contains(pair + "  Distance") && Contains(pair + "  Co-move.") &&
+                        Contains(pair + "  Hierarchy"));
     for (const char* rule : {">K1<", ">K3<", ">K5<"}) CHECK_THAT(svg, Contains(rule));
-    CHECK_THAT(svg, Contains("time [s]") && Contains("filled by a rule") && Contains("Task goal") && Contains("Object usages"));
+    CHECK_THAT(svg, Contains("time [s]") && Contains("filled by a rule") && Contains("Task goal") &&
+                        Contains("Object usages"));
     for (const auto& g : r.goal_strings()) CHECK_THAT(svg, Contains(">" + g + "<"));
     for (const auto& u : r.usage_strings(true)) CHECK_THAT(svg, Contains(">" + u + "<"));
   }
@@ -47,8 +49,10 @@ TEST_CASE("T2 and T4 timelines are well-formed SVG with the expected rows and la
 
 TEST_CASE("the timelines in docs/ are the ones the code draws now", "[timeline]") {
   for (const char* name : {"t2", "t4"}) {
-    INFO(name << ": regenerate with hifes observe examples/data/" << name << ".csv --svg docs/" << name << "-timeline.svg");
-    const std::string fresh = svg_of(observe_file(std::string(name) + ".csv"), std::string("Hi-Fes timeline: ") + name + ".csv");
+    INFO(name << ": regenerate with hifes observe examples/data/" << name << ".csv --svg docs/" << name
+              << "-timeline.svg");
+    const std::string fresh =
+        svg_of(observe_file(std::string(name) + ".csv"), std::string("Hi-Fes timeline: ") + name + ".csv");
     CHECK(test::slurp(std::string(HIFES_SOURCE_DIR) + "/docs/" + name + "-timeline.svg") == fresh);
   }
 }
@@ -87,18 +91,22 @@ TEST_CASE("explanations (observe --explain) give the chain of evidence for T2 an
   CHECK_THAT(e4, Contains("s_M(red-penguin): Yes (observed)"));
   CHECK_THAT(e4, Contains("No (K5)"));
   CHECK_THAT(e4, Contains("(as-container? orange-box)\n  carried red-penguin in it from frame"));
-  CHECK_THAT(e4, Contains("(at orange-box shelf)\n  where it is at the end") && Contains("seen there (observed)"));
+  CHECK_THAT(
+      e4, Contains("(at orange-box shelf)\n  where it is at the end") && Contains("seen there (observed)"));
 }
 
 TEST_CASE("the time axis has at most 41 ticks whatever the span: 1e-3 s to 1e12 s", "[timeline][hostile]") {
   for (const double span : {1e-3, 10.0, 3600.0, 1e12}) {
     INFO(span);
     std::ostringstream csv;
-    csv << "# hifes-track 1\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n" << hifes::detail::format_number(span) << ",a,1,0,0,0\n";
+    csv << "# hifes-track 1\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n"
+        << hifes::detail::format_number(span) << ",a,1,0,0,0\n";
     const auto seq = test::parse(csv.str());
     const std::string svg = svg_of(hifes::observe(seq), "span");
     CHECK(test::xml::check(svg).empty());
-    const std::string axis = svg.substr(svg.find("<g class=\"axis\">"), svg.find("</g>", svg.find("<g class=\"axis\">")) - svg.find("<g class=\"axis\">"));
+    const std::string axis =
+        svg.substr(svg.find("<g class=\"axis\">"),
+                   svg.find("</g>", svg.find("<g class=\"axis\">")) - svg.find("<g class=\"axis\">"));
     std::size_t ticks = 0;
     for (std::size_t at = 0; (at = axis.find("<line", at)) != std::string::npos; ++at) ++ticks;
     CHECK(ticks >= 1);

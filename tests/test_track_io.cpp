@@ -20,7 +20,8 @@ TEST_CASE("track reader reads the format's own example", "[track_io]") {
       "# hifes-track 1\n# frame world\n# place table -0.40 -0.60 0.60 0.40 0.60 0.80\n"
       "# place shelf  0.80  1.00 0.90 1.40 1.60 1.30\n# a comment\n"
       "time,object,recognized,x,y,z\n0.000,dish-green,1,0.101,0.202,0.712\n"
-      "0.000,dish-orange,1,0.151,-0.203,0.713\n0.033,dish-green,0,,,\n0.033,dish-orange,1,0.160,-0.190,0.713\n");
+      "0.000,dish-orange,1,0.151,-0.203,0.713\n0.033,dish-green,0,,,\n0.033,dish-orange,1,0.160,-0.190,0."
+      "713\n");
   REQUIRE(s.object_count() == 2);
   REQUIRE(s.frame_count() == 2);
   CHECK(s.frame_name() == "world");
@@ -33,14 +34,16 @@ TEST_CASE("track reader reads the format's own example", "[track_io]") {
 }
 
 TEST_CASE("track reader: columns in any order with extras", "[track_io]") {
-  const auto s = parse("# hifes-track 1\r\n\r\nz,object,time,x,extra,recognized,y\r\n0.5,Dish-A,0,1,foo,1,2\r\n\r\n");
+  const auto s =
+      parse("# hifes-track 1\r\n\r\nz,object,time,x,extra,recognized,y\r\n0.5,Dish-A,0,1,foo,1,2\r\n\r\n");
   REQUIRE(s.object_count() == 1);
   CHECK(s.object_names()[0] == "dish-a");
   CHECK(s.at(0, 0).position == Eigen::Vector3d(1, 2, 0.5));
 }
 
 TEST_CASE("track reader: params are kept", "[track_io]") {
-  const auto s = parse("# hifes-track 1\n# param d_near 0.15\n# param v_thr 0.1\n" + head.substr(16) + ok_rows);
+  const auto s =
+      parse("# hifes-track 1\n# param d_near 0.15\n# param v_thr 0.1\n" + head.substr(16) + ok_rows);
   CHECK(s.params().at("d_near") == 0.15);
   CHECK(s.params().at("v_thr") == 0.1);
 }
@@ -60,7 +63,8 @@ TEST_CASE("track reader rejects an empty file", "[track_io][errors]") {
 TEST_CASE("track reader rejects a missing required column", "[track_io][errors]") {
   CHECK_THAT(parse_error("# hifes-track 1\ntime,object,x,y,z\n0,a,0,0,0\n"),
              Contains("t.csv:2:1:") && Contains("'recognized'"));
-  CHECK_THAT(parse_error("# hifes-track 1\ntime,object,recognized,x,y,y\n"), Contains("t.csv:2:") && Contains("twice"));
+  CHECK_THAT(parse_error("# hifes-track 1\ntime,object,recognized,x,y,y\n"),
+             Contains("t.csv:2:") && Contains("twice"));
 }
 
 TEST_CASE("track reader rejects a non-numeric time", "[track_io][errors]") {
@@ -70,12 +74,15 @@ TEST_CASE("track reader rejects a non-numeric time", "[track_io][errors]") {
 }
 
 TEST_CASE("track reader rejects time going back", "[track_io][errors]") {
-  CHECK_THAT(parse_error(head + "0.1,a,1,0,0,0\n0.05,a,1,0,0,0\n"), Contains("t.csv:4:1:") && Contains("time goes back"));
+  CHECK_THAT(parse_error(head + "0.1,a,1,0,0,0\n0.05,a,1,0,0,0\n"),
+             Contains("t.csv:4:1:") && Contains("time goes back"));
 }
 
 TEST_CASE("track reader rejects an object twice in one frame", "[track_io][errors]") {
-  CHECK_THAT(parse_error(head + "0,a,1,0,0,0\n0,A,1,0,0,0\n"), Contains("t.csv:4:3:") && Contains("'a' twice"));
-  CHECK_THAT(parse_error(head + ok_rows + "1,a,1,0,0,0\n1,b,0,,,\n1,b,0,,,\n"), Contains("t.csv:7:3:") && Contains("twice"));
+  CHECK_THAT(parse_error(head + "0,a,1,0,0,0\n0,A,1,0,0,0\n"),
+             Contains("t.csv:4:3:") && Contains("'a' twice"));
+  CHECK_THAT(parse_error(head + ok_rows + "1,a,1,0,0,0\n1,b,0,,,\n1,b,0,,,\n"),
+             Contains("t.csv:7:3:") && Contains("twice"));
 }
 
 TEST_CASE("track reader rejects an object missing from a frame", "[track_io][errors]") {
@@ -110,11 +117,15 @@ TEST_CASE("track reader rejects a coordinate missing where recognized is 1", "[t
 
 TEST_CASE("track reader rejects a malformed place directive", "[track_io][errors]") {
   const std::string tail = "time,object,recognized,x,y,z\n0,a,1,0,0,0\n";
-  CHECK_THAT(parse_error("# hifes-track 1\n# place shelf 0 0 0 1 1\n" + tail), Contains("t.csv:2:") && Contains("6 numbers"));
-  CHECK_THAT(parse_error("# hifes-track 1\n# place shelf 0 0 0 1 one 1\n" + tail), Contains("t.csv:2:23:") && Contains("'one'"));
+  CHECK_THAT(parse_error("# hifes-track 1\n# place shelf 0 0 0 1 1\n" + tail),
+             Contains("t.csv:2:") && Contains("6 numbers"));
+  CHECK_THAT(parse_error("# hifes-track 1\n# place shelf 0 0 0 1 one 1\n" + tail),
+             Contains("t.csv:2:23:") && Contains("'one'"));
   CHECK_THAT(parse_error("# hifes-track 1\n# place 9shelf 0 0 0 1 1 1\n" + tail), Contains("t.csv:2:9:"));
-  CHECK_THAT(parse_error("# hifes-track 1\n# place shelf 0 0 2 1 1 1\n" + tail), Contains("t.csv:2:") && Contains("max >= min"));
-  CHECK_THAT(parse_error("# hifes-track 1\n# place s 0 0 0 1 1 1\n# place S 0 0 0 1 1 1\n" + tail), Contains("t.csv:3:9:") && Contains("again"));
+  CHECK_THAT(parse_error("# hifes-track 1\n# place shelf 0 0 2 1 1 1\n" + tail),
+             Contains("t.csv:2:") && Contains("max >= min"));
+  CHECK_THAT(parse_error("# hifes-track 1\n# place s 0 0 0 1 1 1\n# place S 0 0 0 1 1 1\n" + tail),
+             Contains("t.csv:3:9:") && Contains("again"));
   CHECK_THAT(parse_error("# hifes-track 1\n# place s 0 0 0 1 1 1 7\n" + tail), Contains("t.csv:2:23:"));
   CHECK_THAT(parse_error("# hifes-track 1\n# param d_near abc\n" + tail), Contains("t.csv:2:16:"));
   // A decimal printed with all its digits (more than 64 characters) is a valid number.
@@ -124,20 +135,26 @@ TEST_CASE("track reader rejects a malformed place directive", "[track_io][errors
     CHECK(seq.at(0, 0).position.x() == 0.25);
   }
   // A parameter given twice would leave the reader to pick one: refused at the second.
-  CHECK_THAT(parse_error("# hifes-track 1\n# param d_near 0.1\n# param v_thr 0.1\n# param d_near 0.2\n" + tail),
-             Contains("t.csv:4:9: expected each parameter once, found 'd_near' again (first at line 2)"));
+  CHECK_THAT(
+      parse_error("# hifes-track 1\n# param d_near 0.1\n# param v_thr 0.1\n# param d_near 0.2\n" + tail),
+      Contains("t.csv:4:9: expected each parameter once, found 'd_near' again (first at line 2)"));
   // An object may not share a place's name: the plan could not tell them apart.
-  CHECK_THAT(parse_error("# hifes-track 1\n# place shelf 0 0 0 1 1 1\ntime,object,recognized,x,y,z\n0,shelf,1,0,0,0\n"),
-             Contains("t.csv:4:3: expected an object name that no place has, found 'shelf', the place of line 2"));
+  CHECK_THAT(
+      parse_error(
+          "# hifes-track 1\n# place shelf 0 0 0 1 1 1\ntime,object,recognized,x,y,z\n0,shelf,1,0,0,0\n"),
+      Contains("t.csv:4:3: expected an object name that no place has, found 'shelf', the place of line 2"));
 }
 
 TEST_CASE("track reader rejects comments after the header and overlong lines", "[track_io][errors]") {
   CHECK_THAT(parse_error(head + "# late\n"), Contains("t.csv:3:1:"));
-  CHECK_THAT(parse_error(head + std::string(hifes::max_track_line_bytes + 10, 'x')), Contains("t.csv:3:") && Contains("at most"));
+  CHECK_THAT(parse_error(head + std::string(hifes::max_track_line_bytes + 10, 'x')),
+             Contains("t.csv:3:") && Contains("at most"));
 }
 
 TEST_CASE("track reader: visible_fraction extension column", "[track_io]") {
-  const auto s = parse("# hifes-track 1\ntime,object,recognized,x,y,z,visible_fraction\n0,a,1,0,0,0,0.4\n0,b,1,0,0,0,\n0,c,0,,,,\n");
+  const auto s = parse(
+      "# hifes-track "
+      "1\ntime,object,recognized,x,y,z,visible_fraction\n0,a,1,0,0,0,0.4\n0,b,1,0,0,0,\n0,c,0,,,,\n");
   REQUIRE(s.at(0, 0).visible_fraction);
   CHECK(*s.at(0, 0).visible_fraction == 0.4);
   CHECK_FALSE(s.at(0, 1).visible_fraction);
@@ -160,7 +177,8 @@ TEMPLATE_TEST_CASE("track write then read gives an equal sequence", "[track_io]"
   };
   for (int i = 0; i < 200; ++i) {
     hifes::Observation<S> a = hifes::Observation<S>::seen({rnd(), rnd(), rnd()});
-    hifes::Observation<S> b = i % 7 == 3 ? hifes::Observation<S>::unseen() : hifes::Observation<S>::seen({rnd(), rnd(), rnd()});
+    hifes::Observation<S> b =
+        i % 7 == 3 ? hifes::Observation<S>::unseen() : hifes::Observation<S>::seen({rnd(), rnd(), rnd()});
     if (i % 5 == 0) a.visible_fraction = rnd() + S(0.5);
     seq.append_frame(static_cast<S>(i) / S(30) + rnd() * S(0.001), {a, b});
   }
@@ -199,10 +217,43 @@ TEST_CASE("numbers: the reader's fast path gives the double from_chars gives and
     if (a.has_value() != b.has_value()) return false;
     return !a || std::memcmp(&*a, &*b, sizeof(double)) == 0;  // -0.0 and 0.0 differ
   };
-  for (const char* s : {"0", "-0", "+0", "-0.0", "1.", ".5", "-.5", "0.1", "0.7100000000000001", "1e22", "1e-22",
-                        "1e23", "9e-23", "123456789012345", "1234567890123456", "123456789012345.6", "-5e-04",
-                        "2.5E+3", "1e0", "1e", "e5", ".", "-", "+-1", "--1", "1.2.3", "1e+", "1e5.5", "0x10", "nan",
-                        "inf", "1,5", " 1", "1 ", "", "00000000000000000001", "1e0000000000000000001"}) {
+  for (const char* s : {"0",
+                        "-0",
+                        "+0",
+                        "-0.0",
+                        "1.",
+                        ".5",
+                        "-.5",
+                        "0.1",
+                        "0.7100000000000001",
+                        "1e22",
+                        "1e-22",
+                        "1e23",
+                        "9e-23",
+                        "123456789012345",
+                        "1234567890123456",
+                        "123456789012345.6",
+                        "-5e-04",
+                        "2.5E+3",
+                        "1e0",
+                        "1e",
+                        "e5",
+                        ".",
+                        "-",
+                        "+-1",
+                        "--1",
+                        "1.2.3",
+                        "1e+",
+                        "1e5.5",
+                        "0x10",
+                        "nan",
+                        "inf",
+                        "1,5",
+                        " 1",
+                        "1 ",
+                        "",
+                        "00000000000000000001",
+                        "1e0000000000000000001"}) {
     INFO(s);
     CHECK(same(s));
   }
@@ -248,7 +299,8 @@ TEST_CASE("track reader: rows in any order and names in any case with CRLF and l
   for (std::size_t n = 0; n < nf; ++n) {
     std::vector<hifes::Observation<double>> obs(no);
     for (auto& o : obs) {
-      if (rng.uniform() < 0.8) o = hifes::Observation<double>::seen(Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.7));
+      if (rng.uniform() < 0.8)
+        o = hifes::Observation<double>::seen(Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.7));
     }
     const double t = 0.1 * static_cast<double>(n);
     expected.append_frame(t, obs);
@@ -260,9 +312,10 @@ TEST_CASE("track reader: rows in any order and names in any case with CRLF and l
       if (rng.uniform() < 0.5) name[0] = 'O';
       text += hifes::format_number(t) + "," + name + ",";
       const auto& o = obs[k];
-      text += o.recognized ? "1," + hifes::format_number(o.position.x()) + "," + hifes::format_number(o.position.y()) + "," +
-                                 hifes::format_number(o.position.z())
-                           : std::string("0,,,");
+      text += o.recognized
+                  ? "1," + hifes::format_number(o.position.x()) + "," + hifes::format_number(o.position.y()) +
+                        "," + hifes::format_number(o.position.z())
+                  : std::string("0,,,");
       text += "\r\n";
     }
   }

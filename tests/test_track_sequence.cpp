@@ -4,7 +4,8 @@
 template class hifes::TrackSequence<float>;
 template class hifes::TrackSequence<double>;
 
-TEMPLATE_TEST_CASE("TrackSequence appends frames and gives random access and iteration", "[track_sequence]", float, double) {
+TEMPLATE_TEST_CASE("TrackSequence appends frames and gives random access and iteration", "[track_sequence]",
+                   float, double) {
   using S = TestType;
   using O = hifes::Observation<S>;
   hifes::TrackSequence<S> seq({"Dish-Green", "box"});
@@ -31,15 +32,16 @@ TEMPLATE_TEST_CASE("TrackSequence appends frames and gives random access and ite
   CHECK_THROWS_AS(seq.at(0, 2), hifes::InvalidArgument);
 }
 
-TEST_CASE("TrackSequence validates its contents and stays unchanged on a bad frame", "[track_sequence][errors]") {
+TEST_CASE("TrackSequence validates its contents and stays unchanged on a bad frame",
+          "[track_sequence][errors]") {
   using test::at;
   using test::gone;
   test::Seq seq({"a", "b"});
   seq.append_frame(0.0, {at(0, 0, 0), gone()});
-  CHECK_THROWS_AS(seq.append_frame(0.0, {at(0, 0, 0), gone()}), hifes::InvalidArgument);    // not after
-  CHECK_THROWS_AS(seq.append_frame(-1.0, {at(0, 0, 0), gone()}), hifes::InvalidArgument);   // backwards
+  CHECK_THROWS_AS(seq.append_frame(0.0, {at(0, 0, 0), gone()}), hifes::InvalidArgument);   // not after
+  CHECK_THROWS_AS(seq.append_frame(-1.0, {at(0, 0, 0), gone()}), hifes::InvalidArgument);  // backwards
   CHECK_THROWS_AS(seq.append_frame(std::nan(""), {at(0, 0, 0), gone()}), hifes::InvalidArgument);
-  CHECK_THROWS_AS(seq.append_frame(1.0, {at(0, 0, 0)}), hifes::InvalidArgument);            // one missing
+  CHECK_THROWS_AS(seq.append_frame(1.0, {at(0, 0, 0)}), hifes::InvalidArgument);  // one missing
   CHECK_THROWS_AS(seq.append_frame(1.0, {at(0, std::nan(""), 0), gone()}), hifes::InvalidArgument);
   CHECK_THROWS_AS(seq.append_frame(1.0, {at(0, HUGE_VAL, 0), gone()}), hifes::InvalidArgument);
   auto half = at(0, 0, 0);
@@ -49,7 +51,8 @@ TEST_CASE("TrackSequence validates its contents and stays unchanged on a bad fra
   try {
     seq.append_frame(0.0, {at(0, 0, 0), gone()});
   } catch (const hifes::InvalidArgument& e) {
-    CHECK_THAT(e.what(), Catch::Matchers::Contains("append_frame") && Catch::Matchers::Contains("expected time after"));
+    CHECK_THAT(e.what(),
+               Catch::Matchers::Contains("append_frame") && Catch::Matchers::Contains("expected time after"));
   }
   // An unrecognized observation carries no position.
   auto ghost = at(5, 5, 5);
@@ -58,7 +61,8 @@ TEST_CASE("TrackSequence validates its contents and stays unchanged on a bad fra
   CHECK(seq.at(1, 0).position == Eigen::Vector3d::Zero());
 }
 
-TEST_CASE("TrackSequence rejects bad names, repeated names, bad places and params", "[track_sequence][errors]") {
+TEST_CASE("TrackSequence rejects bad names, repeated names, bad places and params",
+          "[track_sequence][errors]") {
   CHECK_THROWS_AS(test::Seq({"a", "A"}), hifes::InvalidArgument);
   CHECK_THROWS_AS(test::Seq({"9lives"}), hifes::InvalidArgument);
   CHECK_THROWS_AS(test::Seq({"has space"}), hifes::InvalidArgument);
@@ -76,6 +80,7 @@ TEST_CASE("TrackSequence rejects bad names, repeated names, bad places and param
 
 TEST_CASE("TrackSequence refuses more objects than its limit", "[track_sequence][limits]") {
   std::vector<std::string> names;
-  for (std::size_t i = 0; i <= hifes::SequenceLimits::max_objects; ++i) names.push_back("o" + std::to_string(i));
+  for (std::size_t i = 0; i <= hifes::SequenceLimits::max_objects; ++i)
+    names.push_back("o" + std::to_string(i));
   CHECK_THROWS_AS(test::Seq(names), hifes::InvalidArgument);
 }

@@ -20,7 +20,8 @@ using test::script;
 
 HandScene cup_on_tray_scene() {
   HandScene sc;
-  sc.lower = "tray", sc.upper = "cup", sc.lower_height = 0.02, sc.upper_height = 0.09, sc.rise = 0.02, sc.lower_hidden = false;
+  sc.lower = "tray", sc.upper = "cup", sc.lower_height = 0.02, sc.upper_height = 0.09, sc.rise = 0.02,
+  sc.lower_hidden = false;
   return sc;
 }
 
@@ -35,8 +36,8 @@ void check_generated(const std::string& text, int min_ok = 18) {
       const auto r = hifes::observe(d.track);
       const bool right = r.goal_strings() == d.truth.goals && r.usage_strings() == d.truth.usages;
       if (dropout == 0.0) {
-        INFO("seed " << seed << ": " << test::join(r.goal_strings()) << " | " << test::join(r.usage_strings()) << " vs "
-                     << test::join(d.truth.goals) << " | " << test::join(d.truth.usages));
+        INFO("seed " << seed << ": " << test::join(r.goal_strings()) << " | " << test::join(r.usage_strings())
+                     << " vs " << test::join(d.truth.goals) << " | " << test::join(d.truth.usages));
         CHECK(right);
       }
       ok += right;
@@ -49,7 +50,8 @@ void check_generated(const std::string& text, int min_ok = 18) {
 
 }  // namespace
 
-TEST_CASE("visible support: a cup put on a tray that stays visible, then carried, 10-60 Hz", "[wild][support]") {
+TEST_CASE("visible support: a cup put on a tray that stays visible, then carried, 10-60 Hz",
+          "[wild][support]") {
   const Outcome carried{{"(at tray shelf)", "(on cup tray)"}, {"(as-mat tray)", "(as-tray tray)"}};
   const Outcome left{{"(at tray table)", "(on cup tray)"}, {"(as-mat tray)"}};
   for (double hz : {10.0, 15.0, 30.0, 60.0}) {
@@ -67,7 +69,8 @@ TEST_CASE("visible support: a cup put on a tray that stays visible, then carried
   }
   // The paper's method sees no hiding, so no LOAD; the switch alone turns it off too.
   auto sc = cup_on_tray_scene();
-  CHECK(outcome(test::hand_track(sc), hifes::ObserveOptions::paper()).goals == Facts{"(at cup shelf)", "(at tray shelf)"});
+  CHECK(outcome(test::hand_track(sc), hifes::ObserveOptions::paper()).goals ==
+        Facts{"(at cup shelf)", "(at tray shelf)"});
   hifes::ObserveOptions off;
   off.ext.visible_support = false;
   CHECK(outcome(test::hand_track(sc), off).goals == Facts{"(at cup shelf)", "(at tray shelf)"});
@@ -87,7 +90,8 @@ TEST_CASE("visible support: a cup put on a tray that stays visible, then carried
   CHECK(outcome(test::hand_track(sc)).goals == Facts{"(at cup table)", "(at tray table)"});
 }
 
-TEST_CASE("visible support, generated: a cup and a bowl on trays that stay visible, 20 seeds", "[wild][support]") {
+TEST_CASE("visible support, generated: a cup and a bowl on trays that stay visible, 20 seeds",
+          "[wild][support]") {
   check_generated(std::string(scene) +
                   "duration 11\n"
                   "object cup-blue cup 0.05 0.09 0.55 -0.25 0.745\n"
@@ -104,33 +108,37 @@ TEST_CASE("visible support, generated: a cup and a bowl on trays that stay visib
                   "move 8.0 4.0 tray-big 0.60 1.15 1.01\n");
 }
 
-TEST_CASE("covers: a cup turned over a ball and lifted off again leaves the ball at its place", "[wild][cover]") {
+TEST_CASE("covers: a cup turned over a ball and lifted off again leaves the ball at its place",
+          "[wild][cover]") {
   for (double hz : {10.0, 15.0, 30.0, 60.0}) {
-   for (double lift : {0.15, 0.05, 0.0}) {  // from above, a short lift, a slide at the same level
-    HandScene sc;
-    sc.hz = hz, sc.bring = Bring::Over, sc.lower = "ball", sc.upper = "cup", sc.lower_height = 0.04, sc.upper_height = 0.08, sc.rise = 0;
-    if (hz == 30.0) sc.lower_height = 0.09, sc.upper_height = 0.12;  // a cup over a taller one
-    sc.lift = lift;
-    sc.lift_off = true;
-    INFO(hz << " Hz, lift " << lift);
-    const auto r = hifes::observe(test::hand_track(sc));
-    CHECK(r.goal_strings() == Facts{"(at ball table)", "(at cup table)"});
-    CHECK(r.usage_strings() == Facts{"(as-storage cup)"});  // the cover ended, and showed it
-    bool ended = false;
-    for (const auto& rel : r.task.relations) ended |= rel.covered && rel.end_frame.has_value();
-    CHECK(ended);
-    // Without the carrier_leaves reading the cover never ends: the ball stays "in" the cup.
-    hifes::ObserveOptions keep;
-    keep.ext.carrier_leaves = false;
-    CHECK(outcome(test::hand_track(sc), keep).goals == Facts{"(at cup table)", "(in ball cup)"});
-    // Carried instead: the ball goes along, in the cup.
-    sc.lift_off = false;
-    CHECK(outcome(test::hand_track(sc)) == Outcome{{"(at cup shelf)", "(in ball cup)"}, {"(as-container cup)", "(as-storage cup)"}});
-   }
+    for (double lift : {0.15, 0.05, 0.0}) {  // from above, a short lift, a slide at the same level
+      HandScene sc;
+      sc.hz = hz, sc.bring = Bring::Over, sc.lower = "ball", sc.upper = "cup", sc.lower_height = 0.04,
+      sc.upper_height = 0.08, sc.rise = 0;
+      if (hz == 30.0) sc.lower_height = 0.09, sc.upper_height = 0.12;  // a cup over a taller one
+      sc.lift = lift;
+      sc.lift_off = true;
+      INFO(hz << " Hz, lift " << lift);
+      const auto r = hifes::observe(test::hand_track(sc));
+      CHECK(r.goal_strings() == Facts{"(at ball table)", "(at cup table)"});
+      CHECK(r.usage_strings() == Facts{"(as-storage cup)"});  // the cover ended, and showed it
+      bool ended = false;
+      for (const auto& rel : r.task.relations) ended |= rel.covered && rel.end_frame.has_value();
+      CHECK(ended);
+      // Without the carrier_leaves reading the cover never ends: the ball stays "in" the cup.
+      hifes::ObserveOptions keep;
+      keep.ext.carrier_leaves = false;
+      CHECK(outcome(test::hand_track(sc), keep).goals == Facts{"(at cup table)", "(in ball cup)"});
+      // Carried instead: the ball goes along, in the cup.
+      sc.lift_off = false;
+      CHECK(outcome(test::hand_track(sc)) ==
+            Outcome{{"(at cup shelf)", "(in ball cup)"}, {"(as-container cup)", "(as-storage cup)"}});
+    }
   }
 }
 
-TEST_CASE("covers, generated: from above, by a slide, a cup over a smaller cup, lifted off, 20 seeds", "[wild][cover]") {
+TEST_CASE("covers, generated: from above, by a slide, a cup over a smaller cup, lifted off, 20 seeds",
+          "[wild][cover]") {
   // turned over from above, then lifted off
   check_generated(std::string(scene) +
                   "duration 10\n"
@@ -162,8 +170,8 @@ TEST_CASE("covers, generated: slid over at the same level or by a short lift, 20
         s.tracker.dropout = dropout;
         const auto d = hifes::sim::generate(s, seed);
         const auto r = hifes::observe(d.track);
-        INFO("clearance " << clearance << ", dropout " << dropout << ", seed " << seed << ": " << test::join(r.goal_strings()) << " | "
-                          << test::join(r.usage_strings()));
+        INFO("clearance " << clearance << ", dropout " << dropout << ", seed " << seed << ": "
+                          << test::join(r.goal_strings()) << " | " << test::join(r.usage_strings()));
         const bool right = r.goal_strings() == d.truth.goals && r.usage_strings() == d.truth.usages;
         if (dropout == 0.0) CHECK(right);
         ok += right;
@@ -173,7 +181,8 @@ TEST_CASE("covers, generated: slid over at the same level or by a short lift, 20
   }
 }
 
-TEST_CASE("two containers in one demonstration: a toy put into a box, a ball covered by a cup, 20 seeds", "[wild][cover]") {
+TEST_CASE("two containers in one demonstration: a toy put into a box, a ball covered by a cup, 20 seeds",
+          "[wild][cover]") {
   check_generated(std::string(scene) +
                   "duration 14\n"
                   "object red-penguin toy 0.04 0.10 0.40 0.30 0.75\n"
@@ -196,7 +205,8 @@ TEST_CASE("an object hidden in a box from the start and taken out shows the box'
       const double t = i / hz, up = test::ramp(t, 3.0, 3.6), across = test::ramp(t, 3.4, 6.0);
       const Eigen::Vector3d cup(0.55 + 0.05 * across, -0.15 + 1.3 * across, 0.755 + 0.2 * up + 0.06 * across);
       const bool inside = cup.z() < 0.80;  // below the rim, 0.82 m
-      seq.append_frame(t, {inside ? test::Obs::unseen() : test::Obs::seen(cup), test::Obs::seen({0.55, -0.15, 0.76})});
+      seq.append_frame(
+          t, {inside ? test::Obs::unseen() : test::Obs::seen(cup), test::Obs::seen({0.55, -0.15, 0.76})});
     }
     INFO(hz << " Hz");
     CHECK(outcome(seq) == Outcome{{"(at box table)", "(at cup shelf)"}, {"(as-storage box)"}});
@@ -206,12 +216,12 @@ TEST_CASE("an object hidden in a box from the start and taken out shows the box'
                   "object cup-blue cup 0.04 0.08 0.55 -0.15 0.745\n"
                   "object orange-box box 0.09 0.12 0.55 -0.15 0.76\n"
                   "move 3.0 3.0 cup-blue 0.60 1.15 0.99\n");
-  const auto d = hifes::sim::generate(script(std::string(scene) +
-                                             "duration 9\n"
-                                             "object cup-blue cup 0.04 0.08 0.55 -0.15 0.745\n"
-                                             "object orange-box box 0.09 0.12 0.55 -0.15 0.76\n"
-                                             "move 3.0 3.0 cup-blue 0.60 1.15 0.99\n"),
-                                      0);
+  const auto d =
+      hifes::sim::generate(script(std::string(scene) + "duration 9\n"
+                                                       "object cup-blue cup 0.04 0.08 0.55 -0.15 0.745\n"
+                                                       "object orange-box box 0.09 0.12 0.55 -0.15 0.76\n"
+                                                       "move 3.0 3.0 cup-blue 0.60 1.15 0.99\n"),
+                           0);
   const auto r = hifes::observe(d.track);
   CHECK(r.usage_strings() == Facts{"(as-storage orange-box)"});
   bool initial = false;
@@ -219,7 +229,9 @@ TEST_CASE("an object hidden in a box from the start and taken out shows the box'
   CHECK(initial);
 }
 
-TEST_CASE("sanity warnings: milliseconds, millimetres, another object order, never seen, and strict refuses each", "[wild][warnings]") {
+TEST_CASE(
+    "sanity warnings: milliseconds, millimetres, another object order, never seen, and strict refuses each",
+    "[wild][warnings]") {
   HandScene sc;
   const auto good = test::hand_track(sc);
   CHECK(hifes::observe(good).warnings.empty());
@@ -263,18 +275,21 @@ TEST_CASE("sanity warnings: milliseconds, millimetres, another object order, nev
   }
   // No warning on any shipped or generated demonstration.
   for (const char* f : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
-    CHECK(hifes::observe(hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f)).warnings.empty());
+    CHECK(hifes::observe(hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f))
+              .warnings.empty());
   }
   hifes::sim::PaperTaskOptions po;
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
-    for (int t = 1; t <= 4; ++t) CHECK(hifes::observe(hifes::sim::generate(hifes::sim::paper_task(t, po), seed).track).warnings.empty());
+    for (int t = 1; t <= 4; ++t)
+      CHECK(hifes::observe(hifes::sim::generate(hifes::sim::paper_task(t, po), seed).track).warnings.empty());
     for (auto make : {test::stack_of_three, test::two_carriers, test::passing_by, test::into_and_out}) {
       CHECK(hifes::observe(hifes::sim::generate(make(po), seed).track).warnings.empty());
     }
   }
 }
 
-TEST_CASE("observe(seq) applies the track's # param lines, and explicit options override them", "[wild][params]") {
+TEST_CASE("observe(seq) applies the track's # param lines, and explicit options override them",
+          "[wild][params]") {
   auto seq = test::hand_track({});
   seq.set_param("d_near", 0.001);  // nothing is ever Near: no LOAD
   const auto g = outcome(seq).goals;
@@ -288,7 +303,8 @@ TEST_CASE("observe(seq) applies the track's # param lines, and explicit options 
   ignore.track_params = false;
   CHECK(hifes::observe(seq, ignore).state.params.d_near == hifes::Parameters{}.d_near);
   // The same as the CLI, which applies parameters_for() and its flags.
-  CHECK(hifes::observe(seq).goal_strings() == hifes::observe(seq, {hifes::parameters_for(seq), {}}).goal_strings());
+  CHECK(hifes::observe(seq).goal_strings() ==
+        hifes::observe(seq, {hifes::parameters_for(seq), {}}).goal_strings());
   seq.set_param("v_thr", -1.0);
   CHECK_THROWS_AS(hifes::observe(seq), hifes::InvalidArgument);
 }
@@ -301,7 +317,8 @@ TEST_CASE("why not: which condition failed, where, and what would have filled it
   CHECK_THAT(on, Catch::Matchers::Contains("was not learned"));
   CHECK_THAT(on, Catch::Matchers::Contains("S_H = Independent"));
   CHECK_THAT(on, Catch::Matchers::Contains("needs visible support (switched off)"));
-  CHECK_THAT(hifes::why_not(paper, "(as-mat? tray)"), Catch::Matchers::Contains("it needs an object put on tray"));
+  CHECK_THAT(hifes::why_not(paper, "(as-mat? tray)"),
+             Catch::Matchers::Contains("it needs an object put on tray"));
   const auto full = hifes::observe(seq);
   CHECK_THAT(hifes::why_not(full, "(on cup tray)"), Catch::Matchers::StartsWith("(on cup tray) holds"));
   CHECK_THAT(hifes::why_not(full, "(as-tray tray)"), Catch::Matchers::StartsWith("(as-tray tray) holds"));
@@ -314,9 +331,11 @@ TEST_CASE("why not: which condition failed, where, and what would have filled it
   CHECK_THAT(w3, Catch::Matchers::Contains("ok  S_H = One-way(dish-orange) (K1)"));
   // A cover lifted off: the in-relation ended, so it is no goal.
   HandScene cover;
-  cover.bring = Bring::Over, cover.lower = "ball", cover.upper = "cup", cover.lower_height = 0.04, cover.upper_height = 0.08, cover.rise = 0;
+  cover.bring = Bring::Over, cover.lower = "ball", cover.upper = "cup", cover.lower_height = 0.04,
+  cover.upper_height = 0.08, cover.rise = 0;
   cover.lift_off = true;
-  CHECK_THAT(hifes::why_not(hifes::observe(test::hand_track(cover)), "(in ball cup)"), Catch::Matchers::Contains("it ended, so it is no goal"));
+  CHECK_THAT(hifes::why_not(hifes::observe(test::hand_track(cover)), "(in ball cup)"),
+             Catch::Matchers::Contains("it ended, so it is no goal"));
   CHECK_THROWS_AS(hifes::why_not(full, "(on cup nobody)"), hifes::InvalidArgument);
   CHECK_THROWS_AS(hifes::why_not(full, "on cup tray"), hifes::InvalidArgument);
 }

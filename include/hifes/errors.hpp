@@ -100,9 +100,9 @@ namespace detail {
 }  // namespace hifes
 
 /// @brief Throws hifes::InvalidArgument naming the calling function when @p cond is false.
-#define HIFES_REQUIRE(cond, msg)                                          \
-  do {                                                                    \
-    if (!(cond)) ::hifes::detail::fail_precondition(__func__, (msg));     \
+#define HIFES_REQUIRE(cond, msg)                                      \
+  do {                                                                \
+    if (!(cond)) ::hifes::detail::fail_precondition(__func__, (msg)); \
   } while (false)
 
 #ifndef HIFES_ASSERT

@@ -11,9 +11,9 @@
 /// | generator script | `input_limits::script` | 16 MiB | 4096 bytes |
 /// | PDDL domain or problem | `input_limits::pddl` | 64 MiB | 1 MiB |
 /// | plan | `input_limits::plan` | 16 MiB | 64 KiB |
-/// | frame directory text (`camera.txt`, `objects.txt`, `frames.txt`) | `input_limits::frame_text` | 16 MiB | 4096 bytes |
-/// | image (PPM, PGM) | `input_limits::image` | 256 MiB | (binary) |
-/// | `hifes fk`/`ik` standard input | `input_limits::kinematics` | (a stream) | 4096 bytes |
+/// | frame directory text (`camera.txt`, `objects.txt`, `frames.txt`) | `input_limits::frame_text` | 16 MiB |
+/// 4096 bytes | | image (PPM, PGM) | `input_limits::image` | 256 MiB | (binary) | | `hifes fk`/`ik` standard
+/// input | `input_limits::kinematics` | (a stream) | 4096 bytes |
 ///
 /// Code that reads with other limits passes its own InputLimits.
 
@@ -21,16 +21,16 @@
 #include <hifes/errors.hpp>
 
 #include <cerrno>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstddef>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <istream>
-#include <ostream>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -72,15 +72,18 @@ inline std::size_t require_regular_file(const std::string& path, const InputLimi
   if (ec || !std::filesystem::exists(st)) {
     detail::fail_input(path + ": cannot open: " + (ec ? ec.message() : std::string("no such file")));
   }
-  if (std::filesystem::is_directory(st)) detail::fail_input(path + ": is a directory, expected a " + limits.kind);
+  if (std::filesystem::is_directory(st))
+    detail::fail_input(path + ": is a directory, expected a " + limits.kind);
   if (!std::filesystem::is_regular_file(st)) {
-    detail::fail_input(path + ": is not a regular file (a device, a pipe or a socket), expected a " + std::string(limits.kind));
+    detail::fail_input(path + ": is not a regular file (a device, a pipe or a socket), expected a " +
+                       std::string(limits.kind));
   }
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) detail::fail_input(path + ": cannot open: " + ec.message());
   if (size > limits.max_bytes) {
-    detail::fail_limit(path, 0, 0, std::to_string(size) + " bytes, more than the " + std::to_string(limits.max_bytes) + " a " +
-                       limits.kind + " may have");
+    detail::fail_limit(path, 0, 0,
+                       std::to_string(size) + " bytes, more than the " + std::to_string(limits.max_bytes) +
+                           " a " + limits.kind + " may have");
   }
   return static_cast<std::size_t>(size);
 }
@@ -102,7 +105,8 @@ inline std::ifstream open_input(const std::string& path, const InputLimits& limi
   if (!in) detail::fail_input(path + ": cannot open: " + std::strerror(errno));
   std::string text(size, '\0');
   in.read(text.data(), static_cast<std::streamsize>(size));
-  if (static_cast<std::size_t>(in.gcount()) != size) detail::fail_input(path + ": read failed: the file changed while it was read");
+  if (static_cast<std::size_t>(in.gcount()) != size)
+    detail::fail_input(path + ": read failed: the file changed while it was read");
   std::string out;
   out.reserve(text.size());
   std::size_t line = 1, column = 0;
@@ -112,8 +116,9 @@ inline std::ifstream open_input(const std::string& path, const InputLimits& limi
     if (c == '\n') {
       ++line, column = 0;
     } else if (limits.max_line != 0 && ++column > limits.max_line) {
-      detail::fail_limit(path, line, limits.max_line + 1,
-                         "expected a line of at most " + std::to_string(limits.max_line) + " bytes, found a longer one");
+      detail::fail_limit(
+          path, line, limits.max_line + 1,
+          "expected a line of at most " + std::to_string(limits.max_line) + " bytes, found a longer one");
     }
     out += c;
   }
@@ -142,7 +147,8 @@ inline LineStatus read_line(std::istream& in, std::string& line, std::size_t max
     if (c == '\n') break;
     line += static_cast<char>(c);
     // One byte of slack for the '\r' of a CRLF line end.
-    if (line.size() > max_line + 1 || (line.size() == max_line + 1 && line.back() != '\r')) return LineStatus::TooLong;
+    if (line.size() > max_line + 1 || (line.size() == max_line + 1 && line.back() != '\r'))
+      return LineStatus::TooLong;
   }
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line.size() > max_line) return LineStatus::TooLong;
@@ -151,7 +157,9 @@ inline LineStatus read_line(std::istream& in, std::string& line, std::size_t max
 
 /// @brief The finite decimal number @p text spells ("0.25", "-1e3"; no hex, inf or nan), or
 /// nullopt. The same reading as every hifes reader.
-[[nodiscard]] inline std::optional<double> parse_number(std::string_view text) { return detail::parse_decimal(text); }
+[[nodiscard]] inline std::optional<double> parse_number(std::string_view text) {
+  return detail::parse_decimal(text);
+}
 
 /// @brief @p v in the shortest form that reads back to the same double ("0.1", "200", "1e-07").
 [[nodiscard]] inline std::string format_number(double v) { return detail::format_number(v); }
@@ -162,25 +170,30 @@ inline LineStatus read_line(std::istream& in, std::string& line, std::size_t max
 /// @throws ParseError at the line and column of a word that is not a finite number, and at the
 ///         line of a line with another count; LimitError at a line longer than the limit.
 template <typename F>
-void for_each_number_line(std::istream& in, const std::string& source, std::size_t count, const std::string& what, F&& f,
+void for_each_number_line(std::istream& in, const std::string& source, std::size_t count,
+                          const std::string& what, F&& f,
                           const InputLimits& limits = input_limits::kinematics) {
   std::string line;
   std::vector<double> v;
   LineStatus st;
   for (std::size_t no = 1; (st = read_line(in, line, limits.max_line)) != LineStatus::End; ++no) {
     if (st == LineStatus::TooLong) {
-      detail::fail_limit(source, no, limits.max_line + 1,
-                         "expected a line of at most " + std::to_string(limits.max_line) + " bytes, found a longer one");
+      detail::fail_limit(
+          source, no, limits.max_line + 1,
+          "expected a line of at most " + std::to_string(limits.max_line) + " bytes, found a longer one");
     }
     if (detail::trim(line).empty()) continue;
     v.clear();
     for (const auto& w : detail::split_words(line)) {
       const auto d = detail::parse_decimal(w.text);
-      if (!d) detail::fail_parse(source, no, w.column, "expected a finite number, found " + detail::quote(w.text));
+      if (!d)
+        detail::fail_parse(source, no, w.column, "expected a finite number, found " + detail::quote(w.text));
       v.push_back(*d);
     }
     if (v.size() != count) {
-      detail::fail_parse(source, no, 1, "expected " + std::to_string(count) + " numbers (" + what + "), found " + std::to_string(v.size()));
+      detail::fail_parse(
+          source, no, 1,
+          "expected " + std::to_string(count) + " numbers (" + what + "), found " + std::to_string(v.size()));
     }
     f(static_cast<const std::vector<double>&>(v), no);
   }

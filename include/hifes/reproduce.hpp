@@ -7,8 +7,8 @@
 /// this call and its writers.
 
 #include <hifes/errors.hpp>
-#include <hifes/input.hpp>
 #include <hifes/infer/observe.hpp>
+#include <hifes/input.hpp>
 #include <hifes/motion/motion.hpp>
 #include <hifes/plan/planner.hpp>
 #include <hifes/plan/tidy_domain.hpp>
@@ -17,8 +17,8 @@
 
 #include <cstdint>
 #include <optional>
-#include <stdexcept>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -28,18 +28,18 @@ namespace hifes {
 struct PipelineOptions {
   /// How to observe; the track's `# param` lines apply under explicit parameters, as in observe().
   ObserveOptions observe{};
-  ReproduceOptions problem{};     ///< the problem: how many objects Aero holds, the robot's name
-  plan::PlannerOptions planner{}; ///< the search's budget and heuristics
-  bool motion = false;            ///< also plan the arm motion of every step (plan_motion())
-  MotionOptions motion_options{}; ///< with motion: clearances, search bound, IK settings
+  ReproduceOptions problem{};      ///< the problem: how many objects Aero holds, the robot's name
+  plan::PlannerOptions planner{};  ///< the search's budget and heuristics
+  bool motion = false;             ///< also plan the arm motion of every step (plan_motion())
+  MotionOptions motion_options{};  ///< with motion: clearances, search bound, IK settings
 };
 
 /// @brief How far reproduce() came.
 enum class PipelineStatus : std::uint8_t {
-  Planned,      ///< a plan with the fewest actions was found (and its motion, with motion)
-  Unplannable,  ///< a learned goal cannot be reached by the domain's actions (why_unplannable)
-  Unsolvable,   ///< the search proved that no plan exists
-  LimitReached, ///< the search stopped at its budget; PlanResult::lower_bound says what it proved
+  Planned,       ///< a plan with the fewest actions was found (and its motion, with motion)
+  Unplannable,   ///< a learned goal cannot be reached by the domain's actions (why_unplannable)
+  Unsolvable,    ///< the search proved that no plan exists
+  LimitReached,  ///< the search stopped at its budget; PlanResult::lower_bound says what it proved
 };
 
 /// @brief "planned", "unplannable", "unsolvable" or "limit reached".
@@ -56,12 +56,12 @@ enum class PipelineStatus : std::uint8_t {
 /// @brief Everything reproduce() made, stage by stage.
 struct Reproduction {
   PipelineStatus status = PipelineStatus::LimitReached;  ///< Planned, or why not
-  ObserveResult observed;      ///< the observation (goals, usages, timelines, warnings)
-  TidyState start;             ///< the first frame's state the plan starts from
-  std::string problem_pddl;    ///< the PDDL problem as written (`problem.pddl`)
-  plan::Task task;             ///< the task grounded from problem_pddl, so the plan is its plan
-  plan::PlanResult search;     ///< the search's outcome and counts (empty when Unplannable)
-  std::string why;             ///< for people: why no plan (Unplannable, Unsolvable, LimitReached)
+  ObserveResult observed;            ///< the observation (goals, usages, timelines, warnings)
+  TidyState start;                   ///< the first frame's state the plan starts from
+  std::string problem_pddl;          ///< the PDDL problem as written (`problem.pddl`)
+  plan::Task task;                   ///< the task grounded from problem_pddl, so the plan is its plan
+  plan::PlanResult search;           ///< the search's outcome and counts (empty when Unplannable)
+  std::string why;                   ///< for people: why no plan (Unplannable, Unsolvable, LimitReached)
   std::optional<MotionPlan> motion;  ///< with PipelineOptions::motion, when Planned
 
   /// @brief True when a plan was found (and validated).
@@ -111,9 +111,11 @@ template <typename Scalar>
     return r;
   }
   const auto check = plan::validate(r.task, r.search.plan);
-  if (!check.valid) throw std::logic_error("hifes::reproduce: the plan found does not validate: " + check.message);
+  if (!check.valid)
+    throw std::logic_error("hifes::reproduce: the plan found does not validate: " + check.message);
   r.status = PipelineStatus::Planned;
-  if (opt.motion) r.motion = plan_motion(r.task, r.search.plan, motion_scene(r.observed, seq), opt.motion_options);
+  if (opt.motion)
+    r.motion = plan_motion(r.task, r.search.plan, motion_scene(r.observed, seq), opt.motion_options);
   return r;
 }
 
@@ -124,7 +126,8 @@ template <typename Scalar>
 inline void write_reproduction(const std::string& dir, const Reproduction& r) {
   write_file(dir + "/domain.pddl", [](std::ostream& o) { o << tidy_domain_pddl(); });
   write_file(dir + "/problem.pddl", [&](std::ostream& o) { o << r.problem_pddl; });
-  if (r.planned()) write_file(dir + "/plan.txt", [&](std::ostream& o) { plan::write_plan(o, r.task, r.plan()); });
+  if (r.planned())
+    write_file(dir + "/plan.txt", [&](std::ostream& o) { plan::write_plan(o, r.task, r.plan()); });
 }
 
 }  // namespace hifes

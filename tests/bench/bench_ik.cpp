@@ -34,8 +34,9 @@ struct Stats {
     double mean = 0;
     for (double x : s) mean += x;
     mean /= static_cast<double>(s.size());
-    std::printf("%-28s success %6.2f %%  median %8.1f us  mean %8.1f us  p99 %8.1f us  mean/hifes %5.1fx\n", name,
-                100.0 * ok / n, s[s.size() / 2], mean, s[s.size() * 99 / 100], base_mean > 0 ? mean / base_mean : 1.0);
+    std::printf("%-28s success %6.2f %%  median %8.1f us  mean %8.1f us  p99 %8.1f us  mean/hifes %5.1fx\n",
+                name, 100.0 * ok / n, s[s.size() / 2], mean, s[s.size() * 99 / 100],
+                base_mean > 0 ? mean / base_mean : 1.0);
   }
   double mean() const {
     double m = 0;
@@ -68,13 +69,15 @@ int main(int argc, char** argv) {
     for (const auto& t : targets) {
       const auto t0 = std::chrono::steady_clock::now();
       const Eigen::VectorXd q = solve(t);
-      st.us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      st.us.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
       ++st.n;
       st.ok += check(q, t);
     }
   };
   Stats ours{"hifes solve_ik (LM, limits)"};
-  timed(ours, [&](const Eigen::Isometry3d& t) { return hifes::solve_ik(chain, t, Eigen::VectorXd::Zero(8)).q; });
+  timed(ours,
+        [&](const Eigen::Isometry3d& t) { return hifes::solve_ik(chain, t, Eigen::VectorXd::Zero(8)).q; });
   std::printf("Aero right arm, grasp frame, %d targets from the zero seed\n", n);
   ours.print(0);
 #ifdef HIFES_HAVE_KDL

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The whole inference (detection gate, raw state, K1..K6, events, goals) on long sessions: 10 objects x 18,000
-// frames (ten minutes at 30 Hz), and its growth when the frames double and the objects double; and the
+// The whole inference (detection gate, raw state, K1..K6, events, goals) on long sessions: 10 objects x
+// 18,000 frames (ten minutes at 30 Hz), and its growth when the frames double and the objects double; and the
 // track reader against the whole `hifes observe --json` path (read + observe + JSON) on the same file.
 // Report ratios from one run; the machine is shared.
 #include <benchmark/benchmark.h>
@@ -61,9 +61,9 @@ void observe_bench(benchmark::State& state, bool gate) {
   state.counters["pairs"] = objects * (objects - 1) / 2.0;
   state.counters["rounds"] = rounds;
   state.counters["goals"] = static_cast<double>(goals);
-  state.counters["ns_per_pair_frame"] = benchmark::Counter(
-      static_cast<double>(frames) * objects * (objects - 1) / 2.0,
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_pair_frame"] =
+      benchmark::Counter(static_cast<double>(frames) * objects * (objects - 1) / 2.0,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 // The session written as a track file once (in the temporary directory), for the reader.
@@ -81,7 +81,9 @@ std::string session_file(int objects, int frames) {
 // An ostream that counts and drops what it is given (the JSON's cost without a terminal's).
 struct NullBuffer : std::streambuf {
   std::size_t bytes = 0;
-  std::streamsize xsputn(const char*, std::streamsize n) override { return bytes += static_cast<std::size_t>(n), n; }
+  std::streamsize xsputn(const char*, std::streamsize n) override {
+    return bytes += static_cast<std::size_t>(n), n;
+  }
   int overflow(int c) override { return ++bytes, c; }
 };
 
@@ -108,7 +110,8 @@ void BM_ObserveJsonFromFile(benchmark::State& state) {
     const auto r = hifes::observe(hifes::read_track_file(path));
     hifes::write_json(out, r);
   }
-  state.counters["json_bytes_per_run"] = static_cast<double>(sink.bytes) / static_cast<double>(state.iterations());
+  state.counters["json_bytes_per_run"] =
+      static_cast<double>(sink.bytes) / static_cast<double>(state.iterations());
 }
 
 void BM_Observe(benchmark::State& state) { observe_bench(state, true); }

@@ -27,7 +27,8 @@ Fixture make(hifes::Hands hands) {
   const char* names[6] = {"dish-a", "dish-b", "dish-c", "dish-d", "dish-e", "dish-f"};
   for (int i = 0; i < 6; ++i) {
     s.objects.push_back(test::dish(names[i], 0.40 + 0.2 * (i % 2), -0.40 + 0.16 * i));
-    s.actions.push_back(test::move(names[i], {0.45 + 0.15 * (i % 3), 0.95 + 0.25 * (i / 3), 1.01}, 1.0 + 4.5 * i));
+    s.actions.push_back(
+        test::move(names[i], {0.45 + 0.15 * (i % 3), 0.95 + 0.25 * (i / 3), 1.01}, 1.0 + 4.5 * i));
   }
   s.duration = 29.0;
   const auto d = hifes::sim::generate(s, 7);
@@ -35,7 +36,8 @@ Fixture make(hifes::Hands hands) {
   f.r = hifes::observe(d.track);
   hifes::ReproduceOptions ro;
   ro.hands = hands;
-  f.task = hifes::plan::ground(hifes::tidy_domain(), hifes::tidy_problem(f.r, d.track, hifes::first_frame_state(f.r, d.track), ro));
+  f.task = hifes::plan::ground(hifes::tidy_domain(),
+                               hifes::tidy_problem(f.r, d.track, hifes::first_frame_state(f.r, d.track), ro));
   const auto res = hifes::plan::astar(f.task);
   f.plan = res.plan;
   if (f.plan.size() > 20) f.plan.resize(20);

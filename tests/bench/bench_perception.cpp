@@ -21,7 +21,8 @@ hifes::perception::RenderOptions options(int w) {
 
 void BM_Track(benchmark::State& state) {
   static const Scene scene;
-  hifes::perception::DemoRenderer renderer(scene.script, scene.demo, options(static_cast<int>(state.range(0))));
+  hifes::perception::DemoRenderer renderer(scene.script, scene.demo,
+                                           options(static_cast<int>(state.range(0))));
   std::vector<hifes::perception::RgbdFrame> frames;
   for (std::size_t f = 0; f < renderer.frames(); f += 8) frames.push_back(renderer.render(f).frame);
   hifes::perception::Tracker tracker(renderer.models());
@@ -31,19 +32,23 @@ void BM_Track(benchmark::State& state) {
     seen += d[0].recognized + d[1].recognized;
     benchmark::DoNotOptimize(d.data());
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["recognized_per_frame"] = static_cast<double>(seen) / static_cast<double>(state.iterations());
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["recognized_per_frame"] =
+      static_cast<double>(seen) / static_cast<double>(state.iterations());
 }
 
 void BM_Render(benchmark::State& state) {
   static const Scene scene;
-  hifes::perception::DemoRenderer renderer(scene.script, scene.demo, options(static_cast<int>(state.range(0))));
+  hifes::perception::DemoRenderer renderer(scene.script, scene.demo,
+                                           options(static_cast<int>(state.range(0))));
   std::size_t f = 0;
   for (auto _ : state) {
     auto r = renderer.render(f++ % renderer.frames());
     benchmark::DoNotOptimize(r.frame.color.data.data());
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 }  // namespace

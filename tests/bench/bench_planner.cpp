@@ -33,9 +33,10 @@ void BM_Plan(benchmark::State& state) {
       return;
     }
   }
-  if (static_cast<int>(r.plan.size()) != test::optimal_length(family, n, hands)) state.SkipWithError("plan not optimal");
-  state.SetLabel(std::string(test::family_name(family)) + (state.range(2) ? ", two hands" : "") + (string_order ? ", string order" : "") +
-                 (tidy_bound ? "" : ", landmarks only"));
+  if (static_cast<int>(r.plan.size()) != test::optimal_length(family, n, hands))
+    state.SkipWithError("plan not optimal");
+  state.SetLabel(std::string(test::family_name(family)) + (state.range(2) ? ", two hands" : "") +
+                 (string_order ? ", string order" : "") + (tidy_bound ? "" : ", landmarks only"));
   state.counters["objects"] = n;
   state.counters["plan"] = static_cast<double>(r.plan.size());
   state.counters["expanded"] = static_cast<double>(r.expanded);

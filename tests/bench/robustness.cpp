@@ -19,8 +19,10 @@ int main(int argc, char** argv) {
   hifes::ObserveOptions opt;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--no-gate") opt.gate = false;
-    else if (a == "--without-k6") opt.rules.k6 = false;
+    if (a == "--no-gate")
+      opt.gate = false;
+    else if (a == "--without-k6")
+      opt.rules.k6 = false;
     else {
       std::fprintf(stderr, "unknown flag %s\n", argv[i]);
       return 2;
@@ -37,9 +39,12 @@ int main(int argc, char** argv) {
       {"passing by", test::passing_by},
       {"into and out", test::into_and_out},
   };
-  std::printf("| demonstration | 15 Hz, no drop-outs | 15 Hz, 1 %% | 15 Hz, 2 %% | 15 Hz, 4 %% | 10 Hz, 2 %% | 30 Hz, 2 %% |\n");
+  std::printf(
+      "| demonstration | 15 Hz, no drop-outs | 15 Hz, 1 %% | 15 Hz, 2 %% | 15 Hz, 4 %% | 10 Hz, 2 %% | 30 "
+      "Hz, 2 %% |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
-  const std::pair<double, double> settings[] = {{15, 0.0}, {15, 0.01}, {15, 0.02}, {15, 0.04}, {10, 0.02}, {30, 0.02}};
+  const std::pair<double, double> settings[] = {{15, 0.0},  {15, 0.01}, {15, 0.02},
+                                                {15, 0.04}, {10, 0.02}, {30, 0.02}};
   for (const auto& [name, make] : cases) {
     std::printf("| %s |", name.c_str());
     for (const auto& [hz, dropout] : settings) {

@@ -23,8 +23,9 @@ struct NullBuf : std::streambuf {
   int overflow(int c) override { return c; }
 };
 bool plain_word(const std::string& a) {
-  static const std::set<std::string> words = {"observe", "states", "simulate", "reproduce", "plan", "validate", "fk", "ik",
-                                              "t1", "t2", "t3", "t4", "right", "left", "hand", "grasp", "help"};
+  static const std::set<std::string> words = {
+      "observe", "states", "simulate", "reproduce", "plan", "validate", "fk",    "ik",  "t1",
+      "t2",      "t3",     "t4",       "right",     "left", "hand",     "grasp", "help"};
   if (words.count(a)) return true;
   char* end = nullptr;
   (void)std::strtod(a.c_str(), &end);
@@ -40,14 +41,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int internal_before = hifes_internal_errors();
   const std::string text(reinterpret_cast<const char*>(data), size);
   const auto blank = text.find("\n\n");
-  const std::string head = text.substr(0, blank), body = blank == std::string::npos ? "" : text.substr(blank + 2);
+  const std::string head = text.substr(0, blank),
+                    body = blank == std::string::npos ? "" : text.substr(blank + 2);
   std::vector<std::string> args{"hifes"};
   for (std::size_t a = 0; a <= head.size() && args.size() <= 16;) {
     std::size_t b = head.find('\n', a);
     if (b == std::string::npos) b = head.size();
     std::string w = head.substr(a, std::min<std::size_t>(b - a, 64));
     if (w.find('\0') != std::string::npos) w = "-";
-    if (!(w.size() > 1 && w[0] == '-' && w.find('/') == std::string::npos) && !plain_word(w) && w.find(',') == std::string::npos) w = "-";
+    if (!(w.size() > 1 && w[0] == '-' && w.find('/') == std::string::npos) && !plain_word(w) &&
+        w.find(',') == std::string::npos)
+      w = "-";
     if (w.find('/') != std::string::npos) w = "-";
     args.push_back(w);
     a = b + 1;

@@ -2,8 +2,8 @@
 // libFuzzer target: the PDDL reader. The input is a domain, or a domain and a problem separated
 // by a line "----". A problem is read against the built-in tidying domain too, and a problem
 // that reads is grounded (bounded). Only hifes::InvalidArgument may be thrown.
-#include <hifes/plan/planner.hpp>
 #include <hifes/plan/pddl.hpp>
+#include <hifes/plan/planner.hpp>
 #include <hifes/plan/tidy_problem.hpp>
 
 #include <cstdint>
@@ -12,7 +12,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   const auto cut = text.find("\n----\n");
-  const std::string first = text.substr(0, cut), second = cut == std::string::npos ? text : text.substr(cut + 6);
+  const std::string first = text.substr(0, cut),
+                    second = cut == std::string::npos ? text : text.substr(cut + 6);
   try {
     const auto d = hifes::pddl::parse_domain(first, "fuzz-domain");
     (void)hifes::pddl::to_pddl(d);

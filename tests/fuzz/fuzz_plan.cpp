@@ -18,17 +18,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (int i = 0; i < 1000 && hifes::read_line(lines, line, 64) != hifes::LineStatus::End; ++i) {
   }
   const auto cut = text.find("\n----\n");
-  const std::string problem = text.substr(0, cut), plan = cut == std::string::npos ? "" : text.substr(cut + 6);
+  const std::string problem = text.substr(0, cut),
+                    plan = cut == std::string::npos ? "" : text.substr(cut + 6);
   try {
     static const auto tidy = hifes::tidy_domain();
     hifes::plan::GroundingLimits limits;
-    limits.max_bindings = 100'000, limits.max_actions = 5'000, limits.max_atoms = 50'000, limits.max_facts = 5'000;
-    const auto task = hifes::plan::ground(tidy, hifes::pddl::parse_problem(problem, tidy, "fuzz-problem"), limits);
+    limits.max_bindings = 100'000, limits.max_actions = 5'000, limits.max_atoms = 50'000,
+    limits.max_facts = 5'000;
+    const auto task =
+        hifes::plan::ground(tidy, hifes::pddl::parse_problem(problem, tidy, "fuzz-problem"), limits);
     hifes::plan::PlannerOptions opt;
     opt.max_expansions = 500;
     opt.time_limit_s = 1.0;
     const auto r = hifes::plan::astar(task, opt);
-    if (r.status == hifes::plan::PlanStatus::Solved && !hifes::plan::validate(task, r.plan).valid) __builtin_trap();
+    if (r.status == hifes::plan::PlanStatus::Solved && !hifes::plan::validate(task, r.plan).valid)
+      __builtin_trap();
     (void)hifes::plan::validate(task, hifes::plan::parse_plan(task, plan, "fuzz-plan"));
   } catch (const hifes::InvalidArgument&) {
   }

@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
   try {
     const auto script = hifes::sim::read_script(in, "fuzz.script");
-    const double observations = script.duration * script.tracker.rate_hz * static_cast<double>(script.objects.size());
+    const double observations =
+        script.duration * script.tracker.rate_hz * static_cast<double>(script.objects.size());
     if (observations <= 2000) (void)hifes::sim::generate(script, 1);
   } catch (const hifes::InvalidArgument&) {
   }

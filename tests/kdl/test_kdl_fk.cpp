@@ -8,7 +8,6 @@
 
 #include <kdl/chainfksolverpos_recursive.hpp>
 
-
 TEST_CASE("Aero FK agrees with KDL within 1e-9 m and 1e-9 rad", "[kinematics][kdl]") {
   for (auto arm : {hifes::Arm::Right, hifes::Arm::Left}) {
     for (auto tip : {hifes::Tip::Hand, hifes::Tip::Grasp}) {

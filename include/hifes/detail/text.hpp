@@ -80,7 +80,8 @@ inline std::optional<double> parse_decimal(std::string_view s) {
       const bool neg = i < s.size() && s[i] == '-';
       if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
       int x = 0, xdigits = 0;
-      for (; ok && i < s.size() && s[i] >= '0' && s[i] <= '9' && xdigits < 4; ++i, ++xdigits) x = x * 10 + (s[i] - '0');
+      for (; ok && i < s.size() && s[i] >= '0' && s[i] <= '9' && xdigits < 4; ++i, ++xdigits)
+        x = x * 10 + (s[i] - '0');
       ok = ok && xdigits >= 1 && i == s.size();
       e += neg ? -x : x;
     }
@@ -124,7 +125,8 @@ inline void split_fields_into(std::string_view line, std::vector<Field>& out) {
     while (p < field_end && (*p == ' ' || *p == '\t')) ++p;
     const char* text_end = field_end;
     while (text_end > p && (text_end[-1] == ' ' || text_end[-1] == '\t')) --text_end;
-    out.push_back(Field{std::string_view(p, static_cast<std::size_t>(text_end - p)), static_cast<std::size_t>(p - base) + 1});
+    out.push_back(Field{std::string_view(p, static_cast<std::size_t>(text_end - p)),
+                        static_cast<std::size_t>(p - base) + 1});
     if (comma == nullptr) return;
     p = comma + 1;
   }

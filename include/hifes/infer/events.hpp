@@ -34,10 +34,10 @@ enum class EventType : std::uint8_t { Start, Stop, Load, Box };
 /// @brief An event at a frame: @c object starts, stops, is put on (Load) or into (Box) @c other.
 struct Event {
   EventType type = EventType::Start;  ///< start, stop, put on (Load) or put into (Box)
-  ObjectIndex object = 0;  ///< the object that started, stopped, or was put
-  std::optional<ObjectIndex> other;  ///< the object below (Load) or around (Box); none for start/stop
+  ObjectIndex object = 0;             ///< the object that started, stopped, or was put
+  std::optional<ObjectIndex> other;   ///< the object below (Load) or around (Box); none for start/stop
   std::size_t frame = 0;  ///< the frame of the event (for Load and Box: the frame the object stopped)
-  double time = 0.0;  ///< the time of that frame (s)
+  double time = 0.0;      ///< the time of that frame (s)
 
   /// @brief Equal type, objects and frame (the time follows from the frame).
   friend bool operator==(const Event& a, const Event& b) {
@@ -66,16 +66,21 @@ struct Event {
 /// @brief Eq. 2 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(k) and
 /// S_C(n-1) != Yes (k put ON j).
 /// With @p at, S_D and S_H are read at frame @p at instead (see judged_frame()).
-[[nodiscard]] inline bool is_load(const PairStates& p, ObjectIndex k, std::size_t n, std::optional<std::size_t> at = std::nullopt) {
+[[nodiscard]] inline bool is_load(const PairStates& p, ObjectIndex k, std::size_t n,
+                                  std::optional<std::size_t> at = std::nullopt) {
   const std::size_t m = at.value_or(n);
-  return n >= 1 && p.distance[m] == Distance::Near && p.hierarchy[m].is_one_way(k) && p.co_movement[n - 1] != CoMovement::Yes;
+  return n >= 1 && p.distance[m] == Distance::Near && p.hierarchy[m].is_one_way(k) &&
+         p.co_movement[n - 1] != CoMovement::Yes;
 }
 
 /// @brief The frame at which a stop at @p n is judged for pair @p p: @p n, or, where S_D or S_H
 /// is Unknown there (a missed frame), the first frame within gap_max where both are known
 /// again (A2: a miss is short); @p n if there is none.
-[[nodiscard]] inline std::size_t judged_frame(const StateSet& st, const PairStates& p, std::size_t n, double gap_max) {
-  const auto known = [&](std::size_t m) { return p.distance[m] != Distance::Unknown && p.hierarchy[m] != Hierarchy::unknown(); };
+[[nodiscard]] inline std::size_t judged_frame(const StateSet& st, const PairStates& p, std::size_t n,
+                                              double gap_max) {
+  const auto known = [&](std::size_t m) {
+    return p.distance[m] != Distance::Unknown && p.hierarchy[m] != Hierarchy::unknown();
+  };
   for (std::size_t m = n; m < st.frame_count() && st.time(m) - st.time(n) <= gap_max; ++m) {
     if (known(m)) return m;
   }
@@ -85,7 +90,8 @@ struct Event {
 /// @brief Eq. 3 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(the other)
 /// and S_C(n-1) != Yes (k put INTO the other).
 /// With @p at, S_D and S_H are read at frame @p at instead (see judged_frame()).
-[[nodiscard]] inline bool is_box(const PairStates& p, ObjectIndex k, std::size_t n, std::optional<std::size_t> at = std::nullopt) {
+[[nodiscard]] inline bool is_box(const PairStates& p, ObjectIndex k, std::size_t n,
+                                 std::optional<std::size_t> at = std::nullopt) {
   const std::size_t m = at.value_or(n);
   return n >= 1 && p.distance[m] == Distance::Near && p.hierarchy[m].is_one_way(p.pair.other(k)) &&
          p.co_movement[n - 1] != CoMovement::Yes;
@@ -96,7 +102,9 @@ namespace detail {
 /// which k was seen and observed still (s_M = No, not filled), from 3 frames or more.
 inline std::optional<double> rest_height_before(const InferenceState& s, ObjectIndex k, std::size_t before) {
   const auto& m = s.states.object(k).movement;
-  const auto resting = [&](std::size_t n) { return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(k, n); };
+  const auto resting = [&](std::size_t n) {
+    return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(k, n);
+  };
   std::size_t b = before;
   while (b > 0 && !resting(b - 1)) --b;
   std::vector<double> z;
@@ -108,7 +116,8 @@ inline std::optional<double> rest_height_before(const InferenceState& s, ObjectI
 
 /// The median position of k over the frames from @p from on (at most 15) in which it is seen
 /// and still: where it comes to rest.
-inline std::optional<Eigen::Vector3d> rest_position_from(const InferenceState& s, ObjectIndex k, std::size_t from) {
+inline std::optional<Eigen::Vector3d> rest_position_from(const InferenceState& s, ObjectIndex k,
+                                                         std::size_t from) {
   const auto& m = s.states.object(k).movement;
   std::vector<double> x, y, z;
   for (std::size_t n = from; n < s.frame_count() && m[n] == Movement::No && x.size() < 15; ++n) {
@@ -134,7 +143,8 @@ inline bool carried_on(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
   const auto& sc = s.states.pair(k, j).co_movement;
   std::size_t f = m;
   while (f < nf && mj[f] != Movement::Yes) {
-    if (mk[f] == Movement::Yes && f + 1 < nf && mj[f + 1] != Movement::Yes) return false;  // k moved on its own first
+    if (mk[f] == Movement::Yes && f + 1 < nf && mj[f + 1] != Movement::Yes)
+      return false;  // k moved on its own first
     ++f;
   }
   if (f == nf || !(s.rec(k, m) && s.rec(j, m))) return false;
@@ -157,22 +167,27 @@ inline bool carried_on(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
 /// on from above, the two are then carried together (carried_on()). Both at rest: the medians
 /// of their still, seen frames from n on. Not when k already rested so on j before this motion
 /// began (@p before).
-inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t n, std::size_t before) {
+inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t n,
+                       std::size_t before) {
   const auto& p = s.states.pair(k, j);
   if (n < 1 || p.co_movement[n - 1] == CoMovement::Yes) return false;
   // judged where both are seen: at n, or (a missed frame) the first such frame within gap_max
   std::size_t m = n;
-  while (m < s.frame_count() && !(s.rec(k, m) && s.rec(j, m)) && s.states.time(m) - s.states.time(n) <= s.params.gap_max) ++m;
+  while (m < s.frame_count() && !(s.rec(k, m) && s.rec(j, m)) &&
+         s.states.time(m) - s.states.time(n) <= s.params.gap_max)
+    ++m;
   if (m == s.frame_count() || !(s.rec(k, m) && s.rec(j, m)) || (m != n && !s.ext.judged_frame)) return false;
   if (p.distance[m] != Distance::Near || p.hierarchy[m].is_one_way()) return false;
   const auto pk = rest_position_from(s, k, m), pj = rest_position_from(s, j, m);
   if (!pk || !pj) return false;
   const double gap = s.params.support_gap;
   const auto on_top = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return (a - b).head<2>().norm() < 0.5 * s.params.d_near && a.z() - b.z() >= gap && (a - b).norm() < s.params.d_near;
+    return (a - b).head<2>().norm() < 0.5 * s.params.d_near && a.z() - b.z() >= gap &&
+           (a - b).norm() < s.params.d_near;
   };
   if (!on_top(*pk, *pj)) return false;
-  if (s.rec(k, before) && s.rec(j, before) && on_top(s.position[k][before], s.position[j][before])) return false;
+  if (s.rec(k, before) && s.rec(j, before) && on_top(s.position[k][before], s.position[j][before]))
+    return false;
   const auto was = rest_height_before(s, k, n);
   if (was && (pk->z() - *was >= gap || pj->z() > *was + gap)) return true;
   return carried_on(s, k, j, m);
@@ -193,7 +208,8 @@ inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
   const std::size_t no = s.object_count();
   for (ObjectIndex k = 0; k < no; ++k) {
     const auto& m = s.states.object(k).movement;
-    for (std::size_t n : start_frames(m)) out.push_back({EventType::Start, k, std::nullopt, n, s.states.time(n)});
+    for (std::size_t n : start_frames(m))
+      out.push_back({EventType::Start, k, std::nullopt, n, s.states.time(n)});
     for (std::size_t n : stop_frames(m)) {
       out.push_back({EventType::Stop, k, std::nullopt, n, s.states.time(n)});
       // The frame before k's motion that ends here began (for partial occlusion, below).
@@ -206,7 +222,8 @@ inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
         if (j == k) continue;
         const auto& pj = s.states.pair(k, j);
         const std::optional<std::size_t> at =
-            s.ext.judged_frame ? std::optional<std::size_t>(judged_frame(s.states, pj, n, s.params.gap_max)) : std::nullopt;
+            s.ext.judged_frame ? std::optional<std::size_t>(judged_frame(s.states, pj, n, s.params.gap_max))
+                               : std::nullopt;
         const double d = s.estimate.empty() ? 0.0 : (s.estimate[k][n] - s.estimate[j][n]).norm();
         // A One-way seen through partial occlusion (both recognized) is a put-on or put-into only
         // if the pair was not already so before k's motion began: two objects carried together,
@@ -216,7 +233,8 @@ inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
         const bool was = partial && pj.hierarchy[before] == pj.hierarchy[jm];
         if (!was && is_load(pj, k, n, at) && (!load || d < best_load)) load = j, best_load = d;
         // Put on an object that stays visible (no occlusion to see): the resting heights tell.
-        if (s.ext.visible_support && detail::is_support(s, k, j, n, before) && (!support || d < best_support)) {
+        if (s.ext.visible_support && detail::is_support(s, k, j, n, before) &&
+            (!support || d < best_support)) {
           support = j, best_support = d;
         }
         if (!was && is_box(pj, k, n, at) && (!box || d < best_box)) box = j, best_box = d;

@@ -79,10 +79,10 @@ struct Extensions {
 
   /// @brief Equal when every field is equal.
   friend constexpr bool operator==(const Extensions& a, const Extensions& b) noexcept {
-    return a.partial_occlusion == b.partial_occlusion && a.k1_bridge == b.k1_bridge && a.k1_held == b.k1_held &&
-           a.k1_missed == b.k1_missed && a.k1_swap == b.k1_swap && a.k4_through == b.k4_through &&
-           a.judged_frame == b.judged_frame && a.covers == b.covers && a.visible_support == b.visible_support &&
-           a.transient == b.transient &&
+    return a.partial_occlusion == b.partial_occlusion && a.k1_bridge == b.k1_bridge &&
+           a.k1_held == b.k1_held && a.k1_missed == b.k1_missed && a.k1_swap == b.k1_swap &&
+           a.k4_through == b.k4_through && a.judged_frame == b.judged_frame && a.covers == b.covers &&
+           a.visible_support == b.visible_support && a.transient == b.transient &&
            a.moves_away == b.moves_away && a.carrier_leaves == b.carrier_leaves &&
            a.co_movement_as_printed == b.co_movement_as_printed;
   }
@@ -119,7 +119,8 @@ struct Extensions {
   }
   /// @brief The names set() knows, for messages.
   static constexpr const char* names =
-      "partial-occlusion, k1-bridge, k1-held, k1-missed, k1-swap, k4-through, judged-frame, covers, visible-support, transient, "
+      "partial-occlusion, k1-bridge, k1-held, k1-missed, k1-swap, k4-through, judged-frame, covers, "
+      "visible-support, transient, "
       "moves-away, carrier-leaves, co-movement-as-printed";
 };
 

@@ -16,10 +16,11 @@
 ///   a detection is never dropped by speed.)
 /// - **Blip**: a run of detections at most gate_blip long; before it, the object unseen for at
 ///   least gate_isolation (or since the start), or hidden (K1..K6 on the track without the
-///   detections dropped so far), or last seen within d_near of another object; after it, unseen for at least gate_isolation or to the end; and
-///   farther than d_near from where the object is estimated just before the run and from where it
-///   is next seen for longer than gate_blip: a glimpse of an object that is elsewhere (hidden in a box, under a dish). The
-///   knowledge is recomputed after each round of drops, at most 8 rounds.
+///   detections dropped so far), or last seen within d_near of another object; after it, unseen for at least
+///   gate_isolation or to the end; and farther than d_near from where the object is estimated just before the
+///   run and from where it is next seen for longer than gate_blip: a glimpse of an object that is elsewhere
+///   (hidden in a box, under a dish). The knowledge is recomputed after each round of drops, at most 8
+///   rounds.
 ///
 /// On a track without false detections the gate drops nothing that changes the result; the
 /// tests compare gated and ungated inference over the paper's tasks and the N-object scenarios.
@@ -54,11 +55,11 @@ enum class GateRule : std::uint8_t { Coincide, Speed, Blip };
 
 /// @brief One dropped detection: which object, where and when, and why.
 struct DroppedDetection {
-  ObjectIndex object = 0;  ///< the object whose detection was dropped
-  std::size_t frame = 0;  ///< the frame of the detection
-  double time = 0.0;  ///< the time of that frame (s)
+  ObjectIndex object = 0;                              ///< the object whose detection was dropped
+  std::size_t frame = 0;                               ///< the frame of the detection
+  double time = 0.0;                                   ///< the time of that frame (s)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< the position the tracker gave (m)
-  GateRule rule = GateRule::Speed;  ///< the rule that dropped it
+  GateRule rule = GateRule::Speed;                     ///< the rule that dropped it
 };
 
 /// @brief What the gate did, in frame order.
@@ -68,8 +69,10 @@ struct GateReport {
 
 namespace detail {
 template <typename Scalar>
-std::optional<TrackSequence<Scalar>> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
-                                                     const KnowledgeSwitches& rules, std::optional<InferenceState>* state,
+std::optional<TrackSequence<Scalar>> gate_detections(const TrackSequence<Scalar>& seq,
+                                                     const Parameters& params, GateReport* report,
+                                                     const KnowledgeSwitches& rules,
+                                                     std::optional<InferenceState>* state,
                                                      KnowledgeReport* knowledge, const Extensions& ext = {});
 }  // namespace detail
 
@@ -78,8 +81,8 @@ std::optional<TrackSequence<Scalar>> gate_detections(const TrackSequence<Scalar>
 /// coincide rule, O(frames x objects) for the others.
 /// @throws InvalidArgument if @p params are invalid or @p seq exceeds InferenceLimits.
 template <typename Scalar>
-[[nodiscard]] TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params,
-                                                    GateReport* report = nullptr) {
+[[nodiscard]] TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq,
+                                                    const Parameters& params, GateReport* report = nullptr) {
   auto gated = detail::gate_detections(seq, params, report, KnowledgeSwitches{}, nullptr, nullptr);
   return gated ? std::move(*gated) : seq;
 }
@@ -90,9 +93,10 @@ namespace detail {
 /// rather than computing them again). @p state is left empty otherwise. Returns nullopt when
 /// nothing was dropped (the track is @p seq itself: no copy).
 template <typename Scalar>
-[[nodiscard]] std::optional<TrackSequence<Scalar>> gate_detections(const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
-                                                    const KnowledgeSwitches& rules, std::optional<InferenceState>* state,
-                                                    KnowledgeReport* knowledge, const Extensions& ext) {
+[[nodiscard]] std::optional<TrackSequence<Scalar>> gate_detections(
+    const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
+    const KnowledgeSwitches& rules, std::optional<InferenceState>* state, KnowledgeReport* knowledge,
+    const Extensions& ext) {
   params.validate();
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
   check_inference_size(no, nf);
@@ -100,7 +104,9 @@ template <typename Scalar>
   // keep[k][n]: the detection of k at n is accepted (only meaningful where recognized).
   std::vector<std::vector<std::uint8_t>> keep(no, std::vector<std::uint8_t>(nf, 0));
   std::vector<std::vector<std::uint8_t>> why(no, std::vector<std::uint8_t>(nf, 0));
-  const auto pos = [&](std::size_t n, ObjectIndex k) -> Eigen::Vector3d { return obs[n * no + k].position.template cast<double>(); };
+  const auto pos = [&](std::size_t n, ObjectIndex k) -> Eigen::Vector3d {
+    return obs[n * no + k].position.template cast<double>();
+  };
   const auto t = [&](std::size_t n) { return static_cast<double>(seq.times()[n]); };
   for (std::size_t n = 0; n < nf; ++n) {
     for (ObjectIndex k = 0; k < no; ++k) keep[k][n] = obs[n * no + k].recognized ? 1 : 0;
@@ -170,7 +176,8 @@ template <typename Scalar>
       while (b < nf && keep[k][b]) ++b;
       std::size_t m = b;
       while (m < nf && !keep[k][m]) ++m;
-      candidate = t(b - 1) - t(a) <= params.gate_blip && (m == nf || t(m) - t(b - 1) >= params.gate_isolation);
+      candidate =
+          t(b - 1) - t(a) <= params.gate_blip && (m == nf || t(m) - t(b - 1) >= params.gate_isolation);
       a = b;
     }
   }
@@ -181,7 +188,8 @@ template <typename Scalar>
     out.reserve_frames(nf);
     std::vector<Observation<Scalar>> f(no);
     for (std::size_t n = 0; n < nf; ++n) {
-      for (ObjectIndex k = 0; k < no; ++k) f[k] = keep[k][n] || !obs[n * no + k].recognized ? obs[n * no + k] : Observation<Scalar>::unseen();
+      for (ObjectIndex k = 0; k < no; ++k)
+        f[k] = keep[k][n] || !obs[n * no + k].recognized ? obs[n * no + k] : Observation<Scalar>::unseen();
       out.append_frame(seq.time(n), f);
     }
     return out;
@@ -192,8 +200,10 @@ template <typename Scalar>
   }
   for (int round = 0; round < 8 && candidate; ++round) {
     InferenceState st;
-    if (dropped_any) st = make_inference_state(without_dropped(), params, ext);
-    else st = make_inference_state(seq, params, ext);  // no copy in the common case
+    if (dropped_any)
+      st = make_inference_state(without_dropped(), params, ext);
+    else
+      st = make_inference_state(seq, params, ext);  // no copy in the common case
     const KnowledgeReport kr = run_knowledge(st, rules);
     bool any = false;
     for (ObjectIndex k = 0; k < no; ++k) {
@@ -226,10 +236,12 @@ template <typename Scalar>
         // blip makes the vanishing look like a missed detection).
         bool hidden_before = a > 0 && st.occluder[k][a - 1] != no_object;
         for (ObjectIndex j = 0; j < no && before && !hidden_before; ++j) {
-          hidden_before = j != k && keep[j][*before] && (pos(*before, j) - pos(*before, k)).norm() < params.d_near;
+          hidden_before =
+              j != k && keep[j][*before] && (pos(*before, j) - pos(*before, k)).norm() < params.d_near;
         }
-        const bool isolated = (hidden_before || (before ? t(a) - t(*before) : t(a) - t(0)) >= params.gate_isolation) &&
-                              (!after || t(*after) - t(b - 1) >= params.gate_isolation);
+        const bool isolated =
+            (hidden_before || (before ? t(a) - t(*before) : t(a) - t(0)) >= params.gate_isolation) &&
+            (!after || t(*after) - t(b - 1) >= params.gate_isolation);
         Eigen::Vector3d mean = Eigen::Vector3d::Zero();
         for (std::size_t m = a; m < b; ++m) mean += pos(m, k);
         mean /= static_cast<double>(b - a);
@@ -246,7 +258,8 @@ template <typename Scalar>
           m = e;
         }
         const bool has_ref = a > 0 && st.estimate[k][a - 1].allFinite();
-        const bool away = (has_ref || next_run) && (!has_ref || (st.estimate[k][a - 1] - mean).norm() > params.d_near) &&
+        const bool away = (has_ref || next_run) &&
+                          (!has_ref || (st.estimate[k][a - 1] - mean).norm() > params.d_near) &&
                           (!next_run || (pos(*next_run, k) - mean).norm() > params.d_near);
         if (isolated && away) {
           for (std::size_t m = a; m < b; ++m) drop(k, m, GateRule::Blip);
@@ -263,7 +276,8 @@ template <typename Scalar>
   if (report != nullptr) {
     for (std::size_t n = 0; n < nf; ++n) {
       for (ObjectIndex k = 0; k < no; ++k) {
-        if (why[k][n] != 0) report->dropped.push_back({k, n, t(n), pos(n, k), static_cast<GateRule>(why[k][n] - 1)});
+        if (why[k][n] != 0)
+          report->dropped.push_back({k, n, t(n), pos(n, k), static_cast<GateRule>(why[k][n] - 1)});
       }
     }
   }

@@ -22,10 +22,11 @@ enum class RelationKind : std::uint8_t { On, In };
 /// @brief "object is on/in carrier" from start_frame until end_frame (exclusive; none = the end).
 struct Relation {
   RelationKind kind = RelationKind::On;  ///< on (a LOAD) or in (a BOX)
-  ObjectIndex object = 0;  ///< the object put on or into the carrier
-  ObjectIndex carrier = 0;  ///< the object below (On) or around (In)
-  std::size_t start_frame = 0;  ///< the frame of the LOAD or BOX event
-  std::optional<std::size_t> end_frame;  ///< the first frame the relation no longer holds (the object taken off or out), if any
+  ObjectIndex object = 0;                ///< the object put on or into the carrier
+  ObjectIndex carrier = 0;               ///< the object below (On) or around (In)
+  std::size_t start_frame = 0;           ///< the frame of the LOAD or BOX event
+  std::optional<std::size_t>
+      end_frame;  ///< the first frame the relation no longer holds (the object taken off or out), if any
   /// First frame at which the carrier moved with the object riding (S_C = Yes), if any.
   std::optional<std::size_t> carried_frame;
   /// Ended within gap_max of its start: a missed detection (A2), not a state change. It shows
@@ -59,9 +60,9 @@ enum class UsageKind : std::uint8_t { Mat, Storage, Tray, Container };
 /// @brief A learned usage of an object, with the relation that showed it.
 struct Usage {
   UsageKind kind = UsageKind::Mat;  ///< what the object was used as
-  ObjectIndex object = 0;  ///< the object
-  std::size_t relation = 0;  ///< index into LearnedTask::relations
-  std::size_t frame = 0;     ///< the frame that showed it (the event, or the first carried frame)
+  ObjectIndex object = 0;           ///< the object
+  std::size_t relation = 0;         ///< index into LearnedTask::relations
+  std::size_t frame = 0;            ///< the frame that showed it (the event, or the first carried frame)
 };
 
 /// @brief at / on / in.
@@ -69,17 +70,18 @@ enum class GoalKind : std::uint8_t { At, On, In };
 
 /// @brief A goal fact: (at object place), (on object other) or (in object other).
 struct Goal {
-  GoalKind kind = GoalKind::At;  ///< at a place, on an object, or in an object
-  ObjectIndex object = 0;  ///< the object the goal is about
-  std::optional<ObjectIndex> other;  ///< for on / in
-  std::string place;                 ///< for at
+  GoalKind kind = GoalKind::At;         ///< at a place, on an object, or in an object
+  ObjectIndex object = 0;               ///< the object the goal is about
+  std::optional<ObjectIndex> other;     ///< for on / in
+  std::string place;                    ///< for at
   std::optional<std::size_t> relation;  ///< for on / in: index into LearnedTask::relations
 };
 
 /// @brief What a demonstration teaches: relations over time, the goal, and the usages.
 struct LearnedTask {
   std::vector<Relation> relations;  ///< every relation that began, in the order of their LOAD and BOX events
-  std::vector<Goal> goals;  ///< the goal facts: the relations that hold at the end, and the places of the rest
+  std::vector<Goal>
+      goals;  ///< the goal facts: the relations that hold at the end, and the places of the rest
   std::vector<Usage> usages;  ///< what objects were used as (mat, storage, tray, container)
   /// Objects at the end that no place contains and nothing carries (no at goal for them).
   std::vector<ObjectIndex> unplaced;
@@ -124,8 +126,10 @@ template <typename Scalar>
     for (; m < nf && mo[m] != Movement::No; ++m) {
       // only where both positions are known: seen, or hidden by the other (a held estimate of a
       // missed object would fall behind)
-      const bool known_o = s.rec(o, m) || s.occluder[o][m] == c, known_c = s.rec(c, m) || s.occluder[c][m] == o;
-      if (known_o && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp) return true;
+      const bool known_o = s.rec(o, m) || s.occluder[o][m] == c,
+                 known_c = s.rec(c, m) || s.occluder[c][m] == o;
+      if (known_o && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp)
+        return true;
     }
     motion_end = m;
     return false;
@@ -138,7 +142,8 @@ template <typename Scalar>
     const Eigen::Vector3d off0 = s.estimate[o][n - 1] - s.estimate[c][n - 1];
     for (std::size_t m = n; m < nf; ++m) {
       const bool known_c = s.rec(c, m) || s.occluder[c][m] == o;  // a missed carrier's estimate lags
-      if (s.rec(o, m) && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp) return true;
+      if (s.rec(o, m) && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp)
+        return true;
       if (mc[m] == Movement::No) return false;
     }
     return false;
@@ -185,7 +190,8 @@ template <typename Scalar>
             break;
           }
           n = std::max(n, skip);
-        } else if (s.ext.carrier_leaves && mc[n] == Movement::Yes && mc[n - 1] != Movement::Yes && leaves_behind(o, r.carrier, n)) {
+        } else if (s.ext.carrier_leaves && mc[n] == Movement::Yes && mc[n - 1] != Movement::Yes &&
+                   leaves_behind(o, r.carrier, n)) {
           end_relation(o, n);  // the carrier went away without it (a cover lifted off): from this motion on
           break;
         }
@@ -225,7 +231,8 @@ template <typename Scalar>
   // coming out above o's centre. It ended, and it shows o's as-storage.
   for (ObjectIndex k = 0; k < no; ++k) {
     const std::uint32_t o = s.occluder[k][0];
-    if (nf == 0 || o == no_object || s.rec(k, 0) || s.states.pair(k, o).hierarchy.source(0) != Source::K6) continue;
+    if (nf == 0 || o == no_object || s.rec(k, 0) || s.states.pair(k, o).hierarchy.source(0) != Source::K6)
+      continue;
     std::size_t f = 0;
     while (f < nf && !s.rec(k, f)) ++f;
     if (f == nf || !(s.position[k][f].z() >= s.estimate[o][f].z())) continue;
@@ -241,9 +248,11 @@ template <typename Scalar>
   for (std::size_t i = 0; i < t.relations.size(); ++i) {
     Relation& r = t.relations[i];
     const std::size_t end = r.end_frame ? *r.end_frame : nf;
-    r.transient = s.ext.transient && r.end_frame && s.states.time(end) - s.states.time(r.start_frame) < s.params.gap_max;
+    r.transient = s.ext.transient && r.end_frame &&
+                  s.states.time(end) - s.states.time(r.start_frame) < s.params.gap_max;
     if (r.transient) continue;
-    t.usages.push_back({r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, i, r.start_frame});
+    t.usages.push_back(
+        {r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, i, r.start_frame});
     const auto& mj = s.states.object(r.carrier).movement;
     const auto& pc = s.states.pair(r.object, r.carrier).co_movement;
     bool moved_with = false;
@@ -266,7 +275,8 @@ template <typename Scalar>
   for (ObjectIndex o = 0; o < no; ++o) {
     if (current[o]) {
       const Relation& r = t.relations[*current[o]];
-      t.goals.push_back({r.kind == RelationKind::On ? GoalKind::On : GoalKind::In, o, r.carrier, {}, *current[o]});
+      t.goals.push_back(
+          {r.kind == RelationKind::On ? GoalKind::On : GoalKind::In, o, r.carrier, {}, *current[o]});
       continue;
     }
     const Eigen::Vector3d p = s.estimate[o][nf - 1];

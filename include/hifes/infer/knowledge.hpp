@@ -43,7 +43,9 @@ struct KnowledgeSwitches {
     return a.k1 == b.k1 && a.k2 == b.k2 && a.k3 == b.k3 && a.k4 == b.k4 && a.k5 == b.k5 && a.k6 == b.k6;
   }
   /// @brief Not operator==.
-  friend constexpr bool operator!=(const KnowledgeSwitches& a, const KnowledgeSwitches& b) noexcept { return !(a == b); }
+  friend constexpr bool operator!=(const KnowledgeSwitches& a, const KnowledgeSwitches& b) noexcept {
+    return !(a == b);
+  }
 };
 
 /// @brief Where an estimated position came from (InferenceState::estimate_origin).
@@ -72,9 +74,12 @@ enum class EstimateKind : std::uint8_t {
 /// @brief The origin of one estimate: its kind and, for Carried and K6, the object it moved with.
 struct EstimateOrigin {
   EstimateKind kind = EstimateKind::None;  ///< how the estimate was made
-  std::uint32_t by = std::numeric_limits<std::uint32_t>::max();  ///< the object it moved with (Carried, K6), else no_object
+  std::uint32_t by =
+      std::numeric_limits<std::uint32_t>::max();  ///< the object it moved with (Carried, K6), else no_object
   /// @brief Equal when every field is equal.
-  friend constexpr bool operator==(EstimateOrigin a, EstimateOrigin b) noexcept { return a.kind == b.kind && a.by == b.by; }
+  friend constexpr bool operator==(EstimateOrigin a, EstimateOrigin b) noexcept {
+    return a.kind == b.kind && a.by == b.by;
+  }
   /// @brief Not operator==.
   friend constexpr bool operator!=(EstimateOrigin a, EstimateOrigin b) noexcept { return !(a == b); }
 };
@@ -85,7 +90,7 @@ struct EstimateOrigin {
 /// One-way(f) at frame n, or no_object; at most one such pair exists per hidden object per frame
 /// (the N-object consistency rule); every vector has frame_count() entries.
 struct InferenceState {
-  StateSet states;  ///< the five state variables with their sources
+  StateSet states;    ///< the five state variables with their sources
   Parameters params;  ///< the parameters the passes use
   /// The departures from the paper's text in force (raw S_H, K1's and K4's extensions).
   Extensions ext;
@@ -140,7 +145,8 @@ namespace detail {
 
 /// Sets S_H(front, hidden) = One-way(front) at n, if it is Unknown and the hidden object has no
 /// other occluder at n and the front object is not itself hidden by the hidden one.
-inline bool set_one_way(InferenceState& s, ObjectIndex front, ObjectIndex hidden, std::size_t n, Source rule) {
+inline bool set_one_way(InferenceState& s, ObjectIndex front, ObjectIndex hidden, std::size_t n,
+                        Source rule) {
   const std::uint32_t cur = s.occluder[hidden][n];
   if (cur != no_object && cur != front) return false;
   if (s.occluder[front][n] == hidden) return false;
@@ -274,12 +280,15 @@ inline std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size_t* ea
       wrote(pair.distance.fill(best_r, Distance::Near, Source::Held), best_r);
       // Judged close at n itself (a came down over b within one frame, S_D(n-1) observed Far):
       // the pair is Near at n.
-      if (pair.distance[n - 1] != Distance::Near) wrote(pair.distance.fill(n, Distance::Near, Source::Held), n);
+      if (pair.distance[n - 1] != Distance::Near)
+        wrote(pair.distance.fill(n, Distance::Near, Source::Held), n);
     }
     for (std::size_t g = best_r + 1; g < n; ++g) {
       // the bridge: the pair stayed close while the front object was missed (A2)
-      if (s.rec(b, g)) wrote(pair.distance.fill(g, Distance::Near, Source::Bridge), g);
-      else wrote(detail::set_one_way(s, best, b, g, Source::Bridge), g);
+      if (s.rec(b, g))
+        wrote(pair.distance.fill(g, Distance::Near, Source::Bridge), g);
+      else
+        wrote(detail::set_one_way(s, best, b, g, Source::Bridge), g);
     }
     wrote(detail::set_one_way(s, best, b, n, Source::K1), n);
   }
@@ -402,7 +411,8 @@ inline void estimate_positions(InferenceState& s) {
         if (o != no_object && !active[o]) {
           (*this)(o);
           const Eigen::Vector3d step = s.estimate[o][n] - s.estimate[o][n - 1];
-          if (e.allFinite() && step.allFinite() && with(k, o, n)) e += step, origin = {EstimateKind::Carried, o};
+          if (e.allFinite() && step.allFinite() && with(k, o, n))
+            e += step, origin = {EstimateKind::Carried, o};
         }
       } else if (!s.rec(k, n)) {
         origin.kind = EstimateKind::None;
@@ -428,7 +438,8 @@ inline void estimate_positions(InferenceState& s) {
     if (!s.estimate[o][f].allFinite()) continue;
     const Eigen::Vector3d off = s.position[k][f] - s.estimate[o][f];
     for (std::size_t n = f; n-- > 0 && s.occluder[k][n] == o;) {
-      if (s.estimate[o][n].allFinite()) s.estimate[k][n] = s.estimate[o][n] + off, s.estimate_origin[k][n] = {EstimateKind::K6, o};
+      if (s.estimate[o][n].allFinite())
+        s.estimate[k][n] = s.estimate[o][n] + off, s.estimate_origin[k][n] = {EstimateKind::K6, o};
     }
   }
   for (ObjectIndex k = 0; k < no; ++k) {
@@ -472,8 +483,10 @@ inline std::size_t apply_k6(InferenceState& s) {
         const bool lo_ok = w <= f && times[f] - times[f - w] <= s.params.gap_max;
         const bool hi_ok = f + w < nf && times[f + w] - times[f] <= s.params.gap_max;
         if (!lo_ok && !hi_ok) break;
-        if (lo_ok && s.rec(b, f - w)) seen = f - w;
-        else if (hi_ok && s.rec(b, f + w)) seen = f + w;
+        if (lo_ok && s.rec(b, f - w))
+          seen = f - w;
+        else if (hi_ok && s.rec(b, f + w))
+          seen = f + w;
       }
       if (!seen) continue;
       const double d = (s.position[a][f] - s.position[b][*seen]).norm();
@@ -575,9 +588,9 @@ inline std::size_t apply_k5(InferenceState& s) {
 
 /// @brief What one pass of the fixpoint driver filled (KnowledgeReport::passes, KnowledgeHook).
 struct PassRecord {
-  int round = 0;           ///< 1-based round of the driver
+  int round = 0;             ///< 1-based round of the driver
   Source rule = Source::K1;  ///< K1, K2, K3 (their forward sweep: one record each per round), K6, K4 or K5
-  std::size_t filled = 0;  ///< values that pass filled (Bridge and Held fills count with K1)
+  std::size_t filled = 0;    ///< values that pass filled (Bridge and Held fills count with K1)
 };
 
 /// @brief Called after each pass with what it filled and the state as it is then: for studies
@@ -615,7 +628,8 @@ struct KnowledgeReport {
 /// rounds resolve; rounds <= stack depth + 2. Positions are re-estimated each round (they follow
 /// the movement K4/K5 fill). @p hook, if set, is called after each pass.
 /// Cost: O(rounds x frames x pairs).
-inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches& on = {}, const KnowledgeHook& hook = {}) {
+inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches& on = {},
+                                     const KnowledgeHook& hook = {}) {
   KnowledgeReport r;
   const auto record = [&](Source rule, std::size_t filled) {
     r.passes.push_back({r.rounds, rule, filled});

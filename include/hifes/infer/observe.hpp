@@ -56,8 +56,14 @@ struct ObserveOptions {
   [[nodiscard]] bool disable(const std::string& name) {
     std::string low = name;
     for (auto& c : low) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    bool* rule = low == "k1" ? &rules.k1 : low == "k2" ? &rules.k2 : low == "k3" ? &rules.k3 : low == "k4" ? &rules.k4
-               : low == "k5" ? &rules.k5 : low == "k6" ? &rules.k6 : low == "gate" ? &gate : nullptr;
+    bool* rule = low == "k1"     ? &rules.k1
+                 : low == "k2"   ? &rules.k2
+                 : low == "k3"   ? &rules.k3
+                 : low == "k4"   ? &rules.k4
+                 : low == "k5"   ? &rules.k5
+                 : low == "k6"   ? &rules.k6
+                 : low == "gate" ? &gate
+                                 : nullptr;
     if (rule != nullptr) {
       *rule = false;
       return true;
@@ -74,7 +80,8 @@ struct ObserveOptions {
 
 /// @brief Everything observe() found, including the full state for timelines and explanations.
 struct ObserveResult {
-  std::vector<std::string> objects;  ///< the object names, in the track's order (the indices of everything else)
+  std::vector<std::string>
+      objects;           ///< the object names, in the track's order (the indices of everything else)
   InferenceState state;  ///< the state variables after the knowledge, positions, velocities and estimates
   /// With ObserveOptions::keep_raw: the state before the knowledge passes (the raw state
   /// variables of the gated track, its positions and velocities).
@@ -85,7 +92,7 @@ struct ObserveResult {
   std::vector<Warning> warnings;
   KnowledgeReport knowledge;  ///< what the fixpoint of K1..K6 did (rounds, values filled per rule)
   std::vector<Event> events;  ///< the events (start, stop, put on, put into), in frame order
-  LearnedTask task;  ///< the relations, goals and usages learned
+  LearnedTask task;           ///< the relations, goals and usages learned
 
   /// @brief The goal facts as sorted, lower-case PDDL: "(at dish-green shelf)", "(on a b)".
   [[nodiscard]] std::vector<std::string> goal_strings() const {
@@ -105,7 +112,8 @@ struct ObserveResult {
   [[nodiscard]] std::vector<std::string> usage_strings(bool question_mark = false) const {
     std::vector<std::string> out;
     for (const auto& u : task.usages) {
-      out.push_back(std::string("(") + to_string(u.kind) + (question_mark ? "? " : " ") + objects[u.object] + ")");
+      out.push_back(std::string("(") + to_string(u.kind) + (question_mark ? "? " : " ") + objects[u.object] +
+                    ")");
     }
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -126,7 +134,8 @@ template <typename Scalar>
 /// default. So: defaults < the file < explicit options.
 /// @throws InvalidArgument on an unknown parameter name or an out-of-range value in the track.
 template <typename Scalar>
-[[nodiscard]] Parameters effective_parameters(const TrackSequence<Scalar>& seq, const ObserveOptions& options) {
+[[nodiscard]] Parameters effective_parameters(const TrackSequence<Scalar>& seq,
+                                              const ObserveOptions& options) {
   Parameters p = options.params;
   if (!options.track_params) return p;
   const Parameters defaults;
@@ -146,11 +155,11 @@ template <typename Scalar>
   options.params = effective_parameters(seq, given);
   ObserveResult r;
   r.objects = seq.object_names();
-  std::optional<InferenceState> done;  // the gate's last round may already have run K1..K6
+  std::optional<InferenceState> done;                     // the gate's last round may already have run K1..K6
   const bool reuse = !options.keep_raw && !options.hook;  // else the knowledge runs here, observed
   if (options.gate) {
-    const auto gated = detail::gate_detections(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
-                                               &r.knowledge, options.ext);
+    const auto gated = detail::gate_detections(seq, options.params, &r.gate, options.rules,
+                                               reuse ? &done : nullptr, &r.knowledge, options.ext);
     if (!done) r.state = make_inference_state(gated ? *gated : seq, options.params, options.ext);
   } else {
     r.state = make_inference_state(seq, options.params, options.ext);

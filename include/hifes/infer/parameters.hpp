@@ -60,7 +60,9 @@ struct Parameters {
   double gate_coincide = 0.015;
 
   /// @brief The parameter names a track file or a flag may set.
-  static constexpr const char* names = "d_near, v_thr, e_a, a_disp (or a), v_window, mutual_below, gap_max, cover_rise, cover_fit, support_gap, gate_speed, "
+  static constexpr const char* names =
+      "d_near, v_thr, e_a, a_disp (or a), v_window, mutual_below, gap_max, cover_rise, cover_fit, "
+      "support_gap, gate_speed, "
       "gate_slack, gate_blip, gate_isolation, gate_coincide";
 
   /// @brief The parameter named @p name (as set() knows it), or nullptr for an unknown name.
@@ -114,17 +116,22 @@ struct Parameters {
 
   /// @brief Throws InvalidArgument naming @p name and the known parameters.
   [[noreturn]] static void unknown(const std::string& name) {
-    detail::fail_precondition("Parameters::set", "unknown parameter '" + name.substr(0, 64) + "' (known: " + names + ")");
+    detail::fail_precondition("Parameters::set",
+                              "unknown parameter '" + name.substr(0, 64) + "' (known: " + names + ")");
   }
 
   /// @brief @throws InvalidArgument unless every parameter is finite and in its range.
   void validate() const {
     const auto pos = [](double v, double hi) { return std::isfinite(v) && v > 0.0 && v <= hi; };
-    HIFES_REQUIRE(pos(d_near, 100.0), "d_near must be in (0, 100] m, got " + ::hifes::detail::format_number(d_near));
-    HIFES_REQUIRE(pos(v_thr, 100.0), "v_thr must be in (0, 100] m/s, got " + ::hifes::detail::format_number(v_thr));
+    HIFES_REQUIRE(pos(d_near, 100.0),
+                  "d_near must be in (0, 100] m, got " + ::hifes::detail::format_number(d_near));
+    HIFES_REQUIRE(pos(v_thr, 100.0),
+                  "v_thr must be in (0, 100] m/s, got " + ::hifes::detail::format_number(v_thr));
     HIFES_REQUIRE(pos(e_a, 100.0), "e_a must be in (0, 100] m/s, got " + ::hifes::detail::format_number(e_a));
-    HIFES_REQUIRE(pos(a_disp, 100.0), "a_disp must be in (0, 100] m, got " + ::hifes::detail::format_number(a_disp));
-    HIFES_REQUIRE(pos(v_window, 60.0), "v_window must be in (0, 60] s, got " + ::hifes::detail::format_number(v_window));
+    HIFES_REQUIRE(pos(a_disp, 100.0),
+                  "a_disp must be in (0, 100] m, got " + ::hifes::detail::format_number(a_disp));
+    HIFES_REQUIRE(pos(v_window, 60.0),
+                  "v_window must be in (0, 60] s, got " + ::hifes::detail::format_number(v_window));
     HIFES_REQUIRE(std::isfinite(mutual_below) && mutual_below >= 0.0 && mutual_below <= 1.0,
                   "mutual_below must be in [0, 1], got " + ::hifes::detail::format_number(mutual_below));
     HIFES_REQUIRE(std::isfinite(gap_max) && gap_max >= 0.0 && gap_max <= 60.0,
@@ -133,13 +140,16 @@ struct Parameters {
                   "cover_rise must be in [0, 10] m, got " + ::hifes::detail::format_number(cover_rise));
     HIFES_REQUIRE(std::isfinite(cover_fit) && cover_fit >= 0.0 && cover_fit <= 10.0,
                   "cover_fit must be in [0, 10] m, got " + ::hifes::detail::format_number(cover_fit));
-    HIFES_REQUIRE(pos(support_gap, 10.0), "support_gap must be in (0, 10] m, got " + ::hifes::detail::format_number(support_gap));
-    HIFES_REQUIRE(pos(gate_speed, 1000.0), "gate_speed must be in (0, 1000] m/s, got " + ::hifes::detail::format_number(gate_speed));
+    HIFES_REQUIRE(pos(support_gap, 10.0),
+                  "support_gap must be in (0, 10] m, got " + ::hifes::detail::format_number(support_gap));
+    HIFES_REQUIRE(pos(gate_speed, 1000.0),
+                  "gate_speed must be in (0, 1000] m/s, got " + ::hifes::detail::format_number(gate_speed));
     HIFES_REQUIRE(std::isfinite(gate_slack) && gate_slack >= 0.0 && gate_slack <= 100.0,
                   "gate_slack must be in [0, 100] m, got " + ::hifes::detail::format_number(gate_slack));
     HIFES_REQUIRE(std::isfinite(gate_blip) && gate_blip >= 0.0 && gate_blip <= 60.0,
                   "gate_blip must be in [0, 60] s, got " + ::hifes::detail::format_number(gate_blip));
-    HIFES_REQUIRE(pos(gate_isolation, 3600.0), "gate_isolation must be in (0, 3600] s, got " + ::hifes::detail::format_number(gate_isolation));
+    HIFES_REQUIRE(pos(gate_isolation, 3600.0), "gate_isolation must be in (0, 3600] s, got " +
+                                                   ::hifes::detail::format_number(gate_isolation));
     HIFES_REQUIRE(std::isfinite(gate_coincide) && gate_coincide >= 0.0 && gate_coincide <= 1.0,
                   "gate_coincide must be in [0, 1] m, got " + ::hifes::detail::format_number(gate_coincide));
   }

@@ -37,7 +37,7 @@ template <typename Scalar>
   const auto& obs = seq.observations();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   VelocityTable vel(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
-  std::vector<std::size_t> rec;  // recognized frames of one object
+  std::vector<std::size_t> rec;     // recognized frames of one object
   std::vector<Eigen::Vector3d> rp;  // ... and its positions there, contiguous (the track is frame-major)
   std::vector<double> rt;           // ... and times
   rec.reserve(nf);
@@ -147,14 +147,17 @@ template <typename Scalar>
       const bool r = obs[n * no + k].recognized;
       ok.recognizability.observe(n, r ? Recognizability::Rec : Recognizability::Unrec);
       const auto& v = vel[k][n];
-      moving[k][n] = !v.allFinite() ? Movement::Unknown : v.norm() >= params.v_thr ? Movement::Yes : Movement::No;
+      moving[k][n] = !v.allFinite()             ? Movement::Unknown
+                     : v.norm() >= params.v_thr ? Movement::Yes
+                                                : Movement::No;
       ok.movement.observe(n, moving[k][n]);
     }
   }
   // co_movement_of(vel[a][n], vel[b][n]), with the two s_M above
   const auto co_movement = [&](ObjectIndex a, ObjectIndex b, std::size_t n) {
     const Movement ma = moving[a][n], mb = moving[b][n];
-    if (ma == Movement::Unknown || mb == Movement::Unknown || (ma == Movement::No && mb == Movement::No)) return CoMovement::Unknown;
+    if (ma == Movement::Unknown || mb == Movement::Unknown || (ma == Movement::No && mb == Movement::No))
+      return CoMovement::Unknown;
     if (ma != mb) return CoMovement::No;
     const bool differ = (vel[a][n] - vel[b][n]).norm() >= params.e_a;
     return differ != ext.co_movement_as_printed ? CoMovement::No : CoMovement::Yes;
@@ -173,7 +176,8 @@ template <typename Scalar>
         const auto& ob = row[b];
         ps.co_movement.observe(n, co_movement(a, b, n));
         if (!(oa.recognized && ob.recognized)) continue;
-        const double d2 = (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm();
+        const double d2 =
+            (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm();
         const bool near = d2 < dn2;
         ps.distance.observe(n, near ? Distance::Near : Distance::Far);
         Hierarchy h = Hierarchy::independent();
@@ -182,9 +186,12 @@ template <typename Scalar>
           const bool pb = static_cast<double>(*ob.visible_fraction) < params.mutual_below;
           // Partial occlusion (an extension): both partly hidden is Mutual; one partly hidden
           // beside one seen whole is One-way(the whole one), as a cup on a large tray.
-          if (pa && pb) h = Hierarchy::mutual();
-          else if (pa) h = Hierarchy::one_way(b);
-          else if (pb) h = Hierarchy::one_way(a);
+          if (pa && pb)
+            h = Hierarchy::mutual();
+          else if (pa)
+            h = Hierarchy::one_way(b);
+          else if (pb)
+            h = Hierarchy::one_way(a);
         }
         ps.hierarchy.observe(n, h);
       }

@@ -30,7 +30,7 @@ enum class HierarchyKind : std::uint8_t { Unknown, Independent, OneWay, Mutual }
 /// @brief S_H: the visual hierarchy. For OneWay, @c front is the object in front (hiding the other).
 struct Hierarchy {
   HierarchyKind kind = HierarchyKind::Unknown;  ///< Unknown, Independent, One-way or Mutual
-  std::uint32_t front = 0;  ///< meaningful only when kind == OneWay
+  std::uint32_t front = 0;                      ///< meaningful only when kind == OneWay
 
   /// @brief Not known (the value of an unfilled frame).
   [[nodiscard]] static constexpr Hierarchy unknown() noexcept { return {}; }
@@ -189,7 +189,7 @@ class Timeline {
 
 /// @brief An unordered pair of distinct objects, stored with first < second.
 struct ObjectPair {
-  ObjectIndex first = 0;  ///< the lower index
+  ObjectIndex first = 0;   ///< the lower index
   ObjectIndex second = 1;  ///< the higher index
   /// @brief The pair {a, b}. @throws InvalidArgument if a == b.
   [[nodiscard]] static ObjectPair of(ObjectIndex a, ObjectIndex b) {
@@ -197,7 +197,9 @@ struct ObjectPair {
     return a < b ? ObjectPair{a, b} : ObjectPair{b, a};
   }
   /// @brief The member that is not @p k.
-  [[nodiscard]] constexpr ObjectIndex other(ObjectIndex k) const noexcept { return k == first ? second : first; }
+  [[nodiscard]] constexpr ObjectIndex other(ObjectIndex k) const noexcept {
+    return k == first ? second : first;
+  }
   /// @brief True when @p k is one of the two.
   [[nodiscard]] constexpr bool contains(ObjectIndex k) const noexcept { return k == first || k == second; }
   /// @brief Equal when every field is equal.
@@ -216,7 +218,7 @@ struct ObjectPair {
 /// @brief The per-object state variables over a sequence.
 struct ObjectStates {
   Timeline<Recognizability> recognizability;  ///< s_V per frame (observed, never filled)
-  Timeline<Movement> movement;  ///< s_M per frame
+  Timeline<Movement> movement;                ///< s_M per frame
   /// @brief Equal when every field is equal.
   friend bool operator==(const ObjectStates& a, const ObjectStates& b) {
     return a.recognizability == b.recognizability && a.movement == b.movement;
@@ -227,13 +229,14 @@ struct ObjectStates {
 
 /// @brief The per-pair state variables over a sequence.
 struct PairStates {
-  ObjectPair pair;  ///< the two objects
-  Timeline<Distance> distance;  ///< S_D per frame
+  ObjectPair pair;                   ///< the two objects
+  Timeline<Distance> distance;       ///< S_D per frame
   Timeline<CoMovement> co_movement;  ///< S_C per frame
-  Timeline<Hierarchy> hierarchy;  ///< S_H per frame
+  Timeline<Hierarchy> hierarchy;     ///< S_H per frame
   /// @brief Equal when every field is equal.
   friend bool operator==(const PairStates& a, const PairStates& b) {
-    return a.pair == b.pair && a.distance == b.distance && a.co_movement == b.co_movement && a.hierarchy == b.hierarchy;
+    return a.pair == b.pair && a.distance == b.distance && a.co_movement == b.co_movement &&
+           a.hierarchy == b.hierarchy;
   }
   /// @brief Not operator==.
   friend bool operator!=(const PairStates& a, const PairStates& b) { return !(a == b); }
@@ -248,8 +251,8 @@ class StateSet {
   StateSet() = default;
   /// @brief Every timeline of @p objects objects and their pairs over the frames at @p times, all Unknown.
   StateSet(std::size_t objects, std::vector<double> times) : times_(std::move(times)) {
-    objects_.resize(objects, ObjectStates{Timeline<Recognizability>(times_.size()),
-                                          Timeline<Movement>(times_.size())});
+    objects_.resize(
+        objects, ObjectStates{Timeline<Recognizability>(times_.size()), Timeline<Movement>(times_.size())});
     pairs_.reserve(objects * (objects > 0 ? objects - 1 : 0) / 2);
     for (ObjectIndex a = 0; a < objects; ++a) {
       for (ObjectIndex b = a + 1; b < objects; ++b) {

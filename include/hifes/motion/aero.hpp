@@ -36,7 +36,8 @@ template <typename Scalar = double>
   const auto S = [](double x) { return static_cast<Scalar>(x); };
   std::vector<Joint<Scalar>> js;
   if (r) {
-    js.push_back(rev("shoulder_p_joint", V(S(-0.01815), S(-0.1342), S(0.3049)), V(0, S(0.984808), S(0.173648)), -1.535, 0.261));
+    js.push_back(rev("shoulder_p_joint", V(S(-0.01815), S(-0.1342), S(0.3049)),
+                     V(0, S(0.984808), S(0.173648)), -1.535, 0.261));
     js.push_back(rev("shoulder_r_joint", V(0, S(-0.059778), S(0.028046)), V(1, 0, 0), -1.5707, 0));
     js.push_back(rev("shoulder_y_joint", V(0, S(0.010), S(-0.127)), V(0, 0, 1), -0.785398, 1.5707));
     js.push_back(rev("elbow_joint", V(S(0.035), 0, S(-0.1625)), V(0, 1, 0), -3.0, 0));
@@ -45,7 +46,8 @@ template <typename Scalar = double>
     js.push_back(rev("wrist_r_joint", V(0, 0, 0), V(1, 0, 0), -0.436, 1.484));
     js.push_back(rev("hand_y_joint", V(0, 0, S(-0.04)), V(0, 0, 1), -2.0, 2.0));
   } else {
-    js.push_back(rev("shoulder_p_joint", V(S(-0.01815), S(0.1342), S(0.3049)), V(0, S(0.984808), S(-0.173648)), -1.535, 0.261));
+    js.push_back(rev("shoulder_p_joint", V(S(-0.01815), S(0.1342), S(0.3049)),
+                     V(0, S(0.984808), S(-0.173648)), -1.535, 0.261));
     js.push_back(rev("shoulder_r_joint", V(0, S(0.05978), S(0.028046)), V(1, 0, 0), 0, 1.5707));
     js.push_back(rev("shoulder_y_joint", V(0, S(-0.010), S(-0.127)), V(0, 0, 1), -1.5707, 0.785398));
     js.push_back(rev("elbow_joint", V(S(0.035), 0, S(-0.1625)), V(0, 1, 0), -3.0, 0));
@@ -87,12 +89,15 @@ template <typename Scalar = double>
     return j;
   };
   std::vector<Joint<Scalar>> js;
-  js.push_back(joint("neck_y_joint", JointType::Revolute, V(0, 0, S(0.3535)), V::Zero(), V::UnitZ(), -2.09, 2.09));
-  js.push_back(joint("neck_p_joint", JointType::Revolute, V(0, 0, S(0.1045)), V::Zero(), V::UnitY(), -0.262, 0.96));
+  js.push_back(
+      joint("neck_y_joint", JointType::Revolute, V(0, 0, S(0.3535)), V::Zero(), V::UnitZ(), -2.09, 2.09));
+  js.push_back(
+      joint("neck_p_joint", JointType::Revolute, V(0, 0, S(0.1045)), V::Zero(), V::UnitY(), -0.262, 0.96));
   js.push_back(joint("neck_r_joint", JointType::Revolute, V::Zero(), V::Zero(), V::UnitX(), -0.087, 0.087));
-  js.push_back(joint("camera_setting", JointType::Fixed, V(0, S(0.035), S(0.09)), V(0, S(0.15), 0), V::UnitZ(), 0, 0));
-  js.push_back(joint("camera_optical", JointType::Fixed, V::Zero(), V(S(-1.570796326795), 0, S(-1.570796326795)),
-                     V::UnitZ(), 0, 0));
+  js.push_back(
+      joint("camera_setting", JointType::Fixed, V(0, S(0.035), S(0.09)), V(0, S(0.15), 0), V::UnitZ(), 0, 0));
+  js.push_back(joint("camera_optical", JointType::Fixed, V::Zero(),
+                     V(S(-1.570796326795), 0, S(-1.570796326795)), V::UnitZ(), 0, 0));
   return Chain<Scalar>("body_link", "camera_optical_frame", js);
 }
 

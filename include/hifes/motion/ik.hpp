@@ -25,32 +25,34 @@ enum class IkStatus : std::uint8_t { Converged, MaxIterations, TimeBudget };
 
 /// @brief The name of an IkStatus as reports and JSON print it.
 [[nodiscard]] constexpr const char* to_string(IkStatus s) noexcept {
-  return s == IkStatus::Converged ? "converged" : s == IkStatus::MaxIterations ? "max-iterations" : "time-budget";
+  return s == IkStatus::Converged       ? "converged"
+         : s == IkStatus::MaxIterations ? "max-iterations"
+                                        : "time-budget";
 }
 
 /// @brief Options of solve_ik().
 struct IkOptions {
-  bool position_only = false;  ///< solve for the position of the tip only (3 of the 6 pose coordinates)
+  bool position_only = false;        ///< solve for the position of the tip only (3 of the 6 pose coordinates)
   double position_tolerance = 1e-6;  ///< m: converged below this...
   double rotation_tolerance = 1e-5;  ///< rad: ...and this (full pose only)
   double rotation_weight = 0.25;     ///< m per rad in the error norm (an arm-length scale)
-  int iterations_per_attempt = 15;  ///< then restart (tests/bench/bench_ik.cpp measured 15 to 40)
+  int iterations_per_attempt = 15;   ///< then restart (tests/bench/bench_ik.cpp measured 15 to 40)
   int max_iterations = 3000;         ///< over all attempts
   /// Wall-clock bound (s); <= 0 for none, the default: with it the answer can depend on the
   /// machine's load, so only max_iterations bounds a solve unless you ask.
   double time_budget_s = 0.0;
-  std::uint64_t seed = 1;            ///< restarts draw from this; same seed, same answer
+  std::uint64_t seed = 1;  ///< restarts draw from this; same seed, same answer
 };
 
 /// @brief The answer: joints always inside their limits; ok() only when Converged.
 template <typename Scalar>
 struct [[nodiscard]] IkResult {
-  IkStatus status = IkStatus::MaxIterations;  ///< Converged, or why not
+  IkStatus status = IkStatus::MaxIterations;   ///< Converged, or why not
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> q;  ///< the joint values found (the best, when not converged)
   Scalar position_error = std::numeric_limits<Scalar>::infinity();  ///< m
   Scalar rotation_error = std::numeric_limits<Scalar>::infinity();  ///< rad (0 for position only)
   int iterations = 0;  ///< damped least-squares iterations over all starts
-  int restarts = 0;  ///< random restarts used
+  int restarts = 0;    ///< random restarts used
   /// @brief True when the solver converged within its tolerances.
   [[nodiscard]] bool ok() const noexcept { return status == IkStatus::Converged; }
 };
@@ -85,7 +87,8 @@ void cholesky_solve(Matrix& H, Vector& x, int n) {
 }
 
 template <typename Scalar>
-Eigen::Matrix<Scalar, 3, 1> rotation_error_vector(const Eigen::Matrix<Scalar, 3, 3>& target, const Eigen::Matrix<Scalar, 3, 3>& R) {
+Eigen::Matrix<Scalar, 3, 1> rotation_error_vector(const Eigen::Matrix<Scalar, 3, 3>& target,
+                                                  const Eigen::Matrix<Scalar, 3, 3>& R) {
   const Eigen::AngleAxis<Scalar> aa(Eigen::Matrix<Scalar, 3, 3>(target * R.transpose()));
   return aa.axis() * aa.angle();
 }
@@ -102,7 +105,8 @@ Eigen::Matrix<Scalar, 3, 1> rotation_error_vector(const Eigen::Matrix<Scalar, 3,
 /// orientation is free).
 /// @throws InvalidArgument on a seed of the wrong size, non-finite input, or a non-orthonormal rotation.
 template <typename Scalar>
-IkResult<Scalar> solve_ik(const Chain<Scalar>& chain, const Eigen::Transform<Scalar, 3, Eigen::Isometry>& target,
+IkResult<Scalar> solve_ik(const Chain<Scalar>& chain,
+                          const Eigen::Transform<Scalar, 3, Eigen::Isometry>& target,
                           const typename Chain<Scalar>::VectorX& seed, const IkOptions& opt = {}) {
   using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   constexpr int N = max_chain_dof;
@@ -112,12 +116,14 @@ IkResult<Scalar> solve_ik(const Chain<Scalar>& chain, const Eigen::Transform<Sca
   using VectorM = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, 6, 1>;
   using std::abs;
   const int n = chain.dof();
-  HIFES_REQUIRE(seed.size() == n, "expected a seed of " + std::to_string(n) + " joints, got " + std::to_string(seed.size()));
+  HIFES_REQUIRE(seed.size() == n,
+                "expected a seed of " + std::to_string(n) + " joints, got " + std::to_string(seed.size()));
   HIFES_REQUIRE(seed.allFinite(), "the seed must be finite");
   HIFES_REQUIRE(target.matrix().allFinite(), "the target pose must be finite");
-  HIFES_REQUIRE(opt.position_only || (target.linear().transpose() * target.linear() - Eigen::Matrix<Scalar, 3, 3>::Identity())
-                                             .cwiseAbs()
-                                             .maxCoeff() < Scalar(1e-6),
+  HIFES_REQUIRE(opt.position_only ||
+                    (target.linear().transpose() * target.linear() - Eigen::Matrix<Scalar, 3, 3>::Identity())
+                            .cwiseAbs()
+                            .maxCoeff() < Scalar(1e-6),
                 "the target rotation must be orthonormal");
   const VectorX lo = chain.lower(), hi = chain.upper();
   const int m = opt.position_only ? 3 : 6;
@@ -140,7 +146,8 @@ IkResult<Scalar> solve_ik(const Chain<Scalar>& chain, const Eigen::Transform<Sca
     pe = ep.norm();
     re = 0;
     if (!opt.position_only) {
-      const Eigen::Matrix<Scalar, 3, 1> er = detail::rotation_error_vector<Scalar>(target.linear(), T.linear());
+      const Eigen::Matrix<Scalar, 3, 1> er =
+          detail::rotation_error_vector<Scalar>(target.linear(), T.linear());
       e.template tail<3>() = w * er;
       re = er.norm();
     }
@@ -148,7 +155,8 @@ IkResult<Scalar> solve_ik(const Chain<Scalar>& chain, const Eigen::Transform<Sca
   };
   const auto record = [&](const VectorX& x, Scalar pe, Scalar re) {
     const Scalar cost = pe + w * re;
-    if (cost < best.position_error + w * best.rotation_error) best.q = x, best.position_error = pe, best.rotation_error = re;
+    if (cost < best.position_error + w * best.rotation_error)
+      best.q = x, best.position_error = pe, best.rotation_error = re;
   };
   int total = 0;
   const auto converged = [&](Scalar pe, Scalar re) {

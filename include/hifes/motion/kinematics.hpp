@@ -24,15 +24,15 @@ template <typename Scalar>
 struct Joint {
   /// @brief A 3-vector of the scalar type.
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  std::string name;  ///< the joint's name (as in the URDF)
+  std::string name;                   ///< the joint's name (as in the URDF)
   JointType type = JointType::Fixed;  ///< Revolute, Prismatic or Fixed
-  Vector3 xyz = Vector3::Zero();   ///< origin translation (m)
-  Vector3 rpy = Vector3::Zero();   ///< origin fixed-axis roll, pitch, yaw (rad)
+  Vector3 xyz = Vector3::Zero();      ///< origin translation (m)
+  Vector3 rpy = Vector3::Zero();      ///< origin fixed-axis roll, pitch, yaw (rad)
   /// If set, the origin rotation instead of rpy (exact where rpy is near gimbal lock).
   std::optional<Eigen::Quaternion<Scalar>> rotation;
-  Vector3 axis = Vector3::UnitZ(); ///< in the joint (child) frame, unit
-  Scalar lower = 0;                ///< lower limit (rad or m); ignored for Fixed
-  Scalar upper = 0;                ///< upper limit (rad or m); ignored for Fixed
+  Vector3 axis = Vector3::UnitZ();  ///< in the joint (child) frame, unit
+  Scalar lower = 0;                 ///< lower limit (rad or m); ignored for Fixed
+  Scalar upper = 0;                 ///< upper limit (rad or m); ignored for Fixed
 };
 
 /// @brief URDF rpy (fixed axes X, then Y, then Z) as a rotation: Rz(yaw) Ry(pitch) Rx(roll).
@@ -69,9 +69,11 @@ class Chain {
   Chain(std::string root, std::string tip, std::vector<Joint<Scalar>> joints)
       : root_(std::move(root)), tip_(std::move(tip)), joints_(std::move(joints)) {
     for (auto& j : joints_) {
-      HIFES_REQUIRE(j.xyz.allFinite() && j.rpy.allFinite() && j.axis.allFinite(), "joint '" + j.name + "' has a non-finite number");
+      HIFES_REQUIRE(j.xyz.allFinite() && j.rpy.allFinite() && j.axis.allFinite(),
+                    "joint '" + j.name + "' has a non-finite number");
       origin_.push_back(Isometry::Identity());
-      origin_.back().linear() = j.rotation ? j.rotation->normalized().toRotationMatrix() : rpy_to_matrix<Scalar>(j.rpy);
+      origin_.back().linear() =
+          j.rotation ? j.rotation->normalized().toRotationMatrix() : rpy_to_matrix<Scalar>(j.rpy);
       origin_.back().translation() = j.xyz;
       if (j.type == JointType::Fixed) continue;
       HIFES_REQUIRE(j.axis.norm() > Scalar(1e-9), "joint '" + j.name + "' has a zero axis");
@@ -80,7 +82,8 @@ class Chain {
       j.axis.normalize();
       ++dof_;
     }
-    HIFES_REQUIRE(dof_ <= max_chain_dof, "a chain has at most " + std::to_string(max_chain_dof) + " movable joints");
+    HIFES_REQUIRE(dof_ <= max_chain_dof,
+                  "a chain has at most " + std::to_string(max_chain_dof) + " movable joints");
   }
 
   /// @brief The number of moving joints.
@@ -156,7 +159,8 @@ class Chain {
  private:
   void check(const VectorX& q, const char* where) const {
     if (q.size() != dof_) {
-      detail::fail_precondition(where, "expected " + std::to_string(dof_) + " joint values, got " + std::to_string(q.size()));
+      detail::fail_precondition(
+          where, "expected " + std::to_string(dof_) + " joint values, got " + std::to_string(q.size()));
     }
     if (!q.allFinite()) detail::fail_precondition(where, "joint values must be finite");
   }

@@ -10,12 +10,12 @@
 /// stands on the floor (MotionOptions::floor_z), never over a place's footprint; its lifter sets
 /// the height of body_link within the limits of aero.urdf.
 
+#include <hifes/infer/observe.hpp>
 #include <hifes/motion/aero.hpp>
 #include <hifes/motion/ik.hpp>
-#include <hifes/infer/observe.hpp>
 #include <hifes/plan/planner.hpp>
-#include <hifes/report/write.hpp>
 #include <hifes/plan/tidy_problem.hpp>
+#include <hifes/report/write.hpp>
 #include <hifes/track/sequence.hpp>
 
 #include <Eigen/SparseCholesky>
@@ -41,14 +41,15 @@ struct AeroBase {
   /// Fixed heights from base_link to body_link, stretched lifter (θ = 0): base_link ->
   /// wheel_base_link 0.075, -> wheels_top_link 0.115, -> lifter_base_link 0.005, -> ankle 0.05,
   /// shank 0.25, knee link 0.12, thigh 0.25, -> lifter_top_link 0.055, waist 0.010 + 0.1355.
-  static constexpr double body_stretched = 0.075 + 0.115 + 0.005 + 0.05 + 0.25 + 0.12 + 0.25 + 0.055 + 0.010 + 0.1355;
+  static constexpr double body_stretched =
+      0.075 + 0.115 + 0.005 + 0.05 + 0.25 + 0.12 + 0.25 + 0.055 + 0.010 + 0.1355;
   static constexpr double leg = 0.25;           ///< shank and thigh length (m)
   static constexpr double lifter_max = 1.5707;  ///< ankle_joint upper limit = -knee_joint lower limit (rad)
   /// The wheel base's collision box (wheel_base_link: box 0.72 x 0.52 m centred 0.018 m ahead of
   /// base_link): its extent ahead of, behind and beside base_link on the floor.
   static constexpr double foot_front = 0.018 + 0.36;  ///< the extent ahead of base_link (m)
-  static constexpr double foot_back = 0.36 - 0.018;  ///< behind it (m)
-  static constexpr double foot_half_width = 0.26;  ///< to either side (m)
+  static constexpr double foot_back = 0.36 - 0.018;   ///< behind it (m)
+  static constexpr double foot_half_width = 0.26;     ///< to either side (m)
   /// Top of that box above the floor: 0.075 + 0.0375 + 0.149 / 2.
   static constexpr double base_top = 0.075 + 0.0375 + 0.0745;
   /// The upper body (torso, shoulders, lifter) fits in a vertical cylinder of this radius around
@@ -71,9 +72,9 @@ struct AeroBase {
 /// @brief Where the robot stands for a step: base_link on the floor at (x, y) facing yaw (rad,
 /// about the world's vertical; 0 faces +x), and body_link @c height m above the floor.
 struct BasePose {
-  double x = 0.0;  ///< position of base_link on the floor (m)
-  double y = 0.0;  ///< position of base_link on the floor (m)
-  double yaw = 0.0;  ///< heading about the vertical (rad)
+  double x = 0.0;                            ///< position of base_link on the floor (m)
+  double y = 0.0;                            ///< position of base_link on the floor (m)
+  double yaw = 0.0;                          ///< heading about the vertical (rad)
   double height = AeroBase::body_stretched;  ///< the lifter's body height (m)
   /// @brief The lifter's ankle_joint angle (knee_joint is its negative), rad.
   [[nodiscard]] double lifter() const { return AeroBase::lifter_angle(height); }
@@ -94,13 +95,13 @@ struct BasePose {
 /// @brief An object of the scene: its centre at the start and at the end of the demonstration
 /// (the inference's estimates) and its half height (m), estimated by motion_scene().
 struct SceneObject {
-  std::string name;  ///< the object's name, as in the plan
+  std::string name;                                 ///< the object's name, as in the plan
   Eigen::Vector3d start = Eigen::Vector3d::Zero();  ///< its centre at the first frame (m)
-  Eigen::Vector3d end = Eigen::Vector3d::Zero();  ///< its centre at the last frame (m)
-  double half_height = 0.03;  ///< half its height (m)
+  Eigen::Vector3d end = Eigen::Vector3d::Zero();    ///< its centre at the last frame (m)
+  double half_height = 0.03;                        ///< half its height (m)
   bool end_on_surface = true;  ///< at the end it rests on its place's surface (not on or in an object)
-  bool start_seen = true;  ///< recognised at the first frame (else estimated)
-  bool end_seen = true;  ///< recognised at the last frame (else estimated)
+  bool start_seen = true;      ///< recognised at the first frame (else estimated)
+  bool end_seen = true;        ///< recognised at the last frame (else estimated)
 };
 
 /// @brief A place of the scene: its region and the height of its surface (world z, m).
@@ -112,7 +113,7 @@ struct ScenePlace {
 /// @brief What the motion planner knows of the world.
 struct MotionScene {
   std::vector<SceneObject> objects;  ///< every object, in the track's order
-  std::vector<ScenePlace> places;  ///< every place
+  std::vector<ScenePlace> places;    ///< every place
   /// @brief The object named @p n, or null.
   [[nodiscard]] const SceneObject* object(const std::string& n) const {
     for (const auto& o : objects)
@@ -129,18 +130,18 @@ struct MotionScene {
 
 /// @brief Options of plan_motion().
 struct MotionOptions {
-  double floor_z = 0.0;          ///< world z of the floor the base stands on (m)
-  double clearance = 0.02;       ///< least gap between the base's footprint and any place's footprint (m)
-  double grasp_depth = 0.02;     ///< grasp point below the object's top, never below its centre (m)
-  double approach = 0.06;        ///< pre-grasp and pre-place above the grasp point (m)
-  double lift = 0.08;            ///< lift and retreat above the grasp point (m)
-  double rim_clearance = 0.02;   ///< an object's bottom above a container's rim going in or out (m)
-  double inside_floor = 0.005;   ///< put into: the object's bottom above the container's (m)
-  int max_bases = 32;            ///< most base poses tried with IK per step (the search's bound)
+  double floor_z = 0.0;         ///< world z of the floor the base stands on (m)
+  double clearance = 0.02;      ///< least gap between the base's footprint and any place's footprint (m)
+  double grasp_depth = 0.02;    ///< grasp point below the object's top, never below its centre (m)
+  double approach = 0.06;       ///< pre-grasp and pre-place above the grasp point (m)
+  double lift = 0.08;           ///< lift and retreat above the grasp point (m)
+  double rim_clearance = 0.02;  ///< an object's bottom above a container's rim going in or out (m)
+  double inside_floor = 0.005;  ///< put into: the object's bottom above the container's (m)
+  int max_bases = 32;           ///< most base poses tried with IK per step (the search's bound)
   /// The wheel base (0.19 m tall) may stand under a place whose region starts above it (a table
   /// or a shelf board open below); false keeps it outside every place's footprint.
   bool base_under_places = true;
-  IkOptions ik = search_ik();    ///< IK settings of every solve
+  IkOptions ik = search_ik();  ///< IK settings of every solve
   /// The IK settings used by default: 300 iterations over all restarts per solve.
   [[nodiscard]] static IkOptions search_ik() {
     IkOptions o;
@@ -179,30 +180,32 @@ enum class ReachStatus : std::uint8_t {
 /// @brief The name of an Arm as reports and JSON print it.
 [[nodiscard]] inline const char* to_string(Arm a) noexcept { return a == Arm::Right ? "right" : "left"; }
 /// @brief The name of a StepKind as reports and JSON print it.
-[[nodiscard]] inline const char* to_string(StepKind k) noexcept { return k == StepKind::Pick ? "pick" : "place"; }
+[[nodiscard]] inline const char* to_string(StepKind k) noexcept {
+  return k == StepKind::Pick ? "pick" : "place";
+}
 
 /// @brief One pose of a step and its IK answer.
 struct Waypoint {
-  std::string name;           ///< pre-grasp, grasp, lift; pre-place, place, release
+  std::string name;  ///< pre-grasp, grasp, lift; pre-place, place, release
   Eigen::Isometry3d world = Eigen::Isometry3d::Identity();  ///< target of the grasp frame, world
   Eigen::Isometry3d body = Eigen::Isometry3d::Identity();   ///< the same in body_link
-  IkResult<double> ik;        ///< joints (chain order) when ik.ok()
+  IkResult<double> ik;                                      ///< joints (chain order) when ik.ok()
 };
 
 /// @brief The motion of one object-handling plan step.
 struct StepMotion {
-  std::size_t step = 0;  ///< index into the plan
-  std::string action;    ///< the ground action, "(hold aero dish-green arm table)"
-  std::string object;  ///< the object handled
-  std::string place;  ///< the place it is picked from or put at
-  StepKind kind = StepKind::Pick;  ///< pick or place
-  Arm arm = Arm::Right;  ///< the arm that does it
-  BasePose base;  ///< where the base stands for it
-  bool base_moved = true;  ///< the base differs from the previous step's (always for the first)
+  std::size_t step = 0;             ///< index into the plan
+  std::string action;               ///< the ground action, "(hold aero dish-green arm table)"
+  std::string object;               ///< the object handled
+  std::string place;                ///< the place it is picked from or put at
+  StepKind kind = StepKind::Pick;   ///< pick or place
+  Arm arm = Arm::Right;             ///< the arm that does it
+  BasePose base;                    ///< where the base stands for it
+  bool base_moved = true;           ///< the base differs from the previous step's (always for the first)
   std::vector<Waypoint> waypoints;  ///< the arm's poses and joints, approach to retreat
   ReachStatus status = ReachStatus::NoSolution;  ///< Ok, or why the arm cannot do it
-  std::string reason;  ///< for people; empty when Ok
-  int ik_calls = 0;    ///< IK solves of this step's base search (not the arm choice's trial of its release)
+  std::string reason;                            ///< for people; empty when Ok
+  int ik_calls = 0;  ///< IK solves of this step's base search (not the arm choice's trial of its release)
   /// @brief True when every waypoint was reached.
   [[nodiscard]] bool reachable() const { return status == ReachStatus::Ok; }
 };
@@ -212,7 +215,8 @@ struct MotionPlan {
   std::vector<StepMotion> steps;  ///< the object-handling steps, in plan order
   /// @brief The number of steps the arm cannot do.
   [[nodiscard]] std::size_t unreachable() const {
-    return static_cast<std::size_t>(std::count_if(steps.begin(), steps.end(), [](const StepMotion& s) { return !s.reachable(); }));
+    return static_cast<std::size_t>(
+        std::count_if(steps.begin(), steps.end(), [](const StepMotion& s) { return !s.reachable(); }));
   }
   /// @brief True when every step can be done.
   [[nodiscard]] bool ok() const { return unreachable() == 0; }
@@ -227,11 +231,13 @@ struct MotionPlan {
 namespace detail {
 
 /// Least squares over the scene's rest equations (docs/motion.md, "Sizes and surfaces").
-inline void estimate_sizes(MotionScene& scene, const std::vector<std::pair<std::string, std::string>>& on_start,
+inline void estimate_sizes(MotionScene& scene,
+                           const std::vector<std::pair<std::string, std::string>>& on_start,
                            const std::vector<std::pair<std::string, std::string>>& on_end,
                            const std::vector<std::pair<std::string, std::string>>& in_start,
                            const std::vector<std::pair<std::string, std::string>>& in_end) {
-  const Eigen::Index no = static_cast<Eigen::Index>(scene.objects.size()), np = static_cast<Eigen::Index>(scene.places.size());
+  const Eigen::Index no = static_cast<Eigen::Index>(scene.objects.size()),
+                     np = static_cast<Eigen::Index>(scene.places.size());
   std::map<std::string, Eigen::Index> index;
   for (Eigen::Index k = 0; k < no; ++k) index.emplace(scene.objects[static_cast<std::size_t>(k)].name, k);
   const auto obj = [&](const std::string& n) -> Eigen::Index {
@@ -262,14 +268,17 @@ inline void estimate_sizes(MotionScene& scene, const std::vector<std::pair<std::
         const auto i = obj(a), j = obj(b);
         if (i < 0 || j < 0) continue;
         supported[static_cast<std::size_t>(i)] = true;
-        const auto& pa = at_end ? scene.objects[static_cast<std::size_t>(i)].end : scene.objects[static_cast<std::size_t>(i)].start;
-        const auto& pb = at_end ? scene.objects[static_cast<std::size_t>(j)].end : scene.objects[static_cast<std::size_t>(j)].start;
+        const auto& pa = at_end ? scene.objects[static_cast<std::size_t>(i)].end
+                                : scene.objects[static_cast<std::size_t>(i)].start;
+        const auto& pb = at_end ? scene.objects[static_cast<std::size_t>(j)].end
+                                : scene.objects[static_cast<std::size_t>(j)].start;
         eq({{i, sign}, {j, 1.0}}, sign * (pa.z() - pb.z()), w(i) && w(j) ? seen : estimated);
       }
     }
     for (Eigen::Index k = 0; k < no; ++k) {
       if (supported[static_cast<std::size_t>(k)]) continue;
-      const auto& p = at_end ? scene.objects[static_cast<std::size_t>(k)].end : scene.objects[static_cast<std::size_t>(k)].start;
+      const auto& p = at_end ? scene.objects[static_cast<std::size_t>(k)].end
+                             : scene.objects[static_cast<std::size_t>(k)].start;
       for (Eigen::Index q = 0; q < np; ++q) {
         if (scene.places[static_cast<std::size_t>(q)].region.contains(p)) {
           eq({{no + q, 1.0}, {k, 1.0}}, p.z(), w(k) ? seen : estimated);  // on the surface
@@ -280,13 +289,15 @@ inline void estimate_sizes(MotionScene& scene, const std::vector<std::pair<std::
   };
   rests(false, on_start, in_start);
   rests(true, on_end, in_end);
-  for (Eigen::Index q = 0; q < np; ++q) eq({{no + q, 1.0}}, scene.places[static_cast<std::size_t>(q)].region.min.z(), surface_prior);
+  for (Eigen::Index q = 0; q < np; ++q)
+    eq({{no + q, 1.0}}, scene.places[static_cast<std::size_t>(q)].region.min.z(), surface_prior);
   for (Eigen::Index k = 0; k < no; ++k) eq({{k, 1.0}}, 0.03, size_prior);
   Eigen::SparseMatrix<double> N(no + np, no + np);
   N.setFromTriplets(normal.begin(), normal.end());  // duplicates are summed
   // Positive definite: every unknown has a prior row.
   const Eigen::VectorXd x = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>(N).solve(rhs);
-  for (Eigen::Index k = 0; k < no; ++k) scene.objects[static_cast<std::size_t>(k)].half_height = std::clamp(x[k], 0.005, 0.5);
+  for (Eigen::Index k = 0; k < no; ++k)
+    scene.objects[static_cast<std::size_t>(k)].half_height = std::clamp(x[k], 0.005, 0.5);
   for (Eigen::Index q = 0; q < np; ++q) scene.places[static_cast<std::size_t>(q)].surface = x[no + q];
 }
 
@@ -311,9 +322,11 @@ inline bool footprint_clear(const BasePose& b, const Place<double>& r, double ga
   std::array<Eigen::Vector2d, 4> box;
   std::size_t i = 0;
   for (const double ax : {AeroBase::foot_front, -AeroBase::foot_back})
-    for (const double ay : {AeroBase::foot_half_width, -AeroBase::foot_half_width}) box[i++] = Eigen::Vector2d(b.x, b.y) + ax * fx + ay * fy;
-  const std::array<Eigen::Vector2d, 4> rect = {Eigen::Vector2d(r.min.x() - gap, r.min.y() - gap), Eigen::Vector2d(r.max.x() + gap, r.min.y() - gap),
-                                               Eigen::Vector2d(r.max.x() + gap, r.max.y() + gap), Eigen::Vector2d(r.min.x() - gap, r.max.y() + gap)};
+    for (const double ay : {AeroBase::foot_half_width, -AeroBase::foot_half_width})
+      box[i++] = Eigen::Vector2d(b.x, b.y) + ax * fx + ay * fy;
+  const std::array<Eigen::Vector2d, 4> rect = {
+      Eigen::Vector2d(r.min.x() - gap, r.min.y() - gap), Eigen::Vector2d(r.max.x() + gap, r.min.y() - gap),
+      Eigen::Vector2d(r.max.x() + gap, r.max.y() + gap), Eigen::Vector2d(r.min.x() - gap, r.max.y() + gap)};
   for (const Eigen::Vector2d& axis : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1), fx, fy}) {
     double a0 = std::numeric_limits<double>::infinity(), a1 = -a0, b0 = a0, b1 = -a0;
     for (const auto& p : box) a0 = std::min(a0, axis.dot(p)), a1 = std::max(a1, axis.dot(p));
@@ -327,10 +340,12 @@ inline bool footprint_clear(const BasePose& b, const Place<double>& r, double ga
 /// cylinder of AeroBase::torso_radius around body_link) from each place's footprint, and its
 /// wheel base from the footprint of each place that reaches lower than the wheel base's top (or
 /// of every place, without opt.base_under_places).
-inline bool clear_of_places(const BasePose& b, const MotionScene& scene, const ScenePlace& also, const MotionOptions& opt) {
+inline bool clear_of_places(const BasePose& b, const MotionScene& scene, const ScenePlace& also,
+                            const MotionOptions& opt) {
   const auto check = [&](const ScenePlace& p) {
     const auto& r = p.region;
-    const double dx = std::max({r.min.x() - b.x, 0.0, b.x - r.max.x()}), dy = std::max({r.min.y() - b.y, 0.0, b.y - r.max.y()});
+    const double dx = std::max({r.min.x() - b.x, 0.0, b.x - r.max.x()}),
+                 dy = std::max({r.min.y() - b.y, 0.0, b.y - r.max.y()});
     if (std::hypot(dx, dy) < AeroBase::torso_radius + opt.clearance - 1e-9) return false;
     const bool under = opt.base_under_places && r.min.z() - opt.floor_z >= AeroBase::base_top + opt.clearance;
     return under || footprint_clear(b, r, opt.clearance - 1e-9);
@@ -345,15 +360,15 @@ inline bool clear_of_places(const BasePose& b, const MotionScene& scene, const S
 /// approaching from above with all three waypoints of a step (docs/motion.md, "Reach").
 inline const std::array<std::array<double, 3>, 10>& stances() {
   static const std::array<std::array<double, 3>, 10> s = {{{0.25, 0.25, -0.15},
-                                                          {0.30, 0.20, -0.10},
-                                                          {0.20, 0.40, -0.15},
-                                                          {0.25, 0.50, -0.05},
-                                                          {0.40, 0.15, -0.05},
-                                                          {0.20, 0.60, -0.05},
-                                                          {0.05, 0.70, -0.03},
-                                                          {0.25, 0.50, 0.03},
-                                                          {0.25, 0.45, 0.05},
-                                                          {0.10, 0.70, 0.02}}};
+                                                           {0.30, 0.20, -0.10},
+                                                           {0.20, 0.40, -0.15},
+                                                           {0.25, 0.50, -0.05},
+                                                           {0.40, 0.15, -0.05},
+                                                           {0.20, 0.60, -0.05},
+                                                           {0.05, 0.70, -0.03},
+                                                           {0.25, 0.50, 0.03},
+                                                           {0.25, 0.45, 0.05},
+                                                           {0.10, 0.70, 0.02}}};
   return s;
 }
 
@@ -397,7 +412,8 @@ template <typename Scalar>
     s.places.push_back({d, d.min.z()});
   }
   const TidyState start = first_frame_state(r, seq);
-  std::vector<std::pair<std::string, std::string>> on0(start.on.begin(), start.on.end()), in0(start.in.begin(), start.in.end()), on1, in1;
+  std::vector<std::pair<std::string, std::string>> on0(start.on.begin(), start.on.end()),
+      in0(start.in.begin(), start.in.end()), on1, in1;
   for (const auto& g : r.task.goals) {
     if (!g.other) continue;
     (g.kind == GoalKind::On ? on1 : in1).emplace_back(r.objects[g.object], r.objects[*g.other]);
@@ -427,20 +443,24 @@ template <typename Scalar>
 /// @param previous the base pose of the previous step, if any
 /// @param seed the arm's joints to start IK from (its last solution, or zeros)
 /// @param opt clearances, search bound and IK settings
-[[nodiscard]] inline StepMotion step_motion(const MotionScene& scene, const ScenePlace& place, StepKind kind, Arm arm,
-                                            const Eigen::Vector3d& grasp, double above_before, double above_after,
-                                            const std::optional<BasePose>& previous, const Eigen::VectorXd& seed,
-                                            const MotionOptions& opt = {}) {
-  HIFES_REQUIRE(grasp.allFinite() && std::isfinite(above_before) && std::isfinite(above_after), "the step's target is not finite");
+[[nodiscard]] inline StepMotion step_motion(const MotionScene& scene, const ScenePlace& place, StepKind kind,
+                                            Arm arm, const Eigen::Vector3d& grasp, double above_before,
+                                            double above_after, const std::optional<BasePose>& previous,
+                                            const Eigen::VectorXd& seed, const MotionOptions& opt = {}) {
+  HIFES_REQUIRE(grasp.allFinite() && std::isfinite(above_before) && std::isfinite(above_after),
+                "the step's target is not finite");
   StepMotion m;
   m.kind = kind;
   m.arm = arm;
   m.place = place.region.name;
   const Chain<double> chain = aero_arm<double>(arm, Tip::Grasp);
-  const Eigen::Isometry3d down = chain.forward(Eigen::VectorXd::Zero(8));  // approach pointing down, body frame
-  const std::array<const char*, 3> names =
-      kind == StepKind::Pick ? std::array<const char*, 3>{"pre-grasp", "grasp", "lift"} : std::array<const char*, 3>{"pre-place", "place", "release"};
-  const std::array<Eigen::Vector3d, 3> points = {grasp + Eigen::Vector3d(0, 0, above_before), grasp, grasp + Eigen::Vector3d(0, 0, above_after)};
+  const Eigen::Isometry3d down =
+      chain.forward(Eigen::VectorXd::Zero(8));  // approach pointing down, body frame
+  const std::array<const char*, 3> names = kind == StepKind::Pick
+                                               ? std::array<const char*, 3>{"pre-grasp", "grasp", "lift"}
+                                               : std::array<const char*, 3>{"pre-place", "place", "release"};
+  const std::array<Eigen::Vector3d, 3> points = {grasp + Eigen::Vector3d(0, 0, above_before), grasp,
+                                                 grasp + Eigen::Vector3d(0, 0, above_after)};
   const double surface = place.surface;
   // An unreachable step keeps its waypoints (with no joints), so that the output says where they were.
   const auto unreached = [&](ReachStatus why, std::string reason) {
@@ -462,18 +482,21 @@ template <typename Scalar>
   };
   const auto mm = [](double v) { return detail::format_number(std::round(v * 1000) / 1000); };
   if (grasp.z() < surface - 1e-3) {
-    return unreached(ReachStatus::Surface, "through the surface of " + place.region.name + ": the grasp point is " + mm(surface - grasp.z()) +
+    return unreached(ReachStatus::Surface, "through the surface of " + place.region.name +
+                                               ": the grasp point is " + mm(surface - grasp.z()) +
                                                " m below it");
   }
   // Candidate base poses: for each edge of the place, each stance (where the grasp point sits in
   // body_link: forward, sideways to the arm, height) with the body turned so that the grasp point
   // lies straight in from the edge; then the previous pose.
   const Eigen::Vector2d home = previous ? Eigen::Vector2d(previous->x, previous->y) : Eigen::Vector2d::Zero();
-  const double home_yaw = previous ? previous->yaw : 0.0, home_h = previous ? previous->height : AeroBase::body_max();
+  const double home_yaw = previous ? previous->yaw : 0.0,
+               home_h = previous ? previous->height : AeroBase::body_max();
   // Base motion from the previous pose (none for the first step), then the nearer edge and the
   // more comfortable stance break ties.
   const auto cost = [&](const BasePose& b, double edge_distance, std::size_t stance) {
-    const double motion = previous ? (Eigen::Vector2d(b.x, b.y) - home).norm() + 0.25 * std::abs(detail::wrap_angle(b.yaw - home_yaw)) +
+    const double motion = previous ? (Eigen::Vector2d(b.x, b.y) - home).norm() +
+                                         0.25 * std::abs(detail::wrap_angle(b.yaw - home_yaw)) +
                                          0.5 * std::abs(b.height - home_h)
                                    : 0.0;
     return motion + 0.3 * edge_distance + 0.01 * static_cast<double>(stance);
@@ -488,9 +511,10 @@ template <typename Scalar>
       if (!detail::in_envelope(inv * p, arm)) return false;
     return true;
   };
-  const std::array<Eigen::Vector2d, 4> normals = {Eigen::Vector2d(-1, 0), Eigen::Vector2d(1, 0), Eigen::Vector2d(0, -1), Eigen::Vector2d(0, 1)};
+  const std::array<Eigen::Vector2d, 4> normals = {Eigen::Vector2d(-1, 0), Eigen::Vector2d(1, 0),
+                                                  Eigen::Vector2d(0, -1), Eigen::Vector2d(0, 1)};
   for (const auto& n : normals) {
-    const double edge_distance = n.x() < 0 ? grasp.x() - place.region.min.x()
+    const double edge_distance = n.x() < 0   ? grasp.x() - place.region.min.x()
                                  : n.x() > 0 ? place.region.max.x() - grasp.x()
                                  : n.y() < 0 ? grasp.y() - place.region.min.y()
                                              : place.region.max.y() - grasp.y();
@@ -508,7 +532,8 @@ template <typename Scalar>
       if (usable(b)) cands.emplace_back(cost(b, std::max(0.0, edge_distance), si), b);
     }
   }
-  std::stable_sort(cands.begin(), cands.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(cands.begin(), cands.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   if (previous && usable(*previous)) cands.insert(cands.begin(), {0.0, *previous});
   // Try them with IK, in order.
   const std::array<double, 12> turns = {0.0, 0.5, -0.5, 1.0, -1.0, 1.5, -1.5, 2.0, -2.0, 2.5, -2.5, 3.0};
@@ -545,24 +570,32 @@ template <typename Scalar>
   // Nothing reached it: say why, from the geometry.
   const double top = std::max({points[0].z(), points[1].z(), points[2].z()}) - opt.floor_z;
   const double bottom = std::min({points[0].z(), points[1].z(), points[2].z()}) - opt.floor_z;
-  const double depth = std::min({grasp.x() - place.region.min.x(), place.region.max.x() - grasp.x(), grasp.y() - place.region.min.y(),
-                                 place.region.max.y() - grasp.y()});
+  const double depth = std::min({grasp.x() - place.region.min.x(), place.region.max.x() - grasp.x(),
+                                 grasp.y() - place.region.min.y(), place.region.max.y() - grasp.y()});
   // The body gets as near the edge as the upper body allows, or the wheel base where it must stay out.
-  const bool base_out = !opt.base_under_places || place.region.min.z() - opt.floor_z < AeroBase::base_top + opt.clearance;
-  const double max_depth = detail::Envelope::lateral - (base_out ? AeroBase::foot_half_width : AeroBase::torso_radius) - opt.clearance;
+  const bool base_out =
+      !opt.base_under_places || place.region.min.z() - opt.floor_z < AeroBase::base_top + opt.clearance;
+  const double max_depth = detail::Envelope::lateral -
+                           (base_out ? AeroBase::foot_half_width : AeroBase::torso_radius) - opt.clearance;
   if (top > hi + detail::Envelope::above) {
-    return unreached(ReachStatus::TooHigh, "too high: " + mm(top) + " m above the floor; the grasp frame reaches " + mm(hi + detail::Envelope::above) + " m");
+    return unreached(ReachStatus::TooHigh, "too high: " + mm(top) +
+                                               " m above the floor; the grasp frame reaches " +
+                                               mm(hi + detail::Envelope::above) + " m");
   }
   if (bottom < lo - detail::Envelope::below) {
-    return unreached(ReachStatus::TooLow,
-                     "too low: " + mm(bottom) + " m above the floor; the grasp frame reaches down to " + mm(lo - detail::Envelope::below) + " m");
+    return unreached(ReachStatus::TooLow, "too low: " + mm(bottom) +
+                                              " m above the floor; the grasp frame reaches down to " +
+                                              mm(lo - detail::Envelope::below) + " m");
   }
   if (depth > max_depth) {
-    return unreached(ReachStatus::TooDeep, "too far inside " + place.region.name + ": " + mm(depth) + " m from its nearest edge; the arm reaches " +
-                                               mm(max_depth) + " m in from an edge");
+    return unreached(ReachStatus::TooDeep, "too far inside " + place.region.name + ": " + mm(depth) +
+                                               " m from its nearest edge; the arm reaches " + mm(max_depth) +
+                                               " m in from an edge");
   }
-  return unreached(ReachStatus::NoSolution, "no base pose of the " + std::to_string(std::min<int>(static_cast<int>(cands.size()), opt.max_bases)) +
-                                                " tried lets IK reach all three waypoints");
+  return unreached(ReachStatus::NoSolution,
+                   "no base pose of the " +
+                       std::to_string(std::min<int>(static_cast<int>(cands.size()), opt.max_bases)) +
+                       " tried lets IK reach all three waypoints");
 }
 
 /// @brief The motion for every object-handling step of @p plan (docs/motion.md).
@@ -576,8 +609,8 @@ template <typename Scalar>
 /// place), on its surface; `place-on-*` on top of the lower object; `put-into-*` inside the
 /// container, on its bottom.
 /// @throws InvalidArgument on an unknown place or item of the plan.
-[[nodiscard]] inline MotionPlan plan_motion(const plan::Task& task, const std::vector<plan::ActionId>& plan, const MotionScene& scene,
-                                            const MotionOptions& opt = {}) {
+[[nodiscard]] inline MotionPlan plan_motion(const plan::Task& task, const std::vector<plan::ActionId>& plan,
+                                            const MotionScene& scene, const MotionOptions& opt = {}) {
   std::map<std::string, Eigen::Vector3d> pos;  // where each item is as the plan goes
   for (const auto& o : scene.objects) pos[o.name] = o.start;
   const auto place_of = [&](const std::string& n) -> const ScenePlace& {
@@ -594,10 +627,12 @@ template <typename Scalar>
     (void)at(o);  // a scene object: checked, with its message
     return scene.object(o)->half_height;
   };
-  const auto is_pick = [](const std::string& n) { return n == "hold" || n == "take-from-obj" || n == "take-out-of-obj"; };
+  const auto is_pick = [](const std::string& n) {
+    return n == "hold" || n == "take-from-obj" || n == "take-out-of-obj";
+  };
   std::map<std::string, std::string> carrier;  // rider -> carrier
-  std::map<std::string, Arm> bound;             // held object -> arm
-  std::map<std::string, double> offset;         // held object -> grasp point above its centre
+  std::map<std::string, Arm> bound;            // held object -> arm
+  std::map<std::string, double> offset;        // held object -> grasp point above its centre
   std::array<Eigen::VectorXd, 2> last_q = {Eigen::VectorXd::Zero(8), Eigen::VectorXd::Zero(8)};
   std::optional<BasePose> base;
   MotionPlan out;
@@ -628,7 +663,8 @@ template <typename Scalar>
     if (a.name == "place") {
       const auto* so = scene.object(o);
       const Eigen::Vector3d end = so ? so->end : t.centre;
-      const bool xy_in = end.x() >= pl.region.min.x() && end.x() <= pl.region.max.x() && end.y() >= pl.region.min.y() && end.y() <= pl.region.max.y();
+      const bool xy_in = end.x() >= pl.region.min.x() && end.x() <= pl.region.max.x() &&
+                         end.y() >= pl.region.min.y() && end.y() <= pl.region.max.y();
       const Eigen::Vector3d mid = 0.5 * (pl.region.min + pl.region.max);
       t.centre = Eigen::Vector3d(xy_in ? end.x() : mid.x(), xy_in ? end.y() : mid.y(), pl.surface + c);
       if (so && so->end_on_surface && pl.region.contains(end)) t.centre = end;
@@ -662,7 +698,9 @@ template <typename Scalar>
     const auto& a = task.actions[plan[i]];
     for (std::size_t j = i + 1; j < plan.size(); ++j) {
       const auto& b = task.actions[plan[j]];
-      if (b.name != "move" && !is_pick(b.name) && b.args.at(1) == a.args.at(1) && b.args.at(2) == a.args.at(2)) return j;
+      if (b.name != "move" && !is_pick(b.name) && b.args.at(1) == a.args.at(1) &&
+          b.args.at(2) == a.args.at(2))
+        return j;
     }
     return std::nullopt;
   };
@@ -670,7 +708,8 @@ template <typename Scalar>
   for (std::size_t i = 0; i < plan.size(); ++i) {
     const auto& a = task.actions[plan[i]];
     if (a.name == "move") continue;
-    HIFES_REQUIRE(a.args.size() >= 4, "plan step " + std::to_string(i + 1) + " (" + a.text() + ") is not a tidying action");
+    HIFES_REQUIRE(a.args.size() >= 4,
+                  "plan step " + std::to_string(i + 1) + " (" + a.text() + ") is not a tidying action");
     const std::string o = a.args.at(1);
     Arm arm = Arm::Right;
     std::optional<std::pair<StepMotion, Target>> tried;  // the arm choice's solve of this step
@@ -678,7 +717,8 @@ template <typename Scalar>
       arm = *named;
     } else if (is_pick(a.name)) {
       // The arm on the object's side, unless only the other one reaches both ends of the carry.
-      const Eigen::Vector3d local = (base ? base->body(opt.floor_z) : BasePose{}.body(opt.floor_z)).inverse() * at(o);
+      const Eigen::Vector3d local =
+          (base ? base->body(opt.floor_z) : BasePose{}.body(opt.floor_z)).inverse() * at(o);
       const Arm side = local.y() < 0 ? Arm::Right : Arm::Left;
       arm = side;
       const auto rel = release_of(i);
@@ -699,7 +739,8 @@ template <typename Scalar>
       if (tried->first.arm != arm) tried.reset();
     } else {
       const auto it = bound.find(o);
-      HIFES_REQUIRE(it != bound.end(), "plan step " + std::to_string(i + 1) + " (" + a.text() + ") releases an object no step picked up");
+      HIFES_REQUIRE(it != bound.end(), "plan step " + std::to_string(i + 1) + " (" + a.text() +
+                                           ") releases an object no step picked up");
       arm = it->second;
     }
     auto [m, t] = tried ? std::move(*tried) : solve(i, arm, base);
@@ -737,14 +778,17 @@ template <typename Scalar>
 
 /// @brief The motion as text for people: per step its plan line and arm, a `base` line when the
 /// base moves, and each waypoint with its body_link target and joints (or why it is unreachable).
-inline void write_motion_text(std::ostream& out, const plan::Task& task, const std::vector<plan::ActionId>& plan, const MotionPlan& motion) {
+inline void write_motion_text(std::ostream& out, const plan::Task& task,
+                              const std::vector<plan::ActionId>& plan, const MotionPlan& motion) {
   const auto num = [](double v, int digits) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.*f", digits, v);
     return std::string(buf);
   };
-  out << "# motion: arm, base pose (x y on the floor m, yaw rad, body_link height m, lifter rad), and per waypoint\n"
-      << "# the grasp frame's target in body_link (m) and the 8 joints in chain order (rad); docs/motion.md\n";
+  out << "# motion: arm, base pose (x y on the floor m, yaw rad, body_link height m, lifter rad), and per "
+         "waypoint\n"
+      << "# the grasp frame's target in body_link (m) and the 8 joints in chain order (rad); "
+         "docs/motion.md\n";
   for (std::size_t i = 0; i < plan.size(); ++i) {
     const auto* m = motion.at_step(i);
     std::string line = paper_form(task.actions[plan[i]]);
@@ -753,14 +797,15 @@ inline void write_motion_text(std::ostream& out, const plan::Task& task, const s
       continue;
     }
     if (m->base_moved && m->reachable()) {
-      out << "  base " << num(m->base.x, 3) << ' ' << num(m->base.y, 3) << ' ' << num(m->base.yaw, 3) << "  height " << num(m->base.height, 3)
-          << "  lifter " << num(m->base.lifter(), 3) << '\n';
+      out << "  base " << num(m->base.x, 3) << ' ' << num(m->base.y, 3) << ' ' << num(m->base.yaw, 3)
+          << "  height " << num(m->base.height, 3) << "  lifter " << num(m->base.lifter(), 3) << '\n';
     }
-    out << line << "  " << to_string(m->arm) << " arm" << (m->reachable() ? "" : "  UNREACHABLE: " + m->reason) << '\n';
+    out << line << "  " << to_string(m->arm) << " arm"
+        << (m->reachable() ? "" : "  UNREACHABLE: " + m->reason) << '\n';
     for (const auto& w : m->waypoints) {
       char buf[96];
-      std::snprintf(buf, sizeof buf, "  %-9s at %7.3f %7.3f %7.3f  ", w.name.c_str(), w.body.translation().x(), w.body.translation().y(),
-                    w.body.translation().z());
+      std::snprintf(buf, sizeof buf, "  %-9s at %7.3f %7.3f %7.3f  ", w.name.c_str(),
+                    w.body.translation().x(), w.body.translation().y(), w.body.translation().z());
       out << buf;
       if (w.ik.ok()) {
         out << 'q';
@@ -774,18 +819,22 @@ inline void write_motion_text(std::ostream& out, const plan::Task& task, const s
 }
 
 /// @brief The motion as one JSON object, format "hifes-motion-1" (docs/motion.md, "JSON").
-inline void write_motion_json(std::ostream& out, const plan::Task& task, const std::vector<plan::ActionId>& plan, const MotionPlan& motion,
+inline void write_motion_json(std::ostream& out, const plan::Task& task,
+                              const std::vector<plan::ActionId>& plan, const MotionPlan& motion,
                               const MotionOptions& opt = {}) {
   const auto num = [](double v) { return detail::format_number(v); };
-  const auto vec = [&](const Eigen::Vector3d& v) { return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]"; };
+  const auto vec = [&](const Eigen::Vector3d& v) {
+    return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
+  };
   const auto pose = [&](const Eigen::Isometry3d& T) {
     Eigen::Quaterniond q(T.linear());
     q.normalize();
     if (q.w() < 0) q.coeffs() *= -1.0;
-    return "{\"position\": " + vec(T.translation()) + ", \"quaternion_wxyz\": [" + num(q.w()) + ", " + num(q.x()) + ", " + num(q.y()) + ", " +
-           num(q.z()) + "]}";
+    return "{\"position\": " + vec(T.translation()) + ", \"quaternion_wxyz\": [" + num(q.w()) + ", " +
+           num(q.x()) + ", " + num(q.y()) + ", " + num(q.z()) + "]}";
   };
-  out << "{\n  \"format\": \"hifes-motion-1\",\n  \"floor_z\": " << num(opt.floor_z) << ",\n  \"ok\": " << (motion.ok() ? "true" : "false")
+  out << "{\n  \"format\": \"hifes-motion-1\",\n  \"floor_z\": " << num(opt.floor_z)
+      << ",\n  \"ok\": " << (motion.ok() ? "true" : "false")
       << ",\n  \"unreachable\": " << motion.unreachable() << ",\n  \"joint_names\": {";
   for (const Arm arm : {Arm::Right, Arm::Left}) {
     const auto chain = aero_arm<double>(arm, Tip::Grasp);
@@ -802,32 +851,38 @@ inline void write_motion_json(std::ostream& out, const plan::Task& task, const s
   for (std::size_t i = 0; i < plan.size(); ++i) {
     const auto& a = task.actions[plan[i]];
     const auto* m = motion.at_step(i);
-    out << (i ? ",\n" : "\n") << "    {\"step\": " << i << ", \"action\": " << detail::json_string(a.text()) << ", \"kind\": ";
+    out << (i ? ",\n" : "\n") << "    {\"step\": " << i << ", \"action\": " << detail::json_string(a.text())
+        << ", \"kind\": ";
     if (m == nullptr) {
       out << "\"move\", \"object\": null, \"place\": " << detail::json_string(a.args.back())
-          << ", \"arm\": null, \"base\": null, \"status\": \"ok\", \"reason\": null, \"ik_calls\": 0, \"waypoints\": []}";
+          << ", \"arm\": null, \"base\": null, \"status\": \"ok\", \"reason\": null, \"ik_calls\": 0, "
+             "\"waypoints\": []}";
       continue;
     }
     out << detail::json_string(to_string(m->kind)) << ", \"object\": " << detail::json_string(m->object)
-        << ", \"place\": " << detail::json_string(m->place) << ", \"arm\": " << detail::json_string(to_string(m->arm)) << ", \"base\": ";
+        << ", \"place\": " << detail::json_string(m->place)
+        << ", \"arm\": " << detail::json_string(to_string(m->arm)) << ", \"base\": ";
     if (m->reachable()) {
-      out << "{\"x\": " << num(m->base.x) << ", \"y\": " << num(m->base.y) << ", \"yaw\": " << num(m->base.yaw)
-          << ", \"body_height\": " << num(m->base.height) << ", \"ankle_joint\": " << num(m->base.lifter())
-          << ", \"knee_joint\": " << num(-m->base.lifter()) << ", \"moved\": " << (m->base_moved ? "true" : "false") << "}";
+      out << "{\"x\": " << num(m->base.x) << ", \"y\": " << num(m->base.y)
+          << ", \"yaw\": " << num(m->base.yaw) << ", \"body_height\": " << num(m->base.height)
+          << ", \"ankle_joint\": " << num(m->base.lifter()) << ", \"knee_joint\": " << num(-m->base.lifter())
+          << ", \"moved\": " << (m->base_moved ? "true" : "false") << "}";
     } else {
       out << "null";
     }
-    out << ", \"status\": " << detail::json_string(to_string(m->status)) << ", \"reason\": "
-        << (m->reason.empty() ? std::string("null") : detail::json_string(m->reason)) << ", \"ik_calls\": " << m->ik_calls
-        << ",\n     \"waypoints\": [";
+    out << ", \"status\": " << detail::json_string(to_string(m->status))
+        << ", \"reason\": " << (m->reason.empty() ? std::string("null") : detail::json_string(m->reason))
+        << ", \"ik_calls\": " << m->ik_calls << ",\n     \"waypoints\": [";
     for (std::size_t k = 0; k < m->waypoints.size(); ++k) {
       const auto& w = m->waypoints[k];
-      out << (k ? ",\n" : "\n") << "       {\"name\": " << detail::json_string(w.name) << ", \"frame\": \"" << (m->arm == Arm::Right ? "r" : "l")
-          << "_eef_grasp_link\", \"world\": " << pose(w.world) << ", \"body_link\": " << pose(w.body) << ", \"joints\": ";
+      out << (k ? ",\n" : "\n") << "       {\"name\": " << detail::json_string(w.name) << ", \"frame\": \""
+          << (m->arm == Arm::Right ? "r" : "l") << "_eef_grasp_link\", \"world\": " << pose(w.world)
+          << ", \"body_link\": " << pose(w.body) << ", \"joints\": ";
       if (w.ik.ok()) {
         out << '[';
         for (Eigen::Index j = 0; j < w.ik.q.size(); ++j) out << (j ? ", " : "") << num(w.ik.q[j]);
-        out << "], \"position_error\": " << num(w.ik.position_error) << ", \"rotation_error\": " << num(w.ik.rotation_error) << '}';
+        out << "], \"position_error\": " << num(w.ik.position_error)
+            << ", \"rotation_error\": " << num(w.ik.rotation_error) << '}';
       } else {
         out << "null, \"position_error\": null, \"rotation_error\": null}";
       }

@@ -20,7 +20,8 @@ namespace hifes {
 /// Revolute, prismatic and fixed joints keep their origin, axis and limits; a continuous joint
 /// gets the limits [-1e6, 1e6] rad (unbounded in practice). Floating and planar joints are refused.
 /// @throws InvalidArgument if the text does not parse, a link is unknown, or tip is not below root.
-[[nodiscard]] inline Chain<double> chain_from_urdf(const std::string& xml, const std::string& root, const std::string& tip) {
+[[nodiscard]] inline Chain<double> chain_from_urdf(const std::string& xml, const std::string& root,
+                                                   const std::string& tip) {
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) detail::fail_precondition("chain_from_urdf", "the URDF text does not parse");
   if (!model->getLink(root)) detail::fail_precondition("chain_from_urdf", "unknown root link '" + root + "'");
@@ -52,11 +53,8 @@ namespace hifes {
         j.lower = -1e6;
         j.upper = 1e6;
         break;
-      case urdf::Joint::FIXED:
-        j.type = JointType::Fixed;
-        break;
-      default:
-        detail::fail_precondition("chain_from_urdf", "joint '" + j.name + "' is floating or planar");
+      case urdf::Joint::FIXED: j.type = JointType::Fixed; break;
+      default: detail::fail_precondition("chain_from_urdf", "joint '" + j.name + "' is floating or planar");
     }
     joints.push_back(j);
     link = model->getLink(uj->parent_link_name);

@@ -27,8 +27,10 @@ struct NamedColor {
   const char* word;
   Rgb rgb;
 };
-inline constexpr NamedColor palette[] = {{"red", {220, 30, 30}},   {"orange", {240, 140, 20}}, {"yellow", {230, 210, 30}}, {"green", {40, 170, 60}},
-                                         {"cyan", {30, 190, 200}}, {"blue", {40, 80, 220}},    {"purple", {140, 50, 200}}, {"pink", {230, 60, 160}}};
+inline constexpr NamedColor palette[] = {{"red", {220, 30, 30}},     {"orange", {240, 140, 20}},
+                                         {"yellow", {230, 210, 30}}, {"green", {40, 170, 60}},
+                                         {"cyan", {30, 190, 200}},   {"blue", {40, 80, 220}},
+                                         {"purple", {140, 50, 200}}, {"pink", {230, 60, 160}}};
 /// Each name's palette index: its first colour word, else the first one no other object uses
 /// (-1 when none is left).
 inline std::vector<int> palette_indices(const std::vector<std::string>& names) {
@@ -51,14 +53,19 @@ inline std::vector<int> palette_indices(const std::vector<std::string>& names) {
 
 /// @brief Why the renderer cannot colour @p names so that the tracker tells them apart: the
 /// index of the object concerned and the message, or nullopt when it can (object_colors()).
-[[nodiscard]] inline std::optional<std::pair<std::size_t, std::string>> color_fault(const std::vector<std::string>& names) {
+[[nodiscard]] inline std::optional<std::pair<std::size_t, std::string>> color_fault(
+    const std::vector<std::string>& names) {
   const auto which = detail::palette_indices(names);
   for (std::size_t k = 0; k < names.size(); ++k) {
-    if (which[k] < 0) return std::make_pair(k, "expected at most 8 objects without a colour word the tracker could tell apart, found '" + names[k] + "' beyond them");
+    if (which[k] < 0)
+      return std::make_pair(
+          k, "expected at most 8 objects without a colour word the tracker could tell apart, found '" +
+                 names[k] + "' beyond them");
     for (std::size_t j = 0; j < k; ++j)
       if (which[k] == which[j])
-        return std::make_pair(k, "expected objects of distinct colours, found '" + names[j] + "' and '" + names[k] + "' of the same colour (" +
-                                     detail::palette[which[k]].word + "): the tracker could not tell them apart");
+        return std::make_pair(k, "expected objects of distinct colours, found '" + names[j] + "' and '" +
+                                     names[k] + "' of the same colour (" + detail::palette[which[k]].word +
+                                     "): the tracker could not tell them apart");
   }
   return std::nullopt;
 }
@@ -67,7 +74,8 @@ inline std::vector<int> palette_indices(const std::vector<std::string>& names) {
 /// yellow, green, cyan, blue, purple, pink), else the first palette colour no other object uses.
 /// @throws InvalidArgument with color_fault()'s message when two objects would share a colour.
 [[nodiscard]] inline std::vector<Rgb> object_colors(const std::vector<std::string>& names) {
-  if (const auto fault = color_fault(names)) ::hifes::detail::fail_precondition("object_colors", fault->second);
+  if (const auto fault = color_fault(names))
+    ::hifes::detail::fail_precondition("object_colors", fault->second);
   std::vector<Rgb> out;
   for (int w : detail::palette_indices(names)) out.push_back(detail::palette[w].rgb);
   return out;
@@ -111,7 +119,8 @@ inline constexpr Rgb skin_color{225, 175, 150};
       break;
   }
   const auto mm = [](double x) { return std::round(x * 1e4) / 1e4; };  // files stay readable
-  m.size.min_extent = mm(m.size.min_extent), m.size.max_extent = mm(m.size.max_extent), m.size.min_area = mm(m.size.min_area);
+  m.size.min_extent = mm(m.size.min_extent), m.size.max_extent = mm(m.size.max_extent),
+  m.size.min_area = mm(m.size.min_area);
   return m;
 }
 

@@ -17,14 +17,14 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <filesystem>
-#include <system_error>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace hifes::perception {
@@ -37,7 +37,8 @@ class DemoRenderer {
   /// on bad options or colours.
   DemoRenderer(sim::Script script, sim::Demonstration demo, RenderOptions opt = {})
       : script_(std::move(script)), demo_(std::move(demo)), renderer_(opt), opt_(opt) {
-    HIFES_REQUIRE(demo_.truth.position.size() == script_.objects.size() && demo_.truth.inverted.size() == script_.objects.size(),
+    HIFES_REQUIRE(demo_.truth.position.size() == script_.objects.size() &&
+                      demo_.truth.inverted.size() == script_.objects.size(),
                   "the demonstration was not generated from this script");
     std::vector<std::string> names;
     for (const auto& o : script_.objects) names.push_back(o.name);
@@ -55,7 +56,8 @@ class DemoRenderer {
   /// @brief The tracker models of the script's objects, matching the colours drawn.
   [[nodiscard]] std::vector<ObjectModel> models() const {
     std::vector<ObjectModel> m;
-    for (std::size_t k = 0; k < script_.objects.size(); ++k) m.push_back(model_for(script_.objects[k], colors_[k]));
+    for (std::size_t k = 0; k < script_.objects.size(); ++k)
+      m.push_back(model_for(script_.objects[k], colors_[k]));
     return m;
   }
   /// @brief The colour of each object, in the demonstration's object order.
@@ -71,7 +73,8 @@ class DemoRenderer {
 
   /// @brief The solids that move in frame @p f (objects and hands; the furniture is background()).
   [[nodiscard]] std::vector<Solid> solids(std::size_t f) const {
-    HIFES_REQUIRE(f < frames(), "frame " + std::to_string(f) + " is beyond the demonstration's " + std::to_string(frames()));
+    HIFES_REQUIRE(f < frames(), "frame " + std::to_string(f) + " is beyond the demonstration's " +
+                                    std::to_string(frames()));
     std::vector<Solid> s;
     const auto& truth = demo_.truth;
     for (std::size_t k = 0; k < script_.objects.size(); ++k) {
@@ -145,16 +148,20 @@ class DemoRenderer {
       const bool shelf = p.name.find("shelf") != std::string::npos;
       slab(Eigen::Vector3d(p.min.x(), p.min.y(), top - 0.03), Eigen::Vector3d(p.max.x(), p.max.y(), top),
            shelf ? Rgb{205, 195, 180} : Rgb{175, 170, 165});
-      if (shelf) slab(Eigen::Vector3d(p.min.x(), p.max.y(), top), Eigen::Vector3d(p.max.x(), p.max.y() + 0.02, top + 0.45), Rgb{205, 195, 180});
+      if (shelf)
+        slab(Eigen::Vector3d(p.min.x(), p.max.y(), top),
+             Eigen::Vector3d(p.max.x(), p.max.y() + 0.02, top + 0.45), Rgb{205, 195, 180});
     }
-    slab(Eigen::Vector3d(-5, -5, -0.02), Eigen::Vector3d(5, 5, 0.0), Rgb{90, 90, 95});       // floor
-    slab(Eigen::Vector3d(2.2, -5, 0.0), Eigen::Vector3d(2.25, 5, 3.0), Rgb{125, 128, 132});  // wall behind the person
+    slab(Eigen::Vector3d(-5, -5, -0.02), Eigen::Vector3d(5, 5, 0.0), Rgb{90, 90, 95});  // floor
+    slab(Eigen::Vector3d(2.2, -5, 0.0), Eigen::Vector3d(2.25, 5, 3.0),
+         Rgb{125, 128, 132});  // wall behind the person
     return s;
   }
 
   /// @brief Renders frame @p f; the noise comes from @p seed and the frame index.
   [[nodiscard]] RenderedFrame render(std::size_t f, std::uint64_t seed = 1) {
-    auto r = renderer_.render(solids(f), camera_at(f), script_.objects.size(), seed * 0x9E3779B97F4A7C15ULL + f);
+    auto r =
+        renderer_.render(solids(f), camera_at(f), script_.objects.size(), seed * 0x9E3779B97F4A7C15ULL + f);
     r.frame.time = demo_.track.time(f);
     return r;
   }
@@ -175,7 +182,8 @@ class DemoRenderer {
     double far_x = 1.0, mid_y = 0.0, top = 0.7;
     if (!script_.places.empty()) {
       far_x = -1e9;
-      for (const auto& p : script_.places) far_x = std::max(far_x, p.max.x()), top = std::max(top, p.min.z() + 0.05);
+      for (const auto& p : script_.places)
+        far_x = std::max(far_x, p.max.x()), top = std::max(top, p.min.z() + 0.05);
       mid_y = 0.5 * (script_.places.front().min.y() + script_.places.front().max.y());
     }
     hands_.resize(2);
@@ -186,7 +194,9 @@ class DemoRenderer {
     }
     std::vector<std::size_t> order(script_.actions.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return script_.actions[a].start < script_.actions[b].start; });
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return script_.actions[a].start < script_.actions[b].start;
+    });
     for (std::size_t i : order) {
       const auto& a = script_.actions[i];
       std::size_t k = 0;
@@ -198,7 +208,9 @@ class DemoRenderer {
       // the hand on the object's side, else the one free the longest
       const double y = demo_.truth.position[k].empty() ? 0.0 : demo_.truth.position[k].front().y();
       std::size_t pick = y >= mid_y ? 1 : 0;
-      const auto free_at = [&](const Hand& h) { return h.uses.empty() ? -1e9 : h.uses.back().end + 2 * reach_s; };
+      const auto free_at = [&](const Hand& h) {
+        return h.uses.empty() ? -1e9 : h.uses.back().end + 2 * reach_s;
+      };
       if (free_at(hands_[pick]) > use.start) pick = 1 - pick;
       if (free_at(hands_[pick]) > use.start) pick = free_at(hands_[0]) <= free_at(hands_[1]) ? 0 : 1;
       hands_[pick].uses.push_back(use);
@@ -214,9 +226,12 @@ class DemoRenderer {
     };
     const auto ease = [](double x) { return sim::detail::smoothstep(x); };
     for (const auto& u : h.uses) {
-      if (t >= u.start - reach_s && t < u.start) return Eigen::Vector3d(h.rest + ease((t - (u.start - reach_s)) / reach_s) * (grip(u.object) - h.rest));
+      if (t >= u.start - reach_s && t < u.start)
+        return Eigen::Vector3d(h.rest +
+                               ease((t - (u.start - reach_s)) / reach_s) * (grip(u.object) - h.rest));
       if (t >= u.start && t <= u.end) return grip(u.object);
-      if (t > u.end && t <= u.end + reach_s) return Eigen::Vector3d(grip(u.object) + ease((t - u.end) / reach_s) * (h.rest - grip(u.object)));
+      if (t > u.end && t <= u.end + reach_s)
+        return Eigen::Vector3d(grip(u.object) + ease((t - u.end) / reach_s) * (h.rest - grip(u.object)));
     }
     return h.rest;
   }
@@ -246,24 +261,30 @@ inline constexpr std::size_t render_max_frame_pixels = std::size_t{1} << 22;
 /// @throws ParseError at the `object` line of the second of two objects the renderer cannot
 ///         tell apart by colour (color_fault()); LimitError beyond render_max_pixels or
 ///         render_max_frame_pixels; InvalidArgument naming the path when it cannot be written.
-inline std::size_t render_demonstration(const std::string& dir, sim::Script script, std::uint64_t seed, const RenderOptions& opt = {},
+inline std::size_t render_demonstration(const std::string& dir, sim::Script script, std::uint64_t seed,
+                                        const RenderOptions& opt = {},
                                         const std::string& source = "<script>") {
   script.tracker.dropout = 0.0;
   std::vector<std::string> names;
   for (const auto& o : script.objects) names.push_back(canonical_name(o.name));
-  if (const auto fault = color_fault(names)) ::hifes::detail::fail_parse(source, script.objects[fault->first].line, 0, fault->second);
-  const auto w = static_cast<std::size_t>(opt.intrinsics.width), h = static_cast<std::size_t>(opt.intrinsics.height);
+  if (const auto fault = color_fault(names))
+    ::hifes::detail::fail_parse(source, script.objects[fault->first].line, 0, fault->second);
+  const auto w = static_cast<std::size_t>(opt.intrinsics.width),
+             h = static_cast<std::size_t>(opt.intrinsics.height);
   if (w * h > render_max_frame_pixels) {
-    ::hifes::detail::fail_limit(source, 0, 0, "expected frames of at most " + std::to_string(render_max_frame_pixels) + " pixels, got " +
-                                                  std::to_string(w) + " x " + std::to_string(h));
+    ::hifes::detail::fail_limit(source, 0, 0,
+                                "expected frames of at most " + std::to_string(render_max_frame_pixels) +
+                                    " pixels, got " + std::to_string(w) + " x " + std::to_string(h));
   }
   const auto demo = sim::generate(script, seed);
   const double pixels = static_cast<double>(demo.track.frame_count()) * static_cast<double>(w * h);
   if (pixels > static_cast<double>(render_max_pixels)) {
-    ::hifes::detail::fail_limit(source, 0, 0, "expected at most " + std::to_string(render_max_pixels) +
-                                                  " pixels (frames x width x height) to render, found " +
-                                                  std::to_string(demo.track.frame_count()) + " frames x " + std::to_string(w) + " x " +
-                                                  std::to_string(h) + "; a shorter script or a smaller --size");
+    ::hifes::detail::fail_limit(source, 0, 0,
+                                "expected at most " + std::to_string(render_max_pixels) +
+                                    " pixels (frames x width x height) to render, found " +
+                                    std::to_string(demo.track.frame_count()) + " frames x " +
+                                    std::to_string(w) + " x " + std::to_string(h) +
+                                    "; a shorter script or a smaller --size");
   }
   DemoRenderer renderer(script, demo, opt);
   ::hifes::make_directories(dir);

@@ -21,7 +21,7 @@ namespace hifes::perception {
 
 /// @brief The objects file: models and places.
 struct ObjectsFile {
-  std::vector<ObjectModel> models;  ///< the tracker's object models, in objects.txt order
+  std::vector<ObjectModel> models;    ///< the tracker's object models, in objects.txt order
   std::vector<Place<double>> places;  ///< the places, as a track's
 };
 
@@ -31,21 +31,23 @@ struct FrameEntry {
   std::string color;  ///< the colour image's file name, relative to the directory
   std::string depth;  ///< the depth image's file name, relative to the directory
   std::optional<Eigen::Isometry3d> world_T_camera;  ///< this frame's pose, if not the camera file's
-  std::size_t line = 0;                            ///< its line in frames.txt (0: not read from one)
+  std::size_t line = 0;                             ///< its line in frames.txt (0: not read from one)
 };
 
 /// @brief The text of an objects file.
 [[nodiscard]] inline std::string format_objects(const ObjectsFile& f) {
   using ::hifes::detail::format_number;
   std::string s =
-      "# hifes objects 1\n# object NAME hue MIN MAX sat MIN MAX val MIN MAX points MIN extent MIN MAX area MIN\n"
+      "# hifes objects 1\n# object NAME hue MIN MAX sat MIN MAX val MIN MAX points MIN extent MIN MAX area "
+      "MIN\n"
       "# place NAME XMIN YMIN ZMIN XMAX YMAX ZMAX\n";
   for (const auto& m : f.models) {
     const auto& c = m.color;
-    s += "object " + m.name + " hue " + format_number(c.hue_min) + " " + format_number(c.hue_max) + " sat " + format_number(c.sat_min) +
-         " " + format_number(c.sat_max) + " val " + format_number(c.val_min) + " " + format_number(c.val_max) + " points " +
-         std::to_string(m.size.min_points) + " extent " + format_number(m.size.min_extent) + " " + format_number(m.size.max_extent) +
-         " area " + format_number(m.size.min_area) + "\n";
+    s += "object " + m.name + " hue " + format_number(c.hue_min) + " " + format_number(c.hue_max) + " sat " +
+         format_number(c.sat_min) + " " + format_number(c.sat_max) + " val " + format_number(c.val_min) +
+         " " + format_number(c.val_max) + " points " + std::to_string(m.size.min_points) + " extent " +
+         format_number(m.size.min_extent) + " " + format_number(m.size.max_extent) + " area " +
+         format_number(m.size.min_area) + "\n";
   }
   for (const auto& p : f.places) {
     s += "place " + p.name;
@@ -58,27 +60,37 @@ struct FrameEntry {
 
 /// @brief Parses an objects file. @throws ParseError naming the line and column of the fault
 /// (unknown keyword, missing or bad number, empty colour model, bad gate, duplicate name).
-[[nodiscard]] inline ObjectsFile parse_objects(const std::string& text, const std::string& source = "<objects>") {
+[[nodiscard]] inline ObjectsFile parse_objects(const std::string& text,
+                                               const std::string& source = "<objects>") {
   ObjectsFile f;
   using ::hifes::detail::fail_parse;
   detail::for_each_line(text, [&](std::size_t line, const std::vector<::hifes::detail::Field>& w) {
     const std::string key(w[0].text);
     if (key == "object") {
-      static const char* const layout[] = {"hue", "", "", "sat", "", "", "val", "", "", "points", "", "extent", "", "", "area", ""};
-      if (w.size() != 18) fail_parse(source, line, w[0].column, "an object line has 18 words (see the comment at the top), found " + std::to_string(w.size()));
+      static const char* const layout[] = {"hue", "",       "", "sat",    "", "", "val",  "",
+                                           "",    "points", "", "extent", "", "", "area", ""};
+      if (w.size() != 18)
+        fail_parse(
+            source, line, w[0].column,
+            "an object line has 18 words (see the comment at the top), found " + std::to_string(w.size()));
       for (std::size_t i = 0; i < 16; ++i)
         if (*layout[i] != '\0' && w[2 + i].text != layout[i])
-          fail_parse(source, line, w[2 + i].column, std::string("expected '") + layout[i] + "', found " + ::hifes::detail::quote(w[2 + i].text));
+          fail_parse(
+              source, line, w[2 + i].column,
+              std::string("expected '") + layout[i] + "', found " + ::hifes::detail::quote(w[2 + i].text));
       const auto num = [&](std::size_t i) {
         const auto v = ::hifes::detail::parse_decimal(w[i].text);
-        if (!v) fail_parse(source, line, w[i].column, "expected a finite decimal number, found " + ::hifes::detail::quote(w[i].text));
+        if (!v)
+          fail_parse(source, line, w[i].column,
+                     "expected a finite decimal number, found " + ::hifes::detail::quote(w[i].text));
         return *v;
       };
       ObjectModel m;
       m.name = std::string(w[1].text);
       m.color = HsvRange{num(3), num(4), num(6), num(7), num(9), num(10)};
       const double pts = num(12);
-      if (pts < 1 || pts != std::floor(pts) || pts > 1e9) fail_parse(source, line, w[12].column, "points must be a whole number >= 1");
+      if (pts < 1 || pts != std::floor(pts) || pts > 1e9)
+        fail_parse(source, line, w[12].column, "points must be a whole number >= 1");
       m.size.min_points = static_cast<std::size_t>(pts);
       m.size.min_extent = num(14), m.size.max_extent = num(15), m.size.min_area = num(17);
       try {
@@ -91,10 +103,13 @@ struct FrameEntry {
       for (const auto& o : f.models)
         if (o.name == m.name) fail_parse(source, line, w[1].column, "object '" + m.name + "' is given twice");
       // The tracker's work per frame is models x pixels: 256 models of a 640 x 480 frame is 79 M tests.
-      if (f.models.size() >= 256) ::hifes::detail::fail_limit(source, line, w[0].column, "expected at most 256 object models, found more");
+      if (f.models.size() >= 256)
+        ::hifes::detail::fail_limit(source, line, w[0].column,
+                                    "expected at most 256 object models, found more");
       f.models.push_back(m);
     } else if (key == "place") {
-      if (w.size() != 8) fail_parse(source, line, w[0].column, "a place line is: place NAME XMIN YMIN ZMIN XMAX YMAX ZMAX");
+      if (w.size() != 8)
+        fail_parse(source, line, w[0].column, "a place line is: place NAME XMIN YMIN ZMIN XMAX YMAX ZMAX");
       const auto v = detail::numbers(w, 2, 6, source, line);
       Place<double> p;
       try {
@@ -103,7 +118,8 @@ struct FrameEntry {
         fail_parse(source, line, w[1].column, e.message());
       }
       p.min = Eigen::Vector3d(v[0], v[1], v[2]), p.max = Eigen::Vector3d(v[3], v[4], v[5]);
-      if (!(p.min.array() < p.max.array()).all()) fail_parse(source, line, w[2].column, "a place needs min < max on every axis");
+      if (!(p.min.array() < p.max.array()).all())
+        fail_parse(source, line, w[2].column, "a place needs min < max on every axis");
       for (const auto& q : f.places)
         if (q.name == p.name) fail_parse(source, line, w[1].column, "place '" + p.name + "' is given twice");
       f.places.push_back(p);
@@ -118,7 +134,9 @@ struct FrameEntry {
 /// @brief The text of frames.txt.
 [[nodiscard]] inline std::string format_frames(const std::vector<FrameEntry>& frames) {
   using ::hifes::detail::format_number;
-  std::string s = "# hifes frames 1\n# time color depth [x y z qw qx qy qz: this frame's camera pose, else camera.txt's]\n";
+  std::string s =
+      "# hifes frames 1\n# time color depth [x y z qw qx qy qz: this frame's camera pose, else "
+      "camera.txt's]\n";
   for (const auto& f : frames) {
     s += format_number(f.time) + " " + f.color + " " + f.depth;
     if (f.world_T_camera) {
@@ -134,30 +152,40 @@ struct FrameEntry {
 /// @brief Parses frames.txt. Times must increase strictly; file names must be plain names in the
 /// directory (no '/', no "..").
 /// @throws ParseError naming the line and column of the fault.
-[[nodiscard]] inline std::vector<FrameEntry> parse_frames(const std::string& text, const std::string& source = "<frames>") {
+[[nodiscard]] inline std::vector<FrameEntry> parse_frames(const std::string& text,
+                                                          const std::string& source = "<frames>") {
   std::vector<FrameEntry> out;
   using ::hifes::detail::fail_parse;
   detail::for_each_line(text, [&](std::size_t line, const std::vector<::hifes::detail::Field>& w) {
-    if (w.size() != 3 && w.size() != 10) fail_parse(source, line, w[0].column, "a frame line is: time color depth [x y z qw qx qy qz]");
+    if (w.size() != 3 && w.size() != 10)
+      fail_parse(source, line, w[0].column, "a frame line is: time color depth [x y z qw qx qy qz]");
     FrameEntry e;
     e.line = line;
     const auto t = ::hifes::detail::parse_decimal(w[0].text);
-    if (!t) fail_parse(source, line, w[0].column, "expected the time in seconds, found " + ::hifes::detail::quote(w[0].text));
+    if (!t)
+      fail_parse(source, line, w[0].column,
+                 "expected the time in seconds, found " + ::hifes::detail::quote(w[0].text));
     if (!out.empty() && !(*t > out.back().time))
-      fail_parse(source, line, w[0].column, "time " + std::string(w[0].text) + " does not come after the previous frame's " +
-                                                ::hifes::detail::format_number(out.back().time));
+      fail_parse(source, line, w[0].column,
+                 "time " + std::string(w[0].text) + " does not come after the previous frame's " +
+                     ::hifes::detail::format_number(out.back().time));
     e.time = *t;
     for (std::size_t i : {std::size_t{1}, std::size_t{2}}) {
       const std::string name(w[i].text);
-      if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos || name == "." || name == "..")
-        fail_parse(source, line, w[i].column, "image file " + ::hifes::detail::quote(name) + " must be a plain name in the frame directory");
+      if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos || name == "." ||
+          name == "..")
+        fail_parse(
+            source, line, w[i].column,
+            "image file " + ::hifes::detail::quote(name) + " must be a plain name in the frame directory");
       (i == 1 ? e.color : e.depth) = name;
     }
     if (w.size() == 10) {
       const auto v = detail::numbers(w, 3, 7, source, line);
       Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
       if (std::abs(q.norm() - 1.0) > 1e-3)
-        fail_parse(source, line, w[6].column, "expected a unit quaternion (norm within 1e-3 of 1), found norm " + ::hifes::detail::format_number(q.norm()));
+        fail_parse(source, line, w[6].column,
+                   "expected a unit quaternion (norm within 1e-3 of 1), found norm " +
+                       ::hifes::detail::format_number(q.norm()));
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       T.linear() = q.normalized().toRotationMatrix();
       T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -167,23 +195,25 @@ struct FrameEntry {
   });
   if (out.empty()) fail_parse(source, 1, 1, "frames.txt lists no frame");
   if (out.size() > SequenceLimits::max_observations) {
-    ::hifes::detail::fail_limit(source, 0, 0, "expected at most " + std::to_string(SequenceLimits::max_observations) + " frames, found " +
-                                std::to_string(out.size()));
+    ::hifes::detail::fail_limit(source, 0, 0,
+                                "expected at most " + std::to_string(SequenceLimits::max_observations) +
+                                    " frames, found " + std::to_string(out.size()));
   }
   return out;
 }
 
 /// @brief A frame directory, read: its camera, objects and frame list.
 struct FrameDirectory {
-  std::string path;  ///< the directory
-  Camera camera;  ///< its camera.txt
-  ObjectsFile objects;  ///< its objects.txt
+  std::string path;                ///< the directory
+  Camera camera;                   ///< its camera.txt
+  ObjectsFile objects;             ///< its objects.txt
   std::vector<FrameEntry> frames;  ///< its frames.txt, in time order
 
   /// @brief Loads frame @p i (images and pose). @throws InvalidArgument / ParseError on a bad
   /// file, or when the images do not fit the camera (check_frame()).
   [[nodiscard]] RgbdFrame load(std::size_t i) const {
-    HIFES_REQUIRE(i < frames.size(), "frame " + std::to_string(i) + " is beyond the " + std::to_string(frames.size()) + " listed");
+    HIFES_REQUIRE(i < frames.size(), "frame " + std::to_string(i) + " is beyond the " +
+                                         std::to_string(frames.size()) + " listed");
     RgbdFrame f;
     f.time = frames[i].time;
     f.color = read_ppm(path + "/" + frames[i].color);
@@ -193,7 +223,9 @@ struct FrameDirectory {
     try {
       check_frame(f.color, f.depth, f.camera);
     } catch (const InvalidArgument& e) {
-      ::hifes::detail::fail_parse(path + "/frames.txt", frames[i].line, 0, frames[i].color + " and " + frames[i].depth + " do not fit the camera: " + e.message());
+      ::hifes::detail::fail_parse(
+          path + "/frames.txt", frames[i].line, 0,
+          frames[i].color + " and " + frames[i].depth + " do not fit the camera: " + e.message());
     }
     return f;
   }
@@ -204,20 +236,24 @@ struct FrameDirectory {
 [[nodiscard]] inline FrameDirectory read_frame_directory(const std::string& dir) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
-    ::hifes::detail::fail_input(dir + ": is not a frame directory (" + (std::filesystem::exists(dir, ec) ? "not a directory" : "no such directory") + ")");
+    ::hifes::detail::fail_input(dir + ": is not a frame directory (" +
+                                (std::filesystem::exists(dir, ec) ? "not a directory" : "no such directory") +
+                                ")");
   }
   FrameDirectory d;
   d.path = dir;
   d.camera = read_camera(dir + "/camera.txt");
   d.camera.check();
-  d.objects = parse_objects(read_text_file(dir + "/objects.txt", input_limits::frame_text), dir + "/objects.txt");
+  d.objects =
+      parse_objects(read_text_file(dir + "/objects.txt", input_limits::frame_text), dir + "/objects.txt");
   d.frames = parse_frames(read_text_file(dir + "/frames.txt", input_limits::frame_text), dir + "/frames.txt");
   return d;
 }
 
 /// @brief Writes one frame's images as NNNNNN.ppm and NNNNNN.pgm in @p dir and returns its entry
 /// (with the pose when it differs from @p default_pose).
-inline FrameEntry write_frame(const std::string& dir, std::size_t index, const RgbdFrame& f, const Eigen::Isometry3d& default_pose) {
+inline FrameEntry write_frame(const std::string& dir, std::size_t index, const RgbdFrame& f,
+                              const Eigen::Isometry3d& default_pose) {
   char base[32];
   std::snprintf(base, sizeof base, "%06zu", index);
   FrameEntry e;
@@ -226,7 +262,8 @@ inline FrameEntry write_frame(const std::string& dir, std::size_t index, const R
   e.depth = std::string(base) + ".pgm";
   write_ppm(dir + "/" + e.color, f.color);
   write_depth_pgm(dir + "/" + e.depth, f.depth);
-  if (!(f.camera.world_T_camera.matrix() == default_pose.matrix())) e.world_T_camera = f.camera.world_T_camera;
+  if (!(f.camera.world_T_camera.matrix() == default_pose.matrix()))
+    e.world_T_camera = f.camera.world_T_camera;
   return e;
 }
 
@@ -241,7 +278,8 @@ inline void write_frame_directory(const std::string& dir, const Camera& camera, 
 
 /// @brief Runs @p tracker (made from the directory's models) over every frame of @p d.
 /// @throws InvalidArgument / ParseError on the first bad frame, naming its files.
-[[nodiscard]] inline TrackSequence<double> track_directory(const FrameDirectory& d, const TrackerOptions& opt = {}) {
+[[nodiscard]] inline TrackSequence<double> track_directory(const FrameDirectory& d,
+                                                           const TrackerOptions& opt = {}) {
   Tracker tracker(d.objects.models, opt);
   auto seq = tracker.make_sequence();
   for (const auto& p : d.objects.places) seq.add_place(p.name, p.min, p.max);

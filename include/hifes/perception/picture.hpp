@@ -10,8 +10,8 @@
 #include <hifes/perception/tracker.hpp>
 
 #include <array>
-#include <cstdlib>
 #include <cstdint>
+#include <cstdlib>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -38,15 +38,24 @@ inline std::string deflate_fixed(const std::string& in) {
     put(r, n);
   };
   const auto literal = [&](unsigned v) {
-    if (v < 144) put_rev(0x30 + v, 8);
-    else if (v < 256) put_rev(0x190 + v - 144, 9);
-    else if (v < 280) put_rev(v - 256, 7);
-    else put_rev(0xc0 + v - 280, 8);
+    if (v < 144)
+      put_rev(0x30 + v, 8);
+    else if (v < 256)
+      put_rev(0x190 + v - 144, 9);
+    else if (v < 280)
+      put_rev(v - 256, 7);
+    else
+      put_rev(0xc0 + v - 280, 8);
   };
-  static const unsigned len_base[29] = {3, 4, 5, 6, 7, 8, 9, 10, 11, 13, 15, 17, 19, 23, 27, 31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
-  static const int len_extra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
-  static const unsigned dist_base[30] = {1, 2, 3, 4, 5, 7, 9, 13, 17, 25, 33, 49, 65, 97, 129, 193, 257, 385, 513, 769, 1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
-  static const int dist_extra[30] = {0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
+  static const unsigned len_base[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
+                                        31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
+  static const int len_extra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
+                                    2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+  static const unsigned dist_base[30] = {1,    2,    3,    4,    5,    7,    9,    13,    17,    25,
+                                         33,   49,   65,   97,   129,  193,  257,  385,   513,   769,
+                                         1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
+  static const int dist_extra[30] = {0, 0, 0, 0, 1, 1, 2, 2,  3,  3,  4,  4,  5,  5,  6,
+                                     6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
   put(1, 1);  // final block
   put(1, 2);  // fixed Huffman
   constexpr std::size_t window = 32768, max_len = 258, hash_size = 1 << 15;
@@ -54,7 +63,9 @@ inline std::string deflate_fixed(const std::string& in) {
   // whole window later, when the one it held is out of reach.
   std::vector<std::int64_t> head(hash_size, -1), prev(window, -1);
   const auto* d = reinterpret_cast<const unsigned char*>(in.data());
-  const auto hash = [&](std::size_t i) { return static_cast<std::size_t>((d[i] << 10) ^ (d[i + 1] << 5) ^ d[i + 2]) & (hash_size - 1); };
+  const auto hash = [&](std::size_t i) {
+    return static_cast<std::size_t>((d[i] << 10) ^ (d[i + 1] << 5) ^ d[i + 2]) & (hash_size - 1);
+  };
   const auto insert = [&](std::size_t i) {
     if (i + 2 >= in.size()) return;
     const auto h = hash(i);
@@ -66,7 +77,8 @@ inline std::string deflate_fixed(const std::string& in) {
     std::size_t best_len = 0, best_dist = 0;
     if (i + 2 < in.size()) {
       std::int64_t c = head[hash(i)];
-      for (int chain = 0; c >= 0 && chain < 48; ++chain, c = prev[static_cast<std::size_t>(c) & (window - 1)]) {
+      for (int chain = 0; c >= 0 && chain < 48;
+           ++chain, c = prev[static_cast<std::size_t>(c) & (window - 1)]) {
         const auto j = static_cast<std::size_t>(c);
         if (j >= i || i - j > window) break;
         std::size_t l = 0;
@@ -193,7 +205,8 @@ inline void write_base64(std::ostream& out, const std::string& bytes) {
 /// and the reason for one the gate refused.
 ///
 /// Written to @p os as it is made: the frame's PNG is held once, its base64 never whole.
-inline void write_detections_svg(std::ostream& os, const RgbdFrame& frame, const std::vector<Detection>& d, const std::vector<ObjectModel>& models) {
+inline void write_detections_svg(std::ostream& os, const RgbdFrame& frame, const std::vector<Detection>& d,
+                                 const std::vector<ObjectModel>& models) {
   HIFES_REQUIRE(d.size() == models.size(), "detections_svg: one detection per model");
   const int W = frame.color.width, H = frame.color.height;
   const int legend = 16 * static_cast<int>(models.size()) + 10;
@@ -203,7 +216,8 @@ inline void write_detections_svg(std::ostream& os, const RgbdFrame& frame, const
   write_base64(os, format_png(frame.color));
   os << "\"/>\n";
   std::string s;
-  s += "<rect y=\"" + std::to_string(H) + "\" width=\"" + std::to_string(W) + "\" height=\"" + std::to_string(legend) + "\" fill=\"white\"/>\n";
+  s += "<rect y=\"" + std::to_string(H) + "\" width=\"" + std::to_string(W) + "\" height=\"" +
+       std::to_string(legend) + "\" fill=\"white\"/>\n";
   const auto fmt = [](double x) {
     char b[32];
     std::snprintf(b, sizeof b, "%.3f", x);
@@ -215,25 +229,27 @@ inline void write_detections_svg(std::ostream& os, const RgbdFrame& frame, const
     std::string line = models[k].name + ": ";
     if (x.u_min >= 0) {
       const int bw = x.u_max - x.u_min + 1, bh = x.v_max - x.v_min + 1;
-      s += "<rect x=\"" + std::to_string(x.u_min) + "\" y=\"" + std::to_string(x.v_min) + "\" width=\"" + std::to_string(bw) + "\" height=\"" +
-           std::to_string(bh) + "\" fill=\"none\" stroke=\"" + (x.recognized ? "#00e5ff" : "#ff4040") + "\" stroke-width=\"1.5\"" +
+      s += "<rect x=\"" + std::to_string(x.u_min) + "\" y=\"" + std::to_string(x.v_min) + "\" width=\"" +
+           std::to_string(bw) + "\" height=\"" + std::to_string(bh) + "\" fill=\"none\" stroke=\"" +
+           (x.recognized ? "#00e5ff" : "#ff4040") + "\" stroke-width=\"1.5\"" +
            (x.recognized ? "" : " stroke-dasharray=\"4 3\"") + "/>\n";
       // labels alternate above and below their boxes, so neighbours do not overlap
       const int ly = k % 2 == 0 ? std::max(10, x.v_min - 3) : std::min(H - 3, x.v_max + 12);
-      s += "<text x=\"" + std::to_string(x.u_min) + "\" y=\"" + std::to_string(ly) + "\" fill=\"white\" stroke=\"black\" stroke-width=\"0.3\">" +
-           models[k].name + "</text>\n";
+      s += "<text x=\"" + std::to_string(x.u_min) + "\" y=\"" + std::to_string(ly) +
+           "\" fill=\"white\" stroke=\"black\" stroke-width=\"0.3\">" + models[k].name + "</text>\n";
     }
     if (x.recognized) {
       const Eigen::Vector3d pc = frame.camera.world_T_camera.inverse() * x.position;
       if (pc.z() > 0) {
         const Eigen::Vector2d px = frame.camera.intrinsics.project(pc);
-        s += "<path d=\"M" + fmt(px.x() - 4) + " " + fmt(px.y()) + "h8M" + fmt(px.x()) + " " + fmt(px.y() - 4) +
-             "v8\" stroke=\"#00e5ff\" stroke-width=\"1.5\"/>\n";
+        s += "<path d=\"M" + fmt(px.x() - 4) + " " + fmt(px.y()) + "h8M" + fmt(px.x()) + " " +
+             fmt(px.y() - 4) + "v8\" stroke=\"#00e5ff\" stroke-width=\"1.5\"/>\n";
       }
-      line += "recognized at (" + fmt(x.position.x()) + ", " + fmt(x.position.y()) + ", " + fmt(x.position.z()) + ") m, " +
-              std::to_string(x.points) + " points";
+      line += "recognized at (" + fmt(x.position.x()) + ", " + fmt(x.position.y()) + ", " +
+              fmt(x.position.z()) + ") m, " + std::to_string(x.points) + " points";
     } else {
-      line += std::string("not reported: ") + to_string(x.why) + (x.points > 0 ? " (" + std::to_string(x.points) + " points)" : "");
+      line += std::string("not reported: ") + to_string(x.why) +
+              (x.points > 0 ? " (" + std::to_string(x.points) + " points)" : "");
     }
     s += "<text x=\"6\" y=\"" + y + "\">" + line + "</text>\n";
   }
@@ -242,7 +258,8 @@ inline void write_detections_svg(std::ostream& os, const RgbdFrame& frame, const
 }
 
 /// @brief The SVG of write_detections_svg() as a string.
-[[nodiscard]] inline std::string detections_svg(const RgbdFrame& frame, const std::vector<Detection>& d, const std::vector<ObjectModel>& models) {
+[[nodiscard]] inline std::string detections_svg(const RgbdFrame& frame, const std::vector<Detection>& d,
+                                                const std::vector<ObjectModel>& models) {
   std::ostringstream os;
   write_detections_svg(os, frame, d, models);
   return os.str();
@@ -253,8 +270,10 @@ inline void write_detections_svg(std::ostream& os, const RgbdFrame& frame, const
 /// are freed before the picture is written.
 /// @throws InvalidArgument when @p index is not below the frames listed, or @p path cannot be
 ///         written; what FrameDirectory::load() throws for a bad image.
-inline void write_frame_detections_svg(const std::string& path, const FrameDirectory& dir, std::size_t index) {
-  HIFES_REQUIRE(index < dir.frames.size(), "expected a frame index below " + std::to_string(dir.frames.size()) +
+inline void write_frame_detections_svg(const std::string& path, const FrameDirectory& dir,
+                                       std::size_t index) {
+  HIFES_REQUIRE(index < dir.frames.size(), "expected a frame index below " +
+                                               std::to_string(dir.frames.size()) +
                                                " (the frames listed), got " + std::to_string(index));
   const auto f = dir.load(index);
   std::vector<Detection> found;
@@ -262,7 +281,8 @@ inline void write_frame_detections_svg(const std::string& path, const FrameDirec
     Tracker tracker(dir.objects.models);
     found = tracker.detect(f);
   }
-  ::hifes::write_file(path, [&](std::ostream& os) { write_detections_svg(os, f, found, dir.objects.models); });
+  ::hifes::write_file(path,
+                      [&](std::ostream& os) { write_detections_svg(os, f, found, dir.objects.models); });
 }
 
 }  // namespace hifes::perception

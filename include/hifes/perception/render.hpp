@@ -35,7 +35,7 @@ namespace hifes::perception {
 
 /// @brief A rendered frame and the renderer's truth about it.
 struct RenderedFrame {
-  RgbdFrame frame;  ///< the rendered colour and depth
+  RgbdFrame frame;                          ///< the rendered colour and depth
   std::vector<std::size_t> visible_pixels;  ///< per scene object
   std::vector<std::int16_t> object_at;      ///< per pixel: the scene object seen there, or -1
 };
@@ -43,13 +43,13 @@ struct RenderedFrame {
 /// @brief Options of the renderer.
 struct RenderOptions {
   Intrinsics intrinsics = Intrinsics::from_fov(640, 480, 1.4);  ///< the camera model
-  AeroView view;  ///< where Aero's head looks
+  AeroView view;                                                ///< where Aero's head looks
   double look_away_yaw = -1.3;  ///< rad added to the neck yaw during a frame-out
   bool hands = true;            ///< draw the person's hands and arms
   double depth_noise = 0.001;   ///< m of Gaussian depth noise at 1 m, growing with z^2
   double color_noise = 2.0;     ///< 8-bit levels of Gaussian colour noise
-  double near_clip = 0.15;  ///< nearest depth the sensor measures (m)
-  double far_clip = 10.0;  ///< farthest depth it measures (m)
+  double near_clip = 0.15;      ///< nearest depth the sensor measures (m)
+  double far_clip = 10.0;       ///< farthest depth it measures (m)
 };
 
 /// @brief Renders @p solids as seen by @p camera.
@@ -58,9 +58,11 @@ class Renderer {
   /// @brief A renderer with @p opt. @throws InvalidArgument if the options are out of range.
   explicit Renderer(const RenderOptions& opt = {}) : opt_(opt) {
     opt_.intrinsics.check();
-    HIFES_REQUIRE(std::isfinite(opt_.depth_noise) && opt_.depth_noise >= 0 && std::isfinite(opt_.color_noise) && opt_.color_noise >= 0,
+    HIFES_REQUIRE(std::isfinite(opt_.depth_noise) && opt_.depth_noise >= 0 &&
+                      std::isfinite(opt_.color_noise) && opt_.color_noise >= 0,
                   "render noise must be finite and >= 0");
-    HIFES_REQUIRE(opt_.near_clip > 0 && opt_.far_clip > opt_.near_clip && opt_.far_clip <= 65.0, "render clip range must be 0 < near < far <= 65 m");
+    HIFES_REQUIRE(opt_.near_clip > 0 && opt_.far_clip > opt_.near_clip && opt_.far_clip <= 65.0,
+                  "render clip range must be 0 < near < far <= 65 m");
   }
 
   /// @brief The options it renders with.
@@ -74,15 +76,19 @@ class Renderer {
 
   /// @brief Renders the background and @p solids (first hits, Lambert shading, noise from
   /// @p seed); @p objects is the number of scene objects, for the visibility counts.
-  [[nodiscard]] RenderedFrame render(const std::vector<Solid>& solids, const Camera& camera, std::size_t objects, std::uint64_t seed) {
+  [[nodiscard]] RenderedFrame render(const std::vector<Solid>& solids, const Camera& camera,
+                                     std::size_t objects, std::uint64_t seed) {
     camera.check();
     const auto& K = camera.intrinsics;
-    HIFES_REQUIRE(K.width == opt_.intrinsics.width && K.height == opt_.intrinsics.height, "render: the camera's size differs from the renderer's");
+    HIFES_REQUIRE(K.width == opt_.intrinsics.width && K.height == opt_.intrinsics.height,
+                  "render: the camera's size differs from the renderer's");
     const int W = K.width, H = K.height;
     const std::size_t n = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
     const Eigen::Vector3d o = camera.world_T_camera.translation();
     const Eigen::Vector3d light = Eigen::Vector3d(-0.35, 0.25, 1.0).normalized();
-    const auto same_k = [&](const Intrinsics& b) { return K.fx == b.fx && K.fy == b.fy && K.cx == b.cx && K.cy == b.cy; };
+    const auto same_k = [&](const Intrinsics& b) {
+      return K.fx == b.fx && K.fy == b.fy && K.cx == b.cx && K.cy == b.cy;
+    };
     if (!bg_valid_ || !(camera.world_T_camera.matrix() == bg_pose_.matrix()) || !same_k(bg_k_)) {
       const Eigen::Matrix3d R = camera.world_T_camera.linear();
       dirs_.resize(n);
@@ -123,7 +129,8 @@ class Renderer {
       if (sid_[i] == -1) continue;
       const double z = tbest_[i] * zfac_[i];
       if (z < opt_.near_clip || z > opt_.far_clip) continue;
-      const Solid& sol = sid_[i] >= 0 ? solids[static_cast<std::size_t>(sid_[i])] : background_[static_cast<std::size_t>(-2 - sid_[i])];
+      const Solid& sol = sid_[i] >= 0 ? solids[static_cast<std::size_t>(sid_[i])]
+                                      : background_[static_cast<std::size_t>(-2 - sid_[i])];
       double shade = bg_shade_[i];
       if (sid_[i] >= 0) {
         Eigen::Vector3d nrm;
@@ -137,7 +144,8 @@ class Renderer {
       };
       out.frame.color.data[i] = Rgb{channel(sol.color.r), channel(sol.color.g), channel(sol.color.b)};
       const double zn = opt_.depth_noise > 0 ? z + opt_.depth_noise * z * z * gauss(rng) : z;
-      out.frame.depth.data[i] = static_cast<float>(std::round(std::max(zn, opt_.near_clip) * 1000.0) / 1000.0);  // millimetres
+      out.frame.depth.data[i] =
+          static_cast<float>(std::round(std::max(zn, opt_.near_clip) * 1000.0) / 1000.0);  // millimetres
       if (sol.object >= 0 && static_cast<std::size_t>(sol.object) < objects) {
         out.object_at[i] = static_cast<std::int16_t>(sol.object);
         ++out.visible_pixels[static_cast<std::size_t>(sol.object)];
@@ -148,7 +156,8 @@ class Renderer {
 
  private:
   /// First hits of @p solids into t / sid (solid s is stored as base + s, or -2 - s when base < 0).
-  void cast(const std::vector<Solid>& solids, const Camera& camera, int base, std::vector<double>& t, std::vector<int>& sid) const {
+  void cast(const std::vector<Solid>& solids, const Camera& camera, int base, std::vector<double>& t,
+            std::vector<int>& sid) const {
     const auto& K = camera.intrinsics;
     const int W = K.width, H = K.height;
     const Eigen::Vector3d o = camera.world_T_camera.translation();
@@ -172,7 +181,8 @@ class Renderer {
       const int id = base < 0 ? -2 - static_cast<int>(s) : base + static_cast<int>(s);
       for (int v = v0; v <= v1; ++v)
         for (int u = u0; u <= u1; ++u) {
-          const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(W) + static_cast<std::size_t>(u);
+          const std::size_t i =
+              static_cast<std::size_t>(v) * static_cast<std::size_t>(W) + static_cast<std::size_t>(u);
           const double h = sol.hit(o, dirs_[i], 0.0, nullptr);
           if (h < t[i]) t[i] = h, sid[i] = id;
         }
@@ -182,8 +192,8 @@ class Renderer {
   /// An approximately Gaussian number (sum of four uniforms, unit variance): cheap and portable.
   static double gauss(::hifes::detail::Rng& rng) {
     const std::uint64_t x = rng.next();
-    const double s = static_cast<double>(x & 0xffff) + static_cast<double>((x >> 16) & 0xffff) + static_cast<double>((x >> 32) & 0xffff) +
-                     static_cast<double>(x >> 48);
+    const double s = static_cast<double>(x & 0xffff) + static_cast<double>((x >> 16) & 0xffff) +
+                     static_cast<double>((x >> 32) & 0xffff) + static_cast<double>(x >> 48);
     return (s / 65536.0 - 2.0) * 1.7320508075688772;
   }
 

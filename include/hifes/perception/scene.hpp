@@ -39,8 +39,9 @@ struct AeroView {
 /// @brief The camera of Aero's head for @p view, with @p extra_yaw added to the neck yaw (to look
 /// away). Neck angles are clamped to their limits. @throws InvalidArgument on a non-finite view.
 [[nodiscard]] inline Camera aero_camera(const AeroView& view, const Intrinsics& k, double extra_yaw = 0.0) {
-  HIFES_REQUIRE(view.body.allFinite() && std::isfinite(view.neck_y) && std::isfinite(view.neck_p) && std::isfinite(view.neck_r) &&
-                    std::isfinite(extra_yaw) && (!view.look_at || view.look_at->allFinite()),
+  HIFES_REQUIRE(view.body.allFinite() && std::isfinite(view.neck_y) && std::isfinite(view.neck_p) &&
+                    std::isfinite(view.neck_r) && std::isfinite(extra_yaw) &&
+                    (!view.look_at || view.look_at->allFinite()),
                 "the camera view must be finite");
   k.check();
   const auto head = aero_head_camera<double>();
@@ -74,12 +75,13 @@ struct AeroView {
 struct Solid {
   /// @brief The shape of a solid.
   enum class Kind : std::uint8_t { Box, Cylinder, Ellipsoid, Capsule };
-  Kind kind = Kind::Box;  ///< its shape
+  Kind kind = Kind::Box;                             ///< its shape
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< capsule: one end
-  Eigen::Vector3d half = Eigen::Vector3d::Zero();    ///< box: half sizes; cylinder: (r, r, h/2); ellipsoid: radii
-  Eigen::Vector3d end = Eigen::Vector3d::Zero();     ///< capsule: the other end
-  double radius = 0.0;                               ///< capsule
-  Rgb color;  ///< its colour
+  Eigen::Vector3d half =
+      Eigen::Vector3d::Zero();  ///< box: half sizes; cylinder: (r, r, h/2); ellipsoid: radii
+  Eigen::Vector3d end = Eigen::Vector3d::Zero();  ///< capsule: the other end
+  double radius = 0.0;                            ///< capsule
+  Rgb color;                                      ///< its colour
   int object = -1;  ///< index of the scene object it belongs to, -1 for furniture and hands
 
   /// @brief The radius of a sphere about middle() that contains it (m).
@@ -87,10 +89,13 @@ struct Solid {
     return kind == Kind::Capsule ? 0.5 * (end - centre).norm() + radius : half.norm();
   }
   /// @brief Its centre (for a capsule: the middle of its axis).
-  [[nodiscard]] Eigen::Vector3d middle() const { return kind == Kind::Capsule ? Eigen::Vector3d(0.5 * (centre + end)) : centre; }
+  [[nodiscard]] Eigen::Vector3d middle() const {
+    return kind == Kind::Capsule ? Eigen::Vector3d(0.5 * (centre + end)) : centre;
+  }
 
   /// The first hit at t in (t_min, t_max) along o + t d (|d| = 1), or infinity; the normal at it.
-  [[nodiscard]] double hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, Eigen::Vector3d* normal) const {
+  [[nodiscard]] double hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                           Eigen::Vector3d* normal) const {
     constexpr double inf = std::numeric_limits<double>::infinity();
     switch (kind) {
       case Kind::Box: {
@@ -126,7 +131,8 @@ struct Solid {
           if (disc >= 0) {
             const double t = (-b - std::sqrt(disc)) / a;
             const double z = p.z() + t * d.z();
-            if (t > t_min && std::abs(z) <= h) best = t, n = Eigen::Vector3d(p.x() + t * d.x(), p.y() + t * d.y(), 0).normalized();
+            if (t > t_min && std::abs(z) <= h)
+              best = t, n = Eigen::Vector3d(p.x() + t * d.x(), p.y() + t * d.y(), 0).normalized();
           }
         }
         if (std::abs(d.z()) > 1e-12) {
@@ -155,9 +161,11 @@ struct Solid {
       case Kind::Capsule: {
         // Inigo Quilez's capsule intersection.
         const Eigen::Vector3d ba = end - centre, oa = o - centre;
-        const double baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa), rdoa = d.dot(oa), oaoa = oa.dot(oa);
+        const double baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa), rdoa = d.dot(oa),
+                     oaoa = oa.dot(oa);
         const double r = radius;
-        double a = baba - bard * bard, b = baba * rdoa - baoa * bard, c = baba * oaoa - baoa * baoa - r * r * baba;
+        double a = baba - bard * bard, b = baba * rdoa - baoa * bard,
+               c = baba * oaoa - baoa * baoa - r * r * baba;
         double h = b * b - a * c;
         double t = inf;
         if (h >= 0.0 && a > 1e-12) {

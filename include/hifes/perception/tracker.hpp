@@ -19,12 +19,12 @@
 /// over more than TrackerOptions::max_occluded of its length.
 ///
 /// The same thresholds apply to a colored point cloud (detect_points()): clusters are then
-/// voxels of TrackerOptions::cluster_distance that touch (26-neighbours), joined as above, and the apparent area
-/// is the occupied voxels times the voxel face (an estimate; the gate's area is ignored when 0).
+/// voxels of TrackerOptions::cluster_distance that touch (26-neighbours), joined as above, and the apparent
+/// area is the occupied voxels times the voxel face (an estimate; the gate's area is ignored when 0).
 
 #include <hifes/errors.hpp>
-#include <hifes/track/names.hpp>
 #include <hifes/perception/image.hpp>
+#include <hifes/track/names.hpp>
 #include <hifes/track/sequence.hpp>
 
 #include <Eigen/Core>
@@ -43,12 +43,12 @@ namespace hifes::perception {
 /// @brief A box in HSV: hue in degrees [0, 360) (hue_min > hue_max wraps through 0, so red is
 /// 340..20), saturation and value in [0, 1].
 struct HsvRange {
-  double hue_min = 0.0;  ///< lowest hue (degrees; hue_min > hue_max wraps through 0)
+  double hue_min = 0.0;    ///< lowest hue (degrees; hue_min > hue_max wraps through 0)
   double hue_max = 360.0;  ///< highest hue (degrees)
-  double sat_min = 0.0;  ///< lowest saturation (0..1)
-  double sat_max = 1.0;  ///< highest saturation (0..1)
-  double val_min = 0.0;  ///< lowest value (0..1)
-  double val_max = 1.0;  ///< highest value (0..1)
+  double sat_min = 0.0;    ///< lowest saturation (0..1)
+  double sat_max = 1.0;    ///< highest saturation (0..1)
+  double val_min = 0.0;    ///< lowest value (0..1)
+  double val_max = 1.0;    ///< highest value (0..1)
 
   /// @brief True when the colour (@p h degrees, @p s and @p v in 0..1) is in the range.
   [[nodiscard]] bool contains(float h, float s, float v) const noexcept {
@@ -58,12 +58,15 @@ struct HsvRange {
   /// @throws InvalidArgument when a bound is not finite or outside its range, or the range is empty.
   void check(const std::string& who) const {
     const auto in = [](double x, double lo, double hi) { return std::isfinite(x) && x >= lo && x <= hi; };
-    HIFES_REQUIRE(in(hue_min, 0, 360) && in(hue_max, 0, 360), "color model of '" + who + "': hue bounds must be in [0, 360] degrees");
+    HIFES_REQUIRE(in(hue_min, 0, 360) && in(hue_max, 0, 360),
+                  "color model of '" + who + "': hue bounds must be in [0, 360] degrees");
     HIFES_REQUIRE(in(sat_min, 0, 1) && in(sat_max, 0, 1) && in(val_min, 0, 1) && in(val_max, 0, 1),
                   "color model of '" + who + "': saturation and value bounds must be in [0, 1]");
-    HIFES_REQUIRE(sat_min <= sat_max && val_min <= val_max,
-                  "color model of '" + who + "' is empty: saturation " + ::hifes::detail::format_number(sat_min) + ".." +
-                      ::hifes::detail::format_number(sat_max) + ", value " + ::hifes::detail::format_number(val_min) + ".." + ::hifes::detail::format_number(val_max));
+    HIFES_REQUIRE(
+        sat_min <= sat_max && val_min <= val_max,
+        "color model of '" + who + "' is empty: saturation " + ::hifes::detail::format_number(sat_min) +
+            ".." + ::hifes::detail::format_number(sat_max) + ", value " +
+            ::hifes::detail::format_number(val_min) + ".." + ::hifes::detail::format_number(val_max));
   }
 };
 
@@ -79,9 +82,12 @@ inline void rgb_to_hsv(Rgb c, float& h, float& s, float& v) noexcept {
   }
   const float fd = static_cast<float>(d);
   float x;
-  if (mx == c.r) x = static_cast<float>(c.g - c.b) / fd;
-  else if (mx == c.g) x = 2.0f + static_cast<float>(c.b - c.r) / fd;
-  else x = 4.0f + static_cast<float>(c.r - c.g) / fd;
+  if (mx == c.r)
+    x = static_cast<float>(c.g - c.b) / fd;
+  else if (mx == c.g)
+    x = 2.0f + static_cast<float>(c.b - c.r) / fd;
+  else
+    x = 4.0f + static_cast<float>(c.r - c.g) / fd;
   h = 60.0f * x;
   if (h < 0.0f) h += 360.0f;
 }
@@ -92,20 +98,23 @@ struct SizeGate {
   double min_extent = 0.0;      ///< m, the largest side of the cluster's world bounding box
   double max_extent = 0.5;      ///< m
   double min_area = 0.0;        ///< m^2 shown to the camera (0: no area gate)
-  /// @brief Throws InvalidArgument naming @p who if a bound is out of range (not finite, negative, or min above max).
+  /// @brief Throws InvalidArgument naming @p who if a bound is out of range (not finite, negative, or min
+  /// above max).
   void check(const std::string& who) const {
     HIFES_REQUIRE(min_points >= 1, "size gate of '" + who + "': min_points must be at least 1");
-    HIFES_REQUIRE(std::isfinite(min_extent) && std::isfinite(max_extent) && min_extent >= 0.0 && min_extent <= max_extent,
+    HIFES_REQUIRE(std::isfinite(min_extent) && std::isfinite(max_extent) && min_extent >= 0.0 &&
+                      min_extent <= max_extent,
                   "size gate of '" + who + "': extents must be finite with 0 <= min <= max");
-    HIFES_REQUIRE(std::isfinite(min_area) && min_area >= 0.0, "size gate of '" + who + "': min_area must be finite and >= 0");
+    HIFES_REQUIRE(std::isfinite(min_area) && min_area >= 0.0,
+                  "size gate of '" + who + "': min_area must be finite and >= 0");
   }
 };
 
 /// @brief What the tracker looks for: a named object's color and size.
 struct ObjectModel {
   std::string name;  ///< the object's name, as in the track
-  HsvRange color;  ///< the colours its pixels have
-  SizeGate size;  ///< the sizes its cluster may have
+  HsvRange color;    ///< the colours its pixels have
+  SizeGate size;     ///< the sizes its cluster may have
 };
 
 /// @brief Options of the tracker.
@@ -122,7 +131,16 @@ struct TrackerOptions {
 };
 
 /// @brief Why an object was not reported.
-enum class Rejection : std::uint8_t { None, NoPoints, TooFewPoints, TooSmall, TooLarge, TooLittleArea, AtBorder, Occluded };
+enum class Rejection : std::uint8_t {
+  None,
+  NoPoints,
+  TooFewPoints,
+  TooSmall,
+  TooLarge,
+  TooLittleArea,
+  AtBorder,
+  Occluded
+};
 
 /// @brief The name of a Rejection as reports and JSON print it.
 [[nodiscard]] inline const char* to_string(Rejection r) noexcept {
@@ -141,17 +159,18 @@ enum class Rejection : std::uint8_t { None, NoPoints, TooFewPoints, TooSmall, To
 
 /// @brief One object in one frame: what the largest cluster of its color was, and the verdict.
 struct Detection {
-  bool recognized = false;  ///< the object was found
+  bool recognized = false;              ///< the object was found
   Rejection why = Rejection::NoPoints;  ///< why not, when it was not
-  Eigen::Vector3d position = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  ///< world centroid
-  std::size_t points = 0;        ///< in the largest cluster
+  Eigen::Vector3d position =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  ///< world centroid
+  std::size_t points = 0;                                                   ///< in the largest cluster
   std::size_t color_points = 0;  ///< of the object's color in the whole frame
   double extent = 0.0;           ///< m
   double area = 0.0;             ///< m^2
-  int u_min = -1;  ///< the cluster's leftmost column (images only)
-  int v_min = -1;  ///< its top row
-  int u_max = -1;  ///< its rightmost column
-  int v_max = -1;  ///< its bottom row
+  int u_min = -1;                ///< the cluster's leftmost column (images only)
+  int v_min = -1;                ///< its top row
+  int u_max = -1;                ///< its rightmost column
+  int v_max = -1;                ///< its bottom row
   double occluded = 0.0;  ///< share of the cluster's outline that borders something nearer (images only)
 };
 
@@ -159,19 +178,24 @@ struct Detection {
 class Tracker {
  public:
   /// @throws InvalidArgument on no models, a bad or duplicate name, an empty color model or a bad gate.
-  explicit Tracker(std::vector<ObjectModel> models, TrackerOptions opt = {}) : models_(std::move(models)), opt_(opt) {
+  explicit Tracker(std::vector<ObjectModel> models, TrackerOptions opt = {})
+      : models_(std::move(models)), opt_(opt) {
     HIFES_REQUIRE(!models_.empty(), "the tracker needs at least one object model");
     HIFES_REQUIRE(models_.size() <= SequenceLimits::max_objects, "too many object models");
     HIFES_REQUIRE(std::isfinite(opt_.depth_jump) && opt_.depth_jump > 0.0, "depth_jump must be positive");
-    HIFES_REQUIRE(std::isfinite(opt_.cluster_distance) && opt_.cluster_distance > 0.0, "cluster_distance must be positive");
-    HIFES_REQUIRE(std::isfinite(opt_.max_occluded) && opt_.max_occluded >= 0.0 && opt_.max_occluded <= 1.0, "max_occluded must be in [0, 1]");
+    HIFES_REQUIRE(std::isfinite(opt_.cluster_distance) && opt_.cluster_distance > 0.0,
+                  "cluster_distance must be positive");
+    HIFES_REQUIRE(std::isfinite(opt_.max_occluded) && opt_.max_occluded >= 0.0 && opt_.max_occluded <= 1.0,
+                  "max_occluded must be in [0, 1]");
     for (auto& m : models_) {
       m.name = canonical_name(m.name);
       m.color.check(m.name);
       m.size.check(m.name);
     }
     for (std::size_t i = 0; i < models_.size(); ++i)
-      for (std::size_t j = 0; j < i; ++j) HIFES_REQUIRE(models_[i].name != models_[j].name, "object '" + models_[i].name + "' is modelled twice");
+      for (std::size_t j = 0; j < i; ++j)
+        HIFES_REQUIRE(models_[i].name != models_[j].name,
+                      "object '" + models_[i].name + "' is modelled twice");
   }
 
   /// @brief The object models, in order.
@@ -187,15 +211,18 @@ class Tracker {
 
   /// @brief Detects every model in an RGB-D frame. @throws InvalidArgument on a bad frame
   /// (check_frame()).
-  [[nodiscard]] std::vector<Detection> detect(const ColorImage& color, const DepthImage& depth, const Camera& camera) {
+  [[nodiscard]] std::vector<Detection> detect(const ColorImage& color, const DepthImage& depth,
+                                              const Camera& camera) {
     check_frame(color, depth, camera);
     const auto& K = camera.intrinsics;
     const std::size_t n = color.size();
     const int W = K.width, H = K.height;
     hue_.resize(n), sat_.resize(n), val_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      if (depth.data[i] > 0.0f) rgb_to_hsv(color.data[i], hue_[i], sat_[i], val_[i]);
-      else sat_[i] = -1.0f;  // no point here
+      if (depth.data[i] > 0.0f)
+        rgb_to_hsv(color.data[i], hue_[i], sat_[i], val_[i]);
+      else
+        sat_[i] = -1.0f;  // no point here
     }
     const Eigen::Matrix3d R = camera.world_T_camera.linear();
     const Eigen::Vector3d t = camera.world_T_camera.translation();
@@ -225,7 +252,8 @@ class Tracker {
         while (!stack_.empty()) {
           const std::uint32_t i = stack_.back();
           stack_.pop_back();
-          const int u = static_cast<int>(i % static_cast<std::uint32_t>(W)), v = static_cast<int>(i / static_cast<std::uint32_t>(W));
+          const int u = static_cast<int>(i % static_cast<std::uint32_t>(W)),
+                    v = static_cast<int>(i / static_cast<std::uint32_t>(W));
           const double z = depth.data[i];
           const Eigen::Vector3d pc((u - K.cx) * z * inv_fx, (v - K.cy) * z * inv_fy, z);
           c.add(R * pc + t, z * z * area_per, u, v);
@@ -253,15 +281,20 @@ class Tracker {
   }
 
   /// @brief Detects every model in @p frame (its own camera).
-  [[nodiscard]] std::vector<Detection> detect(const RgbdFrame& frame) { return detect(frame.color, frame.depth, frame.camera); }
+  [[nodiscard]] std::vector<Detection> detect(const RgbdFrame& frame) {
+    return detect(frame.color, frame.depth, frame.camera);
+  }
 
   /// @brief Detects every model in a colored point cloud given in the world frame.
   /// @throws InvalidArgument when the sizes differ or a point is not finite (remove invalid
   /// points first).
-  [[nodiscard]] std::vector<Detection> detect_points(const Eigen::Matrix3Xd& world_points, const std::vector<Rgb>& colors) const {
+  [[nodiscard]] std::vector<Detection> detect_points(const Eigen::Matrix3Xd& world_points,
+                                                     const std::vector<Rgb>& colors) const {
     HIFES_REQUIRE(static_cast<std::size_t>(world_points.cols()) == colors.size(),
-                  "point cloud has " + std::to_string(world_points.cols()) + " points and " + std::to_string(colors.size()) + " colors");
-    HIFES_REQUIRE(colors.size() <= max_image_pixels, "point cloud has more than " + std::to_string(max_image_pixels) + " points");
+                  "point cloud has " + std::to_string(world_points.cols()) + " points and " +
+                      std::to_string(colors.size()) + " colors");
+    HIFES_REQUIRE(colors.size() <= max_image_pixels,
+                  "point cloud has more than " + std::to_string(max_image_pixels) + " points");
     for (Eigen::Index i = 0; i < world_points.cols(); ++i)
       HIFES_REQUIRE(world_points.col(i).allFinite() && world_points.col(i).cwiseAbs().maxCoeff() < 1e6,
                     "point " + std::to_string(i) + " of the cloud is not finite (or beyond 1e6 m)");
@@ -287,9 +320,11 @@ class Tracker {
       };
       for (std::size_t p = 0; p < idx.size(); ++p) {
         const Eigen::Vector3d q = world_points.col(idx[p]) / cell;
-        const std::array<std::int64_t, 3> k{static_cast<std::int64_t>(std::floor(q.x())), static_cast<std::int64_t>(std::floor(q.y())),
+        const std::array<std::int64_t, 3> k{static_cast<std::int64_t>(std::floor(q.x())),
+                                            static_cast<std::int64_t>(std::floor(q.y())),
                                             static_cast<std::int64_t>(std::floor(q.z()))};
-        const auto [it, fresh] = voxel_of.emplace(pack(k[0], k[1], k[2]), static_cast<std::uint32_t>(keys.size()));
+        const auto [it, fresh] =
+            voxel_of.emplace(pack(k[0], k[1], k[2]), static_cast<std::uint32_t>(keys.size()));
         if (fresh) keys.push_back(k);
         point_voxel[p] = it->second;
       }
@@ -333,7 +368,8 @@ class Tracker {
   /// at their positions, the others unseen. @throws InvalidArgument as TrackSequence::append_frame.
   void append(TrackSequence<double>& seq, double time, const std::vector<Detection>& d) const {
     HIFES_REQUIRE(d.size() == models_.size() && seq.object_count() == models_.size(),
-                  "append: " + std::to_string(d.size()) + " detections for " + std::to_string(models_.size()) + " models");
+                  "append: " + std::to_string(d.size()) + " detections for " +
+                      std::to_string(models_.size()) + " models");
     std::vector<Observation<double>> obs(d.size(), Observation<double>::unseen());
     for (std::size_t k = 0; k < d.size(); ++k)
       if (d[k].recognized) obs[k] = Observation<double>::seen((1e4 * d[k].position).array().round() / 1e4);
@@ -390,14 +426,22 @@ class Tracker {
     const bool at_border = opt_.reject_border && width > 0 &&
                            (d.u_min == 0 || d.v_min == 0 || d.u_max == width - 1 || d.v_max == height - 1);
     d.recognized = false;
-    if (d.points == 0) d.why = Rejection::NoPoints;
-    else if (d.points < g.min_points) d.why = Rejection::TooFewPoints;
-    else if (d.extent < g.min_extent) d.why = Rejection::TooSmall;
-    else if (d.extent > g.max_extent) d.why = Rejection::TooLarge;
-    else if (d.area < g.min_area) d.why = Rejection::TooLittleArea;
-    else if (at_border) d.why = Rejection::AtBorder;
-    else if (d.occluded > opt_.max_occluded) d.why = Rejection::Occluded;
-    else d.recognized = true, d.why = Rejection::None;
+    if (d.points == 0)
+      d.why = Rejection::NoPoints;
+    else if (d.points < g.min_points)
+      d.why = Rejection::TooFewPoints;
+    else if (d.extent < g.min_extent)
+      d.why = Rejection::TooSmall;
+    else if (d.extent > g.max_extent)
+      d.why = Rejection::TooLarge;
+    else if (d.area < g.min_area)
+      d.why = Rejection::TooLittleArea;
+    else if (at_border)
+      d.why = Rejection::AtBorder;
+    else if (d.occluded > opt_.max_occluded)
+      d.why = Rejection::Occluded;
+    else
+      d.recognized = true, d.why = Rejection::None;
     if (!d.recognized) d.position.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
 

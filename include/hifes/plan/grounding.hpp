@@ -45,11 +45,11 @@ using ActionId = std::uint32_t;
 
 /// @brief A ground action: its name and arguments, and fact ids (fluents only).
 struct GroundAction {
-  std::string name;  ///< the action schema's name
+  std::string name;               ///< the action schema's name
   std::vector<std::string> args;  ///< the objects bound to its parameters, in order
-  std::vector<FactId> pre;  ///< preconditions
-  std::vector<FactId> add;  ///< facts it adds
-  std::vector<FactId> del;  ///< facts it deletes
+  std::vector<FactId> pre;        ///< preconditions
+  std::vector<FactId> add;        ///< facts it adds
+  std::vector<FactId> del;        ///< facts it deletes
   /// "(name arg ...)" in lower case.
   [[nodiscard]] std::string text() const {
     std::string s = "(" + name;
@@ -61,10 +61,10 @@ struct GroundAction {
 /// @brief Limits on grounding and its work, so an absurd problem is refused within about a second
 /// instead of exhausting time or memory. Each refusal names the action's `file:line:column`.
 struct GroundingLimits {
-  std::size_t max_actions = 500'000;        ///< ground actions (before the reachability pass)
-  std::size_t max_facts = 500'000;          ///< distinct fluent facts mentioned
-  std::size_t max_bindings = 10'000'000;    ///< partial parameter bindings examined, all actions
-  std::size_t max_atoms = 8'000'000;        ///< precondition and effect atoms of all ground actions
+  std::size_t max_actions = 500'000;            ///< ground actions (before the reachability pass)
+  std::size_t max_facts = 500'000;              ///< distinct fluent facts mentioned
+  std::size_t max_bindings = 10'000'000;        ///< partial parameter bindings examined, all actions
+  std::size_t max_atoms = 8'000'000;            ///< precondition and effect atoms of all ground actions
   std::size_t max_symmetry_checks = 4'000'000;  ///< fact lookups spent finding interchangeable objects
 };
 
@@ -80,19 +80,20 @@ enum class TaskStructure : std::uint8_t {
 /// actions in (name, arguments) order, so the task, and every search on it, is the same whatever
 /// the order of the objects, the init facts, the goal facts or the actions in the input.
 struct Task {
-  std::vector<std::string> objects;                    ///< constants and objects, in name order
-  std::vector<std::string> object_type;                ///< the declared type of each object
-  std::vector<std::string> fact_predicate;             ///< predicate of each fluent fact
-  std::vector<std::vector<std::uint32_t>> fact_args;   ///< object ids of each fluent fact
-  std::vector<GroundAction> actions;  ///< every ground action that can ever apply
-  std::vector<FactId> init;  ///< the facts true at the start
-  std::vector<FactId> goal;  ///< the facts to make true
+  std::vector<std::string> objects;                   ///< constants and objects, in name order
+  std::vector<std::string> object_type;               ///< the declared type of each object
+  std::vector<std::string> fact_predicate;            ///< predicate of each fluent fact
+  std::vector<std::vector<std::uint32_t>> fact_args;  ///< object ids of each fluent fact
+  std::vector<GroundAction> actions;                  ///< every ground action that can ever apply
+  std::vector<FactId> init;                           ///< the facts true at the start
+  std::vector<FactId> goal;                           ///< the facts to make true
   bool trivially_unsolvable = false;  ///< shown unsolvable before search (see unreachable_goals)
   /// Why it is trivially unsolvable: goal facts that are static-false or unreachable even ignoring
   /// delete effects, "(in a b)", or two goal facts that can never hold together, "(a) and (b)".
   std::vector<std::string> unreachable_goals;
   std::vector<std::uint32_t> object_class;  ///< interchangeable objects share a class id
-  TaskStructure structure = TaskStructure::General;  ///< the shape of the task, for the tidying bound (General when not recognised)
+  TaskStructure structure =
+      TaskStructure::General;  ///< the shape of the task, for the tidying bound (General when not recognised)
 
   /// @brief The number of ground facts.
   [[nodiscard]] std::size_t fact_count() const noexcept { return fact_predicate.size(); }
@@ -135,15 +136,20 @@ inline std::size_t distinct_colours(std::vector<std::uint64_t> c) {
   return static_cast<std::size_t>(std::unique(c.begin(), c.end()) - c.begin());
 }
 
-[[noreturn]] inline void fail_grounding(const pddl::Domain& d, const pddl::Action* a, const std::string& what) {
-  if (a) ::hifes::detail::fail_parse(d.source.empty() ? "<domain>" : d.source, a->where.line, a->where.column, what);
+[[noreturn]] inline void fail_grounding(const pddl::Domain& d, const pddl::Action* a,
+                                        const std::string& what) {
+  if (a)
+    ::hifes::detail::fail_parse(d.source.empty() ? "<domain>" : d.source, a->where.line, a->where.column,
+                                what);
   ::hifes::detail::fail_precondition("ground", what);
 }
 
 /// A GroundingLimits ceiling reached: a LimitError at the action (or the problem) that reached it.
-[[noreturn]] inline void fail_grounding_limit(const pddl::Domain& d, const pddl::Problem& p, const pddl::Action* a,
-                                              const std::string& what) {
-  if (a) ::hifes::detail::fail_limit(d.source.empty() ? "<domain>" : d.source, a->where.line, a->where.column, what);
+[[noreturn]] inline void fail_grounding_limit(const pddl::Domain& d, const pddl::Problem& p,
+                                              const pddl::Action* a, const std::string& what) {
+  if (a)
+    ::hifes::detail::fail_limit(d.source.empty() ? "<domain>" : d.source, a->where.line, a->where.column,
+                                what);
   ::hifes::detail::fail_limit(p.source.empty() ? "<problem>" : p.source, 0, 0, what);
 }
 
@@ -160,15 +166,17 @@ struct Schema {
 };
 constexpr std::uint32_t object_bit = 0x80000000u;
 
-inline void instantiate(const Schema::A& a, const std::vector<std::uint32_t>& binding, std::vector<std::uint32_t>& out) {
+inline void instantiate(const Schema::A& a, const std::vector<std::uint32_t>& binding,
+                        std::vector<std::uint32_t>& out) {
   out.clear();
   out.push_back(a.pred);
   for (auto x : a.args) out.push_back(x & object_bit ? x & ~object_bit : binding[x]);
 }
 
 /// True when swapping objects x and y maps every fact of @p s touching them into @p s.
-inline bool swap_preserves(const FactSet& s, const std::vector<std::vector<const std::vector<std::uint32_t>*>>& touching, std::uint32_t x,
-                           std::uint32_t y, std::size_t& budget) {
+inline bool swap_preserves(const FactSet& s,
+                           const std::vector<std::vector<const std::vector<std::uint32_t>*>>& touching,
+                           std::uint32_t x, std::uint32_t y, std::size_t& budget) {
   std::vector<std::uint32_t> m;
   for (auto o : {x, y}) {
     for (const auto* f : touching[o]) {
@@ -187,8 +195,9 @@ inline bool swap_preserves(const FactSet& s, const std::vector<std::vector<const
 /// a transposition is kept only when it maps the init and the goal onto themselves (checked on the
 /// facts touching the two objects). Transpositions that hold compose, so each object is checked
 /// against one representative of each group found so far in its colour. Constants are never merged.
-inline std::vector<std::uint32_t> interchangeable(std::size_t n, const std::vector<std::string>& types, const std::vector<bool>& constant,
-                                                  const FactSet& init, const FactSet& goal, std::size_t budget) {
+inline std::vector<std::uint32_t> interchangeable(std::size_t n, const std::vector<std::string>& types,
+                                                  const std::vector<bool>& constant, const FactSet& init,
+                                                  const FactSet& goal, std::size_t budget) {
   std::vector<std::vector<const std::vector<std::uint32_t>*>> touch_init(n), touch_goal(n);
   for (const auto& f : init)
     for (std::size_t i = 1; i < f.size(); ++i)
@@ -198,7 +207,8 @@ inline std::vector<std::uint32_t> interchangeable(std::size_t n, const std::vect
       if (touch_goal[f[i]].empty() || touch_goal[f[i]].back() != &f) touch_goal[f[i]].push_back(&f);
   // Colour refinement (1-dimensional Weisfeiler-Leman) to a fixpoint, at most n rounds.
   std::vector<std::uint64_t> colour(n), next(n);
-  for (std::uint32_t o = 0; o < n; ++o) colour[o] = constant[o] ? mix(0xc0ffee, o) : std::hash<std::string>{}(types[o]);
+  for (std::uint32_t o = 0; o < n; ++o)
+    colour[o] = constant[o] ? mix(0xc0ffee, o) : std::hash<std::string>{}(types[o]);
   std::size_t classes = 0;
   std::vector<std::uint64_t> sig;
   for (std::size_t round = 0; round < 32; ++round) {  // enough to split what the check would refuse
@@ -207,7 +217,8 @@ inline std::vector<std::uint32_t> interchangeable(std::size_t n, const std::vect
       for (int g = 0; g < 2; ++g) {
         for (const auto* f : (g ? touch_goal : touch_init)[o]) {
           std::uint64_t h = mix(static_cast<std::uint64_t>(g) + 1, (*f)[0]);
-          for (std::size_t i = 1; i < f->size(); ++i) h = mix(h, (*f)[i] == o ? 0x5bd1e995u + i : colour[(*f)[i]]);
+          for (std::size_t i = 1; i < f->size(); ++i)
+            h = mix(h, (*f)[i] == o ? 0x5bd1e995u + i : colour[(*f)[i]]);
           sig.push_back(h);
         }
       }
@@ -227,7 +238,8 @@ inline std::vector<std::uint32_t> interchangeable(std::size_t n, const std::vect
     bool merged = false;
     for (auto rep : r) {
       if (budget == 0) break;
-      if (swap_preserves(init, touch_init, rep, o, budget) && swap_preserves(goal, touch_goal, rep, o, budget)) {
+      if (swap_preserves(init, touch_init, rep, o, budget) &&
+          swap_preserves(goal, touch_goal, rep, o, budget)) {
         cls[o] = rep;
         merged = true;
         break;
@@ -265,7 +277,8 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
     return out;
   };
   for (const auto& t : tidy.actions) {
-    const auto it = std::find_if(d.actions.begin(), d.actions.end(), [&](const pddl::Action& a) { return a.name == t.name; });
+    const auto it = std::find_if(d.actions.begin(), d.actions.end(),
+                                 [&](const pddl::Action& a) { return a.name == t.name; });
     if (it == d.actions.end() || shape(*it) != shape(t)) return false;
   }
   return true;
@@ -280,7 +293,8 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
 /// each binding examined counts against GroundingLimits::max_bindings, and the ground actions and
 /// their atoms are counted before they are built. The result is canonical (see Task).
 /// @throws ParseError at the action's `file:line:column` when it exceeds @p limits.
-[[nodiscard]] inline Task ground(const pddl::Domain& domain, const pddl::Problem& problem, const GroundingLimits& limits = {}) {
+[[nodiscard]] inline Task ground(const pddl::Domain& domain, const pddl::Problem& problem,
+                                 const GroundingLimits& limits = {}) {
   Task t;
   // Objects in name order (constants first when names tie, which the reader does not allow).
   std::vector<std::pair<std::string, std::pair<std::string, bool>>> objs;
@@ -316,8 +330,9 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
     for (const auto& x : at.args) {
       const auto it = index.find(x);
       if (it == index.end()) {  // the reader checks this; a Problem built in code may not
-        ::hifes::detail::fail_parse(problem.source.empty() ? "<problem>" : problem.source, at.where.line, at.where.column,
-                                    "expected a declared object, found '" + x + "' in (" + at.predicate + " ...)");
+        ::hifes::detail::fail_parse(
+            problem.source.empty() ? "<problem>" : problem.source, at.where.line, at.where.column,
+            "expected a declared object, found '" + x + "' in (" + at.predicate + " ...)");
       }
       k.push_back(it->second);
     }
@@ -344,7 +359,8 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
       detail::Schema::A x{pred_rank(at.predicate), {}};
       for (const auto& y : at.args) {
         const auto it = pos.find(y);
-        if (it == pos.end() && !index.count(y)) detail::fail_grounding(domain, a, "expected a parameter or a constant, found '" + y + "'");
+        if (it == pos.end() && !index.count(y))
+          detail::fail_grounding(domain, a, "expected a parameter or a constant, found '" + y + "'");
         x.args.push_back(it != pos.end() ? it->second : index.at(y) | detail::object_bit);
       }
       return x;
@@ -393,12 +409,16 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
     while (true) {
       if (level == np) {
         if (protos.size() >= limits.max_actions)
-          detail::fail_grounding_limit(domain, problem, a, "expected at most " + std::to_string(limits.max_actions) +
-                                                " ground actions (GroundingLimits::max_actions), found more; refusing to ground");
+          detail::fail_grounding_limit(
+              domain, problem, a,
+              "expected at most " + std::to_string(limits.max_actions) +
+                  " ground actions (GroundingLimits::max_actions), found more; refusing to ground");
         atoms += per_action;
         if (atoms > limits.max_atoms)
-          detail::fail_grounding_limit(domain, problem, a, "expected at most " + std::to_string(limits.max_atoms) +
-                                                " atoms in the ground actions (GroundingLimits::max_atoms), found more; refusing to ground");
+          detail::fail_grounding_limit(domain, problem, a,
+                                       "expected at most " + std::to_string(limits.max_atoms) +
+                                           " atoms in the ground actions (GroundingLimits::max_atoms), found "
+                                           "more; refusing to ground");
         protos.emplace_back(si, proto_args.size());
         proto_args.insert(proto_args.end(), binding.begin(), binding.end());
         if (level == 0) break;
@@ -412,8 +432,10 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
         continue;
       }
       if (++work > limits.max_bindings)
-        detail::fail_grounding_limit(domain, problem, a, "expected at most " + std::to_string(limits.max_bindings) +
-                                              " parameter bindings to examine (GroundingLimits::max_bindings), found more; refusing to ground");
+        detail::fail_grounding_limit(domain, problem, a,
+                                     "expected at most " + std::to_string(limits.max_bindings) +
+                                         " parameter bindings to examine (GroundingLimits::max_bindings), "
+                                         "found more; refusing to ground");
       binding[level] = cand[level][next[level]++];
       if (ok_at(level + 1)) ++level;
     }
@@ -425,8 +447,9 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
     const auto it = mentioned.find(k);
     if (it != mentioned.end()) return it->second;
     if (mentioned.size() >= limits.max_facts)
-      detail::fail_grounding_limit(domain, problem, nullptr, "expected at most " + std::to_string(limits.max_facts) +
-                                                  " facts (GroundingLimits::max_facts), found more; refusing to ground");
+      detail::fail_grounding_limit(domain, problem, nullptr,
+                                   "expected at most " + std::to_string(limits.max_facts) +
+                                       " facts (GroundingLimits::max_facts), found more; refusing to ground");
     const auto id = static_cast<std::uint32_t>(mentioned.size());
     key_of.push_back(&mentioned.emplace(k, id).first->first);
     return id;
@@ -476,7 +499,8 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
   std::vector<std::uint32_t> reached_list;
   for (std::uint32_t f = 0; f < nf; ++f)
     if (reached[f]) reached_list.push_back(f);
-  std::sort(reached_list.begin(), reached_list.end(), [&](auto x, auto y) { return *key_of[x] < *key_of[y]; });
+  std::sort(reached_list.begin(), reached_list.end(),
+            [&](auto x, auto y) { return *key_of[x] < *key_of[y]; });
   std::vector<FactId> canon(nf, none);
   for (std::size_t i = 0; i < reached_list.size(); ++i) {
     const auto& k = *key_of[reached_list[i]];
@@ -493,8 +517,9 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
     const auto& s = schemas[protos[i].first];
     GroundAction g;
     g.name = s.action->name;
-    binding.assign(proto_args.begin() + static_cast<std::ptrdiff_t>(protos[i].second),
-                   proto_args.begin() + static_cast<std::ptrdiff_t>(protos[i].second + s.action->params.size()));
+    binding.assign(
+        proto_args.begin() + static_cast<std::ptrdiff_t>(protos[i].second),
+        proto_args.begin() + static_cast<std::ptrdiff_t>(protos[i].second + s.action->params.size()));
     for (auto o : binding) g.args.push_back(t.objects[o]);
     for (auto j = pre_off[i]; j < pre_off[i + 1]; ++j) g.pre.push_back(canon[pre_ids[j]]);
     for (auto j = add_off[i]; j < add_off[i + 1]; ++j) g.add.push_back(canon[add_ids[j]]);
@@ -508,8 +533,9 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
     std::vector<FactId> del;
     std::set_difference(g.del.begin(), g.del.end(), g.add.begin(), g.add.end(), std::back_inserter(del));
     g.del = std::move(del);
-    const bool adds_new = std::any_of(g.add.begin(), g.add.end(),
-                                      [&](FactId f) { return !std::binary_search(g.pre.begin(), g.pre.end(), f); });
+    const bool adds_new = std::any_of(g.add.begin(), g.add.end(), [&](FactId f) {
+      return !std::binary_search(g.pre.begin(), g.pre.end(), f);
+    });
     if (!adds_new && g.del.empty()) continue;  // changes nothing
     t.actions.push_back(std::move(g));
   }
@@ -544,7 +570,8 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
       return std::all_of(adders[p].begin(), adders[p].end(), [&](ActionId a) {
         const auto& g = t.actions[a];
         if (std::binary_search(g.add.begin(), g.add.end(), q)) return false;
-        return std::binary_search(g.del.begin(), g.del.end(), q) || std::binary_search(g.pre.begin(), g.pre.end(), p);
+        return std::binary_search(g.del.begin(), g.del.end(), q) ||
+               std::binary_search(g.pre.begin(), g.pre.end(), p);
       });
     };
     std::size_t checks = 0;
@@ -552,7 +579,8 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
       for (std::size_t j = i + 1; j < t.goal.size() && checks < limits.max_symmetry_checks; ++j) {
         const FactId p = t.goal[i], q = t.goal[j];
         checks += adders[p].size() + adders[q].size() + 1;
-        const bool both = std::binary_search(t.init.begin(), t.init.end(), p) && std::binary_search(t.init.begin(), t.init.end(), q);
+        const bool both = std::binary_search(t.init.begin(), t.init.end(), p) &&
+                          std::binary_search(t.init.begin(), t.init.end(), q);
         if (!both && keeps_out(p, q) && keeps_out(q, p)) {
           t.trivially_unsolvable = true;
           t.unreachable_goals.push_back(t.fact_text(p) + " and " + t.fact_text(q));
@@ -560,7 +588,8 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
       }
     }
   }
-  t.object_class = detail::interchangeable(no, t.object_type, constant, init_all, goal_all, limits.max_symmetry_checks);
+  t.object_class =
+      detail::interchangeable(no, t.object_type, constant, init_all, goal_all, limits.max_symmetry_checks);
   t.structure = detail::is_tidy_domain(domain) ? TaskStructure::Tidy : TaskStructure::General;
   return t;
 }

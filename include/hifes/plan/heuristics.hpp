@@ -84,7 +84,8 @@ class StateSpace {
     std::vector<FactId> layer;
     for (FactId f = 0; f < t_.fact_count(); ++f)
       if (test(s, f)) hmax_[f] = 0, layer.push_back(f);
-    for (ActionId a = 0; a < t_.actions.size(); ++a) unsat_[a] = static_cast<std::uint32_t>(t_.actions[a].pre.size());
+    for (ActionId a = 0; a < t_.actions.size(); ++a)
+      unsat_[a] = static_cast<std::uint32_t>(t_.actions[a].pre.size());
     if (users_.empty()) {
       users_.resize(t_.fact_count());
       for (ActionId a = 0; a < t_.actions.size(); ++a)
@@ -110,7 +111,8 @@ class StateSpace {
           if (hmax_[f] == inf) {
             hmax_[f] = level;
             layer.push_back(f);
-            if (std::binary_search(t_.goal.begin(), t_.goal.end(), f)) --goals_left, result = std::max(result, level);
+            if (std::binary_search(t_.goal.begin(), t_.goal.end(), f))
+              --goals_left, result = std::max(result, level);
           }
         }
       }
@@ -212,7 +214,8 @@ class StateSpace {
     // Pairwise-disjoint landmarks each need an action of their own: pick them greedily, smallest
     // first. Uniform partitioning loses much where a large landmark overlaps small ones.
     std::vector<const std::vector<ActionId>*> order = lms_;
-    std::stable_sort(order.begin(), order.end(), [](const auto* x, const auto* y) { return x->size() < y->size(); });
+    std::stable_sort(order.begin(), order.end(),
+                     [](const auto* x, const auto* y) { return x->size() < y->size(); });
     double disjoint = 0.0;
     for (const auto* l : order) {
       if (std::any_of(l->begin(), l->end(), [&](ActionId a) { return count_[a] != 0; })) continue;
@@ -231,7 +234,8 @@ class StateSpace {
   std::vector<std::uint64_t> colours(const Bits& s) const {
     const std::size_t no = t_.objects.size();
     std::vector<std::uint64_t> c(no), n(no);
-    for (std::uint32_t o = 0; o < no; ++o) c[o] = mix(t_.object_class[o] == o && !in_class(o) ? 1000003u + o : 7u, t_.object_class[o]);
+    for (std::uint32_t o = 0; o < no; ++o)
+      c[o] = mix(t_.object_class[o] == o && !in_class(o) ? 1000003u + o : 7u, t_.object_class[o]);
     std::size_t distinct = 0;
     for (int round = 0; round < 4; ++round) {
       for (std::uint32_t o = 0; o < no; ++o) {
@@ -244,7 +248,8 @@ class StateSpace {
           if (!test(s, f)) continue;
           std::uint64_t h = mix(17, std::hash<std::string>{}(t_.fact_predicate[f]));
           const auto& args = t_.fact_args[f];
-          for (std::size_t i = 0; i < args.size(); ++i) h = mix(h, args[i] == o ? 0x5bd1e995u + i : c[args[i]]);
+          for (std::size_t i = 0; i < args.size(); ++i)
+            h = mix(h, args[i] == o ? 0x5bd1e995u + i : c[args[i]]);
           sig.push_back(h);
         }
         n[o] = fold_sorted(c[o], sig);
@@ -346,8 +351,8 @@ class StateSpace {
 /// after that. These are actions moving that item, so they add up over items.
 ///
 /// Trips: units must arrive at a place q. A unit is an item whose only goal is (at x q), or the
-/// set of items whose only goal is on or in the same item z whose only goal, (at z q), holds, when the item (or one of
-/// the set) is not at q and not on or in anything (it rests at another place, or is held). A unit
+/// set of items whose only goal is on or in the same item z whose only goal, (at z q), holds, when the item
+/// (or one of the set) is not at q and not on or in anything (it rests at another place, or is held). A unit
 /// arrives held by an arm (at most c arms per arrival), or its items ride on something they were
 /// put on for the trip (a release and a pick-up more than counted above), or z travels to fetch
 /// them (z leaves q and comes back: two pick-ups and two releases where at most one of each is
@@ -363,21 +368,30 @@ class TidyBound {
     std::size_t robots = 0;
     for (std::uint32_t o = 0; o < no; ++o) {
       const auto& ty = t.object_type[o];
-      if (ty == "item") item_[o] = static_cast<std::uint32_t>(items_++);
-      else if (ty == "place") place_[o] = static_cast<std::uint32_t>(places_++);
-      else if (ty == "arm") ++arms_;
-      else if (ty == "robot") ++robots;
+      if (ty == "item")
+        item_[o] = static_cast<std::uint32_t>(items_++);
+      else if (ty == "place")
+        place_[o] = static_cast<std::uint32_t>(places_++);
+      else if (ty == "arm")
+        ++arms_;
+      else if (ty == "robot")
+        ++robots;
     }
     if (robots != 1 || arms_ == 0) return;
     kind_.assign(t.fact_count(), Other), a_.assign(t.fact_count(), none), b_.assign(t.fact_count(), none);
     for (FactId f = 0; f < t.fact_count(); ++f) {
       const auto& p = t.fact_predicate[f];
       const auto& x = t.fact_args[f];
-      if (p == "robot-at") kind_[f] = RobotAt, b_[f] = place_[x[1]];
-      else if (p == "at") kind_[f] = At, a_[f] = item_[x[0]], b_[f] = place_[x[1]];
-      else if (p == "on") kind_[f] = On, a_[f] = item_[x[0]], b_[f] = item_[x[1]];
-      else if (p == "in") kind_[f] = In, a_[f] = item_[x[0]], b_[f] = item_[x[1]];
-      else if (p == "holding") kind_[f] = Holding, a_[f] = item_[x[1]];
+      if (p == "robot-at")
+        kind_[f] = RobotAt, b_[f] = place_[x[1]];
+      else if (p == "at")
+        kind_[f] = At, a_[f] = item_[x[0]], b_[f] = place_[x[1]];
+      else if (p == "on")
+        kind_[f] = On, a_[f] = item_[x[0]], b_[f] = item_[x[1]];
+      else if (p == "in")
+        kind_[f] = In, a_[f] = item_[x[0]], b_[f] = item_[x[1]];
+      else if (p == "holding")
+        kind_[f] = Holding, a_[f] = item_[x[1]];
     }
     // The invariants the bound relies on, checked on the initial state (the actions keep them):
     // the robot at one place; each item at one place, on or in one item, or held; no cycle.
@@ -403,7 +417,8 @@ class TidyBound {
     for (FactId g : t.goal) {
       if (kind_[g] == At || kind_[g] == On || kind_[g] == In) goal_facts_[a_[g]].push_back(g);
       if (kind_[g] == At) ++at_goals[a_[g]], own_[a_[g]] = b_[g];
-      if (kind_[g] == On || kind_[g] == In) ++other_goals[a_[g]], has_onin_[a_[g]] = true, carrier_goals_.push_back(g);
+      if (kind_[g] == On || kind_[g] == In)
+        ++other_goals[a_[g]], has_onin_[a_[g]] = true, carrier_goals_.push_back(g);
     }
     keyed_.assign(items_, none);
     keyed_on_.assign(items_, false);
@@ -432,7 +447,8 @@ class TidyBound {
       const int pick = d.held[x] ? 0 : 1;
       if (must_rest_[x]) {
         need += pick + 1 + (has_onin_[x] ? 2 : 0);
-      } else if (std::any_of(goal_facts_[x].begin(), goal_facts_[x].end(), [&](FactId g) { return !test(s, g); })) {
+      } else if (std::any_of(goal_facts_[x].begin(), goal_facts_[x].end(),
+                             [&](FactId g) { return !test(s, g); })) {
         need += pick + 1;
       }
     }
@@ -443,7 +459,8 @@ class TidyBound {
     for (std::uint32_t x = 0; x < items_; ++x) {
       const auto z = keyed_[x];
       if (z == none || own_[z] == none || d.parent[x] != none) continue;
-      if ((d.held[x] ? d.robot : d.place[x]) != own_[z]) away_[z] = static_cast<std::uint8_t>(away_[z] | (keyed_on_[x] ? 3 : 1));
+      if ((d.held[x] ? d.robot : d.place[x]) != own_[z])
+        away_[z] = static_cast<std::uint8_t>(away_[z] | (keyed_on_[x] ? 3 : 1));
     }
     ++stamp_;
     for (std::uint32_t z = 0; z < items_; ++z) {
@@ -459,7 +476,8 @@ class TidyBound {
         // Riding on y, which must first take a child on (on y, so y must be clear): x leaves y
         // before y gets to q (x is a unit), or y takes x to q and the child comes on its own.
         const auto y = d.parent[x];
-        if (!d.on[x] || own_[y] != q || d.parent[y] != none || !(away_[y] & 2) || key_seen_[y] == stamp_) continue;
+        if (!d.on[x] || own_[y] != q || d.parent[y] != none || !(away_[y] & 2) || key_seen_[y] == stamp_)
+          continue;
         key_seen_[y] = stamp_;
         now = d.held[y] ? d.robot : d.place[y];
       }
@@ -491,7 +509,8 @@ class TidyBound {
   }
   void decode(const std::vector<std::uint64_t>& s, Decoded& d) const {
     d.robot = none;
-    d.place.assign(items_, none), d.parent.assign(items_, none), d.held.assign(items_, false), d.on.assign(items_, false);
+    d.place.assign(items_, none), d.parent.assign(items_, none), d.held.assign(items_, false),
+        d.on.assign(items_, false);
     for (std::size_t w = 0; w < s.size(); ++w) {
       for (std::uint64_t bits = s[w]; bits != 0; bits &= bits - 1) {
         const auto f = static_cast<FactId>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits)));
@@ -511,14 +530,14 @@ class TidyBound {
   std::size_t items_ = 0, places_ = 0, arms_ = 0;
   std::vector<std::uint32_t> item_, place_;  // object id -> item / place index
   std::vector<Kind> kind_;
-  std::vector<std::uint32_t> a_, b_;         // per fact: the item, and the place or item
+  std::vector<std::uint32_t> a_, b_;  // per fact: the item, and the place or item
   std::vector<std::vector<FactId>> goal_facts_;
-  std::vector<std::uint32_t> own_;           // the place of an item's only goal (at x q)
+  std::vector<std::uint32_t> own_;  // the place of an item's only goal (at x q)
   std::vector<bool> has_onin_;
-  std::vector<FactId> carrier_goals_;        // goal facts (on x y) and (in x y)
-  std::vector<std::uint32_t> keyed_;         // the carrier of an item's only goal (on/in x z)
-  std::vector<bool> keyed_on_;               // that goal is (on x z)
-  std::vector<std::uint8_t> away_;           // per carrier: 1 a child to come, 2 one to come on it
+  std::vector<FactId> carrier_goals_;  // goal facts (on x y) and (in x y)
+  std::vector<std::uint32_t> keyed_;   // the carrier of an item's only goal (on/in x z)
+  std::vector<bool> keyed_on_;         // that goal is (on x z)
+  std::vector<std::uint8_t> away_;     // per carrier: 1 a child to come, 2 one to come on it
   std::vector<std::uint64_t> key_seen_;
   std::uint64_t stamp_ = 0;
   Decoded d_;

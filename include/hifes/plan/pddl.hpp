@@ -26,26 +26,28 @@ namespace hifes::pddl {
 
 /// @brief A position in a PDDL text (1-based).
 struct Location {
-  std::size_t line = 0;  ///< 1-based line in the source (0: not from a file)
+  std::size_t line = 0;    ///< 1-based line in the source (0: not from a file)
   std::size_t column = 0;  ///< 1-based column
 };
 
 /// @brief A name with a type ("?x - dish" or "dish-green - item").
 struct TypedName {
-  std::string name;  ///< the name
+  std::string name;             ///< the name
   std::string type = "object";  ///< its type ("object" when none is given)
-  Location where;       ///< of the name
-  Location type_where;  ///< of the type (the name's, when no type is written)
+  Location where;               ///< of the name
+  Location type_where;          ///< of the type (the name's, when no type is written)
 };
 
 /// @brief An atom: a predicate applied to variables (?x) or names. A comment is written after it.
 struct Atom {
-  std::string predicate;  ///< the predicate's name
+  std::string predicate;          ///< the predicate's name
   std::vector<std::string> args;  ///< its arguments: objects, constants or ?variables
-  Location where;  ///< where it was read
-  std::string comment;  ///< a comment to print after it (the emitter's provenance), or empty
+  Location where;                 ///< where it was read
+  std::string comment;            ///< a comment to print after it (the emitter's provenance), or empty
   /// @brief Equal predicate and arguments (the location and comment are not compared).
-  friend bool operator==(const Atom& a, const Atom& b) { return a.predicate == b.predicate && a.args == b.args; }
+  friend bool operator==(const Atom& a, const Atom& b) {
+    return a.predicate == b.predicate && a.args == b.args;
+  }
   /// @brief Order by predicate, then arguments (for sorted, duplicate-free lists).
   friend bool operator<(const Atom& a, const Atom& b) {
     return std::tie(a.predicate, a.args) < std::tie(b.predicate, b.args);
@@ -54,39 +56,40 @@ struct Atom {
 
 /// @brief A predicate of a domain: its name and typed parameters.
 struct Predicate {
-  std::string name;  ///< its name
+  std::string name;               ///< its name
   std::vector<TypedName> params;  ///< its parameters
-  std::string comment;  ///< a comment to print after it, or empty
+  std::string comment;            ///< a comment to print after it, or empty
 };
 
 /// @brief A STRIPS action schema: typed parameters, a conjunctive precondition, add and delete lists.
 struct Action {
-  std::string name;  ///< its name
-  std::vector<TypedName> params;  ///< its parameters
+  std::string name;                ///< its name
+  std::vector<TypedName> params;   ///< its parameters
   std::vector<Atom> precondition;  ///< the atoms that must hold (a conjunction)
-  std::vector<Atom> add;  ///< the atoms it makes true
-  std::vector<Atom> del;  ///< the atoms it makes false (the (not ...) effects)
-  std::string comment;  ///< a comment to print before it, or empty
-  Location where;  ///< where it was read
+  std::vector<Atom> add;           ///< the atoms it makes true
+  std::vector<Atom> del;           ///< the atoms it makes false (the (not ...) effects)
+  std::string comment;             ///< a comment to print before it, or empty
+  Location where;                  ///< where it was read
 };
 
 /// @brief A PDDL domain (STRIPS with types and constants).
 struct Domain {
-  std::string name;  ///< its name
+  std::string name;                       ///< its name
   std::vector<std::string> requirements;  ///< its :requirements, as written
-  std::vector<TypedName> types;  ///< each type with its parent ("object" at the root)
-  std::vector<TypedName> constants;  ///< its :constants
-  std::vector<Predicate> predicates;  ///< its :predicates
-  std::vector<Action> actions;  ///< its actions, in order
-  std::string comment;  ///< written at the top
-  std::string source;   ///< the name it was read from (for messages), empty when built in code
+  std::vector<TypedName> types;           ///< each type with its parent ("object" at the root)
+  std::vector<TypedName> constants;       ///< its :constants
+  std::vector<Predicate> predicates;      ///< its :predicates
+  std::vector<Action> actions;            ///< its actions, in order
+  std::string comment;                    ///< written at the top
+  std::string source;  ///< the name it was read from (for messages), empty when built in code
 
   /// @brief True when @p type is @p ancestor or derives from it.
   [[nodiscard]] bool is_a(const std::string& type, const std::string& ancestor) const {
     std::string t = type;
     for (std::size_t guard = 0; guard <= types.size() + 1; ++guard) {
       if (t == ancestor) return true;
-      const auto it = std::find_if(types.begin(), types.end(), [&](const TypedName& x) { return x.name == t; });
+      const auto it =
+          std::find_if(types.begin(), types.end(), [&](const TypedName& x) { return x.name == t; });
       if (it == types.end() || it->type == t) return false;
       t = it->type;
     }
@@ -102,13 +105,13 @@ struct Domain {
 
 /// @brief A PDDL problem: objects, the initial state and a conjunctive goal.
 struct Problem {
-  std::string name;  ///< its name
-  std::string domain;  ///< the domain it is for
+  std::string name;                ///< its name
+  std::string domain;              ///< the domain it is for
   std::vector<TypedName> objects;  ///< its :objects
-  std::vector<Atom> init;  ///< the atoms true at the start
-  std::vector<Atom> goal;  ///< the atoms to make true
-  std::string comment;  ///< written at the top
-  std::string source;   ///< the name it was read from (for messages), empty when built in code
+  std::vector<Atom> init;          ///< the atoms true at the start
+  std::vector<Atom> goal;          ///< the atoms to make true
+  std::string comment;             ///< written at the top
+  std::string source;              ///< the name it was read from (for messages), empty when built in code
 };
 
 namespace detail {
@@ -159,9 +162,11 @@ class Lexer {
     std::string s;
     while (i_ < text_.size()) {
       const char d = text_[i_];
-      if (d == '(' || d == ')' || d == ';' || d == ' ' || d == '\t' || d == '\r' || d == '\n' || d == '\f') break;
+      if (d == '(' || d == ')' || d == ';' || d == ' ' || d == '\t' || d == '\r' || d == '\n' || d == '\f')
+        break;
       const auto u = static_cast<unsigned char>(d);
-      if (u < 0x21 || u > 0x7e) fail({line_, col_}, "expected a printable ASCII character, found byte " + std::to_string(u));
+      if (u < 0x21 || u > 0x7e)
+        fail({line_, col_}, "expected a printable ASCII character, found byte " + std::to_string(u));
       if (s.size() >= 256) fail(at, "expected a name of at most 256 characters");
       s += static_cast<char>(std::tolower(u));
       adv();
@@ -169,8 +174,10 @@ class Lexer {
     return {Token::Symbol, s, at};
   }
   void adv() {
-    if (text_[i_] == '\n') ++line_, col_ = 1;
-    else ++col_;
+    if (text_[i_] == '\n')
+      ++line_, col_ = 1;
+    else
+      ++col_;
     ++i_;
   }
   std::string_view text_;
@@ -182,9 +189,13 @@ class Lexer {
 
 inline bool valid_name(const std::string& s) {
   if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; });
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
+  });
 }
-inline bool valid_variable(const std::string& s) { return s.size() >= 2 && s[0] == '?' && valid_name(s.substr(1)); }
+inline bool valid_variable(const std::string& s) {
+  return s.size() >= 2 && s[0] == '?' && valid_name(s.substr(1));
+}
 
 class Parser {
  public:
@@ -199,7 +210,8 @@ class Parser {
     while (lx_.peek().kind == Token::Open) {
       const Token open = lx_.next();
       const Token key = symbol("a section such as :requirements, :types, :predicates or :action");
-      if (key.text != ":action" && !seen.insert(key.text).second) lx_.fail(key.where, "expected each section once, found " + key.text + " again");
+      if (key.text != ":action" && !seen.insert(key.text).second)
+        lx_.fail(key.where, "expected each section once, found " + key.text + " again");
       if (key.text == ":requirements") {
         while (lx_.peek().kind == Token::Symbol) {
           const Token r = lx_.next();
@@ -212,13 +224,15 @@ class Parser {
       } else if (key.text == ":types") {
         for (auto& t : typed_list(false)) {
           if (t.name == "object") continue;
-          if (std::any_of(d.types.begin(), d.types.end(), [&](const TypedName& x) { return x.name == t.name; }))
+          if (std::any_of(d.types.begin(), d.types.end(),
+                          [&](const TypedName& x) { return x.name == t.name; }))
             lx_.fail(t.where, "expected a new type name, found '" + t.name + "' again");
           d.types.push_back(t);
         }
         std::map<std::string, std::string> parent;
         for (const auto& t : d.types) {
-          if (!std::any_of(d.types.begin(), d.types.end(), [&](const TypedName& x) { return x.name == t.type; }))
+          if (!std::any_of(d.types.begin(), d.types.end(),
+                           [&](const TypedName& x) { return x.name == t.type; }))
             lx_.fail(t.type_where, "expected a declared parent type, found '" + t.type + "'");
           parent[t.name] = t.type;
         }
@@ -226,7 +240,9 @@ class Parser {
         for (const auto& t : d.types) {
           std::string at = t.name;
           for (std::size_t steps = 0; at != "object"; at = parent[at]) {
-            if (++steps > d.types.size()) lx_.fail(t.type_where, "expected a type hierarchy without cycles, found '" + t.name + "' among its own ancestors");
+            if (++steps > d.types.size())
+              lx_.fail(t.type_where, "expected a type hierarchy without cycles, found '" + t.name +
+                                         "' among its own ancestors");
           }
         }
         close();
@@ -239,7 +255,8 @@ class Parser {
           lx_.next();
           const Token n = symbol("a predicate name");
           if (!valid_name(n.text)) lx_.fail(n.where, "expected a predicate name, found '" + n.text + "'");
-          if (d.predicate(n.text)) lx_.fail(n.where, "expected a new predicate, found '" + n.text + "' again");
+          if (d.predicate(n.text))
+            lx_.fail(n.where, "expected a new predicate, found '" + n.text + "' again");
           Predicate p{n.text, typed_list(true), ""};
           check_types(d, p.params);
           d.predicates.push_back(p);
@@ -249,7 +266,8 @@ class Parser {
       } else if (key.text == ":action") {
         d.actions.push_back(action(d, open.where));
       } else {
-        lx_.fail(key.where, "expected :requirements, :types, :constants, :predicates or :action, found " + key.text);
+        lx_.fail(key.where,
+                 "expected :requirements, :types, :constants, :predicates or :action, found " + key.text);
       }
     }
     close();
@@ -268,7 +286,8 @@ class Parser {
     while (lx_.peek().kind == Token::Open) {
       lx_.next();
       const Token key = symbol("a section such as :domain, :objects, :init or :goal");
-      if (!sections.insert(key.text).second) lx_.fail(key.where, "expected each section once, found " + key.text + " again");
+      if (!sections.insert(key.text).second)
+        lx_.fail(key.where, "expected each section once, found " + key.text + " again");
       if (key.text == ":domain") {
         const Token n = symbol("the domain name");
         if (n.text != d.name) lx_.fail(n.where, "expected domain '" + d.name + "', found '" + n.text + "'");
@@ -279,7 +298,8 @@ class Parser {
         p.objects = typed_list(false);
         check_types(d, p.objects);
         for (const auto& o : p.objects) {
-          if (!objects.emplace(o.name, o.type).second) lx_.fail(o.where, "expected a new object name, found '" + o.name + "' again");
+          if (!objects.emplace(o.name, o.type).second)
+            lx_.fail(o.where, "expected a new object name, found '" + o.name + "' again");
         }
         close();
       } else if (key.text == ":init") {
@@ -346,14 +366,17 @@ class Parser {
         const Token ty = symbol("a type name after '-'");
         if (!valid_name(ty.text)) lx_.fail(ty.where, "expected a type name, found '" + ty.text + "'");
         if (untyped == out.size()) lx_.fail(t.where, "expected names before '-'");
-        for (std::size_t i = untyped; i < out.size(); ++i) out[i].type = ty.text, out[i].type_where = ty.where;
+        for (std::size_t i = untyped; i < out.size(); ++i)
+          out[i].type = ty.text, out[i].type_where = ty.where;
         untyped = out.size();
         continue;
       }
       if (variables ? !valid_variable(t.text) : !valid_name(t.text)) {
-        lx_.fail(t.where, std::string("expected ") + (variables ? "a variable ?name" : "a name") + ", found '" + t.text + "'");
+        lx_.fail(t.where, std::string("expected ") + (variables ? "a variable ?name" : "a name") +
+                              ", found '" + t.text + "'");
       }
-      if (!names.insert(t.text).second) lx_.fail(t.where, "expected distinct names, found '" + t.text + "' twice");
+      if (!names.insert(t.text).second)
+        lx_.fail(t.where, "expected distinct names, found '" + t.text + "' twice");
       out.push_back({t.text, "object", t.where, t.where});
     }
     return out;
@@ -370,9 +393,12 @@ class Parser {
     open();
     return atom_after_open(d, scope, o.where);
   }
-  Atom ground_atom(const Domain& d, const std::map<std::string, std::string>& objects) { return atom(d, objects); }
+  Atom ground_atom(const Domain& d, const std::map<std::string, std::string>& objects) {
+    return atom(d, objects);
+  }
   // (and a b (not c)) | a | () ; returns positive and negated atoms.
-  std::pair<std::vector<Atom>, std::vector<Atom>> conjunction(const Domain& d, const std::map<std::string, std::string>& scope,
+  std::pair<std::vector<Atom>, std::vector<Atom>> conjunction(const Domain& d,
+                                                              const std::map<std::string, std::string>& scope,
                                                               bool allow_not) {
     std::vector<Atom> pos, neg;
     const Token o = lx_.peek();
@@ -395,32 +421,39 @@ class Parser {
       return {pos, neg};
     }
     // a single literal: we consumed '(' already
-    if (head.kind == Token::Symbol && (head.text == "not" || head.text == "or" || head.text == "forall" ||
-                                       head.text == "exists" || head.text == "when" || head.text == "imply" || head.text == "=")) {
+    if (head.kind == Token::Symbol &&
+        (head.text == "not" || head.text == "or" || head.text == "forall" || head.text == "exists" ||
+         head.text == "when" || head.text == "imply" || head.text == "=")) {
       if (head.text == "not" && allow_not) {
         lx_.next();
         neg.push_back(atom(d, scope));
         close();
         return {pos, neg};
       }
-      lx_.fail(head.where, "expected a conjunction of " + std::string(allow_not ? "literals" : "positive atoms") +
-                               " (STRIPS), found '" + head.text + "'");
+      lx_.fail(head.where, "expected a conjunction of " +
+                               std::string(allow_not ? "literals" : "positive atoms") + " (STRIPS), found '" +
+                               head.text + "'");
     }
     pos.push_back(atom_after_open(d, scope, o.where));
     return {pos, neg};
   }
-  std::pair<std::vector<Atom>, std::vector<Atom>> literal(const Domain& d, const std::map<std::string, std::string>& scope, bool allow_not) {
+  std::pair<std::vector<Atom>, std::vector<Atom>> literal(const Domain& d,
+                                                          const std::map<std::string, std::string>& scope,
+                                                          bool allow_not) {
     const Token o = lx_.next();  // '('
     const Token head = lx_.peek();
     if (head.kind == Token::Symbol && head.text == "not") {
-      if (!allow_not) lx_.fail(head.where, "expected a positive atom (STRIPS has no negative preconditions or goals), found 'not'");
+      if (!allow_not)
+        lx_.fail(head.where,
+                 "expected a positive atom (STRIPS has no negative preconditions or goals), found 'not'");
       lx_.next();
       Atom a = atom(d, scope);
       close();
       return {{}, {a}};
     }
-    if (head.kind == Token::Symbol && (head.text == "and" || head.text == "or" || head.text == "forall" ||
-                                       head.text == "exists" || head.text == "when" || head.text == "imply" || head.text == "=")) {
+    if (head.kind == Token::Symbol &&
+        (head.text == "and" || head.text == "or" || head.text == "forall" || head.text == "exists" ||
+         head.text == "when" || head.text == "imply" || head.text == "=")) {
       lx_.fail(head.where, "expected an atom (STRIPS), found '" + head.text + "'");
     }
     return {{atom_after_open(d, scope, o.where)}, {}};
@@ -437,17 +470,19 @@ class Parser {
       at.push_back(t.where);
     }
     if (a.args.size() != p->params.size()) {
-      lx_.fail(n.where, "expected " + std::to_string(p->params.size()) + " arguments for '" + p->name + "', found " +
-                            std::to_string(a.args.size()));
+      lx_.fail(n.where, "expected " + std::to_string(p->params.size()) + " arguments for '" + p->name +
+                            "', found " + std::to_string(a.args.size()));
     }
     for (std::size_t i = 0; i < a.args.size(); ++i) {
       const auto it = scope.find(a.args[i]);
       if (it == scope.end()) {
-        lx_.fail(at[i], std::string(a.args[i][0] == '?' ? "expected a declared parameter" : "expected a declared object or constant") +
+        lx_.fail(at[i], std::string(a.args[i][0] == '?' ? "expected a declared parameter"
+                                                        : "expected a declared object or constant") +
                             ", found '" + a.args[i] + "'");
       }
       if (!d.is_a(it->second, p->params[i].type)) {
-        lx_.fail(at[i], "expected an argument of type " + p->params[i].type + ", found '" + a.args[i] + "' of type " + it->second);
+        lx_.fail(at[i], "expected an argument of type " + p->params[i].type + ", found '" + a.args[i] +
+                            "' of type " + it->second);
       }
     }
     close();
@@ -498,7 +533,9 @@ inline void write_atom(std::string& out, const Atom& a, bool upper = false) {
   out += a.predicate;
   for (const auto& x : a.args) out += ' ' + x;
   out += ')';
-  if (upper) std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  if (upper)
+    std::transform(out.begin(), out.end(), out.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
 }
 inline std::string typed(const std::vector<TypedName>& v) {
   std::string out;
@@ -526,7 +563,8 @@ inline void write_comment(std::string& out, const std::string& c, const std::str
   return detail::Parser(text, source).domain();
 }
 /// @brief Reads a problem of @p domain. @throws ParseError with source:line:column.
-[[nodiscard]] inline Problem parse_problem(std::string_view text, const Domain& domain, const std::string& source = "<problem>") {
+[[nodiscard]] inline Problem parse_problem(std::string_view text, const Domain& domain,
+                                           const std::string& source = "<problem>") {
   return detail::Parser(text, source).problem(domain);
 }
 
@@ -551,7 +589,8 @@ inline void write_comment(std::string& out, const std::string& c, const std::str
   for (const auto& a : d.actions) {
     out += "\n";
     detail::write_comment(out, a.comment, "  ");
-    out += "  (:action " + a.name + "\n    :parameters (" + detail::typed(a.params) + ")\n    :precondition (and";
+    out += "  (:action " + a.name + "\n    :parameters (" + detail::typed(a.params) +
+           ")\n    :precondition (and";
     for (const auto& x : a.precondition) detail::write_atom(out += "\n      ", x);
     out += ")\n    :effect (and";
     for (const auto& x : a.add) detail::write_atom(out += "\n      ", x);

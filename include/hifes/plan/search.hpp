@@ -42,11 +42,11 @@ enum class PlanStatus : std::uint8_t { Solved, Unsolvable, LimitReached };
 /// @brief The outcome of a search.
 struct [[nodiscard]] PlanResult {
   PlanStatus status = PlanStatus::LimitReached;  ///< Solved, Unsolvable or LimitReached
-  std::vector<ActionId> plan;  ///< action ids into Task::actions
-  std::size_t expanded = 0;  ///< states expanded
-  std::size_t generated = 0;  ///< states generated
-  std::size_t stored = 0;   ///< distinct states kept
-  int initial_h = 0;  ///< the heuristic's value at the start
+  std::vector<ActionId> plan;                    ///< action ids into Task::actions
+  std::size_t expanded = 0;                      ///< states expanded
+  std::size_t generated = 0;                     ///< states generated
+  std::size_t stored = 0;                        ///< distinct states kept
+  int initial_h = 0;                             ///< the heuristic's value at the start
   /// No plan has fewer actions (the lowest f left open; the plan's length when solved).
   int lower_bound = 0;
   double seconds = 0.0;          ///< time spent searching
@@ -58,11 +58,11 @@ struct [[nodiscard]] PlanResult {
 /// @brief Options of the search. The default budget (60 s, 1 GiB) ends a search that would run
 /// away; PlanStatus::LimitReached then says which limit and PlanResult::lower_bound what was proved.
 struct PlannerOptions {
-  bool symmetry = true;            ///< merge states that differ by interchangeable objects
-  bool landmarks = true;           ///< use the landmark heuristic where the tidy bound is not used (else h^max alone)
+  bool symmetry = true;   ///< merge states that differ by interchangeable objects
+  bool landmarks = true;  ///< use the landmark heuristic where the tidy bound is not used (else h^max alone)
   std::size_t max_expansions = 20'000'000;  ///< the search stops (LimitReached) after this many expansions
-  double time_limit_s = 60.0;      ///< search time budget
-  bool tidy_bound = true;          ///< on TaskStructure::Tidy tasks, use the tidy bound (see TidyBound)
+  double time_limit_s = 60.0;               ///< search time budget
+  bool tidy_bound = true;  ///< on TaskStructure::Tidy tasks, use the tidy bound (see TidyBound)
   std::size_t memory_limit_bytes = std::size_t{1} << 30;  ///< search memory budget (estimated)
 };
 
@@ -73,9 +73,10 @@ struct PlannerOptions {
   if (r.status != PlanStatus::LimitReached) return {};
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.2f", r.seconds);
-  return "the search stopped at its " + r.limit + " limit (" + secs + " s, " + std::to_string(r.memory_bytes / (1024 * 1024)) +
-         " MiB, " + std::to_string(r.expanded) + " states expanded, " + std::to_string(r.stored) +
-         " stored): every plan has at least " + std::to_string(r.lower_bound) + " actions, none was found";
+  return "the search stopped at its " + r.limit + " limit (" + secs + " s, " +
+         std::to_string(r.memory_bytes / (1024 * 1024)) + " MiB, " + std::to_string(r.expanded) +
+         " states expanded, " + std::to_string(r.stored) + " stored): every plan has at least " +
+         std::to_string(r.lower_bound) + " actions, none was found";
 }
 
 /// @brief A* for a plan with the fewest actions (see the file comment for the heuristic and the
@@ -137,7 +138,8 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
   seen[k0].push_back(0);
   push(h0, h0, 0);
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t per_node = sizeof(Node) + init.size() * sizeof(std::uint64_t) + 16 + 48;  // state, its heap block, seen entry
+  const std::size_t per_node =
+      sizeof(Node) + init.size() * sizeof(std::uint64_t) + 16 + 48;  // state, its heap block, seen entry
   const auto finish = [&](PlanStatus st, const char* limit) {
     r.status = st;
     r.stored = nodes.size();
@@ -161,8 +163,10 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
       return finish(PlanStatus::Solved, nullptr);
     }
     if (r.expanded >= opt.max_expansions) return finish(PlanStatus::LimitReached, "expansions");
-    if (nodes.size() * per_node + open.size() * sizeof(Entry) > opt.memory_limit_bytes) return finish(PlanStatus::LimitReached, "memory");
-    if ((r.expanded & 63) == 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > opt.time_limit_s)
+    if (nodes.size() * per_node + open.size() * sizeof(Entry) > opt.memory_limit_bytes)
+      return finish(PlanStatus::LimitReached, "memory");
+    if ((r.expanded & 63) == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > opt.time_limit_s)
       return finish(PlanStatus::LimitReached, "time");
     open.pop();
     ++r.expanded;
@@ -200,7 +204,8 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
     std::string s;
     for (const auto& g : task.unreachable_goals) {
       if (!s.empty()) s += "; ";
-      s += "the goal " + g + (g.find(") and (") != std::string::npos ? " can never hold together" : " can never hold");
+      s += "the goal " + g +
+           (g.find(") and (") != std::string::npos ? " can never hold together" : " can never hold");
     }
     return s;
   }

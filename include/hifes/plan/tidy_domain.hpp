@@ -104,6 +104,8 @@ inline const char* tidy_domain_pddl() {
 }
 
 /// @brief The tidying domain, parsed.
-[[nodiscard]] inline pddl::Domain tidy_domain() { return pddl::parse_domain(tidy_domain_pddl(), "hifes-tidy"); }
+[[nodiscard]] inline pddl::Domain tidy_domain() {
+  return pddl::parse_domain(tidy_domain_pddl(), "hifes-tidy");
+}
 
 }  // namespace hifes

@@ -26,20 +26,19 @@
 
 namespace hifes {
 
-
 /// @brief A state to plan from: where each item rests, what is on or in what, where the robot is.
 struct TidyState {
-  std::map<std::string, std::string> at;       ///< item -> place
-  std::map<std::string, std::string> on;  ///< item -> the item below it
-  std::map<std::string, std::string> in;  ///< item -> the item around it
-  std::string robot_at;                        ///< a place
-  std::map<std::string, std::string> why;      ///< fact text -> where it came from (comments)
+  std::map<std::string, std::string> at;   ///< item -> place
+  std::map<std::string, std::string> on;   ///< item -> the item below it
+  std::map<std::string, std::string> in;   ///< item -> the item around it
+  std::string robot_at;                    ///< a place
+  std::map<std::string, std::string> why;  ///< fact text -> where it came from (comments)
 };
 
 /// @brief Options of the problem.
 struct ReproduceOptions {
   Hands hands = Hands::OneObject;  ///< one object per hand, or two hands
-  std::string robot = "aero";  ///< the robot's name in the problem
+  std::string robot = "aero";      ///< the robot's name in the problem
 };
 
 /// @brief The state of the demonstration's first frame: each object at the place containing it
@@ -63,9 +62,10 @@ template <typename Scalar>
       }
     }
     if (!place) {
-      detail::fail_precondition("first_frame_state", "object '" + r.objects[k] + "' is in no place at the first frame (" +
-                                                         detail::format_number(p.x()) + ", " + detail::format_number(p.y()) + ", " +
-                                                         detail::format_number(p.z()) + ")");
+      detail::fail_precondition(
+          "first_frame_state", "object '" + r.objects[k] + "' is in no place at the first frame (" +
+                                   detail::format_number(p.x()) + ", " + detail::format_number(p.y()) + ", " +
+                                   detail::format_number(p.z()) + ")");
     }
     char buf[160];
     // Hidden at the start by an object it was later taken out of (K6): in it.
@@ -74,7 +74,8 @@ template <typename Scalar>
       std::size_t f = 0;
       while (f < r.state.frame_count() && !r.state.rec(k, f)) ++f;
       if (f < r.state.frame_count() && r.state.position[k][f].z() >= r.state.estimate[o][f].z()) {
-        std::snprintf(buf, sizeof buf, "hidden by %s from the start until %.2f s (K6), then seen coming out of it",
+        std::snprintf(buf, sizeof buf,
+                      "hidden by %s from the start until %.2f s (K6), then seen coming out of it",
                       r.objects[o].c_str(), r.state.states.time(f));
         s.in[r.objects[k]] = r.objects[o];
         s.why["(in " + r.objects[k] + " " + r.objects[o] + ")"] = buf;
@@ -83,7 +84,8 @@ template <typename Scalar>
     }
     s.at[r.objects[k]] = place->name;
     ++count[place->name];
-    std::snprintf(buf, sizeof buf, "first frame: at (%.3f, %.3f, %.3f) m, inside %s", p.x(), p.y(), p.z(), place->name.c_str());
+    std::snprintf(buf, sizeof buf, "first frame: at (%.3f, %.3f, %.3f) m, inside %s", p.x(), p.y(), p.z(),
+                  place->name.c_str());
     s.why["(at " + r.objects[k] + " " + place->name + ")"] = buf;
   }
   int best = -1;
@@ -98,21 +100,25 @@ template <typename Scalar>
 /// Facts are sorted; each carries a comment saying where it came from.
 /// @throws InvalidArgument if @p start names an unknown item or place.
 template <typename Scalar>
-[[nodiscard]] pddl::Problem tidy_problem(const ObserveResult& r, const TrackSequence<Scalar>& seq, const TidyState& start,
-                                         const ReproduceOptions& opt = {}) {
+[[nodiscard]] pddl::Problem tidy_problem(const ObserveResult& r, const TrackSequence<Scalar>& seq,
+                                         const TidyState& start, const ReproduceOptions& opt = {}) {
   pddl::Problem p;
   p.name = "hifes-reproduce";
   p.domain = "hifes-tidy";
-  p.comment = "Written by hifes " + std::string(version_string) + " from a demonstration of " + std::to_string(seq.frame_count()) +
-              " frames.\nGoals and usages are what Hi-Fes learned; the initial state is given in the comments.";
+  p.comment =
+      "Written by hifes " + std::string(version_string) + " from a demonstration of " +
+      std::to_string(seq.frame_count()) +
+      " frames.\nGoals and usages are what Hi-Fes learned; the initial state is given in the comments.";
   const std::set<std::string> items(r.objects.begin(), r.objects.end());
   std::set<std::string> places;
   for (const auto& pl : seq.places()) places.insert(pl.name);
   const auto check_item = [&](const std::string& o) {
-    if (!items.count(o)) detail::fail_precondition("tidy_problem", "unknown item '" + o + "' in the initial state");
+    if (!items.count(o))
+      detail::fail_precondition("tidy_problem", "unknown item '" + o + "' in the initial state");
   };
   const auto check_place = [&](const std::string& pl) {
-    if (!places.count(pl)) detail::fail_precondition("tidy_problem", "unknown place '" + pl + "' in the initial state");
+    if (!places.count(pl))
+      detail::fail_precondition("tidy_problem", "unknown place '" + pl + "' in the initial state");
   };
   // hifes's own symbols never clash with the track's names: "aero" becomes "aero-1" when an
   // object or a place is called aero, and so for the arms.
@@ -126,13 +132,16 @@ template <typename Scalar>
   };
   const std::string robot = own(opt.robot);
   std::vector<std::string> arms;
-  if (opt.hands == Hands::OneObject) arms.push_back(own("arm"));
-  else arms.push_back(own("left-arm")), arms.push_back(own("right-arm"));
+  if (opt.hands == Hands::OneObject)
+    arms.push_back(own("arm"));
+  else
+    arms.push_back(own("left-arm")), arms.push_back(own("right-arm"));
   p.objects.push_back({robot, "robot", {}, {}});
   for (const auto& a : arms) p.objects.push_back({a, "arm", {}, {}});
   for (const auto& pl : places) p.objects.push_back({pl, "place", {}, {}});
   for (const auto& o : items) p.objects.push_back({o, "item", {}, {}});
-  const auto fact = [](std::vector<pddl::Atom>& v, std::string pred, std::vector<std::string> args, std::string why) {
+  const auto fact = [](std::vector<pddl::Atom>& v, std::string pred, std::vector<std::string> args,
+                       std::string why) {
     v.push_back({std::move(pred), std::move(args), {}, std::move(why)});
   };
   const auto why = [&](const std::string& f, const std::string& dflt) {
@@ -141,7 +150,9 @@ template <typename Scalar>
   };
   check_place(start.robot_at);
   fact(p.init, "robot-at", {robot, start.robot_at}, why("(robot-at aero " + start.robot_at + ")", "given"));
-  for (const auto& a : arms) fact(p.init, "free", {a}, opt.hands == Hands::OneObject ? "Aero holds one object with both hands" : "one object per hand");
+  for (const auto& a : arms)
+    fact(p.init, "free", {a},
+         opt.hands == Hands::OneObject ? "Aero holds one object with both hands" : "one object per hand");
   std::set<std::string> loaded;  // something rests on it
   std::set<std::string> filled;  // something is in it
   for (const auto& [o, pl] : start.at) {
@@ -166,16 +177,20 @@ template <typename Scalar>
     const auto& rel = r.task.relations[u.relation];
     const std::string f = std::string("(") + to_string(u.kind) + " " + name + ")";
     if (!usage_why.count(f)) {
-      usage_why[f] = std::string("learned: ") + r.objects[rel.object] + (rel.kind == RelationKind::On ? " put on " : " put into ") + name +
-                     " at " + detail::format_number(std::round(r.state.states.time(rel.start_frame) * 100) / 100) + " s" +
-                     (u.kind == UsageKind::Tray || u.kind == UsageKind::Container
-                          ? ", carried together from " + detail::format_number(std::round(r.state.states.time(u.frame) * 100) / 100) + " s"
-                          : "");
+      usage_why[f] =
+          std::string("learned: ") + r.objects[rel.object] +
+          (rel.kind == RelationKind::On ? " put on " : " put into ") + name + " at " +
+          detail::format_number(std::round(r.state.states.time(rel.start_frame) * 100) / 100) + " s" +
+          (u.kind == UsageKind::Tray || u.kind == UsageKind::Container
+               ? ", carried together from " +
+                     detail::format_number(std::round(r.state.states.time(u.frame) * 100) / 100) + " s"
+               : "");
     }
   }
   for (const auto& o : items) {
     if (!loaded.count(o)) fact(p.init, "clear", {o}, "nothing rests on it");
-    const bool lift = (!loaded.count(o) || usage[UsageKind::Tray].count(o)) && (!filled.count(o) || usage[UsageKind::Container].count(o));
+    const bool lift = (!loaded.count(o) || usage[UsageKind::Tray].count(o)) &&
+                      (!filled.count(o) || usage[UsageKind::Container].count(o));
     if (lift) fact(p.init, "liftable", {o}, "it can be picked up");
     for (auto kind : {UsageKind::Mat, UsageKind::Storage, UsageKind::Tray, UsageKind::Container}) {
       if (usage[kind].count(o)) {
@@ -183,7 +198,8 @@ template <typename Scalar>
         fact(p.init, to_string(kind), {o}, usage_why[f]);
       }
     }
-    if (usage[UsageKind::Mat].count(o) && !usage[UsageKind::Tray].count(o)) fact(p.init, "mat-only", {o}, "as-mat without as-tray");
+    if (usage[UsageKind::Mat].count(o) && !usage[UsageKind::Tray].count(o))
+      fact(p.init, "mat-only", {o}, "as-mat without as-tray");
     if (usage[UsageKind::Storage].count(o) && !usage[UsageKind::Container].count(o))
       fact(p.init, "storage-only", {o}, "as-storage without as-container");
   }
@@ -195,7 +211,8 @@ template <typename Scalar>
       const auto& rel = r.task.relations[*g.relation];
       fact(p.goal, g.kind == GoalKind::On ? "on" : "in", {o, r.objects[*g.other]},
            std::string("learned: ") + (g.kind == GoalKind::On ? "put on" : "put into") + " at " +
-               detail::format_number(std::round(r.state.states.time(rel.start_frame) * 100) / 100) + " s, held to the end");
+               detail::format_number(std::round(r.state.states.time(rel.start_frame) * 100) / 100) +
+               " s, held to the end");
     }
   }
   std::sort(p.init.begin(), p.init.end());
@@ -207,10 +224,13 @@ template <typename Scalar>
 /// nullopt when every goal fact of @p task can be reached, ignoring delete effects (a plan may
 /// still not exist then, which the search tells). For each unreachable goal the message names the
 /// usage its action needs: `(on o u)` needs `(as-mat u)`, `(in o u)` needs `(as-storage u)`.
-[[nodiscard]] inline std::optional<std::string> why_unplannable(const plan::Task& task, const ObserveResult& r) {
+[[nodiscard]] inline std::optional<std::string> why_unplannable(const plan::Task& task,
+                                                                const ObserveResult& r) {
   if (task.unreachable_goals.empty()) return std::nullopt;
   const auto usages = r.usage_strings();
-  const auto has = [&](const std::string& fact) { return std::find(usages.begin(), usages.end(), fact) != usages.end(); };
+  const auto has = [&](const std::string& fact) {
+    return std::find(usages.begin(), usages.end(), fact) != usages.end();
+  };
   std::string msg;
   for (const auto& g : task.unreachable_goals) {
     if (g.find(") and (") != std::string::npos) {  // two goal facts that exclude each other
@@ -221,7 +241,8 @@ template <typename Scalar>
     std::string pred, o, u;
     words >> pred >> o >> u;
     msg += msg.empty() ? "" : "; ";
-    msg += "the learned goal " + g + " cannot be reached by the tidying domain's actions from the initial state";
+    msg +=
+        "the learned goal " + g + " cannot be reached by the tidying domain's actions from the initial state";
     const char* needs = pred == "on" ? "as-mat" : pred == "in" ? "as-storage" : nullptr;
     if (needs != nullptr && !has(std::string("(") + needs + " " + u + ")")) {
       msg += std::string(": it needs (") + needs + " " + u + "), which the demonstration did not show";
@@ -233,7 +254,8 @@ template <typename Scalar>
 /// @brief A plan step in the paper's form: "(HOLD AERO DISH-GREEN ARM TABLE)".
 [[nodiscard]] inline std::string paper_form(const plan::GroundAction& a) {
   std::string s = a.text();
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
   return s;
 }
 

@@ -29,9 +29,9 @@ namespace hifes::plan {
 
 /// @brief The result of checking a plan.
 struct [[nodiscard]] Validation {
-  bool valid = false;  ///< the plan applies step by step and reaches the goal
+  bool valid = false;           ///< the plan applies step by step and reaches the goal
   std::size_t failed_step = 0;  ///< 0-based step that failed (or plan size when the goal is not reached)
-  std::string message;  ///< why not, for people (empty when valid)
+  std::string message;          ///< why not, for people (empty when valid)
 };
 
 /// @brief Simulates @p plan from the initial state: every precondition must hold, and the goal at the end.
@@ -39,17 +39,21 @@ inline Validation validate(const Task& task, const std::vector<ActionId>& plan) 
   detail::StateSpace sp(task);
   auto s = sp.make(task.init);
   for (std::size_t i = 0; i < plan.size(); ++i) {
-    if (plan[i] >= task.actions.size()) return {false, i, "step " + std::to_string(i + 1) + ": unknown action"};
+    if (plan[i] >= task.actions.size())
+      return {false, i, "step " + std::to_string(i + 1) + ": unknown action"};
     const auto& a = task.actions[plan[i]];
     for (FactId f : a.pre) {
       if (!sp.test(s, f)) {
-        return {false, i, "step " + std::to_string(i + 1) + " " + a.text() + ": precondition " + task.fact_text(f) + " is false"};
+        return {false, i,
+                "step " + std::to_string(i + 1) + " " + a.text() + ": precondition " + task.fact_text(f) +
+                    " is false"};
       }
     }
     s = sp.apply(s, a);
   }
   for (FactId g : task.goal) {
-    if (!sp.test(s, g)) return {false, plan.size(), "the goal " + task.fact_text(g) + " is false after the plan"};
+    if (!sp.test(s, g))
+      return {false, plan.size(), "the goal " + task.fact_text(g) + " is false after the plan"};
   }
   if (task.trivially_unsolvable) return {false, plan.size(), "a goal fact can never hold"};
   return {true, plan.size(), "valid"};
@@ -57,7 +61,8 @@ inline Validation validate(const Task& task, const std::vector<ActionId>& plan) 
 
 /// @brief Reads a plan, one "(action arg ...)" per line (';' comments, VAL's format), into action
 /// ids. @throws ParseError naming the line of an unknown or inapplicable-by-grounding action.
-inline std::vector<ActionId> parse_plan(const Task& task, const std::string& text, const std::string& source = "<plan>") {
+inline std::vector<ActionId> parse_plan(const Task& task, const std::string& text,
+                                        const std::string& source = "<plan>") {
   std::map<std::string, ActionId> by_text;
   for (ActionId a = 0; a < task.actions.size(); ++a) by_text[task.actions[a].text()] = a;
   std::vector<ActionId> out;
@@ -85,7 +90,8 @@ inline std::vector<ActionId> parse_plan(const Task& task, const std::string& tex
     if (colon != std::string::npos && paren != std::string::npos && paren > colon) norm = norm.substr(paren);
     const auto it = by_text.find(norm);
     if (it == by_text.end()) {
-      ::hifes::detail::fail_parse(source, no, 1, "expected a ground action of the problem, found " + ::hifes::detail::quote(norm));
+      ::hifes::detail::fail_parse(
+          source, no, 1, "expected a ground action of the problem, found " + ::hifes::detail::quote(norm));
     }
     out.push_back(it->second);
   }

@@ -20,22 +20,25 @@ namespace hifes {
 inline void write_state_table(std::ostream& out, const ObserveResult& r) {
   const auto& st = r.state.states;
   const auto mark = [](Source s) {
-    return s == Source::Observed || s == Source::Unknown ? std::string() : std::string("[") + to_string(s) + "]";
+    return s == Source::Observed || s == Source::Unknown ? std::string()
+                                                         : std::string("[") + to_string(s) + "]";
   };
   out << "# time";
   for (const auto& n : r.objects) out << " | " << n << ": recog move";
-  for (const auto& p : st.pairs()) out << " | " << r.objects[p.pair.first] << "~" << r.objects[p.pair.second] << ": dist comove hier";
+  for (const auto& p : st.pairs())
+    out << " | " << r.objects[p.pair.first] << "~" << r.objects[p.pair.second] << ": dist comove hier";
   out << "\n# [K1]..[K6] mark a value filled by that rule\n";
   for (std::size_t n = 0; n < st.frame_count(); ++n) {
     out << detail::format_number(st.time(n));
     for (const auto& o : st.objects()) {
-      out << " | " << to_string(o.recognizability[n]) << ' ' << to_string(o.movement[n]) << mark(o.movement.source(n));
+      out << " | " << to_string(o.recognizability[n]) << ' ' << to_string(o.movement[n])
+          << mark(o.movement.source(n));
     }
     for (const auto& p : st.pairs()) {
       const auto h = p.hierarchy[n];
-      out << " | " << to_string(p.distance[n]) << mark(p.distance.source(n)) << ' ' << to_string(p.co_movement[n])
-          << mark(p.co_movement.source(n)) << ' ' << to_string(h.kind) << (h.is_one_way() ? "(" + r.objects[h.front] + ")" : "")
-          << mark(p.hierarchy.source(n));
+      out << " | " << to_string(p.distance[n]) << mark(p.distance.source(n)) << ' '
+          << to_string(p.co_movement[n]) << mark(p.co_movement.source(n)) << ' ' << to_string(h.kind)
+          << (h.is_one_way() ? "(" + r.objects[h.front] + ")" : "") << mark(p.hierarchy.source(n));
     }
     out << '\n';
   }

@@ -71,9 +71,14 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   const double plot_w = opt.width - left - right;
   const auto x_of = [&](double t) { return left + plot_w * (t - t0) / (t1 - t0); };
   // Frame n covers [mid(n-1,n), mid(n,n+1)].
-  const auto x_lo = [&](std::size_t n) { return n == 0 ? x_of(t0) : x_of(0.5 * (st.time(n - 1) + st.time(n))); };
-  const auto x_hi = [&](std::size_t n) { return n + 1 >= nf ? x_of(t1) : x_of(0.5 * (st.time(n) + st.time(n + 1))); };
-  static const char* palette[] = {"#2e7d32", "#ef6c00", "#1565c0", "#8e24aa", "#c62828", "#00838f", "#6d4c41", "#558b2f"};
+  const auto x_lo = [&](std::size_t n) {
+    return n == 0 ? x_of(t0) : x_of(0.5 * (st.time(n - 1) + st.time(n)));
+  };
+  const auto x_hi = [&](std::size_t n) {
+    return n + 1 >= nf ? x_of(t1) : x_of(0.5 * (st.time(n) + st.time(n + 1)));
+  };
+  static const char* palette[] = {"#2e7d32", "#ef6c00", "#1565c0", "#8e24aa",
+                                  "#c62828", "#00838f", "#6d4c41", "#558b2f"};
   const auto obj_colour = [&](std::size_t k) { return std::string(palette[k % 8]); };
 
   struct Row {
@@ -87,8 +92,10 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
       const bool seen = st.object(k).recognizability[n] == Recognizability::Rec;
       rec.cells.push_back({seen ? "#66bb6a" : "#bdbdbd", seen ? "Rec" : "Unrec", Source::Observed});
       const auto m = st.object(k).movement[n];
-      mov.cells.push_back({m == Movement::Yes ? "#fb8c00" : m == Movement::No ? "#42a5f5" : "#ffffff", to_string(m),
-                           st.object(k).movement.source(n)});
+      mov.cells.push_back({m == Movement::Yes  ? "#fb8c00"
+                           : m == Movement::No ? "#42a5f5"
+                                               : "#ffffff",
+                           to_string(m), st.object(k).movement.source(n)});
     }
     rows.push_back(rec);
     rows.push_back(mov);
@@ -96,17 +103,23 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   for (const auto& p : st.pairs()) {
     bool interacts = no <= opt.all_pairs_up_to;
     for (std::size_t n = 0; n < nf && !interacts; ++n) {
-      interacts = p.distance[n] == Distance::Near || p.hierarchy[n].is_one_way() || p.co_movement[n] == CoMovement::Yes;
+      interacts = p.distance[n] == Distance::Near || p.hierarchy[n].is_one_way() ||
+                  p.co_movement[n] == CoMovement::Yes;
     }
     if (!interacts) continue;
     const std::string name = r.objects[p.pair.first] + " ~ " + r.objects[p.pair.second];
     Row d{name + "  Distance", {}}, c{name + "  Co-move.", {}}, h{name + "  Hierarchy", {}};
     for (std::size_t n = 0; n < nf; ++n) {
       const auto dv = p.distance[n];
-      d.cells.push_back({dv == Distance::Near ? "#7e57c2" : dv == Distance::Far ? "#d1c4e9" : "#ffffff", to_string(dv), p.distance.source(n)});
+      d.cells.push_back({dv == Distance::Near  ? "#7e57c2"
+                         : dv == Distance::Far ? "#d1c4e9"
+                                               : "#ffffff",
+                         to_string(dv), p.distance.source(n)});
       const auto cv = p.co_movement[n];
-      c.cells.push_back({cv == CoMovement::Yes ? "#26a69a" : cv == CoMovement::No ? "#f48fb1" : "#ffffff", to_string(cv),
-                         p.co_movement.source(n)});
+      c.cells.push_back({cv == CoMovement::Yes  ? "#26a69a"
+                         : cv == CoMovement::No ? "#f48fb1"
+                                                : "#ffffff",
+                         to_string(cv), p.co_movement.source(n)});
       const auto hv = p.hierarchy[n];
       std::string colour = "#ffffff", label = to_string(hv.kind);
       if (hv.kind == HierarchyKind::Independent) colour = "#e0e0e0";
@@ -136,7 +149,8 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   for (const auto& e : r.events) {
     if (e.type != EventType::Load && e.type != EventType::Box) continue;
     Label l{x_of(e.time), false, 0,
-            std::string(e.type == EventType::Load ? "LOAD " : "BOX ") + r.objects[e.object] + " → " + r.objects[*e.other]};
+            std::string(e.type == EventType::Load ? "LOAD " : "BOX ") + r.objects[e.object] + " → " +
+                r.objects[*e.other]};
     double lo = l.x + 3, hi = l.x + 3 + text_w(l.text);
     if (hi > opt.width - 10) l.anchor_end = true, hi = l.x - 3, lo = hi - text_w(l.text);
     while (l.level < level_end.size() && level_end[l.level] > lo) ++l.level;
@@ -156,14 +170,22 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   };
   const auto swatch = [&](const std::string& colour, const std::string& text) {
     const double x = place(18 + text_w(text));
-    legend << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"" << colour
-           << "\" stroke=\"#9e9e9e\" stroke-width=\"0.5\"/><text x=\"" << fmt(x + 18) << "\" y=\"" << fmt(ly + 12) << "\">"
-           << xml_escape(text) << "</text>\n";
+    legend << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\""
+           << colour << "\" stroke=\"#9e9e9e\" stroke-width=\"0.5\"/><text x=\"" << fmt(x + 18) << "\" y=\""
+           << fmt(ly + 12) << "\">" << xml_escape(text) << "</text>\n";
   };
-  for (const auto& k : std::initializer_list<std::pair<const char*, const char*>>{
-           {"#66bb6a", "Rec"}, {"#bdbdbd", "Unrec"}, {"#fb8c00", "moves: Yes"}, {"#42a5f5", "moves: No"}, {"#7e57c2", "Near"},
-           {"#d1c4e9", "Far"}, {"#26a69a", "co-moves: Yes"}, {"#f48fb1", "co-moves: No"}, {"#e0e0e0", "Independent"},
-           {"#fdd835", "Mutual"}, {"#ffffff", "Unknown"}}) {
+  for (const auto& k :
+       std::initializer_list<std::pair<const char*, const char*>>{{"#66bb6a", "Rec"},
+                                                                  {"#bdbdbd", "Unrec"},
+                                                                  {"#fb8c00", "moves: Yes"},
+                                                                  {"#42a5f5", "moves: No"},
+                                                                  {"#7e57c2", "Near"},
+                                                                  {"#d1c4e9", "Far"},
+                                                                  {"#26a69a", "co-moves: Yes"},
+                                                                  {"#f48fb1", "co-moves: No"},
+                                                                  {"#e0e0e0", "Independent"},
+                                                                  {"#fdd835", "Mutual"},
+                                                                  {"#ffffff", "Unknown"}}) {
     swatch(k.first, k.second);
   }
   lx = 10, ly += 24;
@@ -171,36 +193,43 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   {
     const std::string t = "filled by a rule (K1..K6, labelled)";
     const double x = place(18 + text_w(t));
-    legend << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"#7e57c2\" fill-opacity=\"0.55\"/>"
-           << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(ly) << "\" width=\"14\" height=\"14\" fill=\"url(#filled)\"/><text x=\""
-           << fmt(x + 18) << "\" y=\"" << fmt(ly + 12) << "\">" << t << "</text>\n";
+    legend << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(ly)
+           << "\" width=\"14\" height=\"14\" fill=\"#7e57c2\" fill-opacity=\"0.55\"/>"
+           << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(ly)
+           << "\" width=\"14\" height=\"14\" fill=\"url(#filled)\"/><text x=\"" << fmt(x + 18) << "\" y=\""
+           << fmt(ly + 12) << "\">" << t << "</text>\n";
   }
   {
     const double x = place(6 + text_w("load / box"));
-    legend << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(x) << "\" y2=\"" << fmt(ly + 14)
-           << "\" stroke=\"#d50000\" stroke-width=\"2\"/><text x=\"" << fmt(x + 6) << "\" y=\"" << fmt(ly + 12) << "\">load / box</text>\n";
+    legend << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(x) << "\" y2=\""
+           << fmt(ly + 14) << "\" stroke=\"#d50000\" stroke-width=\"2\"/><text x=\"" << fmt(x + 6)
+           << "\" y=\"" << fmt(ly + 12) << "\">load / box</text>\n";
   }
   {
     const double x = place(6 + text_w("start / stop"));
-    legend << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(x) << "\" y2=\"" << fmt(ly + 14)
-           << "\" stroke=\"#616161\" stroke-dasharray=\"3,3\"/><text x=\"" << fmt(x + 6) << "\" y=\"" << fmt(ly + 12)
-           << "\">start / stop</text>\n";
+    legend << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(ly) << "\" x2=\"" << fmt(x) << "\" y2=\""
+           << fmt(ly + 14) << "\" stroke=\"#616161\" stroke-dasharray=\"3,3\"/><text x=\"" << fmt(x + 6)
+           << "\" y=\"" << fmt(ly + 12) << "\">start / stop</text>\n";
   }
   if (!r.gate.dropped.empty()) {
     const double x = place(18 + text_w("detection dropped by the gate"));
-    legend << "<path d=\"M" << fmt(x + 3) << ' ' << fmt(ly + 3) << " L" << fmt(x + 11) << ' ' << fmt(ly + 3) << " L" << fmt(x + 7) << ' '
-           << fmt(ly + 11) << " Z\" fill=\"#d50000\"/><text x=\"" << fmt(x + 18) << "\" y=\"" << fmt(ly + 12)
-           << "\">detection dropped by the gate</text>\n";
+    legend << "<path d=\"M" << fmt(x + 3) << ' ' << fmt(ly + 3) << " L" << fmt(x + 11) << ' ' << fmt(ly + 3)
+           << " L" << fmt(x + 7) << ' ' << fmt(ly + 11) << " Z\" fill=\"#d50000\"/><text x=\"" << fmt(x + 18)
+           << "\" y=\"" << fmt(ly + 12) << "\">detection dropped by the gate</text>\n";
   }
   const double text_y = ly + 46;
-  const double height = text_y + 20.0 * static_cast<double>(1 + goals.size() + std::max<std::size_t>(1, usages.size())) + 24 +
-                        (r.warnings.empty() ? 0.0 : 24.0 + 20.0 * static_cast<double>(r.warnings.size()));
+  const double height =
+      text_y + 20.0 * static_cast<double>(1 + goals.size() + std::max<std::size_t>(1, usages.size())) + 24 +
+      (r.warnings.empty() ? 0.0 : 24.0 + 20.0 * static_cast<double>(r.warnings.size()));
 
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(opt.width) << "\" height=\"" << fmt(height)
-      << "\" viewBox=\"0 0 " << fmt(opt.width) << ' ' << fmt(height) << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
-      << "<defs><pattern id=\"filled\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" patternTransform=\"rotate(45)\">"
-      << "<rect width=\"6\" height=\"6\" fill=\"#ffffff\" fill-opacity=\"0.45\"/><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"6\" stroke=\"#000000\" "
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(opt.width) << "\" height=\""
+      << fmt(height) << "\" viewBox=\"0 0 " << fmt(opt.width) << ' ' << fmt(height)
+      << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      << "<defs><pattern id=\"filled\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" "
+         "patternTransform=\"rotate(45)\">"
+      << "<rect width=\"6\" height=\"6\" fill=\"#ffffff\" fill-opacity=\"0.45\"/><line x1=\"0\" y1=\"0\" "
+         "x2=\"0\" y2=\"6\" stroke=\"#000000\" "
          "stroke-opacity=\"0.35\" stroke-width=\"1.5\"/></pattern></defs>\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
   out << "<text x=\"10\" y=\"22\" font-size=\"15\" font-weight=\"bold\">"
@@ -219,48 +248,54 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   const double k0 = std::ceil(t0 / step);
   for (int k = 0; k <= 40 && (k0 + k) * step <= t1 + 1e-9 * std::max(1.0, std::abs(t1)); ++k) {
     const double t = (k0 + k) * step;
-    out << "<line x1=\"" << fmt(x_of(t)) << "\" y1=\"" << fmt(top - 6) << "\" x2=\"" << fmt(x_of(t)) << "\" y2=\"" << fmt(top + rows_h)
-        << "\" stroke=\"#eeeeee\"/><text x=\"" << fmt(x_of(t)) << "\" y=\"" << fmt(top - 10) << "\" text-anchor=\"middle\">"
-        << detail::format_number(t) << "</text>\n";
+    out << "<line x1=\"" << fmt(x_of(t)) << "\" y1=\"" << fmt(top - 6) << "\" x2=\"" << fmt(x_of(t))
+        << "\" y2=\"" << fmt(top + rows_h) << "\" stroke=\"#eeeeee\"/><text x=\"" << fmt(x_of(t)) << "\" y=\""
+        << fmt(top - 10) << "\" text-anchor=\"middle\">" << detail::format_number(t) << "</text>\n";
   }
-  out << "<text x=\"" << fmt(left - 8) << "\" y=\"" << fmt(top - 10) << "\" text-anchor=\"end\">time [s]</text>\n</g>\n";
+  out << "<text x=\"" << fmt(left - 8) << "\" y=\"" << fmt(top - 10)
+      << "\" text-anchor=\"end\">time [s]</text>\n</g>\n";
   // Rows: runs of equal value and source.
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const double y = top + static_cast<double>(i) * (row_h + gap);
-    out << "<g class=\"row\"><text x=\"" << fmt(left - 8) << "\" y=\"" << fmt(y + row_h - 5) << "\" text-anchor=\"end\">"
-        << xml_escape(rows[i].label) << "</text>\n";
+    out << "<g class=\"row\"><text x=\"" << fmt(left - 8) << "\" y=\"" << fmt(y + row_h - 5)
+        << "\" text-anchor=\"end\">" << xml_escape(rows[i].label) << "</text>\n";
     const auto& cells = rows[i].cells;
     for (std::size_t a = 0; a < cells.size();) {
       std::size_t b = a;
-      while (b < cells.size() && cells[b].colour == cells[a].colour && cells[b].source == cells[a].source && cells[b].label == cells[a].label) ++b;
+      while (b < cells.size() && cells[b].colour == cells[a].colour && cells[b].source == cells[a].source &&
+             cells[b].label == cells[a].label)
+        ++b;
       const double xa = x_lo(a), xb = x_hi(b - 1);
       const bool filled = cells[a].source != Source::Observed && cells[a].label != "Unknown";
-      out << "<rect x=\"" << fmt(xa) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(std::max(0.5, xb - xa)) << "\" height=\"" << fmt(row_h)
-          << "\" fill=\"" << cells[a].colour << "\"" << (filled ? " fill-opacity=\"0.55\"" : "") << "><title>"
-          << xml_escape(cells[a].label + (filled ? std::string(" (") + to_string(cells[a].source) + ")" : "")) << ", "
-          << detail::format_number(std::round(st.time(a) * 100) / 100) << "-" << detail::format_number(std::round(st.time(b - 1) * 100) / 100)
-          << " s</title></rect>\n";
+      out << "<rect x=\"" << fmt(xa) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(std::max(0.5, xb - xa))
+          << "\" height=\"" << fmt(row_h) << "\" fill=\"" << cells[a].colour << "\""
+          << (filled ? " fill-opacity=\"0.55\"" : "") << "><title>"
+          << xml_escape(cells[a].label + (filled ? std::string(" (") + to_string(cells[a].source) + ")" : ""))
+          << ", " << detail::format_number(std::round(st.time(a) * 100) / 100) << "-"
+          << detail::format_number(std::round(st.time(b - 1) * 100) / 100) << " s</title></rect>\n";
       if (filled) {
-        out << "<rect x=\"" << fmt(xa) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(std::max(0.5, xb - xa)) << "\" height=\"" << fmt(row_h)
-            << "\" fill=\"url(#filled)\"/>\n";
+        out << "<rect x=\"" << fmt(xa) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(std::max(0.5, xb - xa))
+            << "\" height=\"" << fmt(row_h) << "\" fill=\"url(#filled)\"/>\n";
         if (xb - xa >= 20) {
           out << "<text class=\"rule\" x=\"" << fmt(0.5 * (xa + xb)) << "\" y=\"" << fmt(y + row_h - 5)
-              << "\" text-anchor=\"middle\" font-size=\"10\" font-weight=\"bold\">" << to_string(cells[a].source) << "</text>\n";
+              << "\" text-anchor=\"middle\" font-size=\"10\" font-weight=\"bold\">"
+              << to_string(cells[a].source) << "</text>\n";
         }
       }
       a = b;
     }
-    out << "<rect x=\"" << fmt(left) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(plot_w) << "\" height=\"" << fmt(row_h)
-        << "\" fill=\"none\" stroke=\"#9e9e9e\" stroke-width=\"0.5\"/></g>\n";
+    out << "<rect x=\"" << fmt(left) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(plot_w) << "\" height=\""
+        << fmt(row_h) << "\" fill=\"none\" stroke=\"#9e9e9e\" stroke-width=\"0.5\"/></g>\n";
   }
   // Detections the gate dropped: a red tick on the object's recognizability row.
   if (!r.gate.dropped.empty()) {
     out << "<g class=\"dropped\">\n";
     for (const auto& d : r.gate.dropped) {
       const double x = x_of(d.time), y = top + static_cast<double>(2 * d.object) * (row_h + gap);
-      out << "<path d=\"M" << fmt(x - 4) << ' ' << fmt(y) << " L" << fmt(x + 4) << ' ' << fmt(y) << " L" << fmt(x) << ' ' << fmt(y + 8)
-          << " Z\" fill=\"#d50000\"><title>" << xml_escape("dropped by the gate (" + std::string(to_string(d.rule)) + ") at " +
-                                                               detail::format_number(std::round(d.time * 100) / 100) + " s")
+      out << "<path d=\"M" << fmt(x - 4) << ' ' << fmt(y) << " L" << fmt(x + 4) << ' ' << fmt(y) << " L"
+          << fmt(x) << ' ' << fmt(y + 8) << " Z\" fill=\"#d50000\"><title>"
+          << xml_escape("dropped by the gate (" + std::string(to_string(d.rule)) + ") at " +
+                        detail::format_number(std::round(d.time * 100) / 100) + " s")
           << "</title></path>\n";
     }
     out << "</g>\n";
@@ -270,29 +305,38 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   for (const auto& e : r.events) {
     const double x = x_of(e.time);
     const bool rel = e.type == EventType::Load || e.type == EventType::Box;
-    const std::string text = std::string(to_string(e.type)) + " " + r.objects[e.object] + (e.other ? " → " + r.objects[*e.other] : "");
-    out << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(top - 4) << "\" x2=\"" << fmt(x) << "\" y2=\"" << fmt(top + rows_h) << "\" stroke=\""
-        << (rel ? "#d50000" : "#616161") << "\" stroke-width=\"" << (rel ? "2" : "0.8") << "\"" << (rel ? "" : " stroke-dasharray=\"3,3\"")
-        << "><title>" << xml_escape(text + " at " + detail::format_number(std::round(e.time * 100) / 100) + " s") << "</title></line>\n";
+    const std::string text = std::string(to_string(e.type)) + " " + r.objects[e.object] +
+                             (e.other ? " → " + r.objects[*e.other] : "");
+    out << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(top - 4) << "\" x2=\"" << fmt(x) << "\" y2=\""
+        << fmt(top + rows_h) << "\" stroke=\"" << (rel ? "#d50000" : "#616161") << "\" stroke-width=\""
+        << (rel ? "2" : "0.8") << "\"" << (rel ? "" : " stroke-dasharray=\"3,3\"") << "><title>"
+        << xml_escape(text + " at " + detail::format_number(std::round(e.time * 100) / 100) + " s")
+        << "</title></line>\n";
   }
   for (const auto& l : labels) {
-    out << "<text x=\"" << fmt(l.anchor_end ? l.x - 3 : l.x + 3) << "\" y=\"" << fmt(top + rows_h + 14 + 16.0 * static_cast<double>(l.level))
-        << "\"" << (l.anchor_end ? " text-anchor=\"end\"" : "") << " fill=\"#d50000\" font-weight=\"bold\">" << xml_escape(l.text) << "</text>\n";
+    out << "<text x=\"" << fmt(l.anchor_end ? l.x - 3 : l.x + 3) << "\" y=\""
+        << fmt(top + rows_h + 14 + 16.0 * static_cast<double>(l.level)) << "\""
+        << (l.anchor_end ? " text-anchor=\"end\"" : "") << " fill=\"#d50000\" font-weight=\"bold\">"
+        << xml_escape(l.text) << "</text>\n";
   }
   out << "</g>\n";
   out << "<g class=\"legend\">\n" << legend.str() << "</g>\n";
   // Goals and usages.
-  out << "<g class=\"result\"><text x=\"10\" y=\"" << fmt(text_y) << "\" font-weight=\"bold\">Task goal</text>\n";
+  out << "<g class=\"result\"><text x=\"10\" y=\"" << fmt(text_y)
+      << "\" font-weight=\"bold\">Task goal</text>\n";
   double y = text_y;
-  for (const auto& g : goals) out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\">" << xml_escape(g) << "</text>\n";
+  for (const auto& g : goals)
+    out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\">" << xml_escape(g) << "</text>\n";
   out << "<text x=\"10\" y=\"" << fmt(y += 24) << "\" font-weight=\"bold\">Object usages</text>\n";
   if (usages.empty()) out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\">(none)</text>\n";
-  for (const auto& u : usages) out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\">" << xml_escape(u) << "</text>\n";
+  for (const auto& u : usages)
+    out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\">" << xml_escape(u) << "</text>\n";
   if (!r.warnings.empty()) {
-    out << "<text x=\"10\" y=\"" << fmt(y += 24) << "\" font-weight=\"bold\" fill=\"#c62828\">Warnings</text>\n";
+    out << "<text x=\"10\" y=\"" << fmt(y += 24)
+        << "\" font-weight=\"bold\" fill=\"#c62828\">Warnings</text>\n";
     for (const auto& w : r.warnings) {
-      out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\" fill=\"#c62828\">" << xml_escape(std::string(to_string(w.code)) + ": " + w.message)
-          << "</text>\n";
+      out << "<text x=\"24\" y=\"" << fmt(y += 20) << "\" fill=\"#c62828\">"
+          << xml_escape(std::string(to_string(w.code)) + ": " + w.message) << "</text>\n";
     }
   }
   out << "</g>\n</svg>\n";

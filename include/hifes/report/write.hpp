@@ -69,8 +69,9 @@ inline void write_json(std::ostream& out, const ObserveResult& r) {
   out << ", \"events\": [";
   for (std::size_t i = 0; i < r.events.size(); ++i) {
     const Event& e = r.events[i];
-    out << (i ? ", " : "") << "{\"type\": \"" << to_string(e.type) << "\", \"object\": "
-        << detail::json_string(r.objects[e.object]) << ", \"other\": " << name_or_null(e.other) << ", \"time\": " << num(e.time) << "}";
+    out << (i ? ", " : "") << "{\"type\": \"" << to_string(e.type)
+        << "\", \"object\": " << detail::json_string(r.objects[e.object])
+        << ", \"other\": " << name_or_null(e.other) << ", \"time\": " << num(e.time) << "}";
   }
   out << "], \"goals\": ";
   detail::json_list(out, r.goal_strings());
@@ -81,12 +82,17 @@ inline void write_json(std::ostream& out, const ObserveResult& r) {
   for (std::size_t i = 0; i < r.task.relations.size(); ++i) {
     const Relation& rel = r.task.relations[i];
     const char* kind = rel.kind == RelationKind::On ? "on" : "in";
-    out << (i ? ", " : "") << "{\"object\": " << detail::json_string(r.objects[rel.object]) << ", \"other\": "
-        << detail::json_string(r.objects[rel.carrier]) << ", \"kind\": \"" << kind << "\", \"start\": " << num(st.time(rel.start_frame))
+    out << (i ? ", " : "") << "{\"object\": " << detail::json_string(r.objects[rel.object])
+        << ", \"other\": " << detail::json_string(r.objects[rel.carrier]) << ", \"kind\": \"" << kind
+        << "\", \"start\": " << num(st.time(rel.start_frame))
         << ", \"end\": " << (rel.end_frame ? num(st.time(*rel.end_frame)) : std::string("null"))
-        << ", \"holding\": " << (rel.end_frame ? "false" : "true") << ", \"covered\": " << (rel.covered ? "true" : "false")
-        << ", \"transient\": " << (rel.transient ? "true" : "false") << ", \"initial\": " << (rel.initial ? "true" : "false") << "}";
-    if (rel.initial) initial.push_back(std::string("(") + kind + " " + r.objects[rel.object] + " " + r.objects[rel.carrier] + ")");
+        << ", \"holding\": " << (rel.end_frame ? "false" : "true")
+        << ", \"covered\": " << (rel.covered ? "true" : "false")
+        << ", \"transient\": " << (rel.transient ? "true" : "false")
+        << ", \"initial\": " << (rel.initial ? "true" : "false") << "}";
+    if (rel.initial)
+      initial.push_back(std::string("(") + kind + " " + r.objects[rel.object] + " " + r.objects[rel.carrier] +
+                        ")");
   }
   std::sort(initial.begin(), initial.end());
   out << "], \"initial\": ";
@@ -94,14 +100,16 @@ inline void write_json(std::ostream& out, const ObserveResult& r) {
   out << ", \"dropped\": [";
   for (std::size_t i = 0; i < r.gate.dropped.size(); ++i) {
     const auto& d = r.gate.dropped[i];
-    out << (i ? ", " : "") << "{\"object\": " << detail::json_string(r.objects[d.object]) << ", \"frame\": " << d.frame
-        << ", \"time\": " << num(d.time) << ", \"rule\": \"" << to_string(d.rule) << "\"}";
+    out << (i ? ", " : "") << "{\"object\": " << detail::json_string(r.objects[d.object])
+        << ", \"frame\": " << d.frame << ", \"time\": " << num(d.time) << ", \"rule\": \""
+        << to_string(d.rule) << "\"}";
   }
   out << "], \"warnings\": [";
   for (std::size_t i = 0; i < r.warnings.size(); ++i) {
     const auto& w = r.warnings[i];
-    out << (i ? ", " : "") << "{\"code\": \"" << to_string(w.code) << "\", \"message\": " << detail::json_string(w.message)
-        << ", \"object\": " << name_or_null(w.object) << ", \"frame\": " << (w.frame ? std::to_string(*w.frame) : std::string("null"))
+    out << (i ? ", " : "") << "{\"code\": \"" << to_string(w.code)
+        << "\", \"message\": " << detail::json_string(w.message) << ", \"object\": " << name_or_null(w.object)
+        << ", \"frame\": " << (w.frame ? std::to_string(*w.frame) : std::string("null"))
         << ", \"time\": " << (w.time ? num(*w.time) : std::string("null")) << "}";
   }
   out << "]}\n";
@@ -117,16 +125,21 @@ inline void write_text(std::ostream& out, const ObserveResult& r) {
   for (const auto& e : r.events) {
     if (e.type != EventType::Load && e.type != EventType::Box) continue;
     bool over = false;
-    for (const auto& rel : r.task.relations) over |= rel.covered && rel.start_frame == e.frame && rel.carrier == e.object;
+    for (const auto& rel : r.task.relations)
+      over |= rel.covered && rel.start_frame == e.frame && rel.carrier == e.object;
     out << "  " << detail::seconds(e.time) << " s  " << r.objects[e.object]
-        << (over ? " put over " : e.type == EventType::Load ? " put on " : " put into ") << r.objects[*e.other] << "\n";
+        << (over                        ? " put over "
+            : e.type == EventType::Load ? " put on "
+                                        : " put into ")
+        << r.objects[*e.other] << "\n";
   }
   if (!r.gate.dropped.empty()) {
     out << "dropped by the detection gate: " << r.gate.dropped.size() << "\n";
     for (const auto& d : r.gate.dropped) {
       char buf[96];
       std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", d.position.x(), d.position.y(), d.position.z());
-      out << "  " << detail::seconds(d.time) << " s  " << r.objects[d.object] << " at " << buf << ": " << to_string(d.rule) << "\n";
+      out << "  " << detail::seconds(d.time) << " s  " << r.objects[d.object] << " at " << buf << ": "
+          << to_string(d.rule) << "\n";
     }
   }
   if (!r.warnings.empty()) {
@@ -150,9 +163,11 @@ std::string valued(const Timeline<V>& t, std::size_t n) {
   const std::string v = to_string(t[n]);
   return v == "Unknown" ? v + " (no rule filled it)" : v + " (" + to_string(t.source(n)) + ")";
 }
-inline std::string valued(const Timeline<Hierarchy>& t, std::size_t n, const std::vector<std::string>& names) {
+inline std::string valued(const Timeline<Hierarchy>& t, std::size_t n,
+                          const std::vector<std::string>& names) {
   const Hierarchy h = t[n];
-  return std::string(h.is_one_way() ? "One-way(" + names[h.front] + ")" : to_string(h.kind)) + " (" + to_string(t.source(n)) + ")";
+  return std::string(h.is_one_way() ? "One-way(" + names[h.front] + ")" : to_string(h.kind)) + " (" +
+         to_string(t.source(n)) + ")";
 }
 }  // namespace detail
 
@@ -173,30 +188,38 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
     if (rel.covered) {
       char rise[32];
       std::snprintf(rise, sizeof rise, "%.3f", rel.rise);
-      out << indent << "LOAD (Eq. 2) of " << names[j] << " onto " << names[k] << " at " << at_frame(r, n) << ", but " << names[j]
-          << " rests " << rise << " m above where it rested before (less than cover_rise): it was moved over " << names[k] << "\n";
+      out << indent << "LOAD (Eq. 2) of " << names[j] << " onto " << names[k] << " at " << at_frame(r, n)
+          << ", but " << names[j] << " rests " << rise
+          << " m above where it rested before (less than cover_rise): it was moved over " << names[k] << "\n";
     } else {
-      out << indent << (rel.kind == RelationKind::On ? "LOAD (Eq. 2): " : "BOX (Eq. 3): ") << names[k] << " stops at " << at_frame(r, n)
-          << (rel.kind == RelationKind::On ? " on " : " in ") << names[j] << "\n";
+      out << indent << (rel.kind == RelationKind::On ? "LOAD (Eq. 2): " : "BOX (Eq. 3): ") << names[k]
+          << " stops at " << at_frame(r, n) << (rel.kind == RelationKind::On ? " on " : " in ") << names[j]
+          << "\n";
     }
-    out << indent << "  s_M(" << names[mover] << "): " << valued(st.object(mover).movement, n - 1) << " at frame " << n - 1 << ", "
-        << valued(st.object(mover).movement, n) << " at frame " << n << "\n";
+    out << indent << "  s_M(" << names[mover] << "): " << valued(st.object(mover).movement, n - 1)
+        << " at frame " << n - 1 << ", " << valued(st.object(mover).movement, n) << " at frame " << n << "\n";
     out << indent << "  S_D(" << names[k] << ", " << names[j] << ") = " << valued(p.distance, n) << "\n";
     out << indent << "  S_H = " << valued(p.hierarchy, n, names)
-        << (rel.covered ? ": it hides " + names[k] : rel.kind == RelationKind::On ? ": it hides the other" : ": the other hides it") << "\n";
+        << (rel.covered                    ? ": it hides " + names[k]
+            : rel.kind == RelationKind::On ? ": it hides the other"
+                                           : ": the other hides it")
+        << "\n";
     if (!rel.covered) {
-      out << indent << "  S_C at frame " << n - 1 << " = " << valued(p.co_movement, n - 1) << ", not Yes: not carried in together\n";
+      out << indent << "  S_C at frame " << n - 1 << " = " << valued(p.co_movement, n - 1)
+          << ", not Yes: not carried in together\n";
     }
     if (rel.end_frame) {
-      out << indent << "  ended at " << at_frame(r, *rel.end_frame) << ": " << names[k] << " moved on its own\n";
+      out << indent << "  ended at " << at_frame(r, *rel.end_frame) << ": " << names[k]
+          << " moved on its own\n";
     } else {
       out << indent << "  held to the end: " << names[k] << " never moved on its own afterwards\n";
     }
   };
   const std::size_t last = st.frame_count() - 1;
-  out << "knowledge: " << r.knowledge.rounds << " rounds; values filled by K1 " << r.knowledge.filled[0] << ", K2 " << r.knowledge.filled[1]
-      << ", K3 " << r.knowledge.filled[2] << ", K4 " << r.knowledge.filled[3] << ", K5 " << r.knowledge.filled[4]
-      << ", K6 " << r.knowledge.filled[5] << ", bridge " << r.knowledge.filled[6] << ", held " << r.knowledge.filled[7] << "\n";
+  out << "knowledge: " << r.knowledge.rounds << " rounds; values filled by K1 " << r.knowledge.filled[0]
+      << ", K2 " << r.knowledge.filled[1] << ", K3 " << r.knowledge.filled[2] << ", K4 "
+      << r.knowledge.filled[3] << ", K5 " << r.knowledge.filled[4] << ", K6 " << r.knowledge.filled[5]
+      << ", bridge " << r.knowledge.filled[6] << ", held " << r.knowledge.filled[7] << "\n";
   if (!r.gate.dropped.empty()) {
     out << "detection gate: dropped " << r.gate.dropped.size() << " detections before inference:";
     for (const auto& d : r.gate.dropped) {
@@ -210,8 +233,8 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
       const Eigen::Vector3d e = r.state.estimate[k][last];
       char buf[96];
       std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f) m", e.x(), e.y(), e.z());
-      out << "(at " << names[k] << " " << g.place << ")\n  where it is at the end, " << at_frame(r, last) << ": " << buf << ", inside "
-          << g.place << "\n";
+      out << "(at " << names[k] << " " << g.place << ")\n  where it is at the end, " << at_frame(r, last)
+          << ": " << buf << ", inside " << g.place << "\n";
       if (st.object(k).recognizability[last] == Recognizability::Rec) {
         out << "  seen there (observed)\n";
       } else if (r.state.occluder[k][last] != no_object) {
@@ -233,9 +256,11 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
       relation_evidence(rel, "  ");
     } else {
       const std::size_t n = u.frame;
-      out << "  carried " << names[rel.object] << (rel.kind == RelationKind::On ? " on it" : " in it") << " from " << at_frame(r, n) << "\n";
-      out << "  s_M(" << names[u.object] << ") = " << valued(st.object(u.object).movement, n) << ", S_C(" << names[rel.object] << ", "
-          << names[u.object] << ") = " << valued(st.pair(rel.object, u.object).co_movement, n) << "\n";
+      out << "  carried " << names[rel.object] << (rel.kind == RelationKind::On ? " on it" : " in it")
+          << " from " << at_frame(r, n) << "\n";
+      out << "  s_M(" << names[u.object] << ") = " << valued(st.object(u.object).movement, n) << ", S_C("
+          << names[rel.object] << ", " << names[u.object]
+          << ") = " << valued(st.pair(rel.object, u.object).co_movement, n) << "\n";
     }
   }
 }
@@ -253,7 +278,8 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
   };
   std::string text = fact;
   for (auto& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (text.size() < 2 || text.front() != '(' || text.back() != ')') fail("expected a fact like (on cup tray)");
+  if (text.size() < 2 || text.front() != '(' || text.back() != ')')
+    fail("expected a fact like (on cup tray)");
   std::istringstream in(text.substr(1, text.size() - 2));
   in >> pred >> a >> b;
   if (!pred.empty() && pred.back() == '?') pred.pop_back();
@@ -270,13 +296,16 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
   };
   const bool usage = pred == "as-mat" || pred == "as-storage" || pred == "as-tray" || pred == "as-container";
   if (!(pred == "on" || pred == "in" || pred == "at" || usage) || a.empty() || (usage != b.empty())) {
-    fail("expected (on|in OBJECT OTHER), (at OBJECT PLACE) or (as-mat|as-storage|as-tray|as-container OBJECT)");
+    fail(
+        "expected (on|in OBJECT OTHER), (at OBJECT PLACE) or (as-mat|as-storage|as-tray|as-container "
+        "OBJECT)");
   }
   const std::string canonical = "(" + pred + " " + a + (b.empty() ? "" : " " + b) + ")";
   const auto goals = r.goal_strings();
   const auto usages = r.usage_strings();
   std::ostringstream out;
-  if (std::find(goals.begin(), goals.end(), canonical) != goals.end() || std::find(usages.begin(), usages.end(), canonical) != usages.end()) {
+  if (std::find(goals.begin(), goals.end(), canonical) != goals.end() ||
+      std::find(usages.begin(), usages.end(), canonical) != usages.end()) {
     out << canonical << " holds";
     return out.str() + " (see --explain for the evidence)\n";
   }
@@ -296,7 +325,8 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
     }
     char buf[160];
     std::snprintf(buf, sizeof buf, "  %s ends at (%.3f, %.3f, %.3f) m (%s)", a.c_str(), p.x(), p.y(), p.z(),
-                  to_string(r.state.estimate_origin.empty() ? EstimateKind::None : r.state.estimate_origin[k][last].kind));
+                  to_string(r.state.estimate_origin.empty() ? EstimateKind::None
+                                                            : r.state.estimate_origin[k][last].kind));
     out << buf << ", which the goal's place regions put " << [&] {
       for (const auto& g : r.task.goals) {
         if (g.object == k && g.kind == GoalKind::At) return "in " + g.place;
@@ -316,8 +346,8 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
   };
   const auto describe = [&](const Relation& rel) {
     std::ostringstream d;
-    d << "(" << (rel.kind == RelationKind::On ? "on " : "in ") << names[rel.object] << " " << names[rel.carrier] << ") from "
-      << detail::at_frame(r, rel.start_frame);
+    d << "(" << (rel.kind == RelationKind::On ? "on " : "in ") << names[rel.object] << " "
+      << names[rel.carrier] << ") from " << detail::at_frame(r, rel.start_frame);
     if (rel.end_frame) d << " to " << detail::at_frame(r, *rel.end_frame);
     if (rel.transient) d << ", transient (ended within gap_max: a missed detection, no usage)";
     return d.str();
@@ -328,7 +358,9 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
     const auto& m = st.object(o).movement;
     const auto stops = stop_frames(m);
     if (stops.empty()) {
-      d << "  " << names[o] << " never stops (Eq. 1: s_M never goes Yes -> No; K4 fills s_M across a gap in which nothing hides it)\n";
+      d << "  " << names[o]
+        << " never stops (Eq. 1: s_M never goes Yes -> No; K4 fills s_M across a gap in which nothing hides "
+           "it)\n";
       return d.str();
     }
     const auto& p = st.pair(o, j);
@@ -336,7 +368,8 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
     int best_score = -1;
     for (std::size_t n : stops) {
       const std::size_t at = r.state.ext.judged_frame ? judged_frame(st, p, n, r.state.params.gap_max) : n;
-      const int score = (p.distance[at] == Distance::Near) + (into ? p.hierarchy[at].is_one_way(j) : p.hierarchy[at].is_one_way(o)) * 2 +
+      const int score = (p.distance[at] == Distance::Near) +
+                        (into ? p.hierarchy[at].is_one_way(j) : p.hierarchy[at].is_one_way(o)) * 2 +
                         (n >= 1 && p.co_movement[n - 1] != CoMovement::Yes);
       if (score > best_score) best = n, best_score = score;
     }
@@ -346,29 +379,35 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
     if (at != n) d << ", judged at " << detail::at_frame(r, at);
     d << " (Eq. " << (into ? "3" : "2") << ")\n";
     const bool near = p.distance[at] == Distance::Near;
-    d << "  " << (near ? "ok " : "NO ") << " S_D = " << detail::valued(p.distance, at) << (near ? "" : ", needs Near") << "\n";
+    d << "  " << (near ? "ok " : "NO ") << " S_D = " << detail::valued(p.distance, at)
+      << (near ? "" : ", needs Near") << "\n";
     const std::size_t front = into ? j : o;
     const bool ow = p.hierarchy[at].is_one_way(front);
-    d << "  " << (ow ? "ok " : "NO ") << " S_H = " << detail::valued(p.hierarchy, at, names) << (ow ? "" : ", needs One-way(" + names[front] + ")")
-      << "\n";
+    d << "  " << (ow ? "ok " : "NO ") << " S_H = " << detail::valued(p.hierarchy, at, names)
+      << (ow ? "" : ", needs One-way(" + names[front] + ")") << "\n";
     if (!ow && p.hierarchy[at].kind == HierarchyKind::Independent) {
-      d << "      both were seen: no hiding; " << (into ? "a put-into that leaves the object visible needs partial occlusion (visible_fraction)"
-                                                       : "a put-on that leaves the lower object visible needs visible support")
+      d << "      both were seen: no hiding; "
+        << (into ? "a put-into that leaves the object visible needs partial occlusion (visible_fraction)"
+                 : "a put-on that leaves the lower object visible needs visible support")
         << (r.state.ext.visible_support ? "" : " (switched off)") << "\n";
     } else if (!ow && p.hierarchy[at].kind == HierarchyKind::Unknown) {
-      d << "      K1 gives One-way when " << names[into ? o : j] << " vanishes right after being Near " << names[front]
-        << "; K2 keeps it while both are missed\n";
+      d << "      K1 gives One-way when " << names[into ? o : j] << " vanishes right after being Near "
+        << names[front] << "; K2 keeps it while both are missed\n";
     }
     const bool sc = n >= 1 && p.co_movement[n - 1] != CoMovement::Yes;
-    d << "  " << (sc ? "ok " : "NO ") << " S_C at the frame before = " << (n >= 1 ? detail::valued(p.co_movement, n - 1) : std::string("-"))
+    d << "  " << (sc ? "ok " : "NO ")
+      << " S_C at the frame before = " << (n >= 1 ? detail::valued(p.co_movement, n - 1) : std::string("-"))
       << (sc ? ", not Yes" : ", Yes: they were carried in together, not put") << "\n";
     if (!into && r.state.ext.visible_support) {
-      const auto pk = detail::rest_position_from(r.state, o, n), pj = detail::rest_position_from(r.state, j, n);
+      const auto pk = detail::rest_position_from(r.state, o, n),
+                 pj = detail::rest_position_from(r.state, j, n);
       if (pk && pj) {
         char buf[200];
-        std::snprintf(buf, sizeof buf, "  visible support: %s rests %.3f m above %s and %.3f m from it sideways (needs >= %.3f above, < %.3f sideways)\n",
-                      names[o].c_str(), pk->z() - pj->z(), names[j].c_str(), (*pk - *pj).head<2>().norm(), r.state.params.support_gap,
-                      0.5 * r.state.params.d_near);
+        std::snprintf(buf, sizeof buf,
+                      "  visible support: %s rests %.3f m above %s and %.3f m from it sideways (needs >= "
+                      "%.3f above, < %.3f sideways)\n",
+                      names[o].c_str(), pk->z() - pj->z(), names[j].c_str(), (*pk - *pj).head<2>().norm(),
+                      r.state.params.support_gap, 0.5 * r.state.params.d_near);
         d << buf;
       }
     }
@@ -379,10 +418,13 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
     const RelationKind kind = pred == "on" ? RelationKind::On : RelationKind::In;
     const auto rels = related(kind, k, j);
     for (std::size_t i : rels) {
-      out << "  " << describe(r.task.relations[i]) << (r.task.relations[i].end_frame ? ": it ended, so it is no goal\n" : "\n");
+      out << "  " << describe(r.task.relations[i])
+          << (r.task.relations[i].end_frame ? ": it ended, so it is no goal\n" : "\n");
     }
     if (rels.empty()) {
-      out << "  no " << (kind == RelationKind::On ? "LOAD of " + a + " onto " + b : "BOX of " + a + " into " + b) << " was found\n";
+      out << "  no "
+          << (kind == RelationKind::On ? "LOAD of " + a + " onto " + b : "BOX of " + a + " into " + b)
+          << " was found\n";
       out << stops_of(k, j, kind == RelationKind::In);
       if (kind == RelationKind::In) {
         out << "  a cover (" << b << " put over " << a << ") needs a LOAD of " << b << " onto " << a
@@ -403,7 +445,8 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
       if (o == k || stop_frames(st.object(o).movement).empty()) continue;
       const auto& p = st.pair(o, k);
       bool ever_near = false;
-      for (std::size_t n = 0; n < st.frame_count() && !ever_near; ++n) ever_near = p.distance[n] == Distance::Near;
+      for (std::size_t n = 0; n < st.frame_count() && !ever_near; ++n)
+        ever_near = p.distance[n] == Distance::Near;
       if (!ever_near) continue;
       out << "  " << names[o] << ":\n" << stops_of(o, k, !mat);
     }
@@ -417,12 +460,14 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
       bool with = false;
       const std::size_t end = rel.end_frame ? *rel.end_frame : st.frame_count();
       for (std::size_t n = rel.start_frame; n < end; ++n) {
-        with |= st.object(k).movement[n] == Movement::Yes && st.pair(rel.object, k).co_movement[n] == CoMovement::Yes;
+        with |= st.object(k).movement[n] == Movement::Yes &&
+                st.pair(rel.object, k).co_movement[n] == CoMovement::Yes;
         moved = std::max(moved, (r.state.estimate[k][n] - r.state.estimate[k][rel.start_frame]).norm());
       }
       char buf[200];
-      std::snprintf(buf, sizeof buf, "  while it held, %s moved %.3f m (needs > a_disp = %.3f) and %s with S_C = Yes\n", a.c_str(), moved,
-                    r.state.params.a_disp, with ? "moved" : "never moved");
+      std::snprintf(buf, sizeof buf,
+                    "  while it held, %s moved %.3f m (needs > a_disp = %.3f) and %s with S_C = Yes\n",
+                    a.c_str(), moved, r.state.params.a_disp, with ? "moved" : "never moved");
       out << buf;
     }
   }

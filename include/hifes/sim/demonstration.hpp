@@ -48,10 +48,10 @@ enum class Shape : std::uint8_t { Dish, Box, Toy, Cup };
 /// @brief A rigid object: a solid of the given radius (half-width for a box) and height (m),
 /// whose tracked position is its centre.
 struct SimObject {
-  std::string name;  ///< the object's name
-  Shape shape = Shape::Dish;  ///< its shape (as the renderer draws it)
-  double radius = 0.09;  ///< its radius (m)
-  double height = 0.02;  ///< its height (m)
+  std::string name;                                    ///< the object's name
+  Shape shape = Shape::Dish;                           ///< its shape (as the renderer draws it)
+  double radius = 0.09;                                ///< its radius (m)
+  double height = 0.02;                                ///< its height (m)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< its centre at the start (m)
   std::size_t line = 0;  ///< its line in the script file (0: built in code), for located messages
 };
@@ -66,13 +66,13 @@ enum class ActionKind : std::uint8_t { Move, PutOn, PutInto, Cover, LiftOff };
 /// @brief One hand action, from @c start for @c duration seconds. Objects resting on or in the
 /// moved object ride along.
 struct Action {
-  ActionKind kind = ActionKind::Move;  ///< what the hand does
-  std::string object;  ///< the object it does it to
-  std::string target;                          ///< for PutOn / PutInto
+  ActionKind kind = ActionKind::Move;            ///< what the hand does
+  std::string object;                            ///< the object it does it to
+  std::string target;                            ///< for PutOn / PutInto
   Eigen::Vector3d to = Eigen::Vector3d::Zero();  ///< for Move: the final centre
-  double start = 0.0;  ///< when it begins (s)
-  double duration = 2.0;  ///< how long it takes (s)
-  double clearance = 0.15;  ///< lift height above the higher end point (m)
+  double start = 0.0;                            ///< when it begins (s)
+  double duration = 2.0;                         ///< how long it takes (s)
+  double clearance = 0.15;                       ///< lift height above the higher end point (m)
   /// For PutOn: how far (m) the object sinks into the one below, as dishes of one kind nest
   /// (0: it rests on the other's top; the other's height minus this is how much higher it rests).
   double sink = 0.0;
@@ -82,20 +82,21 @@ struct Action {
 /// when empty) is not detected: a chosen drop-out, for studies.
 struct FrameDrop {
   std::size_t from = 0;  ///< the first frame of the drop-out
-  std::size_t to = 0;  ///< the frame after its last
-  std::string object;  ///< the object missed
+  std::size_t to = 0;    ///< the frame after its last
+  std::string object;    ///< the object missed
 };
 
 /// @brief The tracker and camera model.
 struct TrackerModel {
-  double rate_hz = 15.0;         ///< nominal frame rate
-  double time_jitter = 0.2;      ///< each period varies by up to this fraction
-  double frame_drop = 0.02;      ///< probability that a frame is skipped
-  double position_sigma = 0.002; ///< Gaussian noise per axis (m)
-  double dropout = 0.02;         ///< probability per object per frame of a missed detection
+  double rate_hz = 15.0;          ///< nominal frame rate
+  double time_jitter = 0.2;       ///< each period varies by up to this fraction
+  double frame_drop = 0.02;       ///< probability that a frame is skipped
+  double position_sigma = 0.002;  ///< Gaussian noise per axis (m)
+  double dropout = 0.02;          ///< probability per object per frame of a missed detection
   /// Camera view region (world AABB): objects outside are not seen.
   Eigen::Vector3d view_min = Eigen::Vector3d(-10, -10, -10);
-  Eigen::Vector3d view_max = Eigen::Vector3d(10, 10, 10);  ///< the upper corner of the camera's view box (m); outside it, objects are out of frame
+  Eigen::Vector3d view_max = Eigen::Vector3d(
+      10, 10, 10);  ///< the upper corner of the camera's view box (m); outside it, objects are out of frame
   /// Intervals [from, to) in seconds where the camera sees nothing (it looks away).
   std::vector<std::pair<double, double>> frame_outs;
   /// Chosen drop-outs by frame index (Visibility::Dropout), besides the random ones.
@@ -107,11 +108,11 @@ struct TrackerModel {
 
 /// @brief A whole demonstration to play.
 struct Script {
-  std::vector<SimObject> objects;  ///< the objects, in the track's order
+  std::vector<SimObject> objects;     ///< the objects, in the track's order
   std::vector<Place<double>> places;  ///< the places
-  std::vector<Action> actions;  ///< what the person does, in any order (sorted by start time)
-  double duration = 10.0;  ///< the length of the demonstration (s)
-  TrackerModel tracker;  ///< how the tracker sees it
+  std::vector<Action> actions;        ///< what the person does, in any order (sorted by start time)
+  double duration = 10.0;             ///< the length of the demonstration (s)
+  TrackerModel tracker;               ///< how the tracker sees it
 };
 
 /// @brief Why an object was unseen in a frame.
@@ -142,7 +143,7 @@ inline void write_truth(std::ostream& out, const GroundTruth& truth) {
 /// @brief A generated demonstration: what the tracker reported and what really happened.
 struct Demonstration {
   TrackSequence<double> track;  ///< what the tracker gave
-  GroundTruth truth;  ///< what really happened
+  GroundTruth truth;            ///< what really happened
 };
 
 /// @brief What a script may generate: observations are frames (duration x rate) x objects.
@@ -164,7 +165,8 @@ inline double smoothstep(double x) {
 
 /// Pick-carry-place path: rise, traverse and descend overlap, so the speed never drops to zero
 /// inside the motion; the ends are vertical (into a box, onto a stack).
-inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double clearance, double tau) {
+inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double clearance,
+                            double tau) {
   const double s = smoothstep(tau);
   const double top = std::max(p0.z(), p1.z()) + clearance;
   const double h = smoothstep((s - 0.2) / 0.6);
@@ -192,28 +194,39 @@ inline std::optional<ScriptFault> script_fault(const Script& script, bool within
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < script.objects.size(); ++i) {
     if (!index.emplace(canonical_name(script.objects[i].name), i).second)
-      return ScriptFault{In::Object, i, "expected each object once, found '" + script.objects[i].name + "' again"};
+      return ScriptFault{In::Object, i,
+                         "expected each object once, found '" + script.objects[i].name + "' again"};
   }
   const auto fmt = [](double v) { return ::hifes::detail::format_number(v); };
   for (std::size_t i = 0; i < script.tracker.frame_outs.size(); ++i) {
     const auto [from, to] = script.tracker.frame_outs[i];
-    if (!(from < to)) return ScriptFault{In::FrameOut, i, "expected a frame-out that ends after it starts, found " + fmt(from) + " to " + fmt(to)};
+    if (!(from < to))
+      return ScriptFault{
+          In::FrameOut, i,
+          "expected a frame-out that ends after it starts, found " + fmt(from) + " to " + fmt(to)};
     if (from < 0.0 || (within_duration && to > script.duration))
-      return ScriptFault{In::FrameOut, i, "expected a frame-out inside the duration (0 to " + fmt(script.duration) + " s), found " + fmt(from) + " to " + fmt(to)};
+      return ScriptFault{In::FrameOut, i,
+                         "expected a frame-out inside the duration (0 to " + fmt(script.duration) +
+                             " s), found " + fmt(from) + " to " + fmt(to)};
   }
   std::vector<std::size_t> order(script.actions.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return script.actions[a].start < script.actions[b].start; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return script.actions[a].start < script.actions[b].start;
+  });
   std::map<std::string, std::string> below;  // what each object rests on or in, in time order
   for (std::size_t i : order) {
     const auto& a = script.actions[i];
     const double end = a.start + a.duration;
     if (within_duration && end > script.duration + 1e-9)
-      return ScriptFault{In::Action, i, "expected an action that ends by the script's duration (" + fmt(script.duration) + " s), found one ending at " + fmt(end) + " s"};
+      return ScriptFault{In::Action, i,
+                         "expected an action that ends by the script's duration (" + fmt(script.duration) +
+                             " s), found one ending at " + fmt(end) + " s"};
     const std::string o = canonical_name(a.object);
     const bool two = a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff;
     for (const auto* n : {&a.object, two ? &a.target : nullptr}) {
-      if (n && !index.count(canonical_name(*n))) return ScriptFault{In::Action, i, "expected an object of the script, found unknown '" + *n + "'"};
+      if (n && !index.count(canonical_name(*n)))
+        return ScriptFault{In::Action, i, "expected an object of the script, found unknown '" + *n + "'"};
     }
     if (!(a.sink >= 0.0)) return ScriptFault{In::Action, i, "expected a sink >= 0 (m), found " + fmt(a.sink)};
     if (!two) {
@@ -224,20 +237,29 @@ inline std::optional<ScriptFault> script_fault(const Script& script, bool within
     const SimObject& lo = script.objects[index.at(o)];
     const SimObject& lt = script.objects[index.at(t)];
     if (a.sink > 0.0 && (a.kind != ActionKind::PutOn || !(a.sink < lt.height)))
-      return ScriptFault{In::Action, i, "expected a sink less than the height of '" + a.target + "' (" + fmt(lt.height) + " m), found " + fmt(a.sink)};
+      return ScriptFault{In::Action, i,
+                         "expected a sink less than the height of '" + a.target + "' (" + fmt(lt.height) +
+                             " m), found " + fmt(a.sink)};
     if (a.kind == ActionKind::Cover && lo.shape != Shape::Box && lo.shape != Shape::Cup)
       return ScriptFault{In::Action, i, "expected a box or a cup to turn over, found '" + a.object + "'"};
     if (a.kind == ActionKind::Cover && o != t && !(lt.radius < lo.radius && lt.height < lo.height))
-      return ScriptFault{In::Action, i, "expected '" + a.target + "' to fit under '" + a.object + "' (smaller radius and height)"};
+      return ScriptFault{
+          In::Action, i,
+          "expected '" + a.target + "' to fit under '" + a.object + "' (smaller radius and height)"};
     const char* verb = a.kind == ActionKind::PutOn ? "on" : a.kind == ActionKind::PutInto ? "into" : "under";
-    if (o == t) return ScriptFault{In::Action, i, "expected two objects, found '" + a.object + "' put " + verb + " itself"};
+    if (o == t)
+      return ScriptFault{In::Action, i,
+                         "expected two objects, found '" + a.object + "' put " + verb + " itself"};
     // Cover turns the container (object) over the target: the target is then in the container.
     const std::string& lower = a.kind == ActionKind::Cover ? o : t;
     const std::string& upper = a.kind == ActionKind::Cover ? t : o;
     std::size_t steps = 0;
-    for (auto it = below.find(lower); it != below.end() && steps <= below.size(); it = below.find(it->second), ++steps) {
+    for (auto it = below.find(lower); it != below.end() && steps <= below.size();
+         it = below.find(it->second), ++steps) {
       if (it->second == upper)
-        return ScriptFault{In::Action, i, "expected no cycle, found '" + upper + "' put " + verb + " '" + lower + "', which already rests on or in it"};
+        return ScriptFault{In::Action, i,
+                           "expected no cycle, found '" + upper + "' put " + verb + " '" + lower +
+                               "', which already rests on or in it"};
     }
     if (lower == upper) continue;
     below[upper] = lower;
@@ -271,7 +293,8 @@ inline std::optional<std::string> size_fault(const Script& script) {
   const auto fmt = [](double v) { return ::hifes::detail::format_number(v); };
   return "expected at most " + std::to_string(GeneratorLimits::max_observations) +
          " observations (duration x rate x objects) from a script, found " + fmt(script.duration) + " s x " +
-         fmt(script.tracker.rate_hz) + " Hz x " + std::to_string(script.objects.size()) + " objects = " + fmt(n);
+         fmt(script.tracker.rate_hz) + " Hz x " + std::to_string(script.objects.size()) +
+         " objects = " + fmt(n);
 }
 
 /// @brief Plays @p script with the randomness of @p seed.
@@ -283,15 +306,19 @@ inline std::optional<std::string> size_fault(const Script& script) {
 [[nodiscard]] inline Demonstration generate(const Script& script, std::uint64_t seed) {
   const auto& tm = script.tracker;
   HIFES_REQUIRE(!script.objects.empty(), "a script needs at least one object");
-  const std::pair<const char*, double> settings[] = {{"duration", script.duration}, {"rate", tm.rate_hz}, {"jitter", tm.time_jitter},
-                                                     {"frame-drop", tm.frame_drop}, {"noise", tm.position_sigma}, {"dropout", tm.dropout}};
+  const std::pair<const char*, double> settings[] = {
+      {"duration", script.duration}, {"rate", tm.rate_hz},         {"jitter", tm.time_jitter},
+      {"frame-drop", tm.frame_drop}, {"noise", tm.position_sigma}, {"dropout", tm.dropout}};
   for (const auto& [setting, value] : settings) {
-    if (const auto fault = setting_fault(setting, value)) ::hifes::detail::fail_precondition("generate", *fault);
+    if (const auto fault = setting_fault(setting, value))
+      ::hifes::detail::fail_precondition("generate", *fault);
   }
   for (const auto& o : script.objects) {
-    HIFES_REQUIRE(o.radius > 0.0 && o.height > 0.0 && o.position.allFinite(), "object '" + o.name + "' has a bad size or position");
+    HIFES_REQUIRE(o.radius > 0.0 && o.height > 0.0 && o.position.allFinite(),
+                  "object '" + o.name + "' has a bad size or position");
   }
-  if (const auto fault = detail::script_fault(script, false)) ::hifes::detail::fail_precondition("generate", fault->what);
+  if (const auto fault = detail::script_fault(script, false))
+    ::hifes::detail::fail_precondition("generate", fault->what);
   if (const auto fault = size_fault(script)) ::hifes::detail::fail_limit("script", 0, 0, *fault);
   const std::size_t no = script.objects.size();
   std::vector<std::string> names;
@@ -302,7 +329,8 @@ inline std::optional<std::string> size_fault(const Script& script) {
   }
   const auto find = [&](const std::string& n) {
     const auto it = index.find(to_lower_name(n));
-    if (it == index.end()) ::hifes::detail::fail_precondition("generate", "unknown object '" + n + "' in an action");
+    if (it == index.end())
+      ::hifes::detail::fail_precondition("generate", "unknown object '" + n + "' in an action");
     return it->second;
   };
   struct Active {
@@ -313,10 +341,12 @@ inline std::optional<std::string> size_fault(const Script& script) {
   };
   std::vector<std::size_t> order(script.actions.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return script.actions[a].start < script.actions[b].start; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return script.actions[a].start < script.actions[b].start;
+  });
   for (const auto& d : tm.drops) {
-    HIFES_REQUIRE(d.from <= d.to, "a chosen drop-out of frames " + std::to_string(d.from) + " to " + std::to_string(d.to) + " ends before it starts");
+    HIFES_REQUIRE(d.from <= d.to, "a chosen drop-out of frames " + std::to_string(d.from) + " to " +
+                                      std::to_string(d.to) + " ends before it starts");
     if (!d.object.empty()) (void)find(d.object);
   }
   for (const auto& a : script.actions) {
@@ -338,10 +368,10 @@ inline std::optional<std::string> size_fault(const Script& script) {
 
   std::vector<Eigen::Vector3d> pos(no);
   for (std::size_t k = 0; k < no; ++k) pos[k] = script.objects[k].position;
-  std::vector<int> parent(no, -1);                 // what each object rests on / in
-  std::vector<double> sink(no, 0.0);               // how far each object sank into the one below
+  std::vector<int> parent(no, -1);    // what each object rests on / in
+  std::vector<double> sink(no, 0.0);  // how far each object sank into the one below
   std::vector<ActionKind> parent_kind(no, ActionKind::Move);
-  std::vector<std::uint8_t> inverted(no, 0);       // a container turned over something
+  std::vector<std::uint8_t> inverted(no, 0);  // a container turned over something
   // What rests on or in what at the start (an object may start inside a box, or on a dish).
   for (std::size_t k = 0; k < no; ++k) {
     const auto& o = script.objects[k];
@@ -349,8 +379,10 @@ inline std::optional<std::string> size_fault(const Script& script) {
       if (j == k) continue;
       const auto& c = script.objects[j];
       const double horiz = (pos[k] - pos[j]).head<2>().norm();
-      const double bottom = pos[k].z() - 0.5 * o.height, c_top = pos[j].z() + 0.5 * c.height, c_bottom = pos[j].z() - 0.5 * c.height;
-      if (c.shape == Shape::Box && horiz + o.radius <= c.radius + 0.01 && bottom >= c_bottom - 0.01 && bottom < c_top) {
+      const double bottom = pos[k].z() - 0.5 * o.height, c_top = pos[j].z() + 0.5 * c.height,
+                   c_bottom = pos[j].z() - 0.5 * c.height;
+      if (c.shape == Shape::Box && horiz + o.radius <= c.radius + 0.01 && bottom >= c_bottom - 0.01 &&
+          bottom < c_top) {
         parent[k] = static_cast<int>(j), parent_kind[k] = ActionKind::PutInto;
       } else if (std::abs(bottom - c_top) <= 0.01 && horiz <= c.radius) {
         parent[k] = static_cast<int>(j), parent_kind[k] = ActionKind::PutOn;
@@ -362,8 +394,9 @@ inline std::optional<std::string> size_fault(const Script& script) {
     std::size_t steps = 0;
     for (int c = static_cast<int>(carrier); c >= 0; c = par[static_cast<std::size_t>(c)]) {
       if (static_cast<std::size_t>(c) == child || ++steps > no)
-        ::hifes::detail::fail_precondition("generate", "'" + names[child] + "' would rest on or in '" + names[carrier] +
-                                                           "', which rests on or in it (check the objects' sizes and positions)");
+        ::hifes::detail::fail_precondition(
+            "generate", "'" + names[child] + "' would rest on or in '" + names[carrier] +
+                            "', which rests on or in it (check the objects' sizes and positions)");
     }
     par[child] = static_cast<int>(carrier);
   };
@@ -396,8 +429,10 @@ inline std::optional<std::string> size_fault(const Script& script) {
     if (a.kind == ActionKind::Move || a.kind == ActionKind::LiftOff) return a.to;
     const std::size_t t = find(a.target);
     const auto& to = script.objects[t];
-    if (a.kind == ActionKind::PutOn) return pos[t] + Eigen::Vector3d(0, 0, 0.5 * (to.height + o.height) - a.sink);
-    if (a.kind == ActionKind::Cover) return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height);
+    if (a.kind == ActionKind::PutOn)
+      return pos[t] + Eigen::Vector3d(0, 0, 0.5 * (to.height + o.height) - a.sink);
+    if (a.kind == ActionKind::Cover)
+      return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height);
     return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height + 0.005);
   };
 
@@ -455,7 +490,8 @@ inline std::optional<std::string> size_fault(const Script& script) {
       const auto& o = script.objects[k];
       Visibility v = Visibility::Visible;
       int by = -1;
-      if (frame_out) v = Visibility::FrameOut;
+      if (frame_out)
+        v = Visibility::FrameOut;
       else if ((pos[k].array() < tm.view_min.array()).any() || (pos[k].array() > tm.view_max.array()).any())
         v = Visibility::OutOfView;
       else {
@@ -466,17 +502,22 @@ inline std::optional<std::string> size_fault(const Script& script) {
           const double top = pos[k].z() + 0.5 * o.height, bottom = pos[k].z() - 0.5 * o.height;
           const double c_top = pos[j].z() + 0.5 * c.height, c_bottom = pos[j].z() - 0.5 * c.height;
           if (inverted[j] && horiz + o.radius <= c.radius + 0.01 && c_bottom <= top - 0.01 && top <= c_top) {
-            v = Visibility::InsideBox, by = static_cast<int>(j);  // under a turned-over container: its rim is below k's top
-          } else if (c.shape == Shape::Box && !inverted[j] && horiz + o.radius <= c.radius + 0.01 && top <= c_top && bottom >= c_bottom - 0.01) {
+            v = Visibility::InsideBox,
+            by = static_cast<int>(j);  // under a turned-over container: its rim is below k's top
+          } else if (c.shape == Shape::Box && !inverted[j] && horiz + o.radius <= c.radius + 0.01 &&
+                     top <= c_top && bottom >= c_bottom - 0.01) {
             v = Visibility::InsideBox, by = static_cast<int>(j);
-          } else if (c_bottom - top >= -0.01 - sink[j] && c_bottom - top <= 0.03 && horiz + o.radius <= c.radius + 0.01) {
+          } else if (c_bottom - top >= -0.01 - sink[j] && c_bottom - top <= 0.03 &&
+                     horiz + o.radius <= c.radius + 0.01) {
             v = Visibility::Covered, by = static_cast<int>(j);
           }
         }
       }
       for (const auto& d : tm.drops) {
         const std::size_t frame = demo.track.frame_count();
-        if (v == Visibility::Visible && frame >= d.from && frame < d.to && (d.object.empty() || find(d.object) == k)) v = Visibility::Dropout;
+        if (v == Visibility::Visible && frame >= d.from && frame < d.to &&
+            (d.object.empty() || find(d.object) == k))
+          v = Visibility::Dropout;
       }
       if (v == Visibility::Visible && dropout_left[k] > 0) v = Visibility::Dropout;
       if (v == Visibility::Visible && rng.uniform() < tm.dropout) {
@@ -559,8 +600,9 @@ inline std::optional<std::string> size_fault(const Script& script) {
       for (std::size_t i2 = 0; i2 < moved.size(); ++i2) {
         for (std::size_t r = 0; r < no; ++r) {
           if (par[r] == static_cast<int>(moved[i2])) {
-            truth.usages.push_back(std::string(kind[r] == ActionKind::PutOn ? "(as-tray " : "(as-container ") +
-                                   names[moved[i2]] + ")");
+            truth.usages.push_back(
+                std::string(kind[r] == ActionKind::PutOn ? "(as-tray " : "(as-container ") +
+                names[moved[i2]] + ")");
             moved.push_back(r);
           }
         }
@@ -582,7 +624,8 @@ inline std::optional<std::string> size_fault(const Script& script) {
         const std::size_t tgt = find(a.target);
         link(par, k, tgt);
         kind[k] = a.kind;
-        truth.usages.push_back(std::string(a.kind == ActionKind::PutOn ? "(as-mat " : "(as-storage ") + names[tgt] + ")");
+        truth.usages.push_back(std::string(a.kind == ActionKind::PutOn ? "(as-mat " : "(as-storage ") +
+                               names[tgt] + ")");
       }
     }
   }

@@ -15,9 +15,9 @@ namespace hifes::sim {
 
 /// @brief Options shared by the paper's tasks.
 struct PaperTaskOptions {
-  bool frame_out = true;   ///< the camera looks away for a few seconds while objects are carried
-  double dropout = 0.02;   ///< random tracker drop-outs per object per frame
-  double rate_hz = 15.0;  ///< the tracker's frame rate (Hz)
+  bool frame_out = true;          ///< the camera looks away for a few seconds while objects are carried
+  double dropout = 0.02;          ///< random tracker drop-outs per object per frame
+  double rate_hz = 15.0;          ///< the tracker's frame rate (Hz)
   double position_sigma = 0.002;  ///< the tracker's position noise (m, standard deviation)
 };
 
@@ -50,23 +50,28 @@ struct PaperTaskOptions {
   switch (n) {
     case 1:
       s.objects = {dish("dish-green", 0.55, -0.20), dish("dish-orange", 0.55, 0.20)};
-      s.actions.push_back({ActionKind::Move, "dish-green", "", Eigen::Vector3d(0.60, 1.00, 1.01), 1.5, 4.0, 0.15});
-      s.actions.push_back({ActionKind::Move, "dish-orange", "", Eigen::Vector3d(0.60, 1.35, 1.01), 1.6, 4.0, 0.15});
+      s.actions.push_back(
+          {ActionKind::Move, "dish-green", "", Eigen::Vector3d(0.60, 1.00, 1.01), 1.5, 4.0, 0.15});
+      s.actions.push_back(
+          {ActionKind::Move, "dish-orange", "", Eigen::Vector3d(0.60, 1.35, 1.01), 1.6, 4.0, 0.15});
       s.duration = 8.0;
       if (opt.frame_out) s.tracker.frame_outs.push_back({2.6, 4.6});
       break;
     case 2:
       s.objects = {dish("dish-green", 0.55, -0.15), dish("dish-orange", 0.55, 0.20)};
       s.actions.push_back({ActionKind::PutOn, "dish-orange", "dish-green", {}, 1.0, 2.0, 0.12});
-      s.actions.push_back({ActionKind::Move, "dish-green", "", Eigen::Vector3d(0.60, 1.15, 1.01), 4.5, 4.0, 0.15});
+      s.actions.push_back(
+          {ActionKind::Move, "dish-green", "", Eigen::Vector3d(0.60, 1.15, 1.01), 4.5, 4.0, 0.15});
       s.duration = 10.5;
       if (opt.frame_out) s.tracker.frame_outs.push_back({5.6, 7.6});
       break;
     case 3:
       s.objects = {SimObject{"red-penguin", Shape::Toy, 0.04, 0.10, Eigen::Vector3d(0.55, 0.20, 0.75)},
                    SimObject{"orange-box", Shape::Box, 0.09, 0.12, Eigen::Vector3d(0.55, -0.15, 0.76)}};
-      s.actions.push_back({ActionKind::Move, "red-penguin", "", Eigen::Vector3d(0.60, 1.35, 1.05), 1.0, 3.5, 0.15});
-      s.actions.push_back({ActionKind::Move, "orange-box", "", Eigen::Vector3d(0.60, 1.00, 1.06), 5.5, 3.5, 0.15});
+      s.actions.push_back(
+          {ActionKind::Move, "red-penguin", "", Eigen::Vector3d(0.60, 1.35, 1.05), 1.0, 3.5, 0.15});
+      s.actions.push_back(
+          {ActionKind::Move, "orange-box", "", Eigen::Vector3d(0.60, 1.00, 1.06), 5.5, 3.5, 0.15});
       s.duration = 10.5;
       if (opt.frame_out) s.tracker.frame_outs.push_back({2.0, 3.5});
       break;
@@ -74,7 +79,8 @@ struct PaperTaskOptions {
       s.objects = {SimObject{"red-penguin", Shape::Toy, 0.04, 0.10, Eigen::Vector3d(0.55, 0.20, 0.75)},
                    SimObject{"orange-box", Shape::Box, 0.09, 0.12, Eigen::Vector3d(0.55, -0.15, 0.76)}};
       s.actions.push_back({ActionKind::PutInto, "red-penguin", "orange-box", {}, 1.0, 2.5, 0.15});
-      s.actions.push_back({ActionKind::Move, "orange-box", "", Eigen::Vector3d(0.60, 1.15, 1.06), 5.0, 4.0, 0.15});
+      s.actions.push_back(
+          {ActionKind::Move, "orange-box", "", Eigen::Vector3d(0.60, 1.15, 1.06), 5.0, 4.0, 0.15});
       s.duration = 11.0;
       if (opt.frame_out) s.tracker.frame_outs.push_back({6.0, 8.0});
       break;
@@ -87,7 +93,8 @@ struct PaperTaskOptions {
 /// PaperTaskOptions::frame_out a file's frame-outs are dropped too.
 /// @throws ParseError (and what read_script_file() throws) on a bad file.
 [[nodiscard]] inline Script load_script(const std::string& what, const PaperTaskOptions& opt = {}) {
-  if (what.size() == 2 && (what[0] == 't' || what[0] == 'T') && what[1] >= '1' && what[1] <= '4') return paper_task(what[1] - '0', opt);
+  if (what.size() == 2 && (what[0] == 't' || what[0] == 'T') && what[1] >= '1' && what[1] <= '4')
+    return paper_task(what[1] - '0', opt);
   Script script = read_script_file(what);
   if (!opt.frame_out) script.tracker.frame_outs.clear();
   return script;

@@ -7,8 +7,8 @@
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>
-#include <hifes/track/names.hpp>
 #include <hifes/sim/demonstration.hpp>
+#include <hifes/track/names.hpp>
 
 #include <fstream>
 #include <istream>
@@ -44,15 +44,20 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
   bool header = false;
   std::vector<std::size_t> object_lines, action_lines, frame_out_lines;  // for script_fault()
   std::size_t size_line = 1;  // the later of the duration and rate lines, for size_fault()
-  const auto fail = [&](std::size_t col, const std::string& what) { ::hifes::detail::fail_parse(source, no, col, what); };
+  const auto fail = [&](std::size_t col, const std::string& what) {
+    ::hifes::detail::fail_parse(source, no, col, what);
+  };
   for (LineStatus st; (st = read_line(in, line, input_limits::script.max_line)) != LineStatus::End;) {
     ++no;
     if (st == LineStatus::TooLong) {
-      ::hifes::detail::fail_limit(source, no, input_limits::script.max_line + 1, "expected a line of at most " +
-                                  std::to_string(input_limits::script.max_line) + " bytes, found a longer one");
+      ::hifes::detail::fail_limit(source, no, input_limits::script.max_line + 1,
+                                  "expected a line of at most " +
+                                      std::to_string(input_limits::script.max_line) +
+                                      " bytes, found a longer one");
     }
     if (!header) {
-      if (line != "# hifes-script 1") fail(1, "expected '# hifes-script 1' as the first line, found " + ::hifes::detail::quote(line));
+      if (line != "# hifes-script 1")
+        fail(1, "expected '# hifes-script 1' as the first line, found " + ::hifes::detail::quote(line));
       header = true;
       continue;
     }
@@ -65,17 +70,22 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
     const auto num = [&](std::size_t i) {
       if (i >= w.size()) fail(end_col, "expected a number, found end of line");
       const auto d = ::hifes::detail::parse_decimal(w[i].text);
-      if (!d) fail(w[i].column, "expected a finite decimal number, found " + ::hifes::detail::quote(w[i].text));
+      if (!d)
+        fail(w[i].column, "expected a finite decimal number, found " + ::hifes::detail::quote(w[i].text));
       return *d;
     };
     const auto name = [&](std::size_t i) {
       if (i >= w.size()) fail(end_col, "expected a name, found end of line");
-      if (!is_valid_name(w[i].text)) fail(w[i].column, "expected a name (a letter, then letters, digits, '-' or '_'), found " + ::hifes::detail::quote(w[i].text));
+      if (!is_valid_name(w[i].text))
+        fail(w[i].column, "expected a name (a letter, then letters, digits, '-' or '_'), found " +
+                              ::hifes::detail::quote(w[i].text));
       return to_lower_name(w[i].text);
     };
     const auto arity = [&](std::size_t n) {
       if (w.size() > n) fail(w[n].column, "expected end of line, found " + ::hifes::detail::quote(w[n].text));
-      if (w.size() < n) fail(end_col, "expected " + std::to_string(n - 1) + " values after '" + kw + "', found " + std::to_string(w.size() - 1));
+      if (w.size() < n)
+        fail(end_col, "expected " + std::to_string(n - 1) + " values after '" + kw + "', found " +
+                          std::to_string(w.size() - 1));
     };
     const auto vec = [&](std::size_t i) { return Eigen::Vector3d(num(i), num(i + 1), num(i + 2)); };
     auto& tm = s.tracker;
@@ -85,33 +95,50 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
       into = num(1);
       if (const auto fault = setting_fault(kw, into)) fail(w[1].column, *fault);
     };
-    if (kw == "duration") { setting(s.duration); size_line = no; }
-    else if (kw == "rate") { setting(tm.rate_hz); size_line = no; }
-    else if (kw == "jitter") setting(tm.time_jitter);
-    else if (kw == "frame-drop") setting(tm.frame_drop);
-    else if (kw == "noise") setting(tm.position_sigma);
-    else if (kw == "dropout") setting(tm.dropout);
+    if (kw == "duration") {
+      setting(s.duration);
+      size_line = no;
+    } else if (kw == "rate") {
+      setting(tm.rate_hz);
+      size_line = no;
+    } else if (kw == "jitter")
+      setting(tm.time_jitter);
+    else if (kw == "frame-drop")
+      setting(tm.frame_drop);
+    else if (kw == "noise")
+      setting(tm.position_sigma);
+    else if (kw == "dropout")
+      setting(tm.dropout);
     else if (kw == "visible-fraction") {
       arity(2);
       const double v = num(1);
-      if (v != 0.0 && v != 1.0) fail(w[1].column, "expected 0 or 1, found " + ::hifes::detail::quote(w[1].text));
+      if (v != 0.0 && v != 1.0)
+        fail(w[1].column, "expected 0 or 1, found " + ::hifes::detail::quote(w[1].text));
       tm.visible_fraction = v == 1.0;
-    }
-    else if (kw == "view") { arity(7); tm.view_min = vec(1); tm.view_max = vec(4); }
-    else if (kw == "place") {
+    } else if (kw == "view") {
+      arity(7);
+      tm.view_min = vec(1);
+      tm.view_max = vec(4);
+    } else if (kw == "place") {
       arity(8);
       s.places.push_back({name(1), vec(2), vec(5)});
-      if ((s.places.back().min.array() > s.places.back().max.array()).any()) fail(w[5].column, "expected max >= min on each axis");
+      if ((s.places.back().min.array() > s.places.back().max.array()).any())
+        fail(w[5].column, "expected max >= min on each axis");
     } else if (kw == "object") {
       arity(8);
       SimObject o;
       o.name = name(1);
       const std::string shape(w[2].text);
-      if (shape == "dish") o.shape = Shape::Dish;
-      else if (shape == "box") o.shape = Shape::Box;
-      else if (shape == "toy") o.shape = Shape::Toy;
-      else if (shape == "cup") o.shape = Shape::Cup;
-      else fail(w[2].column, "expected a shape dish, box, toy or cup, found " + ::hifes::detail::quote(shape));
+      if (shape == "dish")
+        o.shape = Shape::Dish;
+      else if (shape == "box")
+        o.shape = Shape::Box;
+      else if (shape == "toy")
+        o.shape = Shape::Toy;
+      else if (shape == "cup")
+        o.shape = Shape::Cup;
+      else
+        fail(w[2].column, "expected a shape dish, box, toy or cup, found " + ::hifes::detail::quote(shape));
       o.radius = num(3);
       o.height = num(4);
       if (!(o.radius > 0.0 && o.height > 0.0)) fail(w[3].column, "expected a positive radius and height");
@@ -121,33 +148,45 @@ inline Script read_script(std::istream& in, const std::string& source = "<stream
       object_lines.push_back(no);
     } else if (kw == "move" || kw == "lift-off") {
       arity(7);
-      s.actions.push_back({kw == "move" ? ActionKind::Move : ActionKind::LiftOff, name(3), "", vec(4), num(1), num(2), 0.15});
+      s.actions.push_back(
+          {kw == "move" ? ActionKind::Move : ActionKind::LiftOff, name(3), "", vec(4), num(1), num(2), 0.15});
     } else if (kw == "put-on" && w.size() == 6) {
       s.actions.push_back({ActionKind::PutOn, name(3), name(4), {}, num(1), num(2), 0.15, num(5)});
       if (!(s.actions.back().sink >= 0.0)) fail(w[5].column, "expected a sink >= 0 (m)");
     } else if (kw == "put-on" || kw == "put-into" || kw == "cover") {
       arity(5);
-      const ActionKind k = kw == "put-on" ? ActionKind::PutOn : kw == "put-into" ? ActionKind::PutInto : ActionKind::Cover;
+      const ActionKind k = kw == "put-on"     ? ActionKind::PutOn
+                           : kw == "put-into" ? ActionKind::PutInto
+                                              : ActionKind::Cover;
       s.actions.push_back({k, name(3), name(4), {}, num(1), num(2), 0.15});
     } else if (kw == "frame-out") {
       arity(3);
       tm.frame_outs.emplace_back(num(1), num(2));
       frame_out_lines.push_back(no);
     } else {
-      fail(w[0].column, "expected duration, rate, jitter, frame-drop, noise, dropout, visible-fraction, view, place, object, move, lift-off, put-on, put-into, cover or frame-out, found " + ::hifes::detail::quote(kw));
+      fail(w[0].column,
+           "expected duration, rate, jitter, frame-drop, noise, dropout, visible-fraction, view, place, "
+           "object, move, lift-off, put-on, put-into, cover or frame-out, found " +
+               ::hifes::detail::quote(kw));
     }
     if (kw == "move" || kw == "lift-off" || kw == "put-on" || kw == "put-into" || kw == "cover") {
       action_lines.push_back(no);
       const auto& a = s.actions.back();
-      if (!(a.start >= 0.0 && a.duration > 0.0)) fail(w[1].column, "expected a start >= 0 and a duration > 0");
+      if (!(a.start >= 0.0 && a.duration > 0.0))
+        fail(w[1].column, "expected a start >= 0 and a duration > 0");
     }
   }
-  if (!header) { no = 1; fail(1, "expected '# hifes-script 1', found an empty file"); }
+  if (!header) {
+    no = 1;
+    fail(1, "expected '# hifes-script 1', found an empty file");
+  }
   if (s.objects.empty()) fail(1, "expected at least one 'object' line, found none");
   // What only the whole script shows, at the line of the object, action or frame-out concerned.
   if (const auto fault = detail::script_fault(s)) {
     using In = detail::ScriptFault::In;
-    no = (fault->in == In::Object ? object_lines : fault->in == In::Action ? action_lines : frame_out_lines)[fault->index];
+    no = (fault->in == In::Object   ? object_lines
+          : fault->in == In::Action ? action_lines
+                                    : frame_out_lines)[fault->index];
     fail(1, fault->what);
   }
   if (const auto fault = size_fault(s)) ::hifes::detail::fail_limit(source, size_line, 1, *fault);

@@ -5,9 +5,9 @@
 
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
+#include <hifes/infer/parameters.hpp>
 #include <hifes/input.hpp>
 #include <hifes/track/names.hpp>
-#include <hifes/infer/parameters.hpp>
 #include <hifes/track/sequence.hpp>
 
 #include <cstddef>
@@ -73,7 +73,8 @@ class TrackReader {
       const std::size_t take = nl != nullptr ? static_cast<std::size_t>(nl - b) : end_ - pos_;
       if (line_.size() + take > max_track_line_bytes) {
         ++line_no_;
-        fail_at_limit(max_track_line_bytes + 1, "expected a line of at most " + std::to_string(max_track_line_bytes) +
+        fail_at_limit(max_track_line_bytes + 1, "expected a line of at most " +
+                                                    std::to_string(max_track_line_bytes) +
                                                     " bytes, found a longer one");
       }
       line_.append(b, take);
@@ -141,15 +142,20 @@ class TrackReader {
     const std::string_view kw = words[0].text;
     const std::size_t end_col = line_.size() + 1;
     if (kw == "frame") {
-      if (words.size() != 2) fail(words.size() < 2 ? end_col : words[2].column,
-                                  "expected '# frame NAME', found " + quote(line_));
-      if (!is_valid_name(words[1].text)) fail(words[1].column, "expected a frame name, found " + quote(words[1].text));
+      if (words.size() != 2)
+        fail(words.size() < 2 ? end_col : words[2].column, "expected '# frame NAME', found " + quote(line_));
+      if (!is_valid_name(words[1].text))
+        fail(words[1].column, "expected a frame name, found " + quote(words[1].text));
       seq_.set_frame_name(std::string(words[1].text));
     } else if (kw == "place") {
-      if (words.size() < 2) fail(end_col, "expected '# place NAME xmin ymin zmin xmax ymax zmax', found end of line");
-      if (!is_valid_name(words[1].text)) fail(words[1].column, "expected a place name, found " + quote(words[1].text));
-      if (words.size() < 8) fail(end_col, "expected 6 numbers after the place name, found " + std::to_string(words.size() - 2));
-      if (words.size() > 8) fail(words[8].column, "expected end of line after 6 numbers, found " + quote(words[8].text));
+      if (words.size() < 2)
+        fail(end_col, "expected '# place NAME xmin ymin zmin xmax ymax zmax', found end of line");
+      if (!is_valid_name(words[1].text))
+        fail(words[1].column, "expected a place name, found " + quote(words[1].text));
+      if (words.size() < 8)
+        fail(end_col, "expected 6 numbers after the place name, found " + std::to_string(words.size() - 2));
+      if (words.size() > 8)
+        fail(words[8].column, "expected end of line after 6 numbers, found " + quote(words[8].text));
       double v[6];
       for (int i = 0; i < 6; ++i) {
         const auto& w = words[static_cast<std::size_t>(i) + 2];
@@ -158,20 +164,25 @@ class TrackReader {
         v[i] = *d;
       }
       for (int i = 0; i < 3; ++i) {
-        if (v[i] > v[i + 3]) fail(words[static_cast<std::size_t>(i) + 5].column,
-                                  "expected max >= min on each axis, found " + format_number(v[i + 3]) + " < " + format_number(v[i]));
+        if (v[i] > v[i + 3])
+          fail(words[static_cast<std::size_t>(i) + 5].column, "expected max >= min on each axis, found " +
+                                                                  format_number(v[i + 3]) + " < " +
+                                                                  format_number(v[i]));
       }
       const std::string name = to_lower_name(words[1].text);
       for (const auto& p : seq_.places()) {
         if (p.name == name) fail(words[1].column, "expected a new place name, found '" + name + "' again");
       }
       place_lines_.emplace_back(name, line_no_);
-      seq_.add_place(name, Eigen::Matrix<Scalar, 3, 1>(cast(v[0], words[2]), cast(v[1], words[3]), cast(v[2], words[4])),
-                     Eigen::Matrix<Scalar, 3, 1>(cast(v[3], words[5]), cast(v[4], words[6]), cast(v[5], words[7])));
+      seq_.add_place(
+          name, Eigen::Matrix<Scalar, 3, 1>(cast(v[0], words[2]), cast(v[1], words[3]), cast(v[2], words[4])),
+          Eigen::Matrix<Scalar, 3, 1>(cast(v[3], words[5]), cast(v[4], words[6]), cast(v[5], words[7])));
     } else if (kw == "param") {
       if (words.size() < 3) fail(end_col, "expected '# param NAME VALUE', found " + quote(line_));
-      if (words.size() > 3) fail(words[3].column, "expected end of line after the value, found " + quote(words[3].text));
-      if (!is_valid_name(words[1].text)) fail(words[1].column, "expected a parameter name, found " + quote(words[1].text));
+      if (words.size() > 3)
+        fail(words[3].column, "expected end of line after the value, found " + quote(words[3].text));
+      if (!is_valid_name(words[1].text))
+        fail(words[1].column, "expected a parameter name, found " + quote(words[1].text));
       const auto d = parse_decimal(words[2].text);
       if (!d) fail(words[2].column, "expected a finite decimal number, found " + quote(words[2].text));
       // Checked here, so that an unknown name or an absurd value is reported where it is.
@@ -185,7 +196,8 @@ class TrackReader {
       }
       const auto seen = param_lines_.find(pname);
       if (seen != param_lines_.end()) {
-        fail(words[1].column, "expected each parameter once, found '" + pname + "' again (first at line " + std::to_string(seen->second) + ")");
+        fail(words[1].column, "expected each parameter once, found '" + pname + "' again (first at line " +
+                                  std::to_string(seen->second) + ")");
       }
       param_lines_[pname] = line_no_;
       seq_.set_param(pname, *d);
@@ -206,16 +218,24 @@ class TrackReader {
       const auto& f = fields[i];
       if (f.text.empty()) fail(f.column, "expected a column name, found an empty one");
       for (std::size_t j = 0; j < i; ++j) {
-        if (fields[j].text == f.text) fail(f.column, "expected distinct column names, found " + quote(f.text) + " twice");
+        if (fields[j].text == f.text)
+          fail(f.column, "expected distinct column names, found " + quote(f.text) + " twice");
       }
       const std::string_view t = f.text;
-      if (t == "time") c_time_ = i;
-      else if (t == "object") c_object_ = i;
-      else if (t == "recognized") c_rec_ = i;
-      else if (t == "x") c_x_ = i;
-      else if (t == "y") c_y_ = i;
-      else if (t == "z") c_z_ = i;
-      else if (t == "visible_fraction") c_vis_ = i;
+      if (t == "time")
+        c_time_ = i;
+      else if (t == "object")
+        c_object_ = i;
+      else if (t == "recognized")
+        c_rec_ = i;
+      else if (t == "x")
+        c_x_ = i;
+      else if (t == "y")
+        c_y_ = i;
+      else if (t == "z")
+        c_z_ = i;
+      else if (t == "visible_fraction")
+        c_vis_ = i;
     }
     const char* names[] = {"time", "object", "recognized", "x", "y", "z"};
     const std::size_t* cols[] = {&c_time_, &c_object_, &c_rec_, &c_x_, &c_y_, &c_z_};
@@ -256,7 +276,8 @@ class TrackReader {
     Scalar time = frame_time_;
     if (!have_frame_ || ft.text != time_text_) {  // the rows of a frame repeat its time's text
       const auto t = parse_decimal(ft.text);
-      if (!t) fail(ft.column, "expected a time in seconds (a finite decimal number), found " + quote(ft.text));
+      if (!t)
+        fail(ft.column, "expected a time in seconds (a finite decimal number), found " + quote(ft.text));
       time = cast(*t, ft);
     }
     if (have_frame_) {
@@ -280,29 +301,35 @@ class TrackReader {
     // object
     const Field& fo = fields[c_object_];
     // The name of an object of the first frame, in that frame's order, is valid: no check.
-    const bool in_order = !in_first_ && row_in_frame_ < first_names_.size() && same_name(first_names_[row_in_frame_], fo.text);
+    const bool in_order =
+        !in_first_ && row_in_frame_ < first_names_.size() && same_name(first_names_[row_in_frame_], fo.text);
     if (!in_order && !is_valid_name(fo.text)) {
-      fail(fo.column, "expected an object name (a letter, then letters, digits, '-' or '_'), found " + quote(fo.text));
+      fail(fo.column,
+           "expected an object name (a letter, then letters, digits, '-' or '_'), found " + quote(fo.text));
     }
     std::size_t index = 0;
     if (in_order) {
       index = row_in_frame_;  // rows in the first frame's order: no lookup
-      if (seen_[index]) fail(fo.column, "expected each object once per frame, found '" + first_names_[index] +
-                                               "' twice in the frame at time " + format_number(frame_time_));
+      if (seen_[index])
+        fail(fo.column, "expected each object once per frame, found '" + first_names_[index] +
+                            "' twice in the frame at time " + format_number(frame_time_));
     } else if (in_first_) {
       const std::string name = to_lower_name(fo.text);
       for (std::size_t i = 0; i < first_names_.size(); ++i) {
-        if (first_names_[i] == name) fail(fo.column, "expected each object once per frame, found '" + name +
-                                                         "' twice in the frame at time " + format_number(frame_time_));
+        if (first_names_[i] == name)
+          fail(fo.column, "expected each object once per frame, found '" + name +
+                              "' twice in the frame at time " + format_number(frame_time_));
       }
       for (const auto& [place, line] : place_lines_) {
         if (place == name) {
-          fail(fo.column, "expected an object name that no place has, found '" + name + "', the place of line " + std::to_string(line) +
+          fail(fo.column, "expected an object name that no place has, found '" + name +
+                              "', the place of line " + std::to_string(line) +
                               " (the plan could not tell them apart)");
         }
       }
       if (first_names_.size() >= SequenceLimits::max_objects) {
-        fail_at_limit(fo.column, "expected at most " + std::to_string(SequenceLimits::max_objects) + " objects, found more");
+        fail_at_limit(fo.column, "expected at most " + std::to_string(SequenceLimits::max_objects) +
+                                     " objects, found more");
       }
       index = first_names_.size();
       first_names_.push_back(name);
@@ -311,32 +338,38 @@ class TrackReader {
     } else {
       const std::string name = to_lower_name(fo.text);
       const auto found = index_of_.find(name);
-      if (found == index_of_.end()) fail(fo.column, "expected an object of the first frame, found unknown object '" + name + "'");
+      if (found == index_of_.end())
+        fail(fo.column, "expected an object of the first frame, found unknown object '" + name + "'");
       index = found->second;
-      if (seen_[index]) fail(fo.column, "expected each object once per frame, found '" + name +
-                                               "' twice in the frame at time " + format_number(frame_time_));
+      if (seen_[index])
+        fail(fo.column, "expected each object once per frame, found '" + name +
+                            "' twice in the frame at time " + format_number(frame_time_));
     }
     ++row_in_frame_;
     // recognized
     const Field& fr = fields[c_rec_];
-    if (fr.text != "0" && fr.text != "1") fail(fr.column, "expected recognized 0 or 1, found " + quote(fr.text));
+    if (fr.text != "0" && fr.text != "1")
+      fail(fr.column, "expected recognized 0 or 1, found " + quote(fr.text));
     Observation<Scalar> o;
     o.recognized = fr.text == "1";
     if (o.recognized) {
       const std::size_t pc[3] = {c_x_, c_y_, c_z_};
       for (int a = 0; a < 3; ++a) {
         const Field& f = fields[pc[a]];
-        if (f.text.empty()) fail(f.column, std::string("expected coordinate ") + "xyz"[a] +
-                                               " (recognized is 1), found an empty field");
+        if (f.text.empty())
+          fail(f.column,
+               std::string("expected coordinate ") + "xyz"[a] + " (recognized is 1), found an empty field");
         const auto d = parse_decimal(f.text);
-        if (!d) fail(f.column, std::string("expected coordinate ") + "xyz"[a] +
-                                   " as a finite decimal number in metres, found " + quote(f.text));
+        if (!d)
+          fail(f.column, std::string("expected coordinate ") + "xyz"[a] +
+                             " as a finite decimal number in metres, found " + quote(f.text));
         o.position[a] = cast(*d, f);
       }
       if (c_vis_ != npos && !fields[c_vis_].text.empty()) {
         const Field& f = fields[c_vis_];
         const auto d = parse_decimal(f.text);
-        if (!d || *d < 0.0 || *d > 1.0) fail(f.column, "expected visible_fraction in [0, 1], found " + quote(f.text));
+        if (!d || *d < 0.0 || *d > 1.0)
+          fail(f.column, "expected visible_fraction in [0, 1], found " + quote(f.text));
         o.visible_fraction = static_cast<Scalar>(*d);
       }
     }
@@ -361,9 +394,10 @@ class TrackReader {
     }
     if ((seq_.frame_count() + 1) * seq_.object_count() > SequenceLimits::max_observations) {
       fail_at_limit(column, "expected at most " + std::to_string(SequenceLimits::max_observations) +
-                       " observations (frames x objects), found more");
+                                " observations (frames x objects), found more");
     }
-    if (options_.within_inference_limits) check_inference_size(seq_.object_count(), seq_.frame_count() + 1, source_, frame_line_);
+    if (options_.within_inference_limits)
+      check_inference_size(seq_.object_count(), seq_.frame_count() + 1, source_, frame_line_);
     seq_.append_frame(frame_time_, current_);
     have_frame_ = false;
   }
@@ -417,24 +451,24 @@ class TrackReader {
   std::size_t frame_line_ = 0;
   std::vector<std::string> first_names_;
   std::vector<std::pair<std::string, std::size_t>> place_lines_;  // each place and its line
-  std::map<std::string, std::size_t> param_lines_;                 // each parameter and its line
-  std::vector<Observation<Scalar>> current_;  // the frame being read, by object
-  std::vector<std::uint8_t> seen_;            // ... and which objects it has
-  std::vector<Field> fields_;                                      // row()'s, reused
-  std::unordered_map<std::string, std::size_t> index_of_;          // object name -> index
-  std::string time_text_;                                          // the current frame's time as written
+  std::map<std::string, std::size_t> param_lines_;                // each parameter and its line
+  std::vector<Observation<Scalar>> current_;                      // the frame being read, by object
+  std::vector<std::uint8_t> seen_;                                // ... and which objects it has
+  std::vector<Field> fields_;                                     // row()'s, reused
+  std::unordered_map<std::string, std::size_t> index_of_;         // object name -> index
+  std::string time_text_;                                         // the current frame's time as written
   std::size_t row_in_frame_ = 0;
   static constexpr std::size_t buffer_bytes = std::size_t{1} << 16;
   std::vector<char> buf_;
   std::size_t pos_ = 0, end_ = 0;
   bool at_end_ = false;
-  std::size_t consumed_ = 0;     // bytes of the lines read so far
+  std::size_t consumed_ = 0;  // bytes of the lines read so far
   std::size_t last_line_bytes_ = 0;
-  bool closed_by_row_ = false; // close_frame was called by a row of the next frame
-  std::size_t header_bytes_ = 0; // ... up to and including the header row
+  bool closed_by_row_ = false;    // close_frame was called by a row of the next frame
+  std::size_t header_bytes_ = 0;  // ... up to and including the header row
 
  public:
-  std::size_t size_hint_ = 0;    // the stream's size in bytes, when known (read_track_file)
+  std::size_t size_hint_ = 0;  // the stream's size in bytes, when known (read_track_file)
 };
 
 }  // namespace detail
@@ -454,7 +488,8 @@ template <typename Scalar = double>
 /// @brief Reads the track file at @p path. @throws ParseError, or InvalidArgument when it is
 /// missing, not a regular file (a directory, a device); LimitError over input_limits::track.
 template <typename Scalar = double>
-[[nodiscard]] TrackSequence<Scalar> read_track_file(const std::string& path, const TrackReadOptions& options = {}) {
+[[nodiscard]] TrackSequence<Scalar> read_track_file(const std::string& path,
+                                                    const TrackReadOptions& options = {}) {
   std::ifstream in = open_input(path, input_limits::track);
   detail::TrackReader<Scalar> reader(in, path, options);
   std::error_code ec;

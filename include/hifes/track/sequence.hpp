@@ -52,7 +52,7 @@ template <typename Scalar>
 struct Place {
   /// @brief A position of the scalar type.
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-  std::string name;  ///< the place's name (lower case)
+  std::string name;               ///< the place's name (lower case)
   Vector3 min = Vector3::Zero();  ///< the region's lower corner (m)
   Vector3 max = Vector3::Zero();  ///< the region's upper corner (m)
 
@@ -89,17 +89,21 @@ struct InferenceLimits {
 
 /// @brief @throws LimitError if @p objects x @p frames exceed InferenceLimits, located at
 /// @p source and @p line (the track file and the row that went beyond; line 0: the whole input).
-inline void check_inference_size(std::size_t objects, std::size_t frames, const std::string& source = "inference", std::size_t line = 0) {
+inline void check_inference_size(std::size_t objects, std::size_t frames,
+                                 const std::string& source = "inference", std::size_t line = 0) {
   const std::size_t pairs = objects > 1 ? objects * (objects - 1) / 2 : 0;
   if (pairs > InferenceLimits::max_pairs) {
     detail::fail_limit(source, line, 0,
-                       "expected at most " + std::to_string(InferenceLimits::max_pairs) + " object pairs (1448 objects) for inference, found " +
-                           std::to_string(objects) + " objects, " + std::to_string(pairs) + " pairs");
+                       "expected at most " + std::to_string(InferenceLimits::max_pairs) +
+                           " object pairs (1448 objects) for inference, found " + std::to_string(objects) +
+                           " objects, " + std::to_string(pairs) + " pairs");
   }
   if (pairs != 0 && frames > InferenceLimits::max_pair_frames / pairs) {
     detail::fail_limit(source, line, 0,
-                       "expected at most " + std::to_string(InferenceLimits::max_pair_frames) + " pairs x frames for inference (about 1 GiB), found " +
-                           std::to_string(pairs) + " pairs x " + std::to_string(frames) + " frames (" + std::to_string(objects) + " objects)");
+                       "expected at most " + std::to_string(InferenceLimits::max_pair_frames) +
+                           " pairs x frames for inference (about 1 GiB), found " + std::to_string(pairs) +
+                           " pairs x " + std::to_string(frames) + " frames (" + std::to_string(objects) +
+                           " objects)");
   }
 }
 
@@ -110,7 +114,8 @@ inline void check_inference_size(std::size_t objects, std::size_t frames, const 
 /// observation has a finite position; a visible fraction lies in [0, 1]; places have min <= max.
 /// Every mutator checks its arguments and throws InvalidArgument, leaving the sequence unchanged.
 ///
-/// Frames can be appended one at a time (a tracker running live) or read from a file (`<hifes/track/io.hpp>`).
+/// Frames can be appended one at a time (a tracker running live) or read from a file
+/// (`<hifes/track/io.hpp>`).
 template <typename Scalar = double>
 class TrackSequence {
  public:
@@ -181,8 +186,8 @@ class TrackSequence {
   /// @throws InvalidArgument on an invalid or repeated name, or more than SequenceLimits::max_objects.
   explicit TrackSequence(const std::vector<std::string>& object_names) {
     HIFES_REQUIRE(object_names.size() <= SequenceLimits::max_objects,
-                  "expected at most " + std::to_string(SequenceLimits::max_objects) +
-                      " objects, got " + std::to_string(object_names.size()));
+                  "expected at most " + std::to_string(SequenceLimits::max_objects) + " objects, got " +
+                      std::to_string(object_names.size()));
     std::vector<std::string> names;
     names.reserve(object_names.size());
     for (const auto& n : object_names) {
@@ -201,9 +206,8 @@ class TrackSequence {
   [[nodiscard]] const std::vector<std::string>& object_names() const noexcept { return names_; }
   /// @brief The name of @p object. @throws InvalidArgument if out of range.
   [[nodiscard]] const std::string& object_name(std::size_t object) const {
-    HIFES_REQUIRE(object < names_.size(), "object index " + std::to_string(object) +
-                                              " out of range (" + std::to_string(names_.size()) +
-                                              " objects)");
+    HIFES_REQUIRE(object < names_.size(), "object index " + std::to_string(object) + " out of range (" +
+                                              std::to_string(names_.size()) + " objects)");
     return names_[object];
   }
   /// @brief The index of the object named @p name (case-insensitive), or nullopt.
@@ -236,9 +240,8 @@ class TrackSequence {
   /// @brief The observation of @p object in @p frame. @throws InvalidArgument when out of range.
   [[nodiscard]] const ObservationType& at(std::size_t frame, std::size_t object) const {
     check_frame(frame, "at");
-    HIFES_REQUIRE(object < names_.size(), "object index " + std::to_string(object) +
-                                              " out of range (" + std::to_string(names_.size()) +
-                                              " objects)");
+    HIFES_REQUIRE(object < names_.size(), "object index " + std::to_string(object) + " out of range (" +
+                                              std::to_string(names_.size()) + " objects)");
     return obs_[frame * names_.size() + object];
   }
   /// @brief Every observation, frame-major: observations()[frame * object_count() + object],
@@ -262,21 +265,21 @@ class TrackSequence {
     HIFES_REQUIRE(!names_.empty(), "the sequence has no objects; construct it with object names");
     HIFES_REQUIRE(std::isfinite(time), "expected a finite time, got " + std::to_string(time));
     HIFES_REQUIRE(times_.empty() || time > times_.back(),
-                  "expected time after " + std::to_string(times_.back()) + ", got " +
-                      std::to_string(time) + " (frame " + std::to_string(times_.size()) + ")");
-    HIFES_REQUIRE(observations.size() == names_.size(),
-                  "expected " + std::to_string(names_.size()) + " observations (one per object), got " +
-                      std::to_string(observations.size()));
-    HIFES_REQUIRE((times_.size() + 1) * names_.size() <= SequenceLimits::max_observations,
-                  "sequence would exceed " + std::to_string(SequenceLimits::max_observations) +
-                      " observations");
+                  "expected time after " + std::to_string(times_.back()) + ", got " + std::to_string(time) +
+                      " (frame " + std::to_string(times_.size()) + ")");
+    HIFES_REQUIRE(observations.size() == names_.size(), "expected " + std::to_string(names_.size()) +
+                                                            " observations (one per object), got " +
+                                                            std::to_string(observations.size()));
+    HIFES_REQUIRE(
+        (times_.size() + 1) * names_.size() <= SequenceLimits::max_observations,
+        "sequence would exceed " + std::to_string(SequenceLimits::max_observations) + " observations");
     for (std::size_t k = 0; k < observations.size(); ++k) {
       const auto& o = observations[k];
       HIFES_REQUIRE(!o.recognized || o.position.allFinite(),
                     "object '" + names_[k] + "' is recognized with a non-finite position");
-      HIFES_REQUIRE(!o.visible_fraction || (*o.visible_fraction >= Scalar(0) &&
-                                            *o.visible_fraction <= Scalar(1)),
-                    "object '" + names_[k] + "' has a visible fraction outside [0, 1]");
+      HIFES_REQUIRE(
+          !o.visible_fraction || (*o.visible_fraction >= Scalar(0) && *o.visible_fraction <= Scalar(1)),
+          "object '" + names_[k] + "' has a visible fraction outside [0, 1]");
     }
     times_.push_back(time);
     for (const auto& o : observations) {
@@ -303,7 +306,8 @@ class TrackSequence {
   /// @throws InvalidArgument when the frame is out of range.
   void mask_frame(std::size_t frame) {
     check_frame(frame, "mask_frame");
-    for (std::size_t k = 0; k < names_.size(); ++k) obs_[frame * names_.size() + k] = ObservationType::unseen();
+    for (std::size_t k = 0; k < names_.size(); ++k)
+      obs_[frame * names_.size() + k] = ObservationType::unseen();
   }
 
   /// @brief Reserves storage for @p frames frames (a hint, as std::vector::reserve).
@@ -343,7 +347,8 @@ class TrackSequence {
 
   /// @brief The coordinate frame the positions are given in ("" when not declared).
   [[nodiscard]] const std::string& frame_name() const noexcept { return frame_; }
-  /// @brief Names the coordinate frame of the positions ("": none). @throws InvalidArgument if @p name is not a valid name.
+  /// @brief Names the coordinate frame of the positions ("": none). @throws InvalidArgument if @p name is not
+  /// a valid name.
   void set_frame_name(const std::string& name) {
     HIFES_REQUIRE(name.empty() || is_valid_name(name), "invalid frame name '" + name.substr(0, 64) + "'");
     frame_ = name;
@@ -357,8 +362,8 @@ class TrackSequence {
 
   /// @brief Equal when every field is equal.
   friend bool operator==(const TrackSequence& a, const TrackSequence& b) {
-    return a.names_ == b.names_ && a.times_ == b.times_ && a.obs_ == b.obs_ &&
-           a.places_ == b.places_ && a.params_ == b.params_ && a.frame_ == b.frame_;
+    return a.names_ == b.names_ && a.times_ == b.times_ && a.obs_ == b.obs_ && a.places_ == b.places_ &&
+           a.params_ == b.params_ && a.frame_ == b.frame_;
   }
   /// @brief Not operator==.
   friend bool operator!=(const TrackSequence& a, const TrackSequence& b) { return !(a == b); }
