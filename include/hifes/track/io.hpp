@@ -22,6 +22,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace hifes {
@@ -214,6 +215,10 @@ class TrackReader {
   void header() {
     const auto fields = split_fields(line_);
     col_count_ = fields.size();
+    // the known columns; the first six are required
+    const std::pair<const char*, std::size_t*> known[] = {
+        {"time", &c_time_}, {"object", &c_object_}, {"recognized", &c_rec_},      {"x", &c_x_},
+        {"y", &c_y_},       {"z", &c_z_},           {"visible_fraction", &c_vis_}};
     for (std::size_t i = 0; i < fields.size(); ++i) {
       const auto& f = fields[i];
       if (f.text.empty()) fail(f.column, "expected a column name, found an empty one");
@@ -221,27 +226,13 @@ class TrackReader {
         if (fields[j].text == f.text)
           fail(f.column, "expected distinct column names, found " + quote(f.text) + " twice");
       }
-      const std::string_view t = f.text;
-      if (t == "time")
-        c_time_ = i;
-      else if (t == "object")
-        c_object_ = i;
-      else if (t == "recognized")
-        c_rec_ = i;
-      else if (t == "x")
-        c_x_ = i;
-      else if (t == "y")
-        c_y_ = i;
-      else if (t == "z")
-        c_z_ = i;
-      else if (t == "visible_fraction")
-        c_vis_ = i;
+      for (const auto& [name, column] : known) {
+        if (f.text == name) *column = i;
+      }
     }
-    const char* names[] = {"time", "object", "recognized", "x", "y", "z"};
-    const std::size_t* cols[] = {&c_time_, &c_object_, &c_rec_, &c_x_, &c_y_, &c_z_};
-    for (int i = 0; i < 6; ++i) {
-      if (*cols[i] == npos) {
-        fail(1, std::string("expected a header with the column '") + names[i] +
+    for (std::size_t i = 0; i < 6; ++i) {
+      if (*known[i].second == npos) {
+        fail(1, std::string("expected a header with the column '") + known[i].first +
                     "' (required: time,object,recognized,x,y,z), found " + quote(line_));
       }
     }
