@@ -262,8 +262,14 @@ class TrackReader {
       fail(col, "expected " + std::to_string(col_count_) + " fields (as the header), found " +
                     std::to_string(fields.size()));
     }
-    // time
-    const Field& ft = fields[c_time_];
+    frame_of_row(fields[c_time_]);
+    const std::size_t index = object_of_row(fields[c_object_]);
+    current_[index] = observation_of_row(fields);
+    seen_[index] = 1;
+  }
+
+  // The row's time: the current frame's, or it closes that frame and opens the next.
+  void frame_of_row(const Field& ft) {
     Scalar time = frame_time_;
     if (!have_frame_ || ft.text != time_text_) {  // the rows of a frame repeat its time's text
       const auto t = parse_decimal(ft.text);
@@ -289,8 +295,11 @@ class TrackReader {
       row_in_frame_ = 0;
       if (!in_first_) seen_.assign(seq_.object_count(), 0);  // the first frame defines the objects
     }
-    // object
-    const Field& fo = fields[c_object_];
+  }
+
+  // The index of the row's object: new in the first frame, else an object of the first frame
+  // not yet in this one.
+  std::size_t object_of_row(const Field& fo) {
     // The name of an object of the first frame, in that frame's order, is valid: no check.
     const bool in_order =
         !in_first_ && row_in_frame_ < first_names_.size() && same_name(first_names_[row_in_frame_], fo.text);
@@ -337,7 +346,11 @@ class TrackReader {
                             "' twice in the frame at time " + format_number(frame_time_));
     }
     ++row_in_frame_;
-    // recognized
+    return index;
+  }
+
+  // The row's observation: recognized, and then its position (and visible fraction).
+  Observation<Scalar> observation_of_row(const std::vector<Field>& fields) const {
     const Field& fr = fields[c_rec_];
     if (fr.text != "0" && fr.text != "1")
       fail(fr.column, "expected recognized 0 or 1, found " + quote(fr.text));
@@ -364,8 +377,7 @@ class TrackReader {
         o.visible_fraction = static_cast<Scalar>(*d);
       }
     }
-    current_[index] = o;
-    seen_[index] = 1;
+    return o;
   }
 
   void close_frame(std::size_t column) {
