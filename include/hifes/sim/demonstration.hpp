@@ -297,13 +297,9 @@ inline std::optional<std::string> size_fault(const Script& script) {
          " objects = " + fmt(n);
 }
 
-/// @brief Plays @p script with the randomness of @p seed.
-/// A duration shorter than the actions plays the script's first seconds.
-/// @throws InvalidArgument on an unknown object, a bad shape size, a non-positive duration or rate,
-///         a setting out of its range (setting_fault), a fault of detail::script_fault
-///         (an object put on itself, a cycle, a reversed frame-out, a cover that does not fit);
-///         LimitError beyond GeneratorLimits (size_fault).
-[[nodiscard]] inline Demonstration generate(const Script& script, std::uint64_t seed) {
+namespace detail {
+/// The checks of generate() that need no object index, in the order generate() reports them.
+inline void check_playable(const Script& script) {
   const auto& tm = script.tracker;
   HIFES_REQUIRE(!script.objects.empty(), "a script needs at least one object");
   const std::pair<const char*, double> settings[] = {
@@ -320,19 +316,238 @@ inline std::optional<std::string> size_fault(const Script& script) {
   if (const auto fault = detail::script_fault(script, false))
     ::hifes::detail::fail_precondition("generate", fault->what);
   if (const auto fault = size_fault(script)) ::hifes::detail::fail_limit("script", 0, 0, *fault);
-  const std::size_t no = script.objects.size();
-  std::vector<std::string> names;
-  std::map<std::string, std::size_t> index;
-  for (const auto& o : script.objects) {
-    names.push_back(canonical_name(o.name));
-    index[names.back()] = names.size() - 1;
+}
+
+/// The physical scene of a demonstration being played: where each object is, what it rests on
+/// or in, how far it sank into that, and which containers are turned over. generate() moves it
+/// frame by frame.
+struct Stage {
+  const Script& script;
+  std::vector<std::string> names;            // canonical, in the script's order
+  std::map<std::string, std::size_t> index;  // name -> object
+  std::vector<Eigen::Vector3d> pos;          // each object's true centre
+  std::vector<int> parent;                   // what each object rests on / in, or -1
+  std::vector<double> sink;                  // how far each object sank into the one below
+  std::vector<ActionKind> parent_kind;       // how it came to rest there
+  std::vector<std::uint8_t> inverted;        // a container turned over something
+
+  explicit Stage(const Script& s) : script(s) {
+    for (const auto& o : script.objects) {
+      names.push_back(canonical_name(o.name));
+      index[names.back()] = names.size() - 1;
+    }
+    const std::size_t no = names.size();
+    for (const auto& o : script.objects) pos.push_back(o.position);
+    parent.assign(no, -1);
+    sink.assign(no, 0.0);
+    parent_kind.assign(no, ActionKind::Move);
+    inverted.assign(no, 0);
   }
-  const auto find = [&](const std::string& n) {
+  [[nodiscard]] std::size_t size() const { return names.size(); }
+  [[nodiscard]] std::size_t find(const std::string& n) const {
     const auto it = index.find(to_lower_name(n));
     if (it == index.end())
       ::hifes::detail::fail_precondition("generate", "unknown object '" + n + "' in an action");
     return it->second;
-  };
+  }
+  // A relation must never close a cycle (the riders of a move are found by walking it).
+  void link(std::vector<int>& par, std::size_t child, std::size_t carrier) const {
+    std::size_t steps = 0;
+    for (int c = static_cast<int>(carrier); c >= 0; c = par[static_cast<std::size_t>(c)]) {
+      if (static_cast<std::size_t>(c) == child || ++steps > size())
+        ::hifes::detail::fail_precondition(
+            "generate", "'" + names[child] + "' would rest on or in '" + names[carrier] +
+                            "', which rests on or in it (check the objects' sizes and positions)");
+    }
+    par[child] = static_cast<int>(carrier);
+  }
+  // What rests on or in what at the start (an object may start inside a box, or on a dish).
+  void initial_relations() {
+    const std::size_t no = size();
+    for (std::size_t k = 0; k < no; ++k) {
+      const auto& o = script.objects[k];
+      for (std::size_t j = 0; j < no && parent[k] < 0; ++j) {
+        if (j == k) continue;
+        const auto& c = script.objects[j];
+        const double horiz = (pos[k] - pos[j]).head<2>().norm();
+        const double bottom = pos[k].z() - 0.5 * o.height, c_top = pos[j].z() + 0.5 * c.height,
+                     c_bottom = pos[j].z() - 0.5 * c.height;
+        if (c.shape == Shape::Box && horiz + o.radius <= c.radius + 0.01 && bottom >= c_bottom - 0.01 &&
+            bottom < c_top) {
+          parent[k] = static_cast<int>(j), parent_kind[k] = ActionKind::PutInto;
+        } else if (std::abs(bottom - c_top) <= 0.01 && horiz <= c.radius) {
+          parent[k] = static_cast<int>(j), parent_kind[k] = ActionKind::PutOn;
+        }
+      }
+    }
+    for (std::size_t k = 0; k < no; ++k) {
+      if (parent[k] < 0) continue;
+      const auto j = static_cast<std::size_t>(parent[k]);
+      parent[k] = -1;
+      link(parent, k, j);
+    }
+  }
+  // Everything resting on or in @p root, directly or not.
+  [[nodiscard]] std::vector<std::size_t> subtree(std::size_t root) const {
+    std::vector<std::size_t> out;
+    std::vector<std::size_t> stack{root};
+    while (!stack.empty()) {
+      const std::size_t c = stack.back();
+      stack.pop_back();
+      for (std::size_t k = 0; k < size(); ++k) {
+        if (parent[k] == static_cast<int>(c)) out.push_back(k), stack.push_back(k);
+      }
+    }
+    return out;
+  }
+  // Where action @p a takes object @p k.
+  [[nodiscard]] Eigen::Vector3d target_of(const Action& a, std::size_t k) const {
+    const auto& o = script.objects[k];
+    if (a.kind == ActionKind::Move || a.kind == ActionKind::LiftOff) return a.to;
+    const std::size_t t = find(a.target);
+    const auto& to = script.objects[t];
+    if (a.kind == ActionKind::PutOn)
+      return pos[t] + Eigen::Vector3d(0, 0, 0.5 * (to.height + o.height) - a.sink);
+    if (a.kind == ActionKind::Cover)
+      return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height);
+    return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height + 0.005);
+  }
+  // How the camera could see object @p k, before the tracker's misses: out of frame, out of
+  // view, inside or under a container, covered by what rests on it (and by what), or visible.
+  [[nodiscard]] std::pair<Visibility, int> placement(std::size_t k, bool frame_out) const {
+    const auto& tm = script.tracker;
+    const auto& o = script.objects[k];
+    if (frame_out) return {Visibility::FrameOut, -1};
+    if ((pos[k].array() < tm.view_min.array()).any() || (pos[k].array() > tm.view_max.array()).any())
+      return {Visibility::OutOfView, -1};
+    for (std::size_t j = 0; j < size(); ++j) {
+      if (j == k) continue;
+      const auto& c = script.objects[j];
+      const double horiz = (pos[k] - pos[j]).head<2>().norm();
+      const double top = pos[k].z() + 0.5 * o.height, bottom = pos[k].z() - 0.5 * o.height;
+      const double c_top = pos[j].z() + 0.5 * c.height, c_bottom = pos[j].z() - 0.5 * c.height;
+      const int by = static_cast<int>(j);
+      if (inverted[j] && horiz + o.radius <= c.radius + 0.01 && c_bottom <= top - 0.01 && top <= c_top) {
+        return {Visibility::InsideBox, by};  // under a turned-over container: its rim is below k's top
+      } else if (c.shape == Shape::Box && !inverted[j] && horiz + o.radius <= c.radius + 0.01 &&
+                 top <= c_top && bottom >= c_bottom - 0.01) {
+        return {Visibility::InsideBox, by};
+      } else if (c_bottom - top >= -0.01 - sink[j] && c_bottom - top <= 0.03 &&
+                 horiz + o.radius <= c.radius + 0.01) {
+        return {Visibility::Covered, by};
+      }
+    }
+    return {Visibility::Visible, -1};
+  }
+  // The share of k's top face that objects resting on it leave visible (centred discs), to 0.01.
+  [[nodiscard]] double visible_fraction(std::size_t k) const {
+    const auto& o = script.objects[k];
+    double covered = 0.0;
+    for (std::size_t j = 0; j < size(); ++j) {
+      if (j == k) continue;
+      const auto& c = script.objects[j];
+      const double gap = (pos[j].z() - 0.5 * c.height) - (pos[k].z() + 0.5 * o.height);
+      if (gap >= -0.01 && gap <= 0.03 && (pos[k] - pos[j]).head<2>().norm() < o.radius) {
+        covered += std::min(1.0, (c.radius * c.radius) / (o.radius * o.radius));
+      }
+    }
+    return std::round(100.0 * std::clamp(1.0 - covered, 0.0, 1.0)) / 100.0;
+  }
+};
+
+/// The goals of the script's end state (@p stage after the last frame) in @p truth.
+inline void truth_goals(const Stage& stage, GroundTruth& truth) {
+  const auto& names = stage.names;
+  for (std::size_t k = 0; k < stage.size(); ++k) {
+    if (stage.parent[k] >= 0) {
+      const char* rel = stage.parent_kind[k] == ActionKind::PutOn ? "(on " : "(in ";  // PutInto, Cover: in
+      truth.goals.push_back(rel + names[k] + " " + names[static_cast<std::size_t>(stage.parent[k])] + ")");
+    } else {
+      for (const auto& p : stage.script.places) {
+        if (p.contains(stage.pos[k])) {
+          truth.goals.push_back("(at " + names[k] + " " + p.name + ")");
+          break;
+        }
+      }
+    }
+  }
+}
+
+/// The usages in @p truth, from replaying the attachments of the actions (in @p order) from the
+/// relations at the start (@p par, @p kind): put-on -> as-mat, put-into -> as-storage, a move of
+/// a carrier with something resting on / in it -> as-tray / as-container.
+inline void truth_usages(const Stage& stage, const std::vector<std::size_t>& order, std::vector<int> par,
+                         std::vector<ActionKind> kind, GroundTruth& truth) {
+  const auto& script = stage.script;
+  const auto& names = stage.names;
+  const std::size_t no = stage.size();
+  // An object inside a box from the start and taken out of it showed the box's as-storage.
+  for (std::size_t k = 0; k < no; ++k) {
+    if (par[k] < 0 || kind[k] != ActionKind::PutInto) continue;
+    for (const auto& a : script.actions) {
+      if (stage.find(a.object) == k) {
+        truth.usages.push_back("(as-storage " + names[static_cast<std::size_t>(par[k])] + ")");
+        break;
+      }
+    }
+  }
+  std::vector<std::uint8_t> inv(no, 0);
+  for (std::size_t i : order) {
+    const Action& a = script.actions[i];
+    const std::size_t k = stage.find(a.object);
+    if (a.kind == ActionKind::LiftOff && inv[k]) {
+      for (std::size_t r = 0; r < no; ++r) {
+        if (par[r] == static_cast<int>(k) && kind[r] == ActionKind::Cover) par[r] = -1;  // left behind
+      }
+    }
+    // Every carrier that this action moves (k and all that rests on or in it) carries its riders.
+    std::vector<std::size_t> moved{k};
+    for (std::size_t i2 = 0; i2 < moved.size(); ++i2) {
+      for (std::size_t r = 0; r < no; ++r) {
+        if (par[r] == static_cast<int>(moved[i2])) {
+          truth.usages.push_back(std::string(kind[r] == ActionKind::PutOn ? "(as-tray " : "(as-container ") +
+                                 names[moved[i2]] + ")");
+          moved.push_back(r);
+        }
+      }
+    }
+    par[k] = -1;
+    if (!(inv[k] && a.kind != ActionKind::Cover) && a.kind != ActionKind::LiftOff) {
+      inv[k] = 0;
+      for (std::size_t r = 0; r < no; ++r) {
+        if (par[r] == static_cast<int>(k) && kind[r] == ActionKind::Cover) par[r] = -1;
+      }
+    }
+    if (a.kind == ActionKind::Cover) {
+      const std::size_t tgt = stage.find(a.target);
+      stage.link(par, tgt, k);
+      kind[tgt] = ActionKind::Cover;
+      inv[k] = 1;
+      truth.usages.push_back("(as-storage " + names[k] + ")");  // the container held it
+    } else if (a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff) {
+      const std::size_t tgt = stage.find(a.target);
+      stage.link(par, k, tgt);
+      kind[k] = a.kind;
+      truth.usages.push_back(std::string(a.kind == ActionKind::PutOn ? "(as-mat " : "(as-storage ") +
+                             names[tgt] + ")");
+    }
+  }
+}
+}  // namespace detail
+
+/// @brief Plays @p script with the randomness of @p seed.
+/// A duration shorter than the actions plays the script's first seconds.
+/// @throws InvalidArgument on an unknown object, a bad shape size, a non-positive duration or rate,
+///         a setting out of its range (setting_fault), a fault of detail::script_fault
+///         (an object put on itself, a cycle, a reversed frame-out, a cover that does not fit);
+///         LimitError beyond GeneratorLimits (size_fault).
+[[nodiscard]] inline Demonstration generate(const Script& script, std::uint64_t seed) {
+  // Over 80 lines: one loop over the frames with the state it moves (the Stage, the actions under
+  // way, the tracker's bursts and its random numbers, drawn in one order).
+  detail::check_playable(script);
+  const auto& tm = script.tracker;
+  detail::Stage stage(script);
+  const std::size_t no = stage.size();
   struct Active {
     std::size_t action;
     std::size_t object;
@@ -347,7 +562,7 @@ inline std::optional<std::string> size_fault(const Script& script) {
   for (const auto& d : tm.drops) {
     HIFES_REQUIRE(d.from <= d.to, "a chosen drop-out of frames " + std::to_string(d.from) + " to " +
                                       std::to_string(d.to) + " ends before it starts");
-    if (!d.object.empty()) (void)find(d.object);
+    if (!d.object.empty()) (void)stage.find(d.object);
   }
   for (const auto& a : script.actions) {
     HIFES_REQUIRE(std::isfinite(a.start) && a.start >= 0.0 && std::isfinite(a.duration) && a.duration > 0.0,
@@ -358,7 +573,7 @@ inline std::optional<std::string> size_fault(const Script& script) {
   const double period = 1.0 / tm.rate_hz;
 
   detail::Rng rng(seed);
-  Demonstration demo{TrackSequence<double>(names), {}};
+  Demonstration demo{TrackSequence<double>(stage.names), {}};
   for (const auto& p : script.places) demo.track.add_place(p.name, p.min, p.max);
   auto& truth = demo.truth;
   truth.position.assign(no, {});
@@ -366,75 +581,16 @@ inline std::optional<std::string> size_fault(const Script& script) {
   truth.hidden_by.assign(no, {});
   truth.inverted.assign(no, {});
 
-  std::vector<Eigen::Vector3d> pos(no);
-  for (std::size_t k = 0; k < no; ++k) pos[k] = script.objects[k].position;
-  std::vector<int> parent(no, -1);    // what each object rests on / in
-  std::vector<double> sink(no, 0.0);  // how far each object sank into the one below
-  std::vector<ActionKind> parent_kind(no, ActionKind::Move);
-  std::vector<std::uint8_t> inverted(no, 0);  // a container turned over something
-  // What rests on or in what at the start (an object may start inside a box, or on a dish).
-  for (std::size_t k = 0; k < no; ++k) {
-    const auto& o = script.objects[k];
-    for (std::size_t j = 0; j < no && parent[k] < 0; ++j) {
-      if (j == k) continue;
-      const auto& c = script.objects[j];
-      const double horiz = (pos[k] - pos[j]).head<2>().norm();
-      const double bottom = pos[k].z() - 0.5 * o.height, c_top = pos[j].z() + 0.5 * c.height,
-                   c_bottom = pos[j].z() - 0.5 * c.height;
-      if (c.shape == Shape::Box && horiz + o.radius <= c.radius + 0.01 && bottom >= c_bottom - 0.01 &&
-          bottom < c_top) {
-        parent[k] = static_cast<int>(j), parent_kind[k] = ActionKind::PutInto;
-      } else if (std::abs(bottom - c_top) <= 0.01 && horiz <= c.radius) {
-        parent[k] = static_cast<int>(j), parent_kind[k] = ActionKind::PutOn;
-      }
-    }
-  }
-  // A relation must never close a cycle (the riders of a move are found by walking it).
-  const auto link = [&](std::vector<int>& par, std::size_t child, std::size_t carrier) {
-    std::size_t steps = 0;
-    for (int c = static_cast<int>(carrier); c >= 0; c = par[static_cast<std::size_t>(c)]) {
-      if (static_cast<std::size_t>(c) == child || ++steps > no)
-        ::hifes::detail::fail_precondition(
-            "generate", "'" + names[child] + "' would rest on or in '" + names[carrier] +
-                            "', which rests on or in it (check the objects' sizes and positions)");
-    }
-    par[child] = static_cast<int>(carrier);
-  };
-  for (std::size_t k = 0; k < no; ++k) {
-    if (parent[k] < 0) continue;
-    const auto j = static_cast<std::size_t>(parent[k]);
-    parent[k] = -1;
-    link(parent, k, j);
-  }
+  stage.initial_relations();
+  auto& pos = stage.pos;
+  auto& parent = stage.parent;
+  auto& parent_kind = stage.parent_kind;
+  auto& inverted = stage.inverted;
   const std::vector<int> initial_parent = parent;
   const std::vector<ActionKind> initial_kind = parent_kind;
   std::vector<Active> active;
   std::size_t next = 0;
   std::vector<int> dropout_left(no, 0);
-
-  const auto subtree = [&](std::size_t root) {
-    std::vector<std::size_t> out;
-    std::vector<std::size_t> stack{root};
-    while (!stack.empty()) {
-      const std::size_t c = stack.back();
-      stack.pop_back();
-      for (std::size_t k = 0; k < no; ++k) {
-        if (parent[k] == static_cast<int>(c)) out.push_back(k), stack.push_back(k);
-      }
-    }
-    return out;
-  };
-  const auto target_of = [&](const Action& a, std::size_t k) -> Eigen::Vector3d {
-    const auto& o = script.objects[k];
-    if (a.kind == ActionKind::Move || a.kind == ActionKind::LiftOff) return a.to;
-    const std::size_t t = find(a.target);
-    const auto& to = script.objects[t];
-    if (a.kind == ActionKind::PutOn)
-      return pos[t] + Eigen::Vector3d(0, 0, 0.5 * (to.height + o.height) - a.sink);
-    if (a.kind == ActionKind::Cover)
-      return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height);
-    return Eigen::Vector3d(pos[t].x(), pos[t].y(), pos[t].z() - 0.5 * to.height + 0.5 * o.height + 0.005);
-  };
 
   double t = 0.0;
   std::vector<Observation<double>> obs(no);
@@ -442,10 +598,10 @@ inline std::optional<std::string> size_fault(const Script& script) {
     // Start actions due, finish actions done.
     while (next < order.size() && script.actions[order[next]].start <= t) {
       const Action& a = script.actions[order[next]];
-      const std::size_t k = find(a.object);
-      Active act{order[next], k, pos[k], target_of(a, k), {}};
+      const std::size_t k = stage.find(a.object);
+      Active act{order[next], k, pos[k], stage.target_of(a, k), {}};
       parent[k] = -1;
-      sink[k] = a.kind == ActionKind::PutOn ? a.sink : 0.0;
+      stage.sink[k] = a.kind == ActionKind::PutOn ? a.sink : 0.0;
       if (inverted[k] && a.kind == ActionKind::LiftOff) {
         // lifted off what it covers: that stays where it is
         for (std::size_t r = 0; r < no; ++r) {
@@ -459,7 +615,7 @@ inline std::optional<std::string> size_fault(const Script& script) {
         }
         inverted[k] = a.kind == ActionKind::Cover ? 1 : 0;  // turned over as it is picked up
       }
-      for (std::size_t r : subtree(k)) act.riders.emplace_back(r, pos[r] - pos[k]);
+      for (std::size_t r : stage.subtree(k)) act.riders.emplace_back(r, pos[r] - pos[k]);
       active.push_back(act);
       ++next;
     }
@@ -470,12 +626,12 @@ inline std::optional<std::string> size_fault(const Script& script) {
       for (const auto& [r, off] : it->riders) pos[r] = pos[it->object] + off;
       if (tau >= 1.0) {
         if (a.kind == ActionKind::Cover) {
-          const std::size_t tgt = find(a.target);
-          link(parent, tgt, it->object);
+          const std::size_t tgt = stage.find(a.target);
+          stage.link(parent, tgt, it->object);
           parent_kind[tgt] = ActionKind::Cover;
           inverted[it->object] = 1;
         } else if (a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff) {
-          link(parent, it->object, find(a.target));
+          stage.link(parent, it->object, stage.find(a.target));
           parent_kind[it->object] = a.kind;
         }
         it = active.erase(it);
@@ -483,40 +639,15 @@ inline std::optional<std::string> size_fault(const Script& script) {
         ++it;
       }
     }
-    // Visibility.
+    // Visibility, then the tracker's misses and noise.
     bool frame_out = false;
     for (const auto& [a, b] : tm.frame_outs) frame_out |= t >= a && t < b;
     for (std::size_t k = 0; k < no; ++k) {
-      const auto& o = script.objects[k];
-      Visibility v = Visibility::Visible;
-      int by = -1;
-      if (frame_out)
-        v = Visibility::FrameOut;
-      else if ((pos[k].array() < tm.view_min.array()).any() || (pos[k].array() > tm.view_max.array()).any())
-        v = Visibility::OutOfView;
-      else {
-        for (std::size_t j = 0; j < no && by < 0; ++j) {
-          if (j == k) continue;
-          const auto& c = script.objects[j];
-          const double horiz = (pos[k] - pos[j]).head<2>().norm();
-          const double top = pos[k].z() + 0.5 * o.height, bottom = pos[k].z() - 0.5 * o.height;
-          const double c_top = pos[j].z() + 0.5 * c.height, c_bottom = pos[j].z() - 0.5 * c.height;
-          if (inverted[j] && horiz + o.radius <= c.radius + 0.01 && c_bottom <= top - 0.01 && top <= c_top) {
-            v = Visibility::InsideBox,
-            by = static_cast<int>(j);  // under a turned-over container: its rim is below k's top
-          } else if (c.shape == Shape::Box && !inverted[j] && horiz + o.radius <= c.radius + 0.01 &&
-                     top <= c_top && bottom >= c_bottom - 0.01) {
-            v = Visibility::InsideBox, by = static_cast<int>(j);
-          } else if (c_bottom - top >= -0.01 - sink[j] && c_bottom - top <= 0.03 &&
-                     horiz + o.radius <= c.radius + 0.01) {
-            v = Visibility::Covered, by = static_cast<int>(j);
-          }
-        }
-      }
+      auto [v, by] = stage.placement(k, frame_out);
       for (const auto& d : tm.drops) {
         const std::size_t frame = demo.track.frame_count();
         if (v == Visibility::Visible && frame >= d.from && frame < d.to &&
-            (d.object.empty() || find(d.object) == k))
+            (d.object.empty() || stage.find(d.object) == k))
           v = Visibility::Dropout;
       }
       if (v == Visibility::Visible && dropout_left[k] > 0) v = Visibility::Dropout;
@@ -535,19 +666,7 @@ inline std::optional<std::string> size_fault(const Script& script) {
         // A tracker prints a tenth of a millimetre; so do we, so files stay readable.
         const Eigen::Vector3d p = (1e4 * (pos[k] + tm.position_sigma * noise)).array().round() / 1e4;
         obs[k] = Observation<double>::seen(p);
-        if (tm.visible_fraction) {
-          // The share of k's top face that objects resting on it cover (centred discs).
-          double covered = 0.0;
-          for (std::size_t j = 0; j < no; ++j) {
-            if (j == k) continue;
-            const auto& c = script.objects[j];
-            const double gap = (pos[j].z() - 0.5 * c.height) - (pos[k].z() + 0.5 * o.height);
-            if (gap >= -0.01 && gap <= 0.03 && (pos[k] - pos[j]).head<2>().norm() < o.radius) {
-              covered += std::min(1.0, (c.radius * c.radius) / (o.radius * o.radius));
-            }
-          }
-          obs[k].visible_fraction = std::round(100.0 * std::clamp(1.0 - covered, 0.0, 1.0)) / 100.0;
-        }
+        if (tm.visible_fraction) obs[k].visible_fraction = stage.visible_fraction(k);
       } else {
         obs[k] = Observation<double>::unseen();
       }
@@ -558,77 +677,8 @@ inline std::optional<std::string> size_fault(const Script& script) {
     t += dt;
   }
   // Ground truth from the script's semantics.
-  for (std::size_t k = 0; k < no; ++k) {
-    if (parent[k] >= 0) {
-      const char* rel = parent_kind[k] == ActionKind::PutOn ? "(on " : "(in ";  // PutInto, Cover: in
-      truth.goals.push_back(rel + names[k] + " " + names[static_cast<std::size_t>(parent[k])] + ")");
-    } else {
-      for (const auto& p : script.places) {
-        if (p.contains(pos[k])) {
-          truth.goals.push_back("(at " + names[k] + " " + p.name + ")");
-          break;
-        }
-      }
-    }
-  }
-  {
-    // Replay attachments to find usages: put-on -> as-mat, put-into -> as-storage, a move of a
-    // carrier with something resting on / in it -> as-tray / as-container.
-    std::vector<int> par = initial_parent;
-    std::vector<ActionKind> kind = initial_kind;
-    // An object inside a box from the start and taken out of it showed the box's as-storage.
-    for (std::size_t k = 0; k < no; ++k) {
-      if (par[k] < 0 || kind[k] != ActionKind::PutInto) continue;
-      for (const auto& a : script.actions) {
-        if (find(a.object) == k) {
-          truth.usages.push_back("(as-storage " + names[static_cast<std::size_t>(par[k])] + ")");
-          break;
-        }
-      }
-    }
-    std::vector<std::uint8_t> inv(no, 0);
-    for (std::size_t i : order) {
-      const Action& a = script.actions[i];
-      const std::size_t k = find(a.object);
-      if (a.kind == ActionKind::LiftOff && inv[k]) {
-        for (std::size_t r = 0; r < no; ++r) {
-          if (par[r] == static_cast<int>(k) && kind[r] == ActionKind::Cover) par[r] = -1;  // left behind
-        }
-      }
-      // Every carrier that this action moves (k and all that rests on or in it) carries its riders.
-      std::vector<std::size_t> moved{k};
-      for (std::size_t i2 = 0; i2 < moved.size(); ++i2) {
-        for (std::size_t r = 0; r < no; ++r) {
-          if (par[r] == static_cast<int>(moved[i2])) {
-            truth.usages.push_back(
-                std::string(kind[r] == ActionKind::PutOn ? "(as-tray " : "(as-container ") +
-                names[moved[i2]] + ")");
-            moved.push_back(r);
-          }
-        }
-      }
-      par[k] = -1;
-      if (!(inv[k] && a.kind != ActionKind::Cover) && a.kind != ActionKind::LiftOff) {
-        inv[k] = 0;
-        for (std::size_t r = 0; r < no; ++r) {
-          if (par[r] == static_cast<int>(k) && kind[r] == ActionKind::Cover) par[r] = -1;
-        }
-      }
-      if (a.kind == ActionKind::Cover) {
-        const std::size_t tgt = find(a.target);
-        link(par, tgt, k);
-        kind[tgt] = ActionKind::Cover;
-        inv[k] = 1;
-        truth.usages.push_back("(as-storage " + names[k] + ")");  // the container held it
-      } else if (a.kind != ActionKind::Move && a.kind != ActionKind::LiftOff) {
-        const std::size_t tgt = find(a.target);
-        link(par, k, tgt);
-        kind[k] = a.kind;
-        truth.usages.push_back(std::string(a.kind == ActionKind::PutOn ? "(as-mat " : "(as-storage ") +
-                               names[tgt] + ")");
-      }
-    }
-  }
+  detail::truth_goals(stage, truth);
+  detail::truth_usages(stage, order, initial_parent, initial_kind, truth);
   std::sort(truth.goals.begin(), truth.goals.end());
   std::sort(truth.usages.begin(), truth.usages.end());
   truth.usages.erase(std::unique(truth.usages.begin(), truth.usages.end()), truth.usages.end());
