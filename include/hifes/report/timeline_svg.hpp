@@ -58,33 +58,49 @@ struct Cell {
   Source source;
 };
 
-}  // namespace detail
+// A row of the picture: its label and one cell per frame.
+struct Row {
+  std::string label;
+  std::vector<Cell> cells;
+};
 
-/// @brief Writes the timeline of @p r as SVG to @p out.
-inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const TimelineOptions& opt = {}) {
-  using detail::fmt;
-  using detail::xml_escape;
-  const auto& st = r.state.states;
-  const std::size_t nf = st.frame_count(), no = st.object_count();
-  const double t0 = st.time(0), t1 = nf > 1 ? st.time(nf - 1) : t0 + 1.0;
-  const double left = 250, right = 20, row_h = 18, gap = 4;
-  const double plot_w = opt.width - left - right;
-  const auto x_of = [&](double t) { return left + plot_w * (t - t0) / (t1 - t0); };
+// The picture's geometry: where a time and a frame fall, and the rows' sizes.
+struct TimelineLayout {
+  const StateSet& st;
+  double width;
+  double t0, t1;
+  double left = 250, right = 20, row_h = 18, gap = 4, top = 60;
+  double rows_h = 0;  // the height of all rows
+
+  TimelineLayout(const StateSet& s, double w, std::size_t rows)
+      : st(s),
+        width(w),
+        t0(s.time(0)),
+        t1(s.frame_count() > 1 ? s.time(s.frame_count() - 1) : s.time(0) + 1.0),
+        rows_h(static_cast<double>(rows) * (row_h + gap)) {}
+  double plot_w() const { return width - left - right; }
+  double x_of(double t) const { return left + plot_w() * (t - t0) / (t1 - t0); }
   // Frame n covers [mid(n-1,n), mid(n,n+1)].
-  const auto x_lo = [&](std::size_t n) {
-    return n == 0 ? x_of(t0) : x_of(0.5 * (st.time(n - 1) + st.time(n)));
-  };
-  const auto x_hi = [&](std::size_t n) {
-    return n + 1 >= nf ? x_of(t1) : x_of(0.5 * (st.time(n) + st.time(n + 1)));
-  };
+  double x_lo(std::size_t n) const { return n == 0 ? x_of(t0) : x_of(0.5 * (st.time(n - 1) + st.time(n))); }
+  double x_hi(std::size_t n) const {
+    return n + 1 >= st.frame_count() ? x_of(t1) : x_of(0.5 * (st.time(n) + st.time(n + 1)));
+  }
+};
+
+inline std::string object_colour(std::size_t k) {
   static const char* palette[] = {"#2e7d32", "#ef6c00", "#1565c0", "#8e24aa",
                                   "#c62828", "#00838f", "#6d4c41", "#558b2f"};
-  const auto obj_colour = [&](std::size_t k) { return std::string(palette[k % 8]); };
+  return palette[k % 8];
+}
 
-  struct Row {
-    std::string label;
-    std::vector<detail::Cell> cells;
-  };
+inline double text_width(const std::string& t) { return 7.2 * static_cast<double>(t.size()); }
+
+// The rows: per object recognizability and movement; per pair shown, distance, co-movement and
+// hierarchy.
+inline std::vector<Row> timeline_rows(const ObserveResult& r, const TimelineOptions& opt) {
+  const auto& st = r.state.states;
+  const std::size_t nf = st.frame_count(), no = st.object_count();
+  const auto obj_colour = object_colour;
   std::vector<Row> rows;
   for (std::size_t k = 0; k < no; ++k) {
     Row rec{r.objects[k] + "  Recog.", {}}, mov{r.objects[k] + "  Move.", {}};
@@ -131,39 +147,49 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
     rows.push_back(c);
     rows.push_back(h);
   }
-  const double top = 60;
-  const double rows_h = static_cast<double>(rows.size()) * (row_h + gap);
-  const auto goals = r.goal_strings();
-  const auto usages = r.usage_strings(true);
-  // Event labels: placed right of their line (left of it near the right edge), on the first
-  // text line below the rows where they do not overlap an earlier label.
-  struct Label {
-    double x;
-    bool anchor_end;
-    std::size_t level;
-    std::string text;
-  };
+  return rows;
+}
+
+// An event's label under the rows: right of its line (left of it near the right edge), on the
+// first text line where it does not overlap an earlier label.
+struct Label {
+  double x;
+  bool anchor_end;
+  std::size_t level;
+  std::string text;
+};
+
+// The labels of the LOAD and BOX events, and the number of text lines they take.
+inline std::vector<Label> event_labels(const ObserveResult& r, const TimelineLayout& g, std::size_t* levels) {
+  const auto text_w = text_width;
+  const auto x_of = [&](double t) { return g.x_of(t); };
   std::vector<Label> labels;
   std::vector<double> level_end;  // right edge of the last label on each text line
-  const auto text_w = [](const std::string& t) { return 7.2 * static_cast<double>(t.size()); };
   for (const auto& e : r.events) {
     if (e.type != EventType::Load && e.type != EventType::Box) continue;
     Label l{x_of(e.time), false, 0,
             std::string(e.type == EventType::Load ? "LOAD " : "BOX ") + r.objects[e.object] + " → " +
                 r.objects[*e.other]};
     double lo = l.x + 3, hi = l.x + 3 + text_w(l.text);
-    if (hi > opt.width - 10) l.anchor_end = true, hi = l.x - 3, lo = hi - text_w(l.text);
+    if (hi > g.width - 10) l.anchor_end = true, hi = l.x - 3, lo = hi - text_w(l.text);
     while (l.level < level_end.size() && level_end[l.level] > lo) ++l.level;
     if (l.level == level_end.size()) level_end.push_back(0);
     level_end[l.level] = hi + 8;
     labels.push_back(std::move(l));
   }
-  // Legend: items flow left to right and wrap at the picture's width.
+  *levels = level_end.size();
+  return labels;
+}
+
+// The legend, from @p legend_y down; @p end_y is set to its last line's y.
+inline std::string timeline_legend(const ObserveResult& r, double width, double legend_y, double* end_y) {
+  const auto text_w = text_width;
+  const auto obj_colour = object_colour;
+  const std::size_t no = r.objects.size();
   std::ostringstream legend;
-  double legend_y = top + rows_h + 26 + 16.0 * static_cast<double>(level_end.size());
   double lx = 10, ly = legend_y;
   const auto place = [&](double w) {
-    if (lx > 10 && lx + w > opt.width - 10) lx = 10, ly += 24;
+    if (lx > 10 && lx + w > width - 10) lx = 10, ly += 24;
     const double x = lx;
     lx += w + 14;
     return x;
@@ -217,24 +243,14 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
            << " L" << fmt(x + 7) << ' ' << fmt(ly + 11) << " Z\" fill=\"#d50000\"/><text x=\"" << fmt(x + 18)
            << "\" y=\"" << fmt(ly + 12) << "\">detection dropped by the gate</text>\n";
   }
-  const double text_y = ly + 46;
-  const double height =
-      text_y + 20.0 * static_cast<double>(1 + goals.size() + std::max<std::size_t>(1, usages.size())) + 24 +
-      (r.warnings.empty() ? 0.0 : 24.0 + 20.0 * static_cast<double>(r.warnings.size()));
+  *end_y = ly;
+  return legend.str();
+}
 
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(opt.width) << "\" height=\""
-      << fmt(height) << "\" viewBox=\"0 0 " << fmt(opt.width) << ' ' << fmt(height)
-      << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
-      << "<defs><pattern id=\"filled\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" "
-         "patternTransform=\"rotate(45)\">"
-      << "<rect width=\"6\" height=\"6\" fill=\"#ffffff\" fill-opacity=\"0.45\"/><line x1=\"0\" y1=\"0\" "
-         "x2=\"0\" y2=\"6\" stroke=\"#000000\" "
-         "stroke-opacity=\"0.35\" stroke-width=\"1.5\"/></pattern></defs>\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
-  out << "<text x=\"10\" y=\"22\" font-size=\"15\" font-weight=\"bold\">"
-      << xml_escape(opt.title.empty() ? "Hi-Fes state variables" : opt.title) << "</text>\n";
-  // Time axis.
+// The time axis: its ticks and their times.
+inline void write_time_axis(std::ostream& out, const TimelineLayout& g) {
+  const double t0 = g.t0, t1 = g.t1, top = g.top, rows_h = g.rows_h, left = g.left;
+  const auto x_of = [&](double t) { return g.x_of(t); };
   // Ticks every 0.5, 1 or 5 s up to a minute, then 1, 2, 5 or 10 times a power of ten (at most 40
   // ticks whatever the span, 1e12 s too), counted by index so that a step below the times'
   // resolution cannot stall.
@@ -254,7 +270,12 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   }
   out << "<text x=\"" << fmt(left - 8) << "\" y=\"" << fmt(top - 10)
       << "\" text-anchor=\"end\">time [s]</text>\n</g>\n";
-  // Rows: runs of equal value and source.
+}
+
+// The rows: runs of equal value and source, hatched and labelled where a rule filled them.
+inline void write_rows(std::ostream& out, const TimelineLayout& g, const std::vector<Row>& rows) {
+  const auto& st = g.st;
+  const double top = g.top, row_h = g.row_h, gap = g.gap, left = g.left, plot_w = g.plot_w();
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const double y = top + static_cast<double>(i) * (row_h + gap);
     out << "<g class=\"row\"><text x=\"" << fmt(left - 8) << "\" y=\"" << fmt(y + row_h - 5)
@@ -265,7 +286,7 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
       while (b < cells.size() && cells[b].colour == cells[a].colour && cells[b].source == cells[a].source &&
              cells[b].label == cells[a].label)
         ++b;
-      const double xa = x_lo(a), xb = x_hi(b - 1);
+      const double xa = g.x_lo(a), xb = g.x_hi(b - 1);
       const bool filled = cells[a].source != Source::Observed && cells[a].label != "Unknown";
       out << "<rect x=\"" << fmt(xa) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(std::max(0.5, xb - xa))
           << "\" height=\"" << fmt(row_h) << "\" fill=\"" << cells[a].colour << "\""
@@ -287,6 +308,13 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
     out << "<rect x=\"" << fmt(left) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(plot_w) << "\" height=\""
         << fmt(row_h) << "\" fill=\"none\" stroke=\"#9e9e9e\" stroke-width=\"0.5\"/></g>\n";
   }
+}
+
+// The gate's dropped detections, the events' lines and their labels.
+inline void write_events(std::ostream& out, const ObserveResult& r, const TimelineLayout& g,
+                         const std::vector<Label>& labels) {
+  const double top = g.top, row_h = g.row_h, gap = g.gap, rows_h = g.rows_h;
+  const auto x_of = [&](double t) { return g.x_of(t); };
   // Detections the gate dropped: a red tick on the object's recognizability row.
   if (!r.gate.dropped.empty()) {
     out << "<g class=\"dropped\">\n";
@@ -320,7 +348,11 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
         << xml_escape(l.text) << "</text>\n";
   }
   out << "</g>\n";
-  out << "<g class=\"legend\">\n" << legend.str() << "</g>\n";
+}
+
+// The goals, usages and warnings beneath the picture, from @p text_y.
+inline void write_result(std::ostream& out, const ObserveResult& r, double text_y,
+                         const std::vector<std::string>& goals, const std::vector<std::string>& usages) {
   // Goals and usages.
   out << "<g class=\"result\"><text x=\"10\" y=\"" << fmt(text_y)
       << "\" font-weight=\"bold\">Task goal</text>\n";
@@ -339,6 +371,45 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
           << xml_escape(std::string(to_string(w.code)) + ": " + w.message) << "</text>\n";
     }
   }
+}
+
+}  // namespace detail
+
+/// @brief Writes the timeline of @p r as SVG to @p out.
+inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const TimelineOptions& opt = {}) {
+  using detail::fmt;
+  using detail::xml_escape;
+  const auto rows = detail::timeline_rows(r, opt);
+  const detail::TimelineLayout g(r.state.states, opt.width, rows.size());
+  const auto goals = r.goal_strings();
+  const auto usages = r.usage_strings(true);
+  std::size_t levels = 0;
+  const auto labels = detail::event_labels(r, g, &levels);
+  double ly = 0;
+  const std::string legend =
+      detail::timeline_legend(r, opt.width, g.top + g.rows_h + 26 + 16.0 * static_cast<double>(levels), &ly);
+  const double text_y = ly + 46;
+  const double height =
+      text_y + 20.0 * static_cast<double>(1 + goals.size() + std::max<std::size_t>(1, usages.size())) + 24 +
+      (r.warnings.empty() ? 0.0 : 24.0 + 20.0 * static_cast<double>(r.warnings.size()));
+
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(opt.width) << "\" height=\""
+      << fmt(height) << "\" viewBox=\"0 0 " << fmt(opt.width) << ' ' << fmt(height)
+      << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      << "<defs><pattern id=\"filled\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" "
+         "patternTransform=\"rotate(45)\">"
+      << "<rect width=\"6\" height=\"6\" fill=\"#ffffff\" fill-opacity=\"0.45\"/><line x1=\"0\" y1=\"0\" "
+         "x2=\"0\" y2=\"6\" stroke=\"#000000\" "
+         "stroke-opacity=\"0.35\" stroke-width=\"1.5\"/></pattern></defs>\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+  out << "<text x=\"10\" y=\"22\" font-size=\"15\" font-weight=\"bold\">"
+      << xml_escape(opt.title.empty() ? "Hi-Fes state variables" : opt.title) << "</text>\n";
+  detail::write_time_axis(out, g);
+  detail::write_rows(out, g, rows);
+  detail::write_events(out, r, g, labels);
+  out << "<g class=\"legend\">\n" << legend << "</g>\n";
+  detail::write_result(out, r, text_y, goals, usages);
   out << "</g>\n</svg>\n";
 }
 
