@@ -265,179 +265,193 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
   }
 }
 
-/// @brief "Why not": for a goal or usage fact the user expected, "(on cup tray)", "(as-mat tray)"
-/// (the paper's "as-mat?" spelling too), says whether it holds and, if not, which condition
-/// failed and where: for on / in, the stops of the object at which Eq. 2 / Eq. 3 (or visible
-/// support, or a cover) came closest, each condition with its value, the rule that filled it or
-/// the rule that would have; for at, where the object ended; for a usage, the relation it needs.
-/// @throws InvalidArgument on a malformed fact or an unknown object, with the fact quoted.
-inline std::string why_not(const ObserveResult& r, const std::string& fact) {
-  std::string pred, a, b;
-  const auto fail = [&](const std::string& what) -> void {
-    throw InvalidArgument("--why " + detail::quote(fact) + ": " + what);
-  };
+namespace detail {
+// What `--why` asks: the predicate, its objects, the canonical fact and the first object's index.
+struct WhyQuery {
+  std::string pred, a, b, canonical;
+  std::size_t k = 0;
+};
+
+[[noreturn]] inline void why_fail(const std::string& fact, const std::string& what) {
+  throw InvalidArgument("--why " + detail::quote(fact) + ": " + what);
+}
+
+// The index of object @p n of @p r; InvalidArgument naming the objects if there is none.
+inline std::size_t why_object(const ObserveResult& r, const std::string& fact, const std::string& n) {
+  for (std::size_t k = 0; k < r.objects.size(); ++k) {
+    if (r.objects[k] == n) return k;
+  }
+  std::string all;
+  for (const auto& o : r.objects) all += (all.empty() ? "" : ", ") + o;
+  why_fail(fact, "unknown object '" + n + "' (objects: " + all + ")");
+}
+
+// Reads @p fact ("(on cup tray)", any case, "?" allowed after a usage). Unknown objects are
+// reported later, by why_object(), after "was not learned".
+inline WhyQuery parse_why(const std::string& fact) {
+  WhyQuery q;
   std::string text = fact;
   for (auto& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (text.size() < 2 || text.front() != '(' || text.back() != ')')
-    fail("expected a fact like (on cup tray)");
+    why_fail(fact, "expected a fact like (on cup tray)");
   std::istringstream in(text.substr(1, text.size() - 2));
-  in >> pred >> a >> b;
-  if (!pred.empty() && pred.back() == '?') pred.pop_back();
-  const auto index = [&](const std::string& n) {
-    for (std::size_t k = 0; k < r.objects.size(); ++k) {
-      if (r.objects[k] == n) return k;
-    }
-    fail("unknown object '" + n + "' (objects: " + [&] {
-      std::string all;
-      for (const auto& o : r.objects) all += (all.empty() ? "" : ", ") + o;
-      return all;
-    }() + ")");
-    return std::size_t{0};
-  };
+  in >> q.pred >> q.a >> q.b;
+  if (!q.pred.empty() && q.pred.back() == '?') q.pred.pop_back();
+  const std::string& pred = q.pred;
   const bool usage = pred == "as-mat" || pred == "as-storage" || pred == "as-tray" || pred == "as-container";
-  if (!(pred == "on" || pred == "in" || pred == "at" || usage) || a.empty() || (usage != b.empty())) {
-    fail(
-        "expected (on|in OBJECT OTHER), (at OBJECT PLACE) or (as-mat|as-storage|as-tray|as-container "
-        "OBJECT)");
+  if (!(pred == "on" || pred == "in" || pred == "at" || usage) || q.a.empty() || (usage != q.b.empty())) {
+    why_fail(fact,
+             "expected (on|in OBJECT OTHER), (at OBJECT PLACE) or (as-mat|as-storage|as-tray|as-container "
+             "OBJECT)");
   }
-  const std::string canonical = "(" + pred + " " + a + (b.empty() ? "" : " " + b) + ")";
-  const auto goals = r.goal_strings();
-  const auto usages = r.usage_strings();
-  std::ostringstream out;
-  if (std::find(goals.begin(), goals.end(), canonical) != goals.end() ||
-      std::find(usages.begin(), usages.end(), canonical) != usages.end()) {
-    out << canonical << " holds";
-    return out.str() + " (see --explain for the evidence)\n";
-  }
+  q.canonical = "(" + pred + " " + q.a + (q.b.empty() ? "" : " " + q.b) + ")";
+  return q;
+}
+
+// Why object k (named a) is not at the place asked: where it ends, or its carrier.
+inline void why_not_at(std::ostream& out, const ObserveResult& r, std::size_t k, const std::string& a) {
   const auto& st = r.state.states;
   const std::vector<std::string>& names = r.objects;
-  out << canonical << " was not learned.\n";
-  const std::size_t k = index(a);
-  if (pred == "at") {
-    const std::size_t last = st.frame_count() - 1;
-    const Eigen::Vector3d p = r.state.estimate[k][last];
+  const std::size_t last = st.frame_count() - 1;
+  const Eigen::Vector3d p = r.state.estimate[k][last];
+  for (const auto& g : r.task.goals) {
+    if (g.object == k && g.kind != GoalKind::At) {
+      out << "  " << a << " is " << (g.kind == GoalKind::On ? "on " : "in ") << names[*g.other]
+          << " at the end: its place is its carrier's, stated through that relation\n";
+      return;
+    }
+  }
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "  %s ends at (%.3f, %.3f, %.3f) m (%s)", a.c_str(), p.x(), p.y(), p.z(),
+                to_string(r.state.estimate_origin.empty() ? EstimateKind::None
+                                                          : r.state.estimate_origin[k][last].kind));
+  out << buf << ", which the goal's place regions put " << [&] {
     for (const auto& g : r.task.goals) {
-      if (g.object == k && g.kind != GoalKind::At) {
-        out << "  " << a << " is " << (g.kind == GoalKind::On ? "on " : "in ") << names[*g.other]
-            << " at the end: its place is its carrier's, stated through that relation\n";
-        return out.str();
-      }
+      if (g.object == k && g.kind == GoalKind::At) return "in " + g.place;
     }
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "  %s ends at (%.3f, %.3f, %.3f) m (%s)", a.c_str(), p.x(), p.y(), p.z(),
-                  to_string(r.state.estimate_origin.empty() ? EstimateKind::None
-                                                            : r.state.estimate_origin[k][last].kind));
-    out << buf << ", which the goal's place regions put " << [&] {
-      for (const auto& g : r.task.goals) {
-        if (g.object == k && g.kind == GoalKind::At) return "in " + g.place;
-      }
-      return std::string("in no place");
-    }() << "\n";
-    return out.str();
+    return std::string("in no place");
+  }() << "\n";
+}
+
+// The relations of @p kind with carrier @p j (and object @p o when given), ended or not.
+inline std::vector<std::size_t> related(const ObserveResult& r, RelationKind kind,
+                                        std::optional<std::size_t> o, std::size_t j) {
+  std::vector<std::size_t> out_rel;
+  for (std::size_t i = 0; i < r.task.relations.size(); ++i) {
+    const auto& rel = r.task.relations[i];
+    if (rel.kind == kind && rel.carrier == j && (!o || rel.object == *o)) out_rel.push_back(i);
   }
-  // Relations of a kind with carrier `j` (and object `o` when given), ended or not.
-  const auto related = [&](RelationKind kind, std::optional<std::size_t> o, std::size_t j) {
-    std::vector<std::size_t> out_rel;
-    for (std::size_t i = 0; i < r.task.relations.size(); ++i) {
-      const auto& rel = r.task.relations[i];
-      if (rel.kind == kind && rel.carrier == j && (!o || rel.object == *o)) out_rel.push_back(i);
-    }
-    return out_rel;
-  };
-  const auto describe = [&](const Relation& rel) {
-    std::ostringstream d;
-    d << "(" << (rel.kind == RelationKind::On ? "on " : "in ") << names[rel.object] << " "
-      << names[rel.carrier] << ") from " << detail::at_frame(r, rel.start_frame);
-    if (rel.end_frame) d << " to " << detail::at_frame(r, *rel.end_frame);
-    if (rel.transient) d << ", transient (ended within gap_max: a missed detection, no usage)";
+  return out_rel;
+}
+
+// A relation as a person reads it: the fact, its frames, and whether it was transient.
+inline std::string describe_relation(const ObserveResult& r, const Relation& rel) {
+  const std::vector<std::string>& names = r.objects;
+  std::ostringstream d;
+  d << "(" << (rel.kind == RelationKind::On ? "on " : "in ") << names[rel.object] << " " << names[rel.carrier]
+    << ") from " << detail::at_frame(r, rel.start_frame);
+  if (rel.end_frame) d << " to " << detail::at_frame(r, *rel.end_frame);
+  if (rel.transient) d << ", transient (ended within gap_max: a missed detection, no usage)";
+  return d.str();
+}
+
+// Eq. 2 (put on) or Eq. 3 (@p into) at the stops of object @p o with @p j, the closest stop:
+// each condition, met or not, and what it needed.
+inline std::string why_stop(const ObserveResult& r, std::size_t o, std::size_t j, bool into) {
+  const auto& st = r.state.states;
+  const std::vector<std::string>& names = r.objects;
+  std::ostringstream d;
+  const auto& m = st.object(o).movement;
+  const auto stops = stop_frames(m);
+  if (stops.empty()) {
+    d << "  " << names[o]
+      << " never stops (Eq. 1: s_M never goes Yes -> No; K4 fills s_M across a gap in which nothing hides "
+         "it)\n";
     return d.str();
-  };
-  // Eq. 2 / Eq. 3 at each stop of object o with j, the closest stop first.
-  const auto stops_of = [&](std::size_t o, std::size_t j, bool into) {
-    std::ostringstream d;
-    const auto& m = st.object(o).movement;
-    const auto stops = stop_frames(m);
-    if (stops.empty()) {
-      d << "  " << names[o]
-        << " never stops (Eq. 1: s_M never goes Yes -> No; K4 fills s_M across a gap in which nothing hides "
-           "it)\n";
-      return d.str();
-    }
-    const auto& p = st.pair(o, j);
-    std::size_t best = stops.front();
-    int best_score = -1;
-    for (std::size_t n : stops) {
-      const std::size_t at = r.state.ext.judged_frame ? judged_frame(st, p, n, r.state.params.gap_max) : n;
-      const int score = (p.distance[at] == Distance::Near) +
-                        (into ? p.hierarchy[at].is_one_way(j) : p.hierarchy[at].is_one_way(o)) * 2 +
-                        (n >= 1 && p.co_movement[n - 1] != CoMovement::Yes);
-      if (score > best_score) best = n, best_score = score;
-    }
-    const std::size_t n = best;
+  }
+  const auto& p = st.pair(o, j);
+  std::size_t best = stops.front();
+  int best_score = -1;
+  for (std::size_t n : stops) {
     const std::size_t at = r.state.ext.judged_frame ? judged_frame(st, p, n, r.state.params.gap_max) : n;
-    d << "  closest: the stop of " << names[o] << " at " << detail::at_frame(r, n);
-    if (at != n) d << ", judged at " << detail::at_frame(r, at);
-    d << " (Eq. " << (into ? "3" : "2") << ")\n";
-    const bool near = p.distance[at] == Distance::Near;
-    d << "  " << (near ? "ok " : "NO ") << " S_D = " << detail::valued(p.distance, at)
-      << (near ? "" : ", needs Near") << "\n";
-    const std::size_t front = into ? j : o;
-    const bool ow = p.hierarchy[at].is_one_way(front);
-    d << "  " << (ow ? "ok " : "NO ") << " S_H = " << detail::valued(p.hierarchy, at, names)
-      << (ow ? "" : ", needs One-way(" + names[front] + ")") << "\n";
-    if (!ow && p.hierarchy[at].kind == HierarchyKind::Independent) {
-      d << "      both were seen: no hiding; "
-        << (into ? "a put-into that leaves the object visible needs partial occlusion (visible_fraction)"
-                 : "a put-on that leaves the lower object visible needs visible support")
-        << (r.state.ext.visible_support ? "" : " (switched off)") << "\n";
-    } else if (!ow && p.hierarchy[at].kind == HierarchyKind::Unknown) {
-      d << "      K1 gives One-way when " << names[into ? o : j] << " vanishes right after being Near "
-        << names[front] << "; K2 keeps it while both are missed\n";
-    }
-    const bool sc = n >= 1 && p.co_movement[n - 1] != CoMovement::Yes;
-    d << "  " << (sc ? "ok " : "NO ")
-      << " S_C at the frame before = " << (n >= 1 ? detail::valued(p.co_movement, n - 1) : std::string("-"))
-      << (sc ? ", not Yes" : ", Yes: they were carried in together, not put") << "\n";
-    if (!into && r.state.ext.visible_support) {
-      const auto pk = detail::rest_position_from(r.state, o, n),
-                 pj = detail::rest_position_from(r.state, j, n);
-      if (pk && pj) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf,
-                      "  visible support: %s rests %.3f m above %s and %.3f m from it sideways (needs >= "
-                      "%.3f above, < %.3f sideways)\n",
-                      names[o].c_str(), pk->z() - pj->z(), names[j].c_str(), (*pk - *pj).head<2>().norm(),
-                      r.state.params.support_gap, 0.5 * r.state.params.d_near);
-        d << buf;
-      }
-    }
-    return d.str();
-  };
-  if (pred == "on" || pred == "in") {
-    const std::size_t j = index(b);
-    const RelationKind kind = pred == "on" ? RelationKind::On : RelationKind::In;
-    const auto rels = related(kind, k, j);
-    for (std::size_t i : rels) {
-      out << "  " << describe(r.task.relations[i])
-          << (r.task.relations[i].end_frame ? ": it ended, so it is no goal\n" : "\n");
-    }
-    if (rels.empty()) {
-      out << "  no "
-          << (kind == RelationKind::On ? "LOAD of " + a + " onto " + b : "BOX of " + a + " into " + b)
-          << " was found\n";
-      out << stops_of(k, j, kind == RelationKind::In);
-      if (kind == RelationKind::In) {
-        out << "  a cover (" << b << " put over " << a << ") needs a LOAD of " << b << " onto " << a
-            << " resting within cover_rise of its previous rest, " << b << " the taller by cover_fit:\n"
-            << stops_of(j, k, false);
-      }
-    }
-    return out.str();
+    const int score = (p.distance[at] == Distance::Near) +
+                      (into ? p.hierarchy[at].is_one_way(j) : p.hierarchy[at].is_one_way(o)) * 2 +
+                      (n >= 1 && p.co_movement[n - 1] != CoMovement::Yes);
+    if (score > best_score) best = n, best_score = score;
   }
-  // usages
+  const std::size_t n = best;
+  const std::size_t at = r.state.ext.judged_frame ? judged_frame(st, p, n, r.state.params.gap_max) : n;
+  d << "  closest: the stop of " << names[o] << " at " << detail::at_frame(r, n);
+  if (at != n) d << ", judged at " << detail::at_frame(r, at);
+  d << " (Eq. " << (into ? "3" : "2") << ")\n";
+  const bool near = p.distance[at] == Distance::Near;
+  d << "  " << (near ? "ok " : "NO ") << " S_D = " << detail::valued(p.distance, at)
+    << (near ? "" : ", needs Near") << "\n";
+  const std::size_t front = into ? j : o;
+  const bool ow = p.hierarchy[at].is_one_way(front);
+  d << "  " << (ow ? "ok " : "NO ") << " S_H = " << detail::valued(p.hierarchy, at, names)
+    << (ow ? "" : ", needs One-way(" + names[front] + ")") << "\n";
+  if (!ow && p.hierarchy[at].kind == HierarchyKind::Independent) {
+    d << "      both were seen: no hiding; "
+      << (into ? "a put-into that leaves the object visible needs partial occlusion (visible_fraction)"
+               : "a put-on that leaves the lower object visible needs visible support")
+      << (r.state.ext.visible_support ? "" : " (switched off)") << "\n";
+  } else if (!ow && p.hierarchy[at].kind == HierarchyKind::Unknown) {
+    d << "      K1 gives One-way when " << names[into ? o : j] << " vanishes right after being Near "
+      << names[front] << "; K2 keeps it while both are missed\n";
+  }
+  const bool sc = n >= 1 && p.co_movement[n - 1] != CoMovement::Yes;
+  d << "  " << (sc ? "ok " : "NO ")
+    << " S_C at the frame before = " << (n >= 1 ? detail::valued(p.co_movement, n - 1) : std::string("-"))
+    << (sc ? ", not Yes" : ", Yes: they were carried in together, not put") << "\n";
+  if (!into && r.state.ext.visible_support) {
+    const auto pk = detail::rest_position_from(r.state, o, n), pj = detail::rest_position_from(r.state, j, n);
+    if (pk && pj) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "  visible support: %s rests %.3f m above %s and %.3f m from it sideways (needs >= "
+                    "%.3f above, < %.3f sideways)\n",
+                    names[o].c_str(), pk->z() - pj->z(), names[j].c_str(), (*pk - *pj).head<2>().norm(),
+                    r.state.params.support_gap, 0.5 * r.state.params.d_near);
+      d << buf;
+    }
+  }
+  return d.str();
+}
+
+// Why (on|in a b) was not learned: its relations that ended, or the stops that came closest.
+inline void why_not_relation(std::ostream& out, const ObserveResult& r, const WhyQuery& q, std::size_t j) {
+  const std::size_t k = q.k;
+  const std::string &a = q.a, &b = q.b;
+  const RelationKind kind = q.pred == "on" ? RelationKind::On : RelationKind::In;
+  const auto rels = related(r, kind, k, j);
+  for (std::size_t i : rels) {
+    out << "  " << describe_relation(r, r.task.relations[i])
+        << (r.task.relations[i].end_frame ? ": it ended, so it is no goal\n" : "\n");
+  }
+  if (rels.empty()) {
+    out << "  no "
+        << (kind == RelationKind::On ? "LOAD of " + a + " onto " + b : "BOX of " + a + " into " + b)
+        << " was found\n";
+    out << why_stop(r, k, j, kind == RelationKind::In);
+    if (kind == RelationKind::In) {
+      out << "  a cover (" << b << " put over " << a << ") needs a LOAD of " << b << " onto " << a
+          << " resting within cover_rise of its previous rest, " << b << " the taller by cover_fit:\n"
+          << why_stop(r, j, k, false);
+    }
+  }
+}
+
+// Why a usage of object k was not learned: no relation to show it, or it was never moved.
+inline void why_not_usage(std::ostream& out, const ObserveResult& r, const WhyQuery& q) {
+  const auto& st = r.state.states;
+  const std::vector<std::string>& names = r.objects;
+  const std::size_t k = q.k;
+  const std::string& pred = q.pred;
+  const std::string& a = q.a;
   const bool mat = pred == "as-mat" || pred == "as-tray";
   const RelationKind kind = mat ? RelationKind::On : RelationKind::In;
-  const auto rels = related(kind, std::nullopt, k);
+  const auto rels = related(r, kind, std::nullopt, k);
   if (rels.empty()) {
     out << "  it needs " << (mat ? "an object put on " : "an object put into ") << a << ", and none was:\n";
     // the other object that came closest
@@ -448,13 +462,13 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
       for (std::size_t n = 0; n < st.frame_count() && !ever_near; ++n)
         ever_near = p.distance[n] == Distance::Near;
       if (!ever_near) continue;
-      out << "  " << names[o] << ":\n" << stops_of(o, k, !mat);
+      out << "  " << names[o] << ":\n" << why_stop(r, o, k, !mat);
     }
-    return out.str();
+    return;
   }
   for (std::size_t i : rels) {
     const auto& rel = r.task.relations[i];
-    out << "  " << describe(rel) << "\n";
+    out << "  " << describe_relation(r, rel) << "\n";
     if (pred == "as-tray" || pred == "as-container") {
       double moved = 0.0;
       bool with = false;
@@ -471,6 +485,33 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
       out << buf;
     }
   }
+}
+}  // namespace detail
+
+/// @brief "Why not": for a goal or usage fact the user expected, "(on cup tray)", "(as-mat tray)"
+/// (the paper's "as-mat?" spelling too), says whether it holds and, if not, which condition
+/// failed and where: for on / in, the stops of the object at which Eq. 2 / Eq. 3 (or visible
+/// support, or a cover) came closest, each condition with its value, the rule that filled it or
+/// the rule that would have; for at, where the object ended; for a usage, the relation it needs.
+/// @throws InvalidArgument on a malformed fact or an unknown object, with the fact quoted.
+inline std::string why_not(const ObserveResult& r, const std::string& fact) {
+  detail::WhyQuery q = detail::parse_why(fact);
+  const auto goals = r.goal_strings();
+  const auto usages = r.usage_strings();
+  std::ostringstream out;
+  if (std::find(goals.begin(), goals.end(), q.canonical) != goals.end() ||
+      std::find(usages.begin(), usages.end(), q.canonical) != usages.end()) {
+    out << q.canonical << " holds";
+    return out.str() + " (see --explain for the evidence)\n";
+  }
+  out << q.canonical << " was not learned.\n";
+  q.k = detail::why_object(r, fact, q.a);
+  if (q.pred == "at")
+    detail::why_not_at(out, r, q.k, q.a);
+  else if (q.pred == "on" || q.pred == "in")
+    detail::why_not_relation(out, r, q, detail::why_object(r, fact, q.b));
+  else
+    detail::why_not_usage(out, r, q);
   return out.str();
 }
 
