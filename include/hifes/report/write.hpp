@@ -169,6 +169,70 @@ inline std::string valued(const Timeline<Hierarchy>& t, std::size_t n,
   return std::string(h.is_one_way() ? "One-way(" + names[h.front] + ")" : to_string(h.kind)) + " (" +
          to_string(t.source(n)) + ")";
 }
+
+// The evidence of a relation: the event (Eq. 2 or 3, or a cover) and the state variables that
+// made it, then how it ended.
+inline void write_relation_evidence(std::ostream& out, const ObserveResult& r, const Relation& rel,
+                                    const char* indent) {
+  const auto& st = r.state.states;
+  const auto& names = r.objects;
+  const std::size_t n = rel.start_frame;
+  const ObjectIndex k = rel.object, j = rel.carrier;
+  const auto& p = st.pair(k, j);
+  // The object that stopped: k, or for a container moved over k, the container j.
+  const ObjectIndex mover = rel.covered ? j : k;
+  if (rel.covered) {
+    char rise[32];
+    std::snprintf(rise, sizeof rise, "%.3f", rel.rise);
+    out << indent << "LOAD (Eq. 2) of " << names[j] << " onto " << names[k] << " at " << at_frame(r, n)
+        << ", but " << names[j] << " rests " << rise
+        << " m above where it rested before (less than cover_rise): it was moved over " << names[k] << "\n";
+  } else {
+    out << indent << (rel.kind == RelationKind::On ? "LOAD (Eq. 2): " : "BOX (Eq. 3): ") << names[k]
+        << " stops at " << at_frame(r, n) << (rel.kind == RelationKind::On ? " on " : " in ") << names[j]
+        << "\n";
+  }
+  out << indent << "  s_M(" << names[mover] << "): " << valued(st.object(mover).movement, n - 1)
+      << " at frame " << n - 1 << ", " << valued(st.object(mover).movement, n) << " at frame " << n << "\n";
+  out << indent << "  S_D(" << names[k] << ", " << names[j] << ") = " << valued(p.distance, n) << "\n";
+  out << indent << "  S_H = " << valued(p.hierarchy, n, names)
+      << (rel.covered                    ? ": it hides " + names[k]
+          : rel.kind == RelationKind::On ? ": it hides the other"
+                                         : ": the other hides it")
+      << "\n";
+  if (!rel.covered) {
+    out << indent << "  S_C at frame " << n - 1 << " = " << valued(p.co_movement, n - 1)
+        << ", not Yes: not carried in together\n";
+  }
+  if (rel.end_frame) {
+    out << indent << "  ended at " << at_frame(r, *rel.end_frame) << ": " << names[k]
+        << " moved on its own\n";
+  } else {
+    out << indent << "  held to the end: " << names[k] << " never moved on its own afterwards\n";
+  }
+}
+
+// Where object k is at the end, for its (at k place) goal, and how that is known.
+inline void write_at_evidence(std::ostream& out, const ObserveResult& r, const Goal& g) {
+  const auto& st = r.state.states;
+  const auto& names = r.objects;
+  const std::size_t last = st.frame_count() - 1;
+  const ObjectIndex k = g.object;
+  const Eigen::Vector3d e = r.state.estimate[k][last];
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f) m", e.x(), e.y(), e.z());
+  out << "(at " << names[k] << " " << g.place << ")\n  where it is at the end, " << at_frame(r, last) << ": "
+      << buf << ", inside " << g.place << "\n";
+  if (st.object(k).recognizability[last] == Recognizability::Rec) {
+    out << "  seen there (observed)\n";
+  } else if (r.state.occluder[k][last] != no_object) {
+    out << "  not seen: hidden by " << names[r.state.occluder[k][last]] << " ("
+        << to_string(st.pair(k, r.state.occluder[k][last]).hierarchy.source(last))
+        << "), so at its occluder's position plus the offset they had (A3)\n";
+  } else {
+    out << "  not seen: at its last estimated position\n";
+  }
+}
 }  // namespace detail
 
 /// @brief Writes, for each goal and usage, the chain of evidence: the event, its frame and time,
@@ -179,43 +243,6 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
   const auto& st = r.state.states;
   const auto& names = r.objects;
   for (const auto& w : r.warnings) out << "warning: " << to_string(w.code) << ": " << w.message << "\n";
-  const auto relation_evidence = [&](const Relation& rel, const char* indent) {
-    const std::size_t n = rel.start_frame;
-    const ObjectIndex k = rel.object, j = rel.carrier;
-    const auto& p = st.pair(k, j);
-    // The object that stopped: k, or for a container moved over k, the container j.
-    const ObjectIndex mover = rel.covered ? j : k;
-    if (rel.covered) {
-      char rise[32];
-      std::snprintf(rise, sizeof rise, "%.3f", rel.rise);
-      out << indent << "LOAD (Eq. 2) of " << names[j] << " onto " << names[k] << " at " << at_frame(r, n)
-          << ", but " << names[j] << " rests " << rise
-          << " m above where it rested before (less than cover_rise): it was moved over " << names[k] << "\n";
-    } else {
-      out << indent << (rel.kind == RelationKind::On ? "LOAD (Eq. 2): " : "BOX (Eq. 3): ") << names[k]
-          << " stops at " << at_frame(r, n) << (rel.kind == RelationKind::On ? " on " : " in ") << names[j]
-          << "\n";
-    }
-    out << indent << "  s_M(" << names[mover] << "): " << valued(st.object(mover).movement, n - 1)
-        << " at frame " << n - 1 << ", " << valued(st.object(mover).movement, n) << " at frame " << n << "\n";
-    out << indent << "  S_D(" << names[k] << ", " << names[j] << ") = " << valued(p.distance, n) << "\n";
-    out << indent << "  S_H = " << valued(p.hierarchy, n, names)
-        << (rel.covered                    ? ": it hides " + names[k]
-            : rel.kind == RelationKind::On ? ": it hides the other"
-                                           : ": the other hides it")
-        << "\n";
-    if (!rel.covered) {
-      out << indent << "  S_C at frame " << n - 1 << " = " << valued(p.co_movement, n - 1)
-          << ", not Yes: not carried in together\n";
-    }
-    if (rel.end_frame) {
-      out << indent << "  ended at " << at_frame(r, *rel.end_frame) << ": " << names[k]
-          << " moved on its own\n";
-    } else {
-      out << indent << "  held to the end: " << names[k] << " never moved on its own afterwards\n";
-    }
-  };
-  const std::size_t last = st.frame_count() - 1;
   out << "knowledge: " << r.knowledge.rounds << " rounds; values filled by K1 " << r.knowledge.filled[0]
       << ", K2 " << r.knowledge.filled[1] << ", K3 " << r.knowledge.filled[2] << ", K4 "
       << r.knowledge.filled[3] << ", K5 " << r.knowledge.filled[4] << ", K6 " << r.knowledge.filled[5]
@@ -230,30 +257,17 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
   for (const auto& g : r.task.goals) {
     const ObjectIndex k = g.object;
     if (g.kind == GoalKind::At) {
-      const Eigen::Vector3d e = r.state.estimate[k][last];
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f) m", e.x(), e.y(), e.z());
-      out << "(at " << names[k] << " " << g.place << ")\n  where it is at the end, " << at_frame(r, last)
-          << ": " << buf << ", inside " << g.place << "\n";
-      if (st.object(k).recognizability[last] == Recognizability::Rec) {
-        out << "  seen there (observed)\n";
-      } else if (r.state.occluder[k][last] != no_object) {
-        out << "  not seen: hidden by " << names[r.state.occluder[k][last]] << " ("
-            << to_string(st.pair(k, r.state.occluder[k][last]).hierarchy.source(last))
-            << "), so at its occluder's position plus the offset they had (A3)\n";
-      } else {
-        out << "  not seen: at its last estimated position\n";
-      }
+      detail::write_at_evidence(out, r, g);
     } else {
       out << "(" << (g.kind == GoalKind::On ? "on " : "in ") << names[k] << " " << names[*g.other] << ")\n";
-      relation_evidence(r.task.relations[*g.relation], "  ");
+      detail::write_relation_evidence(out, r, r.task.relations[*g.relation], "  ");
     }
   }
   for (const auto& u : r.task.usages) {
     const auto& rel = r.task.relations[u.relation];
     out << "(" << to_string(u.kind) << "? " << names[u.object] << ")\n";
     if (u.kind == UsageKind::Mat || u.kind == UsageKind::Storage) {
-      relation_evidence(rel, "  ");
+      detail::write_relation_evidence(out, r, rel, "  ");
     } else {
       const std::size_t n = u.frame;
       out << "  carried " << names[rel.object] << (rel.kind == RelationKind::On ? " on it" : " in it")
