@@ -24,6 +24,8 @@ namespace detail {
 /// Deflate (RFC 1951) with the fixed Huffman codes and greedy LZ77 matching over a 32 KiB window
 /// (hash chains of 3-byte prefixes): small, dependency-free, and plenty for rendered frames.
 inline std::string deflate_fixed(const std::string& in) {
+  // Over 80 lines: the bit writer, the RFC's length and distance tables and the matcher share
+  // the output state; the tables are data, not steps.
   std::string out;
   std::uint32_t acc = 0;
   int nbits = 0;

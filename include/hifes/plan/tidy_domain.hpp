@@ -20,6 +20,7 @@ enum class Hands : std::uint8_t { OneObject, TwoObjects };
 /// (as-storage) and carrying together (as-tray, as-container): an object can be held when it is
 /// `liftable`, which loading deletes unless the carrier is a tray or a container.
 inline const char* tidy_domain_pddl() {
+  // Over 80 lines: it is the domain's PDDL text, one literal.
   return R"PDDL(; The Hi-Fes tidying domain (Nagahama & Yamazaki, Sec. III-A), written by hifes.
 ; Usages are static facts learned from a demonstration. PDDL forbids '?' in names, so the
 ; paper's as-mat? is as-mat here, and so on.
