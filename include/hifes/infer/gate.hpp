@@ -92,31 +92,42 @@ namespace detail {
 /// the track it returns, that state and report in @p state / @p knowledge (observe() reuses them
 /// rather than computing them again). @p state is left empty otherwise. Returns nullopt when
 /// nothing was dropped (the track is @p seq itself: no copy).
+// The gate's work on one track: what is kept, and why each dropped detection was dropped.
 template <typename Scalar>
-[[nodiscard]] std::optional<TrackSequence<Scalar>> gate_detections(
-    const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
-    const KnowledgeSwitches& rules, std::optional<InferenceState>* state, KnowledgeReport* knowledge,
-    const Extensions& ext) {
-  params.validate();
-  const std::size_t nf = seq.frame_count(), no = seq.object_count();
-  check_inference_size(no, nf);
-  const auto& obs = seq.observations();
+struct Gate {
+  const TrackSequence<Scalar>& seq;
+  const Parameters& params;
+  const std::vector<Observation<Scalar>>& obs;
+  std::size_t nf, no;
   // keep[k][n]: the detection of k at n is accepted (only meaningful where recognized).
-  std::vector<std::vector<std::uint8_t>> keep(no, std::vector<std::uint8_t>(nf, 0));
-  std::vector<std::vector<std::uint8_t>> why(no, std::vector<std::uint8_t>(nf, 0));
-  const auto pos = [&](std::size_t n, ObjectIndex k) -> Eigen::Vector3d {
-    return obs[n * no + k].position.template cast<double>();
-  };
-  const auto t = [&](std::size_t n) { return static_cast<double>(seq.times()[n]); };
-  for (std::size_t n = 0; n < nf; ++n) {
-    for (ObjectIndex k = 0; k < no; ++k) keep[k][n] = obs[n * no + k].recognized ? 1 : 0;
+  std::vector<std::vector<std::uint8_t>> keep;
+  std::vector<std::vector<std::uint8_t>> why;  // GateRule + 1 where dropped, else 0
+  bool dropped_any = false;
+
+  Gate(const TrackSequence<Scalar>& s, const Parameters& p)
+      : seq(s),
+        params(p),
+        obs(s.observations()),
+        nf(s.frame_count()),
+        no(s.object_count()),
+        keep(no, std::vector<std::uint8_t>(nf, 0)),
+        why(no, std::vector<std::uint8_t>(nf, 0)) {
+    for (std::size_t n = 0; n < nf; ++n) {
+      for (ObjectIndex k = 0; k < no; ++k) keep[k][n] = obs[n * no + k].recognized ? 1 : 0;
+    }
   }
-  const auto drop = [&](ObjectIndex k, std::size_t n, GateRule r) {
+  Eigen::Vector3d pos(std::size_t n, ObjectIndex k) const {
+    return obs[n * no + k].position.template cast<double>();
+  }
+  double t(std::size_t n) const { return static_cast<double>(seq.times()[n]); }
+  void drop(ObjectIndex k, std::size_t n, GateRule r) {
     keep[k][n] = 0;
     why[k][n] = static_cast<std::uint8_t>(static_cast<int>(r) + 1);
-  };
+    dropped_any = true;
+  }
+
   // Coincide: against the object's own last accepted detection.
-  if (params.gate_coincide > 0.0) {
+  void coincide() {
     std::vector<std::optional<Eigen::Vector3d>> last(no);
     const double coincide2 = params.gate_coincide * params.gate_coincide * (1.0 + 1e-9);
     for (std::size_t n = 0; n < nf; ++n) {
@@ -139,49 +150,57 @@ template <typename Scalar>
       }
     }
   }
-  for (ObjectIndex k = 0; k < no; ++k) {
-    // Speed: a spike away from both accepted neighbours within gap_max.
-    std::optional<std::size_t> prev;
-    for (std::size_t n = 0; n < nf; ++n) {
-      if (!keep[k][n]) continue;
-      std::optional<std::size_t> next;
-      for (std::size_t m = n + 1; m < nf && t(m) - t(n) <= params.gap_max; ++m) {
-        if (keep[k][m]) {
-          next = m;
-          break;
+
+  // Speed: a spike away from both accepted neighbours within gap_max.
+  void speed() {
+    for (ObjectIndex k = 0; k < no; ++k) {
+      std::optional<std::size_t> prev;
+      for (std::size_t n = 0; n < nf; ++n) {
+        if (!keep[k][n]) continue;
+        std::optional<std::size_t> next;
+        for (std::size_t m = n + 1; m < nf && t(m) - t(n) <= params.gap_max; ++m) {
+          if (keep[k][m]) {
+            next = m;
+            break;
+          }
         }
+        const auto too_fast = [&](std::size_t m) {
+          return (pos(m, k) - pos(n, k)).norm() >
+                 params.gate_speed * std::abs(t(m) - t(n)) + params.gate_slack;
+        };
+        const bool has_prev = prev && t(n) - t(*prev) <= params.gap_max;
+        if (has_prev && too_fast(*prev) && (!next || too_fast(*next))) {
+          drop(k, n, GateRule::Speed);
+          continue;
+        }
+        prev = n;
       }
-      const auto too_fast = [&](std::size_t m) {
-        return (pos(m, k) - pos(n, k)).norm() > params.gate_speed * std::abs(t(m) - t(n)) + params.gate_slack;
-      };
-      const bool has_prev = prev && t(n) - t(*prev) <= params.gap_max;
-      if (has_prev && too_fast(*prev) && (!next || too_fast(*next))) {
-        drop(k, n, GateRule::Speed);
-        continue;
-      }
-      prev = n;
     }
   }
-  // Blip, in rounds: the knowledge on what is kept so far says which objects are hidden.
-  // Only a short run followed by a long gap (or the end) can be a blip; without one, no knowledge
-  // is needed (the common case costs O(frames x objects)).
-  bool candidate = false;
-  for (ObjectIndex k = 0; k < no && !candidate; ++k) {
-    for (std::size_t a = 0; a < nf && !candidate;) {
-      if (!keep[k][a]) {
-        ++a;
-        continue;
+
+  // Only a short run followed by a long gap (or the end) can be a blip.
+  bool blip_candidate() const {
+    bool candidate = false;
+    for (ObjectIndex k = 0; k < no && !candidate; ++k) {
+      for (std::size_t a = 0; a < nf && !candidate;) {
+        if (!keep[k][a]) {
+          ++a;
+          continue;
+        }
+        std::size_t b = a;
+        while (b < nf && keep[k][b]) ++b;
+        std::size_t m = b;
+        while (m < nf && !keep[k][m]) ++m;
+        candidate =
+            t(b - 1) - t(a) <= params.gate_blip && (m == nf || t(m) - t(b - 1) >= params.gate_isolation);
+        a = b;
       }
-      std::size_t b = a;
-      while (b < nf && keep[k][b]) ++b;
-      std::size_t m = b;
-      while (m < nf && !keep[k][m]) ++m;
-      candidate =
-          t(b - 1) - t(a) <= params.gate_blip && (m == nf || t(m) - t(b - 1) >= params.gate_isolation);
-      a = b;
     }
+    return candidate;
   }
-  const auto without_dropped = [&]() {
+
+  // The track with the dropped detections made unrecognized.
+  TrackSequence<Scalar> without_dropped() const {
     TrackSequence<Scalar> out(seq.object_names());
     for (const auto& p : seq.places()) out.add_place(p.name, p.min, p.max);
     for (const auto& [name, value] : seq.params()) out.set_param(name, value);
@@ -193,18 +212,11 @@ template <typename Scalar>
       out.append_frame(seq.time(n), f);
     }
     return out;
-  };
-  bool dropped_any = false;
-  for (ObjectIndex k = 0; k < no && !dropped_any; ++k) {
-    for (std::size_t n = 0; n < nf && !dropped_any; ++n) dropped_any = why[k][n] != 0;
   }
-  for (int round = 0; round < 8 && candidate; ++round) {
-    InferenceState st;
-    if (dropped_any)
-      st = make_inference_state(without_dropped(), params, ext);
-    else
-      st = make_inference_state(seq, params, ext);  // no copy in the common case
-    const KnowledgeReport kr = run_knowledge(st, rules);
+
+  // One round of the blip rule, with the knowledge @p st on what is kept so far: drops the short,
+  // isolated runs far from where the object is known to be. @return whether it dropped any.
+  bool blip_round(const InferenceState& st) {
     bool any = false;
     for (ObjectIndex k = 0; k < no; ++k) {
       for (std::size_t a = 0; a < nf;) {
@@ -263,17 +275,15 @@ template <typename Scalar>
                           (!next_run || (pos(*next_run, k) - mean).norm() > params.d_near);
         if (isolated && away) {
           for (std::size_t m = a; m < b; ++m) drop(k, m, GateRule::Blip);
-          any = dropped_any = true;
+          any = true;
         }
         a = b;
       }
     }
-    if (!any) {
-      if (state != nullptr) *state = std::move(st), *knowledge = kr;  // it is the returned track's
-      break;
-    }
+    return any;
   }
-  if (report != nullptr) {
+
+  void report_to(GateReport* report) const {
     for (std::size_t n = 0; n < nf; ++n) {
       for (ObjectIndex k = 0; k < no; ++k) {
         if (why[k][n] != 0)
@@ -281,8 +291,36 @@ template <typename Scalar>
       }
     }
   }
-  if (!dropped_any) return std::nullopt;  // nothing dropped: the sequence as it is
-  return without_dropped();
+};
+
+template <typename Scalar>
+[[nodiscard]] std::optional<TrackSequence<Scalar>> gate_detections(
+    const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
+    const KnowledgeSwitches& rules, std::optional<InferenceState>* state, KnowledgeReport* knowledge,
+    const Extensions& ext) {
+  params.validate();
+  check_inference_size(seq.object_count(), seq.frame_count());
+  Gate<Scalar> g(seq, params);
+  if (params.gate_coincide > 0.0) g.coincide();
+  g.speed();
+  // Blip, in rounds: the knowledge on what is kept so far says which objects are hidden.
+  // Without a candidate no knowledge is needed (the common case costs O(frames x objects)).
+  const bool candidate = g.blip_candidate();
+  for (int round = 0; round < 8 && candidate; ++round) {
+    InferenceState st;
+    if (g.dropped_any)
+      st = make_inference_state(g.without_dropped(), params, ext);
+    else
+      st = make_inference_state(seq, params, ext);  // no copy in the common case
+    const KnowledgeReport kr = run_knowledge(st, rules);
+    if (!g.blip_round(st)) {
+      if (state != nullptr) *state = std::move(st), *knowledge = kr;  // it is the returned track's
+      break;
+    }
+  }
+  if (report != nullptr) g.report_to(report);
+  if (!g.dropped_any) return std::nullopt;  // nothing dropped: the sequence as it is
+  return g.without_dropped();
 }
 }  // namespace detail
 
