@@ -92,6 +92,23 @@ template <typename Scalar>
   return vel;
 }
 
+/// @brief s_M from a velocity: Unknown when it is missing (NaN), Yes from v_thr up, else No.
+[[nodiscard]] inline Movement movement_of(const Eigen::Vector3d& v, const Parameters& params) {
+  return !v.allFinite() ? Movement::Unknown : v.norm() >= params.v_thr ? Movement::Yes : Movement::No;
+}
+
+/// @brief S_C from the two objects' s_M (@p m0, @p m1) and velocities: co_movement_of() when
+/// each s_M is already known (compute_raw_states() computes it once per object).
+[[nodiscard]] inline CoMovement co_movement_of(Movement m0, Movement m1, const Eigen::Vector3d& v0,
+                                               const Eigen::Vector3d& v1, const Parameters& params,
+                                               bool as_printed = false) {
+  if (m0 == Movement::Unknown || m1 == Movement::Unknown) return CoMovement::Unknown;
+  if (m0 == Movement::No && m1 == Movement::No) return CoMovement::Unknown;
+  if (m0 != m1) return CoMovement::No;
+  const bool differ = (v0 - v1).norm() >= params.e_a;
+  return differ != as_printed ? CoMovement::No : CoMovement::Yes;
+}
+
 /// @brief The paper's co-movement formula (Sec. IV-D-1) for two velocities (NaN = unknown).
 ///
 /// Unknown when a velocity is missing or neither object moves; No when exactly one moves, or both
@@ -100,13 +117,7 @@ template <typename Scalar>
 /// (No when both move with ||v0 - v1|| < e_a), see Extensions::co_movement_as_printed.
 [[nodiscard]] inline CoMovement co_movement_of(const Eigen::Vector3d& v0, const Eigen::Vector3d& v1,
                                                const Parameters& params, bool as_printed = false) {
-  if (!v0.allFinite() || !v1.allFinite()) return CoMovement::Unknown;
-  const bool m0 = v0.norm() >= params.v_thr;
-  const bool m1 = v1.norm() >= params.v_thr;
-  if (!m0 && !m1) return CoMovement::Unknown;
-  if (m0 != m1) return CoMovement::No;
-  const bool differ = (v0 - v1).norm() >= params.e_a;
-  return differ != as_printed ? CoMovement::No : CoMovement::Yes;
+  return co_movement_of(movement_of(v0, params), movement_of(v1, params), v0, v1, params, as_printed);
 }
 
 /// @brief Computes the five state variables as observed, with every value's Source = Observed.
@@ -147,20 +158,13 @@ template <typename Scalar>
       const bool r = obs[n * no + k].recognized;
       ok.recognizability.observe(n, r ? Recognizability::Rec : Recognizability::Unrec);
       const auto& v = vel[k][n];
-      moving[k][n] = !v.allFinite()             ? Movement::Unknown
-                     : v.norm() >= params.v_thr ? Movement::Yes
-                                                : Movement::No;
+      moving[k][n] = movement_of(v, params);
       ok.movement.observe(n, moving[k][n]);
     }
   }
-  // co_movement_of(vel[a][n], vel[b][n]), with the two s_M above
   const auto co_movement = [&](ObjectIndex a, ObjectIndex b, std::size_t n) {
-    const Movement ma = moving[a][n], mb = moving[b][n];
-    if (ma == Movement::Unknown || mb == Movement::Unknown || (ma == Movement::No && mb == Movement::No))
-      return CoMovement::Unknown;
-    if (ma != mb) return CoMovement::No;
-    const bool differ = (vel[a][n] - vel[b][n]).norm() >= params.e_a;
-    return differ != ext.co_movement_as_printed ? CoMovement::No : CoMovement::Yes;
+    return co_movement_of(moving[a][n], moving[b][n], vel[a][n], vel[b][n], params,
+                          ext.co_movement_as_printed);
   };
   const double dn2 = params.d_near * params.d_near;
   // Frame by frame (the track is frame-major), every pair in pair_index order: each pair's
