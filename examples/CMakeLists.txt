@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The program's commands, compiled once for the program and for the fuzz replay (tests/fuzz).
-add_library(hifes_cli_core OBJECT hifes_cli.cpp)
+add_library(hifes_cli_core OBJECT hifes_cli.cpp cli/observe.cpp cli/plan.cpp cli/sim.cpp cli/arm.cpp)
 target_link_libraries(hifes_cli_core PUBLIC hifes::hifes)
 target_include_directories(hifes_cli_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 add_executable(hifes-cli hifes_main.cpp)

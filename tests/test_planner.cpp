@@ -5,7 +5,10 @@
 #include <hifes/plan/planner.hpp>
 #include <hifes/plan/tidy_problem.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 namespace {
 
@@ -193,6 +196,37 @@ TEST_CASE("the validator rejects plans that break a precondition or miss the goa
   // A ':' with no action after it is an unknown line, not a read past its end (found by the fuzzer).
   CHECK_THROWS_AS(hifes::plan::parse_plan(rep.task, "0: hold\n"), hifes::ParseError);
   CHECK(hifes::plan::parse_plan(rep.task, "0: " + rep.task.actions[plan[0]].text() + "\n").size() == 1);
+}
+
+TEST_CASE("read_task and read_plan_file: the files hifes plan and hifes validate read", "[planner][pddl]") {
+  const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/t3.csv");
+  const auto r = hifes::observe(seq, {hifes::parameters_for(seq), {}});
+  const auto problem = hifes::tidy_problem(r, seq, hifes::first_frame_state(r, seq), {});
+  const std::string dir = std::string(HIFES_TEST_TMP) + "/read_task";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/domain.pddl") << hifes::pddl::to_pddl(hifes::tidy_domain());
+  std::ofstream(dir + "/problem.pddl") << hifes::pddl::to_pddl(problem);
+  const auto task = hifes::plan::read_task(dir + "/domain.pddl", dir + "/problem.pddl");
+  const auto domain = hifes::tidy_domain();
+  const auto direct =
+      hifes::plan::ground(domain, hifes::pddl::parse_problem(hifes::pddl::to_pddl(problem), domain));
+  REQUIRE(task.actions.size() == direct.actions.size());
+  for (std::size_t a = 0; a < task.actions.size(); ++a)
+    CHECK(task.actions[a].text() == direct.actions[a].text());
+  const auto found = hifes::plan::astar(task, {});
+  REQUIRE(found.status == hifes::plan::PlanStatus::Solved);
+  std::ofstream(dir + "/plan.txt") << [&] {
+    std::ostringstream o;
+    hifes::plan::write_plan(o, task, found.plan);
+    return o.str();
+  }();
+  CHECK(hifes::plan::read_plan_file(task, dir + "/plan.txt") == found.plan);
+  // Errors name the file: a missing one, and the line of an action the problem does not have.
+  CHECK_THROWS_WITH(hifes::plan::read_task(dir + "/none.pddl", dir + "/problem.pddl"),
+                    Catch::Matchers::Contains(dir + "/none.pddl"));
+  std::ofstream(dir + "/bad-plan.txt") << "; a comment\n(fly aero)\n";
+  CHECK_THROWS_WITH(hifes::plan::read_plan_file(task, dir + "/bad-plan.txt"),
+                    Catch::Matchers::Contains(dir + "/bad-plan.txt:2:1"));
 }
 
 TEST_CASE("unsolvable problems are reported as such", "[planner]") {

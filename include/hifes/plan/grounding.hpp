@@ -15,6 +15,7 @@
 
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
+#include <hifes/input.hpp>
 #include <hifes/plan/pddl.hpp>
 #include <hifes/plan/tidy_domain.hpp>
 
@@ -592,6 +593,18 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
       detail::interchangeable(no, t.object_type, constant, init_all, goal_all, limits.max_symmetry_checks);
   t.structure = detail::is_tidy_domain(domain) ? TaskStructure::Tidy : TaskStructure::General;
   return t;
+}
+
+/// @brief Reads the domain file @p domain_path and the problem file @p problem_path (each within
+/// input_limits::pddl) and grounds them: the task `hifes plan` and `hifes validate` work on.
+/// @throws InvalidArgument for a file that cannot be read, ParseError at `file:line:column` of a
+/// malformed one, LimitError beyond the input or grounding limits.
+[[nodiscard]] inline Task read_task(const std::string& domain_path, const std::string& problem_path,
+                                    const GroundingLimits& limits = {}) {
+  const auto domain = pddl::parse_domain(read_text_file(domain_path, input_limits::pddl), domain_path);
+  return ground(domain,
+                pddl::parse_problem(read_text_file(problem_path, input_limits::pddl), domain, problem_path),
+                limits);
 }
 
 }  // namespace hifes::plan

@@ -105,4 +105,9 @@ inline void write_plan(std::ostream& out, const Task& task, const std::vector<Ac
   out << "; cost = " << plan.size() << " (unit cost)\n";
 }
 
+/// @brief Reads the plan file @p path (within input_limits::plan) with parse_plan().
+[[nodiscard]] inline std::vector<ActionId> read_plan_file(const Task& task, const std::string& path) {
+  return parse_plan(task, read_text_file(path, input_limits::plan), path);
+}
+
 }  // namespace hifes::plan

@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// hifes observe and hifes states, the argument list and the flags observe and reproduce share.
+#include "commands.hpp"
+
+#include <hifes/infer/observe.hpp>
+#include <hifes/report/states.hpp>
+#include <hifes/report/timeline_svg.hpp>
+#include <hifes/report/write.hpp>
+#include <hifes/track/io.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace hifes_cli {
+
+Args::Args(int argc, char** argv) : v_(argv + 1, argv + argc) {}
+
+std::string Args::next(const std::string& what) {
+  if (empty()) throw UsageError("expected " + what);
+  return v_[i_++];
+}
+
+double Args::number(const std::string& flag) {
+  const std::string s = next("a number after " + flag);
+  const auto d = hifes::parse_number(s);
+  if (!d) throw UsageError("expected a finite number after " + flag + ", got '" + s + "'");
+  return *d;
+}
+
+double Args::whole(const std::string& flag, double lo, double hi, const std::string& expected) {
+  const double d = number(flag);
+  if (d < lo || d > hi || d != std::floor(d)) throw UsageError(expected + ", got " + hifes::format_number(d));
+  return d;
+}
+
+void parse_flags(Args& args, const std::string& command, const Flags& flags,
+                 const std::function<void(const std::string&)>& operand) {
+  while (!args.empty()) {
+    const std::string a = args.next("an argument");
+    const auto f = std::find_if(flags.begin(), flags.end(), [&](const auto& x) { return x.first == a; });
+    if (f != flags.end())
+      f->second();
+    else if (operand && !(a.size() > 1 && a[0] == '-'))
+      operand(a);
+    else
+      throw UsageError("unknown option '" + a + "' for " + command);
+  }
+}
+
+hifes::TrackSequence<double> read_input(const std::string& path) {
+  hifes::TrackReadOptions options;
+  options.within_inference_limits = true;
+  return path == "-" ? hifes::read_track(std::cin, "<stdin>", options)
+                     : hifes::read_track_file(path, options);
+}
+
+std::uint64_t parse_seed(Args& args) {
+  return static_cast<std::uint64_t>(
+      args.whole("--seed", 0, 1e15, "--seed: expected a whole seed in 0..1e15"));
+}
+
+ObserveFlags parse_observe_flags(Args& args, const std::string& command, Flags flags) {
+  ObserveFlags f;
+  flags.emplace_back("--json", [&] { f.json = true; });
+  flags.emplace_back("--no-gate", [&] { f.without.push_back("gate"); });
+  flags.emplace_back("--paper", [&] { f.paper = true; });
+  flags.emplace_back("--strict", [&] { f.strict = true; });
+  flags.emplace_back("--without", [&] {
+    std::stringstream ss(args.next("K1..K6 or an extension after --without"));
+    for (std::string k; std::getline(ss, k, ',');) {
+      if (!hifes::ObserveOptions{}.disable(k))
+        throw UsageError("expected K1..K6, gate or one of " + std::string(hifes::Extensions::names) +
+                         " after --without, got '" + k + "'");
+      f.without.push_back(k);
+    }
+  });
+  for (const auto& [flag, name] : {std::pair<std::string, std::string>{"--d-near", "d_near"},
+                                   {"--v-thr", "v_thr"},
+                                   {"--e-a", "e_a"},
+                                   {"--a", "a_disp"},
+                                   {"--a-disp", "a_disp"},
+                                   {"--v-window", "v_window"},
+                                   {"--gap-max", "gap_max"}})
+    flags.emplace_back(flag,
+                       [&, flag = flag, name = name] { f.overrides.emplace_back(name, args.number(flag)); });
+  parse_flags(args, command, flags, [&](const std::string& a) {
+    if (f.file) throw UsageError("expected one FILE, got a second: '" + a + "'");
+    f.file = a;
+  });
+  if (!f.file) throw UsageError(command + " needs a FILE");
+  return f;
+}
+
+hifes::ObserveOptions observe_options(const ObserveFlags& f, const hifes::TrackSequence<double>& seq) {
+  hifes::Parameters params = hifes::parameters_for(seq);
+  for (const auto& [k, v] : f.overrides) {
+    try {
+      params.set(k, v);
+    } catch (const hifes::InvalidArgument& e) {  // named by its flag: --d-near, --gap-max, ...
+      std::string flag = "--" + k;
+      std::replace(flag.begin() + 2, flag.end(), '_', '-');
+      throw UsageError(flag + ": " + e.message());
+    }
+  }
+  hifes::ObserveOptions opt = f.paper ? hifes::ObserveOptions::paper(params) : hifes::ObserveOptions{};
+  opt.params = params;
+  opt.strict = f.strict;
+  for (const auto& w : f.without) (void)opt.disable(w);
+  return opt;
+}
+
+int cmd_observe(Args& args) {
+  std::optional<std::string> svg, why;
+  bool explain = false;
+  const auto f = parse_observe_flags(
+      args, "observe",
+      {{"--svg", [&] { svg = args.next("a FILE after --svg"); }},
+       {"--explain", [&] { explain = true; }},
+       {"--why", [&] { why = args.next("a fact after --why, e.g. \"(on cup tray)\""); }}});
+  const auto seq = read_input(*f.file);
+  if (f.json && explain) throw UsageError("--json and --explain cannot be used together");
+  const auto r = hifes::observe(seq, observe_options(f, seq));
+  if (svg) {
+    hifes::TimelineOptions topt;
+    topt.title = "Hi-Fes timeline: " + f.file->substr(f.file->find_last_of('/') + 1);
+    hifes::write_file(*svg, [&](std::ostream& o) { hifes::write_timeline_svg(o, r, topt); });
+  }
+  if (why)
+    std::cout << hifes::why_not(r, *why);
+  else if (f.json)
+    hifes::write_json(std::cout, r);
+  else if (explain)
+    hifes::write_explanation(std::cout, r);
+  else
+    hifes::write_text(std::cout, r);
+  return 0;
+}
+
+int cmd_states(Args& args) {
+  const std::string file = args.next("a FILE after states");
+  if (!args.empty()) throw UsageError("states takes one FILE");
+  const auto seq = read_input(file);
+  hifes::ObserveOptions opt;
+  opt.params = hifes::parameters_for(seq);
+  hifes::write_state_table(std::cout, hifes::observe(seq, opt));
+  return 0;
+}
+
+}  // namespace hifes_cli
