@@ -6,10 +6,10 @@ if(EXISTS "${Catch2_DIR}/../../../share/Catch2")
 endif()
 include(Catch)
 
-# Every public header compiles on its own: one translation unit per header. Off in the
-# sanitizer build of the test command (tests/run.sh): what it checks does not depend on the
-# sanitizers, and clang sees every header with warnings as errors there through the README's
-# example, which includes <hifes/hifes.hpp>.
+# Every public header compiles on its own: one translation unit per header (umbrellas aside).
+# Off in the sanitizer build of the test command (tests/run.sh): what it checks does not depend
+# on the sanitizers, and clang sees every header with warnings as errors there through the
+# README's example, which includes <hifes/hifes.hpp>.
 find_package(urdfdom QUIET)  # the optional URDF loader: its header and its test
 option(HIFES_HEADER_CHECK "Compile every public header alone (self-containment)" ON)
 if(HIFES_HEADER_CHECK)
@@ -19,6 +19,14 @@ if(HIFES_HEADER_CHECK)
   foreach(h IN LISTS _hdrs)
     if(h STREQUAL "hifes/motion/urdf.hpp" AND NOT urdfdom_FOUND)
       continue()  # optional header: needs urdfdom
+    endif()
+    # An umbrella (nothing but #include lines, comments and #pragma once) is self-contained when
+    # the headers it includes are, and each of those has its own unit here: it is not compiled
+    # alone (hifes/hifes.hpp alone took 28 s of the g++ build). The README's example includes it.
+    file(STRINGS ${PROJECT_SOURCE_DIR}/include/${h} _lines)
+    list(FILTER _lines EXCLUDE REGEX "^[ \t]*(//.*|#pragma once|#include <hifes/[a-z_/]+\\.hpp>)?[ \t]*$")
+    if(NOT _lines)
+      continue()
     endif()
     string(MAKE_C_IDENTIFIER "${h}" id)
     file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp CONTENT "#include <${h}>\n")

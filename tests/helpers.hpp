@@ -67,6 +67,10 @@ inline int sweep_seeds() {
   return s != nullptr ? std::max(1, std::atoi(s)) : 20;
 }
 
+/// The share of @p n samples a sampling test takes: all of them in the Release run, seeds/20 of
+/// them (at least one) where HIFES_SWEEP_SEEDS makes the sweeps shorter (the sanitizer build).
+inline int sweep_share(int n) { return std::max(1, n * sweep_seeds() / 20); }
+
 /// The whole file at @p path as bytes ("" when it cannot be read).
 inline std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -25,12 +25,17 @@ run() {  # name, then cmake options
   (cd "$dir" && ctest -j "$jobs" --output-on-failure --timeout 600)
   echo "== $name: built in $((t1 - t0)) s, tested in $((SECONDS - t1)) s" >&2
 }
-run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release
-# Under the sanitizers the seed sweeps (rendered T1-T4, arm motions) run 3 seeds each; the
-# Release run above runs all 20.
+# Release at -O2 rather than CMake's -O3: the same optimised code paths, a fifth less compile.
+run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG"
+# Under the sanitizers the seed sweeps (rendered T1-T4, arm motions) run 3 seeds each and the
+# sampling tests (IK targets, place positions) 3/20 of their samples; the Release run above runs
+# them all.
 export HIFES_SWEEP_SEEDS=3
+# Line tables only, not full debug information: a sanitizer report still names file and line,
+# and the build is an eighth shorter.
 run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SANITIZE=ON \
-    -DCMAKE_CXX_FLAGS="-O1" -DHIFES_HEADER_CHECK=OFF -DHIFES_BUILD_FUZZERS=ON
+    -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_CXX_FLAGS_DEBUG="-gline-tables-only" -DHIFES_HEADER_CHECK=OFF \
+    -DHIFES_BUILD_FUZZERS=ON
 unset HIFES_SWEEP_SEEDS
 # The fuzz targets (libFuzzer, built above with the sanitizers), a minute each, one per core; a
 # finding fails CI.

@@ -12,7 +12,7 @@ TEST_CASE("IK on 10,000 reachable Aero targets from the zero seed: >= 99.5 % wit
     hifes::detail::Rng rng(42);
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(8);
     int ok = 0, claimed = 0;
-    const int n = 5000;  // per arm: 10,000 in all
+    const int n = test::sweep_share(5000);  // per arm: 10,000 in all (1,500 under the sanitizers)
     for (int i = 0; i < n; ++i) {
       Eigen::VectorXd q(8);
       for (int j = 0; j < 8; ++j) q[j] = static_cast<double>(rng.uniform(c.lower()[j], c.upper()[j]));

@@ -206,7 +206,8 @@ TEST_CASE(
                                         std::abs(hi.y())};
     const auto side = static_cast<std::size_t>(std::min_element(dist.begin(), dist.end()) - dist.begin());
     int failures = 0;
-    for (int i = 0; i < 1000; ++i) {
+    const int samples = test::sweep_share(1000);  // per place (150 under the sanitizers)
+    for (int i = 0; i < samples; ++i) {
       Eigen::Vector3d p(uniform(lo.x(), hi.x()), uniform(lo.y(), hi.y()), 0.0);
       const double in = uniform(0.0, depth);
       if (side == 0) p.x() = lo.x() + in;

@@ -58,70 +58,95 @@ TEST_CASE("the renderer's occlusion is real: a box hides what is behind it", "[p
   CHECK(nearest <= dist + 0.1);
 }
 
-TEST_CASE(
-    "rendered T1-T4 with the hand: tracked and observed give the paper's goals and usages, and no hidden "
-    "object is reported",
-    "[perception][paper][slow]") {
+namespace {
+// Task @p task rendered with the hand, tracked and observed, for seeds() seeds: the paper's goals
+// and usages, and no hidden object reported. One test case per task, so that they run in parallel.
+void check_rendered_task(int task) {
   const int n = seeds();
-  for (int task = 1; task <= 4; ++task) {
-    DYNAMIC_SECTION("T" << task) {
-      int correct = 0;
-      std::size_t frames = 0, hidden = 0, reported = 0;
-      for (int seed = 1; seed <= n; ++seed) {
-        auto script = hifes::sim::paper_task(task);
-        script.tracker.dropout = 0.0;  // misses come from the pixels
-        const auto demo = hifes::sim::generate(script, static_cast<std::uint64_t>(seed));
-        RenderOptions ro;
-        ro.intrinsics = Intrinsics::from_fov(320, 240, 1.4);
-        DemoRenderer renderer(script, demo, ro);
-        Tracker tracker(renderer.models());
-        auto seq = tracker.make_sequence();
-        for (const auto& p : script.places) seq.add_place(p.name, p.min, p.max);
-        bool hand_seen = false;
-        for (std::size_t f = 0; f < renderer.frames(); ++f) {
-          const auto r = renderer.render(f, static_cast<std::uint64_t>(seed));
-          const auto d = tracker.detect(r.frame);
-          for (std::size_t k = 0; k < d.size(); ++k) {
-            ++frames;
-            if (r.visible_pixels[k] == 0) {
-              ++hidden;
-              INFO("T" << task << " seed " << seed << " frame " << f << " object " << k);
-              CHECK_FALSE(d[k].recognized);  // fully hidden: never a position
-            }
-            if (d[k].recognized) {
-              ++reported;
-              // the position is on the object: inside its bounding sphere (plus noise)
-              const auto& o = script.objects[k];
-              const double bound = std::hypot(o.radius, 0.5 * o.height) + 0.01;
-              INFO("T" << task << " seed " << seed << " frame " << f << " object " << k);
-              CHECK((d[k].position - demo.truth.position[k][f]).norm() <= bound);
-            }
-          }
-          tracker.append(seq, r.frame.time, d);
-          // the hand is in view: some skin-coloured pixel in most frames
-          if (!hand_seen)
-            for (const auto& c : r.frame.color.data) {
-              float h, s, v;
-              rgb_to_hsv(c, h, s, v);
-              if (h > 10 && h < 30 && s > 0.2f && s < 0.45f && v > 0.4f) {
-                hand_seen = true;
-                break;
-              }
-            }
+  int correct = 0;
+  std::size_t frames = 0, hidden = 0, reported = 0;
+  for (int seed = 1; seed <= n; ++seed) {
+    auto script = hifes::sim::paper_task(task);
+    script.tracker.dropout = 0.0;  // misses come from the pixels
+    const auto demo = hifes::sim::generate(script, static_cast<std::uint64_t>(seed));
+    RenderOptions ro;
+    ro.intrinsics = Intrinsics::from_fov(320, 240, 1.4);
+    DemoRenderer renderer(script, demo, ro);
+    Tracker tracker(renderer.models());
+    auto seq = tracker.make_sequence();
+    for (const auto& p : script.places) seq.add_place(p.name, p.min, p.max);
+    bool hand_seen = false;
+    for (std::size_t f = 0; f < renderer.frames(); ++f) {
+      const auto r = renderer.render(f, static_cast<std::uint64_t>(seed));
+      const auto d = tracker.detect(r.frame);
+      for (std::size_t k = 0; k < d.size(); ++k) {
+        ++frames;
+        if (r.visible_pixels[k] == 0) {
+          ++hidden;
+          INFO("T" << task << " seed " << seed << " frame " << f << " object " << k);
+          CHECK_FALSE(d[k].recognized);  // fully hidden: never a position
         }
-        CHECK(hand_seen);
-        const auto res = hifes::observe(seq);
-        INFO("T" << task << " seed " << seed);
-        const bool ok = res.goal_strings() == demo.truth.goals && res.usage_strings() == demo.truth.usages;
-        CHECK(res.goal_strings() == demo.truth.goals);
-        CHECK(res.usage_strings() == demo.truth.usages);
-        correct += ok;
+        if (d[k].recognized) {
+          ++reported;
+          // the position is on the object: inside its bounding sphere (plus noise)
+          const auto& o = script.objects[k];
+          const double bound = std::hypot(o.radius, 0.5 * o.height) + 0.01;
+          INFO("T" << task << " seed " << seed << " frame " << f << " object " << k);
+          CHECK((d[k].position - demo.truth.position[k][f]).norm() <= bound);
+        }
       }
-      CHECK(correct == n);
-      CHECK(hidden > 0);             // the demonstrations do hide objects (T2, T4), and frame-outs
-      CHECK(reported > frames / 2);  // and the tracker sees them most of the time
+      tracker.append(seq, r.frame.time, d);
+      // the hand is in view: some skin-coloured pixel in most frames
+      if (!hand_seen)
+        for (const auto& c : r.frame.color.data) {
+          float h, s, v;
+          rgb_to_hsv(c, h, s, v);
+          if (h > 10 && h < 30 && s > 0.2f && s < 0.45f && v > 0.4f) {
+            hand_seen = true;
+            break;
+          }
+        }
     }
+    CHECK(hand_seen);
+    const auto res = hifes::observe(seq);
+    INFO("T" << task << " seed " << seed);
+    const bool ok = res.goal_strings() == demo.truth.goals && res.usage_strings() == demo.truth.usages;
+    CHECK(res.goal_strings() == demo.truth.goals);
+    CHECK(res.usage_strings() == demo.truth.usages);
+    correct += ok;
   }
+  CHECK(correct == n);
+  CHECK(hidden > 0);             // the demonstrations do hide objects (T2, T4), and frame-outs
+  CHECK(reported > frames / 2);  // and the tracker sees them most of the time
+}
+}  // namespace
+
+TEST_CASE(
+    "rendered T1 with the hand: tracked and observed give the paper's goals and usages, and no "
+    "hidden object is reported",
+    "[perception][paper][slow]") {
+  check_rendered_task(1);
+}
+
+TEST_CASE(
+    "rendered T2 with the hand: tracked and observed give the paper's goals and usages, and no "
+    "hidden object is reported",
+    "[perception][paper][slow]") {
+  check_rendered_task(2);
+}
+
+TEST_CASE(
+    "rendered T3 with the hand: tracked and observed give the paper's goals and usages, and no "
+    "hidden object is reported",
+    "[perception][paper][slow]") {
+  check_rendered_task(3);
+}
+
+TEST_CASE(
+    "rendered T4 with the hand: tracked and observed give the paper's goals and usages, and no "
+    "hidden object is reported",
+    "[perception][paper][slow]") {
+  check_rendered_task(4);
 }
 
 TEST_CASE("renderer colours: from the name's colour word, distinct otherwise, one colour per object",

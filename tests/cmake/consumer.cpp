@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// A program outside the hifes tree: reads a track file and prints its size.
-#include <hifes/hifes.hpp>
+// A program outside the hifes tree: reads a track file and prints its size. It includes the two
+// headers it uses, as a user would, not the umbrella: five consumer builds per test command, each
+// of <hifes/hifes.hpp> about 15 s. That every header is installed, colcon.cmake checks.
+#include <hifes/track/io.hpp>
+#include <hifes/version.hpp>
 
 #include <iostream>
 
