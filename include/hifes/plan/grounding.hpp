@@ -285,6 +285,384 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
   return true;
 }
 
+/// The work of ground(), one phase a function, in the order ground() calls them. Objects,
+/// predicates, facts and schemas are numbered first; then bindings are enumerated, the fluent
+/// facts they mention interned, relaxed reachability decides which actions are live, and the
+/// reached facts, the actions, the goal and its mutexes are built in canonical order.
+class Grounder {
+ public:
+  Grounder(const pddl::Domain& domain, const pddl::Problem& problem, const GroundingLimits& limits)
+      : domain_(domain), problem_(problem), limits_(limits) {}
+
+  Task run() {
+    number_objects();
+    number_predicates();
+    ground_facts();
+    number_schemas();
+    for (std::uint32_t si = 0; si < schemas_.size(); ++si) enumerate(si);
+    reach();
+    number_reached_facts();
+    build_actions();
+    build_goal();
+    goal_mutexes();
+    t_.object_class = interchangeable(t_.objects.size(), t_.object_type, constant_, init_all_, goal_all_,
+                                      limits_.max_symmetry_checks);
+    t_.structure = is_tidy_domain(domain_) ? TaskStructure::Tidy : TaskStructure::General;
+    return std::move(t_);
+  }
+
+ private:
+  using Key = std::vector<std::uint32_t>;
+  static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+
+  // Objects in name order (constants first when names tie, which the reader does not allow).
+  void number_objects() {
+    std::vector<std::pair<std::string, std::pair<std::string, bool>>> objs;
+    for (const auto& c : domain_.constants) objs.push_back({c.name, {c.type, true}});
+    for (const auto& o : problem_.objects) objs.push_back({o.name, {o.type, false}});
+    std::sort(objs.begin(), objs.end());
+    for (const auto& [name, tc] : objs) {
+      index_.emplace(name, static_cast<std::uint32_t>(t_.objects.size()));
+      t_.objects.push_back(name), t_.object_type.push_back(tc.first), constant_.push_back(tc.second);
+    }
+  }
+
+  // Predicates in name order; fluent = in some effect.
+  void number_predicates() {
+    std::set<std::string> fluent_names;
+    for (const auto& a : domain_.actions) {
+      for (const auto& x : a.add) fluent_names.insert(x.predicate);
+      for (const auto& x : a.del) fluent_names.insert(x.predicate);
+    }
+    for (const auto& p : domain_.predicates) preds_.push_back(p.name);
+    for (const auto& at : problem_.init) preds_.push_back(at.predicate);
+    for (const auto& at : problem_.goal) preds_.push_back(at.predicate);
+    std::sort(preds_.begin(), preds_.end());
+    preds_.erase(std::unique(preds_.begin(), preds_.end()), preds_.end());
+    fluent_.resize(preds_.size());
+    for (std::size_t i = 0; i < preds_.size(); ++i) fluent_[i] = fluent_names.count(preds_[i]) > 0;
+  }
+
+  std::uint32_t pred_rank(const std::string& p) const {
+    return static_cast<std::uint32_t>(std::lower_bound(preds_.begin(), preds_.end(), p) - preds_.begin());
+  }
+
+  Key ground_atom(const pddl::Atom& at) const {
+    Key k{pred_rank(at.predicate)};
+    for (const auto& x : at.args) {
+      const auto it = index_.find(x);
+      if (it == index_.end()) {  // the reader checks this; a Problem built in code may not
+        ::hifes::detail::fail_parse(
+            problem_.source.empty() ? "<problem>" : problem_.source, at.where.line, at.where.column,
+            "expected a declared object, found '" + x + "' in (" + at.predicate + " ...)");
+      }
+      k.push_back(it->second);
+    }
+    return k;
+  }
+
+  void ground_facts() {
+    for (const auto& at : problem_.init) {
+      auto k = ground_atom(at);
+      init_all_.insert(k);
+      (fluent_[k[0]] ? init_fluent_ : static_true_).insert(std::move(k));
+    }
+    for (const auto& at : problem_.goal) goal_all_.insert(ground_atom(at));
+  }
+
+  // Schemas in name order, their atoms numbered: a parameter by its position, a constant by its
+  // object with object_bit; static preconditions by the level of the last parameter they need.
+  void number_schemas() {
+    std::vector<const pddl::Action*> order;
+    for (const auto& a : domain_.actions) order.push_back(&a);
+    std::sort(order.begin(), order.end(), [](const auto* x, const auto* y) { return x->name < y->name; });
+    for (const auto* a : order) {
+      Schema s;
+      s.action = a;
+      std::map<std::string, std::uint32_t> pos;
+      for (std::size_t i = 0; i < a->params.size(); ++i)
+        pos[a->params[i].name] = static_cast<std::uint32_t>(i);
+      const auto number = [&](const pddl::Atom& at) {
+        Schema::A x{pred_rank(at.predicate), {}};
+        for (const auto& y : at.args) {
+          const auto it = pos.find(y);
+          if (it == pos.end() && !index_.count(y))
+            fail_grounding(domain_, a, "expected a parameter or a constant, found '" + y + "'");
+          x.args.push_back(it != pos.end() ? it->second : index_.at(y) | object_bit);
+        }
+        return x;
+      };
+      s.static_at.resize(a->params.size() + 1);
+      for (const auto& pre : a->precondition) {
+        auto x = number(pre);
+        if (fluent_[x.pred]) {
+          s.fluent_pre.push_back(std::move(x));
+          continue;
+        }
+        std::size_t last = 0;
+        for (auto y : x.args)
+          if (!(y & object_bit)) last = std::max<std::size_t>(last, y + 1);
+        s.static_at[last].push_back(std::move(x));
+      }
+      for (const auto& e : a->add) s.add.push_back(number(e));
+      for (const auto& e : a->del) s.del.push_back(number(e));
+      schemas_.push_back(std::move(s));
+    }
+  }
+
+  // The bindings of schema @p si whose static preconditions hold, depth first with an explicit
+  // stack, appended to protos_ as (schema, first argument's offset in proto_args_). Counts the
+  // bindings examined, the ground actions and their atoms against the limits as it goes.
+  void enumerate(std::uint32_t si) {
+    const auto& s = schemas_[si];
+    const auto* a = s.action;
+    const std::size_t np = a->params.size();
+    std::vector<std::vector<std::uint32_t>> cand(np);
+    for (std::size_t i = 0; i < np; ++i)
+      for (std::uint32_t o = 0; o < t_.objects.size(); ++o)
+        if (domain_.is_a(t_.object_type[o], a->params[i].type)) cand[i].push_back(o);
+    const std::size_t per_action = s.fluent_pre.size() + s.add.size() + s.del.size() + np;
+    std::vector<std::uint32_t> binding(np);
+    const auto ok_at = [&](std::size_t level) {
+      for (const auto& pre : s.static_at[level]) {
+        instantiate(pre, binding, buf_);
+        if (!static_true_.count(buf_)) return false;
+      }
+      return true;
+    };
+    if (!ok_at(0)) return;
+    std::vector<std::size_t> next(np + 1, 0);  // next candidate to try at each level
+    std::size_t level = 0;
+    while (true) {
+      if (level == np) {
+        admit(a, per_action);
+        protos_.emplace_back(si, proto_args_.size());
+        proto_args_.insert(proto_args_.end(), binding.begin(), binding.end());
+        if (level == 0) break;
+        --level;
+        continue;
+      }
+      if (next[level] == cand[level].size()) {
+        next[level] = 0;
+        if (level == 0) break;
+        --level;
+        continue;
+      }
+      if (++work_ > limits_.max_bindings)
+        fail_grounding_limit(domain_, problem_, a,
+                             "expected at most " + std::to_string(limits_.max_bindings) +
+                                 " parameter bindings to examine (GroundingLimits::max_bindings), "
+                                 "found more; refusing to ground");
+      binding[level] = cand[level][next[level]++];
+      if (ok_at(level + 1)) ++level;
+    }
+  }
+
+  // One more ground action of @p a with @p per_action atoms, within the limits.
+  void admit(const pddl::Action* a, std::size_t per_action) {
+    if (protos_.size() >= limits_.max_actions)
+      fail_grounding_limit(
+          domain_, problem_, a,
+          "expected at most " + std::to_string(limits_.max_actions) +
+              " ground actions (GroundingLimits::max_actions), found more; refusing to ground");
+    atoms_ += per_action;
+    if (atoms_ > limits_.max_atoms)
+      fail_grounding_limit(domain_, problem_, a,
+                           "expected at most " + std::to_string(limits_.max_atoms) +
+                               " atoms in the ground actions (GroundingLimits::max_atoms), found "
+                               "more; refusing to ground");
+  }
+
+  std::uint32_t intern(const Key& k) {
+    const auto it = mentioned_.find(k);
+    if (it != mentioned_.end()) return it->second;
+    if (mentioned_.size() >= limits_.max_facts)
+      fail_grounding_limit(domain_, problem_, nullptr,
+                           "expected at most " + std::to_string(limits_.max_facts) +
+                               " facts (GroundingLimits::max_facts), found more; refusing to ground");
+    const auto id = static_cast<std::uint32_t>(mentioned_.size());
+    key_of_.push_back(&mentioned_.emplace(k, id).first->first);
+    return id;
+  }
+  std::uint32_t lookup(const Key& k) const {
+    const auto it = mentioned_.find(k);
+    return it == mentioned_.end() ? none : it->second;
+  }
+  // The arguments of proto @p i.
+  void binding_of(std::uint32_t i, std::vector<std::uint32_t>& binding) const {
+    const auto& [si, off] = protos_[i];
+    binding.assign(
+        proto_args_.begin() + static_cast<std::ptrdiff_t>(off),
+        proto_args_.begin() + static_cast<std::ptrdiff_t>(off + schemas_[si].action->params.size()));
+  }
+
+  // Fluent facts mentioned by the protos (and the init), then relaxed reachability by counters.
+  void reach() {
+    for (const auto& k : init_fluent_) intern(k);
+    pre_off_ = {0};
+    add_off_ = {0};
+    std::vector<std::uint32_t> binding;
+    for (std::uint32_t i = 0; i < protos_.size(); ++i) {
+      const auto& s = schemas_[protos_[i].first];
+      binding_of(i, binding);
+      for (const auto& x : s.fluent_pre) instantiate(x, binding, buf_), pre_ids_.push_back(intern(buf_));
+      for (const auto& x : s.add) instantiate(x, binding, buf_), add_ids_.push_back(intern(buf_));
+      pre_off_.push_back(static_cast<std::uint32_t>(pre_ids_.size()));
+      add_off_.push_back(static_cast<std::uint32_t>(add_ids_.size()));
+    }
+    const std::size_t nf = mentioned_.size();
+    std::vector<std::uint32_t> unsat(protos_.size());
+    std::vector<std::vector<std::uint32_t>> users(nf);
+    reached_.assign(nf, false), live_.assign(protos_.size(), false);
+    std::vector<std::uint32_t> queue;
+    for (const auto& k : init_fluent_) reached_[lookup(k)] = true, queue.push_back(lookup(k));
+    std::vector<std::uint32_t> ready;
+    for (std::uint32_t i = 0; i < protos_.size(); ++i) {
+      std::vector<std::uint32_t> pre(pre_ids_.begin() + pre_off_[i], pre_ids_.begin() + pre_off_[i + 1]);
+      std::sort(pre.begin(), pre.end());
+      pre.erase(std::unique(pre.begin(), pre.end()), pre.end());
+      unsat[i] = static_cast<std::uint32_t>(pre.size());
+      for (auto f : pre) users[f].push_back(i);
+      if (pre.empty()) ready.push_back(i);
+    }
+    const auto fire = [&](std::uint32_t i) {
+      live_[i] = true;
+      for (auto j = add_off_[i]; j < add_off_[i + 1]; ++j)
+        if (!reached_[add_ids_[j]]) reached_[add_ids_[j]] = true, queue.push_back(add_ids_[j]);
+    };
+    for (auto i : ready) fire(i);
+    for (std::size_t q = 0; q < queue.size(); ++q)
+      for (auto i : users[queue[q]])
+        if (--unsat[i] == 0) fire(i);
+  }
+
+  // Reached facts get canonical ids: sorted by (predicate, arguments).
+  void number_reached_facts() {
+    std::vector<std::uint32_t> reached_list;
+    for (std::uint32_t f = 0; f < mentioned_.size(); ++f)
+      if (reached_[f]) reached_list.push_back(f);
+    std::sort(reached_list.begin(), reached_list.end(),
+              [&](auto x, auto y) { return *key_of_[x] < *key_of_[y]; });
+    canon_.assign(mentioned_.size(), none);
+    for (std::size_t i = 0; i < reached_list.size(); ++i) {
+      const auto& k = *key_of_[reached_list[i]];
+      canon_[reached_list[i]] = static_cast<FactId>(i);
+      t_.fact_predicate.push_back(preds_[k[0]]);
+      t_.fact_args.emplace_back(k.begin() + 1, k.end());
+    }
+  }
+
+  static void uniq(std::vector<FactId>& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  }
+
+  // The live protos as ground actions in canonical facts; adds win over deletes of the same fact
+  // (PDDL), and an action that changes nothing is dropped. Then the initial state.
+  void build_actions() {
+    std::vector<std::uint32_t> binding;
+    for (std::uint32_t i = 0; i < protos_.size(); ++i) {
+      if (!live_[i]) continue;
+      const auto& s = schemas_[protos_[i].first];
+      GroundAction g;
+      g.name = s.action->name;
+      binding_of(i, binding);
+      for (auto o : binding) g.args.push_back(t_.objects[o]);
+      for (auto j = pre_off_[i]; j < pre_off_[i + 1]; ++j) g.pre.push_back(canon_[pre_ids_[j]]);
+      for (auto j = add_off_[i]; j < add_off_[i + 1]; ++j) g.add.push_back(canon_[add_ids_[j]]);
+      for (const auto& x : s.del) {
+        instantiate(x, binding, buf_);
+        const auto f = lookup(buf_);
+        if (f != none && canon_[f] != none) g.del.push_back(canon_[f]);
+      }
+      uniq(g.pre), uniq(g.add), uniq(g.del);
+      std::vector<FactId> del;
+      std::set_difference(g.del.begin(), g.del.end(), g.add.begin(), g.add.end(), std::back_inserter(del));
+      g.del = std::move(del);
+      const bool adds_new = std::any_of(g.add.begin(), g.add.end(), [&](FactId f) {
+        return !std::binary_search(g.pre.begin(), g.pre.end(), f);
+      });
+      if (!adds_new && g.del.empty()) continue;  // changes nothing
+      t_.actions.push_back(std::move(g));
+    }
+    for (const auto& k : init_fluent_) t_.init.push_back(canon_[lookup(k)]);
+    uniq(t_.init);
+  }
+
+  // The goal, in canonical order; facts no action can reach make the task trivially unsolvable.
+  void build_goal() {
+    std::vector<Key> goal_keys(goal_all_.begin(), goal_all_.end());
+    std::sort(goal_keys.begin(), goal_keys.end());
+    const auto text = [&](const Key& k) {
+      std::string s = "(" + preds_[k[0]];
+      for (std::size_t i = 1; i < k.size(); ++i) s += " " + t_.objects[k[i]];
+      return s + ")";
+    };
+    for (const auto& k : goal_keys) {
+      const bool ok =
+          fluent_[k[0]] ? lookup(k) != none && canon_[lookup(k)] != none : static_true_.count(k) > 0;
+      if (!ok) {
+        t_.trivially_unsolvable = true;
+        t_.unreachable_goals.push_back(text(k));
+      } else if (fluent_[k[0]]) {
+        t_.goal.push_back(canon_[lookup(k)]);
+      }
+    }
+    uniq(t_.goal);
+  }
+
+  // Two goal facts that no state reachable from the init has together (an inductive mutex: not
+  // both in the init, and every action that adds one deletes the other or needs the one it adds).
+  void goal_mutexes() {
+    if (t_.trivially_unsolvable || t_.goal.size() > 2000) return;
+    std::vector<std::vector<ActionId>> adders(t_.fact_count());
+    for (ActionId a = 0; a < t_.actions.size(); ++a)
+      for (FactId f : t_.actions[a].add)
+        if (std::binary_search(t_.goal.begin(), t_.goal.end(), f)) adders[f].push_back(a);
+    const auto keeps_out = [&](FactId p, FactId q) {  // every adder of p leaves q false
+      return std::all_of(adders[p].begin(), adders[p].end(), [&](ActionId a) {
+        const auto& g = t_.actions[a];
+        if (std::binary_search(g.add.begin(), g.add.end(), q)) return false;
+        return std::binary_search(g.del.begin(), g.del.end(), q) ||
+               std::binary_search(g.pre.begin(), g.pre.end(), p);
+      });
+    };
+    std::size_t checks = 0;
+    for (std::size_t i = 0; i < t_.goal.size() && checks < limits_.max_symmetry_checks; ++i) {
+      for (std::size_t j = i + 1; j < t_.goal.size() && checks < limits_.max_symmetry_checks; ++j) {
+        const FactId p = t_.goal[i], q = t_.goal[j];
+        checks += adders[p].size() + adders[q].size() + 1;
+        const bool both = std::binary_search(t_.init.begin(), t_.init.end(), p) &&
+                          std::binary_search(t_.init.begin(), t_.init.end(), q);
+        if (!both && keeps_out(p, q) && keeps_out(q, p)) {
+          t_.trivially_unsolvable = true;
+          t_.unreachable_goals.push_back(t_.fact_text(p) + " and " + t_.fact_text(q));
+        }
+      }
+    }
+  }
+
+  const pddl::Domain& domain_;
+  const pddl::Problem& problem_;
+  const GroundingLimits& limits_;
+  Task t_;
+  std::map<std::string, std::uint32_t> index_;  // object name -> id
+  std::vector<bool> constant_;                  // per object: a domain constant
+  std::vector<std::string> preds_;              // predicate names, sorted
+  std::vector<bool> fluent_;                    // per predicate: in some effect
+  FactSet static_true_, init_fluent_, init_all_, goal_all_;
+  std::vector<Schema> schemas_;
+  std::vector<std::pair<std::uint32_t, std::size_t>> protos_;  // (schema, offset in proto_args_)
+  std::vector<std::uint32_t> proto_args_;
+  std::size_t work_ = 0, atoms_ = 0;  // bindings examined, atoms of the ground actions
+  std::vector<std::uint32_t> buf_;
+  std::unordered_map<Key, std::uint32_t, IdsHash> mentioned_;  // fluent fact -> interned id
+  std::vector<const Key*> key_of_;
+  std::vector<std::uint32_t> pre_off_, pre_ids_, add_off_, add_ids_;  // per proto, interned ids
+  std::vector<bool> reached_, live_;
+  std::vector<FactId> canon_;  // interned id -> canonical fact id (none: not reached)
+};
+
 }  // namespace detail
 
 /// @brief Grounds @p problem of @p domain: binds parameters by type, checks static preconditions,
@@ -296,303 +674,7 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
 /// @throws ParseError at the action's `file:line:column` when it exceeds @p limits.
 [[nodiscard]] inline Task ground(const pddl::Domain& domain, const pddl::Problem& problem,
                                  const GroundingLimits& limits = {}) {
-  Task t;
-  // Objects in name order (constants first when names tie, which the reader does not allow).
-  std::vector<std::pair<std::string, std::pair<std::string, bool>>> objs;
-  for (const auto& c : domain.constants) objs.push_back({c.name, {c.type, true}});
-  for (const auto& o : problem.objects) objs.push_back({o.name, {o.type, false}});
-  std::sort(objs.begin(), objs.end());
-  std::map<std::string, std::uint32_t> index;
-  std::vector<bool> constant;
-  for (const auto& [name, tc] : objs) {
-    index.emplace(name, static_cast<std::uint32_t>(t.objects.size()));
-    t.objects.push_back(name), t.object_type.push_back(tc.first), constant.push_back(tc.second);
-  }
-  const std::size_t no = t.objects.size();
-  // Predicates in name order; fluent = in some effect.
-  std::set<std::string> fluent_names;
-  for (const auto& a : domain.actions) {
-    for (const auto& x : a.add) fluent_names.insert(x.predicate);
-    for (const auto& x : a.del) fluent_names.insert(x.predicate);
-  }
-  std::vector<std::string> preds;
-  for (const auto& p : domain.predicates) preds.push_back(p.name);
-  for (const auto& at : problem.init) preds.push_back(at.predicate);
-  for (const auto& at : problem.goal) preds.push_back(at.predicate);
-  std::sort(preds.begin(), preds.end());
-  preds.erase(std::unique(preds.begin(), preds.end()), preds.end());
-  const auto pred_rank = [&](const std::string& p) {
-    return static_cast<std::uint32_t>(std::lower_bound(preds.begin(), preds.end(), p) - preds.begin());
-  };
-  std::vector<bool> fluent(preds.size());
-  for (std::size_t i = 0; i < preds.size(); ++i) fluent[i] = fluent_names.count(preds[i]) > 0;
-  const auto ground_atom = [&](const pddl::Atom& at) {
-    std::vector<std::uint32_t> k{pred_rank(at.predicate)};
-    for (const auto& x : at.args) {
-      const auto it = index.find(x);
-      if (it == index.end()) {  // the reader checks this; a Problem built in code may not
-        ::hifes::detail::fail_parse(
-            problem.source.empty() ? "<problem>" : problem.source, at.where.line, at.where.column,
-            "expected a declared object, found '" + x + "' in (" + at.predicate + " ...)");
-      }
-      k.push_back(it->second);
-    }
-    return k;
-  };
-  detail::FactSet static_true, init_fluent, init_all, goal_all;
-  for (const auto& at : problem.init) {
-    auto k = ground_atom(at);
-    init_all.insert(k);
-    (fluent[k[0]] ? init_fluent : static_true).insert(std::move(k));
-  }
-  for (const auto& at : problem.goal) goal_all.insert(ground_atom(at));
-  // Schemas in name order, their atoms numbered.
-  std::vector<const pddl::Action*> order;
-  for (const auto& a : domain.actions) order.push_back(&a);
-  std::sort(order.begin(), order.end(), [](const auto* x, const auto* y) { return x->name < y->name; });
-  std::vector<detail::Schema> schemas;
-  for (const auto* a : order) {
-    detail::Schema s;
-    s.action = a;
-    std::map<std::string, std::uint32_t> pos;
-    for (std::size_t i = 0; i < a->params.size(); ++i) pos[a->params[i].name] = static_cast<std::uint32_t>(i);
-    const auto number = [&](const pddl::Atom& at) {
-      detail::Schema::A x{pred_rank(at.predicate), {}};
-      for (const auto& y : at.args) {
-        const auto it = pos.find(y);
-        if (it == pos.end() && !index.count(y))
-          detail::fail_grounding(domain, a, "expected a parameter or a constant, found '" + y + "'");
-        x.args.push_back(it != pos.end() ? it->second : index.at(y) | detail::object_bit);
-      }
-      return x;
-    };
-    s.static_at.resize(a->params.size() + 1);
-    for (const auto& pre : a->precondition) {
-      auto x = number(pre);
-      if (fluent[x.pred]) {
-        s.fluent_pre.push_back(std::move(x));
-        continue;
-      }
-      std::size_t last = 0;
-      for (auto y : x.args)
-        if (!(y & detail::object_bit)) last = std::max<std::size_t>(last, y + 1);
-      s.static_at[last].push_back(std::move(x));
-    }
-    for (const auto& e : a->add) s.add.push_back(number(e));
-    for (const auto& e : a->del) s.del.push_back(number(e));
-    schemas.push_back(std::move(s));
-  }
-  // Enumerate bindings depth first with an explicit stack; protos are (schema, first arg offset).
-  std::vector<std::pair<std::uint32_t, std::size_t>> protos;
-  std::vector<std::uint32_t> proto_args;
-  std::size_t work = 0, atoms = 0;
-  std::vector<std::uint32_t> buf;
-  for (std::uint32_t si = 0; si < schemas.size(); ++si) {
-    const auto& s = schemas[si];
-    const auto* a = s.action;
-    const std::size_t np = a->params.size();
-    std::vector<std::vector<std::uint32_t>> cand(np);
-    for (std::size_t i = 0; i < np; ++i)
-      for (std::uint32_t o = 0; o < no; ++o)
-        if (domain.is_a(t.object_type[o], a->params[i].type)) cand[i].push_back(o);
-    const std::size_t per_action = s.fluent_pre.size() + s.add.size() + s.del.size() + np;
-    std::vector<std::uint32_t> binding(np);
-    const auto ok_at = [&](std::size_t level) {
-      for (const auto& pre : s.static_at[level]) {
-        detail::instantiate(pre, binding, buf);
-        if (!static_true.count(buf)) return false;
-      }
-      return true;
-    };
-    if (!ok_at(0)) continue;
-    std::vector<std::size_t> next(np + 1, 0);  // next candidate to try at each level
-    std::size_t level = 0;
-    while (true) {
-      if (level == np) {
-        if (protos.size() >= limits.max_actions)
-          detail::fail_grounding_limit(
-              domain, problem, a,
-              "expected at most " + std::to_string(limits.max_actions) +
-                  " ground actions (GroundingLimits::max_actions), found more; refusing to ground");
-        atoms += per_action;
-        if (atoms > limits.max_atoms)
-          detail::fail_grounding_limit(domain, problem, a,
-                                       "expected at most " + std::to_string(limits.max_atoms) +
-                                           " atoms in the ground actions (GroundingLimits::max_atoms), found "
-                                           "more; refusing to ground");
-        protos.emplace_back(si, proto_args.size());
-        proto_args.insert(proto_args.end(), binding.begin(), binding.end());
-        if (level == 0) break;
-        --level;
-        continue;
-      }
-      if (next[level] == cand[level].size()) {
-        next[level] = 0;
-        if (level == 0) break;
-        --level;
-        continue;
-      }
-      if (++work > limits.max_bindings)
-        detail::fail_grounding_limit(domain, problem, a,
-                                     "expected at most " + std::to_string(limits.max_bindings) +
-                                         " parameter bindings to examine (GroundingLimits::max_bindings), "
-                                         "found more; refusing to ground");
-      binding[level] = cand[level][next[level]++];
-      if (ok_at(level + 1)) ++level;
-    }
-  }
-  // Fluent facts mentioned by the protos (and the init), then relaxed reachability by counters.
-  std::unordered_map<std::vector<std::uint32_t>, std::uint32_t, detail::IdsHash> mentioned;
-  std::vector<const std::vector<std::uint32_t>*> key_of;
-  const auto intern = [&](const std::vector<std::uint32_t>& k) {
-    const auto it = mentioned.find(k);
-    if (it != mentioned.end()) return it->second;
-    if (mentioned.size() >= limits.max_facts)
-      detail::fail_grounding_limit(domain, problem, nullptr,
-                                   "expected at most " + std::to_string(limits.max_facts) +
-                                       " facts (GroundingLimits::max_facts), found more; refusing to ground");
-    const auto id = static_cast<std::uint32_t>(mentioned.size());
-    key_of.push_back(&mentioned.emplace(k, id).first->first);
-    return id;
-  };
-  const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
-  const auto lookup = [&](const std::vector<std::uint32_t>& k) {
-    const auto it = mentioned.find(k);
-    return it == mentioned.end() ? none : it->second;
-  };
-  for (const auto& k : init_fluent) intern(k);
-  std::vector<std::uint32_t> pre_off{0}, pre_ids, add_off{0}, add_ids;
-  std::vector<std::uint32_t> binding;
-  for (const auto& [si, off] : protos) {
-    const auto& s = schemas[si];
-    binding.assign(proto_args.begin() + static_cast<std::ptrdiff_t>(off),
-                   proto_args.begin() + static_cast<std::ptrdiff_t>(off + s.action->params.size()));
-    for (const auto& x : s.fluent_pre) detail::instantiate(x, binding, buf), pre_ids.push_back(intern(buf));
-    for (const auto& x : s.add) detail::instantiate(x, binding, buf), add_ids.push_back(intern(buf));
-    pre_off.push_back(static_cast<std::uint32_t>(pre_ids.size()));
-    add_off.push_back(static_cast<std::uint32_t>(add_ids.size()));
-  }
-  const std::size_t nf = mentioned.size();
-  std::vector<std::uint32_t> unsat(protos.size());
-  std::vector<std::vector<std::uint32_t>> users(nf);
-  std::vector<bool> reached(nf, false), live(protos.size(), false);
-  std::vector<std::uint32_t> queue;
-  for (const auto& k : init_fluent) reached[lookup(k)] = true, queue.push_back(lookup(k));
-  std::vector<std::uint32_t> ready;
-  for (std::uint32_t i = 0; i < protos.size(); ++i) {
-    std::vector<std::uint32_t> pre(pre_ids.begin() + pre_off[i], pre_ids.begin() + pre_off[i + 1]);
-    std::sort(pre.begin(), pre.end());
-    pre.erase(std::unique(pre.begin(), pre.end()), pre.end());
-    unsat[i] = static_cast<std::uint32_t>(pre.size());
-    for (auto f : pre) users[f].push_back(i);
-    if (pre.empty()) ready.push_back(i);
-  }
-  const auto fire = [&](std::uint32_t i) {
-    live[i] = true;
-    for (auto j = add_off[i]; j < add_off[i + 1]; ++j)
-      if (!reached[add_ids[j]]) reached[add_ids[j]] = true, queue.push_back(add_ids[j]);
-  };
-  for (auto i : ready) fire(i);
-  for (std::size_t q = 0; q < queue.size(); ++q)
-    for (auto i : users[queue[q]])
-      if (--unsat[i] == 0) fire(i);
-  // Reached facts get canonical ids: sorted by (predicate, arguments).
-  std::vector<std::uint32_t> reached_list;
-  for (std::uint32_t f = 0; f < nf; ++f)
-    if (reached[f]) reached_list.push_back(f);
-  std::sort(reached_list.begin(), reached_list.end(),
-            [&](auto x, auto y) { return *key_of[x] < *key_of[y]; });
-  std::vector<FactId> canon(nf, none);
-  for (std::size_t i = 0; i < reached_list.size(); ++i) {
-    const auto& k = *key_of[reached_list[i]];
-    canon[reached_list[i]] = static_cast<FactId>(i);
-    t.fact_predicate.push_back(preds[k[0]]);
-    t.fact_args.emplace_back(k.begin() + 1, k.end());
-  }
-  const auto uniq = [](std::vector<FactId>& v) {
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
-  };
-  for (std::uint32_t i = 0; i < protos.size(); ++i) {
-    if (!live[i]) continue;
-    const auto& s = schemas[protos[i].first];
-    GroundAction g;
-    g.name = s.action->name;
-    binding.assign(
-        proto_args.begin() + static_cast<std::ptrdiff_t>(protos[i].second),
-        proto_args.begin() + static_cast<std::ptrdiff_t>(protos[i].second + s.action->params.size()));
-    for (auto o : binding) g.args.push_back(t.objects[o]);
-    for (auto j = pre_off[i]; j < pre_off[i + 1]; ++j) g.pre.push_back(canon[pre_ids[j]]);
-    for (auto j = add_off[i]; j < add_off[i + 1]; ++j) g.add.push_back(canon[add_ids[j]]);
-    for (const auto& x : s.del) {
-      detail::instantiate(x, binding, buf);
-      const auto f = lookup(buf);
-      if (f != none && canon[f] != none) g.del.push_back(canon[f]);
-    }
-    uniq(g.pre), uniq(g.add), uniq(g.del);
-    // PDDL: adds win over deletes of the same fact.
-    std::vector<FactId> del;
-    std::set_difference(g.del.begin(), g.del.end(), g.add.begin(), g.add.end(), std::back_inserter(del));
-    g.del = std::move(del);
-    const bool adds_new = std::any_of(g.add.begin(), g.add.end(), [&](FactId f) {
-      return !std::binary_search(g.pre.begin(), g.pre.end(), f);
-    });
-    if (!adds_new && g.del.empty()) continue;  // changes nothing
-    t.actions.push_back(std::move(g));
-  }
-  for (const auto& k : init_fluent) t.init.push_back(canon[lookup(k)]);
-  uniq(t.init);
-  // The goal, in canonical order; facts no action can reach make the task trivially unsolvable.
-  std::vector<std::vector<std::uint32_t>> goal_keys(goal_all.begin(), goal_all.end());
-  std::sort(goal_keys.begin(), goal_keys.end());
-  const auto text = [&](const std::vector<std::uint32_t>& k) {
-    std::string s = "(" + preds[k[0]];
-    for (std::size_t i = 1; i < k.size(); ++i) s += " " + t.objects[k[i]];
-    return s + ")";
-  };
-  for (const auto& k : goal_keys) {
-    const bool ok = fluent[k[0]] ? lookup(k) != none && canon[lookup(k)] != none : static_true.count(k) > 0;
-    if (!ok) {
-      t.trivially_unsolvable = true;
-      t.unreachable_goals.push_back(text(k));
-    } else if (fluent[k[0]]) {
-      t.goal.push_back(canon[lookup(k)]);
-    }
-  }
-  uniq(t.goal);
-  // Two goal facts that no state reachable from the init has together (an inductive mutex: not
-  // both in the init, and every action that adds one deletes the other or needs the one it adds).
-  if (!t.trivially_unsolvable && t.goal.size() <= 2000) {
-    std::vector<std::vector<ActionId>> adders(t.fact_count());
-    for (ActionId a = 0; a < t.actions.size(); ++a)
-      for (FactId f : t.actions[a].add)
-        if (std::binary_search(t.goal.begin(), t.goal.end(), f)) adders[f].push_back(a);
-    const auto keeps_out = [&](FactId p, FactId q) {  // every adder of p leaves q false
-      return std::all_of(adders[p].begin(), adders[p].end(), [&](ActionId a) {
-        const auto& g = t.actions[a];
-        if (std::binary_search(g.add.begin(), g.add.end(), q)) return false;
-        return std::binary_search(g.del.begin(), g.del.end(), q) ||
-               std::binary_search(g.pre.begin(), g.pre.end(), p);
-      });
-    };
-    std::size_t checks = 0;
-    for (std::size_t i = 0; i < t.goal.size() && checks < limits.max_symmetry_checks; ++i) {
-      for (std::size_t j = i + 1; j < t.goal.size() && checks < limits.max_symmetry_checks; ++j) {
-        const FactId p = t.goal[i], q = t.goal[j];
-        checks += adders[p].size() + adders[q].size() + 1;
-        const bool both = std::binary_search(t.init.begin(), t.init.end(), p) &&
-                          std::binary_search(t.init.begin(), t.init.end(), q);
-        if (!both && keeps_out(p, q) && keeps_out(q, p)) {
-          t.trivially_unsolvable = true;
-          t.unreachable_goals.push_back(t.fact_text(p) + " and " + t.fact_text(q));
-        }
-      }
-    }
-  }
-  t.object_class =
-      detail::interchangeable(no, t.object_type, constant, init_all, goal_all, limits.max_symmetry_checks);
-  t.structure = detail::is_tidy_domain(domain) ? TaskStructure::Tidy : TaskStructure::General;
-  return t;
+  return detail::Grounder(domain, problem, limits).run();
 }
 
 /// @brief Reads the domain file @p domain_path and the problem file @p problem_path (each within

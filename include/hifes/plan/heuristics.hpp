@@ -122,8 +122,21 @@ class StateSpace {
   }
   /// The landmark heuristic with uniform cost partitioning (see the file comment).
   double landmarks(const Bits& s) {
-    // Fact landmarks (sets of facts of which one must become true), found by regression from
-    // the goal to depth `max_depth`; each gives the action landmark of its facts' achievers.
+    const bool found = find_landmarks(s);
+    if (!found) {
+      actions_.clear();
+      return std::numeric_limits<double>::infinity();
+    }
+    add_required_again(s);
+    const double h = uniform_partition();
+    const double disjoint = disjoint_count();
+    actions_.clear();
+    return std::max(h, disjoint);
+  }
+  /// Fact landmarks (sets of facts of which one must become true), found by regression from
+  /// the goal to depth `max_depth`; each gives the action landmark (in lms_) of its facts'
+  /// possible first achievers. False when a needed fact has no achiever (no plan from @p s).
+  bool find_landmarks(const Bits& s) {
     constexpr int max_depth = 4;
     lms_.clear();
     seen_sets_.clear();
@@ -137,26 +150,8 @@ class StateSpace {
       if (!seen_sets_.insert(facts).second) continue;
       actions_.emplace_back();
       auto& l = actions_.back();
-      const auto in_facts = [&](FactId f) { return std::binary_search(facts.begin(), facts.end(), f); };
-      for (FactId f : facts) {
-        for (ActionId a : achievers_[f]) {
-          // Not a possible first achiever: it needs a fact false in s that only actions needing
-          // a fact of F can add (so F would already be true).
-          const bool later = std::any_of(t_.actions[a].pre.begin(), t_.actions[a].pre.end(), [&](FactId c) {
-            if (test(s, c) || achievers_[c].empty()) return false;
-            return std::all_of(achievers_[c].begin(), achievers_[c].end(), [&](ActionId b) {
-              return std::any_of(t_.actions[b].pre.begin(), t_.actions[b].pre.end(), in_facts);
-            });
-          });
-          if (!later) l.push_back(a);
-        }
-      }
-      std::sort(l.begin(), l.end());
-      l.erase(std::unique(l.begin(), l.end()), l.end());
-      if (l.empty()) {
-        actions_.clear();
-        return std::numeric_limits<double>::infinity();  // a needed fact has no achiever
-      }
+      first_achievers(s, facts, l);
+      if (l.empty()) return false;  // a needed fact has no achiever
       lms_.push_back(&l);
       if (depth >= max_depth) continue;
       std::vector<FactId> shared = t_.actions[l[0]].pre;
@@ -189,8 +184,30 @@ class StateSpace {
         queue_.push_back({disj, depth + 1});
       }
     }
-    // Required again: a goal fact true in s that every action of some landmark deletes will be
-    // false at some point, so it must be achieved again afterwards.
+    return true;
+  }
+  /// The achievers of a fact of @p facts that can come first from @p s, sorted, into @p l: not
+  /// those that need a fact false in s that only actions needing a fact of F can add (so F
+  /// would already be true).
+  void first_achievers(const Bits& s, const std::vector<FactId>& facts, std::vector<ActionId>& l) const {
+    const auto in_facts = [&](FactId f) { return std::binary_search(facts.begin(), facts.end(), f); };
+    for (FactId f : facts) {
+      for (ActionId a : achievers_[f]) {
+        const bool later = std::any_of(t_.actions[a].pre.begin(), t_.actions[a].pre.end(), [&](FactId c) {
+          if (test(s, c) || achievers_[c].empty()) return false;
+          return std::all_of(achievers_[c].begin(), achievers_[c].end(), [&](ActionId b) {
+            return std::any_of(t_.actions[b].pre.begin(), t_.actions[b].pre.end(), in_facts);
+          });
+        });
+        if (!later) l.push_back(a);
+      }
+    }
+    std::sort(l.begin(), l.end());
+    l.erase(std::unique(l.begin(), l.end()), l.end());
+  }
+  /// Required again: a goal fact true in @p s that every action of some landmark deletes will
+  /// be false at some point, so it must be achieved again afterwards.
+  void add_required_again(const Bits& s) {
     for (FactId g : t_.goal) {
       if (!test(s, g)) continue;
       const bool deleted = std::any_of(lms_.begin(), lms_.end(), [&](const auto* l) {
@@ -201,6 +218,10 @@ class StateSpace {
       });
       if (deleted && !achievers_[g].empty()) lms_.push_back(&achievers_[g]);
     }
+  }
+  /// Uniform cost partitioning: each action's cost split equally among the landmarks that
+  /// contain it, each landmark counting its cheapest share.
+  double uniform_partition() {
     for (const auto* l : lms_)
       for (ActionId a : *l) ++count_[a];
     double h = 0.0;
@@ -211,8 +232,11 @@ class StateSpace {
     }
     for (const auto* l : lms_)
       for (ActionId a : *l) count_[a] = 0;
-    // Pairwise-disjoint landmarks each need an action of their own: pick them greedily, smallest
-    // first. Uniform partitioning loses much where a large landmark overlaps small ones.
+    return h;
+  }
+  /// Pairwise-disjoint landmarks each need an action of their own: pick them greedily, smallest
+  /// first. Uniform partitioning loses much where a large landmark overlaps small ones.
+  double disjoint_count() {
     std::vector<const std::vector<ActionId>*> order = lms_;
     std::stable_sort(order.begin(), order.end(),
                      [](const auto* x, const auto* y) { return x->size() < y->size(); });
@@ -224,8 +248,7 @@ class StateSpace {
     }
     for (const auto* l : order)
       for (ActionId a : *l) count_[a] = 0;
-    actions_.clear();
-    return std::max(h, disjoint);
+    return disjoint;
   }
   // --- symmetry ---------------------------------------------------------------------------
   [[nodiscard]] bool symmetric() const noexcept { return symmetric_; }

@@ -82,6 +82,9 @@ struct PlannerOptions {
 /// @brief A* for a plan with the fewest actions (see the file comment for the heuristic and the
 /// symmetry reduction). Optimal when it returns Solved.
 inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
+  // One function of about 115 lines: the node store, the open list and the budget are the
+  // search's state, read by every exit (solved, a limit, unsolvable); the state space, its
+  // heuristics and the symmetry test are their own (detail::StateSpace, detail::TidyBound).
   PlanResult r;
   if (task.trivially_unsolvable) {
     r.status = PlanStatus::Unsolvable;

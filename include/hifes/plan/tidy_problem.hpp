@@ -96,6 +96,60 @@ template <typename Scalar>
   return s;
 }
 
+namespace detail {
+
+// The usages of @p r by kind, and for each usage fact the first relation that showed it, as the
+// problem's comments say it.
+struct LearnedUsages {
+  std::map<UsageKind, std::set<std::string>> by_kind;
+  std::map<std::string, std::string> why;  // "(as-mat tray)" -> "learned: cup put on tray at 3.2 s"
+  explicit LearnedUsages(const ObserveResult& r) {
+    for (const auto& u : r.task.usages) {
+      const std::string name = r.objects[u.object];
+      by_kind[u.kind].insert(name);
+      const auto& rel = r.task.relations[u.relation];
+      const std::string f = std::string("(") + to_string(u.kind) + " " + name + ")";
+      if (!why.count(f)) {
+        why[f] = std::string("learned: ") + r.objects[rel.object] +
+                 (rel.kind == RelationKind::On ? " put on " : " put into ") + name + " at " +
+                 format_number(std::round(r.state.states.time(rel.start_frame) * 100) / 100) + " s" +
+                 (u.kind == UsageKind::Tray || u.kind == UsageKind::Container
+                      ? ", carried together from " +
+                            format_number(std::round(r.state.states.time(u.frame) * 100) / 100) + " s"
+                      : "");
+      }
+    }
+  }
+};
+
+// The facts of each item in the initial state: clear, liftable (nothing rests on or in it, or it
+// was used as a tray or container), its usages, and mat-only / storage-only.
+inline void add_item_facts(const ObserveResult& r, const std::set<std::string>& items,
+                           const std::set<std::string>& loaded, const std::set<std::string>& filled,
+                           std::vector<pddl::Atom>& init) {
+  LearnedUsages learned(r);
+  auto& usage = learned.by_kind;
+  const auto fact = [&init](std::string pred, std::string o, std::string why) {
+    init.push_back({std::move(pred), {std::move(o)}, {}, std::move(why)});
+  };
+  for (const auto& o : items) {
+    if (!loaded.count(o)) fact("clear", o, "nothing rests on it");
+    const bool lift = (!loaded.count(o) || usage[UsageKind::Tray].count(o)) &&
+                      (!filled.count(o) || usage[UsageKind::Container].count(o));
+    if (lift) fact("liftable", o, "it can be picked up");
+    for (auto kind : {UsageKind::Mat, UsageKind::Storage, UsageKind::Tray, UsageKind::Container}) {
+      if (usage[kind].count(o))
+        fact(to_string(kind), o, learned.why[std::string("(") + to_string(kind) + " " + o + ")"]);
+    }
+    if (usage[UsageKind::Mat].count(o) && !usage[UsageKind::Tray].count(o))
+      fact("mat-only", o, "as-mat without as-tray");
+    if (usage[UsageKind::Storage].count(o) && !usage[UsageKind::Container].count(o))
+      fact("storage-only", o, "as-storage without as-container");
+  }
+}
+
+}  // namespace detail
+
 /// @brief The PDDL problem: @p learned goals and usages from @p r, planned from @p start.
 /// Facts are sorted; each carries a comment saying where it came from.
 /// @throws InvalidArgument if @p start names an unknown item or place.
@@ -169,40 +223,7 @@ template <typename Scalar>
     fact(p.init, "in", {o, u}, why("(in " + o + " " + u + ")", "given"));
     filled.insert(u);
   }
-  std::map<UsageKind, std::set<std::string>> usage;
-  std::map<std::string, std::string> usage_why;
-  for (const auto& u : r.task.usages) {
-    const std::string name = r.objects[u.object];
-    usage[u.kind].insert(name);
-    const auto& rel = r.task.relations[u.relation];
-    const std::string f = std::string("(") + to_string(u.kind) + " " + name + ")";
-    if (!usage_why.count(f)) {
-      usage_why[f] =
-          std::string("learned: ") + r.objects[rel.object] +
-          (rel.kind == RelationKind::On ? " put on " : " put into ") + name + " at " +
-          detail::format_number(std::round(r.state.states.time(rel.start_frame) * 100) / 100) + " s" +
-          (u.kind == UsageKind::Tray || u.kind == UsageKind::Container
-               ? ", carried together from " +
-                     detail::format_number(std::round(r.state.states.time(u.frame) * 100) / 100) + " s"
-               : "");
-    }
-  }
-  for (const auto& o : items) {
-    if (!loaded.count(o)) fact(p.init, "clear", {o}, "nothing rests on it");
-    const bool lift = (!loaded.count(o) || usage[UsageKind::Tray].count(o)) &&
-                      (!filled.count(o) || usage[UsageKind::Container].count(o));
-    if (lift) fact(p.init, "liftable", {o}, "it can be picked up");
-    for (auto kind : {UsageKind::Mat, UsageKind::Storage, UsageKind::Tray, UsageKind::Container}) {
-      if (usage[kind].count(o)) {
-        const std::string f = std::string("(") + to_string(kind) + " " + o + ")";
-        fact(p.init, to_string(kind), {o}, usage_why[f]);
-      }
-    }
-    if (usage[UsageKind::Mat].count(o) && !usage[UsageKind::Tray].count(o))
-      fact(p.init, "mat-only", {o}, "as-mat without as-tray");
-    if (usage[UsageKind::Storage].count(o) && !usage[UsageKind::Container].count(o))
-      fact(p.init, "storage-only", {o}, "as-storage without as-container");
-  }
+  detail::add_item_facts(r, items, loaded, filled, p.init);
   for (const auto& g : r.task.goals) {
     const std::string o = r.objects[g.object];
     if (g.kind == GoalKind::At) {
