@@ -92,6 +92,55 @@ Eigen::Matrix<Scalar, 3, 1> rotation_error_vector(const Eigen::Matrix<Scalar, 3,
   const Eigen::AngleAxis<Scalar> aa(Eigen::Matrix<Scalar, 3, 3>(target * R.transpose()));
   return aa.axis() * aa.angle();
 }
+/// The checks of solve_ik()'s input. @throws InvalidArgument on a seed of the wrong size,
+/// non-finite input, or a non-orthonormal rotation.
+template <typename Scalar>
+void check_ik_input(const Chain<Scalar>& chain, const Eigen::Transform<Scalar, 3, Eigen::Isometry>& target,
+                    const typename Chain<Scalar>::VectorX& seed, const IkOptions& opt) {
+  const int n = chain.dof();
+  HIFES_REQUIRE(seed.size() == n,
+                "expected a seed of " + std::to_string(n) + " joints, got " + std::to_string(seed.size()));
+  HIFES_REQUIRE(seed.allFinite(), "the seed must be finite");
+  HIFES_REQUIRE(target.matrix().allFinite(), "the target pose must be finite");
+  HIFES_REQUIRE(opt.position_only ||
+                    (target.linear().transpose() * target.linear() - Eigen::Matrix<Scalar, 3, 3>::Identity())
+                            .cwiseAbs()
+                            .maxCoeff() < Scalar(1e-6),
+                "the target rotation must be orthonormal");
+}
+
+/// One damped least-squares step of solve_ik(): @p dq = (Ja^T Ja + lambda I)^-1 Ja^T e, where Ja
+/// is the weighted Jacobian @p Jw (m rows, n joints) less the columns of the joints at a limit
+/// whose step would leave it: those are frozen and the step solved again, at most twice. @p Ja,
+/// @p H and @p dqn are the caller's work space.
+template <typename Scalar, typename MatrixMN, typename MatrixNN, typename VectorM, typename VectorN,
+          typename VectorX>
+void damped_step(const MatrixMN& Jw, const VectorM& e, Scalar lambda, const VectorX& q, const VectorX& lo,
+                 const VectorX& hi, int m, int n, MatrixMN& Ja, MatrixNN& H, VectorN& dqn, VectorX& dq) {
+  Ja = Jw;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = 0; i < n; ++i) {  // H = Ja^T Ja + lambda I (lower triangle), dqn = Ja^T e
+      for (int j = 0; j <= i; ++j) {
+        Scalar h = i == j ? lambda : Scalar(0);
+        for (int k = 0; k < m; ++k) h += Ja(k, i) * Ja(k, j);
+        H(i, j) = h;
+      }
+      Scalar g = 0;
+      for (int k = 0; k < m; ++k) g += Ja(k, i) * e[k];
+      dqn[i] = g;
+    }
+    cholesky_solve<Scalar>(H, dqn, n);
+    dq = dqn;
+    bool froze = false;
+    for (int i = 0; i < n; ++i) {
+      if ((q[i] >= hi[i] && dq[i] > 0) || (q[i] <= lo[i] && dq[i] < 0)) {
+        if (Ja.col(i).squaredNorm() > 0) Ja.col(i).setZero(), froze = true;
+      }
+    }
+    if (!froze) break;
+  }
+}
+
 }  // namespace detail
 
 /// @brief Solves for joints that put the chain's tip at @p target (root frame).
@@ -116,15 +165,7 @@ IkResult<Scalar> solve_ik(const Chain<Scalar>& chain,
   using VectorM = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, 6, 1>;
   using std::abs;
   const int n = chain.dof();
-  HIFES_REQUIRE(seed.size() == n,
-                "expected a seed of " + std::to_string(n) + " joints, got " + std::to_string(seed.size()));
-  HIFES_REQUIRE(seed.allFinite(), "the seed must be finite");
-  HIFES_REQUIRE(target.matrix().allFinite(), "the target pose must be finite");
-  HIFES_REQUIRE(opt.position_only ||
-                    (target.linear().transpose() * target.linear() - Eigen::Matrix<Scalar, 3, 3>::Identity())
-                            .cwiseAbs()
-                            .maxCoeff() < Scalar(1e-6),
-                "the target rotation must be orthonormal");
+  detail::check_ik_input(chain, target, seed, opt);
   const VectorX lo = chain.lower(), hi = chain.upper();
   const int m = opt.position_only ? 3 : 6;
   const Scalar w = static_cast<Scalar>(opt.rotation_weight);
@@ -169,6 +210,8 @@ IkResult<Scalar> solve_ik(const Chain<Scalar>& chain,
     best.iterations = total;
     return best;
   };
+  // The attempts and their restarts. Their exits share q, the error and the best point seen,
+  // which keeps this one function of about 90 lines (the checks and the step are their own).
   for (int attempt = 0;; ++attempt) {
     best.restarts = attempt;
     Scalar pe = 0, re = 0;
@@ -182,29 +225,7 @@ IkResult<Scalar> solve_ik(const Chain<Scalar>& chain,
       Scalar lambda = E + Scalar(1e-6);
       bool improved = false;
       for (int tries = 0; tries < 6 && !improved; ++tries) {
-        // Freeze joints at a limit whose step would leave it, then solve.
-        Ja = Jw;
-        for (int pass = 0; pass < 2; ++pass) {
-          for (int i = 0; i < n; ++i) {  // H = Ja^T Ja + lambda I (lower triangle), dqn = Ja^T e
-            for (int j = 0; j <= i; ++j) {
-              Scalar h = i == j ? lambda : Scalar(0);
-              for (int k = 0; k < m; ++k) h += Ja(k, i) * Ja(k, j);
-              H(i, j) = h;
-            }
-            Scalar g = 0;
-            for (int k = 0; k < m; ++k) g += Ja(k, i) * e[k];
-            dqn[i] = g;
-          }
-          detail::cholesky_solve<Scalar>(H, dqn, n);
-          dq = dqn;
-          bool froze = false;
-          for (int i = 0; i < n; ++i) {
-            if ((q[i] >= hi[i] && dq[i] > 0) || (q[i] <= lo[i] && dq[i] < 0)) {
-              if (Ja.col(i).squaredNorm() > 0) Ja.col(i).setZero(), froze = true;
-            }
-          }
-          if (!froze) break;
-        }
+        detail::damped_step(Jw, e, lambda, q, lo, hi, m, n, Ja, H, dqn, dq);
         qn = (q + dq).cwiseMax(lo).cwiseMin(hi);
         Scalar pn = 0, rn = 0;
         const Scalar En = error(qn, nullptr, pn, rn);

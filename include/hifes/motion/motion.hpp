@@ -423,6 +423,168 @@ template <typename Scalar>
   return s;
 }
 
+namespace detail {
+
+// The names and points of a step's three waypoints: pre-grasp, grasp, lift (or pre-place,
+// place, release) at @p above_before over, at and @p above_after over @p grasp.
+struct StepWaypoints {
+  std::array<const char*, 3> names;
+  std::array<Eigen::Vector3d, 3> points;
+  StepWaypoints(StepKind kind, const Eigen::Vector3d& grasp, double above_before, double above_after)
+      : names(kind == StepKind::Pick ? std::array<const char*, 3>{"pre-grasp", "grasp", "lift"}
+                                     : std::array<const char*, 3>{"pre-place", "place", "release"}),
+        points{grasp + Eigen::Vector3d(0, 0, above_before), grasp,
+               grasp + Eigen::Vector3d(0, 0, above_after)} {}
+};
+
+// Metres rounded to the millimetre, as the reasons print them.
+inline std::string rounded_metres(double v) { return format_number(std::round(v * 1000) / 1000); }
+
+// An unreachable step: status, reason, the previous base (or the origin) and the waypoints with
+// no joints, so that the output says where they were.
+inline StepMotion unreached_step(StepMotion m, ReachStatus why, std::string reason, const StepWaypoints& wp,
+                                 const Eigen::Isometry3d& down, const std::optional<BasePose>& previous,
+                                 const MotionOptions& opt) {
+  m.status = why;
+  m.reason = std::move(reason);
+  m.base = previous ? *previous : BasePose{};
+  m.waypoints.clear();
+  const Eigen::Isometry3d world_T_body = m.base.body(opt.floor_z);
+  for (std::size_t k = 0; k < 3; ++k) {
+    Waypoint w;
+    w.name = wp.names[k];
+    w.world = world_T_body * down;
+    w.world.translation() = wp.points[k];
+    w.body = world_T_body.inverse() * w.world;
+    w.ik.q = Eigen::VectorXd::Zero(8);
+    m.waypoints.push_back(w);
+  }
+  return m;
+}
+
+// Candidate base poses in the order step_motion() tries them: for each edge of the place, each
+// stance (where the grasp point sits in body_link: forward, sideways to the arm, height) with the
+// body turned so that the grasp point lies straight in from the edge, clear of every place and
+// with the waypoints in the arm's envelope; sorted by base motion from the previous pose (none
+// for the first step), then the nearer edge and the more comfortable stance; the previous pose
+// first when it is usable.
+inline std::vector<BasePose> candidate_bases(const MotionScene& scene, const ScenePlace& place, Arm arm,
+                                             const Eigen::Vector3d& grasp, const StepWaypoints& wp,
+                                             const std::optional<BasePose>& previous,
+                                             const MotionOptions& opt) {
+  const Eigen::Vector2d home = previous ? Eigen::Vector2d(previous->x, previous->y) : Eigen::Vector2d::Zero();
+  const double home_yaw = previous ? previous->yaw : 0.0,
+               home_h = previous ? previous->height : AeroBase::body_max();
+  const auto cost = [&](const BasePose& b, double edge_distance, std::size_t stance) {
+    const double motion = previous ? (Eigen::Vector2d(b.x, b.y) - home).norm() +
+                                         0.25 * std::abs(wrap_angle(b.yaw - home_yaw)) +
+                                         0.5 * std::abs(b.height - home_h)
+                                   : 0.0;
+    return motion + 0.3 * edge_distance + 0.01 * static_cast<double>(stance);
+  };
+  const double sgn = arm == Arm::Right ? -1.0 : 1.0;  // the arm's side in body_link
+  const double hi = AeroBase::body_max(), lo = AeroBase::body_min();
+  std::vector<std::pair<double, BasePose>> cands;
+  const auto usable = [&](const BasePose& b) {
+    if (!clear_of_places(b, scene, place, opt)) return false;
+    const Eigen::Isometry3d inv = b.body(opt.floor_z).inverse();
+    for (const auto& p : wp.points)
+      if (!in_envelope(inv * p, arm)) return false;
+    return true;
+  };
+  const std::array<Eigen::Vector2d, 4> normals = {Eigen::Vector2d(-1, 0), Eigen::Vector2d(1, 0),
+                                                  Eigen::Vector2d(0, -1), Eigen::Vector2d(0, 1)};
+  for (const auto& n : normals) {
+    const double edge_distance = n.x() < 0   ? grasp.x() - place.region.min.x()
+                                 : n.x() > 0 ? place.region.max.x() - grasp.x()
+                                 : n.y() < 0 ? grasp.y() - place.region.min.y()
+                                             : place.region.max.y() - grasp.y();
+    for (std::size_t si = 0; si < stances().size(); ++si) {
+      const auto& st = stances()[si];
+      BasePose b;
+      const double alpha = std::atan2(sgn * st[1], st[0]);  // the grasp point's bearing in body_link
+      b.yaw = wrap_angle(std::atan2(-n.y(), -n.x()) - alpha);
+      const double reach = std::hypot(st[0], st[1]);
+      b.x = grasp.x() + reach * n.x();
+      b.y = grasp.y() + reach * n.y();
+      b.height = std::clamp(grasp.z() - opt.floor_z - st[2], lo, hi);
+      // a stance holds only near its own height: the lifter may not reach it
+      if (std::abs(grasp.z() - opt.floor_z - b.height - st[2]) > 0.04) continue;
+      if (usable(b)) cands.emplace_back(cost(b, std::max(0.0, edge_distance), si), b);
+    }
+  }
+  std::stable_sort(cands.begin(), cands.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (previous && usable(*previous)) cands.insert(cands.begin(), {0.0, *previous});
+  std::vector<BasePose> out;
+  for (const auto& c : cands) out.push_back(c.second);
+  return out;
+}
+
+// The three waypoints solved with IK from base @p b, each grasp frame approaching from above and
+// turned about the vertical by the first of 0, ±0.5 ... ±2.5, 3.0 rad that IK reaches; stops at
+// the first waypoint none reaches. Counts the IK calls in @p ik_calls.
+inline std::vector<Waypoint> solve_waypoints(const Chain<double>& chain, const BasePose& b,
+                                             const StepWaypoints& wp, const Eigen::Isometry3d& down,
+                                             const Eigen::VectorXd& seed, const MotionOptions& opt,
+                                             int& ik_calls) {
+  const std::array<double, 12> turns = {0.0, 0.5, -0.5, 1.0, -1.0, 1.5, -1.5, 2.0, -2.0, 2.5, -2.5, 3.0};
+  const Eigen::Isometry3d world_T_body = b.body(opt.floor_z), body_T_world = world_T_body.inverse();
+  std::vector<Waypoint> ws;
+  Eigen::VectorXd q = seed;
+  for (std::size_t k = 0; k < 3; ++k) {
+    Waypoint w;
+    w.name = wp.names[k];
+    for (const double t : turns) {
+      w.body = Eigen::Isometry3d(Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ())) * down;
+      w.body.translation() = body_T_world * wp.points[k];
+      w.ik = solve_ik(chain, w.body, q, opt.ik);
+      ++ik_calls;
+      if (w.ik.ok()) break;
+    }
+    w.world = world_T_body * w.body;
+    ws.push_back(w);
+    if (!w.ik.ok()) break;
+    q = w.ik.q;
+  }
+  return ws;
+}
+
+// Why no base pose reached the step, from the geometry: too high, too low, too far in from the
+// place's edges, or (none of these) no IK solution from the @p tried poses.
+inline std::pair<ReachStatus, std::string> why_unreachable(const ScenePlace& place,
+                                                           const Eigen::Vector3d& grasp,
+                                                           const StepWaypoints& wp, int tried,
+                                                           const MotionOptions& opt) {
+  const auto& points = wp.points;
+  const double hi = AeroBase::body_max(), lo = AeroBase::body_min();
+  const double top = std::max({points[0].z(), points[1].z(), points[2].z()}) - opt.floor_z;
+  const double bottom = std::min({points[0].z(), points[1].z(), points[2].z()}) - opt.floor_z;
+  const double depth = std::min({grasp.x() - place.region.min.x(), place.region.max.x() - grasp.x(),
+                                 grasp.y() - place.region.min.y(), place.region.max.y() - grasp.y()});
+  // The body gets as near the edge as the upper body allows, or the wheel base where it must stay out.
+  const bool base_out =
+      !opt.base_under_places || place.region.min.z() - opt.floor_z < AeroBase::base_top + opt.clearance;
+  const double max_depth =
+      Envelope::lateral - (base_out ? AeroBase::foot_half_width : AeroBase::torso_radius) - opt.clearance;
+  if (top > hi + Envelope::above)
+    return {ReachStatus::TooHigh, "too high: " + rounded_metres(top) +
+                                      " m above the floor; the grasp frame reaches " +
+                                      rounded_metres(hi + Envelope::above) + " m"};
+  if (bottom < lo - Envelope::below)
+    return {ReachStatus::TooLow, "too low: " + rounded_metres(bottom) +
+                                     " m above the floor; the grasp frame reaches down to " +
+                                     rounded_metres(lo - Envelope::below) + " m"};
+  if (depth > max_depth)
+    return {ReachStatus::TooDeep, "too far inside " + place.region.name + ": " + rounded_metres(depth) +
+                                      " m from its nearest edge; the arm reaches " +
+                                      rounded_metres(max_depth) + " m in from an edge"};
+  return {ReachStatus::NoSolution,
+          "no base pose of the " + std::to_string(tried) + " tried lets IK reach all three waypoints"};
+}
+
+}  // namespace detail
+
 /// @brief The motion of one step: a base pose and three waypoints around the grasp point @p grasp
 /// (world): @p above_before m above it first (pre-grasp or pre-place), then @p grasp, then
 /// @p above_after m above it (lift or release-and-retreat), all with the bound @p arm.
@@ -456,147 +618,230 @@ template <typename Scalar>
   const Chain<double> chain = aero_arm<double>(arm, Tip::Grasp);
   const Eigen::Isometry3d down =
       chain.forward(Eigen::VectorXd::Zero(8));  // approach pointing down, body frame
-  const std::array<const char*, 3> names = kind == StepKind::Pick
-                                               ? std::array<const char*, 3>{"pre-grasp", "grasp", "lift"}
-                                               : std::array<const char*, 3>{"pre-place", "place", "release"};
-  const std::array<Eigen::Vector3d, 3> points = {grasp + Eigen::Vector3d(0, 0, above_before), grasp,
-                                                 grasp + Eigen::Vector3d(0, 0, above_after)};
+  const detail::StepWaypoints wp(kind, grasp, above_before, above_after);
   const double surface = place.surface;
-  // An unreachable step keeps its waypoints (with no joints), so that the output says where they were.
-  const auto unreached = [&](ReachStatus why, std::string reason) {
-    m.status = why;
-    m.reason = std::move(reason);
-    m.base = previous ? *previous : BasePose{};
-    m.waypoints.clear();
-    const Eigen::Isometry3d world_T_body = m.base.body(opt.floor_z);
-    for (std::size_t k = 0; k < 3; ++k) {
-      Waypoint w;
-      w.name = names[k];
-      w.world = world_T_body * down;
-      w.world.translation() = points[k];
-      w.body = world_T_body.inverse() * w.world;
-      w.ik.q = Eigen::VectorXd::Zero(8);
-      m.waypoints.push_back(w);
-    }
-    return m;
-  };
-  const auto mm = [](double v) { return detail::format_number(std::round(v * 1000) / 1000); };
   if (grasp.z() < surface - 1e-3) {
-    return unreached(ReachStatus::Surface, "through the surface of " + place.region.name +
-                                               ": the grasp point is " + mm(surface - grasp.z()) +
-                                               " m below it");
+    return detail::unreached_step(m, ReachStatus::Surface,
+                                  "through the surface of " + place.region.name + ": the grasp point is " +
+                                      detail::rounded_metres(surface - grasp.z()) + " m below it",
+                                  wp, down, previous, opt);
   }
-  // Candidate base poses: for each edge of the place, each stance (where the grasp point sits in
-  // body_link: forward, sideways to the arm, height) with the body turned so that the grasp point
-  // lies straight in from the edge; then the previous pose.
-  const Eigen::Vector2d home = previous ? Eigen::Vector2d(previous->x, previous->y) : Eigen::Vector2d::Zero();
-  const double home_yaw = previous ? previous->yaw : 0.0,
-               home_h = previous ? previous->height : AeroBase::body_max();
-  // Base motion from the previous pose (none for the first step), then the nearer edge and the
-  // more comfortable stance break ties.
-  const auto cost = [&](const BasePose& b, double edge_distance, std::size_t stance) {
-    const double motion = previous ? (Eigen::Vector2d(b.x, b.y) - home).norm() +
-                                         0.25 * std::abs(detail::wrap_angle(b.yaw - home_yaw)) +
-                                         0.5 * std::abs(b.height - home_h)
-                                   : 0.0;
-    return motion + 0.3 * edge_distance + 0.01 * static_cast<double>(stance);
-  };
-  const double sgn = arm == Arm::Right ? -1.0 : 1.0;  // the arm's side in body_link
-  const double hi = AeroBase::body_max(), lo = AeroBase::body_min();
-  std::vector<std::pair<double, BasePose>> cands;
-  const auto usable = [&](const BasePose& b) {
-    if (!detail::clear_of_places(b, scene, place, opt)) return false;
-    const Eigen::Isometry3d inv = b.body(opt.floor_z).inverse();
-    for (const auto& p : points)
-      if (!detail::in_envelope(inv * p, arm)) return false;
-    return true;
-  };
-  const std::array<Eigen::Vector2d, 4> normals = {Eigen::Vector2d(-1, 0), Eigen::Vector2d(1, 0),
-                                                  Eigen::Vector2d(0, -1), Eigen::Vector2d(0, 1)};
-  for (const auto& n : normals) {
-    const double edge_distance = n.x() < 0   ? grasp.x() - place.region.min.x()
-                                 : n.x() > 0 ? place.region.max.x() - grasp.x()
-                                 : n.y() < 0 ? grasp.y() - place.region.min.y()
-                                             : place.region.max.y() - grasp.y();
-    for (std::size_t si = 0; si < detail::stances().size(); ++si) {
-      const auto& st = detail::stances()[si];
-      BasePose b;
-      const double alpha = std::atan2(sgn * st[1], st[0]);  // the grasp point's bearing in body_link
-      b.yaw = detail::wrap_angle(std::atan2(-n.y(), -n.x()) - alpha);
-      const double reach = std::hypot(st[0], st[1]);
-      b.x = grasp.x() + reach * n.x();
-      b.y = grasp.y() + reach * n.y();
-      b.height = std::clamp(grasp.z() - opt.floor_z - st[2], lo, hi);
-      // a stance holds only near its own height: the lifter may not reach it
-      if (std::abs(grasp.z() - opt.floor_z - b.height - st[2]) > 0.04) continue;
-      if (usable(b)) cands.emplace_back(cost(b, std::max(0.0, edge_distance), si), b);
-    }
-  }
-  std::stable_sort(cands.begin(), cands.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  if (previous && usable(*previous)) cands.insert(cands.begin(), {0.0, *previous});
-  // Try them with IK, in order.
-  const std::array<double, 12> turns = {0.0, 0.5, -0.5, 1.0, -1.0, 1.5, -1.5, 2.0, -2.0, 2.5, -2.5, 3.0};
+  const auto cands = detail::candidate_bases(scene, place, arm, grasp, wp, previous, opt);
   int tried = 0;
-  for (const auto& cand : cands) {
+  for (const auto& b : cands) {  // with IK, in order
     if (tried++ >= opt.max_bases) break;
-    const BasePose& b = cand.second;
-    const Eigen::Isometry3d world_T_body = b.body(opt.floor_z), body_T_world = world_T_body.inverse();
-    std::vector<Waypoint> ws;
-    Eigen::VectorXd q = seed;
-    bool all = true;
-    for (std::size_t k = 0; k < 3 && all; ++k) {
-      Waypoint w;
-      w.name = names[k];
-      for (const double t : turns) {
-        w.body = Eigen::Isometry3d(Eigen::AngleAxisd(t, Eigen::Vector3d::UnitZ())) * down;
-        w.body.translation() = body_T_world * points[k];
-        w.ik = solve_ik(chain, w.body, q, opt.ik);
-        ++m.ik_calls;
-        if (w.ik.ok()) break;
-      }
-      w.world = world_T_body * w.body;
-      all = w.ik.ok();
-      if (all) q = w.ik.q;
-      ws.push_back(w);
-    }
-    if (all) {
+    auto ws = detail::solve_waypoints(chain, b, wp, down, seed, opt, m.ik_calls);
+    if (ws.size() == 3 && ws.back().ik.ok()) {
       m.base = b;
-      m.waypoints = ws;
+      m.waypoints = std::move(ws);
       m.status = ReachStatus::Ok;
       return m;
     }
   }
-  // Nothing reached it: say why, from the geometry.
-  const double top = std::max({points[0].z(), points[1].z(), points[2].z()}) - opt.floor_z;
-  const double bottom = std::min({points[0].z(), points[1].z(), points[2].z()}) - opt.floor_z;
-  const double depth = std::min({grasp.x() - place.region.min.x(), place.region.max.x() - grasp.x(),
-                                 grasp.y() - place.region.min.y(), place.region.max.y() - grasp.y()});
-  // The body gets as near the edge as the upper body allows, or the wheel base where it must stay out.
-  const bool base_out =
-      !opt.base_under_places || place.region.min.z() - opt.floor_z < AeroBase::base_top + opt.clearance;
-  const double max_depth = detail::Envelope::lateral -
-                           (base_out ? AeroBase::foot_half_width : AeroBase::torso_radius) - opt.clearance;
-  if (top > hi + detail::Envelope::above) {
-    return unreached(ReachStatus::TooHigh, "too high: " + mm(top) +
-                                               " m above the floor; the grasp frame reaches " +
-                                               mm(hi + detail::Envelope::above) + " m");
-  }
-  if (bottom < lo - detail::Envelope::below) {
-    return unreached(ReachStatus::TooLow, "too low: " + mm(bottom) +
-                                              " m above the floor; the grasp frame reaches down to " +
-                                              mm(lo - detail::Envelope::below) + " m");
-  }
-  if (depth > max_depth) {
-    return unreached(ReachStatus::TooDeep, "too far inside " + place.region.name + ": " + mm(depth) +
-                                               " m from its nearest edge; the arm reaches " + mm(max_depth) +
-                                               " m in from an edge");
-  }
-  return unreached(ReachStatus::NoSolution,
-                   "no base pose of the " +
-                       std::to_string(std::min<int>(static_cast<int>(cands.size()), opt.max_bases)) +
-                       " tried lets IK reach all three waypoints");
+  auto [why, reason] = detail::why_unreachable(
+      place, grasp, wp, std::min<int>(static_cast<int>(cands.size()), opt.max_bases), opt);
+  return detail::unreached_step(m, why, std::move(reason), wp, down, previous, opt);
 }
+
+namespace detail {
+
+// The work of plan_motion(): where each item is as the plan goes, who holds what, and each
+// step's target and motion. Its functions are plan_motion()'s phases: a step's target, its
+// solve, the arm choice and the commit.
+class MotionPlanner {
+ public:
+  MotionPlanner(const plan::Task& task, const std::vector<plan::ActionId>& plan, const MotionScene& scene,
+                const MotionOptions& opt)
+      : task_(task), plan_(plan), scene_(scene), opt_(opt) {
+    for (const auto& o : scene.objects) pos_[o.name] = o.start;
+  }
+
+  MotionPlan run() {
+    MotionPlan out;
+    for (std::size_t i = 0; i < plan_.size(); ++i) {
+      const auto& a = task_.actions[plan_[i]];
+      if (a.name == "move") continue;
+      HIFES_REQUIRE(a.args.size() >= 4,
+                    "plan step " + std::to_string(i + 1) + " (" + a.text() + ") is not a tidying action");
+      std::optional<std::pair<StepMotion, Target>> tried;  // the arm choice's solve of this step
+      const Arm arm = choose_arm(i, tried);
+      auto [m, t] = tried ? std::move(*tried) : solve(i, arm, base_);
+      m.base_moved = !base_ || *base_ != m.base;
+      if (m.reachable()) {
+        base_ = m.base;
+        last_q_[arm == Arm::Right ? 0 : 1] = m.waypoints.back().ik.q;
+      }
+      commit(a, arm, t);
+      out.steps.push_back(std::move(m));
+    }
+    return out;
+  }
+
+ private:
+  // Where a step takes the object and its grasp point, from where things are now.
+  struct Target {
+    StepKind kind;
+    Eigen::Vector3d centre, grasp;
+    double before, after;
+  };
+
+  static bool is_pick(const std::string& n) {
+    return n == "hold" || n == "take-from-obj" || n == "take-out-of-obj";
+  }
+  const ScenePlace& place_of(const std::string& n) const {
+    const auto* p = scene_.place(n);
+    if (p == nullptr) fail_precondition("plan_motion", "unknown place '" + n + "'");
+    return *p;
+  }
+  Eigen::Vector3d& at(const std::string& o) {
+    const auto it = pos_.find(o);
+    if (it == pos_.end()) fail_precondition("plan_motion", "no position for item '" + o + "'");
+    return it->second;
+  }
+  double half(const std::string& o) {
+    (void)at(o);  // a scene object: checked, with its message
+    return scene_.object(o)->half_height;
+  }
+
+  Target target_of(std::size_t i) {
+    const auto& a = task_.actions[plan_[i]];
+    const std::string& o = a.args.at(1);
+    const ScenePlace& pl = place_of(a.args.back());
+    const double c = half(o);
+    const double g = std::max(0.0, c - opt_.grasp_depth);
+    Target t{StepKind::Pick, at(o), {}, opt_.approach, opt_.lift};
+    if (is_pick(a.name)) {
+      if (a.name == "take-out-of-obj") {
+        const std::string& u = a.args.at(3);
+        const double rim = at(u).z() + half(u);
+        t.after = std::max(opt_.lift, rim + opt_.rim_clearance - (t.centre.z() - c));
+      }
+      t.grasp = t.centre + Eigen::Vector3d(0, 0, g);
+      return t;
+    }
+    t.kind = StepKind::Place;
+    if (a.name == "place") {
+      const auto* so = scene_.object(o);
+      const Eigen::Vector3d end = so ? so->end : t.centre;
+      const bool xy_in = end.x() >= pl.region.min.x() && end.x() <= pl.region.max.x() &&
+                         end.y() >= pl.region.min.y() && end.y() <= pl.region.max.y();
+      const Eigen::Vector3d mid = 0.5 * (pl.region.min + pl.region.max);
+      t.centre = Eigen::Vector3d(xy_in ? end.x() : mid.x(), xy_in ? end.y() : mid.y(), pl.surface + c);
+      if (so && so->end_on_surface && pl.region.contains(end)) t.centre = end;
+    } else {
+      const std::string& u = a.args.at(3);
+      const Eigen::Vector3d pu = at(u);
+      const double cu = half(u);
+      if (a.name.rfind("place-on", 0) == 0) {
+        t.centre = pu + Eigen::Vector3d(0, 0, cu + c);
+      } else {  // put-into-obj, put-into-storage
+        t.centre = Eigen::Vector3d(pu.x(), pu.y(), pu.z() - cu + c + opt_.inside_floor);
+        t.before = std::max(opt_.approach, pu.z() + cu + opt_.rim_clearance - (t.centre.z() - c));
+      }
+    }
+    const auto off = offset_.find(o);
+    t.grasp = t.centre + Eigen::Vector3d(0, 0, off != offset_.end() ? off->second : g);
+    return t;
+  }
+
+  std::pair<StepMotion, Target> solve(std::size_t i, Arm arm, const std::optional<BasePose>& from) {
+    const auto& a = task_.actions[plan_[i]];
+    const Target t = target_of(i);
+    StepMotion m = step_motion(scene_, place_of(a.args.back()), t.kind, arm, t.grasp, t.before, t.after, from,
+                               last_q_[arm == Arm::Right ? 0 : 1], opt_);
+    m.step = i;
+    m.action = a.text();
+    m.object = a.args.at(1);
+    return std::make_pair(m, t);
+  }
+
+  // The step that releases what step @p i picks up, if any.
+  std::optional<std::size_t> release_of(std::size_t i) const {
+    const auto& a = task_.actions[plan_[i]];
+    for (std::size_t j = i + 1; j < plan_.size(); ++j) {
+      const auto& b = task_.actions[plan_[j]];
+      if (b.name != "move" && !is_pick(b.name) && b.args.at(1) == a.args.at(1) &&
+          b.args.at(2) == a.args.at(2))
+        return j;
+    }
+    return std::nullopt;
+  }
+
+  // The arm of step @p i: the one the plan names; at a pick with one arm, the arm on the object's
+  // side, unless only the other one reaches both ends of the carry (its solve of the step is
+  // kept in @p tried); at a release, the arm that holds it.
+  Arm choose_arm(std::size_t i, std::optional<std::pair<StepMotion, Target>>& tried) {
+    const auto& a = task_.actions[plan_[i]];
+    const std::string& o = a.args.at(1);
+    if (const auto named = named_arm(a.args.at(2))) return *named;
+    if (!is_pick(a.name)) {
+      const auto it = bound_.find(o);
+      HIFES_REQUIRE(it != bound_.end(), "plan step " + std::to_string(i + 1) + " (" + a.text() +
+                                            ") releases an object no step picked up");
+      return it->second;
+    }
+    const Eigen::Vector3d local =
+        (base_ ? base_->body(opt_.floor_z) : BasePose{}.body(opt_.floor_z)).inverse() * at(o);
+    const Arm side = local.y() < 0 ? Arm::Right : Arm::Left;
+    Arm arm = side;
+    const auto rel = release_of(i);
+    const auto both = [&](Arm cand) {
+      tried = solve(i, cand, base_);
+      const auto& [pick, t] = *tried;
+      if (!pick.reachable()) return false;
+      if (!rel) return true;
+      offset_[o] = t.grasp.z() - t.centre.z();  // held as picked; nothing else moves before its release
+      const bool put = solve(*rel, cand, pick.base).first.reachable();
+      offset_.erase(o);
+      return put;
+    };
+    if (!both(side)) {
+      const Arm other = side == Arm::Right ? Arm::Left : Arm::Right;
+      if (both(other)) arm = other;
+    }
+    if (tried->first.arm != arm) tried.reset();
+    return arm;
+  }
+
+  // Who holds what, and where things now are: a release moves what rides on or in the object
+  // (and on or in those) along.
+  void commit(const plan::GroundAction& a, Arm arm, const Target& t) {
+    const std::string& o = a.args.at(1);
+    if (is_pick(a.name)) {
+      bound_[o] = arm;
+      offset_[o] = t.grasp.z() - t.centre.z();
+      carrier_.erase(o);
+      return;
+    }
+    bound_.erase(o);
+    offset_.erase(o);
+    const Eigen::Vector3d shift = t.centre - at(o);
+    at(o) = t.centre;
+    std::vector<std::string> frontier = {o};
+    for (std::size_t f = 0; f < frontier.size() && f <= carrier_.size(); ++f) {
+      for (const auto& [rider, c] : carrier_) {
+        if (c == frontier[f] && std::find(frontier.begin(), frontier.end(), rider) == frontier.end()) {
+          at(rider) += shift;
+          frontier.push_back(rider);
+        }
+      }
+    }
+    if (a.name != "place") carrier_[o] = a.args.at(3);
+  }
+
+  const plan::Task& task_;
+  const std::vector<plan::ActionId>& plan_;
+  const MotionScene& scene_;
+  const MotionOptions& opt_;
+  std::map<std::string, Eigen::Vector3d> pos_;  // where each item is as the plan goes
+  std::map<std::string, std::string> carrier_;  // rider -> carrier
+  std::map<std::string, Arm> bound_;            // held object -> arm
+  std::map<std::string, double> offset_;        // held object -> grasp point above its centre
+  std::array<Eigen::VectorXd, 2> last_q_ = {Eigen::VectorXd::Zero(8), Eigen::VectorXd::Zero(8)};
+  std::optional<BasePose> base_;
+};
+
+}  // namespace detail
 
 /// @brief The motion for every object-handling step of @p plan (docs/motion.md).
 ///
@@ -611,169 +856,7 @@ template <typename Scalar>
 /// @throws InvalidArgument on an unknown place or item of the plan.
 [[nodiscard]] inline MotionPlan plan_motion(const plan::Task& task, const std::vector<plan::ActionId>& plan,
                                             const MotionScene& scene, const MotionOptions& opt = {}) {
-  std::map<std::string, Eigen::Vector3d> pos;  // where each item is as the plan goes
-  for (const auto& o : scene.objects) pos[o.name] = o.start;
-  const auto place_of = [&](const std::string& n) -> const ScenePlace& {
-    const auto* p = scene.place(n);
-    if (p == nullptr) detail::fail_precondition("plan_motion", "unknown place '" + n + "'");
-    return *p;
-  };
-  const auto at = [&](const std::string& o) -> Eigen::Vector3d& {
-    const auto it = pos.find(o);
-    if (it == pos.end()) detail::fail_precondition("plan_motion", "no position for item '" + o + "'");
-    return it->second;
-  };
-  const auto half = [&](const std::string& o) {
-    (void)at(o);  // a scene object: checked, with its message
-    return scene.object(o)->half_height;
-  };
-  const auto is_pick = [](const std::string& n) {
-    return n == "hold" || n == "take-from-obj" || n == "take-out-of-obj";
-  };
-  std::map<std::string, std::string> carrier;  // rider -> carrier
-  std::map<std::string, Arm> bound;            // held object -> arm
-  std::map<std::string, double> offset;        // held object -> grasp point above its centre
-  std::array<Eigen::VectorXd, 2> last_q = {Eigen::VectorXd::Zero(8), Eigen::VectorXd::Zero(8)};
-  std::optional<BasePose> base;
-  MotionPlan out;
-
-  // Where a step takes the object and its grasp point, from where things are now.
-  struct Target {
-    StepKind kind;
-    Eigen::Vector3d centre, grasp;
-    double before, after;
-  };
-  const auto target_of = [&](std::size_t i) -> Target {
-    const auto& a = task.actions[plan[i]];
-    const std::string& o = a.args.at(1);
-    const ScenePlace& pl = place_of(a.args.back());
-    const double c = half(o);
-    const double g = std::max(0.0, c - opt.grasp_depth);
-    Target t{StepKind::Pick, at(o), {}, opt.approach, opt.lift};
-    if (is_pick(a.name)) {
-      if (a.name == "take-out-of-obj") {
-        const std::string& u = a.args.at(3);
-        const double rim = at(u).z() + half(u);
-        t.after = std::max(opt.lift, rim + opt.rim_clearance - (t.centre.z() - c));
-      }
-      t.grasp = t.centre + Eigen::Vector3d(0, 0, g);
-      return t;
-    }
-    t.kind = StepKind::Place;
-    if (a.name == "place") {
-      const auto* so = scene.object(o);
-      const Eigen::Vector3d end = so ? so->end : t.centre;
-      const bool xy_in = end.x() >= pl.region.min.x() && end.x() <= pl.region.max.x() &&
-                         end.y() >= pl.region.min.y() && end.y() <= pl.region.max.y();
-      const Eigen::Vector3d mid = 0.5 * (pl.region.min + pl.region.max);
-      t.centre = Eigen::Vector3d(xy_in ? end.x() : mid.x(), xy_in ? end.y() : mid.y(), pl.surface + c);
-      if (so && so->end_on_surface && pl.region.contains(end)) t.centre = end;
-    } else {
-      const std::string& u = a.args.at(3);
-      const Eigen::Vector3d pu = at(u);
-      const double cu = half(u);
-      if (a.name.rfind("place-on", 0) == 0) {
-        t.centre = pu + Eigen::Vector3d(0, 0, cu + c);
-      } else {  // put-into-obj, put-into-storage
-        t.centre = Eigen::Vector3d(pu.x(), pu.y(), pu.z() - cu + c + opt.inside_floor);
-        t.before = std::max(opt.approach, pu.z() + cu + opt.rim_clearance - (t.centre.z() - c));
-      }
-    }
-    const auto off = offset.find(o);
-    t.grasp = t.centre + Eigen::Vector3d(0, 0, off != offset.end() ? off->second : g);
-    return t;
-  };
-  const auto solve = [&](std::size_t i, Arm arm, const std::optional<BasePose>& from) {
-    const auto& a = task.actions[plan[i]];
-    const Target t = target_of(i);
-    StepMotion m = step_motion(scene, place_of(a.args.back()), t.kind, arm, t.grasp, t.before, t.after, from,
-                               last_q[arm == Arm::Right ? 0 : 1], opt);
-    m.step = i;
-    m.action = a.text();
-    m.object = a.args.at(1);
-    return std::make_pair(m, t);
-  };
-  // The step that releases what step @p i picks up, if any.
-  const auto release_of = [&](std::size_t i) -> std::optional<std::size_t> {
-    const auto& a = task.actions[plan[i]];
-    for (std::size_t j = i + 1; j < plan.size(); ++j) {
-      const auto& b = task.actions[plan[j]];
-      if (b.name != "move" && !is_pick(b.name) && b.args.at(1) == a.args.at(1) &&
-          b.args.at(2) == a.args.at(2))
-        return j;
-    }
-    return std::nullopt;
-  };
-
-  for (std::size_t i = 0; i < plan.size(); ++i) {
-    const auto& a = task.actions[plan[i]];
-    if (a.name == "move") continue;
-    HIFES_REQUIRE(a.args.size() >= 4,
-                  "plan step " + std::to_string(i + 1) + " (" + a.text() + ") is not a tidying action");
-    const std::string o = a.args.at(1);
-    Arm arm = Arm::Right;
-    std::optional<std::pair<StepMotion, Target>> tried;  // the arm choice's solve of this step
-    if (const auto named = detail::named_arm(a.args.at(2))) {
-      arm = *named;
-    } else if (is_pick(a.name)) {
-      // The arm on the object's side, unless only the other one reaches both ends of the carry.
-      const Eigen::Vector3d local =
-          (base ? base->body(opt.floor_z) : BasePose{}.body(opt.floor_z)).inverse() * at(o);
-      const Arm side = local.y() < 0 ? Arm::Right : Arm::Left;
-      arm = side;
-      const auto rel = release_of(i);
-      const auto both = [&](Arm cand) {
-        tried = solve(i, cand, base);
-        const auto& [pick, t] = *tried;
-        if (!pick.reachable()) return false;
-        if (!rel) return true;
-        offset[o] = t.grasp.z() - t.centre.z();  // held as picked; nothing else moves before its release
-        const bool put = solve(*rel, cand, pick.base).first.reachable();
-        offset.erase(o);
-        return put;
-      };
-      if (!both(side)) {
-        const Arm other = side == Arm::Right ? Arm::Left : Arm::Right;
-        if (both(other)) arm = other;
-      }
-      if (tried->first.arm != arm) tried.reset();
-    } else {
-      const auto it = bound.find(o);
-      HIFES_REQUIRE(it != bound.end(), "plan step " + std::to_string(i + 1) + " (" + a.text() +
-                                           ") releases an object no step picked up");
-      arm = it->second;
-    }
-    auto [m, t] = tried ? std::move(*tried) : solve(i, arm, base);
-    m.base_moved = !base || *base != m.base;
-    if (m.reachable()) {
-      base = m.base;
-      last_q[arm == Arm::Right ? 0 : 1] = m.waypoints.back().ik.q;
-    }
-    // Commit: who holds what, and where things now are.
-    if (is_pick(a.name)) {
-      bound[o] = arm;
-      offset[o] = t.grasp.z() - t.centre.z();
-      carrier.erase(o);
-    } else {
-      bound.erase(o);
-      offset.erase(o);
-      const Eigen::Vector3d shift = t.centre - at(o);
-      at(o) = t.centre;
-      // what rides on or in it (and on or in those) moves along
-      std::vector<std::string> frontier = {o};
-      for (std::size_t f = 0; f < frontier.size() && f <= carrier.size(); ++f) {
-        for (const auto& [rider, c] : carrier) {
-          if (c == frontier[f] && std::find(frontier.begin(), frontier.end(), rider) == frontier.end()) {
-            at(rider) += shift;
-            frontier.push_back(rider);
-          }
-        }
-      }
-      if (a.name != "place") carrier[o] = a.args.at(3);
-    }
-    out.steps.push_back(std::move(m));
-  }
-  return out;
+  return detail::MotionPlanner(task, plan, scene, opt).run();
 }
 
 /// @brief The motion as text for people: per step its plan line and arm, a `base` line when the
