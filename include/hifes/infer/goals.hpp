@@ -87,128 +87,86 @@ struct LearnedTask {
   std::vector<ObjectIndex> unplaced;
 };
 
-/// @brief Builds relations, goals and usages.
-///
-/// A LOAD of k onto j starts (on k j) and shows (as-mat? j); a BOX of k into j starts (in k j)
-/// and shows (as-storage? j). With Extensions::covers, a LOAD of c onto o at the height c rested
-/// at before it was picked up (within cover_rise), over an o that fits under it (cover_fit), is c
-/// moved over o: it starts (in o c) and shows (as-storage? c); carried together later it shows
-/// (as-container? c). A new relation of k replaces its old one. With Extensions::transient, a
-/// relation that ends within gap_max of its start is transient (a missed detection, A2) and shows
-/// no usage. A relation ends at the first later frame where k moves while S_C(k, j) != Yes and
-/// (with Extensions::moves_away), in that motion, its offset to j changes by more than a_disp
-/// (k moves away on its own), or (with Extensions::carrier_leaves) at the start of a motion of j
-/// in which k is seen with its offset to j changed by more than a_disp (j went away without it: a
-/// cover lifted off; that motion shows no carrying). While it
-/// holds, the carrier moving with S_C = Yes to more than a_disp from where it was at the start
-/// shows (as-tray? j) / (as-container? j). The goal is the relations that hold at the end plus
-/// (at o place) for each object that nothing carries, from its final estimated position.
-template <typename Scalar>
-[[nodiscard]] LearnedTask learn_task(const InferenceState& s, const std::vector<Event>& events,
-                                     const std::vector<Place<Scalar>>& places) {
-  LearnedTask t;
-  const std::size_t nf = s.frame_count(), no = s.object_count();
-  std::vector<std::optional<std::size_t>> current(no);  // the relation of each object
-  const auto end_relation = [&](ObjectIndex k, std::size_t frame) {
-    if (current[k]) {
-      t.relations[*current[k]].end_frame = frame;
-      current[k].reset();
-    }
-  };
-  // Does o, moving at n while S_C != Yes, move away from carrier c in that motion (the offset
-  // between their estimates changes by more than a_disp before o stops)? A flicker of S_C while
-  // the two move as one (both seen, velocities near v_thr) does not end a relation.
-  // Returns the frame the motion ends at when it does not (so the caller skips the motion).
-  const auto moves_away = [&](ObjectIndex o, ObjectIndex c, std::size_t n, std::size_t& motion_end) {
-    const auto& mo = s.states.object(o).movement;
-    const Eigen::Vector3d off0 = s.estimate[o][n - 1] - s.estimate[c][n - 1];
-    std::size_t m = n;
-    for (; m < nf && mo[m] != Movement::No; ++m) {
-      // only where both positions are known: seen, or hidden by the other (a held estimate of a
-      // missed object would fall behind)
-      const bool known_o = s.rec(o, m) || s.occluder[o][m] == c,
-                 known_c = s.rec(c, m) || s.occluder[c][m] == o;
-      if (known_o && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp)
-        return true;
-    }
-    motion_end = m;
-    return false;
-  };
-  // Does carrier c, starting to move at n, leave o behind: is o seen, in that motion or when it
-  // ends, with its offset to c changed by more than a_disp? (K5 may have said o rode along while
-  // it was still hidden under c; where o is seen again shows it did not.)
-  const auto leaves_behind = [&](ObjectIndex o, ObjectIndex c, std::size_t n) {
-    const auto& mc = s.states.object(c).movement;
-    const Eigen::Vector3d off0 = s.estimate[o][n - 1] - s.estimate[c][n - 1];
-    for (std::size_t m = n; m < nf; ++m) {
-      const bool known_c = s.rec(c, m) || s.occluder[c][m] == o;  // a missed carrier's estimate lags
-      if (s.rec(o, m) && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp)
-        return true;
-      if (mc[m] == Movement::No) return false;
-    }
-    return false;
-  };
-  // A LOAD of c onto o whose c rests at (about) the height it rested at before being picked up
-  // did not go onto o but over it: c is a container turned over o, if o fits under it (resting
-  // on the same level, c's centre is at least cover_fit higher than o's: c is the taller). Two
-  // dishes of one kind nested into each other rest only millimetres higher, and are equally tall.
-  const auto cover_rise_of = [&](const Event& e) -> std::optional<double> {
-    if (!s.ext.covers || e.type != EventType::Load) return std::nullopt;
-    const ObjectIndex c = e.object, o = *e.other;
-    if (s.rec(o, e.frame) || s.occluder[o][e.frame] != c || !s.rec(c, e.frame)) return std::nullopt;
-    const auto before = detail::rest_height_before(s, c, e.frame);
-    if (!before) return std::nullopt;
-    // ...against the median height of the rest that begins here (c may still be settling at the
-    // stop frame itself).
-    const auto after = detail::rest_position_from(s, c, e.frame);
-    if (!after) return std::nullopt;
-    const double rise = after->z() - *before;
-    if (std::abs(rise) >= s.params.cover_rise) return std::nullopt;
-    // o where it rested before it was hidden
-    std::size_t hid = e.frame;
-    while (hid > 0 && !s.rec(o, hid)) --hid;
-    const auto o_rest = detail::rest_height_before(s, o, hid + 1);
-    if (!o_rest || *before - *o_rest < s.params.cover_fit) return std::nullopt;
-    return rise;
-  };
-  // Ends each open relation at the first frame before `until` where its object moves on its own
-  // (S_C != Yes, and it moves away from the carrier). next[o] remembers how far o's relation has
-  // been scanned, so each frame is looked at once over all events.
-  std::vector<std::size_t> next(no, 0);
-  const auto close_ended = [&](std::size_t until) {
-    for (ObjectIndex o = 0; o < no; ++o) {
-      if (!current[o]) continue;
-      const Relation& r = t.relations[*current[o]];
-      const auto& mk = s.states.object(o).movement;
-      const auto& pc = s.states.pair(o, r.carrier).co_movement;
-      std::size_t n = std::max(next[o], r.start_frame + 1);
-      const auto& mc = s.states.object(r.carrier).movement;
-      for (std::size_t skip = 0; n < until; ++n) {
-        if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
-          if (!s.ext.moves_away || moves_away(o, r.carrier, n, skip)) {
-            end_relation(o, n);
-            break;
-          }
-          n = std::max(n, skip);
-        } else if (s.ext.carrier_leaves && mc[n] == Movement::Yes && mc[n - 1] != Movement::Yes &&
-                   leaves_behind(o, r.carrier, n)) {
-          end_relation(o, n);  // the carrier went away without it (a cover lifted off): from this motion on
-          break;
-        }
-      }
-      next[o] = n;
-    }
-  };
-  // Relations in event order; each relation ends on the first own move of its object.
-  for (const auto& e : events) {
-    if (e.type != EventType::Load && e.type != EventType::Box) continue;
-    const auto cover = cover_rise_of(e);
+namespace detail {
+
+// Does o, moving at n while S_C != Yes, move away from carrier c in that motion (the offset
+// between their estimates changes by more than a_disp before o stops)? A flicker of S_C while
+// the two move as one (both seen, velocities near v_thr) does not end a relation.
+// Sets @p motion_end to the frame the motion ends at when it does not (so the caller skips it).
+inline bool moves_away(const InferenceState& s, ObjectIndex o, ObjectIndex c, std::size_t n,
+                       std::size_t& motion_end) {
+  const auto& mo = s.states.object(o).movement;
+  const Eigen::Vector3d off0 = s.estimate[o][n - 1] - s.estimate[c][n - 1];
+  std::size_t m = n;
+  for (; m < s.frame_count() && mo[m] != Movement::No; ++m) {
+    // only where both positions are known: seen, or hidden by the other (a held estimate of a
+    // missed object would fall behind)
+    const bool known_o = s.rec(o, m) || s.occluder[o][m] == c, known_c = s.rec(c, m) || s.occluder[c][m] == o;
+    if (known_o && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp)
+      return true;
+  }
+  motion_end = m;
+  return false;
+}
+
+// Does carrier c, starting to move at n, leave o behind: is o seen, in that motion or when it
+// ends, with its offset to c changed by more than a_disp? (K5 may have said o rode along while
+// it was still hidden under c; where o is seen again shows it did not.)
+inline bool leaves_behind(const InferenceState& s, ObjectIndex o, ObjectIndex c, std::size_t n) {
+  const auto& mc = s.states.object(c).movement;
+  const Eigen::Vector3d off0 = s.estimate[o][n - 1] - s.estimate[c][n - 1];
+  for (std::size_t m = n; m < s.frame_count(); ++m) {
+    const bool known_c = s.rec(c, m) || s.occluder[c][m] == o;  // a missed carrier's estimate lags
+    if (s.rec(o, m) && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp)
+      return true;
+    if (mc[m] == Movement::No) return false;
+  }
+  return false;
+}
+
+// A LOAD of c onto o whose c rests at (about) the height it rested at before being picked up
+// did not go onto o but over it: c is a container turned over o, if o fits under it (resting
+// on the same level, c's centre is at least cover_fit higher than o's: c is the taller). Two
+// dishes of one kind nested into each other rest only millimetres higher, and are equally tall.
+// Returns the rise of c when it is such a cover.
+inline std::optional<double> cover_rise_of(const InferenceState& s, const Event& e) {
+  if (!s.ext.covers || e.type != EventType::Load) return std::nullopt;
+  const ObjectIndex c = e.object, o = *e.other;
+  if (s.rec(o, e.frame) || s.occluder[o][e.frame] != c || !s.rec(c, e.frame)) return std::nullopt;
+  const auto before = rest_height_before(s, c, e.frame);
+  if (!before) return std::nullopt;
+  // ...against the median height of the rest that begins here (c may still be settling at the
+  // stop frame itself).
+  const auto after = rest_position_from(s, c, e.frame);
+  if (!after) return std::nullopt;
+  const double rise = after->z() - *before;
+  if (std::abs(rise) >= s.params.cover_rise) return std::nullopt;
+  // o where it rested before it was hidden
+  std::size_t hid = e.frame;
+  while (hid > 0 && !s.rec(o, hid)) --hid;
+  const auto o_rest = rest_height_before(s, o, hid + 1);
+  if (!o_rest || *before - *o_rest < s.params.cover_fit) return std::nullopt;
+  return rise;
+}
+
+// The relations of learn_task() in event order, each open one ended at the first own move of its
+// object. current[k] is the open relation of k; next[k] remembers how far it has been scanned,
+// so each frame is looked at once over all events.
+class RelationTracker {
+ public:
+  RelationTracker(const InferenceState& s, LearnedTask& t)
+      : s_(s), t_(t), current_(s.object_count()), next_(s.object_count(), 0) {}
+
+  // The relation an event of type Load or Box starts (ending k's old one and a link that would
+  // close a cycle).
+  void start(const Event& e) {
+    const auto cover = cover_rise_of(s_, e);
     const ObjectIndex k = cover ? *e.other : e.object, j = cover ? e.object : *e.other;
     close_ended(e.frame);  // relations that ended before this event
     end_relation(k, e.frame);
     // A new relation must not close a cycle: if j rides (transitively) on k, that link ends.
-    for (ObjectIndex c = j, guard = 0; current[c] && guard < no; ++guard) {
-      const ObjectIndex up = t.relations[*current[c]].carrier;
+    for (ObjectIndex c = j, guard = 0; current_[c] && guard < s_.object_count(); ++guard) {
+      const ObjectIndex up = t_.relations[*current_[c]].carrier;
       if (up == k) {
         end_relation(c, e.frame);
         break;
@@ -222,14 +180,60 @@ template <typename Scalar>
     r.object = k;
     r.carrier = j;
     r.start_frame = e.frame;
-    current[k] = t.relations.size();
-    next[k] = 0;
-    t.relations.push_back(r);
+    current_[k] = t_.relations.size();
+    next_[k] = 0;
+    t_.relations.push_back(r);
   }
-  close_ended(nf);  // the relations still open, then the carrying evidence of each
-  // Hidden in a container from the start (K6) and taken out: (in k o) held until k was seen
-  // coming out above o's centre. It ended, and it shows o's as-storage.
-  for (ObjectIndex k = 0; k < no; ++k) {
+
+  // Ends each open relation at the first frame before @p until where its object moves on its
+  // own (S_C != Yes, and it moves away from the carrier), or its carrier leaves it behind.
+  void close_ended(std::size_t until) {
+    for (ObjectIndex o = 0; o < s_.object_count(); ++o) {
+      if (!current_[o]) continue;
+      const Relation& r = t_.relations[*current_[o]];
+      const auto& mk = s_.states.object(o).movement;
+      const auto& pc = s_.states.pair(o, r.carrier).co_movement;
+      std::size_t n = std::max(next_[o], r.start_frame + 1);
+      const auto& mc = s_.states.object(r.carrier).movement;
+      for (std::size_t skip = 0; n < until; ++n) {
+        if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
+          if (!s_.ext.moves_away || moves_away(s_, o, r.carrier, n, skip)) {
+            end_relation(o, n);
+            break;
+          }
+          n = std::max(n, skip);
+        } else if (s_.ext.carrier_leaves && mc[n] == Movement::Yes && mc[n - 1] != Movement::Yes &&
+                   leaves_behind(s_, o, r.carrier, n)) {
+          end_relation(o, n);  // the carrier went away without it (a cover lifted off): from this motion on
+          break;
+        }
+      }
+      next_[o] = n;
+    }
+  }
+
+  // The relation of each object still open.
+  const std::vector<std::optional<std::size_t>>& open() const { return current_; }
+
+ private:
+  void end_relation(ObjectIndex k, std::size_t frame) {
+    if (current_[k]) {
+      t_.relations[*current_[k]].end_frame = frame;
+      current_[k].reset();
+    }
+  }
+
+  const InferenceState& s_;
+  LearnedTask& t_;
+  std::vector<std::optional<std::size_t>> current_;
+  std::vector<std::size_t> next_;
+};
+
+// Hidden in a container from the start (K6) and taken out: (in k o) held until k was seen
+// coming out above o's centre. It ended, and it shows o's as-storage.
+inline void add_initial_containment(const InferenceState& s, LearnedTask& t) {
+  const std::size_t nf = s.frame_count();
+  for (ObjectIndex k = 0; k < s.object_count(); ++k) {
     const std::uint32_t o = s.occluder[k][0];
     if (nf == 0 || o == no_object || s.rec(k, 0) || s.states.pair(k, o).hierarchy.source(0) != Source::K6)
       continue;
@@ -245,9 +249,15 @@ template <typename Scalar>
     r.initial = true;
     t.relations.push_back(r);
   }
+}
+
+// The usages each relation shows: as-mat? or as-storage? of its carrier unless it is transient,
+// and as-tray? or as-container? when the carrier moved with S_C = Yes to more than a_disp from
+// where it was at the start while it held.
+inline void add_usages(const InferenceState& s, LearnedTask& t) {
   for (std::size_t i = 0; i < t.relations.size(); ++i) {
     Relation& r = t.relations[i];
-    const std::size_t end = r.end_frame ? *r.end_frame : nf;
+    const std::size_t end = r.end_frame ? *r.end_frame : s.frame_count();
     r.transient = s.ext.transient && r.end_frame &&
                   s.states.time(end) - s.states.time(r.start_frame) < s.params.gap_max;
     if (r.transient) continue;
@@ -271,15 +281,21 @@ template <typename Scalar>
       r.carried_frame.reset();
     }
   }
-  // Goals at the end.
-  for (ObjectIndex o = 0; o < no; ++o) {
-    if (current[o]) {
-      const Relation& r = t.relations[*current[o]];
+}
+
+// Goals at the end: each open relation, and (at o place) for each object nothing carries, from
+// its final estimated position; an object in no place is unplaced.
+template <typename Scalar>
+void add_goals(const InferenceState& s, const std::vector<std::optional<std::size_t>>& open,
+               const std::vector<Place<Scalar>>& places, LearnedTask& t) {
+  for (ObjectIndex o = 0; o < s.object_count(); ++o) {
+    if (open[o]) {
+      const Relation& r = t.relations[*open[o]];
       t.goals.push_back(
-          {r.kind == RelationKind::On ? GoalKind::On : GoalKind::In, o, r.carrier, {}, *current[o]});
+          {r.kind == RelationKind::On ? GoalKind::On : GoalKind::In, o, r.carrier, {}, *open[o]});
       continue;
     }
-    const Eigen::Vector3d p = s.estimate[o][nf - 1];
+    const Eigen::Vector3d p = s.estimate[o][s.frame_count() - 1];
     const Place<Scalar>* place = nullptr;
     for (const auto& pl : places) {
       const Eigen::Vector3d lo = pl.min.template cast<double>(), hi = pl.max.template cast<double>();
@@ -294,6 +310,37 @@ template <typename Scalar>
       t.unplaced.push_back(o);
     }
   }
+}
+
+}  // namespace detail
+
+/// @brief Builds relations, goals and usages.
+///
+/// A LOAD of k onto j starts (on k j) and shows (as-mat? j); a BOX of k into j starts (in k j)
+/// and shows (as-storage? j). With Extensions::covers, a LOAD of c onto o at the height c rested
+/// at before it was picked up (within cover_rise), over an o that fits under it (cover_fit), is c
+/// moved over o: it starts (in o c) and shows (as-storage? c); carried together later it shows
+/// (as-container? c). A new relation of k replaces its old one. With Extensions::transient, a
+/// relation that ends within gap_max of its start is transient (a missed detection, A2) and shows
+/// no usage. A relation ends at the first later frame where k moves while S_C(k, j) != Yes and
+/// (with Extensions::moves_away), in that motion, its offset to j changes by more than a_disp
+/// (k moves away on its own), or (with Extensions::carrier_leaves) at the start of a motion of j
+/// in which k is seen with its offset to j changed by more than a_disp (j went away without it: a
+/// cover lifted off; that motion shows no carrying). While it holds, the carrier moving with
+/// S_C = Yes to more than a_disp from where it was at the start shows (as-tray? j) /
+/// (as-container? j). The goal is the relations that hold at the end plus
+/// (at o place) for each object that nothing carries, from its final estimated position.
+template <typename Scalar>
+[[nodiscard]] LearnedTask learn_task(const InferenceState& s, const std::vector<Event>& events,
+                                     const std::vector<Place<Scalar>>& places) {
+  LearnedTask t;
+  detail::RelationTracker relations(s, t);
+  for (const auto& e : events)
+    if (e.type == EventType::Load || e.type == EventType::Box) relations.start(e);
+  relations.close_ended(s.frame_count());  // the relations still open, then the carrying evidence of each
+  detail::add_initial_containment(s, t);
+  detail::add_usages(s, t);
+  detail::add_goals(s, relations.open(), places, t);
   return t;
 }
 

@@ -64,6 +64,139 @@ struct SanityLimits {
   double swap_min = 0.05;     ///< ...of two objects at least this far apart (m)
 };
 
+namespace detail {
+
+// A sanity value as the warnings print it: rounded to 0.1 mm (or 0.1 ms).
+inline std::string sanity_number(double v) { return format_number(std::round(v * 1e4) / 1e4); }
+
+// The frame period warning: a median period above max_period (times in milliseconds) or below
+// min_period (microseconds, or repeated frames).
+template <typename Scalar>
+void frame_period_warning(const TrackSequence<Scalar>& seq, const SanityLimits& lim,
+                          std::vector<Warning>& out) {
+  const std::size_t nf = seq.frame_count();
+  if (nf < 2) return;
+  const auto t = [&](std::size_t n) { return static_cast<double>(seq.times()[n]); };
+  std::vector<double> dt(nf - 1);
+  for (std::size_t n = 1; n < nf; ++n) dt[n - 1] = t(n) - t(n - 1);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  const double median = dt[dt.size() / 2];
+  if (median > lim.max_period) {
+    out.push_back({WarningCode::FramePeriod,
+                   "the median frame period is " + sanity_number(median) +
+                       " s, above 1 s: times look like milliseconds (a camera gives 10-60 frames per second)",
+                   std::nullopt, 0, t(0)});
+  } else if (median < lim.min_period) {
+    out.push_back({WarningCode::FramePeriod,
+                   "the median frame period is " + sanity_number(median) +
+                       " s, below 1 ms: times look like microseconds, or frames are repeated",
+                   std::nullopt, 0, t(0)});
+  }
+}
+
+// One frame-major pass over the observations (no copy): per object, the extent, the run of
+// implausibly fast frame pairs and the count seen; per pair, the first exchange of positions.
+// At most one warning of each code per object (or pair).
+template <typename Scalar>
+class SanityScan {
+ public:
+  using ObservationType = typename TrackSequence<Scalar>::ObservationType;
+  std::vector<Warning> extent, speed, swaps;  ///< in frame order
+  std::vector<std::size_t> seen;              ///< detections per object
+
+  SanityScan(const TrackSequence<Scalar>& seq, const SanityLimits& lim)
+      : seen(seq.object_count(), 0),
+        seq_(seq),
+        lim_(lim),
+        no_(seq.object_count()),
+        fast_from_(no_, 0),
+        fast_run_(no_, 0),
+        extent_done_(no_, 0),
+        speed_done_(no_, 0),
+        swap_done_(no_ > 1 ? no_ * (no_ - 1) / 2 : 0, 0) {
+    const ObservationType* prev = nullptr;
+    for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+      const ObservationType* cur = seq.frame(n).begin();
+      for (std::size_t k = 0; k < no_; ++k) object(n, k, cur[k], prev);
+      if (prev != nullptr) pairs(n, cur, prev);
+      prev = cur;
+    }
+  }
+
+ private:
+  double t(std::size_t n) const { return static_cast<double>(seq_.times()[n]); }
+  const std::string& name(std::size_t k) const { return seq_.object_names()[k]; }
+
+  void object(std::size_t n, std::size_t k, const ObservationType& o, const ObservationType* prev) {
+    if (!o.recognized) {
+      fast_run_[k] = 0;
+      return;
+    }
+    ++seen[k];
+    const Eigen::Vector3d p = o.position.template cast<double>();
+    const double far = p.cwiseAbs().maxCoeff();
+    if (!extent_done_[k] && far > lim_.max_extent) {
+      extent_done_[k] = 1;
+      extent.push_back({WarningCode::Extent,
+                        "object '" + name(k) + "' is " + sanity_number(far) + " m from the origin at frame " +
+                            std::to_string(n) + " (" + sanity_number(t(n)) +
+                            " s), beyond 50 m: positions look like millimetres",
+                        k, n, t(n)});
+    }
+    if (prev == nullptr || !prev[k].recognized || speed_done_[k]) return;
+    if ((p - prev[k].position.template cast<double>()).norm() > lim_.max_speed * (t(n) - t(n - 1))) {
+      if (fast_run_[k]++ == 0) fast_from_[k] = n - 1;
+      if (fast_run_[k] == lim_.max_speed_frames) {
+        speed_done_[k] = 1;
+        speed.push_back(
+            {WarningCode::Speed,
+             "object '" + name(k) + "' moves faster than 5 m/s for " + std::to_string(fast_run_[k]) +
+                 " frames from frame " + std::to_string(fast_from_[k]) + " (" +
+                 sanity_number(t(fast_from_[k])) +
+                 " s): positions look like millimetres, or times like seconds given in a larger unit",
+             k, fast_from_[k], t(fast_from_[k])});
+      }
+    } else {
+      fast_run_[k] = 0;
+    }
+  }
+
+  void pairs(std::size_t n, const ObservationType* cur, const ObservationType* prev) {
+    std::size_t i = 0;
+    for (std::size_t a = 0; a < no_; ++a) {
+      for (std::size_t b = a + 1; b < no_; ++b, ++i) {
+        if (swap_done_[i] ||
+            !(cur[a].recognized && cur[b].recognized && prev[a].recognized && prev[b].recognized))
+          continue;
+        const Eigen::Vector3d a0 = prev[a].position.template cast<double>(),
+                              b0 = prev[b].position.template cast<double>();
+        const double sep2 = (a0 - b0).squaredNorm();
+        if (sep2 < lim_.swap_min * lim_.swap_min) continue;
+        const double limit2 = lim_.swap_share * lim_.swap_share * sep2;
+        if ((cur[a].position.template cast<double>() - b0).squaredNorm() < limit2 &&
+            (cur[b].position.template cast<double>() - a0).squaredNorm() < limit2) {
+          swap_done_[i] = 1;
+          swaps.push_back(
+              {WarningCode::SwappedIdentities,
+               "objects '" + name(a) + "' and '" + name(b) + "' exchange their positions between frames " +
+                   std::to_string(n - 1) + " and " + std::to_string(n) + " (" + sanity_number(t(n)) +
+                   " s): their identities look swapped (are a frame's observations in object order?)",
+               a, n, t(n)});
+        }
+      }
+    }
+  }
+
+  const TrackSequence<Scalar>& seq_;
+  const SanityLimits& lim_;
+  std::size_t no_;
+  std::vector<std::size_t> fast_from_;
+  std::vector<int> fast_run_;
+  std::vector<std::uint8_t> extent_done_, speed_done_, swap_done_;
+};
+
+}  // namespace detail
+
 /// @brief The sanity warnings of @p seq (and of the gate's @p gate report), in the order:
 /// frame period, extent, speed, never recognized, gate drops, swapped identities; at most one
 /// of each code per object (or pair). None on any correct demonstration of the tests.
@@ -71,131 +204,43 @@ template <typename Scalar>
 [[nodiscard]] std::vector<Warning> sanity_warnings(const TrackSequence<Scalar>& seq,
                                                    const GateReport& gate = {},
                                                    const SanityLimits& lim = {}) {
-  using ObservationType = typename TrackSequence<Scalar>::ObservationType;
   std::vector<Warning> out;
-  const std::size_t nf = seq.frame_count(), no = seq.object_count();
+  const std::size_t no = seq.object_count();
   const auto& names = seq.object_names();
-  const auto t = [&](std::size_t n) { return static_cast<double>(seq.times()[n]); };
-  const auto num = [](double v) { return detail::format_number(std::round(v * 1e4) / 1e4); };
-  if (nf >= 2) {
-    std::vector<double> dt(nf - 1);
-    for (std::size_t n = 1; n < nf; ++n) dt[n - 1] = t(n) - t(n - 1);
-    std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-    const double median = dt[dt.size() / 2];
-    if (median > lim.max_period) {
-      out.push_back(
-          {WarningCode::FramePeriod,
-           "the median frame period is " + num(median) +
-               " s, above 1 s: times look like milliseconds (a camera gives 10-60 frames per second)",
-           std::nullopt, 0, t(0)});
-    } else if (median < lim.min_period) {
-      out.push_back({WarningCode::FramePeriod,
-                     "the median frame period is " + num(median) +
-                         " s, below 1 ms: times look like microseconds, or frames are repeated",
-                     std::nullopt, 0, t(0)});
-    }
-  }
+  detail::frame_period_warning(seq, lim, out);
   for (const auto& p : seq.places()) {
     const double far = std::max(p.min.template cast<double>().cwiseAbs().maxCoeff(),
                                 p.max.template cast<double>().cwiseAbs().maxCoeff());
     if (far > lim.max_extent) {
       out.push_back({WarningCode::Extent,
-                     "place '" + p.name + "' reaches " + num(far) +
+                     "place '" + p.name + "' reaches " + detail::sanity_number(far) +
                          " m from the origin, beyond 50 m: positions look like millimetres",
                      std::nullopt, std::nullopt, std::nullopt});
     }
   }
-  // One frame-major pass over the observations (no copy): per object, the extent, the run of
-  // implausibly fast frame pairs and the count seen; per pair, the first exchange of positions.
-  std::vector<std::size_t> seen(no, 0), dropped(no, 0), fast_from(no, 0);
-  std::vector<int> fast_run(no, 0);
-  std::vector<std::uint8_t> extent_done(no, 0), speed_done(no, 0),
-      swap_done(no > 1 ? no * (no - 1) / 2 : 0, 0);
-  std::vector<Warning> extent, speed, swaps;
-  const ObservationType* prev = nullptr;
-  for (std::size_t n = 0; n < nf; ++n) {
-    const ObservationType* cur = seq.frame(n).begin();
-    for (std::size_t k = 0; k < no; ++k) {
-      const auto& o = cur[k];
-      if (!o.recognized) {
-        fast_run[k] = 0;
-        continue;
-      }
-      ++seen[k];
-      const Eigen::Vector3d p = o.position.template cast<double>();
-      const double far = p.cwiseAbs().maxCoeff();
-      if (!extent_done[k] && far > lim.max_extent) {
-        extent_done[k] = 1;
-        extent.push_back({WarningCode::Extent,
-                          "object '" + names[k] + "' is " + num(far) + " m from the origin at frame " +
-                              std::to_string(n) + " (" + num(t(n)) +
-                              " s), beyond 50 m: positions look like millimetres",
-                          k, n, t(n)});
-      }
-      if (prev == nullptr || !prev[k].recognized || speed_done[k]) continue;
-      if ((p - prev[k].position.template cast<double>()).norm() > lim.max_speed * (t(n) - t(n - 1))) {
-        if (fast_run[k]++ == 0) fast_from[k] = n - 1;
-        if (fast_run[k] == lim.max_speed_frames) {
-          speed_done[k] = 1;
-          speed.push_back(
-              {WarningCode::Speed,
-               "object '" + names[k] + "' moves faster than 5 m/s for " + std::to_string(fast_run[k]) +
-                   " frames from frame " + std::to_string(fast_from[k]) + " (" + num(t(fast_from[k])) +
-                   " s): positions look like millimetres, or times like seconds given in a larger unit",
-               k, fast_from[k], t(fast_from[k])});
-        }
-      } else {
-        fast_run[k] = 0;
-      }
-    }
-    if (prev != nullptr) {
-      std::size_t i = 0;
-      for (std::size_t a = 0; a < no; ++a) {
-        for (std::size_t b = a + 1; b < no; ++b, ++i) {
-          if (swap_done[i] ||
-              !(cur[a].recognized && cur[b].recognized && prev[a].recognized && prev[b].recognized))
-            continue;
-          const Eigen::Vector3d a0 = prev[a].position.template cast<double>(),
-                                b0 = prev[b].position.template cast<double>();
-          const double sep2 = (a0 - b0).squaredNorm();
-          if (sep2 < lim.swap_min * lim.swap_min) continue;
-          const double limit2 = lim.swap_share * lim.swap_share * sep2;
-          if ((cur[a].position.template cast<double>() - b0).squaredNorm() < limit2 &&
-              (cur[b].position.template cast<double>() - a0).squaredNorm() < limit2) {
-            swap_done[i] = 1;
-            swaps.push_back(
-                {WarningCode::SwappedIdentities,
-                 "objects '" + names[a] + "' and '" + names[b] +
-                     "' exchange their positions between frames " + std::to_string(n - 1) + " and " +
-                     std::to_string(n) + " (" + num(t(n)) +
-                     " s): their identities look swapped (are a frame's observations in object order?)",
-                 a, n, t(n)});
-          }
-        }
-      }
-    }
-    prev = cur;
-  }
-  out.insert(out.end(), extent.begin(), extent.end());
-  out.insert(out.end(), speed.begin(), speed.end());
+  const detail::SanityScan<Scalar> scan(seq, lim);
+  out.insert(out.end(), scan.extent.begin(), scan.extent.end());
+  out.insert(out.end(), scan.speed.begin(), scan.speed.end());
   for (std::size_t k = 0; k < no; ++k) {
-    if (seen[k] == 0) {
+    if (scan.seen[k] == 0) {
       out.push_back({WarningCode::NeverRecognized,
                      "object '" + names[k] + "' is never recognized: nothing can be learned of it", k,
                      std::nullopt, std::nullopt});
     }
   }
+  std::vector<std::size_t> dropped(no, 0);
   for (const auto& d : gate.dropped) ++dropped[d.object];
   for (std::size_t k = 0; k < no; ++k) {
-    if (seen[k] > 0 && static_cast<double>(dropped[k]) > lim.max_dropped * static_cast<double>(seen[k])) {
+    if (scan.seen[k] > 0 &&
+        static_cast<double>(dropped[k]) > lim.max_dropped * static_cast<double>(scan.seen[k])) {
       out.push_back({WarningCode::GateDrops,
                      "the detection gate dropped " + std::to_string(dropped[k]) + " of the " +
-                         std::to_string(seen[k]) + " detections of '" + names[k] +
+                         std::to_string(scan.seen[k]) + " detections of '" + names[k] +
                          "' (more than a quarter): check the units, or see --no-gate",
                      k, std::nullopt, std::nullopt});
     }
   }
-  out.insert(out.end(), swaps.begin(), swaps.end());
+  out.insert(out.end(), scan.swaps.begin(), scan.swaps.end());
   return out;
 }
 

@@ -106,7 +106,7 @@ class Renderer {
       cast(background_, camera, -2, bg_t_, bg_sid_);
       for (std::size_t i = 0; i < n; ++i) {
         if (bg_sid_[i] == -1) continue;
-        Eigen::Vector3d nrm;
+        Eigen::Vector3d nrm = Eigen::Vector3d::Zero();  // set by the hit cast() found
         (void)background_[static_cast<std::size_t>(-2 - bg_sid_[i])].hit(o, dirs_[i], 0.0, &nrm);
         if (nrm.dot(dirs_[i]) > 0) nrm = -nrm;
         bg_shade_[i] = 0.45 + 0.55 * std::max(0.0, nrm.dot(light));
@@ -133,7 +133,7 @@ class Renderer {
                                       : background_[static_cast<std::size_t>(-2 - sid_[i])];
       double shade = bg_shade_[i];
       if (sid_[i] >= 0) {
-        Eigen::Vector3d nrm;
+        Eigen::Vector3d nrm = Eigen::Vector3d::Zero();  // set by the hit cast() found
         (void)sol.hit(o, dirs_[i], 0.0, &nrm);
         if (nrm.dot(dirs_[i]) > 0) nrm = -nrm;  // inside faces (an open box) face the camera
         shade = 0.45 + 0.55 * std::max(0.0, nrm.dot(light));

@@ -96,103 +96,118 @@ struct Solid {
   /// The first hit at t in (t_min, t_max) along o + t d (|d| = 1), or infinity; the normal at it.
   [[nodiscard]] double hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
                            Eigen::Vector3d* normal) const {
-    constexpr double inf = std::numeric_limits<double>::infinity();
     switch (kind) {
-      case Kind::Box: {
-        double t0 = -inf, t1 = inf;
-        int axis0 = 0;
-        for (int a = 0; a < 3; ++a) {
-          const double lo = centre[a] - half[a] - o[a], hi = centre[a] + half[a] - o[a];
-          if (std::abs(d[a]) < 1e-12) {
-            if (lo > 0 || hi < 0) return inf;
-            continue;
-          }
-          double ta = lo / d[a], tb = hi / d[a];
-          if (ta > tb) std::swap(ta, tb);
-          if (ta > t0) t0 = ta, axis0 = a;
-          t1 = std::min(t1, tb);
-        }
-        if (t0 > t1 || t0 <= t_min) return inf;  // camera inside a box sees nothing of it
-        if (normal) {
-          normal->setZero();
-          (*normal)[axis0] = d[axis0] > 0 ? -1.0 : 1.0;
-        }
-        return t0;
+      case Kind::Box: return hit_box(o, d, t_min, normal);
+      case Kind::Cylinder: return hit_cylinder(o, d, t_min, normal);
+      case Kind::Ellipsoid: return hit_ellipsoid(o, d, t_min, normal);
+      case Kind::Capsule: return hit_capsule(o, d, t_min, normal);
+    }
+    return std::numeric_limits<double>::infinity();
+  }
+
+ private:
+  // The slab test; a camera inside a box sees nothing of it.
+  double hit_box(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                 Eigen::Vector3d* normal) const {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    double t0 = -inf, t1 = inf;
+    int axis0 = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double lo = centre[a] - half[a] - o[a], hi = centre[a] + half[a] - o[a];
+      if (std::abs(d[a]) < 1e-12) {
+        if (lo > 0 || hi < 0) return inf;
+        continue;
       }
-      case Kind::Cylinder: {
-        const double r = half.x(), h = half.z();
-        const Eigen::Vector3d p = o - centre;
-        double best = inf;
-        Eigen::Vector3d n = Eigen::Vector3d::Zero();
-        const double a = d.x() * d.x() + d.y() * d.y();
-        if (a > 1e-12) {
-          const double b = p.x() * d.x() + p.y() * d.y(), c = p.x() * p.x() + p.y() * p.y() - r * r;
-          const double disc = b * b - a * c;
-          if (disc >= 0) {
-            const double t = (-b - std::sqrt(disc)) / a;
-            const double z = p.z() + t * d.z();
-            if (t > t_min && std::abs(z) <= h)
-              best = t, n = Eigen::Vector3d(p.x() + t * d.x(), p.y() + t * d.y(), 0).normalized();
-          }
-        }
-        if (std::abs(d.z()) > 1e-12) {
-          for (double cap : {h, -h}) {
-            const double t = (cap - p.z()) / d.z();
-            if (t > t_min && t < best) {
-              const double x = p.x() + t * d.x(), y = p.y() + t * d.y();
-              if (x * x + y * y <= r * r) best = t, n = Eigen::Vector3d(0, 0, cap > 0 ? 1.0 : -1.0);
-            }
-          }
-        }
-        if (normal && best < inf) *normal = n;
-        return best;
-      }
-      case Kind::Ellipsoid: {
-        const Eigen::Vector3d inv = half.cwiseInverse();
-        const Eigen::Vector3d p = (o - centre).cwiseProduct(inv), q = d.cwiseProduct(inv);
-        const double a = q.squaredNorm(), b = p.dot(q), c = p.squaredNorm() - 1.0;
-        const double disc = b * b - a * c;
-        if (disc < 0) return inf;
+      double ta = lo / d[a], tb = hi / d[a];
+      if (ta > tb) std::swap(ta, tb);
+      if (ta > t0) t0 = ta, axis0 = a;
+      t1 = std::min(t1, tb);
+    }
+    if (t0 > t1 || t0 <= t_min) return inf;  // camera inside a box sees nothing of it
+    if (normal) {
+      normal->setZero();
+      (*normal)[axis0] = d[axis0] > 0 ? -1.0 : 1.0;
+    }
+    return t0;
+  }
+  // The side (a quadratic in x, y) and the two caps.
+  double hit_cylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                      Eigen::Vector3d* normal) const {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const double r = half.x(), h = half.z();
+    const Eigen::Vector3d p = o - centre;
+    double best = inf;
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    const double a = d.x() * d.x() + d.y() * d.y();
+    if (a > 1e-12) {
+      const double b = p.x() * d.x() + p.y() * d.y(), c = p.x() * p.x() + p.y() * p.y() - r * r;
+      const double disc = b * b - a * c;
+      if (disc >= 0) {
         const double t = (-b - std::sqrt(disc)) / a;
-        if (t <= t_min) return inf;
-        if (normal) *normal = (o + t * d - centre).cwiseProduct(inv).cwiseProduct(inv).normalized();
-        return t;
-      }
-      case Kind::Capsule: {
-        // Inigo Quilez's capsule intersection.
-        const Eigen::Vector3d ba = end - centre, oa = o - centre;
-        const double baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa), rdoa = d.dot(oa),
-                     oaoa = oa.dot(oa);
-        const double r = radius;
-        double a = baba - bard * bard, b = baba * rdoa - baoa * bard,
-               c = baba * oaoa - baoa * baoa - r * r * baba;
-        double h = b * b - a * c;
-        double t = inf;
-        if (h >= 0.0 && a > 1e-12) {
-          t = (-b - std::sqrt(h)) / a;
-          const double y = baoa + t * bard;
-          if (!(y > 0.0 && y < baba)) {
-            const Eigen::Vector3d oc = y <= 0.0 ? oa : Eigen::Vector3d(o - end);
-            b = d.dot(oc), c = oc.dot(oc) - r * r, h = b * b - c;
-            t = h > 0.0 ? -b - std::sqrt(h) : inf;
-          }
-        } else {
-          for (const Eigen::Vector3d* e : {&centre, &end}) {
-            const Eigen::Vector3d oc = o - *e;
-            const double bb = d.dot(oc), cc = oc.dot(oc) - r * r, hh = bb * bb - cc;
-            if (hh > 0.0) t = std::min(t, -bb - std::sqrt(hh));
-          }
-        }
-        if (!(t > t_min)) return inf;
-        if (normal) {
-          const Eigen::Vector3d pa = o + t * d - centre;
-          const double s = std::clamp(pa.dot(ba) / baba, 0.0, 1.0);
-          *normal = (pa - s * ba).normalized();
-        }
-        return t;
+        const double z = p.z() + t * d.z();
+        if (t > t_min && std::abs(z) <= h)
+          best = t, n = Eigen::Vector3d(p.x() + t * d.x(), p.y() + t * d.y(), 0).normalized();
       }
     }
-    return inf;
+    if (std::abs(d.z()) > 1e-12) {
+      for (double cap : {h, -h}) {
+        const double t = (cap - p.z()) / d.z();
+        if (t > t_min && t < best) {
+          const double x = p.x() + t * d.x(), y = p.y() + t * d.y();
+          if (x * x + y * y <= r * r) best = t, n = Eigen::Vector3d(0, 0, cap > 0 ? 1.0 : -1.0);
+        }
+      }
+    }
+    if (normal && best < inf) *normal = n;
+    return best;
+  }
+  // A unit sphere after scaling by the half-axes.
+  double hit_ellipsoid(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                       Eigen::Vector3d* normal) const {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const Eigen::Vector3d inv = half.cwiseInverse();
+    const Eigen::Vector3d p = (o - centre).cwiseProduct(inv), q = d.cwiseProduct(inv);
+    const double a = q.squaredNorm(), b = p.dot(q), c = p.squaredNorm() - 1.0;
+    const double disc = b * b - a * c;
+    if (disc < 0) return inf;
+    const double t = (-b - std::sqrt(disc)) / a;
+    if (t <= t_min) return inf;
+    if (normal) *normal = (o + t * d - centre).cwiseProduct(inv).cwiseProduct(inv).normalized();
+    return t;
+  }
+  // Inigo Quilez's capsule intersection.
+  double hit_capsule(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                     Eigen::Vector3d* normal) const {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const Eigen::Vector3d ba = end - centre, oa = o - centre;
+    const double baba = ba.dot(ba), bard = ba.dot(d), baoa = ba.dot(oa), rdoa = d.dot(oa), oaoa = oa.dot(oa);
+    const double r = radius;
+    double a = baba - bard * bard, b = baba * rdoa - baoa * bard,
+           c = baba * oaoa - baoa * baoa - r * r * baba;
+    double h = b * b - a * c;
+    double t = inf;
+    if (h >= 0.0 && a > 1e-12) {
+      t = (-b - std::sqrt(h)) / a;
+      const double y = baoa + t * bard;
+      if (!(y > 0.0 && y < baba)) {
+        const Eigen::Vector3d oc = y <= 0.0 ? oa : Eigen::Vector3d(o - end);
+        b = d.dot(oc), c = oc.dot(oc) - r * r, h = b * b - c;
+        t = h > 0.0 ? -b - std::sqrt(h) : inf;
+      }
+    } else {
+      for (const Eigen::Vector3d* e : {&centre, &end}) {
+        const Eigen::Vector3d oc = o - *e;
+        const double bb = d.dot(oc), cc = oc.dot(oc) - r * r, hh = bb * bb - cc;
+        if (hh > 0.0) t = std::min(t, -bb - std::sqrt(hh));
+      }
+    }
+    if (!(t > t_min)) return inf;
+    if (normal) {
+      const Eigen::Vector3d pa = o + t * d - centre;
+      const double s = std::clamp(pa.dot(ba) / baba, 0.0, 1.0);
+      *normal = (pa - s * ba).normalized();
+    }
+    return t;
   }
 };
 
