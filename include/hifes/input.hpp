@@ -7,14 +7,15 @@
 ///
 /// | kind | `InputLimits` | whole input | one line |
 /// |---|---|---|---|
-/// | track file | `input_limits::track` | 4 GiB | 4096 bytes |
+/// | track file | `input_limits::track` | 4 GiB | 64 KiB |
 /// | generator script | `input_limits::script` | 16 MiB | 4096 bytes |
 /// | PDDL domain or problem | `input_limits::pddl` | 64 MiB | 1 MiB |
 /// | plan | `input_limits::plan` | 16 MiB | 64 KiB |
-/// | frame directory text (`camera.txt`, `objects.txt`, `frames.txt`) | `input_limits::frame_text` | 16 MiB |
-/// 4096 bytes | | image (PPM, PGM) | `input_limits::image` | 256 MiB | (binary) | | `hifes fk`/`ik` standard
-/// input | `input_limits::kinematics` | (a stream) | 4096 bytes |
+/// | frame directory text | `input_limits::frame_text` | 16 MiB | 4096 bytes |
+/// | image (PPM, PGM) | `input_limits::image` | 256 MiB | (binary) |
+/// | `hifes fk`/`ik` standard input | `input_limits::kinematics` | (a stream) | 4096 bytes |
 ///
+/// The frame directory's text files are `camera.txt`, `objects.txt` and `frames.txt`.
 /// Code that reads with other limits passes its own InputLimits.
 
 #include <hifes/detail/text.hpp>
