@@ -65,7 +65,11 @@ set(HIFES_TEST_BATCH 7 CACHE STRING "test files per translation unit of hifes_te
 if(HIFES_TEST_BATCH GREATER 1)
   set_target_properties(hifes_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${HIFES_TEST_BATCH})
 endif()
-target_link_libraries(hifes_tests PRIVATE hifes::hifes hifes_test_options Catch2::Catch2WithMain)
+# The tests link the compiled mode where it is built: observe(), reproduce() and solve_ik() for
+# double are compiled once for the four batches. The examples, the README's example and the
+# consumer projects are compiled header-only.
+target_link_libraries(hifes_tests PRIVATE hifes::hifes $<TARGET_NAME_IF_EXISTS:hifes_compiled> hifes_test_options
+                                          Catch2::Catch2WithMain)
 target_compile_definitions(hifes_tests PRIVATE
   HIFES_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HIFES_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 if(TARGET hifes-cli)
@@ -80,6 +84,20 @@ if(TARGET hifes-cli)
 endif()
 # --warn NoTests: a test whose name ctest mangles (a ";" splits it) fails instead of running nothing.
 catch_discover_tests(hifes_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} EXTRA_ARGS --warn NoTests)
+
+# The compiled mode gives what header-only gives, on the shipped tracks.
+if(TARGET hifes_compiled)
+  foreach(mode header_only compiled)
+    add_executable(hifes_mode_${mode} mode_check.cpp)
+    target_link_libraries(hifes_mode_${mode} PRIVATE hifes::hifes hifes_test_options)
+  endforeach()
+  target_link_libraries(hifes_mode_compiled PRIVATE hifes_compiled)
+  file(GLOB _shipped_tracks ${PROJECT_SOURCE_DIR}/examples/data/t*.csv)
+  add_test(NAME compiled_mode_same_output_as_header_only
+           COMMAND ${CMAKE_COMMAND} -DHEADER_ONLY=$<TARGET_FILE:hifes_mode_header_only>
+                   -DCOMPILED=$<TARGET_FILE:hifes_mode_compiled> "-DTRACKS=${_shipped_tracks}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/mode_check.cmake)
+endif()
 
 # The three ways to consume hifes, each a small project built by ctest.
 set(_stage ${CMAKE_CURRENT_BINARY_DIR}/stage)

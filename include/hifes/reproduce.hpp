@@ -6,6 +6,7 @@
 /// actions, and optionally the arm motion of every step. The command-line `hifes reproduce` is
 /// this call and its writers.
 
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/infer/observe.hpp>
 #include <hifes/input.hpp>
@@ -129,5 +130,8 @@ inline void write_reproduction(const std::string& dir, const Reproduction& r) {
   if (r.planned())
     write_file(dir + "/plan.txt", [&](std::ostream& o) { plan::write_plan(o, r.task, r.plan()); });
 }
+
+// The compiled mode (detail/extern_template.hpp).
+HIFES_EXTERN_TEMPLATE(Reproduction reproduce<double>(const TrackSequence<double>&, const PipelineOptions&))
 
 }  // namespace hifes

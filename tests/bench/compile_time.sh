@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Times the compile (to an object file, -O2, C++17) of small translation units that use hifes,
 # beside <Eigen/Dense> alone, for each compiler found: the budget of issue 16 (read + observe
-# <= 3 s, the whole pipeline <= 6 s, on an idle machine of the CI kind). Each unit is compiled
+# <= 3 s, the whole pipeline <= 6 s, on an idle machine of the CI kind), header-only and in the
+# compiled mode (include/hifes/detail/extern_template.hpp). Each unit is compiled
 # RUNS times (default 3) and the fastest is reported, in seconds; peak memory in MiB.
 #
 #   tests/bench/compile_time.sh [RUNS]
@@ -32,6 +33,10 @@ int main(int argc, char** argv) {
   return 0;
 }
 CPP
+cat >"$tmp/instantiations.cpp" <<'CPP'
+#define HIFES_INSTANTIATE_TEMPLATES
+#include <hifes/hifes.hpp>
+CPP
 cat >"$tmp/pipeline.cpp" <<'CPP'
 #include <hifes/motion/aero.hpp>
 #include <hifes/motion/ik.hpp>
@@ -53,11 +58,15 @@ echo "| unit | compiler | seconds (best of $runs) | peak MiB |"
 echo "|---|---|---|---|"
 for cxx in g++ clang++; do
   command -v "$cxx" >/dev/null || continue
-  for unit in eigen include observe pipeline; do
+  # A unit with "+compiled" is compiled in the compiled mode (-DHIFES_EXTERN_TEMPLATES, as linking
+  # hifes::compiled gives); "instantiations" is that library's one unit, compiled once.
+  for unit in eigen include observe pipeline observe+compiled pipeline+compiled instantiations; do
     best="" mib=""
+    src=${unit%+compiled} flags=()
+    [ "$src" != "$unit" ] && flags=(-DHIFES_EXTERN_TEMPLATES)
     for ((i = 0; i < runs; ++i)); do
       /usr/bin/time -f '%e %M' -o "$tmp/time" "$cxx" -std=c++17 -O2 -I"$root/include" -isystem /usr/include/eigen3 \
-        -c "$tmp/$unit.cpp" -o "$tmp/$unit.o"
+        "${flags[@]}" -c "$tmp/$src.cpp" -o "$tmp/$src.o"
       read -r secs kib < <(tail -n 1 "$tmp/time")
       if [ -z "$best" ] || awk -v a="$secs" -v b="$best" 'BEGIN { exit !(a < b) }'; then best=$secs mib=$((kib / 1024)); fi
     done
@@ -66,6 +75,9 @@ for cxx in g++ clang++; do
       include) what="\`<hifes/hifes.hpp>\` (every stage), nothing used" ;;
       observe) what="read a track + \`observe()\`" ;;
       pipeline) what="\`reproduce()\` with motion + IK (the pipeline)" ;;
+      observe+compiled) what="read a track + \`observe()\`, compiled mode" ;;
+      pipeline+compiled) what="the pipeline, compiled mode" ;;
+      instantiations) what="hifes::compiled's unit (once per build)" ;;
     esac
     echo "| $what | $cxx | $best | $mib |"
   done

@@ -21,6 +21,9 @@ if(HIFES_BUILD_FUZZERS)
   if(TARGET hifes_cli_core)  # the program's commands are fuzzed through its own objects
     target_link_libraries(hifes_cli_core PUBLIC hifes_fuzz_options)
   endif()
+  if(TARGET hifes_compiled)  # and the compiled mode they link, with the fuzzer's coverage
+    target_link_libraries(hifes_compiled PRIVATE hifes_fuzz_options)
+  endif()
 endif()
 
 set(_fuzz_targets track pddl cli frames script plan)

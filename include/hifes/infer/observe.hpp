@@ -4,6 +4,7 @@
 /// @brief The whole observation phase: track sequence -> state variables -> K1..K6 -> events ->
 /// goals and usages, and their PDDL fact strings.
 
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/infer/events.hpp>
 #include <hifes/infer/extensions.hpp>
 #include <hifes/infer/gate.hpp>
@@ -180,5 +181,8 @@ template <typename Scalar>
   r.task = learn_task(r.state, r.events, seq.places());
   return r;
 }
+
+// The compiled mode (detail/extern_template.hpp).
+HIFES_EXTERN_TEMPLATE(ObserveResult observe<double>(const TrackSequence<double>&, const ObserveOptions&))
 
 }  // namespace hifes

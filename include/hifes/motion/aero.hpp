@@ -4,6 +4,7 @@
 /// @brief The Aero arm chains (body_link -> r_hand_link / l_hand_link, 8 revolute joints, and the
 /// fixed grasp frames), with the numbers taken verbatim from aero.urdf (typeFCESy).
 
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/motion/kinematics.hpp>
 
@@ -100,5 +101,8 @@ template <typename Scalar = double>
                      V(S(-1.570796326795), 0, S(-1.570796326795)), V::UnitZ(), 0, 0));
   return Chain<Scalar>("body_link", "camera_optical_frame", js);
 }
+
+// The compiled mode (detail/extern_template.hpp).
+HIFES_EXTERN_TEMPLATE(Chain<double> aero_arm<double>(Arm, Tip))
 
 }  // namespace hifes

@@ -5,6 +5,7 @@
 /// (Sugihara's damping, an active set for joints at their limits, deterministic restarts), for a
 /// full pose or a position only.
 
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/random.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/motion/kinematics.hpp>
@@ -259,5 +260,10 @@ IkResult<Scalar> solve_ik_position(const Chain<Scalar>& chain, const Eigen::Matr
   T.translation() = target;
   return solve_ik(chain, T, seed, opt);
 }
+
+// The compiled mode (detail/extern_template.hpp).
+HIFES_EXTERN_TEMPLATE(IkResult<double> solve_ik<double>(const Chain<double>&,
+                                                        const Eigen::Transform<double, 3, Eigen::Isometry>&,
+                                                        const Chain<double>::VectorX&, const IkOptions&))
 
 }  // namespace hifes

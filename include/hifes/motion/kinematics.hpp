@@ -4,6 +4,7 @@
 /// @brief A small serial kinematic chain: revolute, prismatic and fixed joints with URDF origins
 /// (xyz, fixed-axis rpy), axes and limits; forward kinematics and the geometric Jacobian.
 
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 
 #include <Eigen/Core>
@@ -176,5 +177,8 @@ class Chain {
   std::vector<Isometry> origin_;
   int dof_ = 0;
 };
+
+// The compiled mode (detail/extern_template.hpp).
+HIFES_EXTERN_TEMPLATE(class Chain<double>)
 
 }  // namespace hifes

@@ -3,6 +3,7 @@
 /// @file
 /// @brief Reader and writer of the track file format, version 1 (docs/track-format.md).
 
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/infer/parameters.hpp>
@@ -556,5 +557,11 @@ void write_track_file(const std::string& path, const TrackSequence<Scalar>& seq)
   out.close();
   if (out.fail()) detail::fail_input(path + ": cannot write (the disk is full or the file was removed)");
 }
+
+// The compiled mode (detail/extern_template.hpp).
+HIFES_EXTERN_TEMPLATE(TrackSequence<double> read_track<double>(std::istream&, const std::string&,
+                                                               const TrackReadOptions&))
+HIFES_EXTERN_TEMPLATE(TrackSequence<double> read_track_file<double>(const std::string&,
+                                                                    const TrackReadOptions&))
 
 }  // namespace hifes

@@ -3,6 +3,7 @@
 /// @file
 /// @brief TrackSequence: what an object tracker saw, frame by frame, plus the places and parameters.
 
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/track/names.hpp>
 
@@ -388,5 +389,8 @@ class TrackSequence {
 using TrackSequenced = TrackSequence<double>;
 /// @brief A track of floats.
 using TrackSequencef = TrackSequence<float>;
+
+// The compiled mode (detail/extern_template.hpp).
+HIFES_EXTERN_TEMPLATE(class TrackSequence<double>)
 
 }  // namespace hifes
