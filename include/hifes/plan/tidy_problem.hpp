@@ -148,6 +148,28 @@ inline void add_item_facts(const ObserveResult& r, const std::set<std::string>& 
   }
 }
 
+// hifes's own symbols, the robot and its arms, never clash with the track's names: "aero"
+// becomes "aero-1" when an object or a place is called aero, and so for the arms.
+inline std::pair<std::string, std::vector<std::string>> own_symbols(const std::set<std::string>& items,
+                                                                    const std::set<std::string>& places,
+                                                                    const ReproduceOptions& opt) {
+  std::set<std::string> taken = items;
+  taken.insert(places.begin(), places.end());
+  const auto own = [&](const std::string& base) {
+    std::string n = base;
+    for (int i = 1; taken.count(n); ++i) n = base + "-" + std::to_string(i);
+    taken.insert(n);
+    return n;
+  };
+  std::string robot = own(opt.robot);
+  std::vector<std::string> arms;
+  if (opt.hands == Hands::OneObject)
+    arms.push_back(own("arm"));
+  else
+    arms.push_back(own("left-arm")), arms.push_back(own("right-arm"));
+  return {robot, arms};
+}
+
 }  // namespace detail
 
 /// @brief The PDDL problem: @p learned goals and usages from @p r, planned from @p start.
@@ -174,22 +196,7 @@ template <typename Scalar>
     if (!places.count(pl))
       detail::fail_precondition("tidy_problem", "unknown place '" + pl + "' in the initial state");
   };
-  // hifes's own symbols never clash with the track's names: "aero" becomes "aero-1" when an
-  // object or a place is called aero, and so for the arms.
-  std::set<std::string> taken = items;
-  taken.insert(places.begin(), places.end());
-  const auto own = [&](const std::string& base) {
-    std::string n = base;
-    for (int i = 1; taken.count(n); ++i) n = base + "-" + std::to_string(i);
-    taken.insert(n);
-    return n;
-  };
-  const std::string robot = own(opt.robot);
-  std::vector<std::string> arms;
-  if (opt.hands == Hands::OneObject)
-    arms.push_back(own("arm"));
-  else
-    arms.push_back(own("left-arm")), arms.push_back(own("right-arm"));
+  const auto [robot, arms] = detail::own_symbols(items, places, opt);
   p.objects.push_back({robot, "robot", {}, {}});
   for (const auto& a : arms) p.objects.push_back({a, "arm", {}, {}});
   for (const auto& pl : places) p.objects.push_back({pl, "place", {}, {}});
