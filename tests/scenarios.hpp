@@ -3,6 +3,11 @@
 // Demonstrations beyond the paper's four tasks, shared by the tests and the benchmarks.
 #include <hifes/sim/paper_tasks.hpp>
 
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
 namespace test {
 
 using hifes::sim::Action;
@@ -114,6 +119,45 @@ inline Script long_session(int objects, double duration, double rate_hz = 30.0) 
   }
   s.duration = duration;
   return s;
+}
+
+/// A crowded room: the long session of @p interacting objects (long_session(), seed 7), beside
+/// @p still objects that stand apart on a grid 0.5 m apart, 5 m from the session's table, each
+/// seen with 1 mm of noise and missed 2 % of its frames (deterministic, hand_noise()). Most
+/// pairs never come near each other: what the inference stores per pair scales with the few
+/// that do (issue 17's "100 objects x 1 hour").
+inline hifes::TrackSequence<double> crowd_session(int interacting, int still, double duration) {
+  const auto demo = hifes::sim::generate(long_session(interacting, duration), 7);
+  std::vector<std::string> names = demo.track.object_names();
+  for (int k = 0; k < still; ++k) names.push_back("still-" + std::to_string(k));
+  hifes::TrackSequence<double> seq(names);
+  for (const auto& p : demo.track.places()) seq.add_place(p.name, p.min, p.max);
+  const auto noise = [](std::uint64_t i) {  // deterministic noise in [-1, 1]
+    std::uint64_t z = i * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) / 4503599627370496.0 - 1.0;
+  };
+  std::vector<hifes::Observation<double>> row(names.size());
+  const std::size_t ni = demo.track.object_count();
+  for (std::size_t n = 0; n < demo.track.frame_count(); ++n) {
+    const auto f = demo.track.frame(n);
+    std::copy(f.begin(), f.end(), row.begin());
+    for (int k = 0; k < still; ++k) {
+      const std::uint64_t i = (static_cast<std::uint64_t>(n) * 131 + static_cast<std::uint64_t>(k)) * 4;
+      auto& o = row[ni + static_cast<std::size_t>(k)];
+      if (noise(i) > 0.96) {  // missed: 2 % of the frames
+        o = hifes::Observation<double>::unseen();
+        continue;
+      }
+      const Eigen::Vector3d home(0.5 * (k % 20), 5.0 + 0.5 * (k / 20), 0.71);
+      o = hifes::Observation<double>::seen(home +
+                                           0.001 * Eigen::Vector3d(noise(i + 1), noise(i + 2), noise(i + 3)));
+    }
+    seq.append_frame(f.time(), row);
+  }
+  return seq;
 }
 
 }  // namespace test

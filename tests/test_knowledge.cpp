@@ -248,10 +248,10 @@ TEST_CASE("passes never overwrite an observed value", "[knowledge]") {
       }
     }
   }
-  for (std::size_t p = 0; p < before.pairs().size(); ++p) {
+  for (std::size_t p = 0; p < before.pair_count(); ++p) {
     for (std::size_t n = 0; n < seq.frame_count(); ++n) {
-      const auto& b = before.pairs()[p];
-      const auto& a = s.states.pairs()[p];
+      const auto b = before.pair_at(p);
+      const auto a = s.states.pair_at(p);
       if (!b.distance.is_unknown(n)) CHECK(a.distance[n] == b.distance[n]);
       if (!b.co_movement.is_unknown(n)) CHECK(a.co_movement[n] == b.co_movement[n]);
       if (!b.hierarchy.is_unknown(n)) CHECK(a.hierarchy[n] == b.hierarchy[n]);

@@ -43,17 +43,46 @@ TEST_CASE("10^4 objects: read, then refused for inference with the pair count", 
   CHECK_NOTHROW(hifes::check_inference_size(big.object_count(), big.frame_count()));
 }
 
-TEST_CASE("pairs x frames beyond the inference limit are refused before any allocation", "[limits]") {
-  // 1200 objects (719400 pairs) x 100 frames = 7.2e7 > 2^26.
+TEST_CASE("stored pairs x frames beyond the inference limit are refused before they are allocated",
+          "[limits]") {
+  // 1200 objects (719400 pairs), every one within d_near of every other, x 100 frames: every
+  // pair is stored, 7.2e7 > 2^26 stored pair-frames. The gate is off: it would take such a
+  // crowd for one object's blobs.
   std::vector<std::string> names;
   for (int k = 0; k < 1200; ++k) names.push_back("o" + std::to_string(k));
   hifes::TrackSequence<double> seq(names);
-  std::vector<hifes::Observation<double>> frame(names.size(), hifes::Observation<double>::unseen());
+  std::vector<hifes::Observation<double>> frame;
+  for (int k = 0; k < 1200; ++k) frame.push_back(hifes::Observation<double>::seen({0.00001 * k, 0.0, 0.7}));
   for (int n = 0; n < 100; ++n) seq.append_frame(0.1 * n, frame);
-  CHECK_THROWS_WITH(hifes::observe(seq),
-                    Contains("pairs x frames for inference") && Contains("719400 pairs x 100 frames"));
-  CHECK_THROWS_WITH(hifes::gate_detections(seq, hifes::Parameters{}), Contains("719400 pairs x 100 frames"));
-  CHECK_THROWS_AS(hifes::compute_raw_states(seq, hifes::Parameters{}), hifes::InvalidArgument);
+  hifes::ObserveOptions opt;
+  opt.gate = false;
+  CHECK_THROWS_WITH(hifes::observe(seq, opt), Contains("stored pairs x frames for inference") &&
+                                                  Contains("found 719400 stored pairs x 100 frames"));
+  CHECK_THROWS_AS(hifes::compute_raw_states(seq, hifes::Parameters{}), hifes::LimitError);
+  // The same objects far apart store no pair: accepted (and no pair stored).
+  std::vector<hifes::Observation<double>> apart;
+  for (int k = 0; k < 1200; ++k) apart.push_back(hifes::Observation<double>::seen({0.5 * k, 0.0, 0.7}));
+  hifes::TrackSequence<double> wide(names);
+  for (int n = 0; n < 100; ++n) wide.append_frame(0.1 * n, apart);
+  const auto st = hifes::compute_raw_states(wide, hifes::Parameters{});
+  CHECK(st.stored_pair_count() == 0);
+  CHECK(st.pair(3, 1100).distance[50] == hifes::Distance::Far);
+  // Storing every pair (PairStorage::All) is refused at the same limit.
+  CHECK_THROWS_AS(hifes::compute_raw_states(wide, hifes::Parameters{}, nullptr, {}, hifes::PairStorage::All),
+                  hifes::LimitError);
+}
+
+TEST_CASE("objects x frames beyond the inference limit are refused, as arithmetic and at the reader",
+          "[limits]") {
+  using hifes::InferenceLimits;
+  const std::size_t most = InferenceLimits::max_object_frames / 100;
+  CHECK_NOTHROW(hifes::check_inference_size(100, most));
+  CHECK_THROWS_WITH(hifes::check_inference_size(100, most + 1),
+                    Contains("objects x frames for inference") &&
+                        Contains("100 objects x " + std::to_string(most + 1) + " frames"));
+  // 100 objects for an hour at 30 Hz (issue 17's long session) is within the limits.
+  CHECK_NOTHROW(hifes::check_inference_size(100, 108000));
+  CHECK_NOTHROW(hifes::check_inference_size(500, 18000));
 }
 
 TEST_CASE("observations beyond SequenceLimits are refused by append_frame, and the sequence is unchanged",
@@ -69,32 +98,21 @@ TEST_CASE("observations beyond SequenceLimits are refused by append_frame, and t
 
 TEST_CASE("read_track within_inference_limits refuses at the first row of the frame that goes beyond",
           "[limits][io]") {
-  using hifes::InferenceLimits;
-  // 1448 objects (1,047,628 pairs, the most the inference takes): frame number
-  // max_pair_frames / pairs (from 0) is the first beyond; its first row is the line refused.
-  const std::size_t n = 1448, pairs = n * (n - 1) / 2;
-  const std::size_t beyond = InferenceLimits::max_pair_frames / pairs;
-  std::ostringstream text;
-  text << "# hifes-track 1\ntime,object,recognized,x,y,z\n";
-  for (std::size_t f = 0; f <= beyond + 2; ++f)
-    for (std::size_t k = 0; k < n; ++k) text << f << ",o" << k << ",0,,,\n";
+  // More objects than pairs allow (1449 objects make 1,049,076 pairs, more than 2^20): refused at the first
+  // frame's first row, while without the option the whole file is read and observe() refuses it.
+  const std::size_t n = 1448;
   hifes::TrackReadOptions opt;
   opt.within_inference_limits = true;
-  std::istringstream in(text.str());
-  try {
-    (void)hifes::read_track(in, "t.csv", opt);
-    FAIL("read beyond the inference's limit");
-  } catch (const hifes::LimitError& e) {
-    CHECK(e.line() == 3 + beyond * n);
-    CHECK_THAT(std::string(e.what()),
-               Contains("pairs x frames for inference") &&
-                   Contains(std::to_string(pairs) + " pairs x " + std::to_string(beyond + 1) + " frames"));
+  {
+    std::ostringstream text;
+    text << "# hifes-track 1\ntime,object,recognized,x,y,z\n";
+    for (std::size_t f = 0; f < 2; ++f)
+      for (std::size_t k = 0; k < n + 1; ++k) text << f << ",o" << k << ",0,,,\n";
+    std::istringstream whole(text.str());
+    const auto seq = hifes::read_track(whole, "t.csv");
+    CHECK(seq.frame_count() == 2);
+    CHECK_THROWS_AS(hifes::observe(seq), hifes::LimitError);
   }
-  // Without the option the whole file is read; observe() then refuses it, also as a LimitError.
-  std::istringstream whole(text.str());
-  const auto seq = hifes::read_track(whole, "t.csv");
-  CHECK(seq.frame_count() == beyond + 3);
-  CHECK_THROWS_AS(hifes::observe(seq), hifes::LimitError);
   // More objects than pairs allow: refused at the first frame's first row.
   std::ostringstream wide;
   wide << "# hifes-track 1\ntime,object,recognized,x,y,z\n";

@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The paper's results (Sec. V-B) on generated T1-T4, the K1..K5 ablation, and demonstrations
 // with three and four objects.
+#include "hand_tracks.hpp"
 #include "helpers.hpp"
 #include "scenarios.hpp"
 
+#include <hifes/report/states.hpp>
+#include <hifes/report/write.hpp>
 #include <hifes/sim/paper_tasks.hpp>
+
+#include <sstream>
 
 using Facts = std::vector<std::string>;
 
@@ -171,4 +176,67 @@ TEST_CASE("observe refuses empty sequences and bad parameters from the file", "[
   seq = test::parse("# hifes-track 1\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n");
   seq.set_param("v_thr", -1.0);
   CHECK_THROWS_AS(hifes::parameters_for(seq), hifes::InvalidArgument);
+}
+
+namespace {
+// Everything a user reads of a result, as text: JSON, the explanation, the state table.
+std::string report_of(const hifes::ObserveResult& r) {
+  std::ostringstream out;
+  hifes::write_json(out, r);
+  hifes::write_explanation(out, r);
+  hifes::write_state_table(out, r);
+  return out.str();
+}
+}  // namespace
+
+TEST_CASE("storing only the pairs that come within d_near gives the result of storing every pair",
+          "[observe][n-objects][storage]") {
+  // Every generated scenario kind with drop-outs and frame-outs, the hand-written scenes, a long
+  // session of 12 objects, and the shipped tracks; with the gate on and off.
+  std::vector<std::pair<std::string, test::Seq>> tracks;
+  hifes::sim::PaperTaskOptions po;  // frame-outs and drop-outs
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    for (int t = 1; t <= 4; ++t)
+      tracks.emplace_back("T" + std::to_string(t),
+                          hifes::sim::generate(hifes::sim::paper_task(t, po), seed).track);
+    for (auto make : {test::stack_of_three, test::two_carriers, test::passing_by, test::into_and_out,
+                      test::t4_carried_unseen})
+      tracks.emplace_back("scenario", hifes::sim::generate(make(po), seed).track);
+  }
+  for (auto bring : {test::Bring::On, test::Bring::Over, test::Bring::Into}) {
+    for (int drop : {0, 4}) {
+      test::HandScene sc;
+      sc.bring = bring;
+      sc.dropped = drop;
+      sc.visible_fraction = bring == test::Bring::Into;
+      tracks.emplace_back("hand", test::hand_track(sc));
+    }
+  }
+  tracks.emplace_back("long session", hifes::sim::generate(test::long_session(12, 60.0), 3).track);
+  for (const char* f : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"})
+    tracks.emplace_back(f, hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f));
+  std::size_t stored = 0, all = 0;
+  for (const auto& [name, seq] : tracks) {
+    for (bool gate : {true, false}) {
+      INFO(name << ", gate " << gate);
+      hifes::ObserveOptions sparse;
+      sparse.gate = gate;
+      hifes::ObserveOptions dense = sparse;
+      dense.pair_storage = hifes::PairStorage::All;
+      const auto a = hifes::observe(seq, sparse), b = hifes::observe(seq, dense);
+      CHECK(b.state.states.stored_pair_count() == b.state.states.pair_count());
+      CHECK(a.state.states == b.state.states);  // every value and source of every pair
+      CHECK(a.events == b.events);
+      CHECK(a.goal_strings() == b.goal_strings());
+      CHECK(a.usage_strings() == b.usage_strings());
+      CHECK(a.knowledge.rounds == b.knowledge.rounds);
+      CHECK(a.knowledge.filled == b.knowledge.filled);
+      CHECK(a.state.estimate == b.state.estimate);
+      CHECK(a.state.occluder == b.state.occluder);
+      CHECK(report_of(a) == report_of(b));
+      stored += a.state.states.stored_pair_count(), all += a.state.states.pair_count();
+    }
+  }
+  // The long session's objects mostly stay apart: far fewer pairs are stored than exist.
+  CHECK(stored < all);
 }

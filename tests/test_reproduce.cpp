@@ -164,7 +164,7 @@ TEST_CASE("write_state_table: a line per frame, a column group per object and pa
     // 1 time + one group per object + one per pair, separated by " | "
     std::size_t bars = 0;
     for (std::size_t p = line.find(" | "); p != std::string::npos; p = line.find(" | ", p + 1)) ++bars;
-    CHECK(bars == r.objects.size() + r.state.states.pairs().size());
+    CHECK(bars == r.objects.size() + r.state.states.pair_count());
     marked += line.find("[K") != std::string::npos ? 1U : 0U;
   }
   CHECK(rows == r.state.frame_count());
@@ -178,9 +178,11 @@ TEST_CASE("write_state_table: a line per frame, a column group per object and pa
   for (std::size_t n = 0; n < st.frame_count(); ++n) {
     bool any = false;
     for (const auto& o : st.objects()) any = any || filled(o.movement.source(n));
-    for (const auto& p : st.pairs())
+    for (std::size_t i = 0; i < st.pair_count(); ++i) {
+      const auto p = st.pair_at(i);
       any = any || filled(p.distance.source(n)) || filled(p.co_movement.source(n)) ||
             filled(p.hierarchy.source(n));
+    }
     expected += any ? 1U : 0U;
   }
   CHECK(marked == expected);

@@ -127,9 +127,8 @@ std::set<Source> closure(int x) {
   return {Source::K5};
 }
 
-template <typename V>
-void check_changes(const hifes::Timeline<V>& full, const hifes::Timeline<V>& off, const std::set<Source>& c,
-                   Source x, const char* what) {
+template <typename T>
+void check_changes(const T& full, const T& off, const std::set<Source>& c, Source x, const char* what) {
   for (std::size_t n = 0; n < full.size(); ++n) {
     CHECK(off.source(n) != x);
     if (full[n] == off[n] && full.source(n) == off.source(n)) continue;
@@ -181,9 +180,9 @@ void check_ablation(int x) {
       CHECK(full.state.states.object(k).recognizability == off.state.states.object(k).recognizability);
       check_changes(full.state.states.object(k).movement, off.state.states.object(k).movement, c, sx, "s_M");
     }
-    for (std::size_t p = 0; p < full.state.states.pairs().size(); ++p) {
-      const auto& a = full.state.states.pairs()[p];
-      const auto& b = off.state.states.pairs()[p];
+    for (std::size_t p = 0; p < full.state.states.pair_count(); ++p) {
+      const auto a = full.state.states.pair_at(p);
+      const auto b = off.state.states.pair_at(p);
       check_changes(a.distance, b.distance, c, sx, "S_D");
       check_changes(a.co_movement, b.co_movement, c, sx, "S_C");
       check_changes(a.hierarchy, b.hierarchy, c, sx, "S_H");
@@ -256,7 +255,8 @@ TEST_CASE("each rule writes only the variables the paper gives it", "[study][abl
         for (Source s : o.movement.sources())
           CHECK((s == Source::Observed || s == Source::Unknown || s == Source::K4 || s == Source::K5));
       }
-      for (const auto& p : st.pairs()) {
+      for (std::size_t i = 0; i < st.pair_count(); ++i) {
+        const auto p = st.pair_at(i);
         for (std::size_t n = 0; n < st.frame_count(); ++n) {
           const Source d = p.distance.source(n), c = p.co_movement.source(n), h = p.hierarchy.source(n);
           CHECK((d == Source::Observed || d == Source::Unknown || d == Source::K3 || d == Source::K6 ||
@@ -284,7 +284,10 @@ TEST_CASE("provenance says Unknown exactly where a value is Unknown", "[study][p
     }
   };
   for (const auto& o : st.objects()) check(o.movement), check(o.recognizability);
-  for (const auto& p : st.pairs()) check(p.distance), check(p.co_movement), check(p.hierarchy);
+  for (std::size_t i = 0; i < st.pair_count(); ++i) {
+    const auto p = st.pair_at(i);
+    check(p.distance), check(p.co_movement), check(p.hierarchy);
+  }
   CHECK(unknown > 0);
   // Estimates say where they came from: the hidden penguin is carried by the box.
   bool carried_by_box = false;

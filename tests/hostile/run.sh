@@ -103,9 +103,9 @@ printf '(define (problem p) (:domain d) (:objects x - a) (:init (p x)) (:goal (n
 { printf '%s\n' "$track_header"; printf '0,cup,1,0.%s,0,0\n' "$(printf '5%.0s' $(seq 1 200))"; } >"$t/long-decimal.csv"
 printf '%s\n0,c\x1b[31mup,1,0,0,0\n' "$track_header" >"$t/escape.csv"
 printf '%s\n0,cup,1,0,0,0\n0,cup\x00,1,0,0,0\n' "$track_header" >"$t/nul.csv"
-# A track of many objects over many frames: beyond the inference's pairs x frames.
+# A track of more objects than the inference takes pairs of (1449 objects, 1,049,076 pairs).
 awk 'BEGIN { print "# hifes-track 1"; print "time,object,recognized,x,y,z";
-           for (n = 0; n < 1000; ++n) for (o = 0; o < 400; ++o) printf "%.4f,o%d,0,,,\n", n / 30, o }' >"$t/too-many-pairs.csv"
+           for (n = 0; n < 3; ++n) for (o = 0; o < 1449; ++o) printf "%.4f,o%d,0,,,\n", n / 30, o }' >"$t/too-many-pairs.csv"
 
 # Frame directories: the shipped render of T1 at a small size, then broken copies.
 "$cli" render t1 "$t/frames" --size 64x48 --no-noise >/dev/null 2>&1 || echo "cannot render the frame directory" >&2
@@ -223,7 +223,7 @@ check "plan: beyond the grounding's limits" 3 'eight.pddl:3:3: expected at most 
 check "plan: a problem with two :objects sections" 2 'two-objects-sections.pddl:1:[0-9]+: .*objects' plan "$t/toggles.pddl" "$t/two-objects-sections.pddl"
 check "track: an image that does not fit the camera" 2 'frames-size/frames.txt:3: 000000.ppm and 000000.pgm do not fit the camera' track "$t/frames-size"
 check "track: frames.txt is a directory" 2 'frames.txt: is a directory' track "$t/frames-dir"
-check "observe: beyond the inference's size" 3 'too-many-pairs.csv:336003: expected at most [0-9]+ pairs x frames' observe "$t/too-many-pairs.csv"
+check "observe: beyond the inference's size" 3 'too-many-pairs.csv:3: expected at most [0-9]+ object pairs' observe "$t/too-many-pairs.csv"
 check "simulate: an unknown object" 2 'unknown-object.script:8:[0-9]+: .*mug' simulate "$t/unknown-object.script"
 check "simulate: an object named twice" 2 'object-twice.script:8:[0-9]+: .*cup' simulate "$t/object-twice.script"
 check "render: two objects of one colour" 2 'same-colour.script:7: .*colour' render "$t/same-colour.script" "$tmp/r3"

@@ -66,7 +66,7 @@ struct Event {
 /// @brief Eq. 2 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(k) and
 /// S_C(n-1) != Yes (k put ON j).
 /// With @p at, S_D and S_H are read at frame @p at instead (see judged_frame()).
-[[nodiscard]] inline bool is_load(const PairStates& p, ObjectIndex k, std::size_t n,
+[[nodiscard]] inline bool is_load(const PairView& p, ObjectIndex k, std::size_t n,
                                   std::optional<std::size_t> at = std::nullopt) {
   const std::size_t m = at.value_or(n);
   return n >= 1 && p.distance[m] == Distance::Near && p.hierarchy[m].is_one_way(k) &&
@@ -76,7 +76,7 @@ struct Event {
 /// @brief The frame at which a stop at @p n is judged for pair @p p: @p n, or, where S_D or S_H
 /// is Unknown there (a missed frame), the first frame within gap_max where both are known
 /// again (A2: a miss is short); @p n if there is none.
-[[nodiscard]] inline std::size_t judged_frame(const StateSet& st, const PairStates& p, std::size_t n,
+[[nodiscard]] inline std::size_t judged_frame(const StateSet& st, const PairView& p, std::size_t n,
                                               double gap_max) {
   const auto known = [&](std::size_t m) {
     return p.distance[m] != Distance::Unknown && p.hierarchy[m] != Hierarchy::unknown();
@@ -90,7 +90,7 @@ struct Event {
 /// @brief Eq. 3 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(the other)
 /// and S_C(n-1) != Yes (k put INTO the other).
 /// With @p at, S_D and S_H are read at frame @p at instead (see judged_frame()).
-[[nodiscard]] inline bool is_box(const PairStates& p, ObjectIndex k, std::size_t n,
+[[nodiscard]] inline bool is_box(const PairView& p, ObjectIndex k, std::size_t n,
                                  std::optional<std::size_t> at = std::nullopt) {
   const std::size_t m = at.value_or(n);
   return n >= 1 && p.distance[m] == Distance::Near && p.hierarchy[m].is_one_way(p.pair.other(k)) &&
@@ -219,7 +219,8 @@ inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
       std::optional<ObjectIndex> load, box, support;
       double best_load = 0.0, best_box = 0.0, best_support = 0.0;
       for (ObjectIndex j = 0; j < no; ++j) {
-        if (j == k) continue;
+        // A pair that is not stored never comes within d_near: no LOAD, BOX or support.
+        if (j == k || !s.states.is_stored(k, j)) continue;
         const auto& pj = s.states.pair(k, j);
         const std::optional<std::size_t> at =
             s.ext.judged_frame ? std::optional<std::size_t>(judged_frame(s.states, pj, n, s.params.gap_max))

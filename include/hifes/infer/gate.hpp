@@ -25,6 +25,7 @@
 /// On a track without false detections the gate drops nothing that changes the result; the
 /// tests compare gated and ungated inference over the paper's tasks and the N-object scenarios.
 
+#include <hifes/detail/sweep.hpp>
 #include <hifes/infer/knowledge.hpp>
 #include <hifes/infer/parameters.hpp>
 #include <hifes/infer/state_variables.hpp>
@@ -32,6 +33,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -73,7 +76,8 @@ std::optional<TrackSequence<Scalar>> gate_detections(const TrackSequence<Scalar>
                                                      const Parameters& params, GateReport* report,
                                                      const KnowledgeSwitches& rules,
                                                      std::optional<InferenceState>* state,
-                                                     KnowledgeReport* knowledge, const Extensions& ext = {});
+                                                     KnowledgeReport* knowledge, const Extensions& ext = {},
+                                                     PairStorage storage = PairStorage::Interacting);
 }  // namespace detail
 
 /// @brief Returns @p seq with the implausible detections made unrecognized; @p report (if not
@@ -130,19 +134,25 @@ struct Gate {
   void coincide() {
     std::vector<std::optional<Eigen::Vector3d>> last(no);
     const double coincide2 = params.gate_coincide * params.gate_coincide * (1.0 + 1e-9);
+    std::vector<std::uint8_t> shared(no);
+    std::vector<std::pair<double, std::uint32_t>> order;
     for (std::size_t n = 0; n < nf; ++n) {
+      // Which kept detections share a place with another recognized one: only pairs whose x
+      // differ by less than gate_coincide (and a margin) are tested (sweep_pairs()).
+      std::fill(shared.begin(), shared.end(), 0);
+      detail::sweep_pairs(
+          no, [&](std::size_t k) { return obs[n * no + k].recognized; },
+          [&](std::size_t k) { return pos(n, k).x(); }, params.gate_coincide * (1.0 + 1e-6), order,
+          [&](std::uint32_t a, std::uint32_t b) {
+            const double d2 = (pos(n, a) - pos(n, b)).squaredNorm();
+            // norm() < gate_coincide, with the square root only near the bound (the same answer)
+            if (d2 <= coincide2 && std::sqrt(d2) < params.gate_coincide) shared[a] = shared[b] = 1;
+          });
       std::vector<ObjectIndex> bad;
       for (ObjectIndex k = 0; k < no; ++k) {
-        if (!keep[k][n]) continue;
+        if (!keep[k][n] || !shared[k]) continue;
         const Eigen::Vector3d p = pos(n, k);
-        bool shared = false;
-        for (ObjectIndex j = 0; j < no && !shared; ++j) {
-          if (j == k || !obs[n * no + j].recognized) continue;
-          const double d2 = (pos(n, j) - p).squaredNorm();
-          // norm() < gate_coincide, with the square root only near the bound (the same answer)
-          shared = d2 <= coincide2 && std::sqrt(d2) < params.gate_coincide;
-        }
-        if (shared && last[k] && (*last[k] - p).norm() > params.d_near) bad.push_back(k);
+        if (last[k] && (*last[k] - p).norm() > params.d_near) bad.push_back(k);
       }
       for (ObjectIndex k : bad) drop(k, n, GateRule::Coincide);
       for (ObjectIndex k = 0; k < no; ++k) {
@@ -297,7 +307,7 @@ template <typename Scalar>
 [[nodiscard]] std::optional<TrackSequence<Scalar>> gate_detections(
     const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
     const KnowledgeSwitches& rules, std::optional<InferenceState>* state, KnowledgeReport* knowledge,
-    const Extensions& ext) {
+    const Extensions& ext, PairStorage storage) {
   params.validate();
   check_inference_size(seq.object_count(), seq.frame_count());
   Gate<Scalar> g(seq, params);
@@ -309,9 +319,9 @@ template <typename Scalar>
   for (int round = 0; round < 8 && candidate; ++round) {
     InferenceState st;
     if (g.dropped_any)
-      st = make_inference_state(g.without_dropped(), params, ext);
+      st = make_inference_state(g.without_dropped(), params, ext, storage);
     else
-      st = make_inference_state(seq, params, ext);  // no copy in the common case
+      st = make_inference_state(seq, params, ext, storage);  // no copy in the common case
     const KnowledgeReport kr = run_knowledge(st, rules);
     if (!g.blip_round(st)) {
       if (state != nullptr) *state = std::move(st), *knowledge = kr;  // it is the returned track's

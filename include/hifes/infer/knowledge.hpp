@@ -96,8 +96,6 @@ struct InferenceState {
   Extensions ext;
   /// Observed positions (m), NaN where unrecognized: position[k][n].
   std::vector<std::vector<Eigen::Vector3d>> position;
-  /// Velocity estimates (m/s), NaN where unknown.
-  VelocityTable velocity;
   /// The object hiding k at frame n, or no_object.
   std::vector<std::vector<std::uint32_t>> occluder;
   /// Estimated positions, valid after estimate_positions(): observed where recognized; where
@@ -122,11 +120,12 @@ struct InferenceState {
 /// @throws InvalidArgument beyond InferenceLimits (check_inference_size()), before allocating.
 template <typename Scalar>
 [[nodiscard]] InferenceState make_inference_state(const TrackSequence<Scalar>& seq, const Parameters& params,
-                                                  const Extensions& ext = {}) {
+                                                  const Extensions& ext = {},
+                                                  PairStorage storage = PairStorage::Interacting) {
   InferenceState s;
   s.params = params;
   s.ext = ext;
-  s.states = compute_raw_states(seq, params, &s.velocity, ext);
+  s.states = compute_raw_states(seq, params, nullptr, ext, storage);
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
   const auto& obs = seq.observations();
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -150,7 +149,7 @@ inline bool set_one_way(InferenceState& s, ObjectIndex front, ObjectIndex hidden
   const std::uint32_t cur = s.occluder[hidden][n];
   if (cur != no_object && cur != front) return false;
   if (s.occluder[front][n] == hidden) return false;
-  auto& h = s.states.pair(front, hidden).hierarchy;
+  auto& h = s.states.stored_pair(front, hidden).hierarchy;
   if (!h.fill(n, Hierarchy::one_way(front), rule)) return false;
   s.occluder[hidden][n] = static_cast<std::uint32_t>(front);
   return true;
@@ -274,7 +273,7 @@ inline std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size_t* ea
       if (best == no || d < best_d) best = a, best_d = d, best_r = r, best_held = held;
     }
     if (best == no) continue;
-    auto& pair = s.states.pair(best, b);
+    auto& pair = s.states.stored_pair(best, b);
     if (best_held) {
       // b's held position was judged Near a at n-1: record it, so that K3 carries it.
       wrote(pair.distance.fill(best_r, Distance::Near, Source::Held), best_r);
@@ -301,20 +300,15 @@ inline std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size_t* ea
 inline std::size_t apply_k2_at(InferenceState& s, std::size_t n) {
   if (n == 0) return 0;
   std::size_t changed = 0;
-  const std::size_t no = s.object_count();
-  auto& pairs = s.states.pairs();
-  // Only pairs unrecognized both at n can fire; visited in pair order (which pair claims a hidden
-  // object first matters to set_one_way).
-  for (ObjectIndex a = 0; a < no; ++a) {
-    if (s.rec(a, n)) continue;
-    for (ObjectIndex b = a + 1; b < no; ++b) {
-      if (s.rec(b, n)) continue;
-      auto& ps = pairs[pair_index(ObjectPair{a, b}, no)];
-      const Hierarchy h = ps.hierarchy[n - 1];
-      if (!h.is_one_way()) continue;
-      const ObjectIndex f = h.front;
-      changed += detail::set_one_way(s, f, ps.pair.other(f), n, Source::K2);
-    }
+  // Only pairs unrecognized both at n can fire, and only stored ones (a derived pair is never
+  // One-way); visited in pair order (which pair claims a hidden object first matters to set_one_way).
+  for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
+    const auto& ps = s.states.stored_at(i);
+    if (s.rec(ps.pair.first, n) || s.rec(ps.pair.second, n)) continue;
+    const Hierarchy h = ps.hierarchy[n - 1];
+    if (!h.is_one_way()) continue;
+    const ObjectIndex f = h.front;
+    changed += detail::set_one_way(s, f, ps.pair.other(f), n, Source::K2);
   }
   return changed;
 }
@@ -326,18 +320,14 @@ inline std::size_t apply_k2_at(InferenceState& s, std::size_t n) {
 inline std::size_t apply_k3_at(InferenceState& s, std::size_t n) {
   if (n == 0) return 0;
   std::size_t changed = 0;
-  const std::size_t no = s.object_count();
-  auto& pairs = s.states.pairs();
   // A pair recognized both at n has its S_D(n) observed, which K3 cannot change: only the pairs
-  // with a member unrecognized at n are visited (each fill reads only its own pair).
-  for (ObjectIndex a = 0; a < no; ++a) {
-    const bool seen_a = s.rec(a, n);
-    for (ObjectIndex b = a + 1; b < no; ++b) {
-      if (seen_a && s.rec(b, n)) continue;
-      auto& ps = pairs[pair_index(ObjectPair{a, b}, no)];
-      if (ps.hierarchy[n].is_one_way() && ps.distance[n - 1] == Distance::Near) {
-        changed += ps.distance.fill(n, Distance::Near, Source::K3);
-      }
+  // with a member unrecognized at n are visited, and only stored ones (a derived pair is never
+  // One-way); each fill reads only its own pair.
+  for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
+    auto& ps = s.states.stored_at(i);
+    if (s.rec(ps.pair.first, n) && s.rec(ps.pair.second, n)) continue;
+    if (ps.hierarchy[n].is_one_way() && ps.distance[n - 1] == Distance::Near) {
+      changed += ps.distance.fill(n, Distance::Near, Source::K3);
     }
   }
   return changed;
@@ -493,7 +483,7 @@ inline std::size_t apply_k6(InferenceState& s) {
       if (d < best_d) best = b, best_d = d;
     }
     if (best == no) continue;
-    auto& pair = s.states.pair(a, best);
+    auto& pair = s.states.stored_pair(a, best);
     for (std::size_t n = 0; n < f; ++n) {
       if (s.occluder[best][n] == a) break;  // never make the two hide each other
       changed += pair.distance.fill(n, Distance::Near, Source::K6);
@@ -545,7 +535,9 @@ inline std::size_t apply_k4(InferenceState& s) {
 inline std::size_t apply_k5(InferenceState& s) {
   std::size_t changed = 0;
   const std::size_t nf = s.frame_count();
-  for (auto& ps : s.states.pairs()) {
+  // Only stored pairs: a derived pair is never One-way.
+  for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
+    auto& ps = s.states.stored_at(i);
     std::size_t n = 0;
     while (n < nf) {
       const Hierarchy h = ps.hierarchy[n];
@@ -677,7 +669,9 @@ inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches&
     }
   };
   for (const auto& o : s.states.objects()) count(o.movement.sources());
-  for (const auto& p : s.states.pairs()) {
+  // A derived pair holds only Observed and Unknown values, which are not counted.
+  for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
+    const auto& p = s.states.stored_at(i);
     count(p.distance.sources());
     count(p.co_movement.sources());
     count(p.hierarchy.sources());

@@ -40,6 +40,9 @@ struct ObserveOptions {
   bool track_params = true;
   /// Refuse a track with any sanity warning (sanity_warnings()): InvalidArgument with its message.
   bool strict = false;
+  /// Which pairs the state stores (StateSet): those whose objects come within d_near (the
+  /// default), or all (the dense representation: the same result, more memory).
+  PairStorage pair_storage = PairStorage::Interacting;
 
   /// @brief The paper's method alone: no gate, no K6, every entry of Extensions off
   /// (Extensions::none()), with @p params.
@@ -159,11 +162,13 @@ template <typename Scalar>
   std::optional<InferenceState> done;                     // the gate's last round may already have run K1..K6
   const bool reuse = !options.keep_raw && !options.hook;  // else the knowledge runs here, observed
   if (options.gate) {
-    const auto gated = detail::gate_detections(seq, options.params, &r.gate, options.rules,
-                                               reuse ? &done : nullptr, &r.knowledge, options.ext);
-    if (!done) r.state = make_inference_state(gated ? *gated : seq, options.params, options.ext);
+    const auto gated =
+        detail::gate_detections(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
+                                &r.knowledge, options.ext, options.pair_storage);
+    if (!done)
+      r.state = make_inference_state(gated ? *gated : seq, options.params, options.ext, options.pair_storage);
   } else {
-    r.state = make_inference_state(seq, options.params, options.ext);
+    r.state = make_inference_state(seq, options.params, options.ext, options.pair_storage);
   }
   if (options.keep_raw) r.raw = r.state;
   r.warnings = sanity_warnings(seq, r.gate);

@@ -3,6 +3,7 @@
 /// @file
 /// @brief The raw (observed) state variables of a track sequence, before any knowledge rule.
 
+#include <hifes/detail/sweep.hpp>
 #include <hifes/infer/extensions.hpp>
 #include <hifes/infer/parameters.hpp>
 #include <hifes/infer/state_variables.hpp>
@@ -11,8 +12,10 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hifes {
@@ -102,11 +105,7 @@ template <typename Scalar>
 [[nodiscard]] inline CoMovement co_movement_of(Movement m0, Movement m1, const Eigen::Vector3d& v0,
                                                const Eigen::Vector3d& v1, const Parameters& params,
                                                bool as_printed = false) {
-  if (m0 == Movement::Unknown || m1 == Movement::Unknown) return CoMovement::Unknown;
-  if (m0 == Movement::No && m1 == Movement::No) return CoMovement::Unknown;
-  if (m0 != m1) return CoMovement::No;
-  const bool differ = (v0 - v1).norm() >= params.e_a;
-  return differ != as_printed ? CoMovement::No : CoMovement::Yes;
+  return detail::co_movement_rule(m0, m1, v0, v1, params.e_a, as_printed);
 }
 
 /// @brief The paper's co-movement formula (Sec. IV-D-1) for two velocities (NaN = unknown).
@@ -119,6 +118,11 @@ template <typename Scalar>
                                                const Parameters& params, bool as_printed = false) {
   return co_movement_of(movement_of(v0, params), movement_of(v1, params), v0, v1, params, as_printed);
 }
+
+/// @brief Which pairs a StateSet stores (StateSet): the pairs whose objects come closer than
+/// d_near in some frame (and those a rule writes to), or every pair (the same values, for tests
+/// and studies that want the dense representation).
+enum class PairStorage : std::uint8_t { Interacting, All };
 
 /// @brief Computes the five state variables as observed, with every value's Source = Observed.
 ///
@@ -134,11 +138,14 @@ template <typename Scalar>
 /// @param params the thresholds (d_near, v_thr, e_a, v_window, mutual_below)
 /// @param velocities if not null, receives the velocity table used.
 /// @param ext the departures in force (partial_occlusion, co_movement_as_printed).
+/// @param storage which pairs to store (StateSet): those Near in some frame, or all; the values
+///        read are the same.
 /// @throws InvalidArgument if the sequence has no frames or the parameters are invalid; LimitError
 ///         if it exceeds InferenceLimits.
 template <typename Scalar>
 [[nodiscard]] StateSet compute_raw_states(const TrackSequence<Scalar>& seq, const Parameters& params,
-                                          VelocityTable* velocities = nullptr, const Extensions& ext = {}) {
+                                          VelocityTable* velocities = nullptr, const Extensions& ext = {},
+                                          PairStorage storage = PairStorage::Interacting) {
   HIFES_REQUIRE(seq.frame_count() > 0, "expected a sequence with at least one frame, got none");
   HIFES_REQUIRE(seq.object_count() > 0, "expected a sequence with at least one object, got none");
   check_inference_size(seq.object_count(), seq.frame_count());
@@ -149,59 +156,86 @@ template <typename Scalar>
   std::vector<double> times(nf);
   for (std::size_t n = 0; n < nf; ++n) times[n] = static_cast<double>(seq.times()[n]);
   StateSet s(no, std::move(times));
-  VelocityTable vel = estimate_velocities(seq, params);
-  // s_M per object and frame, computed once: co_movement_of() of every pair reads the same test.
-  std::vector<std::vector<Movement>> moving(no, std::vector<Movement>(nf));
   for (std::size_t k = 0; k < no; ++k) {
     auto& ok = s.object(k);
+    for (std::size_t n = 0; n < nf; ++n)
+      ok.recognizability.observe(n,
+                                 obs[n * no + k].recognized ? Recognizability::Rec : Recognizability::Unrec);
+  }
+  {
+    VelocityTable vel = estimate_velocities(seq, params);
+    for (std::size_t k = 0; k < no; ++k) {
+      auto& m = s.object(k).movement;
+      for (std::size_t n = 0; n < nf; ++n) m.observe(n, movement_of(vel[k][n], params));
+    }
+    if (velocities != nullptr) *velocities = vel;
+    s.set_velocities(std::move(vel), params.e_a, ext.co_movement_as_printed);
+  }
+  const double dn2 = params.d_near * params.d_near;
+  const auto near = [&](const Observation<Scalar>& oa, const Observation<Scalar>& ob) {
+    return oa.recognized && ob.recognized &&
+           (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm() < dn2;
+  };
+  // Which pairs interact: Near in some frame. The others keep the values StateSet derives from
+  // their objects (Far and Independent where both are seen), which is what the loop below would
+  // write for them.
+  std::vector<std::uint8_t> interacts(s.pair_count(), storage == PairStorage::All ? 1 : 0);
+  if (storage == PairStorage::Interacting) {
+    // Sweep and prune along x: only pairs whose x differ by less than d_near are tested.
+    std::vector<std::pair<double, std::uint32_t>> order;
     for (std::size_t n = 0; n < nf; ++n) {
-      const bool r = obs[n * no + k].recognized;
-      ok.recognizability.observe(n, r ? Recognizability::Rec : Recognizability::Unrec);
-      const auto& v = vel[k][n];
-      moving[k][n] = movement_of(v, params);
-      ok.movement.observe(n, moving[k][n]);
+      const Observation<Scalar>* row = obs.data() + n * no;
+      detail::sweep_pairs(
+          no, [row](std::size_t k) { return row[k].recognized; },
+          [row](std::size_t k) { return static_cast<double>(row[k].position.x()); }, params.d_near, order,
+          [&](std::uint32_t a, std::uint32_t b) {
+            if (near(row[a], row[b])) interacts[pair_index(ObjectPair{a, b}, no)] = 1;
+          });
     }
   }
-  const auto co_movement = [&](ObjectIndex a, ObjectIndex b, std::size_t n) {
-    return co_movement_of(moving[a][n], moving[b][n], vel[a][n], vel[b][n], params,
-                          ext.co_movement_as_printed);
+  struct Stored {
+    ObjectIndex a, b;
+    PairStates* states;
   };
-  const double dn2 = params.d_near * params.d_near;
-  // Frame by frame (the track is frame-major), every pair in pair_index order: each pair's
-  // timelines are written in order, so the writes stream too.
-  auto& pairs = s.pairs();
-  for (std::size_t n = 0; n < nf; ++n) {
-    const Observation<Scalar>* row = obs.data() + n * no;
+  std::vector<Stored> pairs;
+  {
     std::size_t i = 0;
     for (ObjectIndex a = 0; a < no; ++a) {
-      const auto& oa = row[a];
       for (ObjectIndex b = a + 1; b < no; ++b, ++i) {
-        auto& ps = pairs[i];
-        const auto& ob = row[b];
-        ps.co_movement.observe(n, co_movement(a, b, n));
-        if (!(oa.recognized && ob.recognized)) continue;
-        const double d2 =
-            (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm();
-        const bool near = d2 < dn2;
-        ps.distance.observe(n, near ? Distance::Near : Distance::Far);
-        Hierarchy h = Hierarchy::independent();
-        if (ext.partial_occlusion && near && oa.visible_fraction && ob.visible_fraction) {
-          const bool pa = static_cast<double>(*oa.visible_fraction) < params.mutual_below;
-          const bool pb = static_cast<double>(*ob.visible_fraction) < params.mutual_below;
-          // Partial occlusion (an extension): both partly hidden is Mutual; one partly hidden
-          // beside one seen whole is One-way(the whole one), as a cup on a large tray.
-          if (pa && pb)
-            h = Hierarchy::mutual();
-          else if (pa)
-            h = Hierarchy::one_way(b);
-          else if (pb)
-            h = Hierarchy::one_way(a);
-        }
-        ps.hierarchy.observe(n, h);
+        if (interacts[i]) pairs.push_back({a, b, nullptr});
       }
     }
   }
-  if (velocities != nullptr) *velocities = std::move(vel);
+  check_stored_pairs(pairs.size(), nf);
+  for (auto& p : pairs) p.states = &s.stored_pair(p.a, p.b);  // the derived values, then as below
+  // Frame by frame (the track is frame-major), every stored pair in pair_index order. S_C and,
+  // where either object is unseen, S_D and S_H are already what the StateSet derived.
+  for (std::size_t n = 0; n < nf; ++n) {
+    const Observation<Scalar>* row = obs.data() + n * no;
+    for (const auto& p : pairs) {
+      const ObjectIndex a = p.a, b = p.b;
+      const auto& oa = row[a];
+      const auto& ob = row[b];
+      if (!(oa.recognized && ob.recognized)) continue;
+      auto& ps = *p.states;
+      const bool is_near = near(oa, ob);
+      ps.distance.observe(n, is_near ? Distance::Near : Distance::Far);
+      Hierarchy h = Hierarchy::independent();
+      if (ext.partial_occlusion && is_near && oa.visible_fraction && ob.visible_fraction) {
+        const bool pa = static_cast<double>(*oa.visible_fraction) < params.mutual_below;
+        const bool pb = static_cast<double>(*ob.visible_fraction) < params.mutual_below;
+        // Partial occlusion (an extension): both partly hidden is Mutual; one partly hidden
+        // beside one seen whole is One-way(the whole one), as a cup on a large tray.
+        if (pa && pb)
+          h = Hierarchy::mutual();
+        else if (pa)
+          h = Hierarchy::one_way(b);
+        else if (pb)
+          h = Hierarchy::one_way(a);
+      }
+      ps.hierarchy.observe(n, h);
+    }
+  }
   return s;
 }
 

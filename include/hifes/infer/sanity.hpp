@@ -162,12 +162,25 @@ class SanityScan {
   }
 
   void pairs(std::size_t n, const ObservationType* cur, const ObservationType* prev) {
-    std::size_t i = 0;
-    for (std::size_t a = 0; a < no_; ++a) {
-      for (std::size_t b = a + 1; b < no_; ++b, ++i) {
-        if (swap_done_[i] ||
-            !(cur[a].recognized && cur[b].recognized && prev[a].recognized && prev[b].recognized))
-          continue;
+    // A swap moves each of the two by more than (1 - swap_share) x their distance, at least
+    // swap_min, in one frame (the triangle inequality): only such jumps are paired (with a
+    // margin for rounding; every object when swap_share >= 1).
+    const double share = std::abs(lim_.swap_share);
+    const double jump =
+        share < 1.0 && lim_.swap_min > 0.0 ? (1.0 - share) * lim_.swap_min * (1.0 - 1e-6) : 0.0;
+    jumpers_.clear();
+    for (std::size_t k = 0; k < no_; ++k) {
+      if (!(cur[k].recognized && prev[k].recognized)) continue;
+      const Eigen::Vector3d d =
+          cur[k].position.template cast<double>() - prev[k].position.template cast<double>();
+      if (jump == 0.0 || d.squaredNorm() >= jump * jump) jumpers_.push_back(k);
+    }
+    for (std::size_t x = 0; x < jumpers_.size(); ++x) {
+      const std::size_t a = jumpers_[x];
+      for (std::size_t y = x + 1; y < jumpers_.size(); ++y) {
+        const std::size_t b = jumpers_[y];
+        const std::size_t i = pair_index(ObjectPair{a, b}, no_);
+        if (swap_done_[i]) continue;
         const Eigen::Vector3d a0 = prev[a].position.template cast<double>(),
                               b0 = prev[b].position.template cast<double>();
         const double sep2 = (a0 - b0).squaredNorm();
@@ -193,6 +206,7 @@ class SanityScan {
   std::vector<std::size_t> fast_from_;
   std::vector<int> fast_run_;
   std::vector<std::uint8_t> extent_done_, speed_done_, swap_done_;
+  std::vector<std::size_t> jumpers_;  // per frame: the objects that moved far enough to swap
 };
 
 }  // namespace detail

@@ -5,9 +5,17 @@
 
 #include <hifes/errors.hpp>
 
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
+#include <limits>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -227,7 +235,7 @@ struct ObjectStates {
   friend bool operator!=(const ObjectStates& a, const ObjectStates& b) { return !(a == b); }
 };
 
-/// @brief The per-pair state variables over a sequence.
+/// @brief The per-pair state variables over a sequence, stored (one value per frame each).
 struct PairStates {
   ObjectPair pair;                   ///< the two objects
   Timeline<Distance> distance;       ///< S_D per frame
@@ -242,24 +250,100 @@ struct PairStates {
   friend bool operator!=(const PairStates& a, const PairStates& b) { return !(a == b); }
 };
 
+class StateSet;
+
+namespace detail {
+/// S_C from two objects' s_M and velocities (co_movement_of() in raw_state.hpp, which takes the
+/// parameters): the one formula for stored and derived pairs.
+inline CoMovement co_movement_rule(Movement m0, Movement m1, const Eigen::Vector3d& v0,
+                                   const Eigen::Vector3d& v1, double e_a, bool as_printed) noexcept {
+  if (m0 == Movement::Unknown || m1 == Movement::Unknown) return CoMovement::Unknown;
+  if (m0 == Movement::No && m1 == Movement::No) return CoMovement::Unknown;
+  if (m0 != m1) return CoMovement::No;
+  const bool differ = (v0 - v1).norm() >= e_a;
+  return differ != as_printed ? CoMovement::No : CoMovement::Yes;
+}
+}  // namespace detail
+
+/// @brief A read-only view of one state variable of one pair: a stored Timeline, or, for a pair
+/// that is not stored (its two objects never came within d_near), the values derived from the
+/// two objects' own states, which are what the track gives there: Far and Independent where both
+/// are recognized, Unknown elsewhere, S_C from their observed s_M and velocities. Its interface is
+/// Timeline's (read side); values are returned by value.
+template <typename V>
+class PairTimelineView {
+ public:
+  /// @brief The state variable's value type.
+  using value_type = V;
+  /// @brief A view of a stored timeline (@p set may be null).
+  explicit PairTimelineView(const Timeline<V>* stored, const StateSet* set = nullptr,
+                            ObjectPair pair = {}) noexcept
+      : stored_(stored), set_(set), pair_(pair) {}
+  /// @brief The number of frames.
+  [[nodiscard]] std::size_t size() const noexcept;
+  /// @brief The value at frame @p n (unchecked: n < size()).
+  [[nodiscard]] V operator[](std::size_t n) const noexcept;
+  /// @brief The value at frame @p n. @throws InvalidArgument if n >= size().
+  [[nodiscard]] V at(std::size_t n) const {
+    HIFES_REQUIRE(n < size(),
+                  "frame " + std::to_string(n) + " out of range (" + std::to_string(size()) + " frames)");
+    return (*this)[n];
+  }
+  /// @brief Where the value at frame @p n came from (Observed or Unknown for a derived pair).
+  [[nodiscard]] Source source(std::size_t n) const noexcept {
+    if (stored_ != nullptr) return stored_->source(n);
+    return is_unknown(n) ? Source::Unknown : Source::Observed;
+  }
+  /// @brief True when the value at @p n is the variable's Unknown.
+  [[nodiscard]] bool is_unknown(std::size_t n) const noexcept { return detail::is_unknown_value((*this)[n]); }
+  /// @brief True when the value at @p n was filled by a rule (never, for a derived pair).
+  [[nodiscard]] bool is_filled(std::size_t n) const noexcept {
+    return stored_ != nullptr && stored_->is_filled(n);
+  }
+  /// @brief True when the values are stored, false when derived.
+  [[nodiscard]] bool stored() const noexcept { return stored_ != nullptr; }
+
+ private:
+  const Timeline<V>* stored_;
+  const StateSet* set_;
+  ObjectPair pair_;
+};
+
+/// @brief A read-only view of the three state variables of one pair (StateSet::pair()).
+struct PairView {
+  ObjectPair pair;                           ///< the two objects
+  PairTimelineView<Distance> distance;       ///< S_D per frame
+  PairTimelineView<CoMovement> co_movement;  ///< S_C per frame
+  PairTimelineView<Hierarchy> hierarchy;     ///< S_H per frame
+  /// @brief A view of stored states (a PairStates built by hand, or one a StateSet holds).
+  PairView(const PairStates& p) noexcept  // NOLINT(google-explicit-constructor): a view of what it views
+      : pair(p.pair), distance(&p.distance), co_movement(&p.co_movement), hierarchy(&p.hierarchy) {}
+  /// @brief The derived states of @p p in @p set.
+  PairView(const StateSet& set, ObjectPair p) noexcept
+      : pair(p), distance(nullptr, &set, p), co_movement(nullptr, &set, p), hierarchy(nullptr, &set, p) {}
+  /// @brief True when the pair's values are stored, false when derived from its objects.
+  [[nodiscard]] bool stored() const noexcept { return distance.stored(); }
+};
+
 /// @brief All five state variables of a sequence: per object and per unordered pair.
 ///
-/// Invariant: every timeline has frame_count() values; pairs() lists every unordered pair once,
-/// in pair_index order.
+/// Per object every timeline is stored. Per pair only the pairs whose objects come closer than
+/// d_near in some frame (compute_raw_states()) and the pairs a rule writes to are stored
+/// ("interacting"); every other pair's values are derived from its two objects' states
+/// (PairTimelineView), which is what the track gives there and what no rule changes. So a scene
+/// of many objects that stay apart costs memory per interacting pair, not per pair, and the
+/// values read are the same as if every pair were stored (ObserveOptions::store_all_pairs).
+///
+/// Invariants: every timeline has frame_count() values; the stored pairs are listed once each,
+/// in pair_index order (stored_at()); velocities are empty or one table per object.
 class StateSet {
  public:
   StateSet() = default;
-  /// @brief Every timeline of @p objects objects and their pairs over the frames at @p times, all Unknown.
-  StateSet(std::size_t objects, std::vector<double> times) : times_(std::move(times)) {
+  /// @brief @p objects objects over the frames at @p times, every value Unknown, no pair stored.
+  StateSet(std::size_t objects, std::vector<double> times)
+      : times_(std::move(times)), slot_(objects > 1 ? objects * (objects - 1) / 2 : 0, no_slot) {
     objects_.resize(
         objects, ObjectStates{Timeline<Recognizability>(times_.size()), Timeline<Movement>(times_.size())});
-    pairs_.reserve(objects * (objects > 0 ? objects - 1 : 0) / 2);
-    for (ObjectIndex a = 0; a < objects; ++a) {
-      for (ObjectIndex b = a + 1; b < objects; ++b) {
-        pairs_.push_back(PairStates{ObjectPair{a, b}, Timeline<Distance>(times_.size()),
-                                    Timeline<CoMovement>(times_.size()), Timeline<Hierarchy>(times_.size())});
-      }
-    }
   }
   /// @brief The number of objects.
   [[nodiscard]] std::size_t object_count() const noexcept { return objects_.size(); }
@@ -274,34 +358,163 @@ class StateSet {
   [[nodiscard]] ObjectStates& object(ObjectIndex k) { return objects_.at(k); }
   /// @brief The per-object states of @p k. @throws std::out_of_range if k >= object_count().
   [[nodiscard]] const ObjectStates& object(ObjectIndex k) const { return objects_.at(k); }
-  /// @brief The states of the pair {a, b}, in either order. @throws InvalidArgument if a == b.
-  [[nodiscard]] PairStates& pair(ObjectIndex a, ObjectIndex b) {
-    return pairs_.at(pair_index(ObjectPair::of(a, b), objects_.size()));
-  }
-  /// @brief The states of the pair {a, b}, in either order. @throws InvalidArgument if a == b.
-  [[nodiscard]] const PairStates& pair(ObjectIndex a, ObjectIndex b) const {
-    return pairs_.at(pair_index(ObjectPair::of(a, b), objects_.size()));
-  }
-  /// @brief Every pair, in pair_index() order.
-  [[nodiscard]] std::vector<PairStates>& pairs() noexcept { return pairs_; }
-  /// @brief Every pair, in pair_index() order.
-  [[nodiscard]] const std::vector<PairStates>& pairs() const noexcept { return pairs_; }
   /// @brief Every object's states, in object order.
   [[nodiscard]] std::vector<ObjectStates>& objects() noexcept { return objects_; }
   /// @brief Every object's states, in object order.
   [[nodiscard]] const std::vector<ObjectStates>& objects() const noexcept { return objects_; }
 
-  /// @brief Equal times, and every value and its source equal.
+  /// @brief The number of unordered pairs, n(n-1)/2.
+  [[nodiscard]] std::size_t pair_count() const noexcept { return slot_.size(); }
+  /// @brief The states of the pair {a, b}, in either order, stored or derived.
+  /// @throws InvalidArgument if a == b; std::out_of_range if either is not an object.
+  [[nodiscard]] PairView pair(ObjectIndex a, ObjectIndex b) const { return pair_at(checked_index(a, b)); }
+  /// @brief The states of the pair of pair_index() @p index. @throws std::out_of_range beyond pair_count().
+  [[nodiscard]] PairView pair_at(std::size_t index) const {
+    const std::uint32_t s = slot_.at(index);
+    if (s != no_slot) return PairView(store_[s]);
+    return PairView(*this, pair_of_index(index));
+  }
+  /// @brief True when the pair {a, b} is stored (interacting), false when its values are derived.
+  [[nodiscard]] bool is_stored(ObjectIndex a, ObjectIndex b) const {
+    return slot_.at(checked_index(a, b)) != no_slot;
+  }
+  /// @brief The stored states of the pair {a, b}, for writing: a derived pair is stored first,
+  /// with its derived values. References stay valid as pairs are stored.
+  /// @throws InvalidArgument if a == b; std::out_of_range if either is not an object.
+  [[nodiscard]] PairStates& stored_pair(ObjectIndex a, ObjectIndex b) {
+    const std::size_t index = checked_index(a, b);
+    if (slot_[index] == no_slot) store(index);
+    return store_[slot_[index]];
+  }
+  /// @brief The number of stored pairs.
+  [[nodiscard]] std::size_t stored_pair_count() const noexcept { return order_.size(); }
+  /// @brief The @p i-th stored pair in pair_index order (unchecked: i < stored_pair_count()).
+  [[nodiscard]] PairStates& stored_at(std::size_t i) noexcept { return store_[order_[i]]; }
+  /// @brief The @p i-th stored pair in pair_index order (unchecked: i < stored_pair_count()).
+  [[nodiscard]] const PairStates& stored_at(std::size_t i) const noexcept { return store_[order_[i]]; }
+
+  /// @brief What derived pairs need beyond the objects' states: every object's velocity per frame
+  /// (m/s, NaN where unknown), and the S_C threshold e_a and formula (co_movement_of()).
+  /// @throws InvalidArgument unless there is one table of frame_count() velocities per object.
+  void set_velocities(std::vector<std::vector<Eigen::Vector3d>> velocity, double e_a, bool as_printed) {
+    HIFES_REQUIRE(velocity.size() == objects_.size(), "expected one velocity table per object (" +
+                                                          std::to_string(objects_.size()) + "), got " +
+                                                          std::to_string(velocity.size()));
+    for (const auto& v : velocity) {
+      HIFES_REQUIRE(v.size() == times_.size(), "expected " + std::to_string(times_.size()) +
+                                                   " velocities per object, got " + std::to_string(v.size()));
+    }
+    velocity_ = std::move(velocity);
+    e_a_ = e_a;
+    as_printed_ = as_printed;
+  }
+  /// @brief The velocity of @p k at frame @p n (m/s), NaN where unknown or never set (unchecked).
+  [[nodiscard]] Eigen::Vector3d velocity(ObjectIndex k, std::size_t n) const noexcept {
+    return velocity_.empty() ? Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())
+                             : velocity_[k][n];
+  }
+
+  /// @brief Equal times, and every value and its source equal, for objects and every pair
+  /// (stored or derived alike).
   friend bool operator==(const StateSet& a, const StateSet& b) {
-    return a.times_ == b.times_ && a.objects_ == b.objects_ && a.pairs_ == b.pairs_;
+    if (a.times_ != b.times_ || a.objects_ != b.objects_ || a.slot_.size() != b.slot_.size()) return false;
+    for (std::size_t i = 0; i < a.slot_.size(); ++i) {
+      const PairView pa = a.pair_at(i), pb = b.pair_at(i);
+      for (std::size_t n = 0; n < a.times_.size(); ++n) {
+        if (pa.distance[n] != pb.distance[n] || pa.distance.source(n) != pb.distance.source(n) ||
+            pa.co_movement[n] != pb.co_movement[n] || pa.co_movement.source(n) != pb.co_movement.source(n) ||
+            pa.hierarchy[n] != pb.hierarchy[n] || pa.hierarchy.source(n) != pb.hierarchy.source(n))
+          return false;
+      }
+    }
+    return true;
   }
   /// @brief Not operator==.
   friend bool operator!=(const StateSet& a, const StateSet& b) { return !(a == b); }
 
  private:
+  template <typename V>
+  friend class PairTimelineView;
+  static constexpr std::uint32_t no_slot = std::numeric_limits<std::uint32_t>::max();
+
+  std::size_t checked_index(ObjectIndex a, ObjectIndex b) const {
+    const ObjectPair p = ObjectPair::of(a, b);
+    if (p.second >= objects_.size())
+      throw std::out_of_range("object " + std::to_string(p.second) + " of a pair out of range (" +
+                              std::to_string(objects_.size()) + " objects)");
+    return pair_index(p, objects_.size());
+  }
+  ObjectPair pair_of_index(std::size_t index) const noexcept {
+    // Row a (the pairs {a, b > a}) starts at a (2 no - a - 1) / 2: the largest such start <= index.
+    const std::size_t no = objects_.size();
+    const auto start = [no](std::size_t a) { return a * (2 * no - a - 1) / 2; };
+    const double m = static_cast<double>(2 * no - 1);
+    const double guess = (m - std::sqrt(std::max(0.0, m * m - 8.0 * static_cast<double>(index)))) / 2.0;
+    ObjectIndex a =
+        std::min<std::size_t>(static_cast<std::size_t>(std::max(0.0, guess)), no > 1 ? no - 2 : 0);
+    while (a > 0 && start(a) > index) --a;
+    while (a + 2 < no && start(a + 1) <= index) ++a;
+    return ObjectPair{a, a + 1 + (index - start(a))};
+  }
+  // Derived values (PairTimelineView): what compute_raw_states() gives a pair never Near.
+  bool both_seen(ObjectPair p, std::size_t n) const noexcept {
+    return objects_[p.first].recognizability[n] == Recognizability::Rec &&
+           objects_[p.second].recognizability[n] == Recognizability::Rec;
+  }
+  Movement observed_movement(ObjectIndex k, std::size_t n) const noexcept {
+    const auto& m = objects_[k].movement;
+    return m.source(n) == Source::Observed ? m[n] : Movement::Unknown;
+  }
+  CoMovement derived_co_movement(ObjectPair p, std::size_t n) const noexcept {
+    if (velocity_.empty()) return CoMovement::Unknown;  // a StateSet built by hand, without velocities
+    const Movement m0 = observed_movement(p.first, n), m1 = observed_movement(p.second, n);
+    return detail::co_movement_rule(m0, m1, velocity(p.first, n), velocity(p.second, n), e_a_, as_printed_);
+  }
+  void store(std::size_t index) {
+    const ObjectPair p = pair_of_index(index);
+    const std::size_t nf = times_.size();
+    PairStates ps{p, Timeline<Distance>(nf), Timeline<CoMovement>(nf), Timeline<Hierarchy>(nf)};
+    const PairView derived(*this, p);
+    for (std::size_t n = 0; n < nf; ++n) {
+      ps.distance.observe(n, derived.distance[n]);
+      ps.co_movement.observe(n, derived.co_movement[n]);
+      ps.hierarchy.observe(n, derived.hierarchy[n]);
+    }
+    HIFES_REQUIRE(store_.size() < no_slot, "too many stored pairs");
+    slot_[index] = static_cast<std::uint32_t>(store_.size());
+    store_.push_back(std::move(ps));
+    const auto at = std::lower_bound(
+        order_.begin(), order_.end(), index,
+        [this](std::uint32_t s, std::size_t i) { return pair_index(store_[s].pair, objects_.size()) < i; });
+    order_.insert(at, slot_[index]);
+  }
+
   std::vector<double> times_;
   std::vector<ObjectStates> objects_;
-  std::vector<PairStates> pairs_;
+  std::vector<std::uint32_t> slot_;   // per pair_index: its index in store_, or no_slot (derived)
+  std::deque<PairStates> store_;      // the stored pairs, in the order they were stored
+  std::vector<std::uint32_t> order_;  // indices into store_, in pair_index order
+  std::vector<std::vector<Eigen::Vector3d>> velocity_;  // per object per frame, for derived S_C
+  double e_a_ = 0.10;
+  bool as_printed_ = false;
 };
+
+template <typename V>
+std::size_t PairTimelineView<V>::size() const noexcept {
+  return stored_ != nullptr ? stored_->size() : set_ != nullptr ? set_->frame_count() : 0;
+}
+
+template <typename V>
+V PairTimelineView<V>::operator[](std::size_t n) const noexcept {
+  if (stored_ != nullptr) return (*stored_)[n];
+  if constexpr (std::is_same_v<V, Distance>) {
+    return set_->both_seen(pair_, n) ? Distance::Far : Distance::Unknown;
+  } else if constexpr (std::is_same_v<V, Hierarchy>) {
+    return set_->both_seen(pair_, n) ? Hierarchy::independent() : Hierarchy::unknown();
+  } else {
+    static_assert(std::is_same_v<V, CoMovement>, "a pair's state variables are S_D, S_C and S_H");
+    return set_->derived_co_movement(pair_, n);
+  }
+}
 
 }  // namespace hifes

@@ -9,6 +9,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace hifes {
 
@@ -25,7 +26,11 @@ inline void write_state_table(std::ostream& out, const ObserveResult& r) {
   };
   out << "# time";
   for (const auto& n : r.objects) out << " | " << n << ": recog move";
-  for (const auto& p : st.pairs())
+  // Every pair, stored or derived (StateSet::pair_at()).
+  std::vector<PairView> pairs;
+  pairs.reserve(st.pair_count());
+  for (std::size_t i = 0; i < st.pair_count(); ++i) pairs.push_back(st.pair_at(i));
+  for (const auto& p : pairs)
     out << " | " << r.objects[p.pair.first] << "~" << r.objects[p.pair.second] << ": dist comove hier";
   out << "\n# [K1]..[K6] mark a value filled by that rule\n";
   for (std::size_t n = 0; n < st.frame_count(); ++n) {
@@ -34,7 +39,7 @@ inline void write_state_table(std::ostream& out, const ObserveResult& r) {
       out << " | " << to_string(o.recognizability[n]) << ' ' << to_string(o.movement[n])
           << mark(o.movement.source(n));
     }
-    for (const auto& p : st.pairs()) {
+    for (const auto& p : pairs) {
       const auto h = p.hierarchy[n];
       out << " | " << to_string(p.distance[n]) << mark(p.distance.source(n)) << ' '
           << to_string(p.co_movement[n]) << mark(p.co_movement.source(n)) << ' ' << to_string(h.kind)

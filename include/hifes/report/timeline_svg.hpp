@@ -116,7 +116,8 @@ inline std::vector<Row> timeline_rows(const ObserveResult& r, const TimelineOpti
     rows.push_back(rec);
     rows.push_back(mov);
   }
-  for (const auto& p : st.pairs()) {
+  for (std::size_t i = 0; i < st.pair_count(); ++i) {
+    const PairView p = st.pair_at(i);  // stored or derived
     bool interacts = no <= opt.all_pairs_up_to;
     for (std::size_t n = 0; n < nf && !interacts; ++n) {
       interacts = p.distance[n] == Distance::Near || p.hierarchy[n].is_one_way() ||

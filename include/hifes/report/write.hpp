@@ -158,12 +158,13 @@ namespace detail {
 inline std::string at_frame(const ObserveResult& r, std::size_t n) {
   return "frame " + std::to_string(n) + " (" + seconds(r.state.states.time(n)) + " s)";
 }
-template <typename V>
-std::string valued(const Timeline<V>& t, std::size_t n) {
+// A value and its source, of a Timeline or a PairTimelineView.
+template <typename T>
+std::string valued(const T& t, std::size_t n) {
   const std::string v = to_string(t[n]);
   return v == "Unknown" ? v + " (no rule filled it)" : v + " (" + to_string(t.source(n)) + ")";
 }
-inline std::string valued(const Timeline<Hierarchy>& t, std::size_t n,
+inline std::string valued(const PairTimelineView<Hierarchy>& t, std::size_t n,
                           const std::vector<std::string>& names) {
   const Hierarchy h = t[n];
   return std::string(h.is_one_way() ? "One-way(" + names[h.front] + ")" : to_string(h.kind)) + " (" +

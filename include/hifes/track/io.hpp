@@ -34,8 +34,9 @@ inline constexpr std::size_t max_track_line_bytes = input_limits::track.max_line
 /// @brief How read_track() reads.
 struct TrackReadOptions {
   /// Refuse the track, with LimitError at the first row of the frame that goes beyond, once it
-  /// holds more pairs x frames than the inference takes (check_inference_size()): a track too
-  /// large to observe ends there instead of being read whole first.
+  /// holds more pairs or objects x frames than the inference takes (check_inference_size()): a
+  /// track too large to observe ends there instead of being read whole first. (How many pairs
+  /// the inference stores is known only once it reads the positions: check_stored_pairs().)
   bool within_inference_limits = false;
 };
 

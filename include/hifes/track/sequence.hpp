@@ -79,17 +79,22 @@ struct SequenceLimits {
 
 /// @brief What the inference will hold in memory, and refuses beyond.
 ///
-/// Memory is about 14 bytes per pair and frame (three pair timelines with their sources), 64 per
-/// object and frame, and 200 per pair: with the limits below, at most about 1.2 GiB.
+/// Memory is about 140 bytes per object and frame (positions, velocities, estimates, the object
+/// timelines), 13 per stored pair and frame (three pair timelines with their sources; a pair is
+/// stored when its objects come closer than d_near, see StateSet) and 4 per pair: with the
+/// limits below, at most about 3.2 GiB.
 struct InferenceLimits {
   /// Most object pairs (1,448 objects make 1,047,628).
   static constexpr std::size_t max_pairs = std::size_t{1} << 20;
-  /// Most pairs x frames (for example 45 pairs, i.e. 10 objects, over 1.49 million frames).
+  /// Most objects x frames (for example 100 objects over 167,772 frames, 93 minutes at 30 Hz).
+  static constexpr std::size_t max_object_frames = std::size_t{1} << 24;
+  /// Most stored pairs x frames (for example 45 interacting pairs over 1.49 million frames).
   static constexpr std::size_t max_pair_frames = std::size_t{1} << 26;
 };
 
-/// @brief @throws LimitError if @p objects x @p frames exceed InferenceLimits, located at
-/// @p source and @p line (the track file and the row that went beyond; line 0: the whole input).
+/// @brief @throws LimitError if @p objects x @p frames exceed InferenceLimits (its pairs, or its
+/// objects x frames), located at @p source and @p line (the track file and the row that went
+/// beyond; line 0: the whole input).
 inline void check_inference_size(std::size_t objects, std::size_t frames,
                                  const std::string& source = "inference", std::size_t line = 0) {
   const std::size_t pairs = objects > 1 ? objects * (objects - 1) / 2 : 0;
@@ -99,12 +104,24 @@ inline void check_inference_size(std::size_t objects, std::size_t frames,
                            " object pairs (1448 objects) for inference, found " + std::to_string(objects) +
                            " objects, " + std::to_string(pairs) + " pairs");
   }
-  if (pairs != 0 && frames > InferenceLimits::max_pair_frames / pairs) {
+  if (objects != 0 && frames > InferenceLimits::max_object_frames / objects) {
     detail::fail_limit(source, line, 0,
+                       "expected at most " + std::to_string(InferenceLimits::max_object_frames) +
+                           " objects x frames for inference (about 2.2 GiB), found " +
+                           std::to_string(objects) + " objects x " + std::to_string(frames) + " frames");
+  }
+}
+
+/// @brief @throws LimitError if @p stored pairs (those whose objects come within d_near, or every
+/// pair with PairStorage::All) x @p frames exceed InferenceLimits::max_pair_frames.
+inline void check_stored_pairs(std::size_t stored, std::size_t frames,
+                               const std::string& source = "inference") {
+  if (stored != 0 && frames > InferenceLimits::max_pair_frames / stored) {
+    detail::fail_limit(source, 0, 0,
                        "expected at most " + std::to_string(InferenceLimits::max_pair_frames) +
-                           " pairs x frames for inference (about 1 GiB), found " + std::to_string(pairs) +
-                           " pairs x " + std::to_string(frames) + " frames (" + std::to_string(objects) +
-                           " objects)");
+                           " stored pairs x frames for inference (about 0.9 GiB), found " +
+                           std::to_string(stored) + " stored pairs x " + std::to_string(frames) +
+                           " frames (a pair is stored when its objects come within d_near)");
   }
 }
 
