@@ -99,7 +99,7 @@ TEST_CASE("K6: a cup inside a box from the start and taken out to the shelf over
     CHECK(r.state.states.pair(0, 1).hierarchy[0].is_one_way(1));
     CHECK(r.state.states.pair(0, 1).hierarchy.source(0) == hifes::Source::K6);
     CHECK(r.knowledge.filled[5] > 0);
-    CHECK((r.state.estimate[0][0] - d.truth.position[0][0]).norm() < 0.08);  // within a_disp: at the box
+    CHECK((r.state.estimate(0, 0) - d.truth.position[0][0]).norm() < 0.08);  // within a_disp: at the box
     // The robot's initial state has the cup in the box, so its plan takes it out.
     const auto start = hifes::first_frame_state(r, d.track);
     CHECK(start.in.at("cup-blue") == "orange-box");

@@ -231,7 +231,16 @@ TEST_CASE("storing only the pairs that come within d_near gives the result of st
       CHECK(a.usage_strings() == b.usage_strings());
       CHECK(a.knowledge.rounds == b.knowledge.rounds);
       CHECK(a.knowledge.filled == b.knowledge.filled);
-      CHECK(a.state.estimate == b.state.estimate);
+      bool same_estimates = true;  // estimate and origin of every object at every frame (NaN = NaN)
+      for (std::size_t k = 0; k < seq.object_count(); ++k) {
+        for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+          const Eigen::Vector3d ea = a.state.estimate(k, n), eb = b.state.estimate(k, n);
+          same_estimates &=
+              ((ea.array() == eb.array()) || (ea.array().isNaN() && eb.array().isNaN())).all() &&
+              a.state.estimate_origin(k, n) == b.state.estimate_origin(k, n);
+        }
+      }
+      CHECK(same_estimates);
       CHECK(a.state.occluder == b.state.occluder);
       CHECK(report_of(a) == report_of(b));
       stored += a.state.states.stored_pair_count(), all += a.state.states.pair_count();

@@ -91,12 +91,12 @@ TEST_CASE("drop-out sweep: two dishes, 0-6 frames dropped as the upper comes to 
         // carry (5 s) it stays within 1 cm of where it rests, and moves only where it is carried.
         if (off == 0) {
           for (std::size_t n = 0; n < seq.frame_count() && seq.time(n) < 5.0; ++n) {
-            CHECK((r.state.estimate[0][n] - Eigen::Vector3d(0.55, -0.15, 0.71)).norm() < 0.01);
-            CHECK(r.state.estimate_origin[0][n].kind != hifes::EstimateKind::Carried);
+            CHECK((r.state.estimate(0, n) - Eigen::Vector3d(0.55, -0.15, 0.71)).norm() < 0.01);
+            CHECK(r.state.estimate_origin(0, n).kind != hifes::EstimateKind::Carried);
           }
           bool carried = false;
           for (std::size_t n = 0; n < seq.frame_count(); ++n) {
-            const auto& o = r.state.estimate_origin[0][n];
+            const auto& o = r.state.estimate_origin(0, n);
             if (o.kind == hifes::EstimateKind::Carried) {
               carried = true;
               CHECK(o.by == 1);
@@ -291,8 +291,10 @@ TEST_CASE("provenance says Unknown exactly where a value is Unknown", "[study][p
   CHECK(unknown > 0);
   // Estimates say where they came from: the hidden penguin is carried by the box.
   bool carried_by_box = false;
-  for (const auto& o : r.state.estimate_origin[penguin])
+  for (std::size_t n = 0; n < r.state.frame_count(); ++n) {
+    const auto o = r.state.estimate_origin(penguin, n);
     carried_by_box |= o.kind == hifes::EstimateKind::Carried && o.by == box;
+  }
   CHECK(carried_by_box);
 }
 

@@ -225,7 +225,7 @@ inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
         const std::optional<std::size_t> at =
             s.ext.judged_frame ? std::optional<std::size_t>(judged_frame(s.states, pj, n, s.params.gap_max))
                                : std::nullopt;
-        const double d = s.estimate.empty() ? 0.0 : (s.estimate[k][n] - s.estimate[j][n]).norm();
+        const double d = s.has_estimates() ? (s.estimate(k, n) - s.estimate(j, n)).norm() : 0.0;
         // A One-way seen through partial occlusion (both recognized) is a put-on or put-into only
         // if the pair was not already so before k's motion began: two objects carried together,
         // one partly hiding the other, and set down, are not put onto or into each other again.

@@ -279,9 +279,9 @@ struct Gate {
           if (t(e - 1) - t(m) > params.gate_blip) next_run = m;
           m = e;
         }
-        const bool has_ref = a > 0 && st.estimate[k][a - 1].allFinite();
+        const bool has_ref = a > 0 && st.estimate(k, a - 1).allFinite();
         const bool away = (has_ref || next_run) &&
-                          (!has_ref || (st.estimate[k][a - 1] - mean).norm() > params.d_near) &&
+                          (!has_ref || (st.estimate(k, a - 1) - mean).norm() > params.d_near) &&
                           (!next_run || (pos(*next_run, k) - mean).norm() > params.d_near);
         if (isolated && away) {
           for (std::size_t m = a; m < b; ++m) drop(k, m, GateRule::Blip);

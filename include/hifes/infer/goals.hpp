@@ -96,13 +96,13 @@ namespace detail {
 inline bool moves_away(const InferenceState& s, ObjectIndex o, ObjectIndex c, std::size_t n,
                        std::size_t& motion_end) {
   const auto& mo = s.states.object(o).movement;
-  const Eigen::Vector3d off0 = s.estimate[o][n - 1] - s.estimate[c][n - 1];
+  const Eigen::Vector3d off0 = s.estimate(o, n - 1) - s.estimate(c, n - 1);
   std::size_t m = n;
   for (; m < s.frame_count() && mo[m] != Movement::No; ++m) {
     // only where both positions are known: seen, or hidden by the other (a held estimate of a
     // missed object would fall behind)
     const bool known_o = s.rec(o, m) || s.occluder[o][m] == c, known_c = s.rec(c, m) || s.occluder[c][m] == o;
-    if (known_o && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp)
+    if (known_o && known_c && (s.estimate(o, m) - s.estimate(c, m) - off0).norm() > s.params.a_disp)
       return true;
   }
   motion_end = m;
@@ -114,10 +114,10 @@ inline bool moves_away(const InferenceState& s, ObjectIndex o, ObjectIndex c, st
 // it was still hidden under c; where o is seen again shows it did not.)
 inline bool leaves_behind(const InferenceState& s, ObjectIndex o, ObjectIndex c, std::size_t n) {
   const auto& mc = s.states.object(c).movement;
-  const Eigen::Vector3d off0 = s.estimate[o][n - 1] - s.estimate[c][n - 1];
+  const Eigen::Vector3d off0 = s.estimate(o, n - 1) - s.estimate(c, n - 1);
   for (std::size_t m = n; m < s.frame_count(); ++m) {
     const bool known_c = s.rec(c, m) || s.occluder[c][m] == o;  // a missed carrier's estimate lags
-    if (s.rec(o, m) && known_c && (s.estimate[o][m] - s.estimate[c][m] - off0).norm() > s.params.a_disp)
+    if (s.rec(o, m) && known_c && (s.estimate(o, m) - s.estimate(c, m) - off0).norm() > s.params.a_disp)
       return true;
     if (mc[m] == Movement::No) return false;
   }
@@ -239,7 +239,7 @@ inline void add_initial_containment(const InferenceState& s, LearnedTask& t) {
       continue;
     std::size_t f = 0;
     while (f < nf && !s.rec(k, f)) ++f;
-    if (f == nf || !(s.position[k][f].z() >= s.estimate[o][f].z())) continue;
+    if (f == nf || !(s.position[k][f].z() >= s.estimate(o, f).z())) continue;
     Relation r;
     r.kind = RelationKind::In;
     r.object = k;
@@ -272,7 +272,7 @@ inline void add_usages(const InferenceState& s, LearnedTask& t) {
         if (!moved_with) r.carried_frame = n;
         moved_with = true;
       }
-      moved = std::max(moved, (s.estimate[r.carrier][n] - s.estimate[r.carrier][r.start_frame]).norm());
+      moved = std::max(moved, (s.estimate(r.carrier, n) - s.estimate(r.carrier, r.start_frame)).norm());
     }
     if (moved_with && moved > s.params.a_disp) {
       t.usages.push_back({r.kind == RelationKind::On ? UsageKind::Tray : UsageKind::Container, r.carrier, i,
@@ -295,7 +295,7 @@ void add_goals(const InferenceState& s, const std::vector<std::optional<std::siz
           {r.kind == RelationKind::On ? GoalKind::On : GoalKind::In, o, r.carrier, {}, *open[o]});
       continue;
     }
-    const Eigen::Vector3d p = s.estimate[o][s.frame_count() - 1];
+    const Eigen::Vector3d p = s.estimate(o, s.frame_count() - 1);
     const Place<Scalar>* place = nullptr;
     for (const auto& pl : places) {
       const Eigen::Vector3d lo = pl.min.template cast<double>(), hi = pl.max.template cast<double>();

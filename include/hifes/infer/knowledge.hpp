@@ -98,13 +98,40 @@ struct InferenceState {
   std::vector<std::vector<Eigen::Vector3d>> position;
   /// The object hiding k at frame n, or no_object.
   std::vector<std::vector<std::uint32_t>> occluder;
-  /// Estimated positions, valid after estimate_positions(): observed where recognized; where
-  /// hidden, the last estimate plus the occluder's displacement in frames where the states say
-  /// the two move together (S_C = Yes), else the last estimate; the last estimate (or the first,
-  /// before any) where unrecognized and not hidden.
-  std::vector<std::vector<Eigen::Vector3d>> estimate;
-  /// Where each estimate came from: estimate_origin[k][n].
-  std::vector<std::vector<EstimateOrigin>> estimate_origin;
+  /// The estimates where an object is unrecognized, written by estimate_positions() (read them
+  /// with estimate()): per object, each frame's slot in `at` and `origin`, or no_slot where the
+  /// object is recognized (there its estimate is its position, observed). So the estimates cost 4
+  /// bytes per object and frame, and 32 more per unrecognized one.
+  struct HiddenEstimates {
+    std::vector<std::uint32_t> slot;     ///< per frame: the index in at and origin, or no_slot
+    std::vector<Eigen::Vector3d> at;     ///< the estimates of the unrecognized frames, in frame order
+    std::vector<EstimateOrigin> origin;  ///< where each came from
+  };
+  /// @brief The slot of a recognized frame in HiddenEstimates.
+  static constexpr std::uint32_t no_slot = std::numeric_limits<std::uint32_t>::max();
+  /// Per object (empty before estimate_positions()).
+  std::vector<HiddenEstimates> hidden_estimates;
+
+  /// @brief The estimated position of @p k at @p n (m), valid after estimate_positions():
+  /// observed where recognized; where hidden, the last estimate plus the occluder's displacement
+  /// in frames where the states say the two move together (S_C = Yes), else the last estimate;
+  /// the last estimate (or the first, before any) where unrecognized and not hidden; NaN where
+  /// there is none (never seen) or before estimate_positions(). Unchecked: k < object_count(),
+  /// n < frame_count().
+  [[nodiscard]] Eigen::Vector3d estimate(ObjectIndex k, std::size_t n) const noexcept {
+    if (k >= hidden_estimates.size())
+      return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    const auto& h = hidden_estimates[k];
+    return h.slot[n] == no_slot ? position[k][n] : h.at[h.slot[n]];
+  }
+  /// @brief Where estimate() of @p k at @p n came from (None before estimate_positions()).
+  [[nodiscard]] EstimateOrigin estimate_origin(ObjectIndex k, std::size_t n) const noexcept {
+    if (k >= hidden_estimates.size()) return {};
+    const auto& h = hidden_estimates[k];
+    return h.slot[n] == no_slot ? EstimateOrigin{EstimateKind::Observed, no_object} : h.origin[h.slot[n]];
+  }
+  /// @brief True once estimate_positions() has run.
+  [[nodiscard]] bool has_estimates() const noexcept { return !hidden_estimates.empty(); }
 
   /// @brief Frames of the sequence.
   [[nodiscard]] std::size_t frame_count() const noexcept { return states.frame_count(); }
@@ -367,13 +394,26 @@ inline std::size_t apply_k3(InferenceState& s) { return detail::sweep(s, apply_k
 inline void estimate_positions(InferenceState& s) {
   const std::size_t nf = s.frame_count(), no = s.object_count();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  // Reuse the tables of the previous round (the driver recomputes them each round).
-  s.estimate.resize(no);
-  s.estimate_origin.resize(no);
+  // A slot per unrecognized frame (the driver recomputes them each round, reusing the storage).
+  s.hidden_estimates.resize(no);
   for (std::size_t k = 0; k < no; ++k) {
-    s.estimate[k].assign(nf, Eigen::Vector3d::Constant(nan));
-    s.estimate_origin[k].assign(nf, EstimateOrigin{});
+    auto& h = s.hidden_estimates[k];
+    h.slot.assign(nf, InferenceState::no_slot);
+    h.at.clear();
+    h.origin.clear();
+    for (std::size_t n = 0; n < nf; ++n) {
+      if (s.rec(k, n)) continue;
+      h.slot[n] = static_cast<std::uint32_t>(h.at.size());
+      h.at.push_back(Eigen::Vector3d::Constant(nan));
+      h.origin.push_back(EstimateOrigin{});
+    }
   }
+  // Sets the estimate of k at an unrecognized frame n.
+  const auto set = [&s](ObjectIndex k, std::size_t n, const Eigen::Vector3d& e, EstimateOrigin origin) {
+    auto& h = s.hidden_estimates[k];
+    h.at[h.slot[n]] = e;
+    h.origin[h.slot[n]] = origin;
+  };
   std::vector<std::uint8_t> done(no), active(no);
   // Whether hidden k moves with its occluder o between n-1 and n.
   const auto moves_with = [&s](ObjectIndex k, ObjectIndex o, std::size_t n) {
@@ -388,34 +428,33 @@ inline void estimate_positions(InferenceState& s) {
     std::vector<std::uint8_t>& done;
     std::vector<std::uint8_t>& active;
     const decltype(moves_with)& with;
+    const decltype(set)& set_at;
     std::size_t n;
     void operator()(ObjectIndex k) {
       if (done[k]) return;
+      done[k] = 1;
+      if (s.rec(k, n)) return;  // observed: the estimate is the position
       active[k] = 1;
       Eigen::Vector3d e = s.position[k][n];
-      EstimateOrigin origin{EstimateKind::Observed, no_object};
+      EstimateOrigin origin{EstimateKind::None, no_object};
       const std::uint32_t o = s.occluder[k][n];
-      if (!s.rec(k, n) && n > 0) {
-        e = s.estimate[k][n - 1];
+      if (n > 0) {
+        e = s.estimate(k, n - 1);
         origin = {e.allFinite() ? EstimateKind::Held : EstimateKind::None, no_object};
         if (o != no_object && !active[o]) {
           (*this)(o);
-          const Eigen::Vector3d step = s.estimate[o][n] - s.estimate[o][n - 1];
+          const Eigen::Vector3d step = s.estimate(o, n) - s.estimate(o, n - 1);
           if (e.allFinite() && step.allFinite() && with(k, o, n))
             e += step, origin = {EstimateKind::Carried, o};
         }
-      } else if (!s.rec(k, n)) {
-        origin.kind = EstimateKind::None;
       }
-      s.estimate[k][n] = e;
-      s.estimate_origin[k][n] = origin;
-      done[k] = 1;
+      set_at(k, n, e, origin);
       active[k] = 0;
     }
   };
   for (std::size_t n = 0; n < nf; ++n) {
     std::fill(done.begin(), done.end(), 0);
-    Visit visit{s, done, active, moves_with, n};
+    Visit visit{s, done, active, moves_with, set, n};
     for (ObjectIndex k = 0; k < no; ++k) visit(k);
   }
   // Hidden from the start (K6): the hidden object is where its occluder is, plus the offset they
@@ -425,20 +464,17 @@ inline void estimate_positions(InferenceState& s) {
     while (f < nf && !s.rec(k, f)) ++f;
     if (f == 0 || f == nf || s.occluder[k][f - 1] == no_object) continue;
     const std::uint32_t o = s.occluder[k][f - 1];
-    if (!s.estimate[o][f].allFinite()) continue;
-    const Eigen::Vector3d off = s.position[k][f] - s.estimate[o][f];
+    if (!s.estimate(o, f).allFinite()) continue;
+    const Eigen::Vector3d off = s.position[k][f] - s.estimate(o, f);
     for (std::size_t n = f; n-- > 0 && s.occluder[k][n] == o;) {
-      if (s.estimate[o][n].allFinite())
-        s.estimate[k][n] = s.estimate[o][n] + off, s.estimate_origin[k][n] = {EstimateKind::K6, o};
+      if (s.estimate(o, n).allFinite()) set(k, n, s.estimate(o, n) + off, {EstimateKind::K6, o});
     }
   }
   for (ObjectIndex k = 0; k < no; ++k) {
     std::size_t first = 0;
-    while (first < nf && !s.estimate[k][first].allFinite()) ++first;
-    for (std::size_t n = 0; n < first && first < nf; ++n) {
-      s.estimate[k][n] = s.estimate[k][first];
-      s.estimate_origin[k][n] = {EstimateKind::First, no_object};
-    }
+    while (first < nf && !s.estimate(k, first).allFinite()) ++first;
+    for (std::size_t n = 0; n < first && first < nf; ++n)
+      set(k, n, s.estimate(k, first), {EstimateKind::First, no_object});
   }
 }
 
@@ -558,7 +594,7 @@ inline std::size_t apply_k5(InferenceState& s) {
         // move" is left to a later round, which sees A's estimate follow its own carrier.
         bool settled = true;
         for (std::size_t t = m; t < e; ++t) {
-          const double d = (s.estimate[a][t] - s.estimate[a][m]).norm();
+          const double d = (s.estimate(a, t) - s.estimate(a, m)).norm();
           if (d > moved) moved = d;
           settled &= s.rec(a, t) || ma[t] == Movement::No;
         }

@@ -168,8 +168,8 @@ template <typename Scalar>
       auto& m = s.object(k).movement;
       for (std::size_t n = 0; n < nf; ++n) m.observe(n, movement_of(vel[k][n], params));
     }
-    if (velocities != nullptr) *velocities = vel;
-    s.set_velocities(std::move(vel), params.e_a, ext.co_movement_as_printed);
+    s.set_velocities(vel, params.e_a, ext.co_movement_as_printed);
+    if (velocities != nullptr) *velocities = std::move(vel);
   }
   const double dn2 = params.d_near * params.d_near;
   const auto near = [&](const Observation<Scalar>& oa, const Observation<Scalar>& ob) {

@@ -394,9 +394,12 @@ class StateSet {
   [[nodiscard]] const PairStates& stored_at(std::size_t i) const noexcept { return store_[order_[i]]; }
 
   /// @brief What derived pairs need beyond the objects' states: every object's velocity per frame
-  /// (m/s, NaN where unknown), and the S_C threshold e_a and formula (co_movement_of()).
+  /// (m/s, NaN where unknown), and the S_C threshold e_a and formula (co_movement_of()). Only the
+  /// velocities at frames where the object's s_M is observed Yes are kept: S_C needs no other.
+  /// Call it after the objects' s_M is observed.
   /// @throws InvalidArgument unless there is one table of frame_count() velocities per object.
-  void set_velocities(std::vector<std::vector<Eigen::Vector3d>> velocity, double e_a, bool as_printed) {
+  void set_velocities(const std::vector<std::vector<Eigen::Vector3d>>& velocity, double e_a,
+                      bool as_printed) {
     HIFES_REQUIRE(velocity.size() == objects_.size(), "expected one velocity table per object (" +
                                                           std::to_string(objects_.size()) + "), got " +
                                                           std::to_string(velocity.size()));
@@ -404,14 +407,26 @@ class StateSet {
       HIFES_REQUIRE(v.size() == times_.size(), "expected " + std::to_string(times_.size()) +
                                                    " velocities per object, got " + std::to_string(v.size()));
     }
-    velocity_ = std::move(velocity);
+    moving_.assign(objects_.size(), {});
+    for (std::size_t k = 0; k < objects_.size(); ++k) {
+      for (std::size_t n = 0; n < times_.size(); ++n) {
+        if (observed_movement(k, n) == Movement::Yes)
+          moving_[k].push_back({static_cast<std::uint32_t>(n), velocity[k][n]});
+      }
+    }
+    has_velocities_ = true;
     e_a_ = e_a;
     as_printed_ = as_printed;
   }
-  /// @brief The velocity of @p k at frame @p n (m/s), NaN where unknown or never set (unchecked).
-  [[nodiscard]] Eigen::Vector3d velocity(ObjectIndex k, std::size_t n) const noexcept {
-    return velocity_.empty() ? Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())
-                             : velocity_[k][n];
+  /// @brief The velocity of @p k at frame @p n (m/s) where its s_M was observed Yes when
+  /// set_velocities() was called; NaN elsewhere (estimate_velocities() gives every frame's).
+  [[nodiscard]] Eigen::Vector3d moving_velocity(ObjectIndex k, std::size_t n) const {
+    const auto nan = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    if (k >= moving_.size()) return nan;
+    const auto& m = moving_[k];
+    const auto it = std::lower_bound(m.begin(), m.end(), n,
+                                     [](const MovingVelocity& v, std::size_t f) { return v.frame < f; });
+    return it != m.end() && it->frame == n ? it->velocity : nan;
   }
 
   /// @brief Equal times, and every value and its source equal, for objects and every pair
@@ -466,9 +481,13 @@ class StateSet {
     return m.source(n) == Source::Observed ? m[n] : Movement::Unknown;
   }
   CoMovement derived_co_movement(ObjectPair p, std::size_t n) const noexcept {
-    if (velocity_.empty()) return CoMovement::Unknown;  // a StateSet built by hand, without velocities
+    if (!has_velocities_) return CoMovement::Unknown;  // a StateSet built by hand, without velocities
     const Movement m0 = observed_movement(p.first, n), m1 = observed_movement(p.second, n);
-    return detail::co_movement_rule(m0, m1, velocity(p.first, n), velocity(p.second, n), e_a_, as_printed_);
+    if (m0 != Movement::Yes || m1 != Movement::Yes)  // the formula without the velocities
+      return detail::co_movement_rule(m0, m1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), e_a_,
+                                      as_printed_);
+    return detail::co_movement_rule(m0, m1, moving_velocity(p.first, n), moving_velocity(p.second, n), e_a_,
+                                    as_printed_);
   }
   void store(std::size_t index) {
     const ObjectPair p = pair_of_index(index);
@@ -494,7 +513,12 @@ class StateSet {
   std::vector<std::uint32_t> slot_;   // per pair_index: its index in store_, or no_slot (derived)
   std::deque<PairStates> store_;      // the stored pairs, in the order they were stored
   std::vector<std::uint32_t> order_;  // indices into store_, in pair_index order
-  std::vector<std::vector<Eigen::Vector3d>> velocity_;  // per object per frame, for derived S_C
+  struct MovingVelocity {
+    std::uint32_t frame;
+    Eigen::Vector3d velocity;
+  };
+  std::vector<std::vector<MovingVelocity>> moving_;  // per object, where s_M is observed Yes: for derived S_C
+  bool has_velocities_ = false;
   double e_a_ = 0.10;
   bool as_printed_ = false;
 };

@@ -401,8 +401,8 @@ template <typename Scalar>
   for (std::size_t k = 0; k < r.objects.size(); ++k) {
     SceneObject o;
     o.name = r.objects[k];
-    o.start = r.state.estimate[k].front();
-    o.end = r.state.estimate[k].back();
+    o.start = r.state.estimate(k, 0);
+    o.end = r.state.estimate(k, r.state.frame_count() - 1);
     o.start_seen = r.state.rec(static_cast<ObjectIndex>(k), 0);
     o.end_seen = r.state.rec(static_cast<ObjectIndex>(k), r.state.frame_count() - 1);
     s.objects.push_back(o);

@@ -52,7 +52,7 @@ template <typename Scalar>
   TidyState s;
   std::map<std::string, int> count;
   for (std::size_t k = 0; k < r.objects.size(); ++k) {
-    const Eigen::Vector3d p = r.state.estimate[k][0];
+    const Eigen::Vector3d p = r.state.estimate(k, 0);
     const Place<Scalar>* place = nullptr;
     for (const auto& pl : seq.places()) {
       if ((p.array() >= pl.min.template cast<double>().array()).all() &&
@@ -73,7 +73,7 @@ template <typename Scalar>
     if (o != no_object && !r.state.rec(k, 0) && r.state.states.pair(k, o).hierarchy.source(0) == Source::K6) {
       std::size_t f = 0;
       while (f < r.state.frame_count() && !r.state.rec(k, f)) ++f;
-      if (f < r.state.frame_count() && r.state.position[k][f].z() >= r.state.estimate[o][f].z()) {
+      if (f < r.state.frame_count() && r.state.position[k][f].z() >= r.state.estimate(o, f).z()) {
         std::snprintf(buf, sizeof buf,
                       "hidden by %s from the start until %.2f s (K6), then seen coming out of it",
                       r.objects[o].c_str(), r.state.states.time(f));

@@ -219,7 +219,7 @@ inline void write_at_evidence(std::ostream& out, const ObserveResult& r, const G
   const auto& names = r.objects;
   const std::size_t last = st.frame_count() - 1;
   const ObjectIndex k = g.object;
-  const Eigen::Vector3d e = r.state.estimate[k][last];
+  const Eigen::Vector3d e = r.state.estimate(k, last);
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f) m", e.x(), e.y(), e.z());
   out << "(at " << names[k] << " " << g.place << ")\n  where it is at the end, " << at_frame(r, last) << ": "
@@ -328,7 +328,7 @@ inline void why_not_at(std::ostream& out, const ObserveResult& r, std::size_t k,
   const auto& st = r.state.states;
   const std::vector<std::string>& names = r.objects;
   const std::size_t last = st.frame_count() - 1;
-  const Eigen::Vector3d p = r.state.estimate[k][last];
+  const Eigen::Vector3d p = r.state.estimate(k, last);
   for (const auto& g : r.task.goals) {
     if (g.object == k && g.kind != GoalKind::At) {
       out << "  " << a << " is " << (g.kind == GoalKind::On ? "on " : "in ") << names[*g.other]
@@ -338,8 +338,7 @@ inline void why_not_at(std::ostream& out, const ObserveResult& r, std::size_t k,
   }
   char buf[160];
   std::snprintf(buf, sizeof buf, "  %s ends at (%.3f, %.3f, %.3f) m (%s)", a.c_str(), p.x(), p.y(), p.z(),
-                to_string(r.state.estimate_origin.empty() ? EstimateKind::None
-                                                          : r.state.estimate_origin[k][last].kind));
+                to_string(r.state.estimate_origin(k, last).kind));
   out << buf << ", which the goal's place regions put " << [&] {
     for (const auto& g : r.task.goals) {
       if (g.object == k && g.kind == GoalKind::At) return "in " + g.place;
@@ -491,7 +490,7 @@ inline void why_not_usage(std::ostream& out, const ObserveResult& r, const WhyQu
       for (std::size_t n = rel.start_frame; n < end; ++n) {
         with |= st.object(k).movement[n] == Movement::Yes &&
                 st.pair(rel.object, k).co_movement[n] == CoMovement::Yes;
-        moved = std::max(moved, (r.state.estimate[k][n] - r.state.estimate[k][rel.start_frame]).norm());
+        moved = std::max(moved, (r.state.estimate(k, n) - r.state.estimate(k, rel.start_frame)).norm());
       }
       char buf[200];
       std::snprintf(buf, sizeof buf,
