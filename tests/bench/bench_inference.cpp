@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The whole inference (detection gate, raw state, K1..K6, events, goals) on long sessions: 10 objects x
-// 18,000 frames (ten minutes at 30 Hz), and its growth when the frames double and the objects double; and the
-// track reader against the whole `hifes observe --json` path (read + observe + JSON) on the same file.
+// 18,000 frames (ten minutes at 30 Hz), and its growth when the frames double and the objects double; the
+// track reader against the whole `hifes observe --json` path (read + observe + JSON) on the same file; and
+// crowded rooms of 100 and 500 objects over an hour and ten minutes, with their peak memory.
 // Report ratios from one run; the machine is shared.
 #include <benchmark/benchmark.h>
 #include <hifes/infer.hpp>
@@ -10,6 +11,8 @@
 #include <hifes/track.hpp>
 
 #include "scenarios.hpp"
+
+#include <sys/resource.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -114,6 +117,54 @@ void BM_ObserveJsonFromFile(benchmark::State& state) {
       static_cast<double>(sink.bytes) / static_cast<double>(state.iterations());
 }
 
+// Peak resident memory of the process so far (MiB).
+double peak_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+// What an InferenceState holds (MiB): positions and occluders, the estimates (a slot per frame,
+// values where unrecognized), the object timelines, the stored pairs' timelines.
+double state_mib(const hifes::InferenceState& s) {
+  const double nf = static_cast<double>(s.frame_count()), no = static_cast<double>(s.object_count());
+  double bytes = no * nf * (sizeof(Eigen::Vector3d) + sizeof(std::uint32_t));
+  for (const auto& h : s.hidden_estimates)
+    bytes += static_cast<double>(h.slot.size() * sizeof(std::uint32_t) +
+                                 h.at.size() * (sizeof(Eigen::Vector3d) + sizeof(hifes::EstimateOrigin)));
+  bytes += no * nf * 4.0;                                                        // s_V and s_M with sources
+  bytes += static_cast<double>(s.states.stored_pair_count()) * nf * (2 + 2 + 9);  // S_D, S_C, S_H with sources
+  return bytes / (1024.0 * 1024.0);
+}
+
+/// A crowded room (test::crowd_session()): 10 objects interacting, the others standing apart,
+/// over a long session; observe() with the gate. Counters: the pairs stored (those that come
+/// within d_near), the process's peak memory with the track and after observing it.
+void BM_ObserveCrowd(benchmark::State& state) {
+  const int objects = static_cast<int>(state.range(0));
+  const double seconds = static_cast<double>(state.range(1));
+  static std::map<std::pair<int, int>, hifes::TrackSequence<double>> cache;
+  auto it = cache.find({objects, static_cast<int>(seconds)});
+  if (it == cache.end())
+    it = cache.emplace(std::make_pair(objects, static_cast<int>(seconds)), test::crowd_session(10, objects - 10, seconds))
+             .first;
+  const auto& seq = it->second;
+  const double with_track = peak_mib();
+  std::size_t stored = 0, pairs = 0;
+  for (auto _ : state) {
+    const auto r = hifes::observe(seq);
+    stored = r.state.states.stored_pair_count();
+    pairs = r.state.states.pair_count();
+    benchmark::DoNotOptimize(stored);
+  }
+  state.counters["frames"] = static_cast<double>(seq.frame_count());
+  state.counters["pairs"] = static_cast<double>(pairs);
+  state.counters["stored_pairs"] = static_cast<double>(stored);
+  state.counters["peak_MiB_before"] = with_track;  // the generator's peak, usually the larger
+  state.counters["peak_MiB_after"] = peak_mib();
+  state.counters["state_MiB"] = state_mib(hifes::observe(seq).state);
+}
+
 void BM_Observe(benchmark::State& state) { observe_bench(state, true); }
 /// The paper's method alone: what the detection gate costs.
 void BM_ObserveNoGate(benchmark::State& state) { observe_bench(state, false); }
@@ -130,5 +181,10 @@ BENCHMARK(BM_Observe)
 // The ratio ObserveJsonFromFile / ReadTrackFile is issue 17's figure (<= 3).
 BENCHMARK(BM_ReadTrackFile)->Args({10, 18000})->Args({100, 1800})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ObserveJsonFromFile)->Args({10, 18000})->Unit(benchmark::kMillisecond);
+
+// Issue 17's long sessions: 100 objects x 1 hour and 500 objects x 10 minutes at 30 Hz, once
+// each (the first is about 10 s); its figure is < 20 s and < 1 GiB. Run them alone
+// (--benchmark_filter=Crowd): the peak memory is the process's.
+BENCHMARK(BM_ObserveCrowd)->Args({100, 3600})->Args({500, 600})->Iterations(1)->Unit(benchmark::kSecond);
 
 BENCHMARK_MAIN();
