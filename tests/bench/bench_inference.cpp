@@ -132,8 +132,9 @@ double state_mib(const hifes::InferenceState& s) {
   for (const auto& h : s.hidden_estimates)
     bytes += static_cast<double>(h.slot.size() * sizeof(std::uint32_t) +
                                  h.at.size() * (sizeof(Eigen::Vector3d) + sizeof(hifes::EstimateOrigin)));
-  bytes += no * nf * 4.0;                                                        // s_V and s_M with sources
-  bytes += static_cast<double>(s.states.stored_pair_count()) * nf * (2 + 2 + 9);  // S_D, S_C, S_H with sources
+  bytes += no * nf * 4.0;  // s_V and s_M with sources
+  bytes +=
+      static_cast<double>(s.states.stored_pair_count()) * nf * (2 + 2 + 9);  // S_D, S_C, S_H with sources
   return bytes / (1024.0 * 1024.0);
 }
 
@@ -146,7 +147,9 @@ void BM_ObserveCrowd(benchmark::State& state) {
   static std::map<std::pair<int, int>, hifes::TrackSequence<double>> cache;
   auto it = cache.find({objects, static_cast<int>(seconds)});
   if (it == cache.end())
-    it = cache.emplace(std::make_pair(objects, static_cast<int>(seconds)), test::crowd_session(10, objects - 10, seconds))
+    it = cache
+             .emplace(std::make_pair(objects, static_cast<int>(seconds)),
+                      test::crowd_session(10, objects - 10, seconds))
              .first;
   const auto& seq = it->second;
   const double with_track = peak_mib();
