@@ -2,7 +2,7 @@
 # The program's commands, compiled once for the program and for the fuzz replay (tests/fuzz).
 # It links the compiled mode where the build has it (the numbered examples below stay header-only,
 # as a user's program starts).
-add_library(hifes_cli_core OBJECT hifes_cli.cpp cli/observe.cpp cli/plan.cpp cli/sim.cpp cli/arm.cpp)
+add_library(hifes_cli_core OBJECT hifes_cli.cpp cli/args.cpp cli/observe.cpp cli/plan.cpp cli/sim.cpp cli/arm.cpp)
 target_link_libraries(hifes_cli_core PUBLIC hifes::hifes $<TARGET_NAME_IF_EXISTS:hifes_compiled>)
 target_include_directories(hifes_cli_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 add_executable(hifes-cli hifes_main.cpp)

@@ -353,6 +353,19 @@ TEST_CASE("hifes render then hifes track: frames from pixels to the goals", "[cl
   CHECK(v["usages"].arr[1].str == "(as-tray dish-green)");
 }
 
+TEST_CASE("a usage error names the command and the value it refuses", "[cli][errors]") {
+  for (const std::string command : {"fk", "ik", "observe", "simulate t1"}) {
+    INFO(command);
+    const Run r = run(command + " --bogus");
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err,
+               Catch::Contains("unknown option '--bogus' for " + command.substr(0, command.find(' '))));
+  }
+  const Run r = run("track " + std::string(HIFES_TEST_TMP) + " --svg x.svg --frame -1");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("expected a frame index >= 0 after --frame, got -1"));
+}
+
 TEST_CASE("hifes render and track refuse bad arguments and directories", "[cli][perception][errors]") {
   Run r = run("render t2 " + std::string(HIFES_TEST_TMP) + "/x --size 20");
   CHECK(r.code == 2);

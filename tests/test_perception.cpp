@@ -9,6 +9,7 @@
 #include "catch.hpp"
 #include "helpers.hpp"
 #include "mini_xml.hpp"
+#include "render_helpers.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -314,12 +315,10 @@ TEST_CASE("a frame directory round trips: written, read, tracked as in memory", 
   auto script = hifes::sim::paper_task(2);
   script.duration = 3.0;
   const auto demo = hifes::sim::generate(script, 3);
-  RenderOptions ro;
-  ro.intrinsics = Intrinsics::from_fov(160, 120, 1.4);
-  DemoRenderer renderer(script, demo, ro);
-  Tracker tracker(renderer.models());
-  auto mem = tracker.make_sequence();
-  for (const auto& p : script.places) mem.add_place(p.name, p.min, p.max);
+  test::RenderedDemo rd(script, demo, 160, 120);
+  auto& renderer = rd.renderer;
+  auto& tracker = rd.tracker;
+  auto& mem = rd.seq;
   std::vector<FrameEntry> entries;
   for (std::size_t f = 0; f < renderer.frames(); ++f) {
     const auto r = renderer.render(f, 3);

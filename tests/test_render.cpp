@@ -9,6 +9,7 @@
 
 #include "catch.hpp"
 #include "helpers.hpp"
+#include "render_helpers.hpp"
 
 #include <string>
 #include <vector>
@@ -69,12 +70,10 @@ void check_rendered_task(int task) {
     auto script = hifes::sim::paper_task(task);
     script.tracker.dropout = 0.0;  // misses come from the pixels
     const auto demo = hifes::sim::generate(script, static_cast<std::uint64_t>(seed));
-    RenderOptions ro;
-    ro.intrinsics = Intrinsics::from_fov(320, 240, 1.4);
-    DemoRenderer renderer(script, demo, ro);
-    Tracker tracker(renderer.models());
-    auto seq = tracker.make_sequence();
-    for (const auto& p : script.places) seq.add_place(p.name, p.min, p.max);
+    test::RenderedDemo rd(script, demo, 320, 240);
+    auto& renderer = rd.renderer;
+    auto& tracker = rd.tracker;
+    auto& seq = rd.seq;
     bool hand_seen = false;
     for (std::size_t f = 0; f < renderer.frames(); ++f) {
       const auto r = renderer.render(f, static_cast<std::uint64_t>(seed));

@@ -106,6 +106,14 @@ std::string format_number(T v) {
   return std::string(buf, r.ptr);
 }
 
+/// @p v rounded to @p decimals (0..9) decimal places, written by format_number(): the text of
+/// std::round(v x 10^decimals) / 10^decimals, the scale an exact power of ten.
+inline std::string format_rounded(double v, int decimals) {
+  static constexpr double scale[] = {1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+  const double s = scale[decimals < 0 ? 0 : decimals > 9 ? 9 : decimals];
+  return format_number(std::round(v * s) / s);
+}
+
 /// The field of a CSV line, with the 1-based column where it starts.
 struct Field {
   std::string_view text;

@@ -67,7 +67,7 @@ struct SanityLimits {
 namespace detail {
 
 // A sanity value as the warnings print it: rounded to 0.1 mm (or 0.1 ms).
-inline std::string sanity_number(double v) { return format_number(std::round(v * 1e4) / 1e4); }
+inline std::string sanity_number(double v) { return format_rounded(v, 4); }
 
 // The frame period warning: a median period above max_period (times in milliseconds) or below
 // min_period (microseconds, or repeated frames).

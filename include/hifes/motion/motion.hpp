@@ -438,7 +438,7 @@ struct StepWaypoints {
 };
 
 // Metres rounded to the millimetre, as the reasons print them.
-inline std::string rounded_metres(double v) { return format_number(std::round(v * 1000) / 1000); }
+inline std::string rounded_metres(double v) { return format_rounded(v, 3); }
 
 // An unreachable step: status, reason, the previous base (or the origin) and the waypoints with
 // no joints, so that the output says where they were.

@@ -112,15 +112,20 @@ struct LearnedUsages {
       if (!why.count(f)) {
         why[f] = std::string("learned: ") + r.objects[rel.object] +
                  (rel.kind == RelationKind::On ? " put on " : " put into ") + name + " at " +
-                 format_number(std::round(r.state.states.time(rel.start_frame) * 100) / 100) + " s" +
+                 format_rounded(r.state.states.time(rel.start_frame), 2) + " s" +
                  (u.kind == UsageKind::Tray || u.kind == UsageKind::Container
-                      ? ", carried together from " +
-                            format_number(std::round(r.state.states.time(u.frame) * 100) / 100) + " s"
+                      ? ", carried together from " + format_rounded(r.state.states.time(u.frame), 2) + " s"
                       : "");
       }
     }
   }
 };
+
+// Appends the fact (pred args...) to @p v, with where it came from as its comment.
+inline void add_fact(std::vector<pddl::Atom>& v, std::string pred, std::vector<std::string> args,
+                     std::string why) {
+  v.push_back({std::move(pred), std::move(args), {}, std::move(why)});
+}
 
 // The facts of each item in the initial state: clear, liftable (nothing rests on or in it, or it
 // was used as a tray or container), its usages, and mat-only / storage-only.
@@ -129,8 +134,8 @@ inline void add_item_facts(const ObserveResult& r, const std::set<std::string>& 
                            std::vector<pddl::Atom>& init) {
   LearnedUsages learned(r);
   auto& usage = learned.by_kind;
-  const auto fact = [&init](std::string pred, std::string o, std::string why) {
-    init.push_back({std::move(pred), {std::move(o)}, {}, std::move(why)});
+  const auto fact = [&init](std::string pred, const std::string& o, std::string why) {
+    add_fact(init, std::move(pred), {o}, std::move(why));
   };
   for (const auto& o : items) {
     if (!loaded.count(o)) fact("clear", o, "nothing rests on it");
@@ -201,10 +206,7 @@ template <typename Scalar>
   for (const auto& a : arms) p.objects.push_back({a, "arm", {}, {}});
   for (const auto& pl : places) p.objects.push_back({pl, "place", {}, {}});
   for (const auto& o : items) p.objects.push_back({o, "item", {}, {}});
-  const auto fact = [](std::vector<pddl::Atom>& v, std::string pred, std::vector<std::string> args,
-                       std::string why) {
-    v.push_back({std::move(pred), std::move(args), {}, std::move(why)});
-  };
+  const auto fact = detail::add_fact;
   const auto why = [&](const std::string& f, const std::string& dflt) {
     const auto it = start.why.find(f);
     return it == start.why.end() ? dflt : it->second;
@@ -239,8 +241,7 @@ template <typename Scalar>
       const auto& rel = r.task.relations[*g.relation];
       fact(p.goal, g.kind == GoalKind::On ? "on" : "in", {o, r.objects[*g.other]},
            std::string("learned: ") + (g.kind == GoalKind::On ? "put on" : "put into") + " at " +
-               detail::format_number(std::round(r.state.states.time(rel.start_frame) * 100) / 100) +
-               " s, held to the end");
+               detail::format_rounded(r.state.states.time(rel.start_frame), 2) + " s, held to the end");
     }
   }
   std::sort(p.init.begin(), p.init.end());

@@ -293,8 +293,8 @@ inline void write_rows(std::ostream& out, const TimelineLayout& g, const std::ve
           << "\" height=\"" << fmt(row_h) << "\" fill=\"" << cells[a].colour << "\""
           << (filled ? " fill-opacity=\"0.55\"" : "") << "><title>"
           << xml_escape(cells[a].label + (filled ? std::string(" (") + to_string(cells[a].source) + ")" : ""))
-          << ", " << detail::format_number(std::round(st.time(a) * 100) / 100) << "-"
-          << detail::format_number(std::round(st.time(b - 1) * 100) / 100) << " s</title></rect>\n";
+          << ", " << detail::format_rounded(st.time(a), 2) << "-" << detail::format_rounded(st.time(b - 1), 2)
+          << " s</title></rect>\n";
       if (filled) {
         out << "<rect x=\"" << fmt(xa) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(std::max(0.5, xb - xa))
             << "\" height=\"" << fmt(row_h) << "\" fill=\"url(#filled)\"/>\n";
@@ -324,7 +324,7 @@ inline void write_events(std::ostream& out, const ObserveResult& r, const Timeli
       out << "<path d=\"M" << fmt(x - 4) << ' ' << fmt(y) << " L" << fmt(x + 4) << ' ' << fmt(y) << " L"
           << fmt(x) << ' ' << fmt(y + 8) << " Z\" fill=\"#d50000\"><title>"
           << xml_escape("dropped by the gate (" + std::string(to_string(d.rule)) + ") at " +
-                        detail::format_number(std::round(d.time * 100) / 100) + " s")
+                        detail::format_rounded(d.time, 2) + " s")
           << "</title></path>\n";
     }
     out << "</g>\n";
@@ -339,8 +339,7 @@ inline void write_events(std::ostream& out, const ObserveResult& r, const Timeli
     out << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(top - 4) << "\" x2=\"" << fmt(x) << "\" y2=\""
         << fmt(top + rows_h) << "\" stroke=\"" << (rel ? "#d50000" : "#616161") << "\" stroke-width=\""
         << (rel ? "2" : "0.8") << "\"" << (rel ? "" : " stroke-dasharray=\"3,3\"") << "><title>"
-        << xml_escape(text + " at " + detail::format_number(std::round(e.time * 100) / 100) + " s")
-        << "</title></line>\n";
+        << xml_escape(text + " at " + detail::format_rounded(e.time, 2) + " s") << "</title></line>\n";
   }
   for (const auto& l : labels) {
     out << "<text x=\"" << fmt(l.anchor_end ? l.x - 3 : l.x + 3) << "\" y=\""
