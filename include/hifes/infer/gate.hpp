@@ -72,12 +72,13 @@ struct GateReport {
 
 namespace detail {
 template <typename Scalar>
-std::optional<TrackSequence<Scalar>> gate_detections(const TrackSequence<Scalar>& seq,
-                                                     const Parameters& params, GateReport* report,
-                                                     const KnowledgeSwitches& rules,
-                                                     std::optional<InferenceState>* state,
-                                                     KnowledgeReport* knowledge, const Extensions& ext = {},
-                                                     PairStorage storage = PairStorage::Interacting);
+std::optional<Accepted> gate_accepted(const TrackSequence<Scalar>& seq, const Parameters& params,
+                                      GateReport* report, const KnowledgeSwitches& rules,
+                                      std::optional<InferenceState>* state, KnowledgeReport* knowledge,
+                                      const Extensions& ext = {},
+                                      PairStorage storage = PairStorage::Interacting);
+template <typename Scalar>
+TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Accepted& accepted);
 }  // namespace detail
 
 /// @brief Returns @p seq with the implausible detections made unrecognized; @p report (if not
@@ -87,15 +88,11 @@ std::optional<TrackSequence<Scalar>> gate_detections(const TrackSequence<Scalar>
 template <typename Scalar>
 [[nodiscard]] TrackSequence<Scalar> gate_detections(const TrackSequence<Scalar>& seq,
                                                     const Parameters& params, GateReport* report = nullptr) {
-  auto gated = detail::gate_detections(seq, params, report, KnowledgeSwitches{}, nullptr, nullptr);
-  return gated ? std::move(*gated) : seq;
+  const auto accepted = detail::gate_accepted(seq, params, report, KnowledgeSwitches{}, nullptr, nullptr);
+  return accepted ? detail::without_dropped(seq, *accepted) : seq;
 }
 
 namespace detail {
-/// gate_detections(), and when its last blip round ran the knowledge (with @p rules) on exactly
-/// the track it returns, that state and report in @p state / @p knowledge (observe() reuses them
-/// rather than computing them again). @p state is left empty otherwise. Returns nullopt when
-/// nothing was dropped (the track is @p seq itself: no copy).
 // The gate's work on one track: what is kept, and why each dropped detection was dropped.
 template <typename Scalar>
 struct Gate {
@@ -210,20 +207,6 @@ struct Gate {
   }
 
   // The track with the dropped detections made unrecognized.
-  TrackSequence<Scalar> without_dropped() const {
-    TrackSequence<Scalar> out(seq.object_names());
-    for (const auto& p : seq.places()) out.add_place(p.name, p.min, p.max);
-    for (const auto& [name, value] : seq.params()) out.set_param(name, value);
-    out.reserve_frames(nf);
-    std::vector<Observation<Scalar>> f(no);
-    for (std::size_t n = 0; n < nf; ++n) {
-      for (ObjectIndex k = 0; k < no; ++k)
-        f[k] = keep[k][n] || !obs[n * no + k].recognized ? obs[n * no + k] : Observation<Scalar>::unseen();
-      out.append_frame(seq.time(n), f);
-    }
-    return out;
-  }
-
   // One round of the blip rule, with the knowledge @p st on what is kept so far: drops the short,
   // isolated runs far from where the object is known to be. @return whether it dropped any.
   bool blip_round(const InferenceState& st) {
@@ -303,11 +286,36 @@ struct Gate {
   }
 };
 
+/// @p seq with the detections that @p accepted drops made unrecognized (Accepted).
 template <typename Scalar>
-[[nodiscard]] std::optional<TrackSequence<Scalar>> gate_detections(
-    const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
-    const KnowledgeSwitches& rules, std::optional<InferenceState>* state, KnowledgeReport* knowledge,
-    const Extensions& ext, PairStorage storage) {
+TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Accepted& accepted) {
+  const std::size_t nf = seq.frame_count(), no = seq.object_count();
+  const auto& obs = seq.observations();
+  TrackSequence<Scalar> out(seq.object_names());
+  for (const auto& p : seq.places()) out.add_place(p.name, p.min, p.max);
+  for (const auto& [name, value] : seq.params()) out.set_param(name, value);
+  out.reserve_frames(nf);
+  std::vector<Observation<Scalar>> f(no);
+  for (std::size_t n = 0; n < nf; ++n) {
+    for (ObjectIndex k = 0; k < no; ++k)
+      f[k] = accepted[k][n] || !obs[n * no + k].recognized ? obs[n * no + k] : Observation<Scalar>::unseen();
+    out.append_frame(seq.time(n), f);
+  }
+  return out;
+}
+
+/// The gate: which detections it accepts (Accepted), or nullopt when it drops none; and when its
+/// last blip round ran the knowledge (with @p rules) on exactly what it accepts, that state and
+/// report in @p state / @p knowledge (observe() reuses them rather than computing them again).
+/// @p state is left empty otherwise. The track is never copied: the knowledge reads it through
+/// what is accepted.
+template <typename Scalar>
+[[nodiscard]] std::optional<Accepted> gate_accepted(const TrackSequence<Scalar>& seq,
+                                                    const Parameters& params, GateReport* report,
+                                                    const KnowledgeSwitches& rules,
+                                                    std::optional<InferenceState>* state,
+                                                    KnowledgeReport* knowledge, const Extensions& ext,
+                                                    PairStorage storage) {
   params.validate();
   check_inference_size(seq.object_count(), seq.frame_count());
   Gate<Scalar> g(seq, params);
@@ -317,20 +325,16 @@ template <typename Scalar>
   // Without a candidate no knowledge is needed (the common case costs O(frames x objects)).
   const bool candidate = g.blip_candidate();
   for (int round = 0; round < 8 && candidate; ++round) {
-    InferenceState st;
-    if (g.dropped_any)
-      st = make_inference_state(g.without_dropped(), params, ext, storage);
-    else
-      st = make_inference_state(seq, params, ext, storage);  // no copy in the common case
+    InferenceState st = inference_state(seq, params, ext, storage, g.dropped_any ? &g.keep : nullptr);
     const KnowledgeReport kr = run_knowledge(st, rules);
     if (!g.blip_round(st)) {
-      if (state != nullptr) *state = std::move(st), *knowledge = kr;  // it is the returned track's
+      if (state != nullptr) *state = std::move(st), *knowledge = kr;  // it is what is accepted
       break;
     }
   }
   if (report != nullptr) g.report_to(report);
   if (!g.dropped_any) return std::nullopt;  // nothing dropped: the sequence as it is
-  return g.without_dropped();
+  return std::move(g.keep);
 }
 }  // namespace detail
 

@@ -143,16 +143,16 @@ struct InferenceState {
   }
 };
 
-/// @brief Builds the raw state of @p seq: compute_raw_states() plus the positions and velocities.
-/// @throws InvalidArgument beyond InferenceLimits (check_inference_size()), before allocating.
+namespace detail {
+/// make_inference_state() with the detections @p accepted says (all, if null; Accepted).
 template <typename Scalar>
-[[nodiscard]] InferenceState make_inference_state(const TrackSequence<Scalar>& seq, const Parameters& params,
-                                                  const Extensions& ext = {},
-                                                  PairStorage storage = PairStorage::Interacting) {
+[[nodiscard]] InferenceState inference_state(const TrackSequence<Scalar>& seq, const Parameters& params,
+                                             const Extensions& ext, PairStorage storage,
+                                             const Accepted* accepted) {
   InferenceState s;
   s.params = params;
   s.ext = ext;
-  s.states = compute_raw_states(seq, params, nullptr, ext, storage);
+  s.states = raw_states(seq, params, nullptr, ext, storage, accepted);
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
   const auto& obs = seq.observations();
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -160,11 +160,22 @@ template <typename Scalar>
   for (std::size_t n = 0; n < nf; ++n) {
     for (std::size_t k = 0; k < no; ++k) {
       const auto& o = obs[n * no + k];
-      if (o.recognized) s.position[k][n] = o.position.template cast<double>();
+      if (o.recognized && (accepted == nullptr || (*accepted)[k][n]))
+        s.position[k][n] = o.position.template cast<double>();
     }
   }
   s.occluder.assign(no, std::vector<std::uint32_t>(nf, no_object));
   return s;
+}
+}  // namespace detail
+
+/// @brief Builds the raw state of @p seq: compute_raw_states() plus the positions.
+/// @throws InvalidArgument beyond InferenceLimits (check_inference_size()), before allocating.
+template <typename Scalar>
+[[nodiscard]] InferenceState make_inference_state(const TrackSequence<Scalar>& seq, const Parameters& params,
+                                                  const Extensions& ext = {},
+                                                  PairStorage storage = PairStorage::Interacting) {
+  return detail::inference_state(seq, params, ext, storage, nullptr);
 }
 
 namespace detail {

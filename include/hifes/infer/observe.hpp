@@ -162,11 +162,14 @@ template <typename Scalar>
   std::optional<InferenceState> done;                     // the gate's last round may already have run K1..K6
   const bool reuse = !options.keep_raw && !options.hook;  // else the knowledge runs here, observed
   if (options.gate) {
-    const auto gated =
-        detail::gate_detections(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
-                                &r.knowledge, options.ext, options.pair_storage);
-    if (!done)
-      r.state = make_inference_state(gated ? *gated : seq, options.params, options.ext, options.pair_storage);
+    // What the gate accepts is read through a mask: the track is not copied.
+    const auto accepted =
+        detail::gate_accepted(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
+                              &r.knowledge, options.ext, options.pair_storage);
+    if (!done) {
+      r.state = detail::inference_state(seq, options.params, options.ext, options.pair_storage,
+                                        accepted ? &*accepted : nullptr);
+    }
   } else {
     r.state = make_inference_state(seq, options.params, options.ext, options.pair_storage);
   }

@@ -33,7 +33,18 @@ using VelocityTable = std::vector<std::vector<Eigen::Vector3d>>;
 /// within twice the window.
 /// Cost: O(frames x objects x frames-per-window).
 template <typename Scalar>
-[[nodiscard]] VelocityTable estimate_velocities(const TrackSequence<Scalar>& seq, const Parameters& params) {
+[[nodiscard]] VelocityTable estimate_velocities(const TrackSequence<Scalar>& seq, const Parameters& params);
+
+namespace detail {
+/// Per object per frame: 1 where a detection is accepted, 0 where the detection gate dropped it
+/// (Gate::keep). The inference reads a dropped detection as unrecognized, as it would in the
+/// gated copy of the track, without making that copy.
+using Accepted = std::vector<std::vector<std::uint8_t>>;
+
+/// estimate_velocities() with the detections @p accepted says (all, if null).
+template <typename Scalar>
+[[nodiscard]] VelocityTable estimate_velocities(const TrackSequence<Scalar>& seq, const Parameters& params,
+                                                const Accepted* accepted) {
   params.validate();
   const std::size_t nf = seq.frame_count();
   const std::size_t no = seq.object_count();
@@ -51,7 +62,7 @@ template <typename Scalar>
     rp.clear();
     rt.clear();
     for (std::size_t n = 0; n < nf; ++n) {
-      if (obs[n * no + k].recognized) {
+      if (obs[n * no + k].recognized && (accepted == nullptr || (*accepted)[k][n])) {
         rec.push_back(n);
         rp.push_back(obs[n * no + k].position.template cast<double>());
         rt.push_back(static_cast<double>(seq.times()[n]));
@@ -93,6 +104,12 @@ template <typename Scalar>
     }
   }
   return vel;
+}
+}  // namespace detail
+
+template <typename Scalar>
+VelocityTable estimate_velocities(const TrackSequence<Scalar>& seq, const Parameters& params) {
+  return detail::estimate_velocities(seq, params, nullptr);
 }
 
 /// @brief s_M from a velocity: Unknown when it is missing (NaN), Yes from v_thr up, else No.
@@ -145,7 +162,14 @@ enum class PairStorage : std::uint8_t { Interacting, All };
 template <typename Scalar>
 [[nodiscard]] StateSet compute_raw_states(const TrackSequence<Scalar>& seq, const Parameters& params,
                                           VelocityTable* velocities = nullptr, const Extensions& ext = {},
-                                          PairStorage storage = PairStorage::Interacting) {
+                                          PairStorage storage = PairStorage::Interacting);
+
+namespace detail {
+/// compute_raw_states() with the detections @p accepted says (all, if null).
+template <typename Scalar>
+[[nodiscard]] StateSet raw_states(const TrackSequence<Scalar>& seq, const Parameters& params,
+                                  VelocityTable* velocities, const Extensions& ext, PairStorage storage,
+                                  const Accepted* accepted) {
   HIFES_REQUIRE(seq.frame_count() > 0, "expected a sequence with at least one frame, got none");
   HIFES_REQUIRE(seq.object_count() > 0, "expected a sequence with at least one object, got none");
   check_inference_size(seq.object_count(), seq.frame_count());
@@ -153,17 +177,20 @@ template <typename Scalar>
   const std::size_t nf = seq.frame_count();
   const std::size_t no = seq.object_count();
   const auto& obs = seq.observations();
+  // Recognized, and (with the gate) its detection accepted.
+  const auto seen = [&obs, no, accepted](std::size_t n, ObjectIndex k) {
+    return obs[n * no + k].recognized && (accepted == nullptr || (*accepted)[k][n]);
+  };
   std::vector<double> times(nf);
   for (std::size_t n = 0; n < nf; ++n) times[n] = static_cast<double>(seq.times()[n]);
   StateSet s(no, std::move(times));
   for (std::size_t k = 0; k < no; ++k) {
     auto& ok = s.object(k);
     for (std::size_t n = 0; n < nf; ++n)
-      ok.recognizability.observe(n,
-                                 obs[n * no + k].recognized ? Recognizability::Rec : Recognizability::Unrec);
+      ok.recognizability.observe(n, seen(n, k) ? Recognizability::Rec : Recognizability::Unrec);
   }
   {
-    VelocityTable vel = estimate_velocities(seq, params);
+    VelocityTable vel = detail::estimate_velocities(seq, params, accepted);
     for (std::size_t k = 0; k < no; ++k) {
       auto& m = s.object(k).movement;
       for (std::size_t n = 0; n < nf; ++n) m.observe(n, movement_of(vel[k][n], params));
@@ -172,9 +199,11 @@ template <typename Scalar>
     if (velocities != nullptr) *velocities = std::move(vel);
   }
   const double dn2 = params.d_near * params.d_near;
-  const auto near = [&](const Observation<Scalar>& oa, const Observation<Scalar>& ob) {
-    return oa.recognized && ob.recognized &&
-           (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm() < dn2;
+  const auto near = [&](std::size_t n, ObjectIndex a, ObjectIndex b) {
+    return seen(n, a) && seen(n, b) &&
+           (obs[n * no + a].position.template cast<double>() -
+            obs[n * no + b].position.template cast<double>())
+                   .squaredNorm() < dn2;
   };
   // Which pairs interact: Near in some frame. The others keep the values StateSet derives from
   // their objects (Far and Independent where both are seen), which is what the loop below would
@@ -186,10 +215,10 @@ template <typename Scalar>
     for (std::size_t n = 0; n < nf; ++n) {
       const Observation<Scalar>* row = obs.data() + n * no;
       detail::sweep_pairs(
-          no, [row](std::size_t k) { return row[k].recognized; },
+          no, [&](std::size_t k) { return seen(n, k); },
           [row](std::size_t k) { return static_cast<double>(row[k].position.x()); }, params.d_near, order,
           [&](std::uint32_t a, std::uint32_t b) {
-            if (near(row[a], row[b])) interacts[pair_index(ObjectPair{a, b}, no)] = 1;
+            if (near(n, a, b)) interacts[pair_index(ObjectPair{a, b}, no)] = 1;
           });
     }
   }
@@ -216,9 +245,9 @@ template <typename Scalar>
       const ObjectIndex a = p.a, b = p.b;
       const auto& oa = row[a];
       const auto& ob = row[b];
-      if (!(oa.recognized && ob.recognized)) continue;
+      if (!(seen(n, a) && seen(n, b))) continue;
       auto& ps = *p.states;
-      const bool is_near = near(oa, ob);
+      const bool is_near = near(n, a, b);
       ps.distance.observe(n, is_near ? Distance::Near : Distance::Far);
       Hierarchy h = Hierarchy::independent();
       if (ext.partial_occlusion && is_near && oa.visible_fraction && ob.visible_fraction) {
@@ -237,6 +266,13 @@ template <typename Scalar>
     }
   }
   return s;
+}
+}  // namespace detail
+
+template <typename Scalar>
+StateSet compute_raw_states(const TrackSequence<Scalar>& seq, const Parameters& params,
+                            VelocityTable* velocities, const Extensions& ext, PairStorage storage) {
+  return detail::raw_states(seq, params, velocities, ext, storage, nullptr);
 }
 
 }  // namespace hifes
