@@ -309,7 +309,8 @@ class PairTimelineView {
   ObjectPair pair_;
 };
 
-/// @brief A read-only view of the three state variables of one pair (StateSet::pair()).
+/// @brief A read-only view of the three state variables of one pair (StateSet::pair()), valid
+/// while the StateSet it came from lives where it is (not destroyed, moved or assigned to).
 struct PairView {
   ObjectPair pair;                           ///< the two objects
   PairTimelineView<Distance> distance;       ///< S_D per frame
