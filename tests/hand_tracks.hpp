@@ -4,6 +4,7 @@
 // shared): two objects, one brought onto, over or into the other, then carried to the shelf,
 // at any rate, size, height and speed, with chosen missed frames.
 #include "helpers.hpp"
+#include "scenarios.hpp"
 
 #include <hifes/sim/script_io.hpp>
 
@@ -48,15 +49,6 @@ inline const char* const scene =
     "view 0.1 -0.8 0.5 1.2 1.8 1.8\n"
     "place table 0.25 -0.55 0.65 0.95 0.55 0.95\n"
     "place shelf 0.30 0.85 0.95 0.95 1.55 1.30\n";
-
-/// Deterministic noise in [-1, 1] (the same on every standard library).
-inline double hand_noise(std::uint64_t i) {
-  std::uint64_t z = i * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) / 4503599627370496.0 - 1.0;
-}
 
 /// A smooth step from 0 to 1 over [a, b].
 inline double ramp(double t, double a, double b) {

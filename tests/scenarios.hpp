@@ -10,6 +10,15 @@
 
 namespace test {
 
+/// Deterministic noise in [-1, 1] (the same on every standard library).
+inline double hand_noise(std::uint64_t i) {
+  std::uint64_t z = i * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) / 4503599627370496.0 - 1.0;
+}
+
 using hifes::sim::Action;
 using hifes::sim::ActionKind;
 using hifes::sim::Script;
@@ -132,13 +141,6 @@ inline hifes::TrackSequence<double> crowd_session(int interacting, int still, do
   for (int k = 0; k < still; ++k) names.push_back("still-" + std::to_string(k));
   hifes::TrackSequence<double> seq(names);
   for (const auto& p : demo.track.places()) seq.add_place(p.name, p.min, p.max);
-  const auto noise = [](std::uint64_t i) {  // deterministic noise in [-1, 1]
-    std::uint64_t z = i * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return static_cast<double>(z >> 11) / 4503599627370496.0 - 1.0;
-  };
   std::vector<hifes::Observation<double>> row(names.size());
   const std::size_t ni = demo.track.object_count();
   for (std::size_t n = 0; n < demo.track.frame_count(); ++n) {
@@ -147,13 +149,13 @@ inline hifes::TrackSequence<double> crowd_session(int interacting, int still, do
     for (int k = 0; k < still; ++k) {
       const std::uint64_t i = (static_cast<std::uint64_t>(n) * 131 + static_cast<std::uint64_t>(k)) * 4;
       auto& o = row[ni + static_cast<std::size_t>(k)];
-      if (noise(i) > 0.96) {  // missed: 2 % of the frames
+      if (hand_noise(i) > 0.96) {  // missed: 2 % of the frames
         o = hifes::Observation<double>::unseen();
         continue;
       }
       const Eigen::Vector3d home(0.5 * (k % 20), 5.0 + 0.5 * (k / 20), 0.71);
-      o = hifes::Observation<double>::seen(home +
-                                           0.001 * Eigen::Vector3d(noise(i + 1), noise(i + 2), noise(i + 3)));
+      o = hifes::Observation<double>::seen(
+          home + 0.001 * Eigen::Vector3d(hand_noise(i + 1), hand_noise(i + 2), hand_noise(i + 3)));
     }
     seq.append_frame(f.time(), row);
   }

@@ -333,10 +333,11 @@ struct PairView {
 /// ("interacting"); every other pair's values are derived from its two objects' states
 /// (PairTimelineView), which is what the track gives there and what no rule changes. So a scene
 /// of many objects that stay apart costs memory per interacting pair, not per pair, and the
-/// values read are the same as if every pair were stored (ObserveOptions::store_all_pairs).
+/// values read are the same as if every pair were stored (ObserveOptions::pair_storage).
 ///
 /// Invariants: every timeline has frame_count() values; the stored pairs are listed once each,
-/// in pair_index order (stored_at()); velocities are empty or one table per object.
+/// in pair_index order (stored_at()); the moving velocities are empty (never set) or one list per
+/// object.
 class StateSet {
  public:
   StateSet() = default;
@@ -415,7 +416,6 @@ class StateSet {
           moving_[k].push_back({static_cast<std::uint32_t>(n), velocity[k][n]});
       }
     }
-    has_velocities_ = true;
     e_a_ = e_a;
     as_printed_ = as_printed;
   }
@@ -482,7 +482,7 @@ class StateSet {
     return m.source(n) == Source::Observed ? m[n] : Movement::Unknown;
   }
   CoMovement derived_co_movement(ObjectPair p, std::size_t n) const noexcept {
-    if (!has_velocities_) return CoMovement::Unknown;  // a StateSet built by hand, without velocities
+    if (moving_.empty()) return CoMovement::Unknown;  // a StateSet built by hand, without velocities
     const Movement m0 = observed_movement(p.first, n), m1 = observed_movement(p.second, n);
     if (m0 != Movement::Yes || m1 != Movement::Yes)  // the formula without the velocities
       return detail::co_movement_rule(m0, m1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), e_a_,
@@ -519,7 +519,6 @@ class StateSet {
     Eigen::Vector3d velocity;
   };
   std::vector<std::vector<MovingVelocity>> moving_;  // per object, where s_M is observed Yes: for derived S_C
-  bool has_velocities_ = false;
   double e_a_ = 0.10;
   bool as_printed_ = false;
 };
