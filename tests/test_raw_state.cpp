@@ -1,6 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <hifes/detail/random.hpp>
+#include <hifes/detail/sweep.hpp>
 #include "helpers.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <utility>
+#include <vector>
 
 using hifes::CoMovement;
 using hifes::Distance;
@@ -133,4 +140,43 @@ TEST_CASE("parameters are validated and known by name", "[raw_state][errors]") {
   CHECK_THROWS_AS(p.set("v_window", 1e9), hifes::InvalidArgument);
   test::Seq empty({"a"});
   CHECK_THROWS_AS(hifes::compute_raw_states(empty, {}), hifes::InvalidArgument);
+}
+
+TEST_CASE("the sweep along x finds every pair closer than its reach, each once", "[raw_state][storage]") {
+  // Random points, some on one x, some exactly reach apart along x (not closer: not required).
+  hifes::detail::Rng rng(11);
+  for (int round = 0; round < 20; ++round) {
+    const double reach = 0.05 + 0.1 * round;
+    std::vector<Eigen::Vector3d> p;
+    std::vector<std::uint8_t> used;
+    for (int k = 0; k < 60; ++k) {
+      p.emplace_back(rng.uniform(-1.0, 1.0), rng.uniform(-0.3, 0.3), rng.uniform(0.6, 0.9));
+      if (k % 7 == 0) p.back().x() = p.front().x();
+      if (k % 11 == 0) p.back().x() = p.front().x() + reach;
+      used.push_back(k % 5 != 0);
+    }
+    std::set<std::pair<std::uint32_t, std::uint32_t>> found;
+    std::vector<std::pair<double, std::uint32_t>> order;
+    std::size_t calls = 0;
+    hifes::detail::sweep_pairs(
+        p.size(), [&](std::size_t k) { return used[k] != 0; }, [&](std::size_t k) { return p[k].x(); }, reach,
+        order,
+        [&](std::uint32_t a, std::uint32_t b) {
+          ++calls;
+          CHECK(a < b);
+          if ((p[a] - p[b]).squaredNorm() < reach * reach) found.insert({a, b});
+        });
+    std::set<std::pair<std::uint32_t, std::uint32_t>> brute;
+    std::size_t candidates = 0;
+    for (std::uint32_t a = 0; a < p.size(); ++a) {
+      for (std::uint32_t b = a + 1; b < p.size(); ++b) {
+        if (!used[a] || !used[b]) continue;
+        candidates += std::abs(p[a].x() - p[b].x()) < reach;
+        if ((p[a] - p[b]).squaredNorm() < reach * reach) brute.insert({a, b});
+      }
+    }
+    INFO("reach " << reach);
+    CHECK(found == brute);
+    CHECK(calls == candidates);  // each pair within reach along x once, no other
+  }
 }
