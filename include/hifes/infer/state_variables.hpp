@@ -11,8 +11,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <deque>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -326,6 +326,37 @@ struct PairView {
   [[nodiscard]] bool stored() const noexcept { return distance.stored(); }
 };
 
+namespace detail {
+/// The stored pairs of a StateSet: their addresses stay valid while more are stored
+/// (StateSet::stored_pair() returns references), and a copy copies every pair.
+class PairStore {
+ public:
+  PairStore() = default;
+  PairStore(const PairStore& o) { copy_from(o); }
+  PairStore(PairStore&&) noexcept = default;
+  PairStore& operator=(const PairStore& o) {
+    if (this != &o) {
+      pairs_.clear();
+      copy_from(o);
+    }
+    return *this;
+  }
+  PairStore& operator=(PairStore&&) noexcept = default;
+  ~PairStore() = default;
+  [[nodiscard]] std::size_t size() const noexcept { return pairs_.size(); }
+  PairStates& operator[](std::size_t i) noexcept { return *pairs_[i]; }
+  const PairStates& operator[](std::size_t i) const noexcept { return *pairs_[i]; }
+  void push_back(PairStates&& p) { pairs_.push_back(std::make_unique<PairStates>(std::move(p))); }
+
+ private:
+  void copy_from(const PairStore& o) {
+    pairs_.reserve(o.pairs_.size());
+    for (const auto& p : o.pairs_) pairs_.push_back(std::make_unique<PairStates>(*p));
+  }
+  std::vector<std::unique_ptr<PairStates>> pairs_;
+};
+}  // namespace detail
+
 /// @brief All five state variables of a sequence: per object and per unordered pair.
 ///
 /// Per object every timeline is stored. Per pair only the pairs whose objects come closer than
@@ -512,7 +543,7 @@ class StateSet {
   std::vector<double> times_;
   std::vector<ObjectStates> objects_;
   std::vector<std::uint32_t> slot_;   // per pair_index: its index in store_, or no_slot (derived)
-  std::deque<PairStates> store_;      // the stored pairs, in the order they were stored
+  detail::PairStore store_;           // the stored pairs, in the order they were stored
   std::vector<std::uint32_t> order_;  // indices into store_, in pair_index order
   struct MovingVelocity {
     std::uint32_t frame;
