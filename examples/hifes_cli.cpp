@@ -28,6 +28,8 @@ constexpr const char* usage_text =
     "                              [--strict]   any sanity warning (units, object order) is exit 2\n"
     "                              [--why \"(on cup tray)\"]   why an expected goal or usage was not "
     "learned\n"
+    "                              [--follow]   read FILE (or '-') as it arrives; each event as a JSON\n"
+    "                              line once it is certain, then the result (docs/algorithm.md, Online)\n"
     "       hifes states FILE.csv    print every frame's state variables after K1..K6\n"
     "       hifes reproduce FILE.csv [--out DIR] [--two-hands] [--motion [--json]] [--strict] [observe "
     "flags]\n"

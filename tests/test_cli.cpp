@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 namespace {
 
@@ -644,4 +645,46 @@ TEST_CASE("hifes's own PDDL names never clash with the track's: objects named ae
   CHECK_THAT(c.err,
              Contains("t2-clash.csv:") &&
                  Contains("expected an object name that no place has, found 'table', the place of line"));
+}
+
+TEST_CASE("hifes observe --follow prints each event as a JSON line, then the result", "[cli][observer]") {
+  std::ifstream in(data + "t4.csv");
+  const std::string track((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const Run r = run("observe - --follow --json", track);
+  REQUIRE(r.code == 0);
+  CHECK(r.err.empty());
+  std::vector<std::string> lines;
+  std::istringstream ss(r.out);
+  for (std::string l; std::getline(ss, l);) lines.push_back(l);
+  REQUIRE(lines.size() >= 2);
+  // The last line is what observe --json prints; every line before it is one certain event.
+  CHECK(lines.back() + "\n" == run("observe " + data + "t4.csv --json").out);
+  const auto whole = test::json::parse(lines.back());
+  REQUIRE(lines.size() - 1 == whole["events"].arr.size());
+  bool box = false;
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i) {
+    const auto e = test::json::parse(lines[i]);
+    CHECK(e["format"].str == "hifes-event-1");
+    CHECK(e["certain_frame"].num >= e["frame"].num);
+    CHECK(e["certain_time"].num >= e["time"].num);
+    if (e["type"].str == "box") {
+      box = true;
+      CHECK(e["object"].str == "red-penguin");
+      CHECK(e["other"].str == "orange-box");
+      CHECK(e["certain_time"].num < 10.0);  // reported while the box is carried, not at the end
+    }
+  }
+  CHECK(box);
+  // A file is followed the same way; without --json the result is the text report.
+  const Run text = run("observe " + data + "t4.csv --follow");
+  CHECK(text.code == 0);
+  CHECK(text.out.find("(in red-penguin orange-box)") != std::string::npos);
+  // Errors: located as without --follow; a row for a frame that already has every object's row.
+  const Run late = run("observe - --follow",
+                       "# hifes-track 1\ntime,object,recognized,x,y,z\n0,a,1,0,0,0\n0,b,1,1,0,0\n"
+                       "0.1,a,1,0,0,0\n0.1,b,1,1,0,0\n0.1,a,1,0,0,0\n");
+  CHECK(late.code == 2);
+  CHECK(late.err.find("<stdin>:7:1:") != std::string::npos);
+  CHECK(run("observe - --follow", "# hifes-track 1\ntime,object,recognized,x,y,z\n").code == 2);
+  CHECK(run("observe " + data + "t4.csv --follow --explain").code == 2);
 }

@@ -3,6 +3,8 @@
 #include "commands.hpp"
 
 #include <hifes/infer/observe.hpp>
+#include <hifes/infer/observer.hpp>
+#include <hifes/input.hpp>
 #include <hifes/report/states.hpp>
 #include <hifes/report/timeline_svg.hpp>
 #include <hifes/report/write.hpp>
@@ -10,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -65,14 +68,56 @@ hifes::ObserveOptions observe_options(const ObserveFlags& f, const hifes::TrackS
   return opt;
 }
 
+namespace {
+// observe --follow: the track read as it arrives, each event printed as a JSON line as soon as
+// it is certain (hifes::Observer), then the result of the whole stream as without --follow.
+int follow(const ObserveFlags& f) {
+  std::optional<hifes::Observer<double>> obs;
+  std::vector<std::string> names;
+  const auto print = [&](const std::vector<hifes::CertainEvent>& events) {
+    for (const auto& c : events) hifes::write_json_event(std::cout, names, c);
+    if (!events.empty()) std::cout.flush();
+  };
+  const auto on_frame = [&](const hifes::TrackSequence<double>& header, double time,
+                            const std::vector<hifes::Observation<double>>& frame) {
+    if (!obs) {
+      hifes::ObserverOptions options;
+      options.observe = observe_options(f, header);
+      obs.emplace(header, options);
+      names = header.object_names();
+    }
+    print(obs->push(time, frame));
+  };
+  hifes::TrackReadOptions options;
+  options.within_inference_limits = true;
+  if (*f.file == "-") {
+    (void)hifes::read_track_frames<double>(std::cin, "<stdin>", on_frame, options);
+  } else {
+    std::ifstream in = hifes::open_input(*f.file, hifes::input_limits::track);
+    (void)hifes::read_track_frames<double>(in, *f.file, on_frame, options);
+  }
+  print(obs->finish());  // the reader refuses a track without a frame
+  if (f.json)
+    hifes::write_json(std::cout, obs->result());
+  else
+    hifes::write_text(std::cout, obs->result());
+  return 0;
+}
+}  // namespace
+
 int cmd_observe(Args& args) {
   std::optional<std::string> svg, why;
-  bool explain = false;
+  bool explain = false, follow_input = false;
   const auto f = parse_observe_flags(
       args, "observe",
       {{"--svg", [&] { svg = args.next("a FILE after --svg"); }},
        {"--explain", [&] { explain = true; }},
+       {"--follow", [&] { follow_input = true; }},
        {"--why", [&] { why = args.next("a fact after --why, e.g. \"(on cup tray)\""); }}});
+  if (follow_input) {
+    if (svg || explain || why) throw UsageError("--follow cannot be used with --svg, --explain or --why");
+    return follow(f);
+  }
   const auto seq = read_input(*f.file);
   if (f.json && explain) throw UsageError("--json and --explain cannot be used together");
   const auto r = hifes::observe(seq, observe_options(f, seq));

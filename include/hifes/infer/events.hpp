@@ -63,6 +63,15 @@ struct Event {
   return out;
 }
 
+namespace detail {
+/// Raises @p reach (if not null) to frame @p n: the reach of a computation is the last frame it
+/// reads, frame_count() when it would read on past the last frame (Observer: a result is final
+/// when everything it read is).
+inline void read_up_to(std::size_t* reach, std::size_t n) noexcept {
+  if (reach != nullptr && n > *reach) *reach = n;
+}
+}  // namespace detail
+
 /// @brief Eq. 2 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(k) and
 /// S_C(n-1) != Yes (k put ON j).
 /// With @p at, S_D and S_H are read at frame @p at instead (see judged_frame()).
@@ -76,14 +85,21 @@ struct Event {
 /// @brief The frame at which a stop at @p n is judged for pair @p p: @p n, or, where S_D or S_H
 /// is Unknown there (a missed frame), the first frame within gap_max where both are known
 /// again (A2: a miss is short); @p n if there is none.
+/// With @p reach (not null), raised to the last frame read (frame_count() if the reading would
+/// go on past the last frame: the answer may change as frames are added).
 [[nodiscard]] inline std::size_t judged_frame(const StateSet& st, const PairView& p, std::size_t n,
-                                              double gap_max) {
+                                              double gap_max, std::size_t* reach = nullptr) {
   const auto known = [&](std::size_t m) {
     return p.distance[m] != Distance::Unknown && p.hierarchy[m] != Hierarchy::unknown();
   };
-  for (std::size_t m = n; m < st.frame_count() && st.time(m) - st.time(n) <= gap_max; ++m) {
-    if (known(m)) return m;
+  std::size_t m = n;
+  for (; m < st.frame_count() && st.time(m) - st.time(n) <= gap_max; ++m) {
+    if (known(m)) {
+      detail::read_up_to(reach, m);
+      return m;
+    }
   }
+  detail::read_up_to(reach, m);  // the first frame past gap_max, or frame_count()
   return n;
 }
 
@@ -117,13 +133,15 @@ inline std::optional<double> rest_height_before(const InferenceState& s, ObjectI
 /// The median position of k over the frames from @p from on (at most 15) in which it is seen
 /// and still: where it comes to rest.
 inline std::optional<Eigen::Vector3d> rest_position_from(const InferenceState& s, ObjectIndex k,
-                                                         std::size_t from) {
+                                                         std::size_t from, std::size_t* reach = nullptr) {
   const auto& m = s.states.object(k).movement;
   std::vector<double> x, y, z;
-  for (std::size_t n = from; n < s.frame_count() && m[n] == Movement::No && x.size() < 15; ++n) {
+  std::size_t n = from;
+  for (; n < s.frame_count() && m[n] == Movement::No && x.size() < 15; ++n) {
     if (!s.rec(k, n)) continue;
     x.push_back(s.position[k][n].x()), y.push_back(s.position[k][n].y()), z.push_back(s.position[k][n].z());
   }
+  read_up_to(reach, x.size() < 15 ? n : n - 1);  // n: the frame that ended it, or frame_count()
   if (x.empty()) return std::nullopt;
   const auto med = [](std::vector<double>& v) {
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
@@ -136,27 +154,36 @@ inline std::optional<Eigen::Vector3d> rest_position_from(const InferenceState& s
 /// more than a_disp, k moves with it from its start (no start of its own before j's), co-moving
 /// (S_C = Yes where both move) and keeping its offset to j within a_disp / 2 wherever both are
 /// seen: k rode on j, as on a tray.
-inline bool carried_on(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t m) {
+inline bool carried_on(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t m,
+                       std::size_t* reach = nullptr) {
   const std::size_t nf = s.frame_count();
   const auto& mj = s.states.object(j).movement;
   const auto& mk = s.states.object(k).movement;
   const auto& sc = s.states.pair(k, j).co_movement;
   std::size_t f = m;
   while (f < nf && mj[f] != Movement::Yes) {
-    if (mk[f] == Movement::Yes && f + 1 < nf && mj[f + 1] != Movement::Yes)
+    if (mk[f] == Movement::Yes && f + 1 < nf && mj[f + 1] != Movement::Yes) {
+      read_up_to(reach, f + 1);
       return false;  // k moved on its own first
+    }
     ++f;
   }
+  read_up_to(reach, f);
   if (f == nf || !(s.rec(k, m) && s.rec(j, m))) return false;
   const Eigen::Vector3d off0 = s.position[k][m] - s.position[j][m];
   int together = 0;
   double moved = 0.0;
-  for (std::size_t t = f; t < nf && mj[t] != Movement::No; ++t) {
+  std::size_t t = f;
+  for (; t < nf && mj[t] != Movement::No; ++t) {
     if (!(s.rec(k, t) && s.rec(j, t))) continue;
-    if ((s.position[k][t] - s.position[j][t] - off0).norm() > 0.5 * s.params.a_disp) return false;
+    if ((s.position[k][t] - s.position[j][t] - off0).norm() > 0.5 * s.params.a_disp) {
+      read_up_to(reach, t);
+      return false;
+    }
     together += sc[t] == CoMovement::Yes;
     moved = std::max(moved, (s.position[j][t] - s.position[j][m]).norm());
   }
+  read_up_to(reach, t);
   return together >= 3 && moved > s.params.a_disp;
 }
 
@@ -168,7 +195,7 @@ inline bool carried_on(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
 /// of their still, seen frames from n on. Not when k already rested so on j before this motion
 /// began (@p before).
 inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t n,
-                       std::size_t before) {
+                       std::size_t before, std::size_t* reach = nullptr) {
   const auto& p = s.states.pair(k, j);
   if (n < 1 || p.co_movement[n - 1] == CoMovement::Yes) return false;
   // judged where both are seen: at n, or (a missed frame) the first such frame within gap_max
@@ -176,9 +203,10 @@ inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
   while (m < s.frame_count() && !(s.rec(k, m) && s.rec(j, m)) &&
          s.states.time(m) - s.states.time(n) <= s.params.gap_max)
     ++m;
+  read_up_to(reach, m);
   if (m == s.frame_count() || !(s.rec(k, m) && s.rec(j, m)) || (m != n && !s.ext.judged_frame)) return false;
   if (p.distance[m] != Distance::Near || p.hierarchy[m].is_one_way()) return false;
-  const auto pk = rest_position_from(s, k, m), pj = rest_position_from(s, j, m);
+  const auto pk = rest_position_from(s, k, m, reach), pj = rest_position_from(s, j, m, reach);
   if (!pk || !pj) return false;
   const double gap = s.params.support_gap;
   const auto on_top = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -190,7 +218,53 @@ inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
     return false;
   const auto was = rest_height_before(s, k, n);
   if (was && (pk->z() - *was >= gap || pj->z() > *was + gap)) return true;
-  return carried_on(s, k, j, m);
+  return carried_on(s, k, j, m, reach);
+}
+
+/// What a stop is besides a stop: put on (Eq. 2) or into (Eq. 3) another object.
+struct StopKind {
+  std::optional<ObjectIndex> load, box;  ///< the object k was put on / into, if any
+};
+
+/// The stop of k at frame n, classified as extract_events() does; with @p reach (not null),
+/// raised to the last frame the classification reads (frame_count() if it would read on past the
+/// last frame). Everything it reads lies in [before k's motion, reach].
+inline StopKind classify_stop(const InferenceState& s, ObjectIndex k, std::size_t n,
+                              std::size_t* reach = nullptr) {
+  read_up_to(reach, n);
+  const std::size_t no = s.object_count();
+  const auto& m = s.states.object(k).movement;
+  // The frame before k's motion that ends here began (for partial occlusion, below).
+  std::size_t began = n;
+  while (began > 0 && m[began - 1] != Movement::No) --began;
+  const std::size_t before = began > 0 ? began - 1 : 0;
+  std::optional<ObjectIndex> load, box, support;
+  double best_load = 0.0, best_box = 0.0, best_support = 0.0;
+  for (ObjectIndex j = 0; j < no; ++j) {
+    // A pair that is not stored never comes within d_near: no LOAD, BOX or support.
+    if (j == k || !s.states.is_stored(k, j)) continue;
+    const auto& pj = s.states.pair(k, j);
+    const std::optional<std::size_t> at =
+        s.ext.judged_frame
+            ? std::optional<std::size_t>(judged_frame(s.states, pj, n, s.params.gap_max, reach))
+            : std::nullopt;
+    const double d = s.has_estimates() ? (s.estimate(k, n) - s.estimate(j, n)).norm() : 0.0;
+    // A One-way seen through partial occlusion (both recognized) is a put-on or put-into only
+    // if the pair was not already so before k's motion began: two objects carried together,
+    // one partly hiding the other, and set down, are not put onto or into each other again.
+    const std::size_t jm = at.value_or(n);
+    const bool partial = pj.hierarchy.source(jm) == Source::Observed;
+    const bool was = partial && pj.hierarchy[before] == pj.hierarchy[jm];
+    if (!was && is_load(pj, k, n, at) && (!load || d < best_load)) load = j, best_load = d;
+    // Put on an object that stays visible (no occlusion to see): the resting heights tell.
+    if (s.ext.visible_support && detail::is_support(s, k, j, n, before, reach) &&
+        (!support || d < best_support)) {
+      support = j, best_support = d;
+    }
+    if (!was && is_box(pj, k, n, at) && (!box || d < best_box)) box = j, best_box = d;
+  }
+  if (!load && !box) load = support;
+  return {load, box};
 }
 }  // namespace detail
 
@@ -212,37 +286,9 @@ inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
       out.push_back({EventType::Start, k, std::nullopt, n, s.states.time(n)});
     for (std::size_t n : stop_frames(m)) {
       out.push_back({EventType::Stop, k, std::nullopt, n, s.states.time(n)});
-      // The frame before k's motion that ends here began (for partial occlusion, below).
-      std::size_t began = n;
-      while (began > 0 && m[began - 1] != Movement::No) --began;
-      const std::size_t before = began > 0 ? began - 1 : 0;
-      std::optional<ObjectIndex> load, box, support;
-      double best_load = 0.0, best_box = 0.0, best_support = 0.0;
-      for (ObjectIndex j = 0; j < no; ++j) {
-        // A pair that is not stored never comes within d_near: no LOAD, BOX or support.
-        if (j == k || !s.states.is_stored(k, j)) continue;
-        const auto& pj = s.states.pair(k, j);
-        const std::optional<std::size_t> at =
-            s.ext.judged_frame ? std::optional<std::size_t>(judged_frame(s.states, pj, n, s.params.gap_max))
-                               : std::nullopt;
-        const double d = s.has_estimates() ? (s.estimate(k, n) - s.estimate(j, n)).norm() : 0.0;
-        // A One-way seen through partial occlusion (both recognized) is a put-on or put-into only
-        // if the pair was not already so before k's motion began: two objects carried together,
-        // one partly hiding the other, and set down, are not put onto or into each other again.
-        const std::size_t jm = at.value_or(n);
-        const bool partial = pj.hierarchy.source(jm) == Source::Observed;
-        const bool was = partial && pj.hierarchy[before] == pj.hierarchy[jm];
-        if (!was && is_load(pj, k, n, at) && (!load || d < best_load)) load = j, best_load = d;
-        // Put on an object that stays visible (no occlusion to see): the resting heights tell.
-        if (s.ext.visible_support && detail::is_support(s, k, j, n, before) &&
-            (!support || d < best_support)) {
-          support = j, best_support = d;
-        }
-        if (!was && is_box(pj, k, n, at) && (!box || d < best_box)) box = j, best_box = d;
-      }
-      if (!load && !box) load = support;
-      if (load) out.push_back({EventType::Load, k, load, n, s.states.time(n)});
-      if (box) out.push_back({EventType::Box, k, box, n, s.states.time(n)});
+      const detail::StopKind kind = detail::classify_stop(s, k, n);
+      if (kind.load) out.push_back({EventType::Load, k, kind.load, n, s.states.time(n)});
+      if (kind.box) out.push_back({EventType::Box, k, kind.box, n, s.states.time(n)});
     }
   }
   std::sort(out.begin(), out.end(), [](const Event& a, const Event& b) {

@@ -571,6 +571,32 @@ inline std::size_t apply_k4(InferenceState& s) {
   return changed;
 }
 
+namespace detail {
+/// Calls @p f(front, hidden, n, e, m) for each One-way run [n, e) of the stored pair @p ps (one
+/// front throughout), m being its first frame at which the front is still (s_M = No), e if none:
+/// the runs K5 reads (apply_k5(), and the Observer's settled_state()).
+template <typename F>
+void for_each_k5_run(const InferenceState& s, const PairStates& ps, F&& f) {
+  const std::size_t nf = s.frame_count();
+  std::size_t n = 0;
+  while (n < nf) {
+    const Hierarchy h = ps.hierarchy[n];
+    if (!h.is_one_way()) {
+      ++n;
+      continue;
+    }
+    const ObjectIndex a = h.front, b = ps.pair.other(h.front);
+    std::size_t e = n;
+    while (e < nf && ps.hierarchy[e].is_one_way(a)) ++e;
+    const auto& ma = s.states.object(a).movement;
+    std::size_t m = n;
+    while (m < e && ma[m] != Movement::No) ++m;
+    f(a, b, n, e, m);
+    n = e;
+  }
+}
+}  // namespace detail
+
 /// @brief K5 (object permanence): while B is hidden by A, B keeps its offset to A (A3) once the
 /// hiding has settled, from the first frame m of the One-way(A) run at which s_M^A = No.
 ///
@@ -581,46 +607,35 @@ inline std::size_t apply_k4(InferenceState& s) {
 /// Needs estimate_positions() to have run. Reading: docs/algorithm.md. @return the number of values filled.
 inline std::size_t apply_k5(InferenceState& s) {
   std::size_t changed = 0;
-  const std::size_t nf = s.frame_count();
   // Only stored pairs: a derived pair is never One-way.
   for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
     auto& ps = s.states.stored_at(i);
-    std::size_t n = 0;
-    while (n < nf) {
-      const Hierarchy h = ps.hierarchy[n];
-      if (!h.is_one_way()) {
-        ++n;
-        continue;
-      }
-      const ObjectIndex a = h.front, b = ps.pair.other(h.front);
-      std::size_t e = n;
-      while (e < nf && ps.hierarchy[e].is_one_way(a)) ++e;
-      const auto& ma = s.states.object(a).movement;
-      std::size_t m = n;
-      while (m < e && ma[m] != Movement::No) ++m;
-      if (m < e) {
-        double moved = 0.0;
-        // A's estimate is final only where A is seen or known still: where A is unseen and may
-        // move (a stack: A is itself hidden, and carried by what K5 fills this round), "A did not
-        // move" is left to a later round, which sees A's estimate follow its own carrier.
-        bool settled = true;
-        for (std::size_t t = m; t < e; ++t) {
-          const double d = (s.estimate(a, t) - s.estimate(a, m)).norm();
-          if (d > moved) moved = d;
-          settled &= s.rec(a, t) || ma[t] == Movement::No;
-        }
-        auto& mb = s.states.object(b).movement;
-        for (std::size_t t = m; t < e; ++t) {
-          if (moved > s.params.a_disp) {
-            if (ma[t] != Movement::Unknown) changed += mb.fill(t, ma[t], Source::K5);
-            if (ma[t] == Movement::Yes) changed += ps.co_movement.fill(t, CoMovement::Yes, Source::K5);
-          } else if (settled || ma[t] == Movement::No) {
-            changed += mb.fill(t, Movement::No, Source::K5);
-          }
-        }
-      }
-      n = e;
-    }
+    detail::for_each_k5_run(s, ps,
+                            [&](ObjectIndex a, ObjectIndex b, std::size_t, std::size_t e, std::size_t m) {
+                              if (m == e) return;
+                              const auto& ma = s.states.object(a).movement;
+                              double moved = 0.0;
+                              // A's estimate is final only where A is seen or known still: where A is unseen
+                              // and may move (a stack: A is itself hidden, and carried by what K5 fills this
+                              // round), "A did not move" is left to a later round, which sees A's estimate
+                              // follow its own carrier.
+                              bool settled = true;
+                              for (std::size_t t = m; t < e; ++t) {
+                                const double d = (s.estimate(a, t) - s.estimate(a, m)).norm();
+                                if (d > moved) moved = d;
+                                settled &= s.rec(a, t) || ma[t] == Movement::No;
+                              }
+                              auto& mb = s.states.object(b).movement;
+                              for (std::size_t t = m; t < e; ++t) {
+                                if (moved > s.params.a_disp) {
+                                  if (ma[t] != Movement::Unknown) changed += mb.fill(t, ma[t], Source::K5);
+                                  if (ma[t] == Movement::Yes)
+                                    changed += ps.co_movement.fill(t, CoMovement::Yes, Source::K5);
+                                } else if (settled || ma[t] == Movement::No) {
+                                  changed += mb.fill(t, Movement::No, Source::K5);
+                                }
+                              }
+                            });
   }
   return changed;
 }

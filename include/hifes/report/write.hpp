@@ -5,6 +5,7 @@
 
 #include <hifes/detail/text.hpp>
 #include <hifes/infer/observe.hpp>
+#include <hifes/infer/observer.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -113,6 +114,20 @@ inline void write_json(std::ostream& out, const ObserveResult& r) {
         << ", \"time\": " << (w.time ? num(*w.time) : std::string("null")) << "}";
   }
   out << "]}\n";
+}
+
+/// @brief Writes one event of an Observer as one line of JSON, format "hifes-event-1"
+/// (docs/json.md): type, object, other or null, frame, time, and the frame and time at which it
+/// became certain. @p objects are the object names (Observer::track().object_names()).
+inline void write_json_event(std::ostream& out, const std::vector<std::string>& objects,
+                             const CertainEvent& c) {
+  const Event& e = c.event;
+  out << "{\"format\": \"hifes-event-1\", \"type\": \"" << to_string(e.type)
+      << "\", \"object\": " << detail::json_string(objects.at(e.object))
+      << ", \"other\": " << (e.other ? detail::json_string(objects.at(*e.other)) : std::string("null"))
+      << ", \"frame\": " << e.frame << ", \"time\": " << detail::format_number(e.time)
+      << ", \"certain_frame\": " << c.certain_at
+      << ", \"certain_time\": " << detail::format_number(c.certain_time) << "}\n";
 }
 
 /// @brief Writes the goals and usages for a person to read, with the paper's `as-mat?` spelling.

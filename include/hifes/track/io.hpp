@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <istream>
 #include <limits>
 #include <map>
@@ -53,6 +54,16 @@ class TrackReader {
     read_directives_and_header();
     read_rows();
     return std::move(seq_);
+  }
+
+  /// A frame as read_track_frames() hands it on: the header (no frames), its time, one
+  /// observation per object.
+  using OnFrame =
+      std::function<void(const TrackSequence<Scalar>&, Scalar, const std::vector<Observation<Scalar>>&)>;
+  /// Reads line by line, handing on each frame as soon as it is complete instead of keeping it.
+  TrackSequence<Scalar> read_frames(OnFrame on_frame) {
+    on_frame_ = std::move(on_frame);
+    return read();
   }
 
  private:
@@ -98,7 +109,20 @@ class TrackReader {
   bool refill() {
     if (at_end_) return false;
     if (buf_.empty()) buf_.resize(buffer_bytes);
-    const std::streamsize got = in_.rdbuf()->sgetn(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    std::streamsize got = 0;
+    if (on_frame_) {
+      // A live stream (a tracker's pipe): up to the end of the line that has arrived, not a block
+      // that would wait for more lines.
+      auto* sb = in_.rdbuf();
+      while (static_cast<std::size_t>(got) < buf_.size()) {
+        const auto c = sb->sbumpc();
+        if (c == std::char_traits<char>::eof()) break;
+        buf_[static_cast<std::size_t>(got++)] = std::char_traits<char>::to_char_type(c);
+        if (c == '\n') break;
+      }
+    } else {
+      got = in_.rdbuf()->sgetn(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    }
     pos_ = 0;
     end_ = got > 0 ? static_cast<std::size_t>(got) : 0;
     if (end_ == 0) {
@@ -268,6 +292,9 @@ class TrackReader {
     const std::size_t index = object_of_row(fields[c_object_]);
     current_[index] = observation_of_row(fields);
     seen_[index] = 1;
+    // Read live, a frame is handed on as soon as every object has its row (not when the next
+    // frame begins); the first frame ends with the next one's first row, which says it was all.
+    if (on_frame_ && !in_first_ && row_in_frame_ == seq_.object_count()) close_frame(line_.size() + 1);
   }
 
   // The row's time: the current frame's, or it closes that frame and opens the next.
@@ -278,6 +305,14 @@ class TrackReader {
       if (!t)
         fail(ft.column, "expected a time in seconds (a finite decimal number), found " + quote(ft.text));
       time = cast(*t, ft);
+    }
+    if (!have_frame_ && frames_read() > 0 && time <= frame_time_) {  // read live: the last frame is closed
+      if (time < frame_time_) {
+        fail(ft.column, "expected a time >= " + format_number(frame_time_) +
+                            " (frames in increasing time), found " + quote(ft.text) + ": time goes back");
+      }
+      fail(ft.column, "expected a time > " + format_number(frame_time_) + ", found " + quote(ft.text) +
+                          ": the frame at that time already has a row for every object");
     }
     if (have_frame_) {
       if (time < frame_time_) {
@@ -397,18 +432,25 @@ class TrackReader {
                          "), found none");
       }
     }
-    if ((seq_.frame_count() + 1) * seq_.object_count() > SequenceLimits::max_observations) {
+    if ((frames_read() + 1) * seq_.object_count() > SequenceLimits::max_observations) {
       fail_at_limit(column, "expected at most " + std::to_string(SequenceLimits::max_observations) +
                                 " observations (frames x objects), found more");
     }
     if (options_.within_inference_limits)
-      check_inference_size(seq_.object_count(), seq_.frame_count() + 1, source_, frame_line_);
-    seq_.append_frame(frame_time_, current_);
+      check_inference_size(seq_.object_count(), frames_read() + 1, source_, frame_line_);
+    if (on_frame_) {
+      on_frame_(seq_, frame_time_, current_);
+      ++frames_;
+    } else {
+      seq_.append_frame(frame_time_, current_);
+    }
     have_frame_ = false;
   }
 
   // With the stream's size known (a file), room for the frames its first frame's bytes suggest,
   // so that the sequence is not copied while it grows (which needs twice the memory at the end).
+  std::size_t frames_read() const noexcept { return on_frame_ ? frames_ : seq_.frame_count(); }
+
   void reserve_from_size_hint() {
     // the line that closed the first frame is the second frame's
     const std::size_t first_end = consumed_ - (closed_by_row_ ? last_line_bytes_ : 0);
@@ -465,6 +507,8 @@ class TrackReader {
   std::size_t row_in_frame_ = 0;
   static constexpr std::size_t buffer_bytes = std::size_t{1} << 16;
   std::vector<char> buf_;
+  OnFrame on_frame_;        // read_frames(): where each frame goes
+  std::size_t frames_ = 0;  // ... and how many went
   std::size_t pos_ = 0, end_ = 0;
   bool at_end_ = false;
   std::size_t consumed_ = 0;  // bytes of the lines read so far
@@ -488,6 +532,19 @@ template <typename Scalar = double>
 [[nodiscard]] TrackSequence<Scalar> read_track(std::istream& in, const std::string& source = "<stream>",
                                                const TrackReadOptions& options = {}) {
   return detail::TrackReader<Scalar>(in, source, options).read();
+}
+
+/// @brief Reads a track from @p in as it arrives (a tracker's pipe), calling
+/// `on_frame(header, time, observations)` for each frame as soon as it is complete: once every
+/// object has its row (the first frame, which names the objects: at the next frame's first
+/// row). The frames are not kept. The same format, checks and errors as read_track(), plus: a
+/// row at the time of a frame already complete is an error at that row.
+/// @return the header: objects, places, parameters and frame name, no frames.
+/// @throws ParseError / LimitError as read_track(), and whatever @p on_frame throws.
+template <typename Scalar = double, typename OnFrame>
+TrackSequence<Scalar> read_track_frames(std::istream& in, const std::string& source, OnFrame&& on_frame,
+                                        const TrackReadOptions& options = {}) {
+  return detail::TrackReader<Scalar>(in, source, options).read_frames(std::forward<OnFrame>(on_frame));
 }
 
 /// @brief Reads the track file at @p path. @throws ParseError, or InvalidArgument when it is
