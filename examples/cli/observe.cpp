@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -71,12 +72,20 @@ hifes::ObserveOptions observe_options(const ObserveFlags& f, const hifes::TrackS
 namespace {
 // observe --follow: the track read as it arrives, each event printed as a JSON line as soon as
 // it is certain (hifes::Observer), then the result of the whole stream as without --follow.
+struct OutputGone {};  // standard output can no longer be written: stop reading
+
 int follow(const ObserveFlags& f) {
+#ifdef SIGPIPE
+  // A reader that goes away mid-stream is exit 2 (hifes_main: "cannot write standard output"),
+  // not death by a signal.
+  (void)std::signal(SIGPIPE, SIG_IGN);
+#endif
   std::optional<hifes::Observer<double>> obs;
   std::vector<std::string> names;
   const auto print = [&](const std::vector<hifes::CertainEvent>& events) {
     for (const auto& c : events) hifes::write_json_event(std::cout, names, c);
     if (!events.empty()) std::cout.flush();
+    if (!std::cout) throw OutputGone{};
   };
   const auto on_frame = [&](const hifes::TrackSequence<double>& header, double time,
                             const std::vector<hifes::Observation<double>>& frame) {
@@ -90,13 +99,17 @@ int follow(const ObserveFlags& f) {
   };
   hifes::TrackReadOptions options;
   options.within_inference_limits = true;
-  if (*f.file == "-") {
-    (void)hifes::read_track_frames<double>(std::cin, "<stdin>", on_frame, options);
-  } else {
-    std::ifstream in = hifes::open_input(*f.file, hifes::input_limits::track);
-    (void)hifes::read_track_frames<double>(in, *f.file, on_frame, options);
+  try {
+    if (*f.file == "-") {
+      (void)hifes::read_track_frames<double>(std::cin, "<stdin>", on_frame, options);
+    } else {
+      std::ifstream in = hifes::open_input(*f.file, hifes::input_limits::track);
+      (void)hifes::read_track_frames<double>(in, *f.file, on_frame, options);
+    }
+    print(obs->finish());  // the reader refuses a track without a frame
+  } catch (const OutputGone&) {
+    return 2;
   }
-  print(obs->finish());  // the reader refuses a track without a frame
   if (f.json)
     hifes::write_json(std::cout, obs->result());
   else

@@ -10,6 +10,7 @@
 #include <hifes/infer/goals.hpp>
 #include <hifes/infer/knowledge.hpp>
 #include <hifes/infer/observe.hpp>
+#include <hifes/infer/observer.hpp>
 #include <hifes/infer/parameters.hpp>
 #include <hifes/infer/raw_state.hpp>
 #include <hifes/infer/sanity.hpp>

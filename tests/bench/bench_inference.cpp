@@ -6,6 +6,7 @@
 // Report ratios from one run; the machine is shared.
 #include <benchmark/benchmark.h>
 #include <hifes/infer.hpp>
+#include <hifes/infer/observer.hpp>
 #include <hifes/report.hpp>
 #include <hifes/sim.hpp>
 #include <hifes/track.hpp>
@@ -14,6 +15,7 @@
 
 #include <sys/resource.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -168,6 +170,47 @@ void BM_ObserveCrowd(benchmark::State& state) {
   state.counters["state_MiB"] = state_mib(hifes::observe(seq).state);
 }
 
+/// The online observer (hifes::Observer) on the crowded room of BM_ObserveCrowd: @p objects
+/// objects (10 interacting) over @p seconds at 30 Hz, pushed frame by frame. Counters: the mean
+/// cost of a frame over the whole stream and over its last tenth (it grows with the stream: each
+/// evaluation observes all of it so far), the dearest push, and observe() of the whole track
+/// once, per frame, beside them.
+void BM_ObserverPush(benchmark::State& state) {
+  const int objects = static_cast<int>(state.range(0));
+  const double seconds = static_cast<double>(state.range(1));
+  const auto seq = test::crowd_session(10, objects - 10, seconds);
+  hifes::TrackSequence<double> header(seq.object_names());
+  for (const auto& p : seq.places()) header.add_place(p.name, p.min, p.max);
+  using clock = std::chrono::steady_clock;
+  double total = 0.0, last_tenth = 0.0, dearest = 0.0;
+  std::size_t reported = 0;
+  const std::size_t nf = seq.frame_count(), tenth_from = nf - nf / 10;
+  for (auto _ : state) {
+    hifes::Observer<double> obs(header);
+    total = last_tenth = dearest = 0.0;
+    for (std::size_t n = 0; n < nf; ++n) {
+      const auto f = seq.frame(n);
+      const std::vector<hifes::Observation<double>> frame(f.begin(), f.end());
+      const auto t0 = clock::now();
+      reported += obs.push(seq.time(n), frame).size();
+      const double dt = std::chrono::duration<double>(clock::now() - t0).count();
+      total += dt;
+      if (n >= tenth_from) last_tenth += dt;
+      dearest = std::max(dearest, dt);
+    }
+    reported += obs.finish().size();
+    benchmark::DoNotOptimize(reported);
+  }
+  const auto t0 = clock::now();
+  benchmark::DoNotOptimize(hifes::observe(seq).events.size());
+  const double batch = std::chrono::duration<double>(clock::now() - t0).count();
+  state.counters["frames"] = static_cast<double>(nf);
+  state.counters["us_per_frame"] = 1e6 * total / static_cast<double>(nf);
+  state.counters["us_per_frame_last_tenth"] = 1e6 * last_tenth / static_cast<double>(nf - tenth_from);
+  state.counters["dearest_push_ms"] = 1e3 * dearest;
+  state.counters["batch_us_per_frame"] = 1e6 * batch / static_cast<double>(nf);
+}
+
 void BM_Observe(benchmark::State& state) { observe_bench(state, true); }
 /// The paper's method alone: what the detection gate costs.
 void BM_ObserveNoGate(benchmark::State& state) { observe_bench(state, false); }
@@ -189,5 +232,13 @@ BENCHMARK(BM_ObserveJsonFromFile)->Args({10, 18000})->Unit(benchmark::kMilliseco
 // each (the first is about 10 s); its figure is < 20 s and < 1 GiB. Run them alone
 // (--benchmark_filter=Crowd): the peak memory is the process's.
 BENCHMARK(BM_ObserveCrowd)->Args({100, 3600})->Args({500, 600})->Iterations(1)->Unit(benchmark::kSecond);
+
+// Issue 17's online figure: < 1 ms a frame at 100 objects. A minute of stream each, once.
+BENCHMARK(BM_ObserverPush)
+    ->Args({10, 60})
+    ->Args({100, 60})
+    ->Args({500, 60})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 BENCHMARK_MAIN();

@@ -228,6 +228,13 @@ check "simulate: an unknown object" 2 'unknown-object.script:8:[0-9]+: .*mug' si
 check "simulate: an object named twice" 2 'object-twice.script:8:[0-9]+: .*cup' simulate "$t/object-twice.script"
 check "render: two objects of one colour" 2 'same-colour.script:7: .*colour' render "$t/same-colour.script" "$tmp/r3"
 check "track: a place given twice" 2 'objects.txt:[0-9]+:[0-9]+: .*place' track "$t/frames-place"
+# observe --follow reads line by line: the same limits and messages
+STDIN=/dev/zero check "observe - --follow: standard input is /dev/zero" 3 '<stdin>:1:[0-9]+: expected a line of at most' observe - --follow
+check "observe --follow: track is a 60 MB line" 3 'long-line:1:[0-9]+: ' observe "$t/long-line" --follow
+check "observe --follow: a directory as the track" 2 'dir: is a directory' observe "$t/dir" --follow
+check "observe --follow: beyond the inference's size" 3 'too-many-pairs.csv:3: expected at most [0-9]+ object pairs' observe "$t/too-many-pairs.csv" --follow
+check "observe --follow: a NUL byte is escaped" 2 'nul.csv:4:[0-9]+: .*\\x00' observe "$t/nul.csv" --follow
+STDOUT=/dev/full check "observe --follow > /dev/full" 2 'cannot write standard output' observe "$data/t1.csv" --follow
 check "observe: an ESC byte is escaped" 2 'escape.csv:3:[0-9]+: .*\\x1b' observe "$t/escape.csv"
 check "observe: a NUL byte is escaped" 2 'nul.csv:4:[0-9]+: .*\\x00' observe "$t/nul.csv"
 
