@@ -244,3 +244,44 @@ TEST_CASE("online: bad frames and calls are refused and leave the observer as it
   bad.period = std::nan("");
   CHECK_THROWS_AS(Observer(h, bad), hifes::InvalidArgument);
 }
+
+TEST_CASE("online: an object out of view holds back its own events until it is seen again", "[observer]") {
+  // A cup slides 0.3 m (2-4 s), rests, is lifted out of view at 6 s and put down 0.35 m away,
+  // seen again from 11 s; a plate stands apart. K4 can tell that the cup moved while unseen
+  // only once it is seen again, so its start at 6 s waits for that; its first stop does not.
+  test::Seq seq({"cup", "plate"});
+  using Obs = hifes::Observation<double>;
+  for (int i = 0; i <= 16 * 15; ++i) {
+    const double t = i / 15.0;
+    const double s = std::clamp((t - 2.0) / 2.0, 0.0, 1.0);
+    Eigen::Vector3d cup(0.3 * s, 0.0, 0.75);
+    if (t >= 11.0) cup = Eigen::Vector3d(0.6, 0.2, 0.75);
+    cup += Eigen::Vector3d(0.001 * test::hand_noise(2 * static_cast<std::uint64_t>(i)), 0.0, 0.0);
+    const bool seen = t < 6.0 || t >= 11.0;
+    seq.append_frame(t, {seen ? Obs::seen(cup) : Obs::unseen(), Obs::seen({1.0, 1.0, 0.75})});
+  }
+  (void)check_online("cup out of view", seq);
+  Observer obs(header_of(seq));
+  std::vector<hifes::CertainEvent> got;
+  for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+    for (const auto& c : obs.push(seq.time(n), frame_of(seq, n))) got.push_back(c);
+  }
+  for (const auto& c : obs.finish()) got.push_back(c);
+  bool first_stop = false, later_start = false;
+  for (const auto& c : got) {
+    if (c.event.object != 0) continue;
+    INFO(hifes::to_string(c.event.type)
+         << " at " << c.event.time << " s, certain at " << c.certain_time << " s");
+    if (c.event.type == hifes::EventType::Stop && c.event.time < 5.0) {
+      first_stop = true;
+      CHECK(c.certain_time < 11.0);  // known while the cup is out of view
+    }
+    if (c.event.type == hifes::EventType::Start && c.event.time > 5.0) {
+      later_start = true;
+      CHECK(c.certain_time >= 11.0);                // not before the cup is seen again
+      CHECK(c.certain_at + 1 < seq.frame_count());  // but before the stream ends
+    }
+  }
+  CHECK(first_stop);
+  CHECK(later_start);
+}

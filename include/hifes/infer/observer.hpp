@@ -71,78 +71,104 @@ namespace detail {
 ///   its end); in a One-way run, the hidden object's values from the first frame at which K5 is
 ///   not yet decided (the front moves, and has not yet moved more than a_disp, or is itself not
 ///   final); the estimates of objects hidden by one whose estimate may change.
-inline Settled settled_state(const InferenceState& s) {
-  const std::size_t nf = s.frame_count(), no = s.object_count();
-  Settled out;
-  out.movement.assign(no, nf);
-  if (nf == 0) return out;
-  const auto& times = s.states.times();
-  const Parameters& p = s.params;
-  const double t_last = times.back();
-  const double tail = 2.0 * p.v_window + p.gap_max + p.gate_blip + p.gate_isolation;
-  const auto in_tail = [&](std::size_t n) { return t_last - times[n] < tail; };
-  std::size_t frame =
-      static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t_last - tail) - times.begin());
-  auto& mov = out.movement;
-  for (ObjectIndex k = 0; k < no; ++k) {
-    // Walk back from the end over what may change: unseen runs, seen runs that may be a blip
-    // (short) or that began in the tail.
+class SettledScan {
+ public:
+  explicit SettledScan(const InferenceState& s)
+      : s_(s),
+        times_(s.states.times()),
+        p_(s.params),
+        tail_(2.0 * p_.v_window + p_.gap_max + p_.gate_blip + p_.gate_isolation) {}
+
+  Settled run() const {
+    const std::size_t nf = s_.frame_count();
+    Settled out;
+    out.movement.assign(s_.object_count(), nf);
+    if (nf == 0) return out;
+    std::size_t frame = static_cast<std::size_t>(
+        std::upper_bound(times_.begin(), times_.end(), times_.back() - tail_) - times_.begin());
+    for (ObjectIndex k = 0; k < s_.object_count(); ++k)
+      frame = std::min(frame, walk_back(k, out.movement[k]));
+    // K1's bridge and held position write up to gap_max before the frame they start at.
+    if (frame < nf) {
+      const double from = times_[frame];
+      while (frame > 0 && from - times_[frame - 1] <= p_.gap_max) --frame;
+      if (frame > 0) --frame;
+    }
+    out.frame = frame;
+    for (auto& m : out.movement) m = std::min(m, frame);
+    // K5 and the estimates of hidden objects, until nothing changes (a stack: the one below
+    // follows the one above).
+    while (k5_pass(out)) {
+    }
+    return out;
+  }
+
+ private:
+  bool in_tail(std::size_t n) const { return times_.back() - times_[n] < tail_; }
+
+  // The first frame of object k that may change, walking back from the end over unseen runs and
+  // the seen runs that may yet be dropped as a blip (short) or that began in the tail; lowers
+  // @p movement to an unseen run that K4 decides only at its end.
+  std::size_t walk_back(ObjectIndex k, std::size_t& movement) const {
+    const std::size_t nf = s_.frame_count();
     std::size_t x = nf, earliest = nf;
     while (x > 0) {
-      if (!s.rec(k, x - 1)) {
+      if (!s_.rec(k, x - 1)) {
         const std::size_t e = x;  // an unseen run [x, e), open or before a seen run that may change
-        while (x > 0 && !s.rec(k, x - 1)) --x;
+        while (x > 0 && !s_.rec(k, x - 1)) --x;
         bool hidden = false;  // K4 leaves a run in which something hides k to K5
-        for (std::size_t t = x; t < e && !hidden; ++t) hidden = s.occluder[k][t] != no_object;
-        if (!hidden && x > 0 && (e == nf || in_tail(e))) mov[k] = std::min(mov[k], x);  // K4: at its end
+        for (std::size_t t = x; t < e && !hidden; ++t) hidden = s_.occluder[k][t] != no_object;
+        if (!hidden && x > 0 && (e == nf || in_tail(e))) movement = std::min(movement, x);
         continue;
       }
       std::size_t s0 = x;  // the seen run [s0, x)
-      while (s0 > 0 && s.rec(k, s0 - 1)) --s0;
-      if (times[x - 1] - times[s0] > p.gate_blip && !in_tail(s0)) break;
+      while (s0 > 0 && s_.rec(k, s0 - 1)) --s0;
+      if (times_[x - 1] - times_[s0] > p_.gate_blip && !in_tail(s0)) break;
       earliest = x = s0;
     }
-    if (x == 0) earliest = 0;  // not yet seen outside the tail: K6, and its first estimates
-    frame = std::min(frame, earliest);
+    return x == 0 ? 0 : earliest;  // not yet seen outside the tail: K6 and its first estimates
   }
-  // K1's bridge and held position write up to gap_max before the frame they start at.
-  if (frame < nf) {
-    const double from = times[frame];
-    while (frame > 0 && from - times[frame - 1] <= p.gap_max) --frame;
-    if (frame > 0) --frame;
-  }
-  out.frame = frame;
-  for (auto& m : mov) m = std::min(m, frame);
-  // K5 and the estimates of hidden objects, over the One-way runs, until nothing changes (a
-  // stack: the one below follows the one above).
-  for (bool changed = true; changed;) {
-    changed = false;
+
+  // One pass over the One-way runs: lowers the hidden object's movement bound where K5 is not
+  // yet decided or its estimate follows a front that may change. True if anything was lowered.
+  bool k5_pass(Settled& out) const {
+    const std::size_t nf = s_.frame_count();
+    auto& mov = out.movement;
+    bool changed = false;
     const auto lower = [&](ObjectIndex k, std::size_t n) {
       if (n < mov[k]) mov[k] = n, changed = true;
     };
-    for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
-      for_each_k5_run(s, s.states.stored_at(i),
+    for (std::size_t i = 0; i < s_.states.stored_pair_count(); ++i) {
+      for_each_k5_run(s_, s_.states.stored_at(i),
                       [&](ObjectIndex a, ObjectIndex b, std::size_t n, std::size_t e, std::size_t m) {
                         const std::size_t final_a = mov[a];  // a's movement and estimate are final before it
                         if (final_a < e) lower(b, std::max(n, final_a));  // b's estimate follows a's
                         if (m == e) return;                               // K5 fills from m
                         double moved = 0.0;
                         for (std::size_t t = m; t < std::min(e, final_a); ++t)
-                          moved = std::max(moved, (s.estimate(a, t) - s.estimate(a, m)).norm());
-                        const bool open = e == nf || in_tail(e) || e >= frame;
+                          moved = std::max(moved, (s_.estimate(a, t) - s_.estimate(a, m)).norm());
+                        const bool open = e == nf || in_tail(e) || e >= out.frame;
                         // Moved more than a_disp: decided, b moves as a does (final where a's
                         // movement is). Else, undecided: final only where a is still (K5 gives No
                         // there either way).
-                        if (moved > p.a_disp || (!open && final_a >= e)) return;
-                        const auto& ma = s.states.object(a).movement;
+                        if (moved > p_.a_disp || (!open && final_a >= e)) return;
+                        const auto& ma = s_.states.object(a).movement;
                         std::size_t t = m;
                         while (t < std::min(e, final_a) && ma[t] == Movement::No) ++t;
                         lower(b, t);
                       });
     }
+    return changed;
   }
-  return out;
-}
+
+  const InferenceState& s_;
+  const std::vector<double>& times_;
+  const Parameters& p_;
+  double tail_;
+};
+
+/// How far the state @p s of an observed prefix is final (SettledScan).
+inline Settled settled_state(const InferenceState& s) { return SettledScan(s).run(); }
 
 /// True when no later frame can change event @p e of @p s, given @p settled: everything
 /// deciding it reads (up to its reach: classify_stop()) is final, the movement of its object
