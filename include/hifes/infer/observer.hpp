@@ -231,7 +231,7 @@ class Observer {
   /// events that became certain with it, in frame order (often none).
   /// @throws InvalidArgument as TrackSequence::append_frame (and the observer is unchanged), or
   /// after finish(); what observe() throws (a sequence beyond the inference limits; a sanity
-  /// warning with ObserveOptions::strict).
+  /// warning with ObserveOptions::strict; the frame stays pushed, and the next push evaluates again).
   std::vector<CertainEvent> push(Scalar time, const std::vector<ObservationType>& frame) {
     if (finished_) throw InvalidArgument("Observer::push: the stream has ended (finish() was called)");
     seq_.append_frame(time, frame);
