@@ -12,6 +12,7 @@
 #include <hifes/version.hpp>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <iostream>
 #include <new>
@@ -111,6 +112,11 @@ int run_command(int argc, char** argv) {
 
 // Every command, then a check that standard output took all it was given (> /dev/full is exit 2).
 int hifes_main(int argc, char** argv) {
+#ifdef SIGPIPE
+  // A reader that goes away (hifes states t.csv | head) is exit 2 with "cannot write standard
+  // output", not death by a signal.
+  (void)std::signal(SIGPIPE, SIG_IGN);
+#endif
   const int code = run_command(argc, argv);
   errno = 0;
   std::cout.flush();

@@ -12,7 +12,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <csignal>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -72,14 +71,9 @@ hifes::ObserveOptions observe_options(const ObserveFlags& f, const hifes::TrackS
 namespace {
 // observe --follow: the track read as it arrives, each event printed as a JSON line as soon as
 // it is certain (hifes::Observer), then the result of the whole stream as without --follow.
-struct OutputGone {};  // standard output can no longer be written: stop reading
+struct OutputGone {};  // standard output can no longer be written (a reader gone): stop reading
 
 int follow(const ObserveFlags& f) {
-#ifdef SIGPIPE
-  // A reader that goes away mid-stream is exit 2 (hifes_main: "cannot write standard output"),
-  // not death by a signal.
-  (void)std::signal(SIGPIPE, SIG_IGN);
-#endif
   std::optional<hifes::Observer<double>> obs;
   std::vector<std::string> names;
   const auto print = [&](const std::vector<hifes::CertainEvent>& events) {

@@ -190,6 +190,11 @@ check "track: a non-unit pose quaternion" 2 'frames.txt:[0-9]+:[0-9]+: .*unit' t
 check "track: a PPM with trailing bytes" 2 '000000\.ppm:1:[0-9]+: .*end of the file' track "$t/frames-trailing"
 STDOUT=/dev/full check "observe > /dev/full" 2 'cannot write standard output' observe "$data/t1.csv"
 STDOUT=/dev/full check "simulate > /dev/full" 2 'cannot write standard output' simulate t1
+# A reader that goes away: standard output a pipe whose reader takes one byte and leaves (the
+# output, 200 Hz, is larger than the pipe's buffer, so the write after that fails for certain).
+mkfifo "$tmp/pipe"
+(head -c 1 <"$tmp/pipe" >/dev/null) &
+STDOUT="$tmp/pipe" check "simulate, its reader gone after one byte" 2 'cannot write standard output' simulate t1 --rate 200
 # (as root a read-only folder is writable: /proc/1 is a folder nobody may write into)
 check "reproduce --out into an unwritable folder" 2 '^/proc/1/(domain|problem).pddl: cannot write' reproduce "$data/t2.csv" --out /proc/1
 check "render into an unwritable folder" 2 '^/proc/1/000000.ppm: cannot write' render t1 /proc/1 --size 16x16

@@ -196,10 +196,12 @@ inline bool is_certain(const InferenceState& s, const Event& e, const Settled& s
 /// become certain at the last frame, and result() is observe() on the whole stream, exactly.
 /// So every event is reported once, and what was reported is never taken back.
 ///
-/// Latency at the defaults (30 Hz): about 2.5-3 s after a stop (the rules' windows, 2.3 s, plus
-/// gap_max and the period); longer while an object involved is unseen (until it is seen again,
-/// or the stream ends), and for a put-on seen only from the heights, until the object below
-/// moves again (docs/algorithm.md, "Online").
+/// Latency at the defaults: about 3-3.5 s after an event (the rules' windows, 2.3 s, plus
+/// gap_max and up to one period; measured 2.8-3.6 s on the shipped tracks); longer while an
+/// object involved is unseen with nothing hiding it (until it is seen again, or the stream
+/// ends), while K5 cannot yet tell whether a hidden object moves with what hides it, and for a
+/// put-on from above that only a later carrying confirms (visible support: until the object
+/// below moves again). docs/algorithm.md, "Online", has each rule's window.
 ///
 /// Cost: each evaluation observes the whole stream so far, so the cost of a frame grows with
 /// the stream's length (tests/bench/bench_inference.cpp, BM_ObserverPush); memory is that of
