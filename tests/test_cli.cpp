@@ -7,6 +7,7 @@
 #include <hifes/motion/motion.hpp>
 
 #include <sys/wait.h>
+#include <unistd.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -22,8 +23,11 @@ struct Run {
 };
 
 Run run(const std::string& args, const std::string& stdin_text = "") {
+  // Files of their own for every call: ctest runs test cases in parallel processes, and two of
+  // them may run the same command.
+  static int calls = 0;
   const std::string tmp =
-      std::string(HIFES_TEST_TMP) + "/cli_" + std::to_string(std::hash<std::string>{}(args));
+      std::string(HIFES_TEST_TMP) + "/cli_" + std::to_string(::getpid()) + "_" + std::to_string(++calls);
   std::ofstream(tmp + ".in") << stdin_text;
   const std::string cmd =
       std::string(HIFES_CLI) + " " + args + " <" + tmp + ".in >" + tmp + ".out 2>" + tmp + ".err";
@@ -36,6 +40,7 @@ Run run(const std::string& args, const std::string& stdin_text = "") {
   };
   r.out = slurp(tmp + ".out");
   r.err = slurp(tmp + ".err");
+  for (const char* ext : {".in", ".out", ".err"}) std::filesystem::remove(tmp + ext);
   return r;
 }
 
