@@ -16,12 +16,7 @@ namespace {
 
 using Observer = hifes::Observer<double>;
 
-test::Seq header_of(const test::Seq& seq) {
-  test::Seq h(seq.object_names());
-  for (const auto& p : seq.places()) h.add_place(p.name, p.min, p.max);
-  for (const auto& [k, v] : seq.params()) h.set_param(k, v);
-  return h;
-}
+test::Seq header_of(const test::Seq& seq) { return seq.header(); }
 
 std::vector<hifes::Observation<double>> frame_of(const test::Seq& seq, std::size_t n) {
   const auto f = seq.frame(n);

@@ -84,3 +84,17 @@ TEST_CASE("TrackSequence refuses more objects than its limit", "[track_sequence]
     names.push_back("o" + std::to_string(i));
   CHECK_THROWS_AS(test::Seq(names), hifes::InvalidArgument);
 }
+
+TEST_CASE("header(): the same objects, places, parameters and frame name, and no frames", "[track]") {
+  hifes::TrackSequence<double> seq({"cup", "box"});
+  seq.add_place("shelf", {0.3, 0.85, 0.95}, {0.95, 1.55, 1.3});
+  seq.set_param("d_near", 0.1);
+  seq.set_frame_name("world");
+  seq.append_frame(0.0, {hifes::Observation<double>::seen({0, 0, 0}), hifes::Observation<double>::unseen()});
+  const auto h = seq.header();
+  CHECK(h.frame_count() == 0);
+  CHECK(h.object_names() == seq.object_names());
+  CHECK(h.places() == seq.places());
+  CHECK(h.params() == seq.params());
+  CHECK(h.frame_name() == "world");
+}

@@ -179,8 +179,7 @@ void BM_ObserverPush(benchmark::State& state) {
   const int objects = static_cast<int>(state.range(0));
   const double seconds = static_cast<double>(state.range(1));
   const auto seq = test::crowd_session(10, objects - 10, seconds);
-  hifes::TrackSequence<double> header(seq.object_names());
-  for (const auto& p : seq.places()) header.add_place(p.name, p.min, p.max);
+  const auto header = seq.header();
   using clock = std::chrono::steady_clock;
   double total = 0.0, last_tenth = 0.0, dearest = 0.0;
   std::size_t reported = 0;

@@ -26,13 +26,7 @@ std::optional<hifes::TrackSequence<double>> read_live(const std::string& text) {
         hifes::read_track_frames<double>(in, "fuzz.csv",
                                          [&](const hifes::TrackSequence<double>& h, double t,
                                              const std::vector<hifes::Observation<double>>& f) {
-                                           if (!seq) {
-                                             seq.emplace(h.object_names());
-                                             for (const auto& p : h.places())
-                                               seq->add_place(p.name, p.min, p.max);
-                                             for (const auto& [k, v] : h.params()) seq->set_param(k, v);
-                                             seq->set_frame_name(h.frame_name());
-                                           }
+                                           if (!seq) seq = h.header();
                                            seq->append_frame(t, f);
                                          });
     (void)header;
@@ -66,10 +60,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)r.goal_strings();
       if (seq.frame_count() * seq.object_count() <= 400) {
         // Streamed: every event reported once, and at the end observe()'s result.
-        hifes::TrackSequence<double> header(seq.object_names());
-        for (const auto& p : seq.places()) header.add_place(p.name, p.min, p.max);
-        for (const auto& [k, v] : seq.params()) header.set_param(k, v);
-        hifes::Observer<double> obs(header);
+        hifes::Observer<double> obs(seq.header());
         for (const auto frame : seq) (void)obs.push(frame.time(), {frame.begin(), frame.end()});
         (void)obs.finish();
         if (!(obs.result().events == r.events) || obs.events().size() != r.events.size()) std::abort();

@@ -216,13 +216,10 @@ class Observer {
   /// frames, if any, are pushed first (as if streamed).
   /// @throws InvalidArgument if @p options.period is negative or not finite.
   explicit Observer(const TrackSequence<Scalar>& header, ObserverOptions options = {})
-      : options_(std::move(options)), seq_(header.object_names()) {
+      : options_(std::move(options)), seq_(header.header()) {
     if (!(options_.period >= 0.0) || !std::isfinite(options_.period))
       throw InvalidArgument("Observer: expected a period >= 0 s, got " +
                             detail::format_number(options_.period));
-    for (const auto& pl : header.places()) seq_.add_place(pl.name, pl.min, pl.max);
-    for (const auto& [name, value] : header.params()) seq_.set_param(name, value);
-    seq_.set_frame_name(header.frame_name());
     for (const auto frame : header) {
       std::vector<ObservationType> obs(frame.begin(), frame.end());
       (void)push(frame.time(), obs);

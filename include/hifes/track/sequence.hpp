@@ -336,6 +336,15 @@ class TrackSequence {
   }
 
   // --- places, parameters, frame name --------------------------------------------------------
+  /// @brief This sequence without its frames: the same objects, places, parameters and frame
+  /// name (what an Observer, or a reader of frames as they arrive, starts from).
+  [[nodiscard]] TrackSequence header() const {
+    TrackSequence h(names_);
+    h.places_ = places_;
+    h.params_ = params_;
+    h.frame_ = frame_;
+    return h;
+  }
   /// @brief The places, in the order given.
   [[nodiscard]] const std::vector<PlaceType>& places() const noexcept { return places_; }
   /// @brief Adds a place. @throws InvalidArgument on a bad or repeated name, non-finite or min > max.
