@@ -2,10 +2,12 @@
 // 06: observe while the demonstration happens. A cup is put on a tray, and the tray carried to
 // the shelf with it; the frames are pushed into a hifes::Observer one at a time, as a tracker
 // delivers them; each event is printed once no later frame can change it, with how long after
-// it that was. At the end the observer's result is observe() of the whole stream.
+// it that was, and so is the goal so far whenever it changes. At the end the observer's result
+// is observe() of the whole stream.
 #include <hifes/infer.hpp>
 #include <hifes/track.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -22,6 +24,15 @@ int main() {
                   hifes::to_string(e.type), names[e.object].c_str(), e.other ? " -> " : "",
                   e.other ? names[*e.other].c_str() : "", c.certain_time, c.latency());
     }
+  };
+  bool on_early = false;  // the goal so far shows the cup on the tray while the demonstration goes on
+  const auto print_goals = [&] {
+    if (!obs.changes().goals) return;
+    const auto goals = hifes::goal_strings(names, obs.goals());
+    std::printf("goal so far, at %.2f s:", obs.track().time(*obs.goal_frame()));
+    for (const auto& g : goals) std::printf(" %s", g.c_str());
+    std::printf("\n");
+    if (!obs.finished()) on_early |= std::count(goals.begin(), goals.end(), "(on cup tray)") == 1;
   };
   using Obs = hifes::Observation<double>;
   const auto ease = [](double a, double b, double t) {
@@ -40,13 +51,15 @@ int main() {
     const auto events = obs.push(t, {Obs::seen(cup), Obs::seen(tray)});
     for (const auto& c : events) put_on_early |= c.event.type == hifes::EventType::Load;
     print(events);
+    print_goals();
   }
   print(obs.finish());  // the rest, certain at the last frame
+  print_goals();
   const auto& r = obs.result();
   std::printf("goals:");
   for (const auto& g : r.goal_strings()) std::printf(" %s", g.c_str());
   std::printf("\n");
   const bool same = r.events == hifes::observe(obs.track()).events;
   const std::vector<std::string> goals{"(at tray shelf)", "(on cup tray)"};
-  return same && put_on_early && r.goal_strings() == goals ? 0 : 1;
+  return same && put_on_early && on_early && r.goal_strings() == goals ? 0 : 1;
 }

@@ -662,24 +662,59 @@ TEST_CASE("hifes observe --follow prints each event as a JSON line, then the res
   std::istringstream ss(r.out);
   for (std::string l; std::getline(ss, l);) lines.push_back(l);
   REQUIRE(lines.size() >= 2);
-  // The last line is what observe --json prints; every line before it is one certain event.
+  // The last line is what observe --json prints; every line before it is one certain event,
+  // relation (begun, ended), usage or goal.
   CHECK(lines.back() + "\n" == run("observe " + data + "t4.csv --json").out);
   const auto whole = test::json::parse(lines.back());
-  REQUIRE(lines.size() - 1 == whole["events"].arr.size());
-  bool box = false;
+  std::size_t events = 0, begun = 0, ended = 0, usages = 0;
+  bool box = false, early_in = false;
+  std::string last_goals;
   for (std::size_t i = 0; i + 1 < lines.size(); ++i) {
     const auto e = test::json::parse(lines[i]);
-    CHECK(e["format"].str == "hifes-event-1");
-    CHECK(e["certain_frame"].num >= e["frame"].num);
-    CHECK(e["certain_time"].num >= e["time"].num);
-    if (e["type"].str == "box") {
-      box = true;
+    INFO(lines[i]);
+    CHECK(e["certain_time"].num <= 11.0);
+    const std::string format = e["format"].str;
+    if (format == "hifes-event-1") {
+      ++events;
+      CHECK(e["certain_frame"].num >= e["frame"].num);
+      CHECK(e["certain_time"].num >= e["time"].num);
+      if (e["type"].str == "box") {
+        box = true;
+        CHECK(e["object"].str == "red-penguin");
+        CHECK(e["other"].str == "orange-box");
+        CHECK(e["certain_time"].num < 10.0);  // reported while the box is carried, not at the end
+      }
+    } else if (format == "hifes-relation-1") {
+      CHECK(e["relation"].str == "in");
       CHECK(e["object"].str == "red-penguin");
-      CHECK(e["other"].str == "orange-box");
-      CHECK(e["certain_time"].num < 10.0);  // reported while the box is carried, not at the end
+      CHECK(e["carrier"].str == "orange-box");
+      CHECK(e["end_frame"].kind == test::json::Value::Null);  // it holds to the end
+      if (e["change"].str == "begins") {
+        ++begun;
+        CHECK(e["certain_time"].num < 10.0);
+      } else {
+        ++ended;
+        CHECK(e["change"].str == "ends");
+      }
+    } else if (format == "hifes-usage-1") {
+      ++usages;
+      CHECK(e["object"].str == "orange-box");
+    } else {
+      REQUIRE(format == "hifes-goals-1");
+      std::string g;
+      for (const auto& x : e["goals"].arr) g += x.str + " ";
+      early_in = early_in ||
+                 (g.find("(in red-penguin orange-box)") != std::string::npos && e["certain_time"].num < 10.0);
+      last_goals = g;
     }
   }
+  CHECK(events == whole["events"].arr.size());
+  CHECK(begun == 1);
+  CHECK(ended == 1);
+  CHECK(usages == 2);  // as-storage, then as-container
   CHECK(box);
+  CHECK(early_in);  // the goal so far shows the penguin in the box while the demonstration goes on
+  CHECK(last_goals == "(at orange-box shelf) (in red-penguin orange-box) ");
   // A file is followed the same way; without --json the result is the text report.
   const Run text = run("observe " + data + "t4.csv --follow");
   CHECK(text.code == 0);

@@ -72,9 +72,71 @@ std::string settled_differences(const hifes::InferenceState& now, const hifes::I
   return out.str().substr(0, 600);
 }
 
+// The relation of @p fin with @p r's identity (start, kind, objects, cover, initial), if any.
+const hifes::Relation* final_relation(const hifes::LearnedTask& fin, const hifes::Relation& r) {
+  for (const auto& q : fin.relations) {
+    if (q.start_frame == r.start_frame && q.kind == r.kind && q.object == r.object &&
+        q.carrier == r.carrier && q.covered == r.covered && q.initial == r.initial)
+      return &q;
+  }
+  return nullptr;
+}
+
+std::string goal_text(const std::vector<hifes::Goal>& goals, const std::vector<hifes::Relation>& relations) {
+  std::ostringstream o;
+  for (const auto& g : goals) {
+    o << static_cast<int>(g.kind) << " " << g.object << " " << (g.other ? static_cast<long>(*g.other) : -1L)
+      << " " << g.place;
+    if (g.relation) o << " from " << relations.at(*g.relation).start_frame;
+    o << "; ";
+  }
+  return o.str();
+}
+
+// What the observer holds certain of the task that the whole stream @p fin does not say: each
+// relation begun (and its end, once ended), each usage, the goals at goal_frame().
+std::string task_differences(const Observer& obs, const hifes::ObserveResult& fin, const test::Seq& seq) {
+  std::ostringstream out;
+  std::vector<hifes::Relation> known;
+  for (const auto& cr : obs.relations()) {
+    const auto& r = cr.relation;
+    known.push_back(r);
+    const hifes::Relation* q = final_relation(fin.task, r);
+    if (q == nullptr) {
+      out << "relation of " << r.object << " from " << r.start_frame << " is not final; ";
+      continue;
+    }
+    if (r.rise != q->rise) out << "relation from " << r.start_frame << ": rise; ";
+    if (cr.ended && (r.end_frame != q->end_frame || r.transient != q->transient))
+      out << "relation from " << r.start_frame << ": end; ";
+    if (r.carried_frame && r.carried_frame != q->carried_frame)
+      out << "relation from " << r.start_frame << ": carried; ";
+  }
+  for (const auto& cu : obs.usages()) {
+    const auto& u = cu.usage;
+    bool found = false;
+    for (const auto& v : fin.task.usages) {
+      found = found || (v.kind == u.kind && v.object == u.object && v.frame == u.frame &&
+                        final_relation(fin.task, obs.relations().at(u.relation).relation) ==
+                            &fin.task.relations[v.relation]);
+    }
+    if (!found)
+      out << "usage " << hifes::to_string(u.kind) << " of " << u.object << " at " << u.frame << "; ";
+  }
+  if (const auto g = obs.goal_frame()) {
+    std::vector<hifes::Relation> fin_relations = fin.task.relations;
+    const auto want = hifes::goals_at(fin.state, fin.task, seq.places(), *g);
+    if (goal_text(obs.goals(), known) != goal_text(want, fin_relations))
+      out << "goals at " << *g << ": " << goal_text(obs.goals(), known) << " against "
+          << goal_text(want, fin_relations);
+  }
+  return out.str().substr(0, 600);
+}
+
 struct Streamed {
-  std::size_t reported_early = 0;  // events reported before finish()
-  double max_latency = 0.0;        // of those (s)
+  std::size_t relations_early = 0, usages_early = 0;  // relations and usages known before finish()
+  std::size_t reported_early = 0;                     // events reported before finish()
+  double max_latency = 0.0;                           // of those (s)
 };
 
 // Streams @p seq through an Observer with @p options and checks it against observe().
@@ -103,9 +165,64 @@ Streamed check_online(const std::string& name, const test::Seq& seq, hifes::Obse
       INFO("evaluation at frame " << n << ", settled " << obs.settled().frame << " (all "
                                   << obs.settled_frame() << ")");
       CHECK(diff.empty());
+      CHECK(task_differences(obs, fin, seq).empty());
+      if (obs.goal_frame()) CHECK(*obs.goal_frame() < obs.settled_frame());
+      // Certain means whatever follows: the stream might also end a little later (a
+      // continuation other than this one). Everything held certain holds there too.
+      // Other continuations: the camera goes blind, every object freezes where it is, or each
+      // one glides off at a speed of its own (what rides on another leaves it).
+      static const char* const futures[] = {"ended", "gone blind", "frozen", "scattered"};
+      for (const std::size_t more : {std::size_t{1}, std::size_t{6}, std::size_t{25}}) {
+        for (const int future : {0, 1, 2, 3}) {
+          if (future == 0 && n + more >= seq.frame_count()) continue;
+          INFO("against the stream " << futures[future] << " " << more << " frames later");
+          test::Seq other = seq.header();
+          for (std::size_t m = 0; m <= n; ++m) other.append_frame(seq.time(m), frame_of(seq, m));
+          const double dt = n > 0 ? seq.time(n) - seq.time(n - 1) : 0.05;
+          for (std::size_t m = 1; m <= more; ++m) {
+            if (future == 0) {
+              other.append_frame(seq.time(n + m), frame_of(seq, n + m));
+            } else {
+              auto f = frame_of(seq, n);
+              for (std::size_t k = 0; k < f.size(); ++k) {
+                if (future == 1) f[k] = hifes::Observation<double>::unseen();
+                if (future == 3 && f[k].recognized)
+                  f[k].position.x() += 0.3 * static_cast<double>(k + 1) * dt * static_cast<double>(m);
+              }
+              other.append_frame(seq.time(n) + dt * static_cast<double>(m), f);
+            }
+          }
+          const auto ended = hifes::observe(other, options.observe);
+          CHECK(settled_differences(obs.result().state, ended.state, obs.settled()).empty());
+          CHECK(task_differences(obs, ended, other).empty());
+          for (const auto& c : obs.events())
+            CHECK(std::find(ended.events.begin(), ended.events.end(), c.event) != ended.events.end());
+        }
+      }
     }
+    st.relations_early += obs.changes().relations_begun.size();
+    st.usages_early += obs.changes().usages.size();
   }
   (void)obs.finish();
+  // At the end: the task of the whole stream, each relation and usage known once.
+  CHECK(task_differences(obs, fin, seq).empty());
+  CHECK(obs.relations().size() == fin.task.relations.size());
+  CHECK(obs.usages().size() == fin.task.usages.size());
+  for (const auto& q : fin.task.relations) {
+    std::size_t same = 0;
+    for (const auto& cr : obs.relations()) {
+      same += final_relation(fin.task, cr.relation) == &q && cr.ended &&
+              cr.relation.end_frame == q.end_frame && cr.relation.carried_frame == q.carried_frame &&
+              cr.relation.transient == q.transient;
+    }
+    CHECK(same == 1);
+  }
+  CHECK(goal_text(obs.goals(), [&] {
+          std::vector<hifes::Relation> v;
+          for (const auto& cr : obs.relations()) v.push_back(cr.relation);
+          return v;
+        }()) == goal_text(fin.task.goals, fin.task.relations));
+  CHECK(obs.goal_frame() == seq.frame_count() - 1);
   CHECK(obs.finished());
   CHECK(obs.settled_frame() == seq.frame_count());
   const auto& r = obs.result();
@@ -149,33 +266,43 @@ std::vector<std::pair<std::string, test::Seq>> demonstrations(std::uint64_t seed
 TEST_CASE("online: every generated demonstration streamed gives observe() at the end and nothing taken back",
           "[observer][n-objects]") {
   // Every scenario kind with frame-outs and drop-outs, 50 seeds each (fewer under the sanitizers).
-  std::size_t early = 0, all = 0;
+  std::size_t early = 0, all = 0, relations_early = 0, relations = 0, usages_early = 0, usages = 0;
   for (const auto& [name, seq] : demonstrations(static_cast<std::uint64_t>(test::sweep_share(50)))) {
     const auto st = check_online(name, seq);
+    const auto fin = hifes::observe(seq);
     early += st.reported_early;
-    all += hifes::observe(seq).events.size();
+    all += fin.events.size();
+    relations_early += st.relations_early;
+    relations += fin.task.relations.size();
+    usages_early += st.usages_early;
+    usages += fin.task.usages.size();
   }
   // Most events are known before the stream ends.
   CHECK(early * 2 > all);
-  WARN("reported early " << early << " of " << all);
+  WARN("reported early: events " << early << " of " << all << ", relations " << relations_early << " of "
+                                 << relations << ", usages " << usages_early << " of " << usages);
 }
 
 TEST_CASE("online: the hand-written scenes and the shipped tracks streamed give observe()", "[observer]") {
   for (auto bring : {test::Bring::On, test::Bring::Over, test::Bring::Into}) {
     for (double hz : {2.0, 7.0, 15.0, 30.0}) {
       for (int drop : {0, 4}) {
-        test::HandScene sc;
-        sc.hz = hz;
-        sc.bring = bring;
-        sc.dropped = drop;
-        sc.visible_fraction = bring == test::Bring::Into;
-        sc.miss_at_stop = drop > 0;
-        (void)check_online(
-            "hand scene at " + std::to_string(hz) + " Hz, " + std::to_string(drop) + " dropped",
-            test::hand_track(sc));
-        sc.lower = "zz-lower";  // the other object order
-        sc.upper = "aa-upper";
-        (void)check_online("hand scene, names swapped", test::hand_track(sc));
+        for (const bool lift_off : {false, true}) {
+          test::HandScene sc;
+          sc.hz = hz;
+          sc.bring = bring;
+          sc.dropped = drop;
+          sc.visible_fraction = bring == test::Bring::Into;
+          sc.miss_at_stop = drop > 0;
+          sc.lift_off =
+              lift_off && bring != test::Bring::Into;  // the upper one lifted off again: the relation ends
+          (void)check_online("hand scene at " + std::to_string(hz) + " Hz, " + std::to_string(drop) +
+                                 " dropped" + (sc.lift_off ? ", lifted off" : ""),
+                             test::hand_track(sc));
+          sc.lower = "zz-lower";  // the other object order
+          sc.upper = "aa-upper";
+          (void)check_online("hand scene, names swapped", test::hand_track(sc));
+        }
       }
     }
   }
@@ -212,7 +339,25 @@ TEST_CASE("online: a put-on and a put-into are reported within seconds, while th
     CHECK(found->certain_at + 1 < seq.frame_count());
     CHECK(found->latency() > 0.0);
     CHECK(found->latency() < 4.0);
+    // The relation it starts, the usage it shows (as-mat, as-storage) and the goal so far with
+    // it are known with it or soon after (a cover is told by the rest that follows), long
+    // before the end.
+    const std::string fact =
+        type == hifes::EventType::Load ? "(on dish-orange dish-green)" : "(in red-penguin orange-box)";
+    REQUIRE(obs.relations().size() == 1);
+    CHECK(obs.relations()[0].certain_at >= found->certain_at);
+    CHECK(obs.relations()[0].certain_time - found->event.time < 5.0);
+    CHECK(obs.relations()[0].relation.start_frame == found->event.frame);
+    CHECK_FALSE(obs.relations()[0].ended);  // it holds on (to the end)
+    REQUIRE(!obs.usages().empty());
+    CHECK(obs.usages()[0].usage.kind ==
+          (type == hifes::EventType::Load ? hifes::UsageKind::Mat : hifes::UsageKind::Storage));
+    CHECK(obs.usages()[0].certain_at == obs.relations()[0].certain_at);
+    REQUIRE(obs.goal_frame());
+    const auto goals = hifes::goal_strings(seq.object_names(), obs.goals());
+    CHECK(std::count(goals.begin(), goals.end(), fact) == 1);
     (void)obs.finish();
+    CHECK(obs.relations()[0].ended);
   }
 }
 

@@ -75,10 +75,12 @@ struct OutputGone {};  // standard output can no longer be written (a reader gon
 
 int follow(const ObserveFlags& f) {
   std::optional<hifes::Observer<double>> obs;
-  std::vector<std::string> names;
-  const auto print = [&](const std::vector<hifes::CertainEvent>& events) {
-    for (const auto& c : events) hifes::write_json_event(std::cout, names, c);
-    if (!events.empty()) std::cout.flush();
+  const auto print = [&] {
+    const auto& ch = obs->changes();
+    hifes::write_json_changes(std::cout, *obs);
+    if (!ch.events.empty() || !ch.relations_begun.empty() || !ch.relations_ended.empty() ||
+        !ch.usages.empty() || ch.goals)
+      std::cout.flush();
     if (!std::cout) throw OutputGone{};
   };
   const auto on_frame = [&](const hifes::TrackSequence<double>& header, double time,
@@ -87,9 +89,9 @@ int follow(const ObserveFlags& f) {
       hifes::ObserverOptions options;
       options.observe = observe_options(f, header);
       obs.emplace(header, options);
-      names = header.object_names();
     }
-    print(obs->push(time, frame));
+    (void)obs->push(time, frame);
+    print();
   };
   hifes::TrackReadOptions options;
   options.within_inference_limits = true;
@@ -100,7 +102,8 @@ int follow(const ObserveFlags& f) {
       std::ifstream in = hifes::open_input(*f.file, hifes::input_limits::track);
       (void)hifes::read_track_frames<double>(in, *f.file, on_frame, options);
     }
-    print(obs->finish());  // the reader refuses a track without a frame
+    (void)obs->finish();  // the reader refuses a track without a frame
+    print();
   } catch (const OutputGone&) {
     return 2;
   }

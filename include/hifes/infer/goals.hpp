@@ -4,6 +4,7 @@
 /// @brief Task goals (at, on, in) and object usages (as-mat?, as-storage?, as-tray?, as-container?)
 /// from the events, the final state and the place regions (paper Sec. III-A, V-B).
 
+#include <hifes/errors.hpp>
 #include <hifes/infer/events.hpp>
 #include <hifes/infer/knowledge.hpp>
 #include <hifes/track/sequence.hpp>
@@ -93,8 +94,9 @@ namespace detail {
 // between their estimates changes by more than a_disp before o stops)? A flicker of S_C while
 // the two move as one (both seen, velocities near v_thr) does not end a relation.
 // Sets @p motion_end to the frame the motion ends at when it does not (so the caller skips it).
+// @p reach (not null) is raised to the last frame read (detail::read_up_to()).
 inline bool moves_away(const InferenceState& s, ObjectIndex o, ObjectIndex c, std::size_t n,
-                       std::size_t& motion_end) {
+                       std::size_t& motion_end, std::size_t* reach = nullptr) {
   const auto& mo = s.states.object(o).movement;
   const Eigen::Vector3d off0 = s.estimate(o, n - 1) - s.estimate(c, n - 1);
   std::size_t m = n;
@@ -102,9 +104,12 @@ inline bool moves_away(const InferenceState& s, ObjectIndex o, ObjectIndex c, st
     // only where both positions are known: seen, or hidden by the other (a held estimate of a
     // missed object would fall behind)
     const bool known_o = s.rec(o, m) || s.occluder[o][m] == c, known_c = s.rec(c, m) || s.occluder[c][m] == o;
-    if (known_o && known_c && (s.estimate(o, m) - s.estimate(c, m) - off0).norm() > s.params.a_disp)
+    if (known_o && known_c && (s.estimate(o, m) - s.estimate(c, m) - off0).norm() > s.params.a_disp) {
+      read_up_to(reach, m);
       return true;
+    }
   }
+  read_up_to(reach, m);
   motion_end = m;
   return false;
 }
@@ -112,24 +117,57 @@ inline bool moves_away(const InferenceState& s, ObjectIndex o, ObjectIndex c, st
 // Does carrier c, starting to move at n, leave o behind: is o seen, in that motion or when it
 // ends, with its offset to c changed by more than a_disp? (K5 may have said o rode along while
 // it was still hidden under c; where o is seen again shows it did not.)
-inline bool leaves_behind(const InferenceState& s, ObjectIndex o, ObjectIndex c, std::size_t n) {
+inline bool leaves_behind(const InferenceState& s, ObjectIndex o, ObjectIndex c, std::size_t n,
+                          std::size_t* reach = nullptr) {
   const auto& mc = s.states.object(c).movement;
   const Eigen::Vector3d off0 = s.estimate(o, n - 1) - s.estimate(c, n - 1);
-  for (std::size_t m = n; m < s.frame_count(); ++m) {
+  std::size_t m = n;
+  for (; m < s.frame_count(); ++m) {
     const bool known_c = s.rec(c, m) || s.occluder[c][m] == o;  // a missed carrier's estimate lags
     if (s.rec(o, m) && known_c && (s.estimate(o, m) - s.estimate(c, m) - off0).norm() > s.params.a_disp)
-      return true;
-    if (mc[m] == Movement::No) return false;
+      break;
+    if (mc[m] == Movement::No) {
+      read_up_to(reach, m);
+      return false;
+    }
   }
-  return false;
+  read_up_to(reach, m);
+  return m < s.frame_count();
+}
+
+// Where the relation of o on carrier c, scanned from frame @p n on, ends on its own: the first
+// frame before @p until at which o moves on its own (S_C != Yes, and it moves away from c) or c
+// goes away without it (learn_task()). @return that frame, or nullopt with @p n at the frame to
+// resume from (a later call with a larger @p until goes on as one call would). @p reach: as
+// moves_away().
+inline std::optional<std::size_t> relation_end_from(const InferenceState& s, ObjectIndex o, ObjectIndex c,
+                                                    std::size_t& n, std::size_t until,
+                                                    std::size_t* reach = nullptr) {
+  const auto& mk = s.states.object(o).movement;
+  const auto& mc = s.states.object(c).movement;
+  const auto& pc = s.states.pair(o, c).co_movement;
+  for (std::size_t skip = 0; n < until; ++n) {
+    read_up_to(reach, n);
+    if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
+      if (!s.ext.moves_away || moves_away(s, o, c, n, skip, reach)) return n;
+      n = std::max(n, skip);
+    } else if (s.ext.carrier_leaves && mc[n] == Movement::Yes && mc[n - 1] != Movement::Yes &&
+               leaves_behind(s, o, c, n, reach)) {
+      return n;  // the carrier went away without it (a cover lifted off): from this motion on
+    }
+  }
+  return std::nullopt;
 }
 
 // A LOAD of c onto o whose c rests at (about) the height it rested at before being picked up
 // did not go onto o but over it: c is a container turned over o, if o fits under it (resting
 // on the same level, c's centre is at least cover_fit higher than o's: c is the taller). Two
 // dishes of one kind nested into each other rest only millimetres higher, and are equally tall.
-// Returns the rise of c when it is such a cover.
-inline std::optional<double> cover_rise_of(const InferenceState& s, const Event& e) {
+// Returns the rise of c when it is such a cover. @p reach (not null) is raised to the last frame
+// read (all it reads before the event lies in the past).
+inline std::optional<double> cover_rise_of(const InferenceState& s, const Event& e,
+                                           std::size_t* reach = nullptr) {
+  read_up_to(reach, e.frame);
   if (!s.ext.covers || e.type != EventType::Load) return std::nullopt;
   const ObjectIndex c = e.object, o = *e.other;
   if (s.rec(o, e.frame) || s.occluder[o][e.frame] != c || !s.rec(c, e.frame)) return std::nullopt;
@@ -137,7 +175,7 @@ inline std::optional<double> cover_rise_of(const InferenceState& s, const Event&
   if (!before) return std::nullopt;
   // ...against the median height of the rest that begins here (c may still be settling at the
   // stop frame itself).
-  const auto after = rest_position_from(s, c, e.frame);
+  const auto after = rest_position_from(s, c, e.frame, reach);
   if (!after) return std::nullopt;
   const double rise = after->z() - *before;
   if (std::abs(rise) >= s.params.cover_rise) return std::nullopt;
@@ -191,29 +229,14 @@ class RelationTracker {
     for (ObjectIndex o = 0; o < s_.object_count(); ++o) {
       if (!current_[o]) continue;
       const Relation& r = t_.relations[*current_[o]];
-      const auto& mk = s_.states.object(o).movement;
-      const auto& pc = s_.states.pair(o, r.carrier).co_movement;
       std::size_t n = std::max(next_[o], r.start_frame + 1);
-      const auto& mc = s_.states.object(r.carrier).movement;
-      for (std::size_t skip = 0; n < until; ++n) {
-        if (mk[n] == Movement::Yes && pc[n] != CoMovement::Yes) {
-          if (!s_.ext.moves_away || moves_away(s_, o, r.carrier, n, skip)) {
-            end_relation(o, n);
-            break;
-          }
-          n = std::max(n, skip);
-        } else if (s_.ext.carrier_leaves && mc[n] == Movement::Yes && mc[n - 1] != Movement::Yes &&
-                   leaves_behind(s_, o, r.carrier, n)) {
-          end_relation(o, n);  // the carrier went away without it (a cover lifted off): from this motion on
-          break;
-        }
+      if (const auto end = relation_end_from(s_, o, r.carrier, n, until)) {
+        end_relation(o, *end);
+        n = *end;
       }
       next_[o] = n;
     }
   }
-
-  // The relation of each object still open.
-  const std::vector<std::optional<std::size_t>>& open() const { return current_; }
 
  private:
   void end_relation(ObjectIndex k, std::size_t frame) {
@@ -283,36 +306,47 @@ inline void add_usages(const InferenceState& s, LearnedTask& t) {
   }
 }
 
-// Goals at the end: each open relation, and (at o place) for each object nothing carries, from
-// its final estimated position; an object in no place is unplaced.
+// The place of @p places that contains @p p, if any (the first).
 template <typename Scalar>
-void add_goals(const InferenceState& s, const std::vector<std::optional<std::size_t>>& open,
-               const std::vector<Place<Scalar>>& places, LearnedTask& t) {
-  for (ObjectIndex o = 0; o < s.object_count(); ++o) {
-    if (open[o]) {
-      const Relation& r = t.relations[*open[o]];
-      t.goals.push_back(
-          {r.kind == RelationKind::On ? GoalKind::On : GoalKind::In, o, r.carrier, {}, *open[o]});
-      continue;
-    }
-    const Eigen::Vector3d p = s.estimate(o, s.frame_count() - 1);
-    const Place<Scalar>* place = nullptr;
-    for (const auto& pl : places) {
-      const Eigen::Vector3d lo = pl.min.template cast<double>(), hi = pl.max.template cast<double>();
-      if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) {
-        place = &pl;
-        break;
-      }
-    }
-    if (place != nullptr) {
-      t.goals.push_back({GoalKind::At, o, std::nullopt, place->name, std::nullopt});
-    } else {
-      t.unplaced.push_back(o);
-    }
+const Place<Scalar>* place_of(const Eigen::Vector3d& p, const std::vector<Place<Scalar>>& places) {
+  for (const auto& pl : places) {
+    const Eigen::Vector3d lo = pl.min.template cast<double>(), hi = pl.max.template cast<double>();
+    if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) return &pl;
   }
+  return nullptr;
 }
 
 }  // namespace detail
+
+/// @brief The goal facts that hold at frame @p frame of @p s: (on o j) / (in o j) for each
+/// relation of @p task that holds there (start_frame <= frame < end_frame), and (at o place) for
+/// each other object, from its estimated position at @p frame; in object order. An object in no
+/// place is added to @p unplaced (if not null). learn_task()'s goals are those of the last frame.
+/// @throws InvalidArgument if @p frame is not a frame of @p s.
+template <typename Scalar>
+[[nodiscard]] std::vector<Goal> goals_at(const InferenceState& s, const LearnedTask& task,
+                                         const std::vector<Place<Scalar>>& places, std::size_t frame,
+                                         std::vector<ObjectIndex>* unplaced = nullptr) {
+  HIFES_REQUIRE(frame < s.frame_count(), "goals_at: expected a frame < " + std::to_string(s.frame_count()) +
+                                             ", got " + std::to_string(frame));
+  std::vector<std::optional<std::size_t>> holds(s.object_count());
+  for (std::size_t i = 0; i < task.relations.size(); ++i) {
+    const Relation& r = task.relations[i];
+    if (r.start_frame <= frame && (!r.end_frame || *r.end_frame > frame)) holds[r.object] = i;
+  }
+  std::vector<Goal> out;
+  for (ObjectIndex o = 0; o < s.object_count(); ++o) {
+    if (holds[o]) {
+      const Relation& r = task.relations[*holds[o]];
+      out.push_back({r.kind == RelationKind::On ? GoalKind::On : GoalKind::In, o, r.carrier, {}, *holds[o]});
+    } else if (const auto* place = detail::place_of(s.estimate(o, frame), places)) {
+      out.push_back({GoalKind::At, o, std::nullopt, place->name, std::nullopt});
+    } else if (unplaced != nullptr) {
+      unplaced->push_back(o);
+    }
+  }
+  return out;
+}
 
 /// @brief Builds relations, goals and usages.
 ///
@@ -340,7 +374,7 @@ template <typename Scalar>
   relations.close_ended(s.frame_count());  // the relations still open, then the carrying evidence of each
   detail::add_initial_containment(s, t);
   detail::add_usages(s, t);
-  detail::add_goals(s, relations.open(), places, t);
+  if (s.frame_count() > 0) t.goals = goals_at(s, t, places, s.frame_count() - 1, &t.unplaced);
   return t;
 }
 

@@ -82,6 +82,26 @@ struct ObserveOptions {
   }
 };
 
+/// @brief @p goals as sorted PDDL facts with the names @p objects: "(at dish-green shelf)",
+/// "(on a b)", "(in a b)".
+[[nodiscard]] inline std::vector<std::string> goal_strings(const std::vector<std::string>& objects,
+                                                           const std::vector<Goal>& goals) {
+  std::vector<std::string> out;
+  for (const auto& g : goals) {
+    switch (g.kind) {
+      case GoalKind::At: out.push_back("(at " + objects.at(g.object) + " " + g.place + ")"); break;
+      case GoalKind::On:
+        out.push_back("(on " + objects.at(g.object) + " " + objects.at(*g.other) + ")");
+        break;
+      case GoalKind::In:
+        out.push_back("(in " + objects.at(g.object) + " " + objects.at(*g.other) + ")");
+        break;
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 /// @brief Everything observe() found, including the full state for timelines and explanations.
 struct ObserveResult {
   std::vector<std::string>
@@ -100,16 +120,7 @@ struct ObserveResult {
 
   /// @brief The goal facts as sorted, lower-case PDDL: "(at dish-green shelf)", "(on a b)".
   [[nodiscard]] std::vector<std::string> goal_strings() const {
-    std::vector<std::string> out;
-    for (const auto& g : task.goals) {
-      switch (g.kind) {
-        case GoalKind::At: out.push_back("(at " + objects[g.object] + " " + g.place + ")"); break;
-        case GoalKind::On: out.push_back("(on " + objects[g.object] + " " + objects[*g.other] + ")"); break;
-        case GoalKind::In: out.push_back("(in " + objects[g.object] + " " + objects[*g.other] + ")"); break;
-      }
-    }
-    std::sort(out.begin(), out.end());
-    return out;
+    return hifes::goal_strings(objects, task.goals);
   }
   /// @brief The usage facts, sorted and distinct: "(as-mat dish-green)". With @p question_mark,
   /// the paper's spelling "(as-mat? dish-green)" (for people; PDDL tools reject it).

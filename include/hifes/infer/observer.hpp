@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// @file
-/// @brief The online observer: frames pushed one at a time, each event reported as soon as no
-/// later frame can change it, and at the end exactly what observe() gives on the whole stream.
+/// @brief The online observer: frames pushed one at a time, each event, relation, usage and the
+/// goal so far reported as soon as no later frame can change it, and at the end exactly what
+/// observe() gives on the whole stream.
 
 #include <hifes/errors.hpp>
 #include <hifes/infer/events.hpp>
+#include <hifes/infer/goals.hpp>
 #include <hifes/infer/observe.hpp>
 #include <hifes/track/sequence.hpp>
 
@@ -13,6 +15,8 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <map>
+#include <optional>
 #include <set>
 #include <tuple>
 #include <utility>
@@ -42,6 +46,36 @@ struct CertainEvent {
   }
 };
 
+/// @brief A relation the observer knows began (and, once `ended`, how it ended).
+struct CertainRelation {
+  /// The relation as observe() on the whole stream gives it: kind, objects, start_frame,
+  /// covered, rise and initial from the start; end_frame and transient once `ended`;
+  /// carried_frame once a usage as tray or container shows it (Observer::usages()). After
+  /// Observer::finish() it is the whole-stream relation, field for field.
+  Relation relation;
+  std::size_t certain_at = 0;  ///< the last frame pushed when it was certain to have begun
+  double certain_time = 0.0;   ///< that frame's time (s)
+  bool ended = false;          ///< its end is certain (relation.end_frame: none if it held to the end)
+  std::size_t ended_at = 0;    ///< the last frame pushed when its end became certain
+  double ended_time = 0.0;     ///< that frame's time (s)
+};
+
+/// @brief A usage the observer knows for certain.
+struct CertainUsage {
+  Usage usage;                 ///< as observe() gives it; usage.relation indexes Observer::relations()
+  std::size_t certain_at = 0;  ///< the last frame pushed when it became certain
+  double certain_time = 0.0;   ///< that frame's time (s)
+};
+
+/// @brief What the last Observer::push() or Observer::finish() made certain.
+struct ObserverChanges {
+  std::vector<CertainEvent> events;          ///< the events, as push() returns them
+  std::vector<std::size_t> relations_begun;  ///< indices into Observer::relations() of relations now known
+  std::vector<std::size_t> relations_ended;  ///< ... and of those whose end is now known
+  std::vector<std::size_t> usages;           ///< indices into Observer::usages()
+  bool goals = false;                        ///< Observer::goals() changed (facts, not only the frame)
+};
+
 /// @brief How far the state of an observed prefix is final (Observer::settled()): what observe()
 /// gives before these frames it gives there on every longer stream.
 struct Settled {
@@ -59,6 +93,12 @@ struct Settled {
 };
 
 namespace detail {
+/// An event's identity (frame, type, objects): what the observer has reported.
+using EventKey = std::tuple<std::size_t, int, ObjectIndex, ObjectIndex>;
+inline EventKey event_key(const Event& e) {
+  return {e.frame, static_cast<int>(e.type), e.object, e.other.value_or(no_object)};
+}
+
 /// How far the state of an observed prefix is final (Settled). What may still change, rule by
 /// rule (docs/algorithm.md, "Online"):
 /// - everything in the last `tail` seconds: 2 v_window (the velocities, so s_M and S_C), gap_max
@@ -183,6 +223,268 @@ inline bool is_certain(const InferenceState& s, const Event& e, const Settled& s
   }
   return true;
 }
+
+/// Which relations, usages and goals of an observed prefix no later frame can change
+/// (Observer). Given the events reported so far, per object x the frame ev[x] before which all
+/// of x's events are final (its movement is, and every event of it before is reported):
+/// - a relation begins for certain with its LOAD or BOX, once that event is reported and what
+///   tells a cover (cover_rise_of(): the rest that follows) is final;
+/// - its end is certain when the scan for it (relation_end_from(), one step at a time, each
+///   step's reads final) reaches the frame it ended at, and every event that could replace it
+///   (of an object connected to it by stored pairs: a new relation of it, a cover, a cycle) is
+///   final up to there; until then it surely holds before min(the scan, those events);
+/// - as-mat / as-storage once it is sure not to be transient; as-tray / as-container once, in
+///   the frames it surely holds, its carrier was carried with it and moved more than a_disp;
+/// - the goals at the last frame before which all of that (and every estimate) is final.
+class TaskWatch {
+ public:
+  TaskWatch() = default;
+
+  // One evaluation of a prefix: @p s and @p t observe()'s state and task of it, @p ev as above.
+  // Appends what became certain at frame @p now (time @p at) to @p relations / @p usages and
+  // the indices to @p ch.
+  template <typename Scalar>
+  void update(const InferenceState& s, const LearnedTask& t, const Settled& settled,
+              const std::set<EventKey>& reported, const std::vector<std::size_t>& ev,
+              const std::vector<Place<Scalar>>& places, std::size_t now, double at,
+              std::vector<CertainRelation>& relations, std::vector<CertainUsage>& usages,
+              ObserverChanges& ch) {
+    const std::size_t nf = s.frame_count();
+    const std::vector<std::size_t> cev = component_frontier(s, ev);
+    std::size_t g0 = std::min(settled.all(), *std::min_element(ev.begin(), ev.end()));
+    for (const Relation& r : t.relations) {
+      const ObjectIndex o = r.object, c = r.carrier;
+      const std::size_t h = std::min({settled.frame, settled.movement[o], settled.movement[c]});
+      auto it = entries_.find(key_of(r));
+      if (it == entries_.end()) {
+        if (!begins(s, r, settled, reported, h)) {
+          g0 = std::min(g0, r.initial ? std::size_t{0} : r.start_frame);
+          continue;
+        }
+        Entry e;
+        e.index = relations.size();
+        e.scan = r.start_frame + 1;
+        e.carried_scan = r.start_frame;
+        CertainRelation cr;
+        cr.relation = r;
+        cr.relation.end_frame.reset();
+        cr.relation.transient = false;
+        cr.relation.carried_frame.reset();
+        cr.certain_at = now, cr.certain_time = at;
+        relations.push_back(cr);
+        ch.relations_begun.push_back(e.index);
+        it = entries_.emplace(key_of(r), e).first;
+      }
+      Entry& e = it->second;
+      CertainRelation& cr = relations[e.index];
+      if (e.done) continue;
+      std::size_t hold = 0;  // r surely holds before this frame (not yet ended)
+      if (!cr.ended) {
+        const std::size_t frontier = cev[find(o)];
+        if (r.initial || end_certain(s, r, e, h, frontier, nf)) {
+          cr.ended = true, cr.ended_at = now, cr.ended_time = at;
+          cr.relation.end_frame = r.end_frame;
+          cr.relation.transient =
+              s.ext.transient && r.end_frame &&
+              s.states.time(*r.end_frame) - s.states.time(r.start_frame) < s.params.gap_max;
+          ch.relations_ended.push_back(e.index);
+        } else {
+          hold = std::min(e.scan, frontier);
+          g0 = std::min(g0, hold);
+        }
+      }
+      usages_of(s, r, e, cr, hold, h, now, at, usages, ch);
+    }
+    // An object hidden from the start (K6) holds an initial relation only if it comes out
+    // above its container: until that is final, no goal (it would hold from frame 0).
+    for (ObjectIndex k = 0; k < s.object_count() && g0 > 0; ++k) {
+      const std::uint32_t o = s.occluder[k][0];
+      if (o == no_object || s.rec(k, 0) || s.states.pair(k, o).hierarchy.source(0) != Source::K6) continue;
+      std::size_t f = 0;
+      while (f < nf && !s.rec(k, f)) ++f;
+      if (f >= std::min({settled.frame, settled.movement[k], settled.movement[o]})) g0 = 0;
+    }
+    if (g0 == 0) return;
+    std::vector<Goal> goals = goals_at(s, t, places, g0 - 1);
+    for (Goal& g : goals) {
+      if (g.relation) g.relation = entries_.at(key_of(t.relations[*g.relation])).index;
+    }
+    set_goals(std::move(goals), g0 - 1, ch);
+  }
+
+  // The end of the stream: everything in @p t (observe() of the whole stream) is certain now.
+  void finish(const LearnedTask& t, std::size_t now, double at, std::vector<CertainRelation>& relations,
+              std::vector<CertainUsage>& usages, ObserverChanges& ch) {
+    for (const Relation& r : t.relations) {
+      auto it = entries_.find(key_of(r));
+      if (it == entries_.end()) {
+        Entry e;
+        e.index = relations.size();
+        CertainRelation cr;
+        cr.certain_at = now, cr.certain_time = at;
+        relations.push_back(cr);
+        ch.relations_begun.push_back(e.index);
+        it = entries_.emplace(key_of(r), e).first;
+      }
+      CertainRelation& cr = relations[it->second.index];
+      cr.relation = r;
+      if (!cr.ended) {
+        cr.ended = true, cr.ended_at = now, cr.ended_time = at;
+        ch.relations_ended.push_back(it->second.index);
+      }
+    }
+    for (const Usage& u : t.usages) {
+      Entry& e = entries_.at(key_of(t.relations[u.relation]));
+      const bool carry = u.kind == UsageKind::Tray || u.kind == UsageKind::Container;
+      bool& reported = carry ? e.carry_reported : e.base_reported;
+      if (reported) continue;
+      reported = true;
+      report(usages, ch, {u.kind, u.object, e.index, u.frame}, now, at);
+    }
+    std::vector<Goal> goals = t.goals;
+    for (Goal& g : goals) {
+      if (g.relation) g.relation = entries_.at(key_of(t.relations[*g.relation])).index;
+    }
+    set_goals(std::move(goals), now, ch);
+  }
+
+  const std::vector<Goal>& goals() const { return goals_; }
+  std::optional<std::size_t> goal_frame() const { return goal_frame_; }
+
+ private:
+  using Key = std::tuple<std::size_t, int, ObjectIndex, ObjectIndex, bool, bool>;
+  static Key key_of(const Relation& r) {
+    return {r.start_frame, static_cast<int>(r.kind), r.object, r.carrier, r.covered, r.initial};
+  }
+  struct Entry {
+    std::size_t index = 0;         // into the observer's relations
+    std::size_t scan = 0;          // the end scan's next step (the steps before are final)
+    std::size_t carried_scan = 0;  // the carrying evidence is read before this frame
+    std::optional<std::size_t> carried;
+    double moved = 0.0;
+    bool base_done = false, carry_done = false, done = false;
+    bool base_reported = false, carry_reported = false;
+  };
+
+  // Per object, the least ev over the objects connected to it by stored pairs (union-find).
+  std::vector<std::size_t> component_frontier(const InferenceState& s, const std::vector<std::size_t>& ev) {
+    parent_.resize(s.object_count());
+    for (std::size_t k = 0; k < parent_.size(); ++k) parent_[k] = static_cast<ObjectIndex>(k);
+    for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
+      const auto& p = s.states.stored_at(i).pair;
+      const ObjectIndex a = find(p.first), b = find(p.second);
+      if (a != b) parent_[a] = b;
+    }
+    std::vector<std::size_t> out(s.object_count(), std::numeric_limits<std::size_t>::max());
+    for (ObjectIndex k = 0; k < s.object_count(); ++k) out[find(k)] = std::min(out[find(k)], ev[k]);
+    return out;
+  }
+  ObjectIndex find(ObjectIndex k) {
+    while (parent_[k] != k) k = parent_[k] = parent_[parent_[k]];
+    return k;
+  }
+
+  // Has @p r begun for certain (its event reported, a cover told)? @p h: o's and c's bound.
+  static bool begins(const InferenceState& s, const Relation& r, const Settled& settled,
+                     const std::set<EventKey>& reported, std::size_t h) {
+    if (r.initial) return r.end_frame && *r.end_frame < h;  // its end, the first sighting, is final
+    Event e;
+    e.type = r.kind == RelationKind::On || r.covered ? EventType::Load : EventType::Box;
+    e.object = r.covered ? r.carrier : r.object;
+    e.other = r.covered ? r.object : r.carrier;
+    e.frame = r.start_frame;
+    if (reported.count(event_key(e)) == 0) return false;
+    std::size_t reach = e.frame;
+    (void)cover_rise_of(s, e, &reach);
+    return reach < std::min(settled.frame, settled.movement[e.object]);
+  }
+
+  // Is the end of @p r (observe()'s on the prefix) final? Steps the end scan on while its reads
+  // are final (before @p h); the events that could replace it are final before @p frontier.
+  static bool end_certain(const InferenceState& s, const Relation& r, Entry& e, std::size_t h,
+                          std::size_t frontier, std::size_t nf) {
+    const std::size_t until = r.end_frame ? *r.end_frame + 1 : nf;
+    std::optional<std::size_t> found;
+    std::size_t n = e.scan;
+    while (n < until) {
+      const std::size_t n0 = n;
+      std::size_t reach = 0;
+      found = relation_end_from(s, r.object, r.carrier, n, n0 + 1, &reach);
+      if (reach >= h) {
+        n = n0, found.reset();
+        break;
+      }
+      if (found) break;
+    }
+    e.scan = n;
+    if (!r.end_frame || *r.end_frame >= frontier) return false;
+    return found ? *found == *r.end_frame : n > *r.end_frame;
+  }
+
+  // The usages @p r shows, as far as certain: as-mat / as-storage once it cannot be transient,
+  // as-tray / as-container once the frames it surely holds show the carrying.
+  void usages_of(const InferenceState& s, const Relation& r, Entry& e, CertainRelation& cr, std::size_t hold,
+                 std::size_t h, std::size_t now, double at, std::vector<CertainUsage>& usages,
+                 ObserverChanges& ch) {
+    const auto& times = s.states.times();
+    if (!e.base_done) {
+      const bool lasting =
+          !s.ext.transient || (cr.ended && !cr.relation.transient) ||
+          (!cr.ended && hold < times.size() && times[hold] - times[r.start_frame] >= s.params.gap_max);
+      if (cr.ended && cr.relation.transient) {
+        e.base_done = e.carry_done = e.done = true;
+        return;
+      }
+      if (!lasting) return;
+      e.base_done = e.base_reported = true;
+      report(usages, ch,
+             {r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, e.index,
+              r.start_frame},
+             now, at);
+    }
+    if (!e.carry_done) {
+      const std::size_t end = cr.ended ? cr.relation.end_frame.value_or(times.size()) : hold;
+      const std::size_t upto = std::min(end, h);
+      const auto& mj = s.states.object(r.carrier).movement;
+      const auto& pc = s.states.pair(r.object, r.carrier).co_movement;
+      for (std::size_t& n = e.carried_scan; n < upto; ++n) {
+        if (!e.carried && mj[n] == Movement::Yes && pc[n] == CoMovement::Yes) e.carried = n;
+        e.moved = std::max(e.moved, (s.estimate(r.carrier, n) - s.estimate(r.carrier, r.start_frame)).norm());
+      }
+      if (e.carried && e.moved > s.params.a_disp) {
+        e.carry_done = e.carry_reported = true;
+        cr.relation.carried_frame = e.carried;
+        report(usages, ch,
+               {r.kind == RelationKind::On ? UsageKind::Tray : UsageKind::Container, r.carrier, e.index,
+                *e.carried},
+               now, at);
+      } else if (cr.ended && e.carried_scan >= end) {
+        e.carry_done = true;
+      }
+    }
+    e.done = cr.ended && e.base_done && e.carry_done;
+  }
+
+  static void report(std::vector<CertainUsage>& usages, ObserverChanges& ch, const Usage& u, std::size_t now,
+                     double at) {
+    ch.usages.push_back(usages.size());
+    usages.push_back({u, now, at});
+  }
+
+  void set_goals(std::vector<Goal> goals, std::size_t frame, ObserverChanges& ch) {
+    const auto fact = [](const Goal& g) { return std::make_tuple(g.kind, g.object, g.other, g.place); };
+    bool same = goal_frame_.has_value() && goals.size() == goals_.size();
+    for (std::size_t i = 0; same && i < goals.size(); ++i) same = fact(goals[i]) == fact(goals_[i]);
+    ch.goals = ch.goals || !same;
+    goals_ = std::move(goals);
+    goal_frame_ = frame;
+  }
+
+  std::map<Key, Entry> entries_;
+  std::vector<ObjectIndex> parent_;
+  std::vector<Goal> goals_;
+  std::optional<std::size_t> goal_frame_;
+};
 }  // namespace detail
 
 /// @brief Observes a demonstration while it happens.
@@ -195,6 +497,10 @@ inline bool is_certain(const InferenceState& s, const Event& e, const Settled& s
 /// frames since). finish() ends the stream: the rest of the events
 /// become certain at the last frame, and result() is observe() on the whole stream, exactly.
 /// So every event is reported once, and what was reported is never taken back.
+///
+/// The task likewise (detail::TaskWatch): relations() when each has surely begun and when its
+/// end is known, usages(), and goals(), the goal at goal_frame(), the latest frame no later
+/// frame can change; changes() lists what the last push() or finish() made certain.
 ///
 /// Latency at the defaults: about 3-3.5 s after an event (the rules' windows, 2.3 s, plus
 /// gap_max and up to one period; measured 2.8-3.6 s on the shipped tracks); longer while an
@@ -234,6 +540,7 @@ class Observer {
   std::vector<CertainEvent> push(Scalar time, const std::vector<ObservationType>& frame) {
     if (finished_) throw InvalidArgument("Observer::push: the stream has ended (finish() was called)");
     seq_.append_frame(time, frame);
+    changes_ = {};
     const double t = static_cast<double>(time);
     if (evaluated_ && t - last_evaluation_ < options_.period) return {};
     return evaluate(false);
@@ -245,6 +552,7 @@ class Observer {
   std::vector<CertainEvent> finish() {
     if (finished_) throw InvalidArgument("Observer::finish: the stream has ended already");
     if (seq_.empty()) throw InvalidArgument("Observer::finish: no frame was pushed");
+    changes_ = {};
     auto out = evaluate(true);
     finished_ = true;
     return out;
@@ -255,6 +563,20 @@ class Observer {
   [[nodiscard]] const ObserveResult& result() const noexcept { return result_; }
   /// @brief Every event reported so far, in the order reported.
   [[nodiscard]] const std::vector<CertainEvent>& events() const noexcept { return events_; }
+  /// @brief Every relation known to have begun, in the order known (CertainRelation: its end
+  /// once certain). After finish(): every relation of result(), as there.
+  [[nodiscard]] const std::vector<CertainRelation>& relations() const noexcept { return relations_; }
+  /// @brief Every usage known, in the order known; Usage::relation indexes relations().
+  [[nodiscard]] const std::vector<CertainUsage>& usages() const noexcept { return usages_; }
+  /// @brief The goal facts at goal_frame() (goals_at() of it, no later frame changes them), in
+  /// object order; Goal::relation indexes relations(). After finish(): result()'s goals.
+  [[nodiscard]] const std::vector<Goal>& goals() const noexcept { return task_.goals(); }
+  /// @brief The frame goals() are the goal at: the latest before which everything they read is
+  /// final; none while nothing is (an object not yet seen, say). After finish(): the last frame.
+  [[nodiscard]] std::optional<std::size_t> goal_frame() const noexcept { return task_.goal_frame(); }
+  /// @brief What the last push() or finish() made certain: events, relations begun and ended,
+  /// usages, and whether goals() changed.
+  [[nodiscard]] const ObserverChanges& changes() const noexcept { return changes_; }
   /// @brief How far the state no longer changes, as of the last evaluation (everything after
   /// finish()).
   [[nodiscard]] const Settled& settled() const noexcept { return settled_; }
@@ -268,11 +590,6 @@ class Observer {
   [[nodiscard]] bool finished() const noexcept { return finished_; }
 
  private:
-  using Key = std::tuple<std::size_t, int, ObjectIndex, ObjectIndex>;
-  static Key key_of(const Event& e) {
-    return {e.frame, static_cast<int>(e.type), e.object, e.other.value_or(no_object)};
-  }
-
   std::vector<CertainEvent> evaluate(bool end) {
     result_ = observe(seq_, options_.observe);
     ++evaluations_;
@@ -290,7 +607,7 @@ class Observer {
     bool stop_certain = false;
     for (const Event& e : result_.events) {
       if (!end && e.frame >= settled_.frame) break;  // sorted by frame: nothing later is certain
-      if (reported_.count(key_of(e)) != 0) continue;
+      if (reported_.count(detail::event_key(e)) != 0) continue;
       if (!end) {
         bool certain = false;
         if (e.type == EventType::Start) {
@@ -304,10 +621,23 @@ class Observer {
         }
         if (!certain) continue;
       }
-      reported_.insert(key_of(e));
+      reported_.insert(detail::event_key(e));
       out.push_back({e, nf - 1, last_evaluation_});
     }
     events_.insert(events_.end(), out.begin(), out.end());
+    changes_.events = out;
+    if (end) {
+      task_.finish(result_.task, nf - 1, last_evaluation_, relations_, usages_, changes_);
+    } else {
+      // ev[x]: x's events before it are final (its movement is) and reported (Settled, TaskWatch).
+      std::vector<std::size_t> ev(seq_.object_count());
+      for (ObjectIndex k = 0; k < ev.size(); ++k) ev[k] = std::min(settled_.frame, settled_.movement[k]);
+      for (const Event& e : result_.events) {
+        if (e.frame < ev[e.object] && reported_.count(detail::event_key(e)) == 0) ev[e.object] = e.frame;
+      }
+      task_.update(result_.state, result_.task, settled_, reported_, ev, seq_.places(), nf - 1,
+                   last_evaluation_, relations_, usages_, changes_);
+    }
     return out;
   }
 
@@ -315,7 +645,11 @@ class Observer {
   TrackSequence<Scalar> seq_;
   ObserveResult result_;
   std::vector<CertainEvent> events_;
-  std::set<Key> reported_;
+  std::set<detail::EventKey> reported_;
+  detail::TaskWatch task_;
+  std::vector<CertainRelation> relations_;
+  std::vector<CertainUsage> usages_;
+  ObserverChanges changes_;
   Settled settled_;
   std::size_t evaluations_ = 0;
   double last_evaluation_ = 0.0;

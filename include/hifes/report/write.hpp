@@ -130,6 +130,55 @@ inline void write_json_event(std::ostream& out, const std::vector<std::string>& 
       << ", \"certain_time\": " << detail::format_number(c.certain_time) << "}\n";
 }
 
+/// @brief Writes what the last Observer::push() or finish() made certain (Observer::changes()),
+/// one line of JSON each (docs/json.md): the events ("hifes-event-1"), each relation begun and
+/// each ended ("hifes-relation-1"), each usage ("hifes-usage-1"), and the goals when they changed
+/// ("hifes-goals-1").
+template <typename Scalar>
+void write_json_changes(std::ostream& out, const Observer<Scalar>& obs) {
+  const auto& names = obs.track().object_names();
+  const auto& ch = obs.changes();
+  const auto time = [&](std::size_t n) {
+    return detail::format_number(static_cast<double>(obs.track().time(n)));
+  };
+  const auto certain = [&](std::size_t frame, double t) {
+    return ", \"certain_frame\": " + std::to_string(frame) +
+           ", \"certain_time\": " + detail::format_number(t) + "}\n";
+  };
+  for (const auto& c : ch.events) write_json_event(out, names, c);
+  const auto relation = [&](std::size_t i, bool ended) {
+    const CertainRelation& c = obs.relations().at(i);
+    const Relation& r = c.relation;
+    const bool end = ended && r.end_frame.has_value();
+    out << "{\"format\": \"hifes-relation-1\", \"change\": \"" << (ended ? "ends" : "begins")
+        << "\", \"relation\": \"" << (r.kind == RelationKind::On ? "on" : "in")
+        << "\", \"object\": " << detail::json_string(names.at(r.object))
+        << ", \"carrier\": " << detail::json_string(names.at(r.carrier))
+        << ", \"start_frame\": " << r.start_frame << ", \"start_time\": " << time(r.start_frame)
+        << ", \"end_frame\": " << (end ? std::to_string(*r.end_frame) : std::string("null"))
+        << ", \"end_time\": " << (end ? time(*r.end_frame) : std::string("null"))
+        << ", \"covered\": " << (r.covered ? "true" : "false")
+        << ", \"initial\": " << (r.initial ? "true" : "false")
+        << certain(ended ? c.ended_at : c.certain_at, ended ? c.ended_time : c.certain_time);
+  };
+  for (const std::size_t i : ch.relations_begun) relation(i, false);
+  for (const std::size_t i : ch.relations_ended) relation(i, true);
+  for (const std::size_t i : ch.usages) {
+    const CertainUsage& u = obs.usages().at(i);
+    out << "{\"format\": \"hifes-usage-1\", \"usage\": \"" << to_string(u.usage.kind)
+        << "\", \"object\": " << detail::json_string(names.at(u.usage.object))
+        << ", \"frame\": " << u.usage.frame << ", \"time\": " << time(u.usage.frame)
+        << certain(u.certain_at, u.certain_time);
+  }
+  if (ch.goals && obs.goal_frame()) {
+    const std::size_t g = *obs.goal_frame();
+    out << "{\"format\": \"hifes-goals-1\", \"frame\": " << g << ", \"time\": " << time(g) << ", \"goals\": ";
+    detail::json_list(out, goal_strings(names, obs.goals()));
+    const std::size_t last = obs.track().frame_count() - 1;
+    out << certain(last, static_cast<double>(obs.track().time(last)));
+  }
+}
+
 /// @brief Writes the goals and usages for a person to read, with the paper's `as-mat?` spelling.
 inline void write_text(std::ostream& out, const ObserveResult& r) {
   out << "objects: ";
