@@ -404,21 +404,25 @@ class TaskWatch {
   static bool end_certain(const InferenceState& s, const Relation& r, Entry& e, std::size_t h,
                           std::size_t frontier, std::size_t nf) {
     const std::size_t until = r.end_frame ? *r.end_frame + 1 : nf;
-    std::optional<std::size_t> found;
+    constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+    std::size_t found = none;  // the end the scan found, with final reads
     std::size_t n = e.scan;
     while (n < until) {
       const std::size_t n0 = n;
       std::size_t reach = 0;
-      found = relation_end_from(s, r.object, r.carrier, n, n0 + 1, &reach);
+      const auto end = relation_end_from(s, r.object, r.carrier, n, n0 + 1, &reach);
       if (reach >= h) {
-        n = n0, found.reset();
+        n = n0;
         break;
       }
-      if (found) break;
+      if (end) {
+        found = *end;
+        break;
+      }
     }
     e.scan = n;
     if (!r.end_frame || *r.end_frame >= frontier) return false;
-    return found ? *found == *r.end_frame : n > *r.end_frame;
+    return found != none ? found == *r.end_frame : n > *r.end_frame;
   }
 
   // The usages @p r shows, as far as certain: as-mat / as-storage once it cannot be transient,
