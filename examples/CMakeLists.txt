@@ -16,12 +16,20 @@ if(HIFES_INSTALL)
   install(TARGETS hifes-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# Numbered, self-contained examples; CI builds and runs each.
+# Numbered, self-contained examples; CI builds and runs each. Header-only, as a user's program
+# starts; with HIFES_EXAMPLES_COMPILED they link the compiled mode instead (the sanitizer build
+# of the test command, tests/run.sh: the g++ build compiles them header-only, and under clang
+# the README's example is header-only; example 03 takes 51 s to compile header-only there, 7 s
+# in the compiled mode).
+option(HIFES_EXAMPLES_COMPILED "Link the numbered examples to the compiled mode (hifes::compiled)" OFF)
 file(GLOB _examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
 foreach(src IN LISTS _examples)
   get_filename_component(name ${src} NAME_WE)
   add_executable(example_${name} ${src})
   target_link_libraries(example_${name} PRIVATE hifes::hifes)
+  if(HIFES_EXAMPLES_COMPILED AND TARGET hifes_compiled)
+    target_link_libraries(example_${name} PRIVATE hifes_compiled)
+  endif()
   if(TARGET hifes_test_options)
     target_link_libraries(example_${name} PRIVATE hifes_test_options)
   endif()

@@ -85,8 +85,11 @@ endif()
 # --warn NoTests: a test whose name ctest mangles (a ";" splits it) fails instead of running nothing.
 catch_discover_tests(hifes_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} EXTRA_ARGS --warn NoTests)
 
-# The compiled mode gives what header-only gives, on the shipped tracks.
-if(TARGET hifes_compiled)
+# The compiled mode gives what header-only gives, on the shipped tracks. Off in the sanitizer
+# build of the test command (tests/run.sh): the g++ build compares the two modes, and the
+# header-only program alone takes a minute to compile under clang with the sanitizers.
+option(HIFES_MODE_CHECK "Compare the compiled mode's output with header-only's (compiled_mode_same_output_as_header_only)" ON)
+if(TARGET hifes_compiled AND HIFES_MODE_CHECK)
   foreach(mode header_only compiled)
     add_executable(hifes_mode_${mode} mode_check.cpp)
     target_link_libraries(hifes_mode_${mode} PRIVATE hifes::hifes hifes_test_options)

@@ -33,9 +33,11 @@ run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RE
 export HIFES_SWEEP_SEEDS=3
 # Line tables only, not full debug information: a sanitizer report still names file and line,
 # and the build is an eighth shorter.
+# The numbered examples link the compiled mode here (header-only in the g++ build above), and
+# the comparison of the two modes runs above only: 150 s less compiling.
 run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SANITIZE=ON \
     -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_CXX_FLAGS_DEBUG="-gline-tables-only" -DHIFES_HEADER_CHECK=OFF \
-    -DHIFES_BUILD_FUZZERS=ON
+    -DHIFES_BUILD_FUZZERS=ON -DHIFES_EXAMPLES_COMPILED=ON -DHIFES_MODE_CHECK=OFF
 unset HIFES_SWEEP_SEEDS
 # The fuzz targets (libFuzzer, built above with the sanitizers), a minute each, one per core; a
 # finding fails CI.

@@ -171,8 +171,11 @@ Streamed check_online(const std::string& name, const test::Seq& seq, hifes::Obse
       // continuation other than this one). Everything held certain holds there too.
       // Other continuations: the camera goes blind, every object freezes where it is, or each
       // one glides off at a speed of its own (what rides on another leaves it).
+      // (At every evaluation in the Release run; at every sixth under the sanitizers.)
       static const char* const futures[] = {"ended", "gone blind", "frozen", "scattered"};
+      const std::size_t every = static_cast<std::size_t>(20 / test::sweep_share(20));
       for (const std::size_t more : {std::size_t{1}, std::size_t{6}, std::size_t{25}}) {
+        if (evaluations % every != 0) break;
         for (const int future : {0, 1, 2, 3}) {
           if (future == 0 && n + more >= seq.frame_count()) continue;
           INFO("against the stream " << futures[future] << " " << more << " frames later");
@@ -283,7 +286,8 @@ TEST_CASE("online: every generated demonstration streamed gives observe() at the
                                  << relations << ", usages " << usages_early << " of " << usages);
 }
 
-TEST_CASE("online: the hand-written scenes and the shipped tracks streamed give observe()", "[observer]") {
+TEST_CASE("online: the hand-written scenes streamed give observe(), lifted off or carried, in both orders",
+          "[observer]") {
   for (auto bring : {test::Bring::On, test::Bring::Over, test::Bring::Into}) {
     for (double hz : {2.0, 7.0, 15.0, 30.0}) {
       for (int drop : {0, 4}) {
@@ -306,6 +310,10 @@ TEST_CASE("online: the hand-written scenes and the shipped tracks streamed give 
       }
     }
   }
+}
+
+TEST_CASE("online: the shipped tracks streamed give observe(), every frame and with the paper's method",
+          "[observer]") {
   for (const char* f : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
     const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f);
     (void)check_online(f, seq);
