@@ -109,7 +109,7 @@ inline Seq hand_track(const HandScene& sc, std::size_t* rest_frame = nullptr) {
     const double c = sc.carry && !sc.lift_off ? ramp(t, 5.0, 8.0) : 0.0;
     const Eigen::Vector3d l = l0 + c * (shelf - l0);
     if (c > 0.0) u += l - l0;
-    if (sc.lift_off) {  // up 0.15 m, across to (0.75, 0.25), down to the table
+    if (sc.lift_off && t >= 5.0) {  // from 5 s: up 0.15 m, across to (0.75, 0.25), down to the table
       const double lu = ramp(t, 5.0, 5.6), la = ramp(t, 5.4, 6.6), ld = ramp(t, 6.4, 7.0);
       u.x() += 0.20 * la, u.y() += 0.40 * la;
       u.z() = (1.0 - ld) * (zu1 + 0.15 * lu) + ld * zu0;

@@ -108,6 +108,27 @@ TEST_CASE("visible support, generated: a cup and a bowl on trays that stay visib
                   "move 8.0 4.0 tray-big 0.60 1.15 1.01\n");
 }
 
+TEST_CASE("a dish put on another and lifted off again: the lower one was a mat, both end on the table",
+          "[wild]") {
+  // The upper dish comes from above (or slides over at its own level), rests on the lower one,
+  // which it hides, and is lifted off to the side: a person says the lower dish served as a mat
+  // and nothing is on anything at the end. Not a cover: the upper dish rose by the lower's
+  // height (a slide at the same level would be one).
+  for (double hz : {7.0, 15.0, 30.0}) {
+    for (const bool swapped : {false, true}) {
+      HandScene sc;
+      sc.hz = hz, sc.lift_off = true;
+      if (swapped) sc.lower = "zz-lower", sc.upper = "aa-upper";
+      INFO(hz << " Hz" << (swapped ? ", names swapped" : ""));
+      const auto r = hifes::observe(test::hand_track(sc));
+      Facts at{"(at " + sc.lower + " table)", "(at " + sc.upper + " table)"};
+      std::sort(at.begin(), at.end());
+      CHECK(r.goal_strings() == at);
+      CHECK(r.usage_strings() == Facts{"(as-mat " + sc.lower + ")"});
+    }
+  }
+}
+
 TEST_CASE("covers: a cup turned over a ball and lifted off again leaves the ball at its place",
           "[wild][cover]") {
   for (double hz : {10.0, 15.0, 30.0, 60.0}) {
