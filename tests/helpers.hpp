@@ -67,6 +67,11 @@ inline int sweep_seeds() {
   return s != nullptr ? std::max(1, std::atoi(s)) : 20;
 }
 
+/// Equal positions, where NaN equals NaN (an estimate not yet known in both).
+inline bool same_position(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return ((a.array() == b.array()) || (a.array().isNaN() && b.array().isNaN())).all();
+}
+
 /// The share of @p n samples a sampling test takes: all of them in the Release run, seeds/20 of
 /// them (at least one) where HIFES_SWEEP_SEEDS makes the sweeps shorter (the sanitizer build).
 inline int sweep_share(int n) { return std::max(1, n * sweep_seeds() / 20); }

@@ -234,10 +234,8 @@ TEST_CASE("storing only the pairs that come within d_near gives the result of st
       bool same_estimates = true;  // estimate and origin of every object at every frame (NaN = NaN)
       for (std::size_t k = 0; k < seq.object_count(); ++k) {
         for (std::size_t n = 0; n < seq.frame_count(); ++n) {
-          const Eigen::Vector3d ea = a.state.estimate(k, n), eb = b.state.estimate(k, n);
-          same_estimates &=
-              ((ea.array() == eb.array()) || (ea.array().isNaN() && eb.array().isNaN())).all() &&
-              a.state.estimate_origin(k, n) == b.state.estimate_origin(k, n);
+          same_estimates &= test::same_position(a.state.estimate(k, n), b.state.estimate(k, n)) &&
+                            a.state.estimate_origin(k, n) == b.state.estimate_origin(k, n);
         }
       }
       CHECK(same_estimates);

@@ -29,10 +29,6 @@ std::string json_of(const hifes::ObserveResult& r) {
   return o.str();
 }
 
-bool same_estimate(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return ((a.array() == b.array()) || (a.array().isNaN() && b.array().isNaN())).all();
-}
-
 // The values of the prefix's state that @p settled says are final and that differ from the
 // final state's: every object's s_R and occluder, and (before its movement bound) s_M and
 // estimate; every pair the final state stores: S_D and S_H, and (before both objects' movement
@@ -52,7 +48,7 @@ std::string settled_differences(const hifes::InferenceState& now, const hifes::I
       if (n >= fm) continue;
       if (a.movement[n] != b.movement[n] || a.movement.source(n) != b.movement.source(n))
         out << "object " << k << " s_M at frame " << n << "; ";
-      if (!same_estimate(now.estimate(k, n), fin.estimate(k, n)) ||
+      if (!test::same_position(now.estimate(k, n), fin.estimate(k, n)) ||
           !(now.estimate_origin(k, n) == fin.estimate_origin(k, n)))
         out << "object " << k << " estimate at frame " << n << "; ";
     }
