@@ -274,34 +274,47 @@ inline void add_initial_containment(const InferenceState& s, LearnedTask& t) {
   }
 }
 
+// Whether @p r, ending at @p end (none: it holds on), is transient (Extensions::transient): it
+// ended within gap_max of its start.
+inline bool is_transient(const InferenceState& s, const Relation& r, std::optional<std::size_t> end) {
+  return s.ext.transient && end && s.states.time(*end) - s.states.time(r.start_frame) < s.params.gap_max;
+}
+
+// What shows a carrier carrying the object of @p r, read frame by frame from its start: the
+// first frame it moved with S_C = Yes, and how far it moved from where it was at the start.
+struct CarryEvidence {
+  std::optional<std::size_t> carried;  // the first carried frame
+  double moved = 0.0;                  // the carrier's furthest distance from its start (m)
+  // Reads frames [from, to) (@p from where the last call stopped).
+  void scan(const InferenceState& s, const Relation& r, std::size_t from, std::size_t to) {
+    const auto& mj = s.states.object(r.carrier).movement;
+    const auto& pc = s.states.pair(r.object, r.carrier).co_movement;
+    for (std::size_t n = from; n < to; ++n) {
+      if (!carried && mj[n] == Movement::Yes && pc[n] == CoMovement::Yes) carried = n;
+      moved = std::max(moved, (s.estimate(r.carrier, n) - s.estimate(r.carrier, r.start_frame)).norm());
+    }
+  }
+  // As-tray / as-container: carried with it, more than a_disp.
+  bool shows(const Parameters& p) const { return carried && moved > p.a_disp; }
+};
+
 // The usages each relation shows: as-mat? or as-storage? of its carrier unless it is transient,
 // and as-tray? or as-container? when the carrier moved with S_C = Yes to more than a_disp from
 // where it was at the start while it held.
 inline void add_usages(const InferenceState& s, LearnedTask& t) {
   for (std::size_t i = 0; i < t.relations.size(); ++i) {
     Relation& r = t.relations[i];
-    const std::size_t end = r.end_frame ? *r.end_frame : s.frame_count();
-    r.transient = s.ext.transient && r.end_frame &&
-                  s.states.time(end) - s.states.time(r.start_frame) < s.params.gap_max;
+    r.transient = is_transient(s, r, r.end_frame);
     if (r.transient) continue;
     t.usages.push_back(
         {r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, i, r.start_frame});
-    const auto& mj = s.states.object(r.carrier).movement;
-    const auto& pc = s.states.pair(r.object, r.carrier).co_movement;
-    bool moved_with = false;
-    double moved = 0.0;
-    for (std::size_t n = r.start_frame; n < end; ++n) {
-      if (mj[n] == Movement::Yes && pc[n] == CoMovement::Yes) {
-        if (!moved_with) r.carried_frame = n;
-        moved_with = true;
-      }
-      moved = std::max(moved, (s.estimate(r.carrier, n) - s.estimate(r.carrier, r.start_frame)).norm());
-    }
-    if (moved_with && moved > s.params.a_disp) {
+    CarryEvidence carry;
+    carry.scan(s, r, r.start_frame, r.end_frame.value_or(s.frame_count()));
+    r.carried_frame.reset();
+    if (carry.shows(s.params)) {
+      r.carried_frame = carry.carried;
       t.usages.push_back({r.kind == RelationKind::On ? UsageKind::Tray : UsageKind::Container, r.carrier, i,
-                          *r.carried_frame});
-    } else {
-      r.carried_frame.reset();
+                          *carry.carried});
     }
   }
 }

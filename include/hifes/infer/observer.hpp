@@ -284,9 +284,7 @@ class TaskWatch {
         if (r.initial || end_certain(s, r, e, h, frontier, nf)) {
           cr.ended = true, cr.ended_at = now, cr.ended_time = at;
           cr.relation.end_frame = r.end_frame;
-          cr.relation.transient =
-              s.ext.transient && r.end_frame &&
-              s.states.time(*r.end_frame) - s.states.time(r.start_frame) < s.params.gap_max;
+          cr.relation.transient = is_transient(s, r, r.end_frame);
           ch.relations_ended.push_back(e.index);
         } else {
           hold = std::min(e.scan, frontier);
@@ -360,8 +358,7 @@ class TaskWatch {
     std::size_t index = 0;         // into the observer's relations
     std::size_t scan = 0;          // the end scan's next step (the steps before are final)
     std::size_t carried_scan = 0;  // the carrying evidence is read before this frame
-    std::optional<std::size_t> carried;
-    double moved = 0.0;
+    CarryEvidence carry;           // what it has read of the carrying so far
     bool base_done = false, carry_done = false, done = false;
     bool base_reported = false, carry_reported = false;
   };
@@ -449,18 +446,16 @@ class TaskWatch {
     if (!e.carry_done) {
       const std::size_t end = cr.ended ? cr.relation.end_frame.value_or(times.size()) : hold;
       const std::size_t upto = std::min(end, h);
-      const auto& mj = s.states.object(r.carrier).movement;
-      const auto& pc = s.states.pair(r.object, r.carrier).co_movement;
-      for (std::size_t& n = e.carried_scan; n < upto; ++n) {
-        if (!e.carried && mj[n] == Movement::Yes && pc[n] == CoMovement::Yes) e.carried = n;
-        e.moved = std::max(e.moved, (s.estimate(r.carrier, n) - s.estimate(r.carrier, r.start_frame)).norm());
+      if (e.carried_scan < upto) {
+        e.carry.scan(s, r, e.carried_scan, upto);
+        e.carried_scan = upto;
       }
-      if (e.carried && e.moved > s.params.a_disp) {
+      if (e.carry.shows(s.params)) {
         e.carry_done = e.carry_reported = true;
-        cr.relation.carried_frame = e.carried;
+        cr.relation.carried_frame = e.carry.carried;
         report(usages, ch,
                {r.kind == RelationKind::On ? UsageKind::Tray : UsageKind::Container, r.carrier, e.index,
-                *e.carried},
+                *e.carry.carried},
                now, at);
       } else if (cr.ended && e.carried_scan >= end) {
         e.carry_done = true;
