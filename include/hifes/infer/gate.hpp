@@ -28,6 +28,7 @@
 #include <hifes/detail/sweep.hpp>
 #include <hifes/infer/knowledge.hpp>
 #include <hifes/infer/parameters.hpp>
+#include <hifes/infer/raw_cache.hpp>
 #include <hifes/infer/state_variables.hpp>
 #include <hifes/track/sequence.hpp>
 
@@ -72,11 +73,15 @@ struct GateReport {
 
 namespace detail {
 template <typename Scalar>
+class GateCache;
+template <typename Scalar>
 std::optional<Accepted> gate_accepted(const TrackSequence<Scalar>& seq, const Parameters& params,
                                       GateReport* report, const KnowledgeSwitches& rules,
                                       std::optional<InferenceState>* state, KnowledgeReport* knowledge,
                                       const Extensions& ext = {},
-                                      PairStorage storage = PairStorage::Interacting);
+                                      PairStorage storage = PairStorage::Interacting,
+                                      RawStateCache<Scalar>* cache = nullptr,
+                                      GateCache<Scalar>* decided = nullptr);
 template <typename Scalar>
 TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Accepted& accepted);
 }  // namespace detail
@@ -130,10 +135,15 @@ struct Gate {
   // Coincide: against the object's own last accepted detection.
   void coincide() {
     std::vector<std::optional<Eigen::Vector3d>> last(no);
+    coincide_from(0, last);
+  }
+  // Coincide over the frames from @p from on, @p last each object's last accepted detection
+  // before it (updated): a forward recurrence, so the frames before are final (GateCache).
+  void coincide_from(std::size_t from, std::vector<std::optional<Eigen::Vector3d>>& last) {
     const double coincide2 = params.gate_coincide * params.gate_coincide * (1.0 + 1e-9);
     std::vector<std::uint8_t> shared(no);
     std::vector<std::pair<double, std::uint32_t>> order;
-    for (std::size_t n = 0; n < nf; ++n) {
+    for (std::size_t n = from; n < nf; ++n) {
       // Which kept detections share a place with another recognized one: only pairs whose x
       // differ by less than gate_coincide (and a margin) are tested (sweep_pairs()).
       std::fill(shared.begin(), shared.end(), 0);
@@ -159,10 +169,19 @@ struct Gate {
   }
 
   // Speed: a spike away from both accepted neighbours within gap_max.
-  void speed() {
+  void speed() { speed_from(0); }
+  // Speed over the frames from @p from on, those before it decided (keep: what speed kept);
+  // only an accepted detection within gap_max before a frame is its reference.
+  void speed_from(std::size_t from) {
     for (ObjectIndex k = 0; k < no; ++k) {
       std::optional<std::size_t> prev;
-      for (std::size_t n = 0; n < nf; ++n) {
+      for (std::size_t m = from; m > 0 && from < nf && t(from) - t(m - 1) <= params.gap_max; --m) {
+        if (keep[k][m - 1]) {
+          prev = m - 1;
+          break;
+        }
+      }
+      for (std::size_t n = from; n < nf; ++n) {
         if (!keep[k][n]) continue;
         std::optional<std::size_t> next;
         for (std::size_t m = n + 1; m < nf && t(m) - t(n) <= params.gap_max; ++m) {
@@ -286,6 +305,77 @@ struct Gate {
   }
 };
 
+/// The coincide and speed rules' decisions on a track that grows frame by frame, kept from one
+/// gate to the next (the Observer's; observe_with()): coincide is a forward recurrence, so only
+/// the new frames are decided, from each object's last accepted detection; speed looks at most
+/// gap_max ahead, so only the frames within gap_max of the last frame before are decided again.
+/// The same decisions as the rules on the whole track. Another track, other parameters, fewer
+/// frames: decided anew.
+template <typename Scalar>
+class GateCache {
+ public:
+  // Sets @p g's keep and why to coincide and speed on its track (what Gate::coincide() and
+  // Gate::speed() would give).
+  void coincide_and_speed(Gate<Scalar>& g) {
+    const std::size_t nf = g.nf, no = g.no;
+    const bool same = frames_ > 0 && nf >= frames_ && no == last_.size() && params_ == g.params &&
+                      g.t(frames_ - 1) == last_time_;
+    if (!same) {
+      frames_ = 0;
+      last_.assign(no, std::nullopt);
+      keep_c_.assign(no, {});
+      why_c_.assign(no, {});
+      keep_s_.assign(no, {});
+      why_s_.assign(no, {});
+    }
+    const std::size_t old = frames_;
+    // Coincide: the frames before are final; the new ones decided from the objects' last accepted.
+    for (ObjectIndex k = 0; k < no; ++k) {
+      std::copy(keep_c_[k].begin(), keep_c_[k].end(), g.keep[k].begin());
+      std::copy(why_c_[k].begin(), why_c_[k].end(), g.why[k].begin());
+    }
+    if (g.params.gate_coincide > 0.0) g.coincide_from(old, last_);
+    for (ObjectIndex k = 0; k < no; ++k) {
+      keep_c_[k].assign(g.keep[k].begin(), g.keep[k].end());
+      why_c_[k].assign(g.why[k].begin(), g.why[k].end());
+    }
+    // Speed: decided again from the first frame whose look-ahead reaches past the old last frame.
+    std::size_t from = old;
+    while (from > 0 && g.t(old - 1) - g.t(from - 1) <= g.params.gap_max) --from;
+    for (ObjectIndex k = 0; k < no; ++k) {
+      std::copy(keep_s_[k].begin(), keep_s_[k].begin() + static_cast<std::ptrdiff_t>(from),
+                g.keep[k].begin());
+      std::copy(why_s_[k].begin(), why_s_[k].begin() + static_cast<std::ptrdiff_t>(from), g.why[k].begin());
+    }
+    g.speed_from(from);
+    bool any = false;
+    for (ObjectIndex k = 0; k < no; ++k) {
+      keep_s_[k].assign(g.keep[k].begin(), g.keep[k].end());
+      why_s_[k].assign(g.why[k].begin(), g.why[k].end());
+      any = any || std::any_of(why_s_[k].begin(), why_s_[k].end(), [](std::uint8_t w) { return w != 0; });
+    }
+    g.dropped_any = any;
+    frames_ = nf;
+    last_time_ = nf > 0 ? g.t(nf - 1) : 0.0;
+    params_ = g.params;
+  }
+
+ private:
+  std::size_t frames_ = 0;  // frames decided
+  double last_time_ = 0.0;  // the time of the last of them
+  Parameters params_;
+  std::vector<std::optional<Eigen::Vector3d>> last_;       // coincide: each object's last accepted
+  std::vector<std::vector<std::uint8_t>> keep_c_, why_c_;  // after coincide
+  std::vector<std::vector<std::uint8_t>> keep_s_, why_s_;  // after coincide and speed
+};
+
+/// The caches observe_with() keeps between the Observer's evaluations.
+template <typename Scalar>
+struct ObserveCache {
+  RawStateCache<Scalar> raw;  ///< the raw state
+  GateCache<Scalar> gate;     ///< the gate's coincide and speed decisions
+};
+
 /// @p seq with the detections that @p accepted drops made unrecognized (Accepted).
 template <typename Scalar>
 TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Accepted& accepted) {
@@ -310,22 +400,26 @@ TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Ac
 /// @p state is left empty otherwise. The track is never copied: the knowledge reads it through
 /// what is accepted.
 template <typename Scalar>
-[[nodiscard]] std::optional<Accepted> gate_accepted(const TrackSequence<Scalar>& seq,
-                                                    const Parameters& params, GateReport* report,
-                                                    const KnowledgeSwitches& rules,
-                                                    std::optional<InferenceState>* state,
-                                                    KnowledgeReport* knowledge, const Extensions& ext,
-                                                    PairStorage storage) {
+[[nodiscard]] std::optional<Accepted> gate_accepted(
+    const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
+    const KnowledgeSwitches& rules, std::optional<InferenceState>* state, KnowledgeReport* knowledge,
+    const Extensions& ext, PairStorage storage, RawStateCache<Scalar>* cache, GateCache<Scalar>* decided) {
   params.validate();
   check_inference_size(seq.object_count(), seq.frame_count());
   Gate<Scalar> g(seq, params);
-  if (params.gate_coincide > 0.0) g.coincide();
-  g.speed();
+  if (decided != nullptr) {
+    decided->coincide_and_speed(g);
+  } else {
+    if (params.gate_coincide > 0.0) g.coincide();
+    g.speed();
+  }
   // Blip, in rounds: the knowledge on what is kept so far says which objects are hidden.
   // Without a candidate no knowledge is needed (the common case costs O(frames x objects)).
   const bool candidate = g.blip_candidate();
   for (int round = 0; round < 8 && candidate; ++round) {
-    InferenceState st = inference_state(seq, params, ext, storage, g.dropped_any ? &g.keep : nullptr);
+    const Accepted* mask = g.dropped_any ? &g.keep : nullptr;
+    InferenceState st = cache != nullptr ? cache->update(seq, params, ext, storage, mask)
+                                         : inference_state(seq, params, ext, storage, mask);
     const KnowledgeReport kr = run_knowledge(st, rules);
     if (!g.blip_round(st)) {
       if (state != nullptr) *state = std::move(st), *knowledge = kr;  // it is what is accepted

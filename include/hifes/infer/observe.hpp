@@ -11,6 +11,7 @@
 #include <hifes/infer/goals.hpp>
 #include <hifes/infer/knowledge.hpp>
 #include <hifes/infer/parameters.hpp>
+#include <hifes/infer/raw_cache.hpp>
 #include <hifes/infer/sanity.hpp>
 #include <hifes/track/sequence.hpp>
 
@@ -160,12 +161,14 @@ template <typename Scalar>
   return p;
 }
 
-/// @brief Runs the detection gate (unless switched off), then Hi-Fes, on @p seq with @p options
-/// and the track's own `# param` lines (effective_parameters()).
-/// @throws InvalidArgument if the sequence is empty, the parameters are invalid, or (strict) a
-///         sanity warning is raised.
+namespace detail {
+/// observe(), with the raw state and the gate's decisions kept in @p caches from one call to the
+/// next (if not null): the Observer's evaluations of a growing track (RawStateCache,
+/// GateCache). The same result either way.
 template <typename Scalar>
-[[nodiscard]] ObserveResult observe(const TrackSequence<Scalar>& seq, const ObserveOptions& given = {}) {
+[[nodiscard]] ObserveResult observe_with(const TrackSequence<Scalar>& seq, const ObserveOptions& given,
+                                         ObserveCache<Scalar>* caches) {
+  RawStateCache<Scalar>* cache = caches != nullptr ? &caches->raw : nullptr;
   ObserveOptions options = given;
   options.params = effective_parameters(seq, given);
   ObserveResult r;
@@ -175,14 +178,18 @@ template <typename Scalar>
   if (options.gate) {
     // What the gate accepts is read through a mask: the track is not copied.
     const auto accepted =
-        detail::gate_accepted(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
-                              &r.knowledge, options.ext, options.pair_storage);
+        gate_accepted(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr, &r.knowledge,
+                      options.ext, options.pair_storage, cache, caches != nullptr ? &caches->gate : nullptr);
     if (!done) {
-      r.state = detail::inference_state(seq, options.params, options.ext, options.pair_storage,
-                                        accepted ? &*accepted : nullptr);
+      const Accepted* mask = accepted ? &*accepted : nullptr;
+      r.state = cache != nullptr
+                    ? cache->update(seq, options.params, options.ext, options.pair_storage, mask)
+                    : inference_state(seq, options.params, options.ext, options.pair_storage, mask);
     }
   } else {
-    r.state = make_inference_state(seq, options.params, options.ext, options.pair_storage);
+    r.state = cache != nullptr
+                  ? cache->update(seq, options.params, options.ext, options.pair_storage, nullptr)
+                  : make_inference_state(seq, options.params, options.ext, options.pair_storage);
   }
   if (options.keep_raw) r.raw = r.state;
   r.warnings = sanity_warnings(seq, r.gate);
@@ -199,6 +206,16 @@ template <typename Scalar>
   r.events = extract_events(r.state);
   r.task = learn_task(r.state, r.events, seq.places());
   return r;
+}
+}  // namespace detail
+
+/// @brief Runs the detection gate (unless switched off), then Hi-Fes, on @p seq with @p options
+/// and the track's own `# param` lines (effective_parameters()).
+/// @throws InvalidArgument if the sequence is empty, the parameters are invalid, or (strict) a
+///         sanity warning is raised.
+template <typename Scalar>
+[[nodiscard]] ObserveResult observe(const TrackSequence<Scalar>& seq, const ObserveOptions& given = {}) {
+  return detail::observe_with<Scalar>(seq, given, nullptr);
 }
 
 // The compiled mode (detail/extern_template.hpp).

@@ -508,9 +508,12 @@ class TaskWatch {
 /// put-on from above that only a later carrying confirms (visible support: until the object
 /// below moves again). docs/algorithm.md, "Online", has each rule's window.
 ///
-/// Cost: each evaluation observes the whole stream so far, so the cost of a frame grows with
-/// the stream's length (tests/bench/bench_inference.cpp, BM_ObserverPush); memory is that of
-/// the track plus one observe() result.
+/// Cost: each evaluation observes the whole stream so far, except what it keeps from the last
+/// one: the raw state variables (velocities, which pairs come near; detail::RawStateCache) and
+/// the gate's coincide and speed decisions (detail::GateCache), computed only for the frames the
+/// new ones reach. The knowledge, estimates, events and task still run over the whole stream,
+/// so the cost of a frame still grows with the stream's length (tests/bench/bench_inference.cpp,
+/// BM_ObserverPush); memory is that of the track, one observe() result and the kept raw state.
 template <typename Scalar = double>
 class Observer {
  public:
@@ -590,7 +593,7 @@ class Observer {
 
  private:
   std::vector<CertainEvent> evaluate(bool end) {
-    result_ = observe(seq_, options_.observe);
+    result_ = detail::observe_with(seq_, options_.observe, &caches_);
     ++evaluations_;
     evaluated_ = true;
     const std::size_t nf = seq_.frame_count();
@@ -643,6 +646,7 @@ class Observer {
   ObserverOptions options_;
   TrackSequence<Scalar> seq_;
   ObserveResult result_;
+  detail::ObserveCache<Scalar> caches_;  // the raw state and gate decisions so far, kept between evaluations
   std::vector<CertainEvent> events_;
   std::set<detail::EventKey> reported_;
   detail::TaskWatch task_;

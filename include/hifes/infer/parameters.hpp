@@ -120,6 +120,17 @@ struct Parameters {
                               "unknown parameter '" + name.substr(0, 64) + "' (known: " + names + ")");
   }
 
+  /// @brief Equal when every parameter is equal.
+  friend bool operator==(const Parameters& a, const Parameters& b) noexcept {
+    return a.d_near == b.d_near && a.v_thr == b.v_thr && a.e_a == b.e_a && a.a_disp == b.a_disp &&
+           a.v_window == b.v_window && a.mutual_below == b.mutual_below && a.gap_max == b.gap_max &&
+           a.cover_rise == b.cover_rise && a.cover_fit == b.cover_fit && a.support_gap == b.support_gap &&
+           a.gate_speed == b.gate_speed && a.gate_slack == b.gate_slack && a.gate_blip == b.gate_blip &&
+           a.gate_isolation == b.gate_isolation && a.gate_coincide == b.gate_coincide;
+  }
+  /// @brief Not operator==.
+  friend bool operator!=(const Parameters& a, const Parameters& b) noexcept { return !(a == b); }
+
   /// @brief @throws InvalidArgument unless every parameter is finite and in its range.
   void validate() const {
     const auto pos = [](double v, double hi) { return std::isfinite(v) && v > 0.0 && v <= hi; };

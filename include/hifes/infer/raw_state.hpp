@@ -41,6 +41,74 @@ namespace detail {
 /// gated copy of the track, without making that copy.
 using Accepted = std::vector<std::vector<std::uint8_t>>;
 
+/// The velocity estimate of object @p k (estimate_velocities()) at the frames from @p from on,
+/// written into @p out (frame_count() entries; NaN where there is none, entries before @p from
+/// untouched), with the detections @p accepted says (all, if null). It reads only the frames
+/// from the first within twice the window before @p from: the velocities of a last stretch of
+/// frames, as new frames arrive, are those of the whole sequence, to the bit (the same sums in
+/// the same order). @p rec, @p rp and @p rt are scratch space.
+template <typename Scalar>
+void object_velocities(const TrackSequence<Scalar>& seq, const Parameters& params, const Accepted* accepted,
+                       ObjectIndex k, std::size_t from, std::vector<Eigen::Vector3d>& out,
+                       std::vector<std::size_t>& rec, std::vector<Eigen::Vector3d>& rp,
+                       std::vector<double>& rt) {
+  const std::size_t nf = seq.frame_count();
+  const std::size_t no = seq.object_count();
+  const auto& obs = seq.observations();
+  const auto& times = seq.times();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t n = from; n < nf; ++n) out[n] = Eigen::Vector3d::Constant(nan);
+  if (from >= nf) return;
+  // The first frame a velocity from `from` on may read: within twice the window before it.
+  std::size_t first = from;
+  const double reach = static_cast<double>(times[from]) - 2.0 * params.v_window;
+  while (first > 0 && static_cast<double>(times[first - 1]) >= reach) --first;
+  rec.clear();
+  rp.clear();
+  rt.clear();
+  for (std::size_t n = first; n < nf; ++n) {
+    if (obs[n * no + k].recognized && (accepted == nullptr || (*accepted)[k][n])) {
+      rec.push_back(n);
+      rp.push_back(obs[n * no + k].position.template cast<double>());
+      rt.push_back(static_cast<double>(times[n]));
+    }
+  }
+  std::size_t lo = 0, hi = 0;  // window [lo, hi) in rec
+  for (std::size_t i = 0; i < rec.size(); ++i) {
+    const double tn = rt[i];
+    while (rt[lo] < tn - params.v_window) ++lo;
+    if (hi < i + 1) hi = i + 1;
+    while (hi < rec.size() && rt[hi] <= tn + params.v_window) ++hi;
+    if (rec[i] < from) continue;
+    std::size_t a = lo, b = hi;
+    if (b - a < 2) {
+      // An isolated detection: take the nearest recognized neighbours within twice the window.
+      if (a > 0 && rt[a - 1] >= tn - 2.0 * params.v_window) --a;
+      if (b < rec.size() && rt[b] <= tn + 2.0 * params.v_window) ++b;
+    }
+    const std::size_t m = b - a;
+    if (m < 2) continue;
+    // Centre times and positions on frame n for conditioning.
+    double st = 0.0;
+    Eigen::Vector3d sp = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d pn = rp[i];
+    for (std::size_t j = a; j < b; ++j) {
+      st += rt[j] - tn;
+      sp += rp[j] - pn;
+    }
+    const double tm = st / static_cast<double>(m);
+    const Eigen::Vector3d pm = sp / static_cast<double>(m);
+    double stt = 0.0;
+    Eigen::Vector3d stp = Eigen::Vector3d::Zero();
+    for (std::size_t j = a; j < b; ++j) {
+      const double dt = rt[j] - tn - tm;
+      stt += dt * dt;
+      stp += dt * (rp[j] - pn - pm);
+    }
+    if (stt > 0.0) out[rec[i]] = stp / stt;
+  }
+}
+
 /// estimate_velocities() with the detections @p accepted says (all, if null).
 template <typename Scalar>
 [[nodiscard]] VelocityTable estimate_velocities(const TrackSequence<Scalar>& seq, const Parameters& params,
@@ -48,61 +116,14 @@ template <typename Scalar>
   params.validate();
   const std::size_t nf = seq.frame_count();
   const std::size_t no = seq.object_count();
-  const auto& obs = seq.observations();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  VelocityTable vel(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
+  VelocityTable vel(no, std::vector<Eigen::Vector3d>(nf));
   std::vector<std::size_t> rec;     // recognized frames of one object
-  std::vector<Eigen::Vector3d> rp;  // ... and its positions there, contiguous (the track is frame-major)
+  std::vector<Eigen::Vector3d> rp;  // ... and its positions there, contiguous
   std::vector<double> rt;           // ... and times
   rec.reserve(nf);
   rp.reserve(nf);
   rt.reserve(nf);
-  for (std::size_t k = 0; k < no; ++k) {
-    rec.clear();
-    rp.clear();
-    rt.clear();
-    for (std::size_t n = 0; n < nf; ++n) {
-      if (obs[n * no + k].recognized && (accepted == nullptr || (*accepted)[k][n])) {
-        rec.push_back(n);
-        rp.push_back(obs[n * no + k].position.template cast<double>());
-        rt.push_back(static_cast<double>(seq.times()[n]));
-      }
-    }
-    std::size_t lo = 0, hi = 0;  // window [lo, hi) in rec
-    for (std::size_t i = 0; i < rec.size(); ++i) {
-      const double tn = rt[i];
-      while (rt[lo] < tn - params.v_window) ++lo;
-      if (hi < i + 1) hi = i + 1;
-      while (hi < rec.size() && rt[hi] <= tn + params.v_window) ++hi;
-      std::size_t a = lo, b = hi;
-      if (b - a < 2) {
-        // An isolated detection: take the nearest recognized neighbours within twice the window.
-        if (a > 0 && rt[a - 1] >= tn - 2.0 * params.v_window) --a;
-        if (b < rec.size() && rt[b] <= tn + 2.0 * params.v_window) ++b;
-      }
-      const std::size_t lo_i = a, hi_i = b;
-      const std::size_t m = hi_i - lo_i;
-      if (m < 2) continue;
-      // Centre times and positions on frame n for conditioning.
-      double st = 0.0;
-      Eigen::Vector3d sp = Eigen::Vector3d::Zero();
-      const Eigen::Vector3d pn = rp[i];
-      for (std::size_t j = lo_i; j < hi_i; ++j) {
-        st += rt[j] - tn;
-        sp += rp[j] - pn;
-      }
-      const double tm = st / static_cast<double>(m);
-      const Eigen::Vector3d pm = sp / static_cast<double>(m);
-      double stt = 0.0;
-      Eigen::Vector3d stp = Eigen::Vector3d::Zero();
-      for (std::size_t j = lo_i; j < hi_i; ++j) {
-        const double dt = rt[j] - tn - tm;
-        stt += dt * dt;
-        stp += dt * (rp[j] - pn - pm);
-      }
-      if (stt > 0.0) vel[k][rec[i]] = stp / stt;
-    }
-  }
+  for (ObjectIndex k = 0; k < no; ++k) object_velocities(seq, params, accepted, k, 0, vel[k], rec, rp, rt);
   return vel;
 }
 }  // namespace detail
@@ -165,6 +186,24 @@ template <typename Scalar>
                                           PairStorage storage = PairStorage::Interacting);
 
 namespace detail {
+/// S_H as observed of objects @p a and @p b, both seen (observations @p oa, @p ob) and Near or
+/// not (@p is_near): Independent, or with Extensions::partial_occlusion Mutual or One-way.
+template <typename Scalar>
+[[nodiscard]] Hierarchy raw_hierarchy(const Observation<Scalar>& oa, const Observation<Scalar>& ob,
+                                      ObjectIndex a, ObjectIndex b, bool is_near, const Parameters& params,
+                                      const Extensions& ext) {
+  if (!(ext.partial_occlusion && is_near && oa.visible_fraction && ob.visible_fraction))
+    return Hierarchy::independent();
+  const bool pa = static_cast<double>(*oa.visible_fraction) < params.mutual_below;
+  const bool pb = static_cast<double>(*ob.visible_fraction) < params.mutual_below;
+  // Partial occlusion (an extension): both partly hidden is Mutual; one partly hidden beside one
+  // seen whole is One-way(the whole one), as a cup on a large tray.
+  if (pa && pb) return Hierarchy::mutual();
+  if (pa) return Hierarchy::one_way(b);
+  if (pb) return Hierarchy::one_way(a);
+  return Hierarchy::independent();
+}
+
 /// compute_raw_states() with the detections @p accepted says (all, if null).
 template <typename Scalar>
 [[nodiscard]] StateSet raw_states(const TrackSequence<Scalar>& seq, const Parameters& params,
@@ -249,20 +288,7 @@ template <typename Scalar>
       auto& ps = *p.states;
       const bool is_near = near(n, a, b);
       ps.distance.observe(n, is_near ? Distance::Near : Distance::Far);
-      Hierarchy h = Hierarchy::independent();
-      if (ext.partial_occlusion && is_near && oa.visible_fraction && ob.visible_fraction) {
-        const bool pa = static_cast<double>(*oa.visible_fraction) < params.mutual_below;
-        const bool pb = static_cast<double>(*ob.visible_fraction) < params.mutual_below;
-        // Partial occlusion (an extension): both partly hidden is Mutual; one partly hidden
-        // beside one seen whole is One-way(the whole one), as a cup on a large tray.
-        if (pa && pb)
-          h = Hierarchy::mutual();
-        else if (pa)
-          h = Hierarchy::one_way(b);
-        else if (pb)
-          h = Hierarchy::one_way(a);
-      }
-      ps.hierarchy.observe(n, h);
+      ps.hierarchy.observe(n, raw_hierarchy(oa, ob, a, b, is_near, params, ext));
     }
   }
   return s;

@@ -178,6 +178,11 @@ class Timeline {
     sources_[n] = rule;
     return true;
   }
+  /// @brief Appends a frame whose value is Unknown (s_V: Unrec, as observed).
+  void append_unknown() {
+    values_.emplace_back();
+    sources_.push_back(unknown_source());
+  }
   /// @brief The values, one per frame.
   [[nodiscard]] const std::vector<V>& values() const noexcept { return values_; }
   /// @brief The sources, one per frame.
@@ -449,6 +454,40 @@ class StateSet {
     }
     e_a_ = e_a;
     as_printed_ = as_printed;
+  }
+  /// @brief Appends a frame at time @p t (s) with every value Unknown (s_V Unrec), stored pairs
+  /// included: for a state built while frames arrive (the Observer's). The caller keeps the
+  /// times increasing and sets the new frame's values (and velocities) as compute_raw_states()
+  /// would.
+  void append_frame(double t) {
+    times_.push_back(t);
+    for (auto& o : objects_) {
+      o.recognizability.append_unknown();
+      o.movement.append_unknown();
+    }
+    for (std::size_t i = 0; i < store_.size(); ++i) {
+      store_[i].distance.append_unknown();
+      store_[i].co_movement.append_unknown();
+      store_[i].hierarchy.append_unknown();
+    }
+  }
+  /// @brief Replaces the velocities of @p k from frame @p from on (set_velocities() for one
+  /// object and a last stretch of frames): @p velocity holds frame_count() entries, of which
+  /// those from @p from on are read, where s_M is observed Yes.
+  /// @throws InvalidArgument unless set_velocities() was called, @p k is an object and
+  /// @p velocity has frame_count() entries.
+  void set_velocities(ObjectIndex k, std::size_t from, const std::vector<Eigen::Vector3d>& velocity) {
+    HIFES_REQUIRE(
+        moving_.size() == objects_.size() && k < objects_.size() && velocity.size() == times_.size(),
+        "set_velocities(k, from, v): expected set_velocities() first, an object and " +
+            std::to_string(times_.size()) + " velocities");
+    auto& m = moving_[k];
+    m.erase(std::lower_bound(m.begin(), m.end(), from,
+                             [](const MovingVelocity& v, std::size_t f) { return v.frame < f; }),
+            m.end());
+    for (std::size_t n = from; n < times_.size(); ++n) {
+      if (observed_movement(k, n) == Movement::Yes) m.push_back({static_cast<std::uint32_t>(n), velocity[n]});
+    }
   }
   /// @brief The velocity of @p k at frame @p n (m/s) where its s_M was observed Yes when
   /// set_velocities() was called; NaN elsewhere (estimate_velocities() gives every frame's).

@@ -1,0 +1,250 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// @file
+/// @brief The raw inference state of a growing track, kept from one evaluation to the next
+/// (detail; the Observer's): each update computes only the frames that new frames or changed
+/// detections reach, and gives what make_inference_state() gives on the whole track, to the bit.
+
+#include <hifes/detail/sweep.hpp>
+#include <hifes/infer/extensions.hpp>
+#include <hifes/infer/knowledge.hpp>
+#include <hifes/infer/parameters.hpp>
+#include <hifes/infer/raw_state.hpp>
+#include <hifes/infer/state_variables.hpp>
+#include <hifes/track/sequence.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace hifes::detail {
+
+/// The raw InferenceState (inference_state(): the state variables as observed, the positions,
+/// no occluder, no estimate) of a track that grows frame by frame, with a gate whose accepted
+/// detections may change anywhere. update() returns what inference_state() returns on the same
+/// arguments, and costs what the new and changed frames reach:
+/// - an object's s_V and position at the frames whose acceptance changed and the new frames; its
+///   velocity, s_M and moving velocities from twice v_window before the first of them
+///   (object_velocities() reads no farther back);
+/// - the stored pairs with such an object, over the same frames (S_D and S_H where either
+///   object's detection changed, S_C where either velocity did);
+/// - which pairs are stored: the frames at which some pair is Near are counted per pair; a pair
+///   counted for the first time is stored (with all its frames, as raw_states() would), one
+///   counted no more makes the next update build the state anew (a gate dropping the one Near
+///   frame of a pair: rare).
+/// Anything else (other parameters, extensions or storage, another track, fewer frames) builds
+/// the state anew.
+template <typename Scalar>
+class RawStateCache {
+ public:
+  /// inference_state(seq, params, ext, storage, accepted), from what the last update computed.
+  const InferenceState& update(const TrackSequence<Scalar>& seq, const Parameters& params,
+                               const Extensions& ext, PairStorage storage, const Accepted* accepted) {
+    if (!reusable(seq, params, ext, storage)) {
+      rebuild(seq, params, ext, storage, accepted);
+    } else if (!extend(seq, accepted)) {
+      rebuild(seq, params, ext, storage, accepted);
+    }
+    ++updates_;
+    return st_;
+  }
+  /// Updates that built the state anew (for tests).
+  [[nodiscard]] std::size_t rebuilds() const noexcept { return rebuilds_; }
+  /// Updates.
+  [[nodiscard]] std::size_t updates() const noexcept { return updates_; }
+
+ private:
+  bool reusable(const TrackSequence<Scalar>& seq, const Parameters& params, const Extensions& ext,
+                PairStorage storage) const {
+    const std::size_t cnf = st_.frame_count();
+    return valid_ && params == st_.params && ext == st_.ext && storage == storage_ &&
+           seq.object_count() == st_.object_count() && seq.frame_count() >= cnf &&
+           static_cast<double>(seq.times()[cnf - 1]) == st_.states.time(cnf - 1) &&
+           seq.observations().size() == seq.frame_count() * seq.object_count();
+  }
+
+  static bool seen_in(const TrackSequence<Scalar>& seq, const Accepted* accepted, std::size_t n,
+                      ObjectIndex k) {
+    return seq.observations()[n * seq.object_count() + k].recognized &&
+           (accepted == nullptr || (*accepted)[k][n] != 0);
+  }
+
+  void rebuild(const TrackSequence<Scalar>& seq, const Parameters& params, const Extensions& ext,
+               PairStorage storage, const Accepted* accepted) {
+    valid_ = false;
+    st_ = inference_state(seq, params, ext, storage, accepted);
+    storage_ = storage;
+    const std::size_t nf = seq.frame_count(), no = seq.object_count();
+    seen_.assign(no, std::vector<std::uint8_t>(nf, 0));
+    for (ObjectIndex k = 0; k < no; ++k) {
+      for (std::size_t n = 0; n < nf; ++n) seen_[k][n] = seen_in(seq, accepted, n, k) ? 1 : 0;
+    }
+    near_count_.assign(storage == PairStorage::Interacting ? st_.states.pair_count() : 0, 0);
+    for (std::size_t i = 0; i < st_.states.stored_pair_count() && !near_count_.empty(); ++i) {
+      const PairStates& ps = st_.states.stored_at(i);
+      std::uint32_t c = 0;
+      for (std::size_t n = 0; n < nf; ++n) c += ps.distance[n] == Distance::Near ? 1U : 0U;
+      near_count_[pair_index(ps.pair, no)] = c;
+    }
+    ++rebuilds_;
+    valid_ = true;
+  }
+
+  // The new frames and the changed detections; false when the state must be built anew.
+  bool extend(const TrackSequence<Scalar>& seq, const Accepted* accepted) {
+    const std::size_t nf = seq.frame_count(), no = seq.object_count(), cnf = st_.frame_count();
+    valid_ = false;  // until the end: a limit error midway leaves the state to be built anew
+    check_inference_size(no, nf);
+    check_stored_pairs(st_.states.stored_pair_count(), nf);
+    const auto& obs = seq.observations();
+    const auto& times = seq.times();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t n = cnf; n < nf; ++n) {
+      st_.states.append_frame(static_cast<double>(times[n]));
+      for (ObjectIndex k = 0; k < no; ++k) {
+        st_.position[k].push_back(Eigen::Vector3d::Constant(nan));
+        st_.occluder[k].push_back(no_object);
+        seen_[k].push_back(0);
+      }
+    }
+    // Per object: the first frame whose detection changed or is new and seen (nf: none), and the
+    // first frame whose velocity that reaches.
+    changed_.assign(no, nf);
+    vfrom_.assign(no, nf);
+    std::size_t lo = nf;
+    for (ObjectIndex k = 0; k < no; ++k) {
+      std::size_t c = nf;
+      for (std::size_t n = 0; n < nf; ++n) {
+        if ((seen_in(seq, accepted, n, k) ? 1 : 0) != seen_[k][n]) {
+          c = n;
+          break;
+        }
+      }
+      if (c == nf) continue;
+      changed_[k] = c;
+      std::size_t v = c;
+      const double reach = st_.states.time(c) - 2.0 * st_.params.v_window;
+      while (v > 0 && st_.states.time(v - 1) >= reach) --v;
+      vfrom_[k] = v;
+      lo = std::min(lo, c);
+    }
+    if (lo == nf) {  // nothing new is seen, nothing changed
+      valid_ = true;
+      return true;
+    }
+    // Which stored pairs were Near at the frames about to change (to count them off), read
+    // before the objects change.
+    for (std::size_t i = 0; i < st_.states.stored_pair_count() && !near_count_.empty(); ++i) {
+      const PairStates& ps = st_.states.stored_at(i);
+      const std::size_t from = std::min(changed_[ps.pair.first], changed_[ps.pair.second]);
+      auto& c = near_count_[pair_index(ps.pair, no)];
+      for (std::size_t n = from; n < cnf; ++n) c -= ps.distance[n] == Distance::Near ? 1U : 0U;
+    }
+    // The objects.
+    for (ObjectIndex k = 0; k < no; ++k) {
+      if (changed_[k] == nf) continue;
+      auto& ok = st_.states.object(k);
+      for (std::size_t n = changed_[k]; n < nf; ++n) {
+        const bool s = seen_in(seq, accepted, n, k);
+        seen_[k][n] = s ? 1 : 0;
+        ok.recognizability.observe(n, s ? Recognizability::Rec : Recognizability::Unrec);
+        st_.position[k][n] = s ? Eigen::Vector3d(obs[n * no + k].position.template cast<double>())
+                               : Eigen::Vector3d::Constant(nan);
+      }
+      velocity_.resize(nf);
+      object_velocities(seq, st_.params, accepted, k, vfrom_[k], velocity_, rec_, rp_, rt_);
+      for (std::size_t n = vfrom_[k]; n < nf; ++n)
+        ok.movement.observe(n, movement_of(velocity_[n], st_.params));
+      st_.states.set_velocities(k, vfrom_[k], velocity_);
+    }
+    // The pairs Near at the changed frames now (raw_states(): sweep and prune along x).
+    std::vector<std::size_t> fresh;  // pair indices counted for the first time
+    if (!near_count_.empty()) {
+      const double dn2 = st_.params.d_near * st_.params.d_near;
+      for (std::size_t n = lo; n < nf; ++n) {
+        const Observation<Scalar>* row = obs.data() + n * no;
+        sweep_pairs(
+            no, [&](std::size_t k) { return seen_[k][n] != 0; },
+            [row](std::size_t k) { return static_cast<double>(row[k].position.x()); }, st_.params.d_near,
+            order_,
+            [&](std::uint32_t a, std::uint32_t b) {
+              // Only frames that changed for a or b: the others were counted and stay.
+              if (n < std::min(changed_[a], changed_[b])) return;
+              if ((row[a].position.template cast<double>() - row[b].position.template cast<double>())
+                      .squaredNorm() >= dn2)
+                return;
+              auto& c = near_count_[pair_index(ObjectPair{a, b}, no)];
+              if (c == 0 && !st_.states.is_stored(a, b)) fresh.push_back(pair_index(ObjectPair{a, b}, no));
+              ++c;
+            });
+      }
+      for (std::size_t i = 0; i < st_.states.stored_pair_count(); ++i) {
+        // A stored pair no longer Near anywhere: raw_states() would not store it.
+        if (near_count_[pair_index(st_.states.stored_at(i).pair, no)] == 0) return false;
+      }
+    }
+    // The stored pairs with a changed object, over the frames that changed (a new stored pair:
+    // all its frames, after it is stored with its derived values).
+    for (std::size_t i = 0; i < st_.states.stored_pair_count(); ++i) {
+      PairStates& ps = st_.states.stored_at(i);
+      const ObjectIndex a = ps.pair.first, b = ps.pair.second;
+      const std::size_t from = std::min(changed_[a], changed_[b]);
+      if (from < nf) write_pair(seq, ps, from, nf);
+      const std::size_t vfrom = std::min(vfrom_[a], vfrom_[b]);
+      const PairView derived(st_.states, ps.pair);
+      for (std::size_t n = vfrom; n < nf; ++n) ps.co_movement.observe(n, derived.co_movement[n]);
+    }
+    std::sort(fresh.begin(), fresh.end());
+    fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+    check_stored_pairs(st_.states.stored_pair_count() + fresh.size(), nf);
+    for (const std::size_t index : fresh) {
+      const PairView any = st_.states.pair_at(index);
+      PairStates& ps = st_.states.stored_pair(any.pair.first, any.pair.second);  // its derived values
+      write_pair(seq, ps, 0, nf);
+    }
+    valid_ = true;
+    return true;
+  }
+
+  // S_D and S_H of the stored pair @p ps over [from, to): as raw_states() writes them where both
+  // objects are seen, the derived values (Unknown) elsewhere.
+  void write_pair(const TrackSequence<Scalar>& seq, PairStates& ps, std::size_t from, std::size_t to) {
+    const std::size_t no = seq.object_count();
+    const auto& obs = seq.observations();
+    const ObjectIndex a = ps.pair.first, b = ps.pair.second;
+    const double dn2 = st_.params.d_near * st_.params.d_near;
+    for (std::size_t n = from; n < to; ++n) {
+      if (!(seen_[a][n] && seen_[b][n])) {
+        ps.distance.observe(n, Distance::Unknown);
+        ps.hierarchy.observe(n, Hierarchy::unknown());
+        continue;
+      }
+      const auto& oa = obs[n * no + a];
+      const auto& ob = obs[n * no + b];
+      const bool is_near =
+          (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm() < dn2;
+      ps.distance.observe(n, is_near ? Distance::Near : Distance::Far);
+      ps.hierarchy.observe(n, raw_hierarchy(oa, ob, a, b, is_near, st_.params, st_.ext));
+    }
+  }
+
+  InferenceState st_;
+  PairStorage storage_ = PairStorage::Interacting;
+  bool valid_ = false;
+  std::vector<std::vector<std::uint8_t>> seen_;  // per object per frame: recognized and accepted
+  std::vector<std::uint32_t> near_count_;        // per pair index: frames Near (Interacting storage)
+  std::vector<std::size_t> changed_, vfrom_;     // scratch: per object, as in extend()
+  std::vector<Eigen::Vector3d> velocity_;        // scratch: one object's velocities
+  std::vector<std::size_t> rec_;
+  std::vector<Eigen::Vector3d> rp_;
+  std::vector<double> rt_;
+  std::vector<std::pair<double, std::uint32_t>> order_;
+  std::size_t rebuilds_ = 0, updates_ = 0;
+};
+
+}  // namespace hifes::detail

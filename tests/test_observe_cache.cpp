@@ -1,0 +1,264 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// What the Observer keeps between evaluations of a growing track: the raw state
+// (infer/raw_cache.hpp) and the gate's coincide and speed decisions (GateCache). After every
+// frame, and with the accepted detections changing anywhere, they are what the whole track
+// gives computed anew, value for value, the stored pairs included.
+#include "hand_tracks.hpp"
+#include "helpers.hpp"
+#include "scenarios.hpp"
+
+#include <hifes/detail/random.hpp>
+#include <hifes/infer/gate.hpp>
+#include <hifes/infer/observer.hpp>
+#include <hifes/infer/raw_cache.hpp>
+#include <hifes/sim/paper_tasks.hpp>
+#include <hifes/track/io.hpp>
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using Accepted = hifes::detail::Accepted;
+
+// The first difference of two raw states, or empty: every value and source, which pairs are
+// stored, positions, occluders and the moving velocities.
+std::string differences(const hifes::InferenceState& a, const hifes::InferenceState& b) {
+  std::ostringstream out;
+  if (a.frame_count() != b.frame_count() || a.object_count() != b.object_count()) return "sizes differ";
+  if (!(a.states == b.states)) out << "state variables; ";
+  if (a.states.stored_pair_count() != b.states.stored_pair_count()) out << "stored pair count; ";
+  for (std::size_t i = 0; i < a.states.pair_count(); ++i) {
+    const auto p = a.states.pair_at(i).pair;
+    if (a.states.is_stored(p.first, p.second) != b.states.is_stored(p.first, p.second))
+      out << "pair " << p.first << "-" << p.second << " stored; ";
+  }
+  for (std::size_t k = 0; k < a.object_count(); ++k) {
+    for (std::size_t n = 0; n < a.frame_count(); ++n) {
+      if (!test::same_position(a.position[k][n], b.position[k][n]))
+        out << "position " << k << "@" << n << "; ";
+      if (!test::same_position(a.states.moving_velocity(k, n), b.states.moving_velocity(k, n)))
+        out << "velocity " << k << "@" << n << "; ";
+    }
+    if (a.occluder[k] != b.occluder[k]) out << "occluder " << k << "; ";
+  }
+  if (a.has_estimates() || b.has_estimates()) out << "estimates; ";
+  return out.str();
+}
+
+// Streams @p seq frame by frame into a cache, each update compared with the state computed
+// anew. With @p churn, each update drops a few detections anywhere (and restores earlier
+// drops), as a gate whose decisions change. @return the updates that built the state anew.
+std::size_t check_stream(const std::string& name, const test::Seq& seq, bool churn,
+                         hifes::PairStorage storage = hifes::PairStorage::Interacting,
+                         std::size_t every = 1) {
+  INFO(name << (churn ? ", detections dropped and restored" : ""));
+  const std::size_t no = seq.object_count();
+  hifes::Parameters params;
+  hifes::Extensions ext;
+  test::Seq grown = seq.header();
+  hifes::detail::RawStateCache<double> cache;
+  hifes::detail::Rng rng(7);
+  for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+    const auto f = seq.frame(n);
+    grown.append_frame(f.time(), std::vector<hifes::Observation<double>>(f.begin(), f.end()));
+    if (n % every != 0 && n + 1 != seq.frame_count()) continue;
+    std::optional<Accepted> mask;
+    if (churn && rng.uniform() < 0.7) {
+      mask = Accepted(no, std::vector<std::uint8_t>(n + 1, 1));
+      // Mostly near the end, as the gate's decisions change, sometimes anywhere.
+      for (int d = 0; d < 3; ++d) {
+        const std::size_t back = rng.uniform() < 0.8 ? rng.next() % 20 : rng.next() % (n + 1);
+        if (back <= n) (*mask)[rng.next() % no][n - back] = 0;
+      }
+    }
+    const Accepted* m = mask ? &*mask : nullptr;
+    const auto& kept = cache.update(grown, params, ext, storage, m);
+    const auto anew = hifes::detail::inference_state(grown, params, ext, storage, m);
+    const std::string diff = differences(kept, anew);
+    INFO("after frame " << n);
+    REQUIRE(diff.empty());
+  }
+  return cache.rebuilds();
+}
+
+// Five objects sliding about at @p hz, with false detections a tracker makes: spikes far away
+// (speed), another object's blob (coincide), and short glimpses after long gaps (blip).
+test::Seq hostile_stream(double hz, std::uint64_t seed) {
+  hifes::detail::Rng rng(seed);
+  const int frames = static_cast<int>(12.0 * hz);
+  return test::frames({"a", "b", "c", "d", "e"}, frames, hz, [&](int i, double t) {
+    std::vector<test::Obs> row;
+    for (int k = 0; k < 5; ++k) {
+      const double x = 0.3 + 0.1 * k + 0.05 * std::sin(0.7 * t + k), y = 0.02 * k * std::cos(t);
+      if (k == 4 && (t < 3.0 || (t > 3.1 && t < 6.0) || t > 6.1)) {  // e: seen in two glimpses only
+        row.push_back(test::gone());
+        continue;
+      }
+      row.push_back(test::at(x, y, 0.75));
+    }
+    const double u = rng.uniform();
+    const std::size_t k = rng.next() % 4;
+    if (u < 0.08) row[k] = test::at(2.0 * rng.uniform(), 1.0, 0.75);  // a spike
+    if (u > 0.92 && i > 0) row[k] = row[(k + 1) % 4];                 // the neighbour's blob
+    if (u > 0.5 && u < 0.55) row[k] = test::gone();                   // a miss
+    return row;
+  });
+}
+
+}  // namespace
+
+TEST_CASE("gate cache: coincide and speed decided frame by frame are the whole track's",
+          "[raw_cache][gate]") {
+  std::size_t dropped = 0;
+  for (double hz : {2.0, 7.0, 15.0, 30.0}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const auto seq = hostile_stream(hz, seed);
+      hifes::Parameters params;
+      for (const double coincide : {params.gate_coincide, 0.0}) {
+        params.gate_coincide = coincide;
+        hifes::detail::GateCache<double> cache;
+        test::Seq grown = seq.header();
+        for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+          const auto f = seq.frame(n);
+          grown.append_frame(f.time(), std::vector<hifes::Observation<double>>(f.begin(), f.end()));
+          hifes::detail::Gate<double> kept(grown, params), anew(grown, params);
+          cache.coincide_and_speed(kept);
+          if (params.gate_coincide > 0.0) anew.coincide();
+          anew.speed();
+          INFO(hz << " Hz, seed " << seed << ", coincide " << coincide << ", after frame " << n);
+          REQUIRE(kept.keep == anew.keep);
+          REQUIRE(kept.why == anew.why);
+          REQUIRE(kept.dropped_any == anew.dropped_any);
+          if (n + 1 == seq.frame_count()) {
+            for (const auto& w : anew.why)
+              dropped += static_cast<std::size_t>(
+                  std::count_if(w.begin(), w.end(), [](std::uint8_t x) { return x != 0; }));
+          }
+        }
+      }
+    }
+  }
+  CHECK(dropped > 50);  // the rules had something to decide
+}
+
+TEST_CASE("raw cache: every frame of the shipped tracks gives the state computed anew", "[raw_cache]") {
+  for (const char* f : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
+    const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f);
+    // Only the first update builds it: every later one extends it.
+    CHECK(check_stream(f, seq, false) == 1);
+    (void)check_stream(f, seq, true);
+    (void)check_stream(f, seq, true, hifes::PairStorage::All, 3);
+  }
+}
+
+TEST_CASE("raw cache: hand-written scenes at other rates, orders and visible fractions", "[raw_cache]") {
+  for (auto bring : {test::Bring::On, test::Bring::Over, test::Bring::Into}) {
+    for (double hz : {2.0, 7.0, 30.0}) {
+      test::HandScene sc;
+      sc.hz = hz;
+      sc.bring = bring;
+      sc.dropped = 4;
+      sc.visible_fraction = true;  // raw S_H from the visible fractions (partial occlusion)
+      sc.miss_at_stop = true;
+      (void)check_stream("hand scene at " + std::to_string(hz) + " Hz", test::hand_track(sc), true);
+      sc.lower = "zz-lower";
+      sc.upper = "aa-upper";
+      (void)check_stream("hand scene, names swapped", test::hand_track(sc), true);
+    }
+  }
+}
+
+TEST_CASE("raw cache: generated demonstrations and a crowd, pairs stored as they first come near",
+          "[raw_cache][n-objects]") {
+  hifes::sim::PaperTaskOptions po;  // frame-outs and drop-outs
+  for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    (void)check_stream("stack of three", hifes::sim::generate(test::stack_of_three(po), seed).track, true, {},
+                       2);
+    (void)check_stream("two carriers", hifes::sim::generate(test::two_carriers(po), seed).track, true, {}, 2);
+    (void)check_stream("into and out", hifes::sim::generate(test::into_and_out(po), seed).track, false, {},
+                       2);
+  }
+  // A crowd: pairs come within d_near one after another, long after the start.
+  const auto crowd = test::crowd_session(6, 10, 20.0);
+  CHECK(check_stream("crowd", crowd, false, {}, 5) == 1);
+  (void)check_stream("crowd", crowd, true, {}, 5);
+}
+
+TEST_CASE("raw cache: a gate dropping a pair's only Near frame unstores it, by building anew",
+          "[raw_cache]") {
+  // a and b are near in frame 3 only; dropping b's detection there leaves them never near.
+  const auto seq = test::frames({"a", "b"}, 8, 10.0, [](int i, double) {
+    return std::vector<test::Obs>{test::at(0.0, 0, 0), test::at(i == 3 ? 0.05 : 0.5, 0, 0)};
+  });
+  const std::size_t no = 2, nf = seq.frame_count();
+  hifes::detail::RawStateCache<double> cache;
+  const auto& first = cache.update(seq, {}, {}, hifes::PairStorage::Interacting, nullptr);
+  CHECK(first.states.is_stored(0, 1));
+  Accepted mask(no, std::vector<std::uint8_t>(nf, 1));
+  mask[1][3] = 0;
+  const auto& second = cache.update(seq, {}, {}, hifes::PairStorage::Interacting, &mask);
+  CHECK_FALSE(second.states.is_stored(0, 1));
+  CHECK(cache.rebuilds() == 2);
+  CHECK(
+      differences(second, hifes::detail::inference_state(seq, {}, {}, hifes::PairStorage::Interacting, &mask))
+          .empty());
+  // Other parameters: built anew, with them.
+  hifes::Parameters wide;
+  wide.d_near = 1.0;
+  const auto& third = cache.update(seq, wide, {}, hifes::PairStorage::Interacting, &mask);
+  CHECK(third.states.is_stored(0, 1));
+  CHECK(cache.rebuilds() == 3);
+}
+
+TEST_CASE("raw cache: a pair's Near frames are counted once, whatever else changes", "[raw_cache]") {
+  // a and b near at frame 5 only; c changes earlier (its detection at frame 1 dropped, then
+  // restored), which must not count frame 5 again: dropping b there then unstores the pair.
+  const auto seq = test::frames({"a", "b", "c"}, 8, 10.0, [](int i, double) {
+    return std::vector<test::Obs>{test::at(0.0, 0, 0), test::at(i == 5 ? 0.05 : 0.5, 0, 0),
+                                  test::at(2.0, 0, 0)};
+  });
+  const std::size_t nf = seq.frame_count();
+  const auto storage = hifes::PairStorage::Interacting;
+  hifes::detail::RawStateCache<double> cache;
+  (void)cache.update(seq, {}, {}, storage, nullptr);
+  Accepted mask(3, std::vector<std::uint8_t>(nf, 1));
+  mask[2][1] = 0;
+  (void)cache.update(seq, {}, {}, storage, &mask);
+  mask[2][1] = 1;
+  (void)cache.update(seq, {}, {}, storage, &mask);
+  CHECK(cache.rebuilds() == 1);
+  mask[1][5] = 0;
+  const auto& kept = cache.update(seq, {}, {}, storage, &mask);
+  CHECK_FALSE(kept.states.is_stored(0, 1));
+  CHECK(differences(kept, hifes::detail::inference_state(seq, {}, {}, storage, &mask)).empty());
+}
+
+TEST_CASE("raw cache: the observer's result at every evaluation is observe() of the frames so far",
+          "[raw_cache][observer]") {
+  std::vector<std::pair<std::string, test::Seq>> streams;
+  for (const char* f : {"t2.csv", "t4.csv"})
+    streams.emplace_back(f, hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f));
+  for (double hz : {7.0, 30.0})
+    streams.emplace_back("hostile at " + std::to_string(hz) + " Hz", hostile_stream(hz, 5));
+  for (const auto& [f, seq] : streams) {
+    hifes::ObserverOptions every_frame;
+    every_frame.period = 0.0;
+    hifes::Observer<double> obs(seq.header(), every_frame);
+    std::size_t evaluations = 0;
+    for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+      const auto fr = seq.frame(n);
+      (void)obs.push(fr.time(), std::vector<hifes::Observation<double>>(fr.begin(), fr.end()));
+      if (obs.evaluations() == evaluations) continue;
+      evaluations = obs.evaluations();
+      const auto now = hifes::observe(obs.track());
+      INFO(f << " after frame " << n);
+      REQUIRE(obs.result().state.states == now.state.states);
+      REQUIRE(obs.result().events == now.events);
+      REQUIRE(obs.result().gate.dropped.size() == now.gate.dropped.size());
+      REQUIRE(obs.result().task.relations.size() == now.task.relations.size());
+    }
+    CHECK(evaluations == seq.frame_count());
+  }
+}
