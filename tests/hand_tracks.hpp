@@ -152,4 +152,20 @@ inline Seq hand_track(const HandScene& sc, std::size_t* rest_frame = nullptr) {
   return s;
 }
 
+/// @p seq rebuilt frame by frame with @p edit(frame, time, observations) applied to each frame
+/// (its time and observations may be changed): units and order mistakes made to order.
+template <typename F>
+Seq edited(const Seq& seq, F&& edit) {
+  Seq s(seq.object_names());
+  for (const auto& p : seq.places()) s.add_place(p.name, p.min, p.max);
+  for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+    const auto fr = seq.frame(n);
+    std::vector<Obs> f(fr.begin(), fr.end());
+    double t = seq.time(n);
+    edit(n, t, f);
+    s.append_frame(t, f);
+  }
+  return s;
+}
+
 }  // namespace test

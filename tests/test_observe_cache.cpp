@@ -262,3 +262,73 @@ TEST_CASE("raw cache: the observer's result at every evaluation is observe() of 
     CHECK(evaluations == seq.frame_count());
   }
 }
+
+namespace {
+std::string warning_text(const std::vector<hifes::Warning>& ws) {
+  std::ostringstream o;
+  for (const auto& w : ws) {
+    o << hifes::to_string(w.code) << " | " << w.message << " | "
+      << (w.object ? std::to_string(*w.object) : "-") << " | " << (w.frame ? std::to_string(*w.frame) : "-")
+      << " | " << (w.time ? std::to_string(*w.time) : "-") << "\n";
+  }
+  return o.str();
+}
+}  // namespace
+
+TEST_CASE("sanity cache: a growing track's warnings are the whole track's, after every frame",
+          "[raw_cache][warnings]") {
+  test::HandScene sc;
+  const auto good = test::hand_track(sc);
+  const auto rebuilt = [&](auto&& edit) { return test::edited(good, edit); };
+  const std::vector<std::pair<std::string, test::Seq>> tracks = {
+      {"good", good},
+      {"milliseconds", rebuilt([](std::size_t, double& t, auto&) { t *= 1000.0; })},
+      {"microseconds", rebuilt([](std::size_t, double& t, auto&) { t *= 1e-4; })},
+      {"millimetres", rebuilt([](std::size_t, double&, auto& f) {
+         for (auto& o : f) o.position *= 1000.0;
+       })},
+      {"fast from frame 30", rebuilt([](std::size_t n, double&, auto& f) {
+         if (n >= 30) f[1].position.x() += 3.0 * static_cast<double>(n - 30);
+       })},
+      {"swapped at 20", rebuilt([](std::size_t n, double&, auto& f) {
+         if (n == 20) std::swap(f[0], f[1]);
+       })},
+      {"never seen", rebuilt([](std::size_t, double&, auto& f) { f[0] = test::Obs::unseen(); })},
+      {"hostile", hostile_stream(15.0, 3)}};
+  std::size_t warned = 0;
+  for (const auto& [name, seq] : tracks) {
+    hifes::detail::SanityCache<double> cache;
+    test::Seq grown = seq.header();
+    for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+      const auto f = seq.frame(n);
+      grown.append_frame(f.time(), std::vector<hifes::Observation<double>>(f.begin(), f.end()));
+      hifes::GateReport gate;
+      (void)hifes::gate_detections(grown, {}, &gate);
+      INFO(name << " after frame " << n);
+      REQUIRE(warning_text(cache.warnings(grown, gate)) == warning_text(hifes::sanity_warnings(grown, gate)));
+    }
+    warned += hifes::sanity_warnings(seq).empty() ? 0U : 1U;
+  }
+  // All but the good one and the hostile one warn (its false detections are single frames: the
+  // gate's business, not a units mistake): the scan had something to find.
+  CHECK(warned == tracks.size() - 2);
+}
+
+TEST_CASE("sanity cache: the running median frame period is the median of all, whatever the order",
+          "[raw_cache][warnings]") {
+  hifes::detail::Rng rng(11);
+  for (int trial = 0; trial < 40; ++trial) {
+    test::Seq s({"a"});
+    hifes::detail::RunningMedian median;
+    double t = 0.0;
+    for (int n = 0; n < 60; ++n) {
+      // Periods from a few values (ties) or spread, rising and falling.
+      const double dt =
+          trial % 2 == 0 ? 0.01 * static_cast<double>(1 + rng.next() % 4) : rng.uniform(0.001, 2.0);
+      t += dt;
+      s.append_frame(t, {test::at(0, 0, 0)});
+      if (n > 0) median.add(s.time(static_cast<std::size_t>(n)) - s.time(static_cast<std::size_t>(n - 1)));
+      REQUIRE(median.median() == hifes::detail::median_period(s));
+    }
+  }
+}

@@ -256,17 +256,7 @@ TEST_CASE(
   HandScene sc;
   const auto good = test::hand_track(sc);
   CHECK(hifes::observe(good).warnings.empty());
-  const auto rebuilt = [&](auto&& edit) {
-    test::Seq s(good.object_names());
-    for (const auto& p : good.places()) s.add_place(p.name, p.min, p.max);
-    for (std::size_t n = 0; n < good.frame_count(); ++n) {
-      std::vector<test::Obs> f{good.at(n, 0), good.at(n, 1)};
-      double t = good.time(n);
-      edit(n, t, f);
-      s.append_frame(t, f);
-    }
-    return s;
-  };
+  const auto rebuilt = [&](auto&& edit) { return test::edited(good, edit); };
   const auto code_of = [](const test::Seq& s) {
     const auto r = hifes::observe(s);
     return r.warnings.empty() ? std::string("none") : std::string(hifes::to_string(r.warnings.front().code));

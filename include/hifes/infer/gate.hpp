@@ -369,13 +369,6 @@ class GateCache {
   std::vector<std::vector<std::uint8_t>> keep_s_, why_s_;  // after coincide and speed
 };
 
-/// The caches observe_with() keeps between the Observer's evaluations.
-template <typename Scalar>
-struct ObserveCache {
-  RawStateCache<Scalar> raw;  ///< the raw state
-  GateCache<Scalar> gate;     ///< the gate's coincide and speed decisions
-};
-
 /// @p seq with the detections that @p accepted drops made unrecognized (Accepted).
 template <typename Scalar>
 TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Accepted& accepted) {

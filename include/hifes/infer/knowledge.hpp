@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -463,10 +464,30 @@ inline void estimate_positions(InferenceState& s) {
       active[k] = 0;
     }
   };
-  for (std::size_t n = 0; n < nf; ++n) {
-    std::fill(done.begin(), done.end(), 0);
+  // An object nothing ever hides keeps its last estimate where unrecognized (what the visit below
+  // gives it): computed object by object, in one pass over its frames, and read by the visit of
+  // the others as done. Most objects of a crowded room are such.
+  std::vector<std::uint8_t> never_hidden(no, 0);
+  std::vector<ObjectIndex> hidden;  // the others, visited frame by frame
+  for (ObjectIndex k = 0; k < no; ++k) {
+    const auto& oc = s.occluder[k];
+    never_hidden[k] =
+        std::all_of(oc.begin(), oc.end(), [](std::uint32_t o) { return o == no_object; }) ? 1 : 0;
+    if (!never_hidden[k]) {
+      hidden.push_back(k);
+      continue;
+    }
+    for (std::size_t n = 1; n < nf; ++n) {
+      if (s.rec(k, n)) continue;
+      const Eigen::Vector3d e = s.estimate(k, n - 1);
+      set(k, n, e, {e.allFinite() ? EstimateKind::Held : EstimateKind::None, no_object});
+    }
+    // Frame 0 unrecognized: no estimate (NaN, None), as the slots were made.
+  }
+  for (std::size_t n = 0; n < nf && !hidden.empty(); ++n) {
+    done = never_hidden;
     Visit visit{s, done, active, moves_with, set, n};
-    for (ObjectIndex k = 0; k < no; ++k) visit(k);
+    for (const ObjectIndex k : hidden) visit(k);
   }
   // Hidden from the start (K6): the hidden object is where its occluder is, plus the offset they
   // have when it first appears.

@@ -162,9 +162,17 @@ template <typename Scalar>
 }
 
 namespace detail {
-/// observe(), with the raw state and the gate's decisions kept in @p caches from one call to the
-/// next (if not null): the Observer's evaluations of a growing track (RawStateCache,
-/// GateCache). The same result either way.
+/// What observe_with() keeps between the Observer's evaluations of a growing track.
+template <typename Scalar>
+struct ObserveCache {
+  RawStateCache<Scalar> raw;   ///< the raw state
+  GateCache<Scalar> gate;      ///< the gate's coincide and speed decisions
+  SanityCache<Scalar> sanity;  ///< the sanity scan and the median frame period
+};
+
+/// observe(), with the raw state, the gate's decisions and the sanity scan kept in @p caches from
+/// one call to the next (if not null): the Observer's evaluations of a growing track
+/// (RawStateCache, GateCache, SanityCache). The same result either way.
 template <typename Scalar>
 [[nodiscard]] ObserveResult observe_with(const TrackSequence<Scalar>& seq, const ObserveOptions& given,
                                          ObserveCache<Scalar>* caches) {
@@ -192,7 +200,7 @@ template <typename Scalar>
                   : make_inference_state(seq, options.params, options.ext, options.pair_storage);
   }
   if (options.keep_raw) r.raw = r.state;
-  r.warnings = sanity_warnings(seq, r.gate);
+  r.warnings = caches != nullptr ? caches->sanity.warnings(seq, r.gate) : sanity_warnings(seq, r.gate);
   if (options.strict && !r.warnings.empty()) {
     std::string msg = "strict: " + r.warnings.front().message;
     if (r.warnings.size() > 1) msg += " (and " + std::to_string(r.warnings.size() - 1) + " more warnings)";

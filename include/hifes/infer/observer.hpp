@@ -509,9 +509,10 @@ class TaskWatch {
 /// below moves again). docs/algorithm.md, "Online", has each rule's window.
 ///
 /// Cost: each evaluation observes the whole stream so far, except what it keeps from the last
-/// one: the raw state variables (velocities, which pairs come near; detail::RawStateCache) and
-/// the gate's coincide and speed decisions (detail::GateCache), computed only for the frames the
-/// new ones reach. The knowledge, estimates, events and task still run over the whole stream,
+/// one: the raw state variables (velocities, which pairs come near; detail::RawStateCache), the
+/// gate's coincide and speed decisions (detail::GateCache) and the sanity scan
+/// (detail::SanityCache), computed only for the frames the new ones reach. The knowledge,
+/// estimates, events and task still run over the whole stream,
 /// so the cost of a frame still grows with the stream's length (tests/bench/bench_inference.cpp,
 /// BM_ObserverPush); memory is that of the track, one observe() result and the kept raw state.
 template <typename Scalar = double>

@@ -81,8 +81,10 @@ class RawStateCache {
     storage_ = storage;
     const std::size_t nf = seq.frame_count(), no = seq.object_count();
     seen_.assign(no, std::vector<std::uint8_t>(nf, 0));
+    acc_.assign(no, std::vector<std::uint8_t>(nf, 1));
     for (ObjectIndex k = 0; k < no; ++k) {
       for (std::size_t n = 0; n < nf; ++n) seen_[k][n] = seen_in(seq, accepted, n, k) ? 1 : 0;
+      if (accepted != nullptr) acc_[k].assign((*accepted)[k].begin(), (*accepted)[k].end());
     }
     near_count_.assign(storage == PairStorage::Interacting ? st_.states.pair_count() : 0, 0);
     for (std::size_t i = 0; i < st_.states.stored_pair_count() && !near_count_.empty(); ++i) {
@@ -117,14 +119,27 @@ class RawStateCache {
     changed_.assign(no, nf);
     vfrom_.assign(no, nf);
     std::size_t lo = nf;
+    ones_.assign(nf, 1);
     for (ObjectIndex k = 0; k < no; ++k) {
+      // The old frames: where the acceptance changed at a recognized frame (the track's old
+      // frames never change), found by comparing the masks, which are contiguous.
       std::size_t c = nf;
-      for (std::size_t n = 0; n < nf; ++n) {
-        if ((seen_in(seq, accepted, n, k) ? 1 : 0) != seen_[k][n]) {
+      auto& acc = acc_[k];
+      const std::uint8_t* now = accepted != nullptr ? (*accepted)[k].data() : ones_.data();
+      for (std::size_t n = 0; n < cnf; ++n) {
+        n = static_cast<std::size_t>(std::mismatch(acc.begin() + static_cast<std::ptrdiff_t>(n),
+                                                   acc.begin() + static_cast<std::ptrdiff_t>(cnf), now + n)
+                                         .first -
+                                     acc.begin());
+        if (n < cnf && obs[n * no + k].recognized) {
           c = n;
           break;
         }
       }
+      for (std::size_t n = cnf; n < nf && c == nf; ++n) {
+        if (seen_in(seq, accepted, n, k)) c = n;
+      }
+      acc.assign(now, now + nf);
       if (c == nf) continue;
       changed_[k] = c;
       std::size_t v = c;
@@ -237,6 +252,8 @@ class RawStateCache {
   PairStorage storage_ = PairStorage::Interacting;
   bool valid_ = false;
   std::vector<std::vector<std::uint8_t>> seen_;  // per object per frame: recognized and accepted
+  std::vector<std::vector<std::uint8_t>> acc_;   // per object per frame: the acceptance (1 without a mask)
+  std::vector<std::uint8_t> ones_;               // scratch: "all accepted"
   std::vector<std::uint32_t> near_count_;        // per pair index: frames Near (Interacting storage)
   std::vector<std::size_t> changed_, vfrom_;     // scratch: per object, as in extend()
   std::vector<Eigen::Vector3d> velocity_;        // scratch: one object's velocities

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -69,28 +70,69 @@ namespace detail {
 // A sanity value as the warnings print it: rounded to 0.1 mm (or 0.1 ms).
 inline std::string sanity_number(double v) { return format_rounded(v, 4); }
 
-// The frame period warning: a median period above max_period (times in milliseconds) or below
-// min_period (microseconds, or repeated frames).
+// The median frame period of @p seq (the upper median: the element at half the count in
+// sorted order); nullopt with fewer than two frames.
 template <typename Scalar>
-void frame_period_warning(const TrackSequence<Scalar>& seq, const SanityLimits& lim,
-                          std::vector<Warning>& out) {
+std::optional<double> median_period(const TrackSequence<Scalar>& seq) {
   const std::size_t nf = seq.frame_count();
-  if (nf < 2) return;
+  if (nf < 2) return std::nullopt;
   const auto t = [&](std::size_t n) { return static_cast<double>(seq.times()[n]); };
   std::vector<double> dt(nf - 1);
   for (std::size_t n = 1; n < nf; ++n) dt[n - 1] = t(n) - t(n - 1);
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-  const double median = dt[dt.size() / 2];
+  return dt[dt.size() / 2];
+}
+
+// The same median of a growing track, one period at a time: the lower half in a max-heap, the
+// rest in a min-heap whose least is the median. O(log frames) a frame.
+class RunningMedian {
+ public:
+  void add(double x) {
+    if (!upper_.empty() && x < upper_.front()) {
+      push(lower_, x, std::less<double>{});
+    } else {
+      push(upper_, x, std::greater<double>{});
+    }
+    const std::size_t half = (lower_.size() + upper_.size()) / 2;
+    while (lower_.size() > half) push(upper_, pop(lower_, std::less<double>{}), std::greater<double>{});
+    while (lower_.size() < half) push(lower_, pop(upper_, std::greater<double>{}), std::less<double>{});
+  }
+  [[nodiscard]] std::optional<double> median() const {
+    return upper_.empty() ? std::nullopt : std::optional<double>(upper_.front());
+  }
+
+ private:
+  template <typename C>
+  static void push(std::vector<double>& h, double x, C c) {
+    h.push_back(x);
+    std::push_heap(h.begin(), h.end(), c);
+  }
+  template <typename C>
+  static double pop(std::vector<double>& h, C c) {
+    std::pop_heap(h.begin(), h.end(), c);
+    const double x = h.back();
+    h.pop_back();
+    return x;
+  }
+  std::vector<double> lower_, upper_;
+};
+
+// The frame period warning: a median period above max_period (times in milliseconds) or below
+// min_period (microseconds, or repeated frames).
+inline void frame_period_warning(std::optional<double> period, double t0, const SanityLimits& lim,
+                                 std::vector<Warning>& out) {
+  if (!period) return;
+  const double median = *period;
   if (median > lim.max_period) {
     out.push_back({WarningCode::FramePeriod,
                    "the median frame period is " + sanity_number(median) +
                        " s, above 1 s: times look like milliseconds (a camera gives 10-60 frames per second)",
-                   std::nullopt, 0, t(0)});
+                   std::nullopt, 0, t0});
   } else if (median < lim.min_period) {
     out.push_back({WarningCode::FramePeriod,
                    "the median frame period is " + sanity_number(median) +
                        " s, below 1 ms: times look like microseconds, or frames are repeated",
-                   std::nullopt, 0, t(0)});
+                   std::nullopt, 0, t0});
   }
 }
 
@@ -104,28 +146,37 @@ class SanityScan {
   std::vector<Warning> extent, speed, swaps;  ///< in frame order
   std::vector<std::size_t> seen;              ///< detections per object
 
-  SanityScan(const TrackSequence<Scalar>& seq, const SanityLimits& lim)
-      : seen(seq.object_count(), 0),
-        seq_(seq),
-        lim_(lim),
-        no_(seq.object_count()),
-        fast_from_(no_, 0),
-        fast_run_(no_, 0),
-        extent_done_(no_, 0),
-        speed_done_(no_, 0),
-        swap_done_(no_ > 1 ? no_ * (no_ - 1) / 2 : 0, 0) {
-    const ObservationType* prev = nullptr;
-    for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+  SanityScan() = default;
+  SanityScan(const TrackSequence<Scalar>& seq, const SanityLimits& lim) { advance(seq, lim); }
+
+  // Scans the frames of @p seq after those scanned before (a track that grows, as the
+  // Observer's; the first call: all): the same as one scan of the whole track.
+  void advance(const TrackSequence<Scalar>& seq, const SanityLimits& lim) {
+    seq_ = &seq;
+    lim_ = lim;
+    if (frames_ == 0) {
+      no_ = seq.object_count();
+      seen.assign(no_, 0);
+      fast_from_.assign(no_, 0);
+      fast_run_.assign(no_, 0);
+      extent_done_.assign(no_, 0);
+      speed_done_.assign(no_, 0);
+      swap_done_.assign(no_ > 1 ? no_ * (no_ - 1) / 2 : 0, 0);
+    }
+    for (std::size_t n = frames_; n < seq.frame_count(); ++n) {
       const ObservationType* cur = seq.frame(n).begin();
+      const ObservationType* prev = n > 0 ? seq.frame(n - 1).begin() : nullptr;
       for (std::size_t k = 0; k < no_; ++k) object(n, k, cur[k], prev);
       if (prev != nullptr) pairs(n, cur, prev);
-      prev = cur;
     }
+    frames_ = seq.frame_count();
   }
+  // The frames scanned.
+  [[nodiscard]] std::size_t frames() const noexcept { return frames_; }
 
  private:
-  double t(std::size_t n) const { return static_cast<double>(seq_.times()[n]); }
-  const std::string& name(std::size_t k) const { return seq_.object_names()[k]; }
+  double t(std::size_t n) const { return static_cast<double>(seq_->times()[n]); }
+  const std::string& name(std::size_t k) const { return seq_->object_names()[k]; }
 
   void object(std::size_t n, std::size_t k, const ObservationType& o, const ObservationType* prev) {
     if (!o.recognized) {
@@ -200,9 +251,9 @@ class SanityScan {
     }
   }
 
-  const TrackSequence<Scalar>& seq_;
-  const SanityLimits& lim_;
-  std::size_t no_;
+  const TrackSequence<Scalar>* seq_ = nullptr;
+  SanityLimits lim_;
+  std::size_t frames_ = 0, no_ = 0;
   std::vector<std::size_t> fast_from_;
   std::vector<int> fast_run_;
   std::vector<std::uint8_t> extent_done_, speed_done_, swap_done_;
@@ -211,28 +262,26 @@ class SanityScan {
 
 }  // namespace detail
 
-/// @brief The sanity warnings of @p seq (and of the gate's @p gate report), in the order:
-/// frame period, extent, speed, never recognized, gate drops, swapped identities; at most one
-/// of each code per object (or pair). None on any correct demonstration of the tests.
+namespace detail {
+// The warnings of @p seq from its scan and median period (sanity_warnings()).
 template <typename Scalar>
-[[nodiscard]] std::vector<Warning> sanity_warnings(const TrackSequence<Scalar>& seq,
-                                                   const GateReport& gate = {},
-                                                   const SanityLimits& lim = {}) {
+std::vector<Warning> sanity_warnings_of(const TrackSequence<Scalar>& seq, const GateReport& gate,
+                                        const SanityLimits& lim, const SanityScan<Scalar>& scan,
+                                        std::optional<double> period) {
   std::vector<Warning> out;
   const std::size_t no = seq.object_count();
   const auto& names = seq.object_names();
-  detail::frame_period_warning(seq, lim, out);
+  frame_period_warning(period, seq.empty() ? 0.0 : static_cast<double>(seq.times()[0]), lim, out);
   for (const auto& p : seq.places()) {
     const double far = std::max(p.min.template cast<double>().cwiseAbs().maxCoeff(),
                                 p.max.template cast<double>().cwiseAbs().maxCoeff());
     if (far > lim.max_extent) {
       out.push_back({WarningCode::Extent,
-                     "place '" + p.name + "' reaches " + detail::sanity_number(far) +
+                     "place '" + p.name + "' reaches " + sanity_number(far) +
                          " m from the origin, beyond 50 m: positions look like millimetres",
                      std::nullopt, std::nullopt, std::nullopt});
     }
   }
-  const detail::SanityScan<Scalar> scan(seq, lim);
   out.insert(out.end(), scan.extent.begin(), scan.extent.end());
   out.insert(out.end(), scan.speed.begin(), scan.speed.end());
   for (std::size_t k = 0; k < no; ++k) {
@@ -256,6 +305,47 @@ template <typename Scalar>
   }
   out.insert(out.end(), scan.swaps.begin(), scan.swaps.end());
   return out;
+}
+
+// sanity_warnings() with the default limits of a track that grows frame by frame (the
+// Observer's): each call scans only the frames added since the last. Another track (other
+// objects, fewer frames, another last scanned time) is scanned anew.
+template <typename Scalar>
+class SanityCache {
+ public:
+  std::vector<Warning> warnings(const TrackSequence<Scalar>& seq, const GateReport& gate) {
+    const std::size_t done = scan_.frames();
+    if (done > 0 && (seq.frame_count() < done || seq.object_count() != objects_ ||
+                     static_cast<double>(seq.times()[done - 1]) != last_time_)) {
+      scan_ = SanityScan<Scalar>();
+      median_ = RunningMedian();
+    }
+    for (std::size_t n = std::max<std::size_t>(scan_.frames(), 1); n < seq.frame_count(); ++n)
+      median_.add(static_cast<double>(seq.times()[n]) - static_cast<double>(seq.times()[n - 1]));
+    scan_.advance(seq, limits_);
+    objects_ = seq.object_count();
+    last_time_ = seq.empty() ? 0.0 : static_cast<double>(seq.times().back());
+    return sanity_warnings_of(seq, gate, limits_, scan_, median_.median());
+  }
+
+ private:
+  SanityLimits limits_{};
+  SanityScan<Scalar> scan_;
+  RunningMedian median_;
+  std::size_t objects_ = 0;
+  double last_time_ = 0.0;
+};
+}  // namespace detail
+
+/// @brief The sanity warnings of @p seq (and of the gate's @p gate report), in the order:
+/// frame period, extent, speed, never recognized, gate drops, swapped identities; at most one
+/// of each code per object (or pair). None on any correct demonstration of the tests.
+template <typename Scalar>
+[[nodiscard]] std::vector<Warning> sanity_warnings(const TrackSequence<Scalar>& seq,
+                                                   const GateReport& gate = {},
+                                                   const SanityLimits& lim = {}) {
+  const detail::SanityScan<Scalar> scan(seq, lim);
+  return detail::sanity_warnings_of(seq, gate, lim, scan, detail::median_period(seq));
 }
 
 }  // namespace hifes
