@@ -83,6 +83,35 @@ std::size_t check_stream(const std::string& name, const test::Seq& seq, bool chu
   return cache.rebuilds();
 }
 
+std::string warning_text(const std::vector<hifes::Warning>& ws);
+
+// The hand-written scenes at 2, 7 and 30 Hz, with drop-outs and a miss as it comes to rest,
+// visible fractions reported: as written, with the names swapped (the other object order), and
+// (on or over) lifted off again.
+std::vector<std::pair<std::string, test::Seq>> hand_scenes() {
+  std::vector<std::pair<std::string, test::Seq>> out;
+  for (auto bring : {test::Bring::On, test::Bring::Over, test::Bring::Into}) {
+    for (double hz : {2.0, 7.0, 30.0}) {
+      test::HandScene sc;
+      sc.hz = hz;
+      sc.bring = bring;
+      sc.dropped = 4;
+      sc.visible_fraction = true;  // raw S_H from the visible fractions (partial occlusion)
+      sc.miss_at_stop = true;
+      const std::string name = "hand scene at " + std::to_string(hz) + " Hz";
+      out.emplace_back(name, test::hand_track(sc));
+      test::HandScene swapped = sc;
+      swapped.lower = "zz-lower";
+      swapped.upper = "aa-upper";
+      out.emplace_back(name + ", names swapped", test::hand_track(swapped));
+      if (bring == test::Bring::Into) continue;
+      sc.lift_off = true;
+      out.emplace_back(name + ", lifted off", test::hand_track(sc));
+    }
+  }
+  return out;
+}
+
 // Five objects sliding about at @p hz, with false detections a tracker makes: spikes far away
 // (speed), another object's blob (coincide), and short glimpses after long gaps (blip).
 test::Seq hostile_stream(double hz, std::uint64_t seed) {
@@ -154,20 +183,7 @@ TEST_CASE("raw cache: every frame of the shipped tracks gives the state computed
 }
 
 TEST_CASE("raw cache: hand-written scenes at other rates, orders and visible fractions", "[raw_cache]") {
-  for (auto bring : {test::Bring::On, test::Bring::Over, test::Bring::Into}) {
-    for (double hz : {2.0, 7.0, 30.0}) {
-      test::HandScene sc;
-      sc.hz = hz;
-      sc.bring = bring;
-      sc.dropped = 4;
-      sc.visible_fraction = true;  // raw S_H from the visible fractions (partial occlusion)
-      sc.miss_at_stop = true;
-      (void)check_stream("hand scene at " + std::to_string(hz) + " Hz", test::hand_track(sc), true);
-      sc.lower = "zz-lower";
-      sc.upper = "aa-upper";
-      (void)check_stream("hand scene, names swapped", test::hand_track(sc), true);
-    }
-  }
+  for (const auto& [name, seq] : hand_scenes()) (void)check_stream(name, seq, true);
 }
 
 TEST_CASE("raw cache: generated demonstrations and a crowd, pairs stored as they first come near",
@@ -242,6 +258,10 @@ TEST_CASE("raw cache: the observer's result at every evaluation is observe() of 
     streams.emplace_back(f, hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f));
   for (double hz : {7.0, 30.0})
     streams.emplace_back("hostile at " + std::to_string(hz) + " Hz", hostile_stream(hz, 5));
+  hifes::sim::PaperTaskOptions po;  // frame-outs and drop-outs
+  streams.emplace_back("T3", hifes::sim::generate(hifes::sim::paper_task(3, po), 1).track);
+  streams.emplace_back("stack of three", hifes::sim::generate(test::stack_of_three(po), 2).track);
+  streams.emplace_back("T4 carried unseen", hifes::sim::generate(test::t4_carried_unseen(po), 3).track);
   for (const auto& [f, seq] : streams) {
     hifes::ObserverOptions every_frame;
     every_frame.period = 0.0;
@@ -258,6 +278,15 @@ TEST_CASE("raw cache: the observer's result at every evaluation is observe() of 
       REQUIRE(obs.result().events == now.events);
       REQUIRE(obs.result().gate.dropped.size() == now.gate.dropped.size());
       REQUIRE(obs.result().task.relations.size() == now.task.relations.size());
+      REQUIRE(obs.result().knowledge.filled == now.knowledge.filled);
+      REQUIRE(warning_text(obs.result().warnings) == warning_text(now.warnings));
+      for (std::size_t k = 0; k < now.state.object_count(); ++k) {
+        for (std::size_t t = 0; t < now.state.frame_count(); ++t) {
+          REQUIRE(test::same_position(obs.result().state.estimate(k, t), now.state.estimate(k, t)));
+          REQUIRE(obs.result().state.estimate_origin(k, t) == now.state.estimate_origin(k, t));
+        }
+        REQUIRE(obs.result().state.occluder[k] == now.state.occluder[k]);
+      }
     }
     CHECK(evaluations == seq.frame_count());
   }
@@ -331,4 +360,96 @@ TEST_CASE("sanity cache: the running median frame period is the median of all, w
       REQUIRE(median.median() == hifes::detail::median_period(s));
     }
   }
+}
+
+namespace {
+// The first differences of two states after the knowledge: state variables with sources,
+// occluders, estimates and their origins.
+std::string knowledge_differences(const hifes::InferenceState& a, const hifes::InferenceState& b) {
+  std::ostringstream out;
+  if (a.frame_count() != b.frame_count()) return "frame counts";
+  if (!(a.states == b.states)) {
+    for (std::size_t k = 0; k < a.object_count(); ++k) {
+      const auto &x = a.states.object(k).movement, &y = b.states.object(k).movement;
+      for (std::size_t n = 0; n < a.frame_count(); ++n) {
+        if (x[n] != y[n] || x.source(n) != y.source(n)) {
+          out << "s_M " << k << "@" << n << "; ";
+          break;
+        }
+      }
+    }
+    out << "state variables; ";
+  }
+  for (std::size_t k = 0; k < a.object_count(); ++k) {
+    if (a.occluder[k] != b.occluder[k]) out << "occluder " << k << "; ";
+    for (std::size_t n = 0; n < a.frame_count(); ++n) {
+      if (!test::same_position(a.estimate(k, n), b.estimate(k, n)) ||
+          !(a.estimate_origin(k, n) == b.estimate_origin(k, n))) {
+        out << "estimate " << k << "@" << n << "; ";
+        break;
+      }
+    }
+  }
+  return out.str();
+}
+
+// The knowledge of each stage of @p seq (every @p step frames) run only from the frames the
+// stage before settled, over that stage's final values (run_knowledge_after(), as the
+// Observer's evaluations run it): the knowledge of the whole stage, sources included.
+// @return how many stages ran from a frame after the start.
+std::size_t check_knowledge_from(const std::string& name, const test::Seq& seq, std::size_t step,
+                                 const hifes::KnowledgeSwitches& rules = {}) {
+  INFO(name);
+  std::optional<hifes::InferenceState> done;
+  std::size_t restricted = 0;
+  for (std::size_t nf = step; nf < seq.frame_count() + step; nf += step) {
+    const std::size_t n2 = std::min(nf, seq.frame_count());
+    test::Seq stage = seq.header();
+    for (std::size_t n = 0; n < n2; ++n) {
+      const auto f = seq.frame(n);
+      stage.append_frame(f.time(), std::vector<hifes::Observation<double>>(f.begin(), f.end()));
+    }
+    auto full = hifes::make_inference_state(stage, {});
+    (void)hifes::run_knowledge(full, rules);
+    if (done) {
+      const std::size_t from = hifes::detail::settled_state(*done).all();
+      auto part = hifes::make_inference_state(stage, {});
+      (void)hifes::detail::run_knowledge_after(part, rules, {&*done, from});
+      INFO("frames " << n2 << ", from " << from);
+      REQUIRE(knowledge_differences(part, full).empty());
+      restricted += from > 0 ? 1 : 0;
+    }
+    done = std::move(full);
+    if (n2 == seq.frame_count()) break;
+  }
+  return restricted;
+}
+}  // namespace
+
+TEST_CASE("knowledge from the settled frames: each stage of a stream gives the whole stage's knowledge",
+          "[raw_cache][knowledge]") {
+  std::size_t restricted = 0;
+  for (const char* f : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
+    const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f);
+    restricted += check_knowledge_from(f, seq, 7);
+    restricted += check_knowledge_from(std::string(f) + ", every frame", seq, 1);
+    restricted += check_knowledge_from(std::string(f) + ", the paper's rules", seq, 5,
+                                       hifes::ObserveOptions::paper().rules);
+  }
+  hifes::sim::PaperTaskOptions po;  // frame-outs and drop-outs
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    for (int t = 1; t <= 4; ++t)
+      restricted += check_knowledge_from("T" + std::to_string(t),
+                                         hifes::sim::generate(hifes::sim::paper_task(t, po), seed).track, 8);
+    restricted +=
+        check_knowledge_from("stack of three", hifes::sim::generate(test::stack_of_three(po), seed).track, 8);
+    restricted +=
+        check_knowledge_from("two carriers", hifes::sim::generate(test::two_carriers(po), seed).track, 8);
+    restricted +=
+        check_knowledge_from("into and out", hifes::sim::generate(test::into_and_out(po), seed).track, 8);
+    restricted += check_knowledge_from("T4 carried unseen",
+                                       hifes::sim::generate(test::t4_carried_unseen(po), seed).track, 8);
+  }
+  for (const auto& [name, seq] : hand_scenes()) restricted += check_knowledge_from(name, seq, 3);
+  CHECK(restricted > 100);
 }

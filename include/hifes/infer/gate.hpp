@@ -81,7 +81,8 @@ std::optional<Accepted> gate_accepted(const TrackSequence<Scalar>& seq, const Pa
                                       const Extensions& ext = {},
                                       PairStorage storage = PairStorage::Interacting,
                                       RawStateCache<Scalar>* cache = nullptr,
-                                      GateCache<Scalar>* decided = nullptr);
+                                      GateCache<Scalar>* decided = nullptr,
+                                      const KnowledgeStart* start = nullptr);
 template <typename Scalar>
 TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Accepted& accepted);
 }  // namespace detail
@@ -393,10 +394,13 @@ TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Ac
 /// @p state is left empty otherwise. The track is never copied: the knowledge reads it through
 /// what is accepted.
 template <typename Scalar>
-[[nodiscard]] std::optional<Accepted> gate_accepted(
-    const TrackSequence<Scalar>& seq, const Parameters& params, GateReport* report,
-    const KnowledgeSwitches& rules, std::optional<InferenceState>* state, KnowledgeReport* knowledge,
-    const Extensions& ext, PairStorage storage, RawStateCache<Scalar>* cache, GateCache<Scalar>* decided) {
+[[nodiscard]] std::optional<Accepted> gate_accepted(const TrackSequence<Scalar>& seq,
+                                                    const Parameters& params, GateReport* report,
+                                                    const KnowledgeSwitches& rules,
+                                                    std::optional<InferenceState>* state,
+                                                    KnowledgeReport* knowledge, const Extensions& ext,
+                                                    PairStorage storage, RawStateCache<Scalar>* cache,
+                                                    GateCache<Scalar>* decided, const KnowledgeStart* start) {
   params.validate();
   check_inference_size(seq.object_count(), seq.frame_count());
   Gate<Scalar> g(seq, params);
@@ -413,7 +417,8 @@ template <typename Scalar>
     const Accepted* mask = g.dropped_any ? &g.keep : nullptr;
     InferenceState st = cache != nullptr ? cache->update(seq, params, ext, storage, mask)
                                          : inference_state(seq, params, ext, storage, mask);
-    const KnowledgeReport kr = run_knowledge(st, rules);
+    const KnowledgeReport kr =
+        start != nullptr ? run_knowledge_after(st, rules, *start) : run_knowledge(st, rules);
     if (!g.blip_round(st)) {
       if (state != nullptr) *state = std::move(st), *knowledge = kr;  // it is what is accepted
       break;

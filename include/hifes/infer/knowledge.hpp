@@ -390,6 +390,17 @@ inline std::size_t apply_k2(InferenceState& s) { return detail::sweep(s, apply_k
 /// @brief K3 over the whole sequence. @return the number of values filled.
 inline std::size_t apply_k3(InferenceState& s) { return detail::sweep(s, apply_k3_at); }
 
+namespace detail {
+/// How many of @p h's slots belong to the frames before @p from (slots are given in frame
+/// order): the first slot from @p from on, or all of them. Reads only the frames from it on.
+inline std::size_t slots_before(const InferenceState::HiddenEstimates& h, std::size_t from) {
+  for (std::size_t n = from; n < h.slot.size(); ++n) {
+    if (h.slot[n] != InferenceState::no_slot) return h.slot[n];
+  }
+  return h.at.size();
+}
+}  // namespace detail
+
 /// @brief Computes InferenceState::estimate (and estimate_origin) from the positions, the
 /// occluders and the states.
 ///
@@ -403,17 +414,28 @@ inline std::size_t apply_k3(InferenceState& s) { return detail::sweep(s, apply_k
 /// unrecognized object that nothing hides keeps its last estimate; before its first sighting it
 /// takes its first one; an object hidden from the start (K6) is at its occluder plus the offset
 /// they have at its first sighting. The driver recomputes it each round, as K4/K5 fill.
-inline void estimate_positions(InferenceState& s) {
+///
+/// @p from: the estimates before it are kept (the Observer's evaluations: final there, as an
+/// earlier run left them, every object seen before it); only the frames from it on are
+/// computed. 0, or no estimates yet: all.
+inline void estimate_positions(InferenceState& s, std::size_t from = 0) {
   const std::size_t nf = s.frame_count(), no = s.object_count();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  // A slot per unrecognized frame (the driver recomputes them each round, reusing the storage).
+  if (s.hidden_estimates.size() != no) from = 0;
+  for (std::size_t k = 0; k < no && from > 0; ++k) {
+    if (s.hidden_estimates[k].slot.size() < from) from = 0;
+  }
+  // A slot per unrecognized frame (the driver recomputes them each round, reusing the storage);
+  // from `from` on: the slots before it stay.
   s.hidden_estimates.resize(no);
   for (std::size_t k = 0; k < no; ++k) {
     auto& h = s.hidden_estimates[k];
-    h.slot.assign(nf, InferenceState::no_slot);
-    h.at.clear();
-    h.origin.clear();
-    for (std::size_t n = 0; n < nf; ++n) {
+    const std::size_t kept = detail::slots_before(h, from);
+    h.slot.resize(nf);
+    std::fill(h.slot.begin() + static_cast<std::ptrdiff_t>(from), h.slot.end(), InferenceState::no_slot);
+    h.at.resize(kept);
+    h.origin.resize(kept);
+    for (std::size_t n = from; n < nf; ++n) {
       if (s.rec(k, n)) continue;
       h.slot[n] = static_cast<std::uint32_t>(h.at.size());
       h.at.push_back(Eigen::Vector3d::Constant(nan));
@@ -471,20 +493,22 @@ inline void estimate_positions(InferenceState& s) {
   std::vector<ObjectIndex> hidden;  // the others, visited frame by frame
   for (ObjectIndex k = 0; k < no; ++k) {
     const auto& oc = s.occluder[k];
-    never_hidden[k] =
-        std::all_of(oc.begin(), oc.end(), [](std::uint32_t o) { return o == no_object; }) ? 1 : 0;
+    never_hidden[k] = std::all_of(oc.begin() + static_cast<std::ptrdiff_t>(from), oc.end(),
+                                  [](std::uint32_t o) { return o == no_object; })
+                          ? 1
+                          : 0;
     if (!never_hidden[k]) {
       hidden.push_back(k);
       continue;
     }
-    for (std::size_t n = 1; n < nf; ++n) {
+    for (std::size_t n = std::max<std::size_t>(from, 1); n < nf; ++n) {
       if (s.rec(k, n)) continue;
       const Eigen::Vector3d e = s.estimate(k, n - 1);
       set(k, n, e, {e.allFinite() ? EstimateKind::Held : EstimateKind::None, no_object});
     }
     // Frame 0 unrecognized: no estimate (NaN, None), as the slots were made.
   }
-  for (std::size_t n = 0; n < nf && !hidden.empty(); ++n) {
+  for (std::size_t n = from; n < nf && !hidden.empty(); ++n) {
     done = never_hidden;
     Visit visit{s, done, active, moves_with, set, n};
     for (const ObjectIndex k : hidden) visit(k);
@@ -494,7 +518,7 @@ inline void estimate_positions(InferenceState& s) {
   for (ObjectIndex k = 0; k < no; ++k) {
     std::size_t f = 0;
     while (f < nf && !s.rec(k, f)) ++f;
-    if (f == 0 || f == nf || s.occluder[k][f - 1] == no_object) continue;
+    if (f == 0 || f == nf || f < from || s.occluder[k][f - 1] == no_object) continue;
     const std::uint32_t o = s.occluder[k][f - 1];
     if (!s.estimate(o, f).allFinite()) continue;
     const Eigen::Vector3d off = s.position[k][f] - s.estimate(o, f);
@@ -505,6 +529,7 @@ inline void estimate_positions(InferenceState& s) {
   for (ObjectIndex k = 0; k < no; ++k) {
     std::size_t first = 0;
     while (first < nf && !s.estimate(k, first).allFinite()) ++first;
+    if (first < from) continue;  // the frames before it were given it already
     for (std::size_t n = 0; n < first && first < nf; ++n)
       set(k, n, s.estimate(k, first), {EstimateKind::First, no_object});
   }
@@ -566,11 +591,14 @@ inline std::size_t apply_k6(InferenceState& s) {
 /// after differ by more than a_disp, or, with Extensions::k4_through, if it moved both at the
 /// frame before and at the frame after (a short miss in mid-motion: it did not stop unseen, A4);
 /// else it did not (No). @return the number of values filled.
-inline std::size_t apply_k4(InferenceState& s) {
+/// @p from: the runs that end before it are left as they are (the frames before it final, as
+/// the Observer's evaluations have them); 0: every run.
+inline std::size_t apply_k4(InferenceState& s, std::size_t from = 0) {
   std::size_t changed = 0;
   const std::size_t nf = s.frame_count();
   for (ObjectIndex k = 0; k < s.object_count(); ++k) {
-    std::size_t n = 1;
+    std::size_t n = std::min(std::max<std::size_t>(from, 1), nf);
+    while (n > 1 && !s.rec(k, n - 1)) --n;  // the start of the unseen run that holds `from`
     while (n < nf) {
       if (s.rec(k, n) || !s.rec(k, n - 1)) {
         ++n;
@@ -597,9 +625,14 @@ namespace detail {
 /// front throughout), m being its first frame at which the front is still (s_M = No), e if none:
 /// the runs K5 reads (apply_k5(), and the Observer's settled_state()).
 template <typename F>
-void for_each_k5_run(const InferenceState& s, const PairStates& ps, F&& f) {
+void for_each_k5_run(const InferenceState& s, const PairStates& ps, F&& f, std::size_t from = 0) {
   const std::size_t nf = s.frame_count();
-  std::size_t n = 0;
+  std::size_t n = std::min(from, nf);
+  // The run that holds `from` (from its start); the runs that end before it are not visited.
+  if (n < nf && ps.hierarchy[n].is_one_way()) {
+    const ObjectIndex front = ps.hierarchy[n].front;
+    while (n > 0 && ps.hierarchy[n - 1].is_one_way(front)) --n;
+  }
   while (n < nf) {
     const Hierarchy h = ps.hierarchy[n];
     if (!h.is_one_way()) {
@@ -626,37 +659,40 @@ void for_each_k5_run(const InferenceState& s, const PairStates& ps, F&& f) {
 /// unseen and not known still, only once A's own movement is filled: down a stack, A's estimate
 /// follows its carrier only after the round that fills A).
 /// Needs estimate_positions() to have run. Reading: docs/algorithm.md. @return the number of values filled.
-inline std::size_t apply_k5(InferenceState& s) {
+/// @p from: only the frames from it on are filled (those before final, as the Observer's
+/// evaluations have them; the runs that hold it are still read whole); 0: all.
+inline std::size_t apply_k5(InferenceState& s, std::size_t from = 0) {
   std::size_t changed = 0;
   // Only stored pairs: a derived pair is never One-way.
   for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
     auto& ps = s.states.stored_at(i);
-    detail::for_each_k5_run(s, ps,
-                            [&](ObjectIndex a, ObjectIndex b, std::size_t, std::size_t e, std::size_t m) {
-                              if (m == e) return;
-                              const auto& ma = s.states.object(a).movement;
-                              double moved = 0.0;
-                              // A's estimate is final only where A is seen or known still: where A is unseen
-                              // and may move (a stack: A is itself hidden, and carried by what K5 fills this
-                              // round), "A did not move" is left to a later round, which sees A's estimate
-                              // follow its own carrier.
-                              bool settled = true;
-                              for (std::size_t t = m; t < e; ++t) {
-                                const double d = (s.estimate(a, t) - s.estimate(a, m)).norm();
-                                if (d > moved) moved = d;
-                                settled &= s.rec(a, t) || ma[t] == Movement::No;
-                              }
-                              auto& mb = s.states.object(b).movement;
-                              for (std::size_t t = m; t < e; ++t) {
-                                if (moved > s.params.a_disp) {
-                                  if (ma[t] != Movement::Unknown) changed += mb.fill(t, ma[t], Source::K5);
-                                  if (ma[t] == Movement::Yes)
-                                    changed += ps.co_movement.fill(t, CoMovement::Yes, Source::K5);
-                                } else if (settled || ma[t] == Movement::No) {
-                                  changed += mb.fill(t, Movement::No, Source::K5);
-                                }
-                              }
-                            });
+    detail::for_each_k5_run(
+        s, ps,
+        [&](ObjectIndex a, ObjectIndex b, std::size_t, std::size_t e, std::size_t m) {
+          if (m == e) return;
+          const auto& ma = s.states.object(a).movement;
+          double moved = 0.0;
+          // A's estimate is final only where A is seen or known still: where A is unseen
+          // and may move (a stack: A is itself hidden, and carried by what K5 fills this
+          // round), "A did not move" is left to a later round, which sees A's estimate
+          // follow its own carrier.
+          bool settled = true;
+          for (std::size_t t = m; t < e; ++t) {
+            const double d = (s.estimate(a, t) - s.estimate(a, m)).norm();
+            if (d > moved) moved = d;
+            settled &= s.rec(a, t) || ma[t] == Movement::No;
+          }
+          auto& mb = s.states.object(b).movement;
+          for (std::size_t t = std::max(m, from); t < e; ++t) {
+            if (moved > s.params.a_disp) {
+              if (ma[t] != Movement::Unknown) changed += mb.fill(t, ma[t], Source::K5);
+              if (ma[t] == Movement::Yes) changed += ps.co_movement.fill(t, CoMovement::Yes, Source::K5);
+            } else if (settled || ma[t] == Movement::No) {
+              changed += mb.fill(t, Movement::No, Source::K5);
+            }
+          }
+        },
+        from);
   }
   return changed;
 }
@@ -687,6 +723,58 @@ struct KnowledgeReport {
   }
 };
 
+namespace detail {
+/// Gives the raw state @p s of a stream the values of @p done, the state run_knowledge() left
+/// for an earlier, shorter stage of it, at the frames before @p from (those final in @p done,
+/// Settled): the state variables with their sources, the occluders and the estimates; pairs
+/// stored in @p done are stored in @p s. @return false (and @p s unchanged) when @p s is not a
+/// longer stage of it (other objects, fewer frames, other recognizability before @p from).
+inline bool splice_final(InferenceState& s, const InferenceState& done, std::size_t from) {
+  const std::size_t no = s.object_count();
+  if (done.object_count() != no || from > done.frame_count() || from > s.frame_count() ||
+      done.hidden_estimates.size() != no)
+    return false;
+  for (ObjectIndex k = 0; k < no; ++k) {
+    const auto &a = s.states.object(k).recognizability.values(),
+               &b = done.states.object(k).recognizability.values();
+    if (!std::equal(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(from), b.begin())) return false;
+  }
+  for (ObjectIndex k = 0; k < no; ++k) {
+    s.states.object(k).movement.assign_prefix(done.states.object(k).movement, from);
+    std::copy(done.occluder[k].begin(), done.occluder[k].begin() + static_cast<std::ptrdiff_t>(from),
+              s.occluder[k].begin());
+  }
+  for (std::size_t i = 0; i < done.states.stored_pair_count(); ++i) {
+    const PairStates& d = done.states.stored_at(i);
+    PairStates& p = s.states.stored_pair(d.pair.first, d.pair.second);
+    p.distance.assign_prefix(d.distance, from);
+    p.co_movement.assign_prefix(d.co_movement, from);
+    p.hierarchy.assign_prefix(d.hierarchy, from);
+  }
+  // The estimates: the same recognizability before `from`, so the same slots there.
+  s.hidden_estimates.resize(no);
+  for (ObjectIndex k = 0; k < no; ++k) {
+    const auto& d = done.hidden_estimates[k];
+    auto& h = s.hidden_estimates[k];
+    const std::size_t kept = slots_before(d, from);
+    h.slot.assign(d.slot.begin(), d.slot.begin() + static_cast<std::ptrdiff_t>(from));
+    h.slot.resize(s.frame_count(), InferenceState::no_slot);
+    h.at.assign(d.at.begin(), d.at.begin() + static_cast<std::ptrdiff_t>(kept));
+    h.origin.assign(d.origin.begin(), d.origin.begin() + static_cast<std::ptrdiff_t>(kept));
+  }
+  return true;
+}
+
+/// run_knowledge() on a state whose frames before @p from hold what run_knowledge() gives them
+/// already (final: the Observer's settled frames, copied from its last evaluation), and whose
+/// frames from it on are as observed: only those are swept and filled (K4 and K5 read their runs
+/// that began before it whole), and the estimates before it are kept. The same state as
+/// run_knowledge() on the whole (tests/test_observe_cache.cpp); the report's rounds and passes
+/// are those of the frames swept.
+inline KnowledgeReport run_knowledge_from(InferenceState& s, const KnowledgeSwitches& on,
+                                          const KnowledgeHook& hook, std::size_t from);
+}  // namespace detail
+
 /// @brief Runs K1..K6 until nothing changes.
 ///
 /// Each round sweeps K1, K2 and K3 forward frame by frame, each frame to its own fixpoint (when
@@ -705,6 +793,12 @@ struct KnowledgeReport {
 /// Cost: O(rounds x frames x pairs).
 inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches& on = {},
                                      const KnowledgeHook& hook = {}) {
+  return detail::run_knowledge_from(s, on, hook, 0);
+}
+
+namespace detail {
+inline KnowledgeReport run_knowledge_from(InferenceState& s, const KnowledgeSwitches& on,
+                                          const KnowledgeHook& hook, std::size_t from) {
   KnowledgeReport r;
   const auto record = [&](Source rule, std::size_t filled) {
     r.passes.push_back({r.rounds, rule, filled});
@@ -714,7 +808,7 @@ inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches&
   for (;;) {
     ++r.rounds;
     std::size_t changed = 0, f1 = 0, f2 = 0, f3 = 0;
-    for (std::size_t n = 1; n < s.frame_count(); ++n) {
+    for (std::size_t n = std::max<std::size_t>(from, 1); n < s.frame_count(); ++n) {
       for (;;) {
         std::size_t earliest = n;
         const std::size_t c1 = on.k1 ? apply_k1_at(s, n, &earliest) : 0;
@@ -732,9 +826,9 @@ inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches&
     record(Source::K2, f2);
     record(Source::K3, f3);
     if (on.k6) changed += record(Source::K6, apply_k6(s));
-    estimate_positions(s);
-    if (on.k4) changed += record(Source::K4, apply_k4(s));
-    if (on.k5) changed += record(Source::K5, apply_k5(s));
+    estimate_positions(s, from);
+    if (on.k4) changed += record(Source::K4, apply_k4(s, from));
+    if (on.k5) changed += record(Source::K5, apply_k5(s, from));
     if (changed == 0) break;  // the estimate of this round is final: nothing changed after it
   }
   // Provenance counts, for reports and tests.
@@ -765,5 +859,35 @@ inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches&
   }
   return r;
 }
+
+/// Where the knowledge of an Observer's evaluation may start: the state its last evaluation left
+/// and the frame before which that is final (its Settled::all()); none: from the start.
+struct KnowledgeStart {
+  const InferenceState* done = nullptr;  ///< the last evaluation's state, or null
+  std::size_t from = 0;                  ///< frames before it are final in it
+};
+
+/// run_knowledge() on the raw state @p s, from @p start when it applies (splice_final() the final
+/// frames, then run_knowledge_from()), else from the start: the same state either way.
+///
+/// The sweep starts before any K1 bridge or held position that ends there: those are written
+/// back from a later frame, so a sweep that found them already in place would let K2 or K3 fill
+/// the frames after with their own source, before K1 (the same values, another provenance).
+inline KnowledgeReport run_knowledge_after(InferenceState& s, const KnowledgeSwitches& on,
+                                           const KnowledgeStart& start) {
+  std::size_t from = start.done != nullptr ? std::min(start.from, start.done->frame_count()) : 0;
+  const auto written_back = [&](std::size_t n) {
+    for (std::size_t i = 0; i < start.done->states.stored_pair_count(); ++i) {
+      const PairStates& p = start.done->states.stored_at(i);
+      const Source d = p.distance.source(n), h = p.hierarchy.source(n);
+      if (d == Source::Bridge || d == Source::Held || h == Source::Bridge || h == Source::Held) return true;
+    }
+    return false;
+  };
+  while (from > 0 && written_back(from - 1)) --from;
+  const bool after = from > 0 && splice_final(s, *start.done, from);
+  return run_knowledge_from(s, on, {}, after ? from : 0);
+}
+}  // namespace detail
 
 }  // namespace hifes

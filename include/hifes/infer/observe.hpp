@@ -168,6 +168,9 @@ struct ObserveCache {
   RawStateCache<Scalar> raw;   ///< the raw state
   GateCache<Scalar> gate;      ///< the gate's coincide and speed decisions
   SanityCache<Scalar> sanity;  ///< the sanity scan and the median frame period
+  /// Where the knowledge may start: the last evaluation's state and its settled frame (set by
+  /// the Observer before each evaluation; none at the end, which runs it whole).
+  KnowledgeStart start{};
 };
 
 /// observe(), with the raw state, the gate's decisions and the sanity scan kept in @p caches from
@@ -177,6 +180,10 @@ template <typename Scalar>
 [[nodiscard]] ObserveResult observe_with(const TrackSequence<Scalar>& seq, const ObserveOptions& given,
                                          ObserveCache<Scalar>* caches) {
   RawStateCache<Scalar>* cache = caches != nullptr ? &caches->raw : nullptr;
+  // The knowledge from the last evaluation's settled frames, unless every pass is to be seen.
+  const KnowledgeStart* start =
+      caches != nullptr && !given.keep_raw && !given.hook && caches->start.done != nullptr ? &caches->start
+                                                                                           : nullptr;
   ObserveOptions options = given;
   options.params = effective_parameters(seq, given);
   ObserveResult r;
@@ -185,9 +192,9 @@ template <typename Scalar>
   const bool reuse = !options.keep_raw && !options.hook;  // else the knowledge runs here, observed
   if (options.gate) {
     // What the gate accepts is read through a mask: the track is not copied.
-    const auto accepted =
-        gate_accepted(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr, &r.knowledge,
-                      options.ext, options.pair_storage, cache, caches != nullptr ? &caches->gate : nullptr);
+    const auto accepted = gate_accepted(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
+                                        &r.knowledge, options.ext, options.pair_storage, cache,
+                                        caches != nullptr ? &caches->gate : nullptr, start);
     if (!done) {
       const Accepted* mask = accepted ? &*accepted : nullptr;
       r.state = cache != nullptr
@@ -209,7 +216,8 @@ template <typename Scalar>
   if (done) {
     r.state = std::move(*done);  // on this very track, with these rules
   } else {
-    r.knowledge = run_knowledge(r.state, options.rules, options.hook);
+    r.knowledge = start != nullptr ? run_knowledge_after(r.state, options.rules, *start)
+                                   : run_knowledge(r.state, options.rules, options.hook);
   }
   r.events = extract_events(r.state);
   r.task = learn_task(r.state, r.events, seq.places());

@@ -508,13 +508,16 @@ class TaskWatch {
 /// put-on from above that only a later carrying confirms (visible support: until the object
 /// below moves again). docs/algorithm.md, "Online", has each rule's window.
 ///
-/// Cost: each evaluation observes the whole stream so far, except what it keeps from the last
-/// one: the raw state variables (velocities, which pairs come near; detail::RawStateCache), the
-/// gate's coincide and speed decisions (detail::GateCache) and the sanity scan
-/// (detail::SanityCache), computed only for the frames the new ones reach. The knowledge,
-/// estimates, events and task still run over the whole stream,
-/// so the cost of a frame still grows with the stream's length (tests/bench/bench_inference.cpp,
-/// BM_ObserverPush); memory is that of the track, one observe() result and the kept raw state.
+/// Cost: each evaluation observes the stream so far, but computes only what the new frames can
+/// change: the raw state variables (velocities, which pairs come near; detail::RawStateCache),
+/// the gate's coincide and speed decisions (detail::GateCache) and the sanity scan
+/// (detail::SanityCache) for the frames the new ones reach; the knowledge K1..K6 and the
+/// estimates from the last evaluation's settled frame on (detail::run_knowledge_after()), over
+/// the final values before it. The same result as observe() of the frames so far, sources
+/// included. Still over the whole stream: copying the state, the gate's blip rounds, the
+/// events and the task; so the cost of a frame still grows with the stream's length, more
+/// slowly (tests/bench/bench_inference.cpp, BM_ObserverPush). Memory: the track, one observe()
+/// result and the kept raw state.
 template <typename Scalar = double>
 class Observer {
  public:
@@ -562,7 +565,9 @@ class Observer {
   }
 
   /// @brief observe() on the frames so far at the last evaluation (after finish(): on the whole
-  /// stream). Its events and goals past settled_frame() are provisional until then.
+  /// stream). Its events and goals past settled_frame() are provisional until then. Before
+  /// finish(), its knowledge report counts the rounds and passes of the frames the evaluation
+  /// swept (from the settled frame on); the values filled, the state and all else are observe()'s.
   [[nodiscard]] const ObserveResult& result() const noexcept { return result_; }
   /// @brief Every event reported so far, in the order reported.
   [[nodiscard]] const std::vector<CertainEvent>& events() const noexcept { return events_; }
@@ -594,7 +599,12 @@ class Observer {
 
  private:
   std::vector<CertainEvent> evaluate(bool end) {
+    // The knowledge runs from the frames the last evaluation settled (not at the end: there it
+    // runs whole, so that the result is observe()'s in every field).
+    caches_.start = {};
+    if (evaluated_ && !end) caches_.start = {&result_.state, settled_.all()};
     result_ = detail::observe_with(seq_, options_.observe, &caches_);
+    caches_.start = {};
     ++evaluations_;
     evaluated_ = true;
     const std::size_t nf = seq_.frame_count();

@@ -183,6 +183,12 @@ class Timeline {
     values_.emplace_back();
     sources_.push_back(unknown_source());
   }
+  /// @brief Copies the values and sources of the first @p count frames of @p o (both have at
+  /// least that many; unchecked).
+  void assign_prefix(const Timeline& o, std::size_t count) noexcept {
+    std::copy(o.values_.begin(), o.values_.begin() + static_cast<std::ptrdiff_t>(count), values_.begin());
+    std::copy(o.sources_.begin(), o.sources_.begin() + static_cast<std::ptrdiff_t>(count), sources_.begin());
+  }
   /// @brief The values, one per frame.
   [[nodiscard]] const std::vector<V>& values() const noexcept { return values_; }
   /// @brief The sources, one per frame.
