@@ -172,9 +172,10 @@ void BM_ObserveCrowd(benchmark::State& state) {
 
 /// The online observer (hifes::Observer) on the crowded room of BM_ObserveCrowd: @p objects
 /// objects (10 interacting) over @p seconds at 30 Hz, pushed frame by frame. Counters: the mean
-/// cost of a frame over the whole stream and over its last tenth (it grows with the stream: each
-/// evaluation observes all of it so far), the dearest push, and observe() of the whole track
-/// once, per frame, beside them.
+/// cost of a frame over the whole stream and over its last tenth (it still grows with the
+/// stream: each evaluation copies the state and reads every frame for the gate's blip rounds,
+/// the events and the task), the dearest push, and observe() of the whole track once, per
+/// frame, beside them.
 void BM_ObserverPush(benchmark::State& state) {
   const int objects = static_cast<int>(state.range(0));
   const double seconds = static_cast<double>(state.range(1));
@@ -232,11 +233,13 @@ BENCHMARK(BM_ObserveJsonFromFile)->Args({10, 18000})->Unit(benchmark::kMilliseco
 // (--benchmark_filter=Crowd): the peak memory is the process's.
 BENCHMARK(BM_ObserveCrowd)->Args({100, 3600})->Args({500, 600})->Iterations(1)->Unit(benchmark::kSecond);
 
-// Issue 17's online figure: < 1 ms a frame at 100 objects. A minute of stream each, once.
+// Issue 17's online figure: < 1 ms a frame at 100 objects. A minute of stream each, once; and
+// ten minutes at 100 objects, for how the cost grows with the stream.
 BENCHMARK(BM_ObserverPush)
     ->Args({10, 60})
     ->Args({100, 60})
     ->Args({500, 60})
+    ->Args({100, 600})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

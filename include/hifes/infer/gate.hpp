@@ -38,6 +38,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -111,7 +112,8 @@ struct Gate {
   std::vector<std::vector<std::uint8_t>> why;  // GateRule + 1 where dropped, else 0
   bool dropped_any = false;
 
-  Gate(const TrackSequence<Scalar>& s, const Parameters& p)
+  // Every detection kept, from frame @p from on (before it: none; GateCache fills them).
+  Gate(const TrackSequence<Scalar>& s, const Parameters& p, std::size_t from = 0)
       : seq(s),
         params(p),
         obs(s.observations()),
@@ -119,7 +121,11 @@ struct Gate {
         no(s.object_count()),
         keep(no, std::vector<std::uint8_t>(nf, 0)),
         why(no, std::vector<std::uint8_t>(nf, 0)) {
-    for (std::size_t n = 0; n < nf; ++n) {
+    keep_from(from);
+  }
+  // keep = recognized, from frame @p from on.
+  void keep_from(std::size_t from) {
+    for (std::size_t n = from; n < nf; ++n) {
       for (ObjectIndex k = 0; k < no; ++k) keep[k][n] = obs[n * no + k].recognized ? 1 : 0;
     }
   }
@@ -209,21 +215,22 @@ struct Gate {
   bool blip_candidate() const {
     bool candidate = false;
     for (ObjectIndex k = 0; k < no && !candidate; ++k) {
-      for (std::size_t a = 0; a < nf && !candidate;) {
-        if (!keep[k][a]) {
-          ++a;
-          continue;
-        }
-        std::size_t b = a;
-        while (b < nf && keep[k][b]) ++b;
-        std::size_t m = b;
-        while (m < nf && !keep[k][m]) ++m;
+      for (std::size_t a = next_keep(k, 0, 1); a < nf && !candidate;) {
+        const std::size_t b = next_keep(k, a, 0), m = next_keep(k, b, 1);
         candidate =
             t(b - 1) - t(a) <= params.gate_blip && (m == nf || t(m) - t(b - 1) >= params.gate_isolation);
-        a = b;
+        a = m;
       }
     }
     return candidate;
+  }
+
+  // The first frame from @p n on at which keep[k] is @p v (keep holds only 0 and 1), or nf.
+  std::size_t next_keep(ObjectIndex k, std::size_t n, int v) const {
+    if (n >= nf) return nf;
+    const auto* row = keep[k].data();
+    const void* p = std::memchr(row + n, v, nf - n);
+    return p == nullptr ? nf : static_cast<std::size_t>(static_cast<const std::uint8_t*>(p) - row);
   }
 
   // The track with the dropped detections made unrecognized.
@@ -231,14 +238,11 @@ struct Gate {
   // isolated runs far from where the object is known to be. @return whether it dropped any.
   bool blip_round(const InferenceState& st) {
     bool any = false;
+    std::vector<std::size_t> sustained;  // the starts of k's runs longer than gate_blip
     for (ObjectIndex k = 0; k < no; ++k) {
-      for (std::size_t a = 0; a < nf;) {
-        if (!keep[k][a]) {
-          ++a;
-          continue;
-        }
-        std::size_t b = a;
-        while (b < nf && keep[k][b]) ++b;  // the run [a, b)
+      bool found = false;  // sustained is k's (found at its first short run)
+      for (std::size_t a = next_keep(k, 0, 1); a < nf; a = next_keep(k, a, 1)) {
+        const std::size_t b = next_keep(k, a, 0);  // the run [a, b)
         const bool short_run = t(b - 1) - t(a) <= params.gate_blip;
         if (!short_run) {  // only a short run can be a blip
           a = b;
@@ -251,42 +255,47 @@ struct Gate {
             break;
           }
         }
-        for (std::size_t m = b; m < nf; ++m) {
-          if (keep[k][m]) {
-            after = m;
-            break;
-          }
+        if (const std::size_t m = next_keep(k, b, 1); m < nf) after = m;
+        // Isolated: unseen for gate_isolation after it (or to the end), and before it too, or
+        // hidden, or vanished beside another object (K1's premise; K1 itself may not fire, as the
+        // blip makes the vanishing look like a missed detection). The cheap tests first.
+        if (after && t(*after) - t(b - 1) < params.gate_isolation) {
+          a = b;
+          continue;
         }
-        // Hidden, or vanished beside another object (K1's premise; K1 itself may not fire, as the
-        // blip makes the vanishing look like a missed detection).
-        bool hidden_before = a > 0 && st.occluder[k][a - 1] != no_object;
-        for (ObjectIndex j = 0; j < no && before && !hidden_before; ++j) {
-          hidden_before =
+        bool isolated_before = (before ? t(a) - t(*before) : t(a) - t(0)) >= params.gate_isolation ||
+                               (a > 0 && st.occluder[k][a - 1] != no_object);
+        for (ObjectIndex j = 0; j < no && before && !isolated_before; ++j) {
+          isolated_before =
               j != k && keep[j][*before] && (pos(*before, j) - pos(*before, k)).norm() < params.d_near;
         }
-        const bool isolated =
-            (hidden_before || (before ? t(a) - t(*before) : t(a) - t(0)) >= params.gate_isolation) &&
-            (!after || t(*after) - t(b - 1) >= params.gate_isolation);
+        if (!isolated_before) {
+          a = b;
+          continue;
+        }
+        if (!found) {
+          // Once per object: a run's search for the next sustained sighting reads only the frames
+          // after it, which this round has not changed yet.
+          found = true;
+          sustained.clear();
+          for (std::size_t m = next_keep(k, b, 1); m < nf;) {
+            const std::size_t e = next_keep(k, m, 0);
+            if (t(e - 1) - t(m) > params.gate_blip) sustained.push_back(m);
+            m = next_keep(k, e, 1);
+          }
+        }
         Eigen::Vector3d mean = Eigen::Vector3d::Zero();
         for (std::size_t m = a; m < b; ++m) mean += pos(m, k);
         mean /= static_cast<double>(b - a);
         // The next sustained sighting (a run longer than gate_blip), if any: another blip is no reference.
         std::optional<std::size_t> next_run;
-        for (std::size_t m = b; m < nf && !next_run;) {
-          if (!keep[k][m]) {
-            ++m;
-            continue;
-          }
-          std::size_t e = m;
-          while (e < nf && keep[k][e]) ++e;
-          if (t(e - 1) - t(m) > params.gate_blip) next_run = m;
-          m = e;
-        }
+        if (const auto it = std::lower_bound(sustained.begin(), sustained.end(), b); it != sustained.end())
+          next_run = *it;
         const bool has_ref = a > 0 && st.estimate(k, a - 1).allFinite();
         const bool away = (has_ref || next_run) &&
                           (!has_ref || (st.estimate(k, a - 1) - mean).norm() > params.d_near) &&
                           (!next_run || (pos(*next_run, k) - mean).norm() > params.d_near);
-        if (isolated && away) {
+        if (away) {  // and isolated, above
           for (std::size_t m = a; m < b; ++m) drop(k, m, GateRule::Blip);
           any = true;
         }
@@ -296,13 +305,19 @@ struct Gate {
     return any;
   }
 
+  // The dropped detections in frame order, then object order (found object by object: each
+  // object's reasons are contiguous).
   void report_to(GateReport* report) const {
-    for (std::size_t n = 0; n < nf; ++n) {
-      for (ObjectIndex k = 0; k < no; ++k) {
-        if (why[k][n] != 0)
-          report->dropped.push_back({k, n, t(n), pos(n, k), static_cast<GateRule>(why[k][n] - 1)});
-      }
+    std::vector<std::pair<std::size_t, ObjectIndex>> at;
+    for (ObjectIndex k = 0; k < no; ++k) {
+      const auto& w = why[k];
+      for (auto it = std::find_if(w.begin(), w.end(), [](std::uint8_t x) { return x != 0; }); it != w.end();
+           it = std::find_if(it + 1, w.end(), [](std::uint8_t x) { return x != 0; }))
+        at.emplace_back(static_cast<std::size_t>(it - w.begin()), k);
     }
+    std::sort(at.begin(), at.end());
+    for (const auto& [n, k] : at)
+      report->dropped.push_back({k, n, t(n), pos(n, k), static_cast<GateRule>(why[k][n] - 1)});
   }
 };
 
@@ -335,6 +350,7 @@ class GateCache {
       std::copy(keep_c_[k].begin(), keep_c_[k].end(), g.keep[k].begin());
       std::copy(why_c_[k].begin(), why_c_[k].end(), g.why[k].begin());
     }
+    g.keep_from(old);
     if (g.params.gate_coincide > 0.0) g.coincide_from(old, last_);
     for (ObjectIndex k = 0; k < no; ++k) {
       keep_c_[k].assign(g.keep[k].begin(), g.keep[k].end());
@@ -403,7 +419,7 @@ template <typename Scalar>
                                                     GateCache<Scalar>* decided, const KnowledgeStart* start) {
   params.validate();
   check_inference_size(seq.object_count(), seq.frame_count());
-  Gate<Scalar> g(seq, params);
+  Gate<Scalar> g(seq, params, decided != nullptr ? seq.frame_count() : 0);  // GateCache keeps its own
   if (decided != nullptr) {
     decided->coincide_and_speed(g);
   } else {
