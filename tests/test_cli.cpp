@@ -566,7 +566,9 @@ TEST_CASE(
                                              "track X"};
   for (const auto& input : {d, z, e}) {
     for (auto cmd : commands) {
-      for (std::size_t at; (at = cmd.find('X')) != std::string::npos;) cmd.replace(at, 1, input);
+      // Past each replacement: the input's own path may hold an X (mktemp's names do).
+      for (std::size_t at = 0; (at = cmd.find('X', at)) != std::string::npos; at += input.size())
+        cmd.replace(at, 1, input);
       INFO(cmd);
       const Run r = run(cmd);
       CHECK(r.code == 2);
