@@ -14,6 +14,8 @@
 #include <hifes/sim/paper_tasks.hpp>
 #include <hifes/track/io.hpp>
 
+#include <algorithm>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,6 +23,20 @@
 namespace {
 
 using Accepted = hifes::detail::Accepted;
+
+// The first difference in positions or moving velocities of two states, or empty.
+std::string kinematic_differences(const hifes::InferenceState& a, const hifes::InferenceState& b) {
+  std::ostringstream out;
+  for (std::size_t k = 0; k < a.object_count(); ++k) {
+    for (std::size_t n = 0; n < a.frame_count(); ++n) {
+      if (!test::same_position(a.position[k][n], b.position[k][n]))
+        out << "position " << k << "@" << n << "; ";
+      if (!test::same_position(a.states.moving_velocity(k, n), b.states.moving_velocity(k, n)))
+        out << "velocity " << k << "@" << n << "; ";
+    }
+  }
+  return out.str();
+}
 
 // The first difference of two raw states, or empty: every value and source, which pairs are
 // stored, positions, occluders and the moving velocities.
@@ -34,13 +50,8 @@ std::string differences(const hifes::InferenceState& a, const hifes::InferenceSt
     if (a.states.is_stored(p.first, p.second) != b.states.is_stored(p.first, p.second))
       out << "pair " << p.first << "-" << p.second << " stored; ";
   }
+  out << kinematic_differences(a, b);
   for (std::size_t k = 0; k < a.object_count(); ++k) {
-    for (std::size_t n = 0; n < a.frame_count(); ++n) {
-      if (!test::same_position(a.position[k][n], b.position[k][n]))
-        out << "position " << k << "@" << n << "; ";
-      if (!test::same_position(a.states.moving_velocity(k, n), b.states.moving_velocity(k, n)))
-        out << "velocity " << k << "@" << n << "; ";
-    }
     if (a.occluder[k] != b.occluder[k]) out << "occluder " << k << "; ";
   }
   if (a.has_estimates() || b.has_estimates()) out << "estimates; ";
@@ -59,6 +70,7 @@ std::size_t check_stream(const std::string& name, const test::Seq& seq, bool chu
   hifes::Extensions ext;
   test::Seq grown = seq.header();
   hifes::detail::RawStateCache<double> cache;
+  std::optional<hifes::InferenceState> before;  // the state when dirty() was last cleared
   hifes::detail::Rng rng(7);
   for (std::size_t n = 0; n < seq.frame_count(); ++n) {
     const auto f = seq.frame(n);
@@ -74,11 +86,29 @@ std::size_t check_stream(const std::string& name, const test::Seq& seq, bool chu
       }
     }
     const Accepted* m = mask ? &*mask : nullptr;
+    const std::size_t rebuilds = cache.rebuilds();
     const auto& kept = cache.update(grown, params, ext, storage, m);
     const auto anew = hifes::detail::inference_state(grown, params, ext, storage, m);
     const std::string diff = differences(kept, anew);
     INFO("after frame " << n);
     REQUIRE(diff.empty());
+    // dirty(): nothing of an object changed before its dirty frame since the last update.
+    const auto& dirty = cache.dirty();
+    REQUIRE(dirty.size() == no);
+    for (std::size_t k = 0; k < no && before && cache.rebuilds() == rebuilds; ++k) {
+      INFO("object " << k << ", dirty from " << dirty[k]);
+      for (std::size_t t = 0; t < std::min(dirty[k], before->frame_count()); ++t) {
+        REQUIRE(kept.rec(k, t) == before->rec(k, t));
+        REQUIRE(test::same_position(kept.position[k][t], before->position[k][t]));
+        REQUIRE(test::same_position(kept.states.moving_velocity(k, t), before->states.moving_velocity(k, t)));
+      }
+    }
+    if (cache.rebuilds() != rebuilds)
+      CHECK(std::all_of(dirty.begin(), dirty.end(), [](std::size_t d) { return d == 0; }));
+    if (n % 2 == 0) {  // dirty() accumulates over updates until cleared
+      cache.clear_dirty();
+      before = kept;
+    }
   }
   return cache.rebuilds();
 }
@@ -393,33 +423,81 @@ std::string knowledge_differences(const hifes::InferenceState& a, const hifes::I
   return out.str();
 }
 
-// The knowledge of each stage of @p seq (every @p step frames) run only from the frames the
-// stage before settled, over that stage's final values (run_knowledge_after(), as the
-// Observer's evaluations run it): the knowledge of the whole stage, sources included.
+// The knowledge of each stage of @p seq (every @p step frames) computed in place in the last
+// stage's state, only from the frames that stage settled (run_knowledge_in_place(), as the
+// Observer's evaluations run it, with the raw state and its dirty frames from a RawStateCache;
+// and again with every frame marked dirty): the knowledge of the whole stage, sources and
+// values filled included. With @p churn, detections of the new frames are dropped, by a mask
+// for an update that is not brought in and by another for the one that is (as the gate's
+// rounds do).
 // @return how many stages ran from a frame after the start.
 std::size_t check_knowledge_from(const std::string& name, const test::Seq& seq, std::size_t step,
-                                 const hifes::KnowledgeSwitches& rules = {}) {
-  INFO(name);
+                                 const hifes::KnowledgeSwitches& rules = {}, bool churn = false) {
+  INFO(name << (churn ? ", new detections dropped" : ""));
+  const std::size_t no = seq.object_count();
   std::optional<hifes::InferenceState> done;
+  hifes::KnowledgeReport done_report;
+  hifes::detail::RawStateCache<double> cache;
+  hifes::detail::EventCache events;  // the last stage's events
+  hifes::detail::Rng rng(11);
+  std::optional<Accepted> last;  // the last stage's mask
+  const hifes::PairStorage storage = hifes::PairStorage::Interacting;
   std::size_t restricted = 0;
   for (std::size_t nf = step; nf < seq.frame_count() + step; nf += step) {
-    const std::size_t n2 = std::min(nf, seq.frame_count());
+    const std::size_t n2 = std::min(nf, seq.frame_count()), n1 = done ? done->frame_count() : 0;
     test::Seq stage = seq.header();
     for (std::size_t n = 0; n < n2; ++n) {
       const auto f = seq.frame(n);
       stage.append_frame(f.time(), std::vector<hifes::Observation<double>>(f.begin(), f.end()));
     }
-    auto full = hifes::make_inference_state(stage, {});
-    (void)hifes::run_knowledge(full, rules);
+    // A mask that keeps the last stage's and drops a few new detections.
+    const auto mask = [&]() {
+      Accepted m(no, std::vector<std::uint8_t>(n2, 1));
+      for (std::size_t k = 0; k < no && last; ++k)
+        std::copy((*last)[k].begin(), (*last)[k].end(), m[k].begin());
+      for (int d = 0; d < 2 && n2 > n1; ++d) m[rng.next() % no][n1 + rng.next() % (n2 - n1)] = 0;
+      return m;
+    };
+    std::optional<Accepted> m;
+    if (churn) {
+      const Accepted between = mask();  // an update not brought in
+      (void)cache.update(stage, {}, {}, storage, &between);
+      m = mask();
+    }
+    const Accepted* mp = m ? &*m : nullptr;
+    auto full = hifes::detail::inference_state(stage, {}, {}, storage, mp);
+    const hifes::KnowledgeReport report = hifes::run_knowledge(full, rules);
+    const auto& raw = cache.update(stage, {}, {}, storage, mp);
     if (done) {
       const std::size_t from = hifes::detail::settled_state(*done).all();
-      auto part = hifes::make_inference_state(stage, {});
-      (void)hifes::detail::run_knowledge_after(part, rules, {&*done, from});
       INFO("frames " << n2 << ", from " << from);
-      REQUIRE(knowledge_differences(part, full).empty());
+      for (const bool all_dirty : {false, true}) {
+        INFO("every frame dirty: " << all_dirty);
+        hifes::InferenceState part = *done;
+        hifes::detail::KnowledgeStart start;
+        start.done = &part;
+        start.from = from;
+        start.filled = done_report.filled;
+        const auto kr = hifes::detail::run_knowledge_in_place(
+            start, raw, all_dirty ? std::vector<std::size_t>(no, 0) : cache.dirty(), rules);
+        REQUIRE(kr.has_value());
+        CHECK(start.current);
+        REQUIRE(knowledge_differences(part, full).empty());
+        REQUIRE(kinematic_differences(part, full).empty());
+        CHECK(kr->filled == report.filled);
+        // The events: those the last stage's state gave that read only frames before the start
+        // kept, the others found anew (the Observer's EventCache).
+        if (!all_dirty)
+          CHECK(hifes::detail::extract_events_from(part, events, start.from) == hifes::extract_events(full));
+      }
       restricted += from > 0 ? 1 : 0;
+    } else {
+      (void)hifes::detail::extract_events_from(full, events, 0);
     }
+    cache.clear_dirty();
     done = std::move(full);
+    done_report = report;
+    last = m;
     if (n2 == seq.frame_count()) break;
   }
   return restricted;
@@ -450,6 +528,13 @@ TEST_CASE("knowledge from the settled frames: each stage of a stream gives the w
     restricted += check_knowledge_from("T4 carried unseen",
                                        hifes::sim::generate(test::t4_carried_unseen(po), seed).track, 8);
   }
-  for (const auto& [name, seq] : hand_scenes()) restricted += check_knowledge_from(name, seq, 3);
+  for (const auto& [name, seq] : hand_scenes()) {
+    restricted += check_knowledge_from(name, seq, 3);
+    restricted += check_knowledge_from(name, seq, 4, {}, true);
+  }
+  for (std::uint64_t seed = 0; seed < 2; ++seed) {
+    restricted += check_knowledge_from("T2", hifes::sim::generate(hifes::sim::paper_task(2, po), seed).track,
+                                       9, {}, true);
+  }
   CHECK(restricted > 100);
 }

@@ -268,6 +268,91 @@ inline StopKind classify_stop(const InferenceState& s, ObjectIndex k, std::size_
 }
 }  // namespace detail
 
+namespace detail {
+/// The events an Observer's last evaluation found, with the last frame each one's decision read
+/// (what extract_events_from() keeps from one evaluation to the next).
+struct EventCache {
+  std::vector<Event> events;  ///< as extract_events() gives them
+  std::vector<std::size_t>
+      reach;  ///< per event: the last frame it read (classify_stop(); a start: its frame)
+};
+
+/// extract_events() of @p s, where @p s holds before frame @p from what the state that @p cache
+/// was extracted from holds there (the Observer's evaluations: the frames before the knowledge's
+/// start are final): the cached events that read only frames before @p from are kept, the others
+/// found anew (the transitions from @p from on, and the stops before it whose classification
+/// read on past it). @p cache then holds these events. @p from = 0: all found anew.
+/// Why a kept event is right: a start or stop at n < from reads s_M at n - 1 and n; a LOAD or BOX,
+/// the stored pairs' values and the estimates up to its reach; and a pair stored since was never
+/// Near before from, which every LOAD, BOX and support needs at a frame it reads.
+inline std::vector<Event> extract_events_from(const InferenceState& s, EventCache& cache, std::size_t from) {
+  std::vector<Event> kept, found;
+  std::vector<std::size_t> kept_reach, found_reach;
+  const auto stop = [&](ObjectIndex k, std::size_t n) {
+    const double t = s.states.time(n);
+    std::size_t reach = n;
+    const StopKind kind = classify_stop(s, k, n, &reach);
+    found.push_back({EventType::Stop, k, std::nullopt, n, t});
+    if (kind.load) found.push_back({EventType::Load, k, kind.load, n, t});
+    if (kind.box) found.push_back({EventType::Box, k, kind.box, n, t});
+    found_reach.resize(found.size(), reach);
+  };
+  if (from > 0 && cache.reach.size() == cache.events.size()) {
+    for (std::size_t i = 0; i < cache.events.size(); ++i) {
+      const Event& e = cache.events[i];
+      if (e.frame >= from) continue;  // found anew below
+      if (cache.reach[i] < from) {
+        kept.push_back(e);
+        kept_reach.push_back(cache.reach[i]);
+      } else if (e.type == EventType::Stop) {
+        stop(e.object, e.frame);  // classified anew, with its LOAD or BOX
+      }
+    }
+  } else {
+    from = 0;
+  }
+  for (ObjectIndex k = 0; k < s.object_count(); ++k) {
+    const auto& m = s.states.object(k).movement;
+    for (std::size_t n = std::max<std::size_t>(from, 1); n < m.size(); ++n) {
+      if (m[n - 1] == Movement::No && m[n] == Movement::Yes) {
+        found.push_back({EventType::Start, k, std::nullopt, n, s.states.time(n)});
+        found_reach.push_back(n);
+      } else if (m[n - 1] == Movement::Yes && m[n] == Movement::No) {
+        stop(k, n);
+      }
+    }
+  }
+  // Sorted by frame, type, object: a unique key (one transition per object and frame, one LOAD
+  // and one BOX per stop), so the order is extract_events()'s.
+  const auto before = [](const Event& a, const Event& b) {
+    return std::tie(a.frame, a.type, a.object) < std::tie(b.frame, b.type, b.object);
+  };
+  std::vector<std::size_t> order(found.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return before(found[a], found[b]); });
+  std::vector<Event> out;
+  out.reserve(kept.size() + found.size());
+  cache.reach.clear();
+  cache.reach.reserve(out.capacity());
+  std::size_t i = 0;
+  for (const std::size_t j : order) {
+    while (i < kept.size() && before(kept[i], found[j])) {
+      out.push_back(kept[i]);
+      cache.reach.push_back(kept_reach[i++]);
+    }
+    out.push_back(found[j]);
+    cache.reach.push_back(found_reach[j]);
+  }
+  for (; i < kept.size(); ++i) {
+    out.push_back(kept[i]);
+    cache.reach.push_back(kept_reach[i]);
+  }
+  cache.events = out;
+  return out;
+}
+}  // namespace detail
+
 /// @brief All events of a state after the knowledge passes, sorted by frame, then type, then object.
 ///
 /// For N objects a stop of k is a LOAD onto the nearest j (by estimate) that satisfies Eq. 2, and
@@ -278,23 +363,8 @@ inline StopKind classify_stop(const InferenceState& s, ObjectIndex k, std::size_
 /// both as the stop and as that event.
 /// @pre estimate_positions() has run on @p s (run_knowledge() does it).
 [[nodiscard]] inline std::vector<Event> extract_events(const InferenceState& s) {
-  std::vector<Event> out;
-  const std::size_t no = s.object_count();
-  for (ObjectIndex k = 0; k < no; ++k) {
-    const auto& m = s.states.object(k).movement;
-    for (std::size_t n : start_frames(m))
-      out.push_back({EventType::Start, k, std::nullopt, n, s.states.time(n)});
-    for (std::size_t n : stop_frames(m)) {
-      out.push_back({EventType::Stop, k, std::nullopt, n, s.states.time(n)});
-      const detail::StopKind kind = detail::classify_stop(s, k, n);
-      if (kind.load) out.push_back({EventType::Load, k, kind.load, n, s.states.time(n)});
-      if (kind.box) out.push_back({EventType::Box, k, kind.box, n, s.states.time(n)});
-    }
-  }
-  std::sort(out.begin(), out.end(), [](const Event& a, const Event& b) {
-    return std::tie(a.frame, a.type, a.object) < std::tie(b.frame, b.type, b.object);
-  });
-  return out;
+  detail::EventCache none;
+  return detail::extract_events_from(s, none, 0);
 }
 
 }  // namespace hifes

@@ -82,8 +82,7 @@ std::optional<Accepted> gate_accepted(const TrackSequence<Scalar>& seq, const Pa
                                       const Extensions& ext = {},
                                       PairStorage storage = PairStorage::Interacting,
                                       RawStateCache<Scalar>* cache = nullptr,
-                                      GateCache<Scalar>* decided = nullptr,
-                                      const KnowledgeStart* start = nullptr);
+                                      GateCache<Scalar>* decided = nullptr, KnowledgeStart* start = nullptr);
 template <typename Scalar>
 TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Accepted& accepted);
 }  // namespace detail
@@ -406,7 +405,8 @@ TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Ac
 
 /// The gate: which detections it accepts (Accepted), or nullopt when it drops none; and when its
 /// last blip round ran the knowledge (with @p rules) on exactly what it accepts, that state and
-/// report in @p state / @p knowledge (observe() reuses them rather than computing them again).
+/// report in @p state / @p knowledge (observe() reuses them rather than computing them again),
+/// or, when that round ran in place (knowledge_on()), in *start->done with start->current set.
 /// @p state is left empty otherwise. The track is never copied: the knowledge reads it through
 /// what is accepted.
 template <typename Scalar>
@@ -416,7 +416,7 @@ template <typename Scalar>
                                                     std::optional<InferenceState>* state,
                                                     KnowledgeReport* knowledge, const Extensions& ext,
                                                     PairStorage storage, RawStateCache<Scalar>* cache,
-                                                    GateCache<Scalar>* decided, const KnowledgeStart* start) {
+                                                    GateCache<Scalar>* decided, KnowledgeStart* start) {
   params.validate();
   check_inference_size(seq.object_count(), seq.frame_count());
   Gate<Scalar> g(seq, params, decided != nullptr ? seq.frame_count() : 0);  // GateCache keeps its own
@@ -429,17 +429,27 @@ template <typename Scalar>
   // Blip, in rounds: the knowledge on what is kept so far says which objects are hidden.
   // Without a candidate no knowledge is needed (the common case costs O(frames x objects)).
   const bool candidate = g.blip_candidate();
+  std::optional<InferenceState> scratch;
+  bool in_place = false;  // the last round's knowledge is in *start->done
   for (int round = 0; round < 8 && candidate; ++round) {
     const Accepted* mask = g.dropped_any ? &g.keep : nullptr;
-    InferenceState st = cache != nullptr ? cache->update(seq, params, ext, storage, mask)
-                                         : inference_state(seq, params, ext, storage, mask);
-    const KnowledgeReport kr =
-        start != nullptr ? run_knowledge_after(st, rules, *start) : run_knowledge(st, rules);
-    if (!g.blip_round(st)) {
-      if (state != nullptr) *state = std::move(st), *knowledge = kr;  // it is what is accepted
+    KnowledgeReport kr;
+    InferenceState* st = nullptr;
+    if (cache != nullptr) {
+      st = &knowledge_on(cache->update(seq, params, ext, storage, mask), *cache, start, rules, scratch, kr);
+    } else {
+      scratch = inference_state(seq, params, ext, storage, mask);
+      kr = run_knowledge(*scratch, rules);
+      st = &*scratch;
+    }
+    if (!g.blip_round(*st)) {  // it is what is accepted
+      in_place = !(scratch && st == &*scratch);
+      if (state != nullptr && !in_place) *state = std::move(scratch);
+      if (state != nullptr) *knowledge = kr;
       break;
     }
   }
+  if (start != nullptr) start->current = in_place && state != nullptr;
   if (report != nullptr) g.report_to(report);
   if (!g.dropped_any) return std::nullopt;  // nothing dropped: the sequence as it is
   return std::move(g.keep);

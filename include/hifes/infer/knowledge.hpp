@@ -724,53 +724,40 @@ struct KnowledgeReport {
 };
 
 namespace detail {
-/// Gives the raw state @p s of a stream the values of @p done, the state run_knowledge() left
-/// for an earlier, shorter stage of it, at the frames before @p from (those final in @p done,
-/// Settled): the state variables with their sources, the occluders and the estimates; pairs
-/// stored in @p done are stored in @p s. @return false (and @p s unchanged) when @p s is not a
-/// longer stage of it (other objects, fewer frames, other recognizability before @p from).
-inline bool splice_final(InferenceState& s, const InferenceState& done, std::size_t from) {
-  const std::size_t no = s.object_count();
-  if (done.object_count() != no || from > done.frame_count() || from > s.frame_count() ||
-      done.hidden_estimates.size() != no)
-    return false;
-  for (ObjectIndex k = 0; k < no; ++k) {
-    const auto &a = s.states.object(k).recognizability.values(),
-               &b = done.states.object(k).recognizability.values();
-    if (!std::equal(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(from), b.begin())) return false;
+/// Values per Source (index: the Source).
+using SourceCounts = std::array<std::size_t, static_cast<std::size_t>(Source::Unknown) + 1>;
+
+/// Adds to @p by the sources of @p s's values at the frames [from, to): the objects' s_M and the
+/// stored pairs' S_D, S_C and S_H (a derived pair holds only Observed and Unknown values).
+inline void count_sources(const InferenceState& s, std::size_t from, std::size_t to, SourceCounts& by) {
+  if (from >= to) return;
+  const auto count = [&](const std::vector<Source>& sources) {
+    // four tallies, summed at the end: consecutive equal sources do not wait on one counter
+    std::array<SourceCounts, 4> lane{};
+    std::size_t i = from;
+    for (; i + 4 <= to; i += 4) {
+      for (std::size_t j = 0; j < 4; ++j) ++lane[j][static_cast<std::size_t>(sources[i + j])];
+    }
+    for (; i < to; ++i) ++lane[0][static_cast<std::size_t>(sources[i])];
+    for (const auto& l : lane) {
+      for (std::size_t v = 0; v < l.size(); ++v) by[v] += l[v];
+    }
+  };
+  for (const auto& o : s.states.objects()) count(o.movement.sources());
+  for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
+    const auto& p = s.states.stored_at(i);
+    count(p.distance.sources());
+    count(p.co_movement.sources());
+    count(p.hierarchy.sources());
   }
-  for (ObjectIndex k = 0; k < no; ++k) {
-    s.states.object(k).movement.assign_prefix(done.states.object(k).movement, from);
-    std::copy(done.occluder[k].begin(), done.occluder[k].begin() + static_cast<std::ptrdiff_t>(from),
-              s.occluder[k].begin());
-  }
-  for (std::size_t i = 0; i < done.states.stored_pair_count(); ++i) {
-    const PairStates& d = done.states.stored_at(i);
-    PairStates& p = s.states.stored_pair(d.pair.first, d.pair.second);
-    p.distance.assign_prefix(d.distance, from);
-    p.co_movement.assign_prefix(d.co_movement, from);
-    p.hierarchy.assign_prefix(d.hierarchy, from);
-  }
-  // The estimates: the same recognizability before `from`, so the same slots there.
-  s.hidden_estimates.resize(no);
-  for (ObjectIndex k = 0; k < no; ++k) {
-    const auto& d = done.hidden_estimates[k];
-    auto& h = s.hidden_estimates[k];
-    const std::size_t kept = slots_before(d, from);
-    h.slot.assign(d.slot.begin(), d.slot.begin() + static_cast<std::ptrdiff_t>(from));
-    h.slot.resize(s.frame_count(), InferenceState::no_slot);
-    h.at.assign(d.at.begin(), d.at.begin() + static_cast<std::ptrdiff_t>(kept));
-    h.origin.assign(d.origin.begin(), d.origin.begin() + static_cast<std::ptrdiff_t>(kept));
-  }
-  return true;
 }
 
 /// run_knowledge() on a state whose frames before @p from hold what run_knowledge() gives them
 /// already (final: the Observer's settled frames, copied from its last evaluation), and whose
 /// frames from it on are as observed: only those are swept and filled (K4 and K5 read their runs
 /// that began before it whole), and the estimates before it are kept. The same state as
-/// run_knowledge() on the whole (tests/test_observe_cache.cpp); the report's rounds and passes
-/// are those of the frames swept.
+/// run_knowledge() on the whole (tests/test_observe_cache.cpp); the report's rounds, passes and
+/// values filled are those of the frames swept.
 inline KnowledgeReport run_knowledge_from(InferenceState& s, const KnowledgeSwitches& on,
                                           const KnowledgeHook& hook, std::size_t from);
 }  // namespace detail
@@ -831,28 +818,9 @@ inline KnowledgeReport run_knowledge_from(InferenceState& s, const KnowledgeSwit
     if (on.k5) changed += record(Source::K5, apply_k5(s, from));
     if (changed == 0) break;  // the estimate of this round is final: nothing changed after it
   }
-  // Provenance counts, for reports and tests.
-  std::array<std::size_t, static_cast<std::size_t>(Source::Unknown) + 1> by_source{};
-  const auto count = [&by_source](const std::vector<Source>& sources) {
-    // four tallies, summed at the end: consecutive equal sources do not wait on one counter
-    std::array<std::array<std::size_t, static_cast<std::size_t>(Source::Unknown) + 1>, 4> lane{};
-    std::size_t i = 0;
-    for (; i + 4 <= sources.size(); i += 4) {
-      for (std::size_t j = 0; j < 4; ++j) ++lane[j][static_cast<std::size_t>(sources[i + j])];
-    }
-    for (; i < sources.size(); ++i) ++lane[0][static_cast<std::size_t>(sources[i])];
-    for (const auto& l : lane) {
-      for (std::size_t v = 0; v < l.size(); ++v) by_source[v] += l[v];
-    }
-  };
-  for (const auto& o : s.states.objects()) count(o.movement.sources());
-  // A derived pair holds only Observed and Unknown values, which are not counted.
-  for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
-    const auto& p = s.states.stored_at(i);
-    count(p.distance.sources());
-    count(p.co_movement.sources());
-    count(p.hierarchy.sources());
-  }
+  // Provenance counts, for reports and tests: of the frames swept (all, from 0).
+  SourceCounts by_source{};
+  count_sources(s, from, s.frame_count(), by_source);
   for (std::size_t i = 0; i < by_source.size(); ++i) {
     const auto src = static_cast<Source>(i);
     if (src != Source::Observed && src != Source::Unknown) r.filled[fill_index(src)] = by_source[i];
@@ -861,32 +829,132 @@ inline KnowledgeReport run_knowledge_from(InferenceState& s, const KnowledgeSwit
 }
 
 /// Where the knowledge of an Observer's evaluation may start: the state its last evaluation left
-/// and the frame before which that is final (its Settled::all()); none: from the start.
+/// (brought up to date in place by run_knowledge_in_place()) and the frame before which that is
+/// final (its Settled::all()); none: from the start.
 struct KnowledgeStart {
-  const InferenceState* done = nullptr;  ///< the last evaluation's state, or null
-  std::size_t from = 0;                  ///< frames before it are final in it
+  InferenceState* done = nullptr;                     ///< the last evaluation's state, or null
+  std::size_t from = 0;                               ///< frames before it are final in it
+  std::array<std::size_t, filling_sources> filled{};  ///< its values filled (KnowledgeReport::filled)
+  bool resolved = false;  ///< `from` walked back and `prefix` counted (at the first run)
+  SourceCounts prefix{};  ///< the sources of done's values before `from`
+  bool current = false;   ///< done holds the last run's knowledge (it ran in place)
 };
 
-/// run_knowledge() on the raw state @p s, from @p start when it applies (splice_final() the final
-/// frames, then run_knowledge_from()), else from the start: the same state either way.
-///
-/// The sweep starts before any K1 bridge or held position that ends there: those are written
-/// back from a later frame, so a sweep that found them already in place would let K2 or K3 fill
-/// the frames after with their own source, before K1 (the same values, another provenance).
-inline KnowledgeReport run_knowledge_after(InferenceState& s, const KnowledgeSwitches& on,
-                                           const KnowledgeStart& start) {
-  std::size_t from = start.done != nullptr ? std::min(start.from, start.done->frame_count()) : 0;
-  const auto written_back = [&](std::size_t n) {
-    for (std::size_t i = 0; i < start.done->states.stored_pair_count(); ++i) {
-      const PairStates& p = start.done->states.stored_at(i);
-      const Source d = p.distance.source(n), h = p.hierarchy.source(n);
-      if (d == Source::Bridge || d == Source::Held || h == Source::Bridge || h == Source::Held) return true;
-    }
+/// Brings @p done, the state run_knowledge() left for an earlier stage of a stream, to the raw
+/// state @p raw of this stage (inference_state()), keeping done's values before @p from (final
+/// there): afterwards @p done is @p raw with those values (the state variables with their
+/// sources, the occluders; the estimates, which estimate_positions() computes from @p from on)
+/// at the frames before @p from, pairs stored in either stored. Only what may differ is written: the frames
+/// from @p from on; an object's recognizability, positions and velocities from min(@p from, dirty[k]) on,
+/// where @p dirty[k] is the first frame of k that @p raw changed since @p done was last brought to it (0:
+/// unknown).
+/// @return false (and @p done unchanged) when @p raw is not a longer stage of it (other objects,
+/// parameters or frames; other recognizability before @p from).
+inline bool sync_final(InferenceState& done, const InferenceState& raw, const std::vector<std::size_t>& dirty,
+                       std::size_t from) {
+  const std::size_t no = raw.object_count(), nf = raw.frame_count(), old = done.frame_count();
+  if (done.object_count() != no || old > nf || from > old || dirty.size() != no ||
+      done.position.size() != no || done.occluder.size() != no || !(done.params == raw.params) ||
+      !(done.ext == raw.ext) || (old > 0 && done.states.time(old - 1) != raw.states.time(old - 1)))
     return false;
-  };
-  while (from > 0 && written_back(from - 1)) --from;
-  const bool after = from > 0 && splice_final(s, *start.done, from);
-  return run_knowledge_from(s, on, {}, after ? from : 0);
+  const auto first = [&](ObjectIndex k) { return std::min(dirty[k], from); };
+  for (ObjectIndex k = 0; k < no; ++k) {
+    const auto &a = done.states.object(k).recognizability.values(),
+               &b = raw.states.object(k).recognizability.values();
+    const auto d = static_cast<std::ptrdiff_t>(first(k));
+    if (!std::equal(a.begin() + d, a.begin() + static_cast<std::ptrdiff_t>(from), b.begin() + d))
+      return false;
+  }
+  // Velocities first: the only step that can refuse (no velocities: a state built by hand), and
+  // then at the first object, before anything changed.
+  for (ObjectIndex k = 0; k < no; ++k) {
+    if (!done.states.copy_velocities_from(raw.states, k, first(k))) return false;
+  }
+  for (std::size_t n = old; n < nf; ++n) done.states.append_frame(raw.states.time(n));
+  for (ObjectIndex k = 0; k < no; ++k) {
+    const std::size_t d = first(k);
+    auto& o = done.states.object(k);
+    o.recognizability.assign_from(raw.states.object(k).recognizability, d);
+    o.movement.assign_from(raw.states.object(k).movement, from);
+    done.position[k].resize(nf);
+    std::copy(raw.position[k].begin() + static_cast<std::ptrdiff_t>(d), raw.position[k].end(),
+              done.position[k].begin() + static_cast<std::ptrdiff_t>(d));
+    done.occluder[k].resize(nf);
+    std::copy(raw.occluder[k].begin() + static_cast<std::ptrdiff_t>(from), raw.occluder[k].end(),
+              done.occluder[k].begin() + static_cast<std::ptrdiff_t>(from));
+    // The estimates: estimate_positions(s, from), the first reader, computes them from `from` on.
+  }
+  for (std::size_t i = 0; i < raw.states.stored_pair_count(); ++i) {
+    const PairStates& r = raw.states.stored_at(i);
+    const bool had = done.states.is_stored(r.pair.first, r.pair.second);
+    PairStates& p = done.states.stored_pair(r.pair.first, r.pair.second);
+    const std::size_t f = had ? from : 0;  // a pair new to done: all its frames are raw's
+    p.distance.assign_from(r.distance, f);
+    p.co_movement.assign_from(r.co_movement, f);
+    p.hierarchy.assign_from(r.hierarchy, f);
+  }
+  for (std::size_t i = 0; i < done.states.stored_pair_count(); ++i) {
+    PairStates& p = done.states.stored_at(i);
+    if (raw.states.is_stored(p.pair.first, p.pair.second)) continue;
+    const PairView v = raw.states.pair(p.pair.first, p.pair.second);  // derived in raw
+    for (std::size_t n = from; n < nf; ++n) {
+      p.distance.observe(n, v.distance[n]);
+      p.co_movement.observe(n, v.co_movement[n]);
+      p.hierarchy.observe(n, v.hierarchy[n]);
+    }
+  }
+  return true;
+}
+
+/// run_knowledge() on the raw state @p raw of a stream, computed in place in @p start.done, the
+/// state of an earlier stage whose frames before start.from are final: sync_final(), then
+/// run_knowledge_from() (the report's values filled counted whole: the frames before from
+/// start.prefix). The same state as run_knowledge() on a copy of @p raw (tests/test_observe_cache.cpp).
+/// @p dirty: as in sync_final(). @return none when @p raw is not a longer stage of start.done
+/// (start.done is unchanged then; run the knowledge on a copy of @p raw instead).
+///
+/// The sweep starts before any K1 bridge or held position that ends at start.from: those are
+/// written back from a later frame, so a sweep that found them already in place would let K2 or
+/// K3 fill the frames after with their own source, before K1 (the same values, another provenance).
+inline std::optional<KnowledgeReport> run_knowledge_in_place(KnowledgeStart& start, const InferenceState& raw,
+                                                             const std::vector<std::size_t>& dirty,
+                                                             const KnowledgeSwitches& on) {
+  start.current = false;
+  if (start.done == nullptr) return std::nullopt;
+  InferenceState& done = *start.done;
+  if (!start.resolved) {
+    std::size_t from = std::min(start.from, done.frame_count());
+    const auto written_back = [&](std::size_t n) {
+      for (std::size_t i = 0; i < done.states.stored_pair_count(); ++i) {
+        const PairStates& p = done.states.stored_at(i);
+        const Source d = p.distance.source(n), h = p.hierarchy.source(n);
+        if (d == Source::Bridge || d == Source::Held || h == Source::Bridge || h == Source::Held) return true;
+      }
+      return false;
+    };
+    while (from > 0 && written_back(from - 1)) --from;
+    // The counts before `from`: done's filled less those of the frames after.
+    SourceCounts after{};
+    count_sources(done, from, done.frame_count(), after);
+    for (std::size_t i = 0; i < after.size(); ++i) {
+      const auto src = static_cast<Source>(i);
+      if (src == Source::Observed || src == Source::Unknown) continue;
+      const std::size_t total = start.filled[fill_index(src)];
+      if (after[i] > total) start.done = nullptr;  // not done's report: no start
+      start.prefix[i] = total - std::min(total, after[i]);
+    }
+    start.from = from;
+    start.resolved = true;
+    if (start.done == nullptr) return std::nullopt;
+  }
+  if (!sync_final(done, raw, dirty, start.from)) return std::nullopt;
+  KnowledgeReport r = run_knowledge_from(done, on, {}, start.from);
+  for (std::size_t i = 0; i < start.prefix.size(); ++i) {
+    const auto src = static_cast<Source>(i);
+    if (src != Source::Observed && src != Source::Unknown) r.filled[fill_index(src)] += start.prefix[i];
+  }
+  start.current = true;
+  return r;
 }
 }  // namespace detail
 

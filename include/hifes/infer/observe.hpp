@@ -168,43 +168,54 @@ struct ObserveCache {
   RawStateCache<Scalar> raw;   ///< the raw state
   GateCache<Scalar> gate;      ///< the gate's coincide and speed decisions
   SanityCache<Scalar> sanity;  ///< the sanity scan and the median frame period
-  /// Where the knowledge may start: the last evaluation's state and its settled frame (set by
-  /// the Observer before each evaluation; none at the end, which runs it whole).
+  EventCache events;           ///< the last evaluation's events and what each read
+  /// Where the knowledge may start: the last evaluation's state (brought up to date in place and
+  /// moved into the result), its settled frame and its values filled (set by the Observer before
+  /// each evaluation; none at the end, which runs it whole).
   KnowledgeStart start{};
 };
 
 /// observe(), with the raw state, the gate's decisions and the sanity scan kept in @p caches from
 /// one call to the next (if not null): the Observer's evaluations of a growing track
-/// (RawStateCache, GateCache, SanityCache). The same result either way.
+/// (RawStateCache, GateCache, SanityCache), the knowledge computed in place in the last
+/// evaluation's state (caches->start.done, moved into the result; not with keep_raw, a hook or
+/// strict), and the events before its start kept (EventCache). The same result either way.
 template <typename Scalar>
 [[nodiscard]] ObserveResult observe_with(const TrackSequence<Scalar>& seq, const ObserveOptions& given,
                                          ObserveCache<Scalar>* caches) {
   RawStateCache<Scalar>* cache = caches != nullptr ? &caches->raw : nullptr;
-  // The knowledge from the last evaluation's settled frames, unless every pass is to be seen.
-  const KnowledgeStart* start =
-      caches != nullptr && !given.keep_raw && !given.hook && caches->start.done != nullptr ? &caches->start
-                                                                                           : nullptr;
+  // The knowledge in place from the last evaluation's settled frames, unless every pass is to be
+  // seen, or a strict refusal is to leave that state as it was.
+  KnowledgeStart* start =
+      caches != nullptr && !given.keep_raw && !given.hook && !given.strict && caches->start.done != nullptr
+          ? &caches->start
+          : nullptr;
   ObserveOptions options = given;
   options.params = effective_parameters(seq, given);
   ObserveResult r;
   r.objects = seq.object_names();
   std::optional<InferenceState> done;                     // the gate's last round may already have run K1..K6
   const bool reuse = !options.keep_raw && !options.hook;  // else the knowledge runs here, observed
+  const Accepted* mask = nullptr;
+  std::optional<Accepted> accepted;
   if (options.gate) {
     // What the gate accepts is read through a mask: the track is not copied.
-    const auto accepted = gate_accepted(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
-                                        &r.knowledge, options.ext, options.pair_storage, cache,
-                                        caches != nullptr ? &caches->gate : nullptr, start);
-    if (!done) {
-      const Accepted* mask = accepted ? &*accepted : nullptr;
-      r.state = cache != nullptr
-                    ? cache->update(seq, options.params, options.ext, options.pair_storage, mask)
-                    : inference_state(seq, options.params, options.ext, options.pair_storage, mask);
+    accepted = gate_accepted(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
+                             &r.knowledge, options.ext, options.pair_storage, cache,
+                             caches != nullptr ? &caches->gate : nullptr, start);
+    mask = accepted ? &*accepted : nullptr;
+  }
+  const bool known = done.has_value() || (start != nullptr && start->current);  // the knowledge ran
+  if (!known && start != nullptr) {
+    const InferenceState& raw = cache->update(seq, options.params, options.ext, options.pair_storage, mask);
+    (void)knowledge_on(raw, *cache, start, options.rules, done, r.knowledge);  // in place, or in `done`
+  } else if (!known) {
+    if (cache != nullptr) {
+      r.state = cache->update(seq, options.params, options.ext, options.pair_storage, mask);
+    } else {
+      r.state = options.gate ? inference_state(seq, options.params, options.ext, options.pair_storage, mask)
+                             : make_inference_state(seq, options.params, options.ext, options.pair_storage);
     }
-  } else {
-    r.state = cache != nullptr
-                  ? cache->update(seq, options.params, options.ext, options.pair_storage, nullptr)
-                  : make_inference_state(seq, options.params, options.ext, options.pair_storage);
   }
   if (options.keep_raw) r.raw = r.state;
   r.warnings = caches != nullptr ? caches->sanity.warnings(seq, r.gate) : sanity_warnings(seq, r.gate);
@@ -213,13 +224,20 @@ template <typename Scalar>
     if (r.warnings.size() > 1) msg += " (and " + std::to_string(r.warnings.size() - 1) + " more warnings)";
     throw InvalidArgument(msg);
   }
-  if (done) {
+  if (start != nullptr && start->current) {
+    r.state = std::move(*start->done);  // in place, on this very track, with these rules
+  } else if (done) {
     r.state = std::move(*done);  // on this very track, with these rules
   } else {
-    r.knowledge = start != nullptr ? run_knowledge_after(r.state, options.rules, *start)
-                                   : run_knowledge(r.state, options.rules, options.hook);
+    r.knowledge = run_knowledge(r.state, options.rules, options.hook);
   }
-  r.events = extract_events(r.state);
+  if (caches != nullptr) {
+    // Where the knowledge ran in place, the state before its start is the last evaluation's.
+    r.events =
+        extract_events_from(r.state, caches->events, start != nullptr && start->current ? start->from : 0);
+  } else {
+    r.events = extract_events(r.state);
+  }
   r.task = learn_task(r.state, r.events, seq.places());
   return r;
 }

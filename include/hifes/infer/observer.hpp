@@ -512,12 +512,14 @@ class TaskWatch {
 /// change: the raw state variables (velocities, which pairs come near; detail::RawStateCache),
 /// the gate's coincide and speed decisions (detail::GateCache) and the sanity scan
 /// (detail::SanityCache) for the frames the new ones reach; the knowledge K1..K6 and the
-/// estimates from the last evaluation's settled frame on (detail::run_knowledge_after()), over
-/// the final values before it. The same result as observe() of the frames so far, sources
-/// included. Still over the whole stream: copying the state, the gate's blip rounds, the
-/// events and the task; so the cost of a frame still grows with the stream's length, more
-/// slowly (tests/bench/bench_inference.cpp, BM_ObserverPush). Memory: the track, one observe()
-/// result and the kept raw state.
+/// estimates from the last evaluation's settled frame on, in place in that evaluation's state
+/// (detail::run_knowledge_in_place(): no copy of the state), over the final values before it;
+/// the events that read only frames before it are kept (detail::extract_events_from()). The
+/// same result as observe() of the frames so far, sources included. Still over the whole
+/// stream: the gate's blip rounds, comparing the gate's masks, the task and the settled scan's
+/// K5 pass; so the cost of a frame still grows with the stream's length, slowly
+/// (tests/bench/bench_inference.cpp, BM_ObserverPush). Memory: the track, one observe() result
+/// and the kept raw state.
 template <typename Scalar = double>
 class Observer {
  public:
@@ -542,7 +544,8 @@ class Observer {
   /// events that became certain with it, in frame order (often none).
   /// @throws InvalidArgument as TrackSequence::append_frame (and the observer is unchanged), or
   /// after finish(); what observe() throws (a sequence beyond the inference limits; a sanity
-  /// warning with ObserveOptions::strict; the frame stays pushed, and the next push evaluates again).
+  /// warning with ObserveOptions::strict; the frame stays pushed, and the next push evaluates again,
+  /// from nothing kept; until then result()'s state may be part-way brought up to date).
   std::vector<CertainEvent> push(Scalar time, const std::vector<ObservationType>& frame) {
     if (finished_) throw InvalidArgument("Observer::push: the stream has ended (finish() was called)");
     seq_.append_frame(time, frame);
@@ -601,9 +604,22 @@ class Observer {
   std::vector<CertainEvent> evaluate(bool end) {
     // The knowledge runs from the frames the last evaluation settled (not at the end: there it
     // runs whole, so that the result is observe()'s in every field).
+    // That state is brought up to date in place and moved into the new result (no copy).
     caches_.start = {};
-    if (evaluated_ && !end) caches_.start = {&result_.state, settled_.all()};
-    result_ = detail::observe_with(seq_, options_.observe, &caches_);
+    if (evaluated_ && !end && !restart_) {
+      caches_.start.done = &result_.state;
+      caches_.start.from = settled_.all();
+      caches_.start.filled = result_.knowledge.filled;
+    }
+    try {
+      result_ = detail::observe_with(seq_, options_.observe, &caches_);
+    } catch (...) {
+      // The state may be part-way updated: the next evaluation computes everything anew.
+      caches_ = {};
+      restart_ = true;
+      throw;
+    }
+    restart_ = false;
     caches_.start = {};
     ++evaluations_;
     evaluated_ = true;
@@ -668,6 +684,7 @@ class Observer {
   std::size_t evaluations_ = 0;
   double last_evaluation_ = 0.0;
   bool evaluated_ = false, finished_ = false;
+  bool restart_ = false;  // an evaluation threw: the next one starts from nothing kept
 };
 
 }  // namespace hifes

@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -50,13 +51,15 @@ class RawStateCache {
     } else if (!extend(seq, accepted)) {
       rebuild(seq, params, ext, storage, accepted);
     }
-    ++updates_;
     return st_;
   }
   /// Updates that built the state anew (for tests).
   [[nodiscard]] std::size_t rebuilds() const noexcept { return rebuilds_; }
-  /// Updates.
-  [[nodiscard]] std::size_t updates() const noexcept { return updates_; }
+  /// Per object, the first frame whose recognizability, position or velocity (so s_M and S_C)
+  /// may have changed since the last clear_dirty() (0 after a rebuild): sync_final()'s `dirty`.
+  [[nodiscard]] const std::vector<std::size_t>& dirty() const noexcept { return dirty_; }
+  /// Marks the state as brought into a knowledge state (sync_final()): nothing changed since.
+  void clear_dirty() { dirty_.assign(st_.object_count(), st_.frame_count()); }
 
  private:
   bool reusable(const TrackSequence<Scalar>& seq, const Parameters& params, const Extensions& ext,
@@ -86,6 +89,7 @@ class RawStateCache {
       for (std::size_t n = 0; n < nf; ++n) seen_[k][n] = seen_in(seq, accepted, n, k) ? 1 : 0;
       if (accepted != nullptr) acc_[k].assign((*accepted)[k].begin(), (*accepted)[k].end());
     }
+    dirty_.assign(no, 0);
     near_count_.assign(storage == PairStorage::Interacting ? st_.states.pair_count() : 0, 0);
     for (std::size_t i = 0; i < st_.states.stored_pair_count() && !near_count_.empty(); ++i) {
       const PairStates& ps = st_.states.stored_at(i);
@@ -146,6 +150,7 @@ class RawStateCache {
       const double reach = st_.states.time(c) - 2.0 * st_.params.v_window;
       while (v > 0 && st_.states.time(v - 1) >= reach) --v;
       vfrom_[k] = v;
+      dirty_[k] = std::min(dirty_[k], v);
       lo = std::min(lo, c);
     }
     if (lo == nf) {  // nothing new is seen, nothing changed
@@ -261,7 +266,28 @@ class RawStateCache {
   std::vector<Eigen::Vector3d> rp_;
   std::vector<double> rt_;
   std::vector<std::pair<double, std::uint32_t>> order_;
-  std::size_t rebuilds_ = 0, updates_ = 0;
+  std::vector<std::size_t> dirty_;  // per object: dirty()
+  std::size_t rebuilds_ = 0;
 };
+
+/// The knowledge on the raw state @p raw that @p cache keeps: in place in the last evaluation's
+/// state when @p start is set and that state can be brought up to date (run_knowledge_in_place():
+/// no copy of the state), else on a copy in @p scratch. @return the state that holds it
+/// (*start->done or @p scratch), the same either way; @p report gets the knowledge report.
+template <typename Scalar>
+InferenceState& knowledge_on(const InferenceState& raw, RawStateCache<Scalar>& cache, KnowledgeStart* start,
+                             const KnowledgeSwitches& rules, std::optional<InferenceState>& scratch,
+                             KnowledgeReport& report) {
+  if (start != nullptr) {
+    if (auto r = run_knowledge_in_place(*start, raw, cache.dirty(), rules)) {
+      cache.clear_dirty();
+      report = *r;
+      return *start->done;
+    }
+  }
+  scratch = raw;
+  report = run_knowledge(*scratch, rules);
+  return *scratch;
+}
 
 }  // namespace hifes::detail

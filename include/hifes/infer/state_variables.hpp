@@ -189,6 +189,16 @@ class Timeline {
     std::copy(o.values_.begin(), o.values_.begin() + static_cast<std::ptrdiff_t>(count), values_.begin());
     std::copy(o.sources_.begin(), o.sources_.begin() + static_cast<std::ptrdiff_t>(count), sources_.begin());
   }
+  /// @brief Takes the size of @p o and its values and sources from frame @p from on (the frames
+  /// before keep theirs; unchecked: from <= size() and from <= o.size()).
+  void assign_from(const Timeline& o, std::size_t from) {
+    values_.resize(o.values_.size());
+    sources_.resize(o.sources_.size());
+    std::copy(o.values_.begin() + static_cast<std::ptrdiff_t>(from), o.values_.end(),
+              values_.begin() + static_cast<std::ptrdiff_t>(from));
+    std::copy(o.sources_.begin() + static_cast<std::ptrdiff_t>(from), o.sources_.end(),
+              sources_.begin() + static_cast<std::ptrdiff_t>(from));
+  }
   /// @brief The values, one per frame.
   [[nodiscard]] const std::vector<V>& values() const noexcept { return values_; }
   /// @brief The sources, one per frame.
@@ -494,6 +504,22 @@ class StateSet {
     for (std::size_t n = from; n < times_.size(); ++n) {
       if (observed_movement(k, n) == Movement::Yes) m.push_back({static_cast<std::uint32_t>(n), velocity[n]});
     }
+  }
+  /// @brief Takes the velocities of @p k from frame @p from on from @p o (a StateSet of the same
+  /// objects and S_C formula, as set_velocities() left them there). @return false, and nothing
+  /// changed, when either has no velocities, @p k is not an object of both, or the formulas differ.
+  bool copy_velocities_from(const StateSet& o, ObjectIndex k, std::size_t from) {
+    if (moving_.size() != objects_.size() || o.moving_.size() != o.objects_.size() || k >= moving_.size() ||
+        k >= o.moving_.size() || e_a_ != o.e_a_ || as_printed_ != o.as_printed_)
+      return false;
+    const auto at = [from](const std::vector<MovingVelocity>& m) {
+      return std::lower_bound(m.begin(), m.end(), from,
+                              [](const MovingVelocity& v, std::size_t f) { return v.frame < f; });
+    };
+    auto& m = moving_[k];
+    m.erase(at(m), m.end());
+    m.insert(m.end(), at(o.moving_[k]), o.moving_[k].end());
+    return true;
   }
   /// @brief The velocity of @p k at frame @p n (m/s) where its s_M was observed Yes when
   /// set_velocities() was called; NaN elsewhere (estimate_velocities() gives every frame's).
