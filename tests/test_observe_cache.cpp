@@ -166,23 +166,33 @@ test::Seq hostile_stream(double hz, std::uint64_t seed) {
   });
 }
 
+// The hostile streams at 2-30 Hz, three seeds each: @p fn(name, seed, stream).
+template <typename F>
+void for_each_hostile_stream(F fn) {
+  for (double hz : {2.0, 7.0, 15.0, 30.0}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) fn(hz, seed, hostile_stream(hz, seed));
+  }
+}
+
 }  // namespace
 
 TEST_CASE("gate cache: coincide and speed decided frame by frame are the whole track's",
           "[raw_cache][gate]") {
   std::size_t dropped = 0;
-  for (double hz : {2.0, 7.0, 15.0, 30.0}) {
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      const auto seq = hostile_stream(hz, seed);
+  for_each_hostile_stream([&](double hz, std::uint64_t seed, const test::Seq& seq) {
+    {
       hifes::Parameters params;
       for (const double coincide : {params.gate_coincide, 0.0}) {
         params.gate_coincide = coincide;
         hifes::detail::GateCache<double> cache;
+        hifes::detail::RawStateCache<double> raw;
+        const hifes::PairStorage storage = hifes::PairStorage::Interacting;
+        hifes::detail::Rng rng(seed);
         test::Seq grown = seq.header();
         for (std::size_t n = 0; n < seq.frame_count(); ++n) {
           const auto f = seq.frame(n);
           grown.append_frame(f.time(), std::vector<hifes::Observation<double>>(f.begin(), f.end()));
-          hifes::detail::Gate<double> kept(grown, params), anew(grown, params);
+          hifes::detail::Gate<double> kept(grown, params, true), anew(grown, params);
           cache.coincide_and_speed(kept);
           if (params.gate_coincide > 0.0) anew.coincide();
           anew.speed();
@@ -190,6 +200,21 @@ TEST_CASE("gate cache: coincide and speed decided frame by frame are the whole t
           REQUIRE(kept.keep == anew.keep);
           REQUIRE(kept.why == anew.why);
           REQUIRE(kept.dropped_any == anew.dropped_any);
+          CHECK(cache.early() == anew.coincide_and_speed_drops());
+          // The raw state read with the gate's hint (touched): the mask's, blips undone included.
+          const auto raw_is = [&](const hifes::detail::Accepted& mask) {
+            const auto& r = raw.update(grown, params, {}, storage, &mask, &kept.touched);
+            kept.untouch();
+            return differences(r, hifes::detail::inference_state(grown, params, {}, storage, &mask));
+          };
+          REQUIRE(raw_is(kept.keep).empty());
+          // Blips, as rounds would drop them (undone at the next frame's start).
+          for (int d = 0; d < 2; ++d) {
+            const std::size_t k = rng.next() % grown.object_count(), m = rng.next() % (n + 1);
+            if (kept.keep[k][m]) kept.drop(k, m, hifes::GateRule::Blip);
+          }
+          REQUIRE(raw_is(kept.keep).empty());
+          cache.keep(kept);  // the masks back, for the next frame
           if (n + 1 == seq.frame_count()) {
             for (const auto& w : anew.why)
               dropped += static_cast<std::size_t>(
@@ -198,8 +223,52 @@ TEST_CASE("gate cache: coincide and speed decided frame by frame are the whole t
         }
       }
     }
-  }
+  });
   CHECK(dropped > 50);  // the rules had something to decide
+}
+
+// The whole gate (coincide, speed and the blip rounds with their knowledge) with its decisions
+// and the raw state kept frame by frame: what it gives on the whole track, every frame.
+TEST_CASE("gate cache: the whole gate, blip rounds included, frame by frame is the whole track's",
+          "[raw_cache][gate]") {
+  std::size_t blips = 0;
+  for_each_hostile_stream([&](double hz, std::uint64_t seed, const test::Seq& seq) {
+    {
+      const hifes::Parameters params;
+      hifes::detail::GateCache<double> decided;
+      hifes::detail::RawStateCache<double> raw;
+      test::Seq grown = seq.header();
+      for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+        const auto f = seq.frame(n);
+        grown.append_frame(f.time(), std::vector<hifes::Observation<double>>(f.begin(), f.end()));
+        hifes::GateReport kept, anew;
+        const auto none =
+            hifes::detail::gate_accepted(grown, params, &kept, {}, nullptr, nullptr, {},
+                                         hifes::PairStorage::Interacting, &raw, &decided, nullptr);
+        const auto whole = hifes::detail::gate_accepted(grown, params, &anew, {}, nullptr, nullptr);
+        INFO(hz << " Hz, seed " << seed << ", after frame " << n);
+        CHECK_FALSE(none.has_value());                              // the masks stay in the cache
+        REQUIRE((decided.mask() != nullptr) == whole.has_value());  // null: nothing dropped
+        if (whole) REQUIRE(*decided.mask() == *whole);
+        REQUIRE(kept.dropped.size() == anew.dropped.size());
+        for (std::size_t i = 0; i < kept.dropped.size(); ++i) {
+          const auto &a = kept.dropped[i], &b = anew.dropped[i];
+          REQUIRE(std::tie(a.object, a.frame, a.rule) == std::tie(b.object, b.frame, b.rule));
+        }
+        // The raw state the rounds read is the last one's mask.
+        CHECK(differences(raw.update(grown, params, {}, hifes::PairStorage::Interacting, decided.mask(),
+                                     &decided.touched()),
+                          hifes::detail::inference_state(grown, params, {}, hifes::PairStorage::Interacting,
+                                                         decided.mask()))
+                  .empty());
+        decided.untouch();
+        if (n + 1 == seq.frame_count()) {
+          for (const auto& d : anew.dropped) blips += d.rule == hifes::GateRule::Blip ? 1 : 0;
+        }
+      }
+    }
+  });
+  CHECK(blips > 5);  // the blip rule had something to decide
 }
 
 TEST_CASE("raw cache: every frame of the shipped tracks gives the state computed anew", "[raw_cache]") {

@@ -201,6 +201,7 @@ void BM_ObserverPush(benchmark::State& state) {
     reported += obs.finish().size();
     benchmark::DoNotOptimize(reported);
   }
+  const double online_peak = peak_mib();  // the process's peak: the generator's, or the observer's
   const auto t0 = clock::now();
   benchmark::DoNotOptimize(hifes::observe(seq).events.size());
   const double batch = std::chrono::duration<double>(clock::now() - t0).count();
@@ -209,6 +210,8 @@ void BM_ObserverPush(benchmark::State& state) {
   state.counters["us_per_frame_last_tenth"] = 1e6 * last_tenth / static_cast<double>(nf - tenth_from);
   state.counters["dearest_push_ms"] = 1e3 * dearest;
   state.counters["batch_us_per_frame"] = 1e6 * batch / static_cast<double>(nf);
+  state.counters["peak_MiB_online"] = online_peak;
+  state.counters["peak_MiB_after_batch"] = peak_mib();
 }
 
 void BM_Observe(benchmark::State& state) { observe_bench(state, true); }
@@ -240,6 +243,7 @@ BENCHMARK(BM_ObserverPush)
     ->Args({100, 60})
     ->Args({500, 60})
     ->Args({100, 600})
+    ->Args({100, 3600})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

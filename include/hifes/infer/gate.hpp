@@ -110,17 +110,20 @@ struct Gate {
   std::vector<std::vector<std::uint8_t>> keep;
   std::vector<std::vector<std::uint8_t>> why;  // GateRule + 1 where dropped, else 0
   bool dropped_any = false;
+  // A dropped detection: (frame, object), in the report's order.
+  using Drop = std::pair<std::size_t, ObjectIndex>;
+  std::vector<Drop> dropped;  // each drop(), in the order made
+  // Per object: the first frame whose keep may have changed since the raw state last read it
+  // (RawStateCache::update()'s hint; 0: any).
+  std::vector<std::size_t> touched;
 
-  // Every detection kept, from frame @p from on (before it: none; GateCache fills them).
-  Gate(const TrackSequence<Scalar>& s, const Parameters& p, std::size_t from = 0)
-      : seq(s),
-        params(p),
-        obs(s.observations()),
-        nf(s.frame_count()),
-        no(s.object_count()),
-        keep(no, std::vector<std::uint8_t>(nf, 0)),
-        why(no, std::vector<std::uint8_t>(nf, 0)) {
-    keep_from(from);
+  // Every detection kept. With @p cached, keep and why are left empty (GateCache fills them).
+  Gate(const TrackSequence<Scalar>& s, const Parameters& p, bool cached = false)
+      : seq(s), params(p), obs(s.observations()), nf(s.frame_count()), no(s.object_count()), touched(no, 0) {
+    if (cached) return;
+    keep.assign(no, std::vector<std::uint8_t>(nf, 0));
+    why.assign(no, std::vector<std::uint8_t>(nf, 0));
+    keep_from(0);
   }
   // keep = recognized, from frame @p from on.
   void keep_from(std::size_t from) {
@@ -136,7 +139,11 @@ struct Gate {
     keep[k][n] = 0;
     why[k][n] = static_cast<std::uint8_t>(static_cast<int>(r) + 1);
     dropped_any = true;
+    dropped.emplace_back(n, k);
+    touched[k] = std::min(touched[k], n);
   }
+  // The raw state has read keep: nothing touched since.
+  void untouch() { std::fill(touched.begin(), touched.end(), nf); }
 
   // Coincide: against the object's own last accepted detection.
   void coincide() {
@@ -304,85 +311,161 @@ struct Gate {
     return any;
   }
 
-  // The dropped detections in frame order, then object order (found object by object: each
-  // object's reasons are contiguous).
-  void report_to(GateReport* report) const {
-    std::vector<std::pair<std::size_t, ObjectIndex>> at;
+  // The coincide and speed drops in frame order, then object order (found object by object:
+  // each object's reasons are contiguous).
+  std::vector<Drop> coincide_and_speed_drops() const {
+    std::vector<Drop> at;
     for (ObjectIndex k = 0; k < no; ++k) {
       const auto& w = why[k];
-      for (auto it = std::find_if(w.begin(), w.end(), [](std::uint8_t x) { return x != 0; }); it != w.end();
-           it = std::find_if(it + 1, w.end(), [](std::uint8_t x) { return x != 0; }))
+      const auto by_rule = [](std::uint8_t x) { return x != 0 && x != static_cast<int>(GateRule::Blip) + 1; };
+      for (auto it = std::find_if(w.begin(), w.end(), by_rule); it != w.end();
+           it = std::find_if(it + 1, w.end(), by_rule))
         at.emplace_back(static_cast<std::size_t>(it - w.begin()), k);
     }
     std::sort(at.begin(), at.end());
+    return at;
+  }
+
+  // The dropped detections in frame order, then object order: @p early, the coincide and speed
+  // drops in that order, and the blip drops of this gate's rounds.
+  void report_to(GateReport* report, const std::vector<Drop>& early) const {
+    std::vector<Drop> blips;
+    for (const Drop& d : dropped) {
+      if (why[d.second][d.first] == static_cast<int>(GateRule::Blip) + 1) blips.push_back(d);
+    }
+    std::sort(blips.begin(), blips.end());
+    std::vector<Drop> at(early.size() + blips.size());
+    std::merge(early.begin(), early.end(), blips.begin(), blips.end(), at.begin());
+    report->dropped.reserve(report->dropped.size() + at.size());
     for (const auto& [n, k] : at)
       report->dropped.push_back({k, n, t(n), pos(n, k), static_cast<GateRule>(why[k][n] - 1)});
   }
 };
 
-/// The coincide and speed rules' decisions on a track that grows frame by frame, kept from one
-/// gate to the next (the Observer's; observe_with()): coincide is a forward recurrence, so only
-/// the new frames are decided, from each object's last accepted detection; speed looks at most
-/// gap_max ahead, so only the frames within gap_max of the last frame before are decided again.
+/// The gate's decisions on a track that grows frame by frame, kept from one gate to the next
+/// (the Observer's; observe_with()): coincide is a forward recurrence, so only the new frames
+/// are decided, from each object's last accepted detection; speed looks at most gap_max ahead,
+/// so only the frames within gap_max of the last frame before are decided again. The masks are
+/// kept (no copy: moved into the Gate and back, keep()), with the last gate's blip drops undone
+/// at the start (the blip rounds decide anew), and the coincide and speed drops in report order.
 /// The same decisions as the rules on the whole track. Another track, other parameters, fewer
-/// frames: decided anew.
+/// frames, or masks not given back: decided anew.
 template <typename Scalar>
 class GateCache {
  public:
+  using Drop = typename Gate<Scalar>::Drop;
+
   // Sets @p g's keep and why to coincide and speed on its track (what Gate::coincide() and
-  // Gate::speed() would give).
+  // Gate::speed() would give), and g.touched to where keep may differ from what the gate before
+  // gave back (keep()).
   void coincide_and_speed(Gate<Scalar>& g) {
     const std::size_t nf = g.nf, no = g.no;
-    const bool same = frames_ > 0 && nf >= frames_ && no == last_.size() && params_ == g.params &&
+    const bool same = valid_ && frames_ > 0 && nf >= frames_ && no == last_.size() && params_ == g.params &&
                       g.t(frames_ - 1) == last_time_;
+    valid_ = false;  // until keep(): the masks are the gate's
     if (!same) {
-      frames_ = 0;
+      g.keep.assign(no, std::vector<std::uint8_t>(nf, 0));
+      g.why.assign(no, std::vector<std::uint8_t>(nf, 0));
+      g.keep_from(0);
       last_.assign(no, std::nullopt);
-      keep_c_.assign(no, {});
-      why_c_.assign(no, {});
-      keep_s_.assign(no, {});
-      why_s_.assign(no, {});
+      if (g.params.gate_coincide > 0.0) g.coincide_from(0, last_);
+      g.speed();
+      coincide_.clear();
+      speed_.clear();
+      for (const Drop& d : g.coincide_and_speed_drops())
+        (is(g, d, GateRule::Speed) ? speed_ : coincide_).push_back(d);
+      finish(g);
+      std::fill(g.touched.begin(), g.touched.end(), 0);
+      return;
     }
     const std::size_t old = frames_;
-    // Coincide: the frames before are final; the new ones decided from the objects' last accepted.
+    g.keep = std::move(keep_);
+    g.why = std::move(why_);
     for (ObjectIndex k = 0; k < no; ++k) {
-      std::copy(keep_c_[k].begin(), keep_c_[k].end(), g.keep[k].begin());
-      std::copy(why_c_[k].begin(), why_c_[k].end(), g.why[k].begin());
+      g.keep[k].resize(nf, 0);
+      g.why[k].resize(nf, 0);
     }
+    std::fill(g.touched.begin(), g.touched.end(), old);
+    // The last gate's blips are decided anew by this one's rounds.
+    for (const auto& [n, k] : blips_) {
+      g.keep[k][n] = 1;
+      g.why[k][n] = 0;
+      g.touched[k] = std::min(g.touched[k], n);
+    }
+    // Coincide: the frames before are final; the new ones decided from the objects' last accepted.
     g.keep_from(old);
     if (g.params.gate_coincide > 0.0) g.coincide_from(old, last_);
-    for (ObjectIndex k = 0; k < no; ++k) {
-      keep_c_[k].assign(g.keep[k].begin(), g.keep[k].end());
-      why_c_[k].assign(g.why[k].begin(), g.why[k].end());
-    }
-    // Speed: decided again from the first frame whose look-ahead reaches past the old last frame.
+    // Speed: decided again from the first frame whose look-ahead reaches past the old last frame
+    // (the frames before keep what speed kept).
     std::size_t from = old;
     while (from > 0 && g.t(old - 1) - g.t(from - 1) <= g.params.gap_max) --from;
+    const auto speed = static_cast<std::uint8_t>(static_cast<int>(GateRule::Speed) + 1);
     for (ObjectIndex k = 0; k < no; ++k) {
-      std::copy(keep_s_[k].begin(), keep_s_[k].begin() + static_cast<std::ptrdiff_t>(from),
-                g.keep[k].begin());
-      std::copy(why_s_[k].begin(), why_s_[k].begin() + static_cast<std::ptrdiff_t>(from), g.why[k].begin());
+      for (std::size_t n = from; n < old; ++n) {
+        if (g.why[k][n] == speed) g.keep[k][n] = 1, g.why[k][n] = 0;
+      }
+      g.touched[k] = std::min(g.touched[k], from);
     }
     g.speed_from(from);
-    bool any = false;
-    for (ObjectIndex k = 0; k < no; ++k) {
-      keep_s_[k].assign(g.keep[k].begin(), g.keep[k].end());
-      why_s_[k].assign(g.why[k].begin(), g.why[k].end());
-      any = any || std::any_of(why_s_[k].begin(), why_s_[k].end(), [](std::uint8_t w) { return w != 0; });
+    // The report order: the earlier drops but the speed drops redone, and the new ones (all at
+    // frames from `from` on).
+    speed_.erase(std::lower_bound(speed_.begin(), speed_.end(), Drop{from, 0}), speed_.end());
+    std::vector<Drop> fresh = g.dropped;
+    std::sort(fresh.begin(), fresh.end());
+    for (const Drop& d : fresh) (is(g, d, GateRule::Speed) ? speed_ : coincide_).push_back(d);
+    finish(g);
+  }
+
+  // Takes back @p g's masks after its blip rounds (and its blip drops, undone at the next start):
+  // what the next coincide_and_speed() starts from. @p g's keep and why are left empty.
+  void keep(Gate<Scalar>& g) {
+    blips_.clear();
+    const auto blip = static_cast<std::uint8_t>(static_cast<int>(GateRule::Blip) + 1);
+    for (const Drop& d : g.dropped) {
+      if (g.why[d.second][d.first] == blip) blips_.push_back(d);
     }
-    g.dropped_any = any;
-    frames_ = nf;
-    last_time_ = nf > 0 ? g.t(nf - 1) : 0.0;
+    keep_ = std::move(g.keep);
+    why_ = std::move(g.why);
+    any_ = g.dropped_any;
+    touched_ = g.touched;
+    valid_ = true;
+  }
+
+  // The coincide and speed drops of the last coincide_and_speed(), in report order.
+  [[nodiscard]] const std::vector<Drop>& early() const noexcept { return early_; }
+  // The accepted detections the last gate gave back, or null when it dropped none.
+  [[nodiscard]] const Accepted* mask() const noexcept { return valid_ && any_ ? &keep_ : nullptr; }
+  // Per object, the first frame of mask() the raw state has not read (RawStateCache::update()'s hint).
+  [[nodiscard]] const std::vector<std::size_t>& touched() const noexcept { return touched_; }
+  // The raw state has read mask().
+  void untouch() { std::fill(touched_.begin(), touched_.end(), frames_); }
+
+ private:
+  static bool is(const Gate<Scalar>& g, const Drop& d, GateRule r) {
+    return g.why[d.second][d.first] == static_cast<int>(r) + 1;
+  }
+
+  void finish(Gate<Scalar>& g) {
+    early_.resize(coincide_.size() + speed_.size());
+    std::merge(coincide_.begin(), coincide_.end(), speed_.begin(), speed_.end(), early_.begin());
+    g.dropped.clear();  // the blip rounds record theirs from here
+    g.dropped_any = !early_.empty();
+    frames_ = g.nf;
+    last_time_ = g.nf > 0 ? g.t(g.nf - 1) : 0.0;
     params_ = g.params;
   }
 
- private:
+  bool valid_ = false;      // keep_ and why_ hold the last gate's masks
   std::size_t frames_ = 0;  // frames decided
   double last_time_ = 0.0;  // the time of the last of them
   Parameters params_;
-  std::vector<std::optional<Eigen::Vector3d>> last_;       // coincide: each object's last accepted
-  std::vector<std::vector<std::uint8_t>> keep_c_, why_c_;  // after coincide
-  std::vector<std::vector<std::uint8_t>> keep_s_, why_s_;  // after coincide and speed
+  std::vector<std::optional<Eigen::Vector3d>> last_;   // coincide: each object's last accepted
+  std::vector<std::vector<std::uint8_t>> keep_, why_;  // the last gate's, after its blip rounds
+  std::vector<Drop> blips_;                            // its blip drops
+  std::vector<Drop> coincide_, speed_;                 // the coincide and the speed drops, in report order
+  std::vector<Drop> early_;                            // both, in report order
+  std::vector<std::size_t> touched_;                   // see touched()
+  bool any_ = false;                                   // the last gate dropped any
 };
 
 /// @p seq with the detections that @p accepted drops made unrecognized (Accepted).
@@ -408,7 +491,8 @@ TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Ac
 /// report in @p state / @p knowledge (observe() reuses them rather than computing them again),
 /// or, when that round ran in place (knowledge_on()), in *start->done with start->current set.
 /// @p state is left empty otherwise. The track is never copied: the knowledge reads it through
-/// what is accepted.
+/// what is accepted. With @p decided, the masks stay there: nullopt, and decided->mask() is
+/// what is accepted (null when nothing is dropped).
 template <typename Scalar>
 [[nodiscard]] std::optional<Accepted> gate_accepted(const TrackSequence<Scalar>& seq,
                                                     const Parameters& params, GateReport* report,
@@ -419,7 +503,7 @@ template <typename Scalar>
                                                     GateCache<Scalar>* decided, KnowledgeStart* start) {
   params.validate();
   check_inference_size(seq.object_count(), seq.frame_count());
-  Gate<Scalar> g(seq, params, decided != nullptr ? seq.frame_count() : 0);  // GateCache keeps its own
+  Gate<Scalar> g(seq, params, decided != nullptr);  // GateCache keeps its own masks
   if (decided != nullptr) {
     decided->coincide_and_speed(g);
   } else {
@@ -436,7 +520,10 @@ template <typename Scalar>
     KnowledgeReport kr;
     InferenceState* st = nullptr;
     if (cache != nullptr) {
-      st = &knowledge_on(cache->update(seq, params, ext, storage, mask), *cache, start, rules, scratch, kr);
+      const auto& raw =
+          cache->update(seq, params, ext, storage, mask, decided != nullptr ? &g.touched : nullptr);
+      g.untouch();
+      st = &knowledge_on(raw, *cache, start, rules, scratch, kr);
     } else {
       scratch = inference_state(seq, params, ext, storage, mask);
       kr = run_knowledge(*scratch, rules);
@@ -450,7 +537,12 @@ template <typename Scalar>
     }
   }
   if (start != nullptr) start->current = in_place && state != nullptr;
-  if (report != nullptr) g.report_to(report);
+  if (report != nullptr)
+    g.report_to(report, decided != nullptr ? decided->early() : g.coincide_and_speed_drops());
+  if (decided != nullptr) {
+    decided->keep(g);
+    return std::nullopt;
+  }
   if (!g.dropped_any) return std::nullopt;  // nothing dropped: the sequence as it is
   return std::move(g.keep);
 }

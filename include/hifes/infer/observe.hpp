@@ -203,15 +203,22 @@ template <typename Scalar>
     accepted = gate_accepted(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
                              &r.knowledge, options.ext, options.pair_storage, cache,
                              caches != nullptr ? &caches->gate : nullptr, start);
-    mask = accepted ? &*accepted : nullptr;
+    mask = caches != nullptr ? caches->gate.mask() : accepted ? &*accepted : nullptr;
   }
+  // The raw state, with what the gate changed since it was last read (the gate's rounds read it).
+  const auto raw_state = [&]() -> const InferenceState& {
+    const auto& raw = cache->update(seq, options.params, options.ext, options.pair_storage, mask,
+                                    options.gate ? &caches->gate.touched() : nullptr);
+    if (options.gate) caches->gate.untouch();
+    return raw;
+  };
   const bool known = done.has_value() || (start != nullptr && start->current);  // the knowledge ran
   if (!known && start != nullptr) {
-    const InferenceState& raw = cache->update(seq, options.params, options.ext, options.pair_storage, mask);
-    (void)knowledge_on(raw, *cache, start, options.rules, done, r.knowledge);  // in place, or in `done`
+    (void)knowledge_on(raw_state(), *cache, start, options.rules, done,
+                       r.knowledge);  // in place, or in `done`
   } else if (!known) {
     if (cache != nullptr) {
-      r.state = cache->update(seq, options.params, options.ext, options.pair_storage, mask);
+      r.state = raw_state();
     } else {
       r.state = options.gate ? inference_state(seq, options.params, options.ext, options.pair_storage, mask)
                              : make_inference_state(seq, options.params, options.ext, options.pair_storage);

@@ -44,11 +44,14 @@ template <typename Scalar>
 class RawStateCache {
  public:
   /// inference_state(seq, params, ext, storage, accepted), from what the last update computed.
+  /// @p hint (if not null): per object, a frame before which @p accepted is what the last update
+  /// was given (the mask is compared from there on only).
   const InferenceState& update(const TrackSequence<Scalar>& seq, const Parameters& params,
-                               const Extensions& ext, PairStorage storage, const Accepted* accepted) {
+                               const Extensions& ext, PairStorage storage, const Accepted* accepted,
+                               const std::vector<std::size_t>* hint = nullptr) {
     if (!reusable(seq, params, ext, storage)) {
       rebuild(seq, params, ext, storage, accepted);
-    } else if (!extend(seq, accepted)) {
+    } else if (!extend(seq, accepted, hint)) {
       rebuild(seq, params, ext, storage, accepted);
     }
     return st_;
@@ -102,7 +105,8 @@ class RawStateCache {
   }
 
   // The new frames and the changed detections; false when the state must be built anew.
-  bool extend(const TrackSequence<Scalar>& seq, const Accepted* accepted) {
+  bool extend(const TrackSequence<Scalar>& seq, const Accepted* accepted,
+              const std::vector<std::size_t>* hint) {
     const std::size_t nf = seq.frame_count(), no = seq.object_count(), cnf = st_.frame_count();
     valid_ = false;  // until the end: a limit error midway leaves the state to be built anew
     check_inference_size(no, nf);
@@ -123,14 +127,15 @@ class RawStateCache {
     changed_.assign(no, nf);
     vfrom_.assign(no, nf);
     std::size_t lo = nf;
-    ones_.assign(nf, 1);
+    ones_.resize(nf, 1);
     for (ObjectIndex k = 0; k < no; ++k) {
       // The old frames: where the acceptance changed at a recognized frame (the track's old
-      // frames never change), found by comparing the masks, which are contiguous.
+      // frames never change), found by comparing the masks, which are contiguous; from the hint.
       std::size_t c = nf;
       auto& acc = acc_[k];
       const std::uint8_t* now = accepted != nullptr ? (*accepted)[k].data() : ones_.data();
-      for (std::size_t n = 0; n < cnf; ++n) {
+      const std::size_t h = hint != nullptr && hint->size() == no ? std::min((*hint)[k], cnf) : 0;
+      for (std::size_t n = h; n < cnf; ++n) {
         n = static_cast<std::size_t>(std::mismatch(acc.begin() + static_cast<std::ptrdiff_t>(n),
                                                    acc.begin() + static_cast<std::ptrdiff_t>(cnf), now + n)
                                          .first -
@@ -143,7 +148,8 @@ class RawStateCache {
       for (std::size_t n = cnf; n < nf && c == nf; ++n) {
         if (seen_in(seq, accepted, n, k)) c = n;
       }
-      acc.assign(now, now + nf);
+      acc.resize(nf);
+      std::copy(now + h, now + nf, acc.begin() + static_cast<std::ptrdiff_t>(h));
       if (c == nf) continue;
       changed_[k] = c;
       std::size_t v = c;
