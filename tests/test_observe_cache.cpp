@@ -208,12 +208,38 @@ TEST_CASE("gate cache: coincide and speed decided frame by frame are the whole t
             return differences(r, hifes::detail::inference_state(grown, params, {}, storage, &mask));
           };
           REQUIRE(raw_is(kept.keep).empty());
-          // Blips, as rounds would drop them (undone at the next frame's start).
+          // The runs the blip rule reads, brought up to date from where keep changed: those
+          // listed anew from the whole mask.
+          const auto runs_are_listed = [&]() {
+            kept.list_runs();
+            hifes::detail::Gate<double> all(grown, params, true);
+            all.keep = kept.keep;
+            std::fill(all.stale.begin(), all.stale.end(), 0);
+            all.list_runs();
+            for (std::size_t k = 0; k < grown.object_count(); ++k) {
+              INFO("object " << k);
+              REQUIRE(kept.runs[k].size() == all.runs[k].size());
+              for (std::size_t i = 0; i < all.runs[k].size(); ++i)
+                REQUIRE(std::tie(kept.runs[k][i].a, kept.runs[k][i].b) ==
+                        std::tie(all.runs[k][i].a, all.runs[k][i].b));
+              REQUIRE(kept.candidate[k] == all.candidate[k]);
+            }
+          };
+          runs_are_listed();
+          // Blips, as rounds would drop them (undone at the next frame's start): a whole run, or
+          // a detection.
           for (int d = 0; d < 2; ++d) {
-            const std::size_t k = rng.next() % grown.object_count(), m = rng.next() % (n + 1);
-            if (kept.keep[k][m]) kept.drop(k, m, hifes::GateRule::Blip);
+            const std::size_t k = rng.next() % grown.object_count();
+            std::size_t m = rng.next() % (n + 1);
+            const bool whole = rng.uniform() < 0.5;
+            while (whole && m > 0 && kept.keep[k][m - 1]) --m;
+            for (; m <= n && kept.keep[k][m]; ++m) {
+              kept.drop(k, m, hifes::GateRule::Blip);
+              if (!whole) break;
+            }
           }
           REQUIRE(raw_is(kept.keep).empty());
+          runs_are_listed();
           cache.keep(kept);  // the masks back, for the next frame
           if (n + 1 == seq.frame_count()) {
             for (const auto& w : anew.why)

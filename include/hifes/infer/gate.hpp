@@ -116,10 +116,27 @@ struct Gate {
   // Per object: the first frame whose keep may have changed since the raw state last read it
   // (RawStateCache::update()'s hint; 0: any).
   std::vector<std::size_t> touched;
+  // A run [a, b) of kept detections of one object (b: the first frame not kept, or nf).
+  struct Run {
+    std::size_t a, b;
+  };
+  // Per object: its runs in frame order, listed for the frames before stale[k] (list_runs()
+  // brings them up to date); and, per run, whether the blip rule looks at it (a candidate).
+  std::vector<std::vector<Run>> runs;
+  std::vector<std::vector<std::uint8_t>> candidate;
+  std::vector<std::size_t> stale;  // per object: the first frame whose keep changed since listed
 
   // Every detection kept. With @p cached, keep and why are left empty (GateCache fills them).
   Gate(const TrackSequence<Scalar>& s, const Parameters& p, bool cached = false)
-      : seq(s), params(p), obs(s.observations()), nf(s.frame_count()), no(s.object_count()), touched(no, 0) {
+      : seq(s),
+        params(p),
+        obs(s.observations()),
+        nf(s.frame_count()),
+        no(s.object_count()),
+        touched(no, 0),
+        runs(no),
+        candidate(no),
+        stale(no, cached ? nf : 0) {
     if (cached) return;
     keep.assign(no, std::vector<std::uint8_t>(nf, 0));
     why.assign(no, std::vector<std::uint8_t>(nf, 0));
@@ -141,6 +158,7 @@ struct Gate {
     dropped_any = true;
     dropped.emplace_back(n, k);
     touched[k] = std::min(touched[k], n);
+    stale[k] = std::min(stale[k], n);
   }
   // The raw state has read keep: nothing touched since.
   void untouch() { std::fill(touched.begin(), touched.end(), nf); }
@@ -217,18 +235,50 @@ struct Gate {
     }
   }
 
-  // Only a short run followed by a long gap (or the end) can be a blip.
-  bool blip_candidate() const {
-    bool candidate = false;
-    for (ObjectIndex k = 0; k < no && !candidate; ++k) {
-      for (std::size_t a = next_keep(k, 0, 1); a < nf && !candidate;) {
-        const std::size_t b = next_keep(k, a, 0), m = next_keep(k, b, 1);
-        candidate =
-            t(b - 1) - t(a) <= params.gate_blip && (m == nf || t(m) - t(b - 1) >= params.gate_isolation);
-        a = m;
+  // Brings runs and candidate up to date: for each object, the runs that reach stale[k] or
+  // later are listed anew (scanning keep from there on), and the candidates from the run before
+  // them (its status reads the next run's start). A candidate: a short run (at most gate_blip)
+  // followed by gate_isolation unseen or the end, the only runs that can be a blip.
+  void list_runs() {
+    for (ObjectIndex k = 0; k < no; ++k) {
+      const std::size_t s = stale[k];
+      if (s >= nf) continue;
+      auto& r = runs[k];
+      // The runs that end before s (their first frame not kept lies before s) stay.
+      const auto first =
+          std::lower_bound(r.begin(), r.end(), s, [](const Run& x, std::size_t f) { return x.b < f; });
+      const auto stay = static_cast<std::size_t>(first - r.begin());
+      std::size_t n = s, a0 = nf;
+      if (first != r.end() && first->a < s) a0 = first->a;  // kept up to s: it goes on from there
+      r.erase(first, r.end());
+      if (a0 < nf) {
+        const std::size_t e = next_keep(k, s, 0);
+        r.push_back({a0, e});
+        n = e;
       }
+      for (std::size_t x = next_keep(k, n, 1); x < nf;) {
+        const std::size_t e = next_keep(k, x, 0);
+        r.push_back({x, e});
+        x = next_keep(k, e, 1);
+      }
+      auto& c = candidate[k];
+      const std::size_t redo = std::min(stay, c.size());
+      c.resize(r.size());
+      for (std::size_t i = redo > 0 ? redo - 1 : 0; i < r.size(); ++i) {
+        const bool short_run = t(r[i].b - 1) - t(r[i].a) <= params.gate_blip;
+        c[i] = short_run && (i + 1 == r.size() || t(r[i + 1].a) - t(r[i].b - 1) >= params.gate_isolation);
+      }
+      stale[k] = nf;
     }
-    return candidate;
+  }
+
+  // Only a short run followed by a long gap (or the end) can be a blip.
+  bool blip_candidate() {
+    list_runs();
+    for (ObjectIndex k = 0; k < no; ++k) {
+      if (std::find(candidate[k].begin(), candidate[k].end(), 1) != candidate[k].end()) return true;
+    }
+    return false;
   }
 
   // The first frame from @p n on at which keep[k] is @p v (keep holds only 0 and 1), or nf.
@@ -239,64 +289,41 @@ struct Gate {
     return p == nullptr ? nf : static_cast<std::size_t>(static_cast<const std::uint8_t*>(p) - row);
   }
 
-  // The track with the dropped detections made unrecognized.
   // One round of the blip rule, with the knowledge @p st on what is kept so far: drops the short,
   // isolated runs far from where the object is known to be. @return whether it dropped any.
+  // Only the candidates (list_runs()) are looked at, object by object in frame order.
   bool blip_round(const InferenceState& st) {
+    list_runs();
     bool any = false;
-    std::vector<std::size_t> sustained;  // the starts of k's runs longer than gate_blip
     for (ObjectIndex k = 0; k < no; ++k) {
-      bool found = false;  // sustained is k's (found at its first short run)
-      for (std::size_t a = next_keep(k, 0, 1); a < nf; a = next_keep(k, a, 1)) {
-        const std::size_t b = next_keep(k, a, 0);  // the run [a, b)
-        const bool short_run = t(b - 1) - t(a) <= params.gate_blip;
-        if (!short_run) {  // only a short run can be a blip
-          a = b;
-          continue;
-        }
+      const auto& r = runs[k];
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        if (!candidate[k][i]) continue;
+        const std::size_t a = r[i].a, b = r[i].b;
+        // The last detection before the run: the end of the run before. (Had that run been
+        // dropped this round, it was a candidate, so gate_isolation unseen lies before this one
+        // either way: isolated before, whatever came earlier.)
         std::optional<std::size_t> before, after;
-        for (std::size_t m = a; m-- > 0;) {
-          if (keep[k][m]) {
-            before = m;
-            break;
-          }
-        }
-        if (const std::size_t m = next_keep(k, b, 1); m < nf) after = m;
-        // Isolated: unseen for gate_isolation after it (or to the end), and before it too, or
-        // hidden, or vanished beside another object (K1's premise; K1 itself may not fire, as the
-        // blip makes the vanishing look like a missed detection). The cheap tests first.
-        if (after && t(*after) - t(b - 1) < params.gate_isolation) {
-          a = b;
-          continue;
-        }
+        if (i > 0) before = r[i - 1].b - 1;
+        if (i + 1 < r.size()) after = r[i + 1].a;
+        // Isolated: unseen for gate_isolation after it (or to the end: a candidate), and before
+        // it too, or hidden, or vanished beside another object (K1's premise; K1 itself may not
+        // fire, as the blip makes the vanishing look like a missed detection). The cheap tests first.
         bool isolated_before = (before ? t(a) - t(*before) : t(a) - t(0)) >= params.gate_isolation ||
                                (a > 0 && st.occluder[k][a - 1] != no_object);
         for (ObjectIndex j = 0; j < no && before && !isolated_before; ++j) {
           isolated_before =
               j != k && keep[j][*before] && (pos(*before, j) - pos(*before, k)).norm() < params.d_near;
         }
-        if (!isolated_before) {
-          a = b;
-          continue;
-        }
-        if (!found) {
-          // Once per object: a run's search for the next sustained sighting reads only the frames
-          // after it, which this round has not changed yet.
-          found = true;
-          sustained.clear();
-          for (std::size_t m = next_keep(k, b, 1); m < nf;) {
-            const std::size_t e = next_keep(k, m, 0);
-            if (t(e - 1) - t(m) > params.gate_blip) sustained.push_back(m);
-            m = next_keep(k, e, 1);
-          }
-        }
+        if (!isolated_before) continue;
         Eigen::Vector3d mean = Eigen::Vector3d::Zero();
         for (std::size_t m = a; m < b; ++m) mean += pos(m, k);
         mean /= static_cast<double>(b - a);
         // The next sustained sighting (a run longer than gate_blip), if any: another blip is no reference.
         std::optional<std::size_t> next_run;
-        if (const auto it = std::lower_bound(sustained.begin(), sustained.end(), b); it != sustained.end())
-          next_run = *it;
+        for (std::size_t j = i + 1; j < r.size() && !next_run; ++j) {
+          if (t(r[j].b - 1) - t(r[j].a) > params.gate_blip) next_run = r[j].a;
+        }
         const bool has_ref = a > 0 && st.estimate(k, a - 1).allFinite();
         const bool away = (has_ref || next_run) &&
                           (!has_ref || (st.estimate(k, a - 1) - mean).norm() > params.d_near) &&
@@ -305,7 +332,6 @@ struct Gate {
           for (std::size_t m = a; m < b; ++m) drop(k, m, GateRule::Blip);
           any = true;
         }
-        a = b;
       }
     }
     return any;
@@ -376,11 +402,16 @@ class GateCache {
         (is(g, d, GateRule::Speed) ? speed_ : coincide_).push_back(d);
       finish(g);
       std::fill(g.touched.begin(), g.touched.end(), 0);
+      g.runs.assign(no, {});
+      g.candidate.assign(no, {});
+      std::fill(g.stale.begin(), g.stale.end(), 0);
       return;
     }
     const std::size_t old = frames_;
     g.keep = std::move(keep_);
     g.why = std::move(why_);
+    g.runs = std::move(runs_);
+    g.candidate = std::move(candidate_);
     for (ObjectIndex k = 0; k < no; ++k) {
       g.keep[k].resize(nf, 0);
       g.why[k].resize(nf, 0);
@@ -407,6 +438,7 @@ class GateCache {
       g.touched[k] = std::min(g.touched[k], from);
     }
     g.speed_from(from);
+    for (ObjectIndex k = 0; k < no; ++k) g.stale[k] = std::min({g.stale[k], stale_[k], g.touched[k]});
     // The report order: the earlier drops but the speed drops redone, and the new ones (all at
     // frames from `from` on).
     speed_.erase(std::lower_bound(speed_.begin(), speed_.end(), Drop{from, 0}), speed_.end());
@@ -426,6 +458,9 @@ class GateCache {
     }
     keep_ = std::move(g.keep);
     why_ = std::move(g.why);
+    runs_ = std::move(g.runs);
+    candidate_ = std::move(g.candidate);
+    stale_ = g.stale;
     any_ = g.dropped_any;
     touched_ = g.touched;
     valid_ = true;
@@ -459,13 +494,16 @@ class GateCache {
   std::size_t frames_ = 0;  // frames decided
   double last_time_ = 0.0;  // the time of the last of them
   Parameters params_;
-  std::vector<std::optional<Eigen::Vector3d>> last_;   // coincide: each object's last accepted
-  std::vector<std::vector<std::uint8_t>> keep_, why_;  // the last gate's, after its blip rounds
-  std::vector<Drop> blips_;                            // its blip drops
-  std::vector<Drop> coincide_, speed_;                 // the coincide and the speed drops, in report order
-  std::vector<Drop> early_;                            // both, in report order
-  std::vector<std::size_t> touched_;                   // see touched()
-  bool any_ = false;                                   // the last gate dropped any
+  std::vector<std::optional<Eigen::Vector3d>> last_;           // coincide: each object's last accepted
+  std::vector<std::vector<std::uint8_t>> keep_, why_;          // the last gate's, after its blip rounds
+  std::vector<Drop> blips_;                                    // its blip drops
+  std::vector<std::vector<typename Gate<Scalar>::Run>> runs_;  // its runs (Gate::list_runs())
+  std::vector<std::vector<std::uint8_t>> candidate_;           // and which are candidates
+  std::vector<std::size_t> stale_;                             // from where they are not listed
+  std::vector<Drop> coincide_, speed_;  // the coincide and the speed drops, in report order
+  std::vector<Drop> early_;             // both, in report order
+  std::vector<std::size_t> touched_;    // see touched()
+  bool any_ = false;                    // the last gate dropped any
 };
 
 /// @p seq with the detections that @p accepted drops made unrecognized (Accepted).

@@ -179,24 +179,32 @@ class SettledScan {
       if (n < mov[k]) mov[k] = n, changed = true;
     };
     for (std::size_t i = 0; i < s_.states.stored_pair_count(); ++i) {
-      for_each_k5_run(s_, s_.states.stored_at(i),
-                      [&](ObjectIndex a, ObjectIndex b, std::size_t n, std::size_t e, std::size_t m) {
-                        const std::size_t final_a = mov[a];  // a's movement and estimate are final before it
-                        if (final_a < e) lower(b, std::max(n, final_a));  // b's estimate follows a's
-                        if (m == e) return;                               // K5 fills from m
-                        double moved = 0.0;
-                        for (std::size_t t = m; t < std::min(e, final_a); ++t)
-                          moved = std::max(moved, (s_.estimate(a, t) - s_.estimate(a, m)).norm());
-                        const bool open = e == nf || in_tail(e) || e >= out.frame;
-                        // Moved more than a_disp: decided, b moves as a does (final where a's
-                        // movement is). Else, undecided: final only where a is still (K5 gives No
-                        // there either way).
-                        if (moved > p_.a_disp || (!open && final_a >= e)) return;
-                        const auto& ma = s_.states.object(a).movement;
-                        std::size_t t = m;
-                        while (t < std::min(e, final_a) && ma[t] == Movement::No) ++t;
-                        lower(b, t);
-                      });
+      const PairStates& ps = s_.states.stored_at(i);
+      // A run that ends before its front's bound and the settled frame lowers nothing (not
+      // open, final_a >= e below): only the runs from there on are read. (The bounds fall during
+      // a pass; a run that could lower after that is read by the next pass, and the passes'
+      // fixpoint does not depend on their order: every lowering is monotone in the bounds.)
+      const std::size_t lo = std::min({mov[ps.pair.first], mov[ps.pair.second], out.frame});
+      for_each_k5_run(
+          s_, ps,
+          [&](ObjectIndex a, ObjectIndex b, std::size_t n, std::size_t e, std::size_t m) {
+            const std::size_t final_a = mov[a];               // a's movement and estimate are final before it
+            if (final_a < e) lower(b, std::max(n, final_a));  // b's estimate follows a's
+            if (m == e) return;                               // K5 fills from m
+            double moved = 0.0;
+            for (std::size_t t = m; t < std::min(e, final_a); ++t)
+              moved = std::max(moved, (s_.estimate(a, t) - s_.estimate(a, m)).norm());
+            const bool open = e == nf || in_tail(e) || e >= out.frame;
+            // Moved more than a_disp: decided, b moves as a does (final where a's
+            // movement is). Else, undecided: final only where a is still (K5 gives No
+            // there either way).
+            if (moved > p_.a_disp || (!open && final_a >= e)) return;
+            const auto& ma = s_.states.object(a).movement;
+            std::size_t t = m;
+            while (t < std::min(e, final_a) && ma[t] == Movement::No) ++t;
+            lower(b, t);
+          },
+          lo > 0 ? lo - 1 : 0);
     }
     return changed;
   }
@@ -634,7 +642,11 @@ class Observer {
     std::vector<CertainEvent> out;
     std::size_t stop_frame = nf, stop_object = 0;  // the stop last judged (a Load or Box follows it)
     bool stop_certain = false;
-    for (const Event& e : result_.events) {
+    // The events before reported_before_ were all reported (sorted by frame: skipped).
+    const auto first = std::lower_bound(result_.events.begin(), result_.events.end(), reported_before_,
+                                        [](const Event& e, std::size_t f) { return e.frame < f; });
+    for (auto it = first; it != result_.events.end(); ++it) {
+      const Event& e = *it;
       if (!end && e.frame >= settled_.frame) break;  // sorted by frame: nothing later is certain
       if (reported_.count(detail::event_key(e)) != 0) continue;
       if (!end) {
@@ -661,9 +673,17 @@ class Observer {
       // ev[x]: x's events before it are final (its movement is) and reported (Settled, TaskWatch).
       std::vector<std::size_t> ev(seq_.object_count());
       for (ObjectIndex k = 0; k < ev.size(); ++k) ev[k] = std::min(settled_.frame, settled_.movement[k]);
-      for (const Event& e : result_.events) {
-        if (e.frame < ev[e.object] && reported_.count(detail::event_key(e)) == 0) ev[e.object] = e.frame;
+      std::size_t unreported = settled_.all();  // the first frame with an event not reported, or less
+      const std::size_t ev_max = *std::max_element(ev.begin(), ev.end());  // no later event lowers ev
+      for (auto it = first; it != result_.events.end(); ++it) {
+        const Event& e = *it;
+        if (e.frame >= unreported && e.frame >= ev_max) break;
+        if (reported_.count(detail::event_key(e)) != 0) continue;
+        ev[e.object] = std::min(ev[e.object], e.frame);
+        unreported = std::min(unreported, e.frame);
       }
+      // The events before it are final (the state is, before settled_.all()) and reported.
+      reported_before_ = std::max(reported_before_, unreported);
       task_.update(result_.state, result_.task, settled_, reported_, ev, seq_.places(), nf - 1,
                    last_evaluation_, relations_, usages_, changes_);
     }
@@ -676,6 +696,7 @@ class Observer {
   detail::ObserveCache<Scalar> caches_;  // the raw state and gate decisions so far, kept between evaluations
   std::vector<CertainEvent> events_;
   std::set<detail::EventKey> reported_;
+  std::size_t reported_before_ = 0;  // every event at a frame before it is reported
   detail::TaskWatch task_;
   std::vector<CertainRelation> relations_;
   std::vector<CertainUsage> usages_;
