@@ -518,6 +518,33 @@ std::string knowledge_differences(const hifes::InferenceState& a, const hifes::I
   return out.str();
 }
 
+// Every field of a learned task, as text (for comparing two).
+std::string task_text(const hifes::LearnedTask& t) {
+  std::ostringstream out;
+  const auto opt = [&](const auto& o) -> std::ostringstream& {
+    if (o)
+      out << *o;
+    else
+      out << "-";
+    return out;
+  };
+  for (const auto& r : t.relations) {
+    out << "R " << static_cast<int>(r.kind) << " " << r.object << " " << r.carrier << " " << r.start_frame
+        << " ";
+    opt(r.end_frame) << " ";
+    opt(r.carried_frame) << " " << r.transient << r.initial << r.covered << " " << r.rise << "\n";
+  }
+  for (const auto& u : t.usages)
+    out << "U " << static_cast<int>(u.kind) << " " << u.object << " " << u.relation << " " << u.frame << "\n";
+  for (const auto& g : t.goals) {
+    out << "G " << static_cast<int>(g.kind) << " " << g.object << " ";
+    opt(g.other) << " " << g.place << " ";
+    opt(g.relation) << "\n";
+  }
+  for (const auto k : t.unplaced) out << "P " << k << "\n";
+  return out.str();
+}
+
 // The knowledge of each stage of @p seq (every @p step frames) computed in place in the last
 // stage's state, only from the frames that stage settled (run_knowledge_in_place(), as the
 // Observer's evaluations run it, with the raw state and its dirty frames from a RawStateCache;
@@ -534,6 +561,7 @@ std::size_t check_knowledge_from(const std::string& name, const test::Seq& seq, 
   hifes::KnowledgeReport done_report;
   hifes::detail::RawStateCache<double> cache;
   hifes::detail::EventCache events;  // the last stage's events
+  hifes::detail::TaskCache task;     // and its task
   hifes::detail::Rng rng(11);
   std::optional<Accepted> last;  // the last stage's mask
   const hifes::PairStorage storage = hifes::PairStorage::Interacting;
@@ -582,12 +610,21 @@ std::size_t check_knowledge_from(const std::string& name, const test::Seq& seq, 
         CHECK(kr->filled == report.filled);
         // The events: those the last stage's state gave that read only frames before the start
         // kept, the others found anew (the Observer's EventCache).
-        if (!all_dirty)
-          CHECK(hifes::detail::extract_events_from(part, events, start.from) == hifes::extract_events(full));
+        // ...and the task: the relation tracker and the carrying evidence over the final frames
+        // kept (TaskCache).
+        if (!all_dirty) {
+          const auto whole = hifes::extract_events(full);
+          const auto ev = hifes::detail::extract_events_from(part, events, start.from);
+          CHECK(ev == whole);
+          CHECK(task_text(hifes::detail::learn_task_from(part, ev, events.reach, stage.places(), task,
+                                                         start.from)) ==
+                task_text(hifes::learn_task(full, whole, stage.places())));
+        }
       }
       restricted += from > 0 ? 1 : 0;
     } else {
-      (void)hifes::detail::extract_events_from(full, events, 0);
+      const auto ev = hifes::detail::extract_events_from(full, events, 0);
+      (void)hifes::detail::learn_task_from(full, ev, events.reach, stage.places(), task, 0);
     }
     cache.clear_dirty();
     done = std::move(full);

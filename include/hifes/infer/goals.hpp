@@ -198,7 +198,7 @@ class RelationTracker {
   // The relation an event of type Load or Box starts (ending k's old one and a link that would
   // close a cycle).
   void start(const Event& e) {
-    const auto cover = cover_rise_of(s_, e);
+    const auto cover = cover_rise_of(s_, e, reach_);
     const ObjectIndex k = cover ? *e.other : e.object, j = cover ? e.object : *e.other;
     close_ended(e.frame);  // relations that ended before this event
     end_relation(k, e.frame);
@@ -230,7 +230,7 @@ class RelationTracker {
       if (!current_[o]) continue;
       const Relation& r = t_.relations[*current_[o]];
       std::size_t n = std::max(next_[o], r.start_frame + 1);
-      if (const auto end = relation_end_from(s_, o, r.carrier, n, until)) {
+      if (const auto end = relation_end_from(s_, o, r.carrier, n, until, reach_)) {
         end_relation(o, *end);
         n = *end;
       }
@@ -250,6 +250,25 @@ class RelationTracker {
   LearnedTask& t_;
   std::vector<std::optional<std::size_t>> current_;
   std::vector<std::size_t> next_;
+  std::size_t* reach_ = nullptr;
+
+ public:
+  // Raises @p reach (not null) to the last frame each later step reads (read_up_to()).
+  void watch(std::size_t* reach) { reach_ = reach; }
+  // The relations so far and where each open one was scanned to.
+  void save(std::vector<Relation>& relations, std::vector<std::optional<std::size_t>>& current,
+            std::vector<std::size_t>& next) const {
+    relations = t_.relations;
+    current = current_;
+    next = next_;
+  }
+  // Goes on from what save() kept.
+  void load(const std::vector<Relation>& relations, const std::vector<std::optional<std::size_t>>& current,
+            const std::vector<std::size_t>& next) {
+    t_.relations = relations;
+    current_ = current;
+    next_ = next;
+  }
 };
 
 // Hidden in a container from the start (K6) and taken out: (in k o) held until k was seen
@@ -298,18 +317,52 @@ struct CarryEvidence {
   bool shows(const Parameters& p) const { return carried && moved > p.a_disp; }
 };
 
+/// What learn_task_from() keeps from one evaluation of a growing stream to the next (the
+/// Observer's): the relation tracker as it was before the first event that read a frame not yet
+/// final, and each relation's carrying evidence over its final frames.
+struct TaskCache {
+  std::size_t at =
+      0;  ///< events before this frame were taken in, and their relations scanned to it (0: none kept)
+  std::size_t reach = 0;                            ///< the last frame that read
+  std::vector<Relation> relations;                  ///< the relations then
+  std::vector<std::optional<std::size_t>> current;  ///< each object's open relation then
+  std::vector<std::size_t> next;                    ///< how far each was scanned
+  /// A relation's carrying evidence over [start, scanned).
+  struct Carry {
+    ObjectIndex object = 0, carrier = 0;  ///< the relation's objects
+    std::size_t start = 0;                ///< its start frame
+    std::size_t scanned = 0;              ///< the evidence covers the frames before it
+    CarryEvidence evidence;               ///< what those frames show
+  };
+  std::vector<Carry> carry;  ///< per relation index
+};
+
 // The usages each relation shows: as-mat? or as-storage? of its carrier unless it is transient,
 // and as-tray? or as-container? when the carrier moved with S_C = Yes to more than a_disp from
-// where it was at the start while it held.
-inline void add_usages(const InferenceState& s, LearnedTask& t) {
+// where it was at the start while it held. The evidence over the frames before @p from is kept
+// in @p cache (and read from it where it holds the same relation: those frames are final).
+inline void add_usages(const InferenceState& s, LearnedTask& t, TaskCache& cache, std::size_t from) {
+  std::vector<TaskCache::Carry> kept(t.relations.size());
   for (std::size_t i = 0; i < t.relations.size(); ++i) {
     Relation& r = t.relations[i];
     r.transient = is_transient(s, r, r.end_frame);
     if (r.transient) continue;
     t.usages.push_back(
         {r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, i, r.start_frame});
-    CarryEvidence carry;
-    carry.scan(s, r, r.start_frame, r.end_frame.value_or(s.frame_count()));
+    const std::size_t end = r.end_frame.value_or(s.frame_count());
+    TaskCache::Carry c{r.object, r.carrier, r.start_frame, r.start_frame, {}};
+    if (i < cache.carry.size()) {
+      const TaskCache::Carry& old = cache.carry[i];
+      if (old.object == r.object && old.carrier == r.carrier && old.start == r.start_frame &&
+          old.scanned <= end && old.scanned <= from)
+        c = old;
+    }
+    const std::size_t mid = std::max(c.scanned, std::min(end, from));
+    c.evidence.scan(s, r, c.scanned, mid);
+    c.scanned = mid;
+    kept[i] = c;
+    CarryEvidence carry = c.evidence;
+    carry.scan(s, r, mid, end);
     r.carried_frame.reset();
     if (carry.shows(s.params)) {
       r.carried_frame = carry.carried;
@@ -317,6 +370,7 @@ inline void add_usages(const InferenceState& s, LearnedTask& t) {
                           *carry.carried});
     }
   }
+  cache.carry = std::move(kept);
 }
 
 // The place of @p places that contains @p p, if any (the first).
@@ -361,6 +415,14 @@ template <typename Scalar>
   return out;
 }
 
+namespace detail {
+template <typename Scalar>
+[[nodiscard]] LearnedTask learn_task_from(const InferenceState& s, const std::vector<Event>& events,
+                                          const std::vector<std::size_t>& event_reach,
+                                          const std::vector<Place<Scalar>>& places, TaskCache& cache,
+                                          std::size_t from);
+}  // namespace detail
+
 /// @brief Builds relations, goals and usages.
 ///
 /// A LOAD of k onto j starts (on k j) and shows (as-mat? j); a BOX of k into j starts (in k j)
@@ -380,15 +442,63 @@ template <typename Scalar>
 template <typename Scalar>
 [[nodiscard]] LearnedTask learn_task(const InferenceState& s, const std::vector<Event>& events,
                                      const std::vector<Place<Scalar>>& places) {
+  detail::TaskCache none;
+  return detail::learn_task_from(s, events, {}, places, none, 0);
+}
+
+namespace detail {
+/// learn_task() of @p s and its @p events, where @p s holds before frame @p from what the state
+/// of @p cache's last call held there, and @p event_reach is each event's reach (EventCache):
+/// the relations go on from the tracker @p cache kept (its reads all before @p from, and the
+/// events before it the same: each read only final frames), the carrying evidence from the
+/// frames it covered. @p cache then holds this call's tracker before the first event that reads
+/// from @p from on (or from itself), and the evidence up to @p from. @p from = 0: all anew.
+template <typename Scalar>
+[[nodiscard]] LearnedTask learn_task_from(const InferenceState& s, const std::vector<Event>& events,
+                                          const std::vector<std::size_t>& event_reach,
+                                          const std::vector<Place<Scalar>>& places, TaskCache& cache,
+                                          std::size_t from) {
   LearnedTask t;
-  detail::RelationTracker relations(s, t);
-  for (const auto& e : events)
+  RelationTracker relations(s, t);
+  std::size_t reach = 0;
+  relations.watch(&reach);
+  if (event_reach.size() != events.size()) from = 0;
+  std::size_t begin = 0;  // the first event to take in
+  if (from > 0 && cache.at > 0 && cache.at <= from && cache.reach < from &&
+      cache.current.size() == s.object_count()) {
+    relations.load(cache.relations, cache.current, cache.next);
+    reach = cache.reach;
+    begin =
+        static_cast<std::size_t>(std::lower_bound(events.begin(), events.end(), cache.at,
+                                                  [](const Event& e, std::size_t f) { return e.frame < f; }) -
+                                 events.begin());
+  }
+  // Where to keep the tracker: before the first event that reads from `from` on (or at it).
+  std::size_t keep_at = from;
+  for (std::size_t i = begin; i < events.size() && events[i].frame < keep_at; ++i) {
+    if (event_reach[i] >= from) keep_at = events[i].frame;
+  }
+  cache.at = 0;
+  const auto keep = [&]() {
+    relations.close_ended(keep_at);  // what one later call would do first (resumable)
+    if (keep_at == 0 || reach >= from) return;
+    relations.save(cache.relations, cache.current, cache.next);
+    cache.at = keep_at;
+    cache.reach = reach;
+  };
+  bool kept = false;
+  for (std::size_t i = begin; i < events.size(); ++i) {
+    const Event& e = events[i];
+    if (!kept && e.frame >= keep_at) keep(), kept = true;
     if (e.type == EventType::Load || e.type == EventType::Box) relations.start(e);
+  }
+  if (!kept) keep();
   relations.close_ended(s.frame_count());  // the relations still open, then the carrying evidence of each
   detail::add_initial_containment(s, t);
-  detail::add_usages(s, t);
+  detail::add_usages(s, t, cache, from);
   if (s.frame_count() > 0) t.goals = goals_at(s, t, places, s.frame_count() - 1, &t.unplaced);
   return t;
 }
+}  // namespace detail
 
 }  // namespace hifes

@@ -169,6 +169,7 @@ struct ObserveCache {
   GateCache<Scalar> gate;      ///< the gate's coincide and speed decisions
   SanityCache<Scalar> sanity;  ///< the sanity scan and the median frame period
   EventCache events;           ///< the last evaluation's events and what each read
+  TaskCache task;              ///< the relation tracker and carrying evidence over final frames
   /// Where the knowledge may start: the last evaluation's state (brought up to date in place and
   /// moved into the result), its settled frame and its values filled (set by the Observer before
   /// each evaluation; none at the end, which runs it whole).
@@ -179,7 +180,8 @@ struct ObserveCache {
 /// one call to the next (if not null): the Observer's evaluations of a growing track
 /// (RawStateCache, GateCache, SanityCache), the knowledge computed in place in the last
 /// evaluation's state (caches->start.done, moved into the result; not with keep_raw, a hook or
-/// strict), and the events before its start kept (EventCache). The same result either way.
+/// strict), and the events and relations before its start kept (EventCache, TaskCache). The
+/// same result either way.
 template <typename Scalar>
 [[nodiscard]] ObserveResult observe_with(const TrackSequence<Scalar>& seq, const ObserveOptions& given,
                                          ObserveCache<Scalar>* caches) {
@@ -240,12 +242,13 @@ template <typename Scalar>
   }
   if (caches != nullptr) {
     // Where the knowledge ran in place, the state before its start is the last evaluation's.
-    r.events =
-        extract_events_from(r.state, caches->events, start != nullptr && start->current ? start->from : 0);
+    const std::size_t from = start != nullptr && start->current ? start->from : 0;
+    r.events = extract_events_from(r.state, caches->events, from);
+    r.task = learn_task_from(r.state, r.events, caches->events.reach, seq.places(), caches->task, from);
   } else {
     r.events = extract_events(r.state);
+    r.task = learn_task(r.state, r.events, seq.places());
   }
-  r.task = learn_task(r.state, r.events, seq.places());
   return r;
 }
 }  // namespace detail
