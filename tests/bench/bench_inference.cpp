@@ -172,10 +172,9 @@ void BM_ObserveCrowd(benchmark::State& state) {
 
 /// The online observer (hifes::Observer) on the crowded room of BM_ObserveCrowd: @p objects
 /// objects (10 interacting) over @p seconds at 30 Hz, pushed frame by frame. Counters: the mean
-/// cost of a frame over the whole stream and over its last tenth (it still grows with the
-/// stream: each evaluation copies the state and reads every frame for the gate's blip rounds,
-/// the events and the task), the dearest push, and observe() of the whole track once, per
-/// frame, beside them.
+/// cost of a frame over the whole stream and over its last tenth (what still grows with the
+/// stream: docs/algorithm.md, "Online"), the dearest push, the process's peak memory after the
+/// observer, and observe() of the whole track once, per frame, beside them.
 void BM_ObserverPush(benchmark::State& state) {
   const int objects = static_cast<int>(state.range(0));
   const double seconds = static_cast<double>(state.range(1));
@@ -244,6 +243,7 @@ BENCHMARK(BM_ObserverPush)
     ->Args({500, 60})
     ->Args({100, 600})
     ->Args({100, 3600})
+    ->Args({500, 600})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

@@ -518,16 +518,16 @@ class TaskWatch {
 ///
 /// Cost: each evaluation observes the stream so far, but computes only what the new frames can
 /// change: the raw state variables (velocities, which pairs come near; detail::RawStateCache),
-/// the gate's coincide and speed decisions (detail::GateCache) and the sanity scan
-/// (detail::SanityCache) for the frames the new ones reach; the knowledge K1..K6 and the
-/// estimates from the last evaluation's settled frame on, in place in that evaluation's state
-/// (detail::run_knowledge_in_place(): no copy of the state), over the final values before it;
-/// the events that read only frames before it are kept (detail::extract_events_from()). The
-/// same result as observe() of the frames so far, sources included. Still over the whole
-/// stream: the gate's blip rounds, comparing the gate's masks, the task and the settled scan's
-/// K5 pass; so the cost of a frame still grows with the stream's length, slowly
-/// (tests/bench/bench_inference.cpp, BM_ObserverPush). Memory: the track, one observe() result
-/// and the kept raw state.
+/// the gate's coincide and speed decisions and its lists of runs (detail::GateCache) and the
+/// sanity scan (detail::SanityCache) for the frames the new ones reach; the knowledge K1..K6
+/// and the estimates from the last evaluation's settled frame on, in place in that evaluation's
+/// state (detail::run_knowledge_in_place(): no copy of the state), over the final values before
+/// it; the events and the relation tracker before it are kept (detail::extract_events_from(),
+/// detail::learn_task_from()). The same result as observe() of the frames so far, sources
+/// included. What still grows with the stream: the track's storage, a pass over the events and
+/// relations so far, and the frames since an object unseen with nothing hiding it was last seen
+/// (about 0.1 ms a frame at 100 objects, 0.17 ms late in an hour; tests/bench/bench_inference.cpp,
+/// BM_ObserverPush). Memory: the track, one observe() result and the kept raw state.
 template <typename Scalar = double>
 class Observer {
  public:
