@@ -166,6 +166,19 @@ test::Seq hostile_stream(double hz, std::uint64_t seed) {
   });
 }
 
+// Three objects in view at @p hz, one of them (b) out of view for 3 s with a glimpse of it far
+// away midway (a blip, dropped), then seen again: after the blip is settled, each gate's first
+// round (which decides it anew) reads a mask that the final state does not have.
+test::Seq glimpse_stream(double hz) {
+  const int frames = static_cast<int>(10.0 * hz);
+  return test::frames({"a", "b", "c"}, frames, hz, [&](int, double t) {
+    std::vector<test::Obs> row;
+    for (int k = 0; k < 3; ++k) row.push_back(test::at(0.3 + 0.2 * k + 0.03 * std::sin(t + k), 0.1, 0.75));
+    if (t > 2.0 && t < 5.0) row[1] = std::abs(t - 3.5) * hz < 0.51 ? test::at(1.5, 1.0, 0.75) : test::gone();
+    return row;
+  });
+}
+
 // The hostile streams at 2-30 Hz, three seeds each: @p fn(name, seed, stream).
 template <typename F>
 void for_each_hostile_stream(F fn) {
@@ -381,8 +394,10 @@ TEST_CASE("raw cache: the observer's result at every evaluation is observe() of 
   std::vector<std::pair<std::string, test::Seq>> streams;
   for (const char* f : {"t2.csv", "t4.csv"})
     streams.emplace_back(f, hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f));
-  for (double hz : {7.0, 30.0})
+  for (double hz : {7.0, 30.0}) {
     streams.emplace_back("hostile at " + std::to_string(hz) + " Hz", hostile_stream(hz, 5));
+    streams.emplace_back("a glimpse at " + std::to_string(hz) + " Hz", glimpse_stream(hz));
+  }
   hifes::sim::PaperTaskOptions po;  // frame-outs and drop-outs
   streams.emplace_back("T3", hifes::sim::generate(hifes::sim::paper_task(3, po), 1).track);
   streams.emplace_back("stack of three", hifes::sim::generate(test::stack_of_three(po), 2).track);
@@ -414,6 +429,15 @@ TEST_CASE("raw cache: the observer's result at every evaluation is observe() of 
       }
     }
     CHECK(evaluations == seq.frame_count());
+    // The knowledge ran in place, not on a copy of the whole, at all but a few evaluations:
+    // blips included (the gate's first round starts from the last one's first round).
+    INFO(f << ": " << obs.whole_knowledge_runs() << " whole knowledge runs");
+    CHECK(obs.whole_knowledge_runs() <= 3);
+    if (f.rfind("a glimpse", 0) == 0) {  // the blip was dropped, and the stream had to be gated
+      std::size_t blips = 0;
+      for (const auto& d : obs.result().gate.dropped) blips += d.rule == hifes::GateRule::Blip ? 1 : 0;
+      CHECK(blips >= 1);
+    }
   }
 }
 

@@ -82,7 +82,8 @@ std::optional<Accepted> gate_accepted(const TrackSequence<Scalar>& seq, const Pa
                                       const Extensions& ext = {},
                                       PairStorage storage = PairStorage::Interacting,
                                       RawStateCache<Scalar>* cache = nullptr,
-                                      GateCache<Scalar>* decided = nullptr, KnowledgeStart* start = nullptr);
+                                      GateCache<Scalar>* decided = nullptr,
+                                      KnowledgeStates* states = nullptr);
 template <typename Scalar>
 TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Accepted& accepted);
 }  // namespace detail
@@ -527,10 +528,11 @@ TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Ac
 /// The gate: which detections it accepts (Accepted), or nullopt when it drops none; and when its
 /// last blip round ran the knowledge (with @p rules) on exactly what it accepts, that state and
 /// report in @p state / @p knowledge (observe() reuses them rather than computing them again),
-/// or, when that round ran in place (knowledge_on()), in *start->done with start->current set.
-/// @p state is left empty otherwise. The track is never copied: the knowledge reads it through
-/// what is accepted. With @p decided, the masks stay there: nullopt, and decided->mask() is
-/// what is accepted (null when nothing is dropped).
+/// or, when that round ran in place (knowledge_on()), in *states->result. The first round starts
+/// from states->first when kept, the others from states->last; a first round that drops keeps
+/// its knowledge in states->round1 (states->keep_round1). @p state is left empty otherwise. The track is
+/// never copied: the knowledge reads it through what is accepted. With @p decided, the masks stay there:
+/// nullopt, and decided->mask() is what is accepted (null when nothing is dropped).
 template <typename Scalar>
 [[nodiscard]] std::optional<Accepted> gate_accepted(const TrackSequence<Scalar>& seq,
                                                     const Parameters& params, GateReport* report,
@@ -538,7 +540,7 @@ template <typename Scalar>
                                                     std::optional<InferenceState>* state,
                                                     KnowledgeReport* knowledge, const Extensions& ext,
                                                     PairStorage storage, RawStateCache<Scalar>* cache,
-                                                    GateCache<Scalar>* decided, KnowledgeStart* start) {
+                                                    GateCache<Scalar>* decided, KnowledgeStates* states) {
   params.validate();
   check_inference_size(seq.object_count(), seq.frame_count());
   Gate<Scalar> g(seq, params, decided != nullptr);  // GateCache keeps its own masks
@@ -552,7 +554,6 @@ template <typename Scalar>
   // Without a candidate no knowledge is needed (the common case costs O(frames x objects)).
   const bool candidate = g.blip_candidate();
   std::optional<InferenceState> scratch;
-  bool in_place = false;  // the last round's knowledge is in *start->done
   for (int round = 0; round < 8 && candidate; ++round) {
     const Accepted* mask = g.dropped_any ? &g.keep : nullptr;
     KnowledgeReport kr;
@@ -561,20 +562,36 @@ template <typename Scalar>
       const auto& raw =
           cache->update(seq, params, ext, storage, mask, decided != nullptr ? &g.touched : nullptr);
       g.untouch();
-      st = &knowledge_on(raw, *cache, start, rules, scratch, kr);
+      KnowledgeStart* from = nullptr;
+      if (states != nullptr)
+        from = round == 0 && states->first.done != nullptr ? &states->first : &states->last;
+      st = &knowledge_on(raw, *cache, from, rules, scratch, kr);
+      if (states != nullptr && st != from->done) ++states->copies;
     } else {
       scratch = inference_state(seq, params, ext, storage, mask);
       kr = run_knowledge(*scratch, rules);
       st = &*scratch;
     }
-    if (!g.blip_round(*st)) {  // it is what is accepted
-      in_place = !(scratch && st == &*scratch);
+    const bool dropped = g.blip_round(*st);
+    if (round == 0 && states != nullptr && cache != nullptr) {
+      // A first round that drops: its knowledge is where the next evaluation's first round starts.
+      states->keep_round1 = dropped;
+      if (dropped) {
+        if (st != &states->round1) {
+          states->round1 = *st;  // once: it is brought up to date in place from then on
+          cache->clear_dirty(1);
+        }
+        states->round1_report = kr;
+      }
+    }
+    if (!dropped) {  // it is what is accepted
+      const bool in_place = !(scratch && st == &*scratch);
       if (state != nullptr && !in_place) *state = std::move(scratch);
       if (state != nullptr) *knowledge = kr;
+      if (states != nullptr && state != nullptr && in_place) states->result = st;
       break;
     }
   }
-  if (start != nullptr) start->current = in_place && state != nullptr;
   if (report != nullptr)
     g.report_to(report, decided != nullptr ? decided->early() : g.coincide_and_speed_drops());
   if (decided != nullptr) {

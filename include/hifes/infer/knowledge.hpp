@@ -838,6 +838,7 @@ struct KnowledgeStart {
   bool resolved = false;  ///< `from` walked back and `prefix` counted (at the first run)
   SourceCounts prefix{};  ///< the sources of done's values before `from`
   bool current = false;   ///< done holds the last run's knowledge (it ran in place)
+  std::size_t slot = 0;   ///< which of RawStateCache's dirty() records follows done
 };
 
 /// Brings @p done, the state run_knowledge() left for an earlier stage of a stream, to the raw

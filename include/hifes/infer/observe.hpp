@@ -171,27 +171,30 @@ struct ObserveCache {
   EventCache events;           ///< the last evaluation's events and what each read
   TaskCache task;              ///< the relation tracker and carrying evidence over final frames
   /// Where the knowledge may start: the last evaluation's state (brought up to date in place and
-  /// moved into the result), its settled frame and its values filled (set by the Observer before
-  /// each evaluation; none at the end, which runs it whole).
-  KnowledgeStart start{};
+  /// moved into the result), its settled frame and its values filled, and its gate's first round
+  /// (set by the Observer before each evaluation; none at the end, which runs it whole).
+  KnowledgeStates states{};
 };
 
 /// observe(), with the raw state, the gate's decisions and the sanity scan kept in @p caches from
 /// one call to the next (if not null): the Observer's evaluations of a growing track
 /// (RawStateCache, GateCache, SanityCache), the knowledge computed in place in the last
-/// evaluation's state (caches->start.done, moved into the result; not with keep_raw, a hook or
-/// strict), and the events and relations before its start kept (EventCache, TaskCache). The
-/// same result either way.
+/// evaluation's states (KnowledgeStates, the final one moved into the result; not with
+/// keep_raw, a hook or strict), and the events and relations before its start kept
+/// (EventCache, TaskCache). The same result either way.
 template <typename Scalar>
 [[nodiscard]] ObserveResult observe_with(const TrackSequence<Scalar>& seq, const ObserveOptions& given,
                                          ObserveCache<Scalar>* caches) {
   RawStateCache<Scalar>* cache = caches != nullptr ? &caches->raw : nullptr;
   // The knowledge in place from the last evaluation's settled frames, unless every pass is to be
   // seen, or a strict refusal is to leave that state as it was.
-  KnowledgeStart* start =
-      caches != nullptr && !given.keep_raw && !given.hook && !given.strict && caches->start.done != nullptr
-          ? &caches->start
-          : nullptr;
+  KnowledgeStates* states = nullptr;
+  if (caches != nullptr) {
+    caches->states.result = nullptr;
+    caches->states.keep_round1 = false;
+    if (!given.keep_raw && !given.hook && !given.strict && caches->states.last.done != nullptr)
+      states = &caches->states;
+  }
   ObserveOptions options = given;
   options.params = effective_parameters(seq, given);
   ObserveResult r;
@@ -204,7 +207,7 @@ template <typename Scalar>
     // What the gate accepts is read through a mask: the track is not copied.
     accepted = gate_accepted(seq, options.params, &r.gate, options.rules, reuse ? &done : nullptr,
                              &r.knowledge, options.ext, options.pair_storage, cache,
-                             caches != nullptr ? &caches->gate : nullptr, start);
+                             caches != nullptr ? &caches->gate : nullptr, states);
     mask = caches != nullptr ? caches->gate.mask() : accepted ? &*accepted : nullptr;
   }
   // The raw state, with what the gate changed since it was last read (the gate's rounds read it).
@@ -214,10 +217,14 @@ template <typename Scalar>
     if (options.gate) caches->gate.untouch();
     return raw;
   };
-  const bool known = done.has_value() || (start != nullptr && start->current);  // the knowledge ran
-  if (!known && start != nullptr) {
-    (void)knowledge_on(raw_state(), *cache, start, options.rules, done,
-                       r.knowledge);  // in place, or in `done`
+  const bool known =
+      done.has_value() || (states != nullptr && states->result != nullptr);  // the knowledge ran
+  if (!known && states != nullptr) {
+    InferenceState& st = knowledge_on(raw_state(), *cache, &states->last, options.rules, done, r.knowledge);
+    if (&st == states->last.done)
+      states->result = &st;  // in place; else in `done`
+    else
+      ++states->copies;
   } else if (!known) {
     if (cache != nullptr) {
       r.state = raw_state();
@@ -233,16 +240,19 @@ template <typename Scalar>
     if (r.warnings.size() > 1) msg += " (and " + std::to_string(r.warnings.size() - 1) + " more warnings)";
     throw InvalidArgument(msg);
   }
-  if (start != nullptr && start->current) {
-    r.state = std::move(*start->done);  // in place, on this very track, with these rules
+  // The events and the task go on from the last evaluation's where the knowledge did (in its
+  // final state: the frames before its start are that state's).
+  std::size_t from = 0;
+  if (states != nullptr && states->result != nullptr) {
+    if (states->result == states->last.done) from = states->last.from;
+    if (states->result == &states->round1) caches->raw.merge_dirty();  // it is the final state now
+    r.state = std::move(*states->result);  // in place, on this very track, with these rules
   } else if (done) {
     r.state = std::move(*done);  // on this very track, with these rules
   } else {
     r.knowledge = run_knowledge(r.state, options.rules, options.hook);
   }
   if (caches != nullptr) {
-    // Where the knowledge ran in place, the state before its start is the last evaluation's.
-    const std::size_t from = start != nullptr && start->current ? start->from : 0;
     r.events = extract_events_from(r.state, caches->events, from);
     r.task = learn_task_from(r.state, r.events, caches->events.reach, seq.places(), caches->task, from);
   } else {

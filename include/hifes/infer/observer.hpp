@@ -601,6 +601,10 @@ class Observer {
   [[nodiscard]] const Settled& settled() const noexcept { return settled_; }
   /// @brief The frame before which no value changes any more: settled().all().
   [[nodiscard]] std::size_t settled_frame() const noexcept { return settled_.all(); }
+  /// @brief How many times the knowledge ran on a copy of the whole state, from the first frame,
+  /// rather than in place from the settled one (not counting the first evaluation and finish(),
+  /// which run it whole): a statistic of the cost (it is 0 or small on a stream that only grows).
+  [[nodiscard]] std::size_t whole_knowledge_runs() const noexcept { return caches_.states.copies; }
   /// @brief How many times observe() has run.
   [[nodiscard]] std::size_t evaluations() const noexcept { return evaluations_; }
   /// @brief The frames pushed so far, with the header's places and parameters.
@@ -613,22 +617,38 @@ class Observer {
     // The knowledge runs from the frames the last evaluation settled (not at the end: there it
     // runs whole, so that the result is observe()'s in every field).
     // That state is brought up to date in place and moved into the new result (no copy).
-    caches_.start = {};
+    auto& ks = caches_.states;
+    ks.last = {};
+    ks.first = {};
     if (evaluated_ && !end && !restart_) {
-      caches_.start.done = &result_.state;
-      caches_.start.from = settled_.all();
-      caches_.start.filled = result_.knowledge.filled;
+      ks.last.done = &result_.state;
+      ks.last.from = settled_.all();
+      ks.last.filled = result_.knowledge.filled;
+      if (first_from_) {  // the last gate's first round, kept (its own settled frame)
+        ks.first.done = &ks.round1;
+        ks.first.from = *first_from_;
+        ks.first.filled = ks.round1_report.filled;
+        ks.first.slot = 1;
+      }
     }
     try {
       result_ = detail::observe_with(seq_, options_.observe, &caches_);
     } catch (...) {
       // The state may be part-way updated: the next evaluation computes everything anew.
       caches_ = {};
+      first_from_.reset();
       restart_ = true;
       throw;
     }
     restart_ = false;
-    caches_.start = {};
+    ks.last = {};
+    ks.first = {};
+    first_from_.reset();
+    if (ks.keep_round1 && !end) {
+      first_from_ = detail::settled_state(ks.round1).all();
+    } else {
+      ks.round1 = {};  // not needed: the next first round starts from the final state
+    }
     ++evaluations_;
     evaluated_ = true;
     const std::size_t nf = seq_.frame_count();
@@ -705,7 +725,8 @@ class Observer {
   std::size_t evaluations_ = 0;
   double last_evaluation_ = 0.0;
   bool evaluated_ = false, finished_ = false;
-  bool restart_ = false;  // an evaluation threw: the next one starts from nothing kept
+  bool restart_ = false;                   // an evaluation threw: the next one starts from nothing kept
+  std::optional<std::size_t> first_from_;  // the settled frame of the kept first-round state
 };
 
 }  // namespace hifes

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -59,10 +60,19 @@ class RawStateCache {
   /// Updates that built the state anew (for tests).
   [[nodiscard]] std::size_t rebuilds() const noexcept { return rebuilds_; }
   /// Per object, the first frame whose recognizability, position or velocity (so s_M and S_C)
-  /// may have changed since the last clear_dirty() (0 after a rebuild): sync_final()'s `dirty`.
-  [[nodiscard]] const std::vector<std::size_t>& dirty() const noexcept { return dirty_; }
-  /// Marks the state as brought into a knowledge state (sync_final()): nothing changed since.
-  void clear_dirty() { dirty_.assign(st_.object_count(), st_.frame_count()); }
+  /// may have changed since the last clear_dirty() of record @p slot (0 after a rebuild):
+  /// sync_final()'s `dirty` for the knowledge state that record follows (two are kept).
+  [[nodiscard]] const std::vector<std::size_t>& dirty(std::size_t slot = 0) const noexcept {
+    return dirty_[slot % 2];
+  }
+  /// Marks the state as brought into the knowledge state record @p slot follows (sync_final(),
+  /// or a copy): nothing changed since.
+  void clear_dirty(std::size_t slot = 0) { dirty_[slot % 2].assign(st_.object_count(), st_.frame_count()); }
+  /// Record 0 follows the state record 1 followed, or its own (the earlier of the two frames).
+  void merge_dirty() {
+    for (std::size_t k = 0; k < dirty_[0].size() && k < dirty_[1].size(); ++k)
+      dirty_[0][k] = std::min(dirty_[0][k], dirty_[1][k]);
+  }
 
  private:
   bool reusable(const TrackSequence<Scalar>& seq, const Parameters& params, const Extensions& ext,
@@ -92,7 +102,7 @@ class RawStateCache {
       for (std::size_t n = 0; n < nf; ++n) seen_[k][n] = seen_in(seq, accepted, n, k) ? 1 : 0;
       if (accepted != nullptr) acc_[k].assign((*accepted)[k].begin(), (*accepted)[k].end());
     }
-    dirty_.assign(no, 0);
+    for (auto& d : dirty_) d.assign(no, 0);
     near_count_.assign(storage == PairStorage::Interacting ? st_.states.pair_count() : 0, 0);
     for (std::size_t i = 0; i < st_.states.stored_pair_count() && !near_count_.empty(); ++i) {
       const PairStates& ps = st_.states.stored_at(i);
@@ -156,7 +166,7 @@ class RawStateCache {
       const double reach = st_.states.time(c) - 2.0 * st_.params.v_window;
       while (v > 0 && st_.states.time(v - 1) >= reach) --v;
       vfrom_[k] = v;
-      dirty_[k] = std::min(dirty_[k], v);
+      for (auto& d : dirty_) d[k] = std::min(d[k], v);
       lo = std::min(lo, c);
     }
     if (lo == nf) {  // nothing new is seen, nothing changed
@@ -272,8 +282,24 @@ class RawStateCache {
   std::vector<Eigen::Vector3d> rp_;
   std::vector<double> rt_;
   std::vector<std::pair<double, std::uint32_t>> order_;
-  std::vector<std::size_t> dirty_;  // per object: dirty()
+  std::array<std::vector<std::size_t>, 2> dirty_;  // per record, per object: dirty()
   std::size_t rebuilds_ = 0;
+};
+
+/// The knowledge states an Observer's evaluation starts from (ObserveCache): the last
+/// evaluation's final state (the result's; dirty() record 0) and, while the gate's first blip
+/// round drops something, that round's state too (record 1): the next evaluation's first round,
+/// on a mask without the old blip drops, starts from it, so in place (the final state lacks
+/// those detections before its settled frame; starting from it would mean a copy and the
+/// knowledge of the whole stream, at every evaluation of a stream with a blip).
+struct KnowledgeStates {
+  KnowledgeStart last;               ///< the last evaluation's final state (set by the Observer)
+  KnowledgeStart first;              ///< its first round's state (done = &round1) while kept, else none
+  InferenceState round1;             ///< that state
+  KnowledgeReport round1_report;     ///< its report (the values filled)
+  bool keep_round1 = false;          ///< this evaluation's first round dropped blips: round1 holds it
+  InferenceState* result = nullptr;  ///< this evaluation's final knowledge, where it ran in place
+  std::size_t copies = 0;            ///< knowledge runs on a copy (a statistic)
 };
 
 /// The knowledge on the raw state @p raw that @p cache keeps: in place in the last evaluation's
@@ -285,8 +311,8 @@ InferenceState& knowledge_on(const InferenceState& raw, RawStateCache<Scalar>& c
                              const KnowledgeSwitches& rules, std::optional<InferenceState>& scratch,
                              KnowledgeReport& report) {
   if (start != nullptr) {
-    if (auto r = run_knowledge_in_place(*start, raw, cache.dirty(), rules)) {
-      cache.clear_dirty();
+    if (auto r = run_knowledge_in_place(*start, raw, cache.dirty(start->slot), rules)) {
+      cache.clear_dirty(start->slot);
       report = *r;
       return *start->done;
     }
