@@ -82,7 +82,10 @@ std::size_t check_stream(const std::string& name, const test::Seq& seq, bool chu
       // Mostly near the end, as the gate's decisions change, sometimes anywhere.
       for (int d = 0; d < 3; ++d) {
         const std::size_t back = rng.uniform() < 0.8 ? rng.next() % 20 : rng.next() % (n + 1);
-        if (back <= n) (*mask)[rng.next() % no][n - back] = 0;
+        const std::size_t k = rng.next() % no;
+        if (back > n) continue;
+        (*mask)[k][n - back] = 0;
+        if (d == 0) (*mask)[(k + 1) % no][n - back] = 0;  // two objects at one frame (often a pair)
       }
     }
     const Accepted* m = mask ? &*mask : nullptr;
@@ -92,6 +95,14 @@ std::size_t check_stream(const std::string& name, const test::Seq& seq, bool chu
     const std::string diff = differences(kept, anew);
     INFO("after frame " << n);
     REQUIRE(diff.empty());
+    // Each stored pair's Near frames, as counted: those of the state computed anew.
+    for (std::size_t i = 0; i < anew.states.stored_pair_count() && storage == hifes::PairStorage::Interacting;
+         ++i) {
+      const auto& ps = anew.states.stored_at(i);
+      const auto near = static_cast<std::uint32_t>(
+          std::count(ps.distance.values().begin(), ps.distance.values().end(), hifes::Distance::Near));
+      REQUIRE(cache.near_frames(ps.pair.first, ps.pair.second) == near);
+    }
     // dirty(): nothing of an object changed before its dirty frame since the last update.
     const auto& dirty = cache.dirty();
     REQUIRE(dirty.size() == no);

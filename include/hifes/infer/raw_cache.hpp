@@ -59,6 +59,11 @@ class RawStateCache {
   }
   /// Updates that built the state anew (for tests).
   [[nodiscard]] std::size_t rebuilds() const noexcept { return rebuilds_; }
+  /// The frames at which the pair {a, b} (a < b) is Near, as counted (Interacting storage; for tests).
+  [[nodiscard]] std::uint32_t near_frames(ObjectIndex a, ObjectIndex b) const {
+    const std::size_t i = pair_index(ObjectPair{a, b}, st_.object_count());
+    return i < near_count_.size() ? near_count_[i] : 0;
+  }
   /// Per object, the first frame whose recognizability, position or velocity (so s_M and S_C)
   /// may have changed since the last clear_dirty() of record @p slot (0 after a rebuild):
   /// sync_final()'s `dirty` for the knowledge state that record follows (two are kept).
@@ -202,8 +207,37 @@ class RawStateCache {
     std::vector<std::size_t> fresh;  // pair indices counted for the first time
     if (!near_count_.empty()) {
       const double dn2 = st_.params.d_near * st_.params.d_near;
+      const auto count = [&](const Observation<Scalar>* row, std::uint32_t a, std::uint32_t b) {
+        if ((row[a].position.template cast<double>() - row[b].position.template cast<double>())
+                .squaredNorm() >= dn2)
+          return;
+        auto& c = near_count_[pair_index(ObjectPair{a, b}, no)];
+        if (c == 0 && !st_.states.is_stored(a, b)) fresh.push_back(pair_index(ObjectPair{a, b}, no));
+        ++c;
+      };
+      // The objects in order of their first changed frame: at frame n those with one at or
+      // before n are the changed ones. While they are few (an old detection the gate decided
+      // anew, long before the new frames), their pairs are tested directly, not by a sweep.
+      by_change_.resize(no);
+      for (ObjectIndex k = 0; k < no; ++k) by_change_[k] = k;
+      std::sort(by_change_.begin(), by_change_.end(),
+                [&](ObjectIndex a, ObjectIndex b) { return changed_[a] < changed_[b]; });
+      std::size_t active = 0;  // by_change_[0, active): changed at or before n
       for (std::size_t n = lo; n < nf; ++n) {
         const Observation<Scalar>* row = obs.data() + n * no;
+        while (active < no && changed_[by_change_[active]] <= n) ++active;
+        if (4 * active < no) {
+          for (std::size_t i = 0; i < active; ++i) {
+            const auto a = static_cast<std::uint32_t>(by_change_[i]);
+            if (!seen_[a][n]) continue;
+            for (std::uint32_t b = 0; b < no; ++b) {
+              // each pair once: with an unchanged object, or the other changed one after a
+              if (b == a || !seen_[b][n] || (changed_[b] <= n && b < a)) continue;
+              count(row, std::min(a, b), std::max(a, b));
+            }
+          }
+          continue;
+        }
         sweep_pairs(
             no, [&](std::size_t k) { return seen_[k][n] != 0; },
             [row](std::size_t k) { return static_cast<double>(row[k].position.x()); }, st_.params.d_near,
@@ -211,12 +245,7 @@ class RawStateCache {
             [&](std::uint32_t a, std::uint32_t b) {
               // Only frames that changed for a or b: the others were counted and stay.
               if (n < std::min(changed_[a], changed_[b])) return;
-              if ((row[a].position.template cast<double>() - row[b].position.template cast<double>())
-                      .squaredNorm() >= dn2)
-                return;
-              auto& c = near_count_[pair_index(ObjectPair{a, b}, no)];
-              if (c == 0 && !st_.states.is_stored(a, b)) fresh.push_back(pair_index(ObjectPair{a, b}, no));
-              ++c;
+              count(row, a, b);
             });
       }
       for (std::size_t i = 0; i < st_.states.stored_pair_count(); ++i) {
@@ -282,6 +311,7 @@ class RawStateCache {
   std::vector<Eigen::Vector3d> rp_;
   std::vector<double> rt_;
   std::vector<std::pair<double, std::uint32_t>> order_;
+  std::vector<ObjectIndex> by_change_;             // scratch: objects by their first changed frame
   std::array<std::vector<std::size_t>, 2> dirty_;  // per record, per object: dirty()
   std::size_t rebuilds_ = 0;
 };
