@@ -141,6 +141,7 @@ class RawStateCache {
     // first frame whose velocity that reaches.
     changed_.assign(no, nf);
     vfrom_.assign(no, nf);
+    mism_.resize(no);
     std::size_t lo = nf;
     ones_.resize(nf, 1);
     for (ObjectIndex k = 0; k < no; ++k) {
@@ -150,16 +151,16 @@ class RawStateCache {
       auto& acc = acc_[k];
       const std::uint8_t* now = accepted != nullptr ? (*accepted)[k].data() : ones_.data();
       const std::size_t h = hint != nullptr && hint->size() == no ? std::min((*hint)[k], cnf) : 0;
+      auto& m = mism_[k];
+      m.clear();
       for (std::size_t n = h; n < cnf; ++n) {
         n = static_cast<std::size_t>(std::mismatch(acc.begin() + static_cast<std::ptrdiff_t>(n),
                                                    acc.begin() + static_cast<std::ptrdiff_t>(cnf), now + n)
                                          .first -
                                      acc.begin());
-        if (n < cnf && obs[n * no + k].recognized) {
-          c = n;
-          break;
-        }
+        if (n < cnf && obs[n * no + k].recognized) m.push_back(n);
       }
+      if (!m.empty()) c = m.front();
       for (std::size_t n = cnf; n < nf && c == nf; ++n) {
         if (seen_in(seq, accepted, n, k)) c = n;
       }
@@ -182,21 +183,22 @@ class RawStateCache {
     // before the objects change.
     for (std::size_t i = 0; i < st_.states.stored_pair_count() && !near_count_.empty(); ++i) {
       const PairStates& ps = st_.states.stored_at(i);
-      const std::size_t from = std::min(changed_[ps.pair.first], changed_[ps.pair.second]);
       auto& c = near_count_[pair_index(ps.pair, no)];
-      for (std::size_t n = from; n < cnf; ++n) c -= ps.distance[n] == Distance::Near ? 1U : 0U;
+      for_each_old(ps.pair, [&](std::size_t n) { c -= ps.distance[n] == Distance::Near ? 1U : 0U; });
     }
     // The objects.
     for (ObjectIndex k = 0; k < no; ++k) {
       if (changed_[k] == nf) continue;
       auto& ok = st_.states.object(k);
-      for (std::size_t n = changed_[k]; n < nf; ++n) {
+      const auto detect = [&](std::size_t n) {
         const bool s = seen_in(seq, accepted, n, k);
         seen_[k][n] = s ? 1 : 0;
         ok.recognizability.observe(n, s ? Recognizability::Rec : Recognizability::Unrec);
         st_.position[k][n] = s ? Eigen::Vector3d(obs[n * no + k].position.template cast<double>())
                                : Eigen::Vector3d::Constant(nan);
-      }
+      };
+      for (const std::size_t n : mism_[k]) detect(n);  // the old frames whose acceptance changed
+      for (std::size_t n = std::max(changed_[k], cnf); n < nf; ++n) detect(n);
       velocity_.resize(nf);
       object_velocities(seq, st_.params, accepted, k, vfrom_[k], velocity_, rec_, rp_, rt_);
       for (std::size_t n = vfrom_[k]; n < nf; ++n)
@@ -215,38 +217,36 @@ class RawStateCache {
         if (c == 0 && !st_.states.is_stored(a, b)) fresh.push_back(pair_index(ObjectPair{a, b}, no));
         ++c;
       };
-      // The objects in order of their first changed frame: at frame n those with one at or
-      // before n are the changed ones. While they are few (an old detection the gate decided
-      // anew, long before the new frames), their pairs are tested directly, not by a sweep.
-      by_change_.resize(no);
-      for (ObjectIndex k = 0; k < no; ++k) by_change_[k] = k;
-      std::sort(by_change_.begin(), by_change_.end(),
-                [&](ObjectIndex a, ObjectIndex b) { return changed_[a] < changed_[b]; });
-      std::size_t active = 0;  // by_change_[0, active): changed at or before n
-      for (std::size_t n = lo; n < nf; ++n) {
+      // The old frames whose acceptance changed (an old detection the gate decided anew), object
+      // by object: only their pairs there, tested directly (few), not by a sweep.
+      at_.clear();
+      for (ObjectIndex k = 0; k < no; ++k) {
+        for (const std::size_t n : mism_[k]) at_.emplace_back(n, k);
+      }
+      std::sort(at_.begin(), at_.end());
+      is_changed_.assign(no, 0);
+      for (std::size_t i = 0; i < at_.size();) {
+        const std::size_t n = at_[i].first, e = i;
+        for (; i < at_.size() && at_[i].first == n; ++i) is_changed_[at_[i].second] = 1;
         const Observation<Scalar>* row = obs.data() + n * no;
-        while (active < no && changed_[by_change_[active]] <= n) ++active;
-        if (4 * active < no) {
-          for (std::size_t i = 0; i < active; ++i) {
-            const auto a = static_cast<std::uint32_t>(by_change_[i]);
-            if (!seen_[a][n]) continue;
-            for (std::uint32_t b = 0; b < no; ++b) {
-              // each pair once: with an unchanged object, or the other changed one after a
-              if (b == a || !seen_[b][n] || (changed_[b] <= n && b < a)) continue;
-              count(row, std::min(a, b), std::max(a, b));
-            }
+        for (std::size_t j = e; j < i; ++j) {
+          const auto a = static_cast<std::uint32_t>(at_[j].second);
+          if (!seen_[a][n]) continue;
+          for (std::uint32_t b = 0; b < no; ++b) {
+            // each pair once: with an unchanged object, or the other changed one after a
+            if (b == a || !seen_[b][n] || (is_changed_[b] && b < a)) continue;
+            count(row, std::min(a, b), std::max(a, b));
           }
-          continue;
         }
+        for (std::size_t j = e; j < i; ++j) is_changed_[at_[j].second] = 0;
+      }
+      // The new frames: every pair seen there.
+      for (std::size_t n = cnf; n < nf; ++n) {
+        const Observation<Scalar>* row = obs.data() + n * no;
         sweep_pairs(
             no, [&](std::size_t k) { return seen_[k][n] != 0; },
             [row](std::size_t k) { return static_cast<double>(row[k].position.x()); }, st_.params.d_near,
-            order_,
-            [&](std::uint32_t a, std::uint32_t b) {
-              // Only frames that changed for a or b: the others were counted and stay.
-              if (n < std::min(changed_[a], changed_[b])) return;
-              count(row, a, b);
-            });
+            order_, [&](std::uint32_t a, std::uint32_t b) { count(row, a, b); });
       }
       for (std::size_t i = 0; i < st_.states.stored_pair_count(); ++i) {
         // A stored pair no longer Near anywhere: raw_states() would not store it.
@@ -258,8 +258,10 @@ class RawStateCache {
     for (std::size_t i = 0; i < st_.states.stored_pair_count(); ++i) {
       PairStates& ps = st_.states.stored_at(i);
       const ObjectIndex a = ps.pair.first, b = ps.pair.second;
-      const std::size_t from = std::min(changed_[a], changed_[b]);
-      if (from < nf) write_pair(seq, ps, from, nf);
+      if (std::min(changed_[a], changed_[b]) < nf) {
+        for_each_old(ps.pair, [&](std::size_t n) { write_pair(seq, ps, n, n + 1); });
+        write_pair(seq, ps, cnf, nf);
+      }
       const std::size_t vfrom = std::min(vfrom_[a], vfrom_[b]);
       const PairView derived(st_.states, ps.pair);
       for (std::size_t n = vfrom; n < nf; ++n) ps.co_movement.observe(n, derived.co_movement[n]);
@@ -274,6 +276,20 @@ class RawStateCache {
     }
     valid_ = true;
     return true;
+  }
+
+  // Calls @p f(n) for each old frame n at which either object of @p p changed its acceptance
+  // (this update), in frame order, once each.
+  template <typename F>
+  void for_each_old(ObjectPair p, F&& f) const {
+    const auto &x = mism_[p.first], &y = mism_[p.second];
+    std::size_t i = 0, j = 0;
+    while (i < x.size() || j < y.size()) {
+      const std::size_t n = j == y.size() || (i < x.size() && x[i] < y[j]) ? x[i] : y[j];
+      f(n);
+      while (i < x.size() && x[i] == n) ++i;
+      while (j < y.size() && y[j] == n) ++j;
+    }
   }
 
   // S_D and S_H of the stored pair @p ps over [from, to): as raw_states() writes them where both
@@ -311,8 +327,10 @@ class RawStateCache {
   std::vector<Eigen::Vector3d> rp_;
   std::vector<double> rt_;
   std::vector<std::pair<double, std::uint32_t>> order_;
-  std::vector<ObjectIndex> by_change_;             // scratch: objects by their first changed frame
-  std::array<std::vector<std::size_t>, 2> dirty_;  // per record, per object: dirty()
+  std::vector<std::vector<std::size_t>> mism_;           // scratch: per object, the old frames changed
+  std::vector<std::pair<std::size_t, ObjectIndex>> at_;  // scratch: those (frame, object), in order
+  std::vector<std::uint8_t> is_changed_;                 // scratch: per object, changed at a frame
+  std::array<std::vector<std::size_t>, 2> dirty_;        // per record, per object: dirty()
   std::size_t rebuilds_ = 0;
 };
 
