@@ -90,7 +90,13 @@ std::size_t check_stream(const std::string& name, const test::Seq& seq, bool chu
     }
     const Accepted* m = mask ? &*mask : nullptr;
     const std::size_t rebuilds = cache.rebuilds();
-    const auto& kept = cache.update(grown, params, ext, storage, m);
+    const auto& raw = cache.update(grown, params, ext, storage, m);
+    // No positions kept there (the track has them), no occluders (none): completed, the state is
+    // inference_state()'s.
+    for (const auto& p : raw.position) REQUIRE(p.empty());
+    for (const auto& o : raw.occluder) REQUIRE(o.empty());
+    auto kept = raw;
+    cache.complete(kept);
     const auto anew = hifes::detail::inference_state(grown, params, ext, storage, m);
     const std::string diff = differences(kept, anew);
     INFO("after frame " << n);
@@ -227,7 +233,8 @@ TEST_CASE("gate cache: coincide and speed decided frame by frame are the whole t
           CHECK(cache.early() == anew.coincide_and_speed_drops());
           // The raw state read with the gate's hint (touched): the mask's, blips undone included.
           const auto raw_is = [&](const hifes::detail::Accepted& mask) {
-            const auto& r = raw.update(grown, params, {}, storage, &mask, &kept.touched);
+            auto r = raw.update(grown, params, {}, storage, &mask, &kept.touched);
+            raw.complete(r);
             kept.untouch();
             return differences(r, hifes::detail::inference_state(grown, params, {}, storage, &mask));
           };
@@ -306,10 +313,11 @@ TEST_CASE("gate cache: the whole gate, blip rounds included, frame by frame is t
           REQUIRE(std::tie(a.object, a.frame, a.rule) == std::tie(b.object, b.frame, b.rule));
         }
         // The raw state the rounds read is the last one's mask.
-        CHECK(differences(raw.update(grown, params, {}, hifes::PairStorage::Interacting, decided.mask(),
-                                     &decided.touched()),
-                          hifes::detail::inference_state(grown, params, {}, hifes::PairStorage::Interacting,
-                                                         decided.mask()))
+        auto read = raw.update(grown, params, {}, hifes::PairStorage::Interacting, decided.mask(),
+                               &decided.touched());
+        raw.complete(read);
+        CHECK(differences(read, hifes::detail::inference_state(
+                                    grown, params, {}, hifes::PairStorage::Interacting, decided.mask()))
                   .empty());
         decided.untouch();
         if (n + 1 == seq.frame_count()) {
@@ -363,7 +371,8 @@ TEST_CASE("raw cache: a gate dropping a pair's only Near frame unstores it, by b
   CHECK(first.states.is_stored(0, 1));
   Accepted mask(no, std::vector<std::uint8_t>(nf, 1));
   mask[1][3] = 0;
-  const auto& second = cache.update(seq, {}, {}, hifes::PairStorage::Interacting, &mask);
+  auto second = cache.update(seq, {}, {}, hifes::PairStorage::Interacting, &mask);
+  cache.complete(second);
   CHECK_FALSE(second.states.is_stored(0, 1));
   CHECK(cache.rebuilds() == 2);
   CHECK(
@@ -395,7 +404,8 @@ TEST_CASE("raw cache: a pair's Near frames are counted once, whatever else chang
   (void)cache.update(seq, {}, {}, storage, &mask);
   CHECK(cache.rebuilds() == 1);
   mask[1][5] = 0;
-  const auto& kept = cache.update(seq, {}, {}, storage, &mask);
+  auto kept = cache.update(seq, {}, {}, storage, &mask);
+  cache.complete(kept);
   CHECK_FALSE(kept.states.is_stored(0, 1));
   CHECK(differences(kept, hifes::detail::inference_state(seq, {}, {}, storage, &mask)).empty());
 }
@@ -637,7 +647,8 @@ std::size_t check_knowledge_from(const std::string& name, const test::Seq& seq, 
         start.from = from;
         start.filled = done_report.filled;
         const auto kr = hifes::detail::run_knowledge_in_place(
-            start, raw, all_dirty ? std::vector<std::size_t>(no, 0) : cache.dirty(), rules);
+            start, raw, all_dirty ? std::vector<std::size_t>(no, 0) : cache.dirty(), rules,
+            cache.position_fill());
         REQUIRE(kr.has_value());
         CHECK(start.current);
         REQUIRE(knowledge_differences(part, full).empty());

@@ -841,6 +841,10 @@ struct KnowledgeStart {
   std::size_t slot = 0;   ///< which of RawStateCache's dirty() records follows done
 };
 
+/// Writes an object's positions from a frame on: fill(k, from, out) resizes out to the frames and
+/// writes out[n] for n >= from (RawStateCache::position_fill()).
+using PositionFill = std::function<void(ObjectIndex, std::size_t, std::vector<Eigen::Vector3d>&)>;
+
 /// Brings @p done, the state run_knowledge() left for an earlier stage of a stream, to the raw
 /// state @p raw of this stage (inference_state()), keeping done's values before @p from (final
 /// there): afterwards @p done is @p raw with those values (the state variables with their
@@ -849,10 +853,12 @@ struct KnowledgeStart {
 /// from @p from on; an object's recognizability, positions and velocities from min(@p from, dirty[k]) on,
 /// where @p dirty[k] is the first frame of k that @p raw changed since @p done was last brought to it (0:
 /// unknown).
+/// The positions come from @p fill where given (a raw state that keeps none: RawStateCache), else
+/// from @p raw.
 /// @return false (and @p done unchanged) when @p raw is not a longer stage of it (other objects,
 /// parameters or frames; other recognizability before @p from).
 inline bool sync_final(InferenceState& done, const InferenceState& raw, const std::vector<std::size_t>& dirty,
-                       std::size_t from) {
+                       std::size_t from, const PositionFill& fill = {}) {
   const std::size_t no = raw.object_count(), nf = raw.frame_count(), old = done.frame_count();
   if (done.object_count() != no || old > nf || from > old || dirty.size() != no ||
       done.position.size() != no || done.occluder.size() != no || !(done.params == raw.params) ||
@@ -877,12 +883,16 @@ inline bool sync_final(InferenceState& done, const InferenceState& raw, const st
     auto& o = done.states.object(k);
     o.recognizability.assign_from(raw.states.object(k).recognizability, d);
     o.movement.assign_from(raw.states.object(k).movement, from);
-    done.position[k].resize(nf);
-    std::copy(raw.position[k].begin() + static_cast<std::ptrdiff_t>(d), raw.position[k].end(),
-              done.position[k].begin() + static_cast<std::ptrdiff_t>(d));
-    done.occluder[k].resize(nf);
-    std::copy(raw.occluder[k].begin() + static_cast<std::ptrdiff_t>(from), raw.occluder[k].end(),
-              done.occluder[k].begin() + static_cast<std::ptrdiff_t>(from));
+    if (fill) {
+      fill(k, d, done.position[k]);
+    } else {
+      done.position[k].resize(nf);
+      std::copy(raw.position[k].begin() + static_cast<std::ptrdiff_t>(d), raw.position[k].end(),
+                done.position[k].begin() + static_cast<std::ptrdiff_t>(d));
+    }
+    done.occluder[k].resize(nf);  // a raw state has none (it may not even keep the lists: RawStateCache)
+    std::fill(done.occluder[k].begin() + static_cast<std::ptrdiff_t>(from), done.occluder[k].end(),
+              no_object);
     // The estimates: estimate_positions(s, from), the first reader, computes them from `from` on.
   }
   for (std::size_t i = 0; i < raw.states.stored_pair_count(); ++i) {
@@ -911,7 +921,7 @@ inline bool sync_final(InferenceState& done, const InferenceState& raw, const st
 /// state of an earlier stage whose frames before start.from are final: sync_final(), then
 /// run_knowledge_from() (the report's values filled counted whole: the frames before from
 /// start.prefix). The same state as run_knowledge() on a copy of @p raw (tests/test_observe_cache.cpp).
-/// @p dirty: as in sync_final(). @return none when @p raw is not a longer stage of start.done
+/// @p dirty, @p fill: as in sync_final(). @return none when @p raw is not a longer stage of start.done
 /// (start.done is unchanged then; run the knowledge on a copy of @p raw instead).
 ///
 /// The sweep starts before any K1 bridge or held position that ends at start.from: those are
@@ -919,7 +929,8 @@ inline bool sync_final(InferenceState& done, const InferenceState& raw, const st
 /// K3 fill the frames after with their own source, before K1 (the same values, another provenance).
 inline std::optional<KnowledgeReport> run_knowledge_in_place(KnowledgeStart& start, const InferenceState& raw,
                                                              const std::vector<std::size_t>& dirty,
-                                                             const KnowledgeSwitches& on) {
+                                                             const KnowledgeSwitches& on,
+                                                             const PositionFill& fill = {}) {
   start.current = false;
   if (start.done == nullptr) return std::nullopt;
   InferenceState& done = *start.done;
@@ -948,7 +959,7 @@ inline std::optional<KnowledgeReport> run_knowledge_in_place(KnowledgeStart& sta
     start.resolved = true;
     if (start.done == nullptr) return std::nullopt;
   }
-  if (!sync_final(done, raw, dirty, start.from)) return std::nullopt;
+  if (!sync_final(done, raw, dirty, start.from, fill)) return std::nullopt;
   KnowledgeReport r = run_knowledge_from(done, on, {}, start.from);
   for (std::size_t i = 0; i < start.prefix.size(); ++i) {
     const auto src = static_cast<Source>(i);

@@ -227,7 +227,11 @@ template <typename Scalar>
       ++states->copies;
   } else if (!known) {
     if (cache != nullptr) {
-      r.state = raw_state();
+      std::optional<InferenceState> spare;
+      cache->take_spare(spare);
+      if (spare) r.state = std::move(*spare);
+      r.state = raw_state();  // into the spare's buffers, if one was given
+      cache->complete(r.state);
     } else {
       r.state = options.gate ? inference_state(seq, options.params, options.ext, options.pair_storage, mask)
                              : make_inference_state(seq, options.params, options.ext, options.pair_storage);

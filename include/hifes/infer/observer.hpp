@@ -527,7 +527,8 @@ class TaskWatch {
 /// included. What still grows with the stream: the track's storage, a pass over the events and
 /// relations so far, and the frames since an object unseen with nothing hiding it was last seen
 /// (about 0.1 ms a frame at 100 objects, 0.17 ms late in an hour; tests/bench/bench_inference.cpp,
-/// BM_ObserverPush). Memory: the track, one observe() result and the kept raw state.
+/// BM_ObserverPush). Memory: the track, one observe() result and the raw state's timelines (the
+/// raw state keeps no positions: the track has them).
 template <typename Scalar = double>
 class Observer {
  public:
@@ -631,6 +632,9 @@ class Observer {
         ks.first.slot = 1;
       }
     }
+    // At the end the knowledge runs whole on a copy of the raw state: into the last state's
+    // buffers, not beside them (a strict refusal is to leave the result as it was).
+    if (end && !options_.observe.strict) caches_.raw.give_spare(std::move(result_.state));
     try {
       result_ = detail::observe_with(seq_, options_.observe, &caches_);
     } catch (...) {
@@ -641,6 +645,10 @@ class Observer {
       throw;
     }
     restart_ = false;
+    if (end) {  // a spare the evaluation did not need is not kept
+      std::optional<InferenceState> unused;
+      caches_.raw.take_spare(unused);
+    }
     ks.last = {};
     ks.first = {};
     first_from_.reset();

@@ -29,7 +29,10 @@ namespace hifes::detail {
 /// The raw InferenceState (inference_state(): the state variables as observed, the positions,
 /// no occluder, no estimate) of a track that grows frame by frame, with a gate whose accepted
 /// detections may change anywhere. update() returns what inference_state() returns on the same
-/// arguments, and costs what the new and changed frames reach:
+/// arguments but the positions and the occluders (one empty list each per object: the track holds
+/// the positions, and the occluders are none, so the state the knowledge runs on gets them from
+/// there, position_fill() and complete(), rather than a second copy of the track's positions
+/// kept here), and costs what the new and changed frames reach:
 /// - an object's s_V and position at the frames whose acceptance changed and the new frames; its
 ///   velocity, s_M and moving velocities from twice v_window before the first of them
 ///   (object_velocities() reads no farther back);
@@ -44,18 +47,58 @@ namespace hifes::detail {
 template <typename Scalar>
 class RawStateCache {
  public:
-  /// inference_state(seq, params, ext, storage, accepted), from what the last update computed.
-  /// @p hint (if not null): per object, a frame before which @p accepted is what the last update
-  /// was given (the mask is compared from there on only).
+  /// inference_state(seq, params, ext, storage, accepted) without the positions and occluders, from what the
+  /// last update computed. @p seq must outlive the use of the fills below. @p hint (if not null): per object,
+  /// a frame before which @p accepted is what the last update was given (the mask is compared from there on
+  /// only).
   const InferenceState& update(const TrackSequence<Scalar>& seq, const Parameters& params,
                                const Extensions& ext, PairStorage storage, const Accepted* accepted,
                                const std::vector<std::size_t>* hint = nullptr) {
+    seq_ = &seq;
     if (!reusable(seq, params, ext, storage)) {
       rebuild(seq, params, ext, storage, accepted);
     } else if (!extend(seq, accepted, hint)) {
       rebuild(seq, params, ext, storage, accepted);
     }
     return st_;
+  }
+  /// The positions of @p k from frame @p from on, as inference_state() has them (the track's
+  /// where recognized and accepted, NaN elsewhere), into @p out (resized to the frames; the
+  /// frames before @p from untouched). Reads the track of the last update.
+  void positions(ObjectIndex k, std::size_t from, std::vector<Eigen::Vector3d>& out) const {
+    const std::size_t nf = st_.frame_count(), no = st_.object_count();
+    const auto& obs = seq_->observations();
+    const auto& seen = seen_[k];
+    out.resize(nf);
+    for (std::size_t n = from; n < nf; ++n)
+      out[n] = seen[n] ? Eigen::Vector3d(obs[n * no + k].position.template cast<double>())
+                       : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
+  /// positions() as sync_final() takes it.
+  [[nodiscard]] PositionFill position_fill() const {
+    return [this](ObjectIndex k, std::size_t from, std::vector<Eigen::Vector3d>& out) {
+      positions(k, from, out);
+    };
+  }
+  /// The positions and occluders of @p s (a copy of update()'s state): then it is
+  /// inference_state()'s.
+  void complete(InferenceState& s) const {
+    const std::size_t no = st_.object_count();
+    s.position.resize(no);
+    s.occluder.resize(no);
+    for (ObjectIndex k = 0; k < no; ++k) {
+      positions(k, 0, s.position[k]);
+      s.occluder[k].assign(st_.frame_count(), no_object);
+    }
+  }
+  /// A state whose buffers the next copy of the raw state reuses (take_spare()) instead of
+  /// allocating a second state beside the one it replaces (the Observer's result, at the end).
+  void give_spare(InferenceState&& s) { spare_ = std::move(s); }
+  /// Moves the spare given into @p out, if @p out is empty and there is one (then `out = raw`
+  /// copies into its buffers).
+  void take_spare(std::optional<InferenceState>& out) {
+    if (!out && spare_) out = std::move(spare_);
+    spare_.reset();
   }
   /// Updates that built the state anew (for tests).
   [[nodiscard]] std::size_t rebuilds() const noexcept { return rebuilds_; }
@@ -99,6 +142,8 @@ class RawStateCache {
                PairStorage storage, const Accepted* accepted) {
     valid_ = false;
     st_ = inference_state(seq, params, ext, storage, accepted);
+    for (auto& p : st_.position) std::vector<Eigen::Vector3d>().swap(p);  // the track has them
+    for (auto& o : st_.occluder) std::vector<std::uint32_t>().swap(o);    // none
     storage_ = storage;
     const std::size_t nf = seq.frame_count(), no = seq.object_count();
     seen_.assign(no, std::vector<std::uint8_t>(nf, 0));
@@ -128,12 +173,9 @@ class RawStateCache {
     check_stored_pairs(st_.states.stored_pair_count(), nf);
     const auto& obs = seq.observations();
     const auto& times = seq.times();
-    const double nan = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t n = cnf; n < nf; ++n) {
       st_.states.append_frame(static_cast<double>(times[n]));
       for (ObjectIndex k = 0; k < no; ++k) {
-        st_.position[k].push_back(Eigen::Vector3d::Constant(nan));
-        st_.occluder[k].push_back(no_object);
         seen_[k].push_back(0);
       }
     }
@@ -194,8 +236,6 @@ class RawStateCache {
         const bool s = seen_in(seq, accepted, n, k);
         seen_[k][n] = s ? 1 : 0;
         ok.recognizability.observe(n, s ? Recognizability::Rec : Recognizability::Unrec);
-        st_.position[k][n] = s ? Eigen::Vector3d(obs[n * no + k].position.template cast<double>())
-                               : Eigen::Vector3d::Constant(nan);
       };
       for (const std::size_t n : mism_[k]) detect(n);  // the old frames whose acceptance changed
       for (std::size_t n = std::max(changed_[k], cnf); n < nf; ++n) detect(n);
@@ -314,7 +354,9 @@ class RawStateCache {
     }
   }
 
-  InferenceState st_;
+  InferenceState st_;                           // no positions, no occluders: complete()
+  const TrackSequence<Scalar>* seq_ = nullptr;  // the last update's track
+  std::optional<InferenceState> spare_;         // give_spare()
   PairStorage storage_ = PairStorage::Interacting;
   bool valid_ = false;
   std::vector<std::vector<std::uint8_t>> seen_;  // per object per frame: recognized and accepted
@@ -359,13 +401,16 @@ InferenceState& knowledge_on(const InferenceState& raw, RawStateCache<Scalar>& c
                              const KnowledgeSwitches& rules, std::optional<InferenceState>& scratch,
                              KnowledgeReport& report) {
   if (start != nullptr) {
-    if (auto r = run_knowledge_in_place(*start, raw, cache.dirty(start->slot), rules)) {
+    if (auto r =
+            run_knowledge_in_place(*start, raw, cache.dirty(start->slot), rules, cache.position_fill())) {
       cache.clear_dirty(start->slot);
       report = *r;
       return *start->done;
     }
   }
-  scratch = raw;
+  cache.take_spare(scratch);
+  scratch = raw;  // into the spare's buffers, if one was given
+  cache.complete(*scratch);
   report = run_knowledge(*scratch, rules);
   return *scratch;
 }
