@@ -98,3 +98,73 @@ TEST_CASE("header(): the same objects, places, parameters and frame name, and no
   CHECK(h.params() == seq.params());
   CHECK(h.frame_name() == "world");
 }
+
+// The frames are stored in chunks (row()): across their boundaries every access gives what was
+// appended, a full chunk never moves as the sequence grows (no whole copy), and masking,
+// equality and the visible fraction see every chunk.
+TEST_CASE("TrackSequence stores frames in chunks: every access across their boundaries is the frame appended",
+          "[track_sequence]") {
+  using O = hifes::Observation<double>;
+  for (const std::size_t objects : {std::size_t{1}, std::size_t{3}, std::size_t{100}, std::size_t{700}}) {
+    INFO(objects << " objects");
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < objects; ++k) names.push_back("o" + std::to_string(k));
+    hifes::TrackSequence<double> seq(names);
+    // A frame's observation of k: seen at a position that names (frame, object), except every
+    // seventh, which is unseen.
+    const auto expected = [](std::size_t n, std::size_t k) {
+      if ((n + k) % 7 == 0) return O::unseen();
+      return O::seen({static_cast<double>(n), static_cast<double>(k), 0.5});
+    };
+    // Enough frames for three chunks and a part (chunks hold at most 8 MiB, one frame at least).
+    const std::size_t frame_bytes = objects * sizeof(O);
+    std::size_t per_chunk = 1;
+    while (per_chunk < 65536 && 2 * per_chunk * frame_bytes <= (std::size_t{1} << 23)) per_chunk *= 2;
+    const std::size_t nf = 3 * per_chunk + per_chunk / 2 + 1;
+    const O* first_row = nullptr;
+    std::vector<O> f(objects);
+    for (std::size_t n = 0; n < nf; ++n) {
+      for (std::size_t k = 0; k < objects; ++k) f[k] = expected(n, k);
+      seq.append_frame(0.1 * static_cast<double>(n), f);
+      if (n + 1 == per_chunk) first_row = seq.row(0);  // the first chunk is full: it stays put
+    }
+    REQUIRE(first_row != nullptr);
+    CHECK(seq.row(0) == first_row);
+    for (std::size_t n = 0; n < nf; ++n) {
+      const O* row = seq.row(n);
+      const auto view = seq.frame(n);
+      REQUIRE(view.end() - view.begin() == static_cast<std::ptrdiff_t>(objects));
+      for (std::size_t k = 0; k < objects; ++k) {
+        REQUIRE(row[k] == expected(n, k));
+        REQUIRE(seq.at(n, k) == expected(n, k));
+        REQUIRE(view.begin()[k] == expected(n, k));
+      }
+    }
+    // Equal to a copy and to a sequence reserved ahead; not once one observation of the last
+    // chunk differs; the mask reaches every chunk.
+    hifes::TrackSequence<double> reserved(names);
+    reserved.reserve_frames(nf);
+    for (std::size_t n = 0; n < nf; ++n) {
+      const auto v = seq.frame(n);
+      reserved.append_frame(v.time(), std::vector<O>(v.begin(), v.end()));
+    }
+    CHECK((reserved == seq));
+    auto copy = seq;
+    CHECK((copy == seq));
+    const std::size_t boundary = per_chunk;  // the first frame of the second chunk
+    std::size_t last = nf - 1;               // a frame of the last chunk where object 0 is seen
+    while (!expected(last, 0).recognized) --last;
+    REQUIRE(last >= 3 * per_chunk);
+    copy.mask(last, 0);
+    CHECK_FALSE((copy == seq));
+    copy.mask_frame(boundary);
+    for (std::size_t k = 0; k < objects; ++k) CHECK_FALSE(copy.at(boundary, k).recognized);
+    CHECK(copy.at(boundary - 1, 1 % objects) == expected(boundary - 1, 1 % objects));
+    // A visible fraction in the last chunk only.
+    CHECK_FALSE(seq.has_visible_fraction());
+    for (std::size_t k = 0; k < objects; ++k) f[k] = O::seen({0, 0, 0});
+    f[0].visible_fraction = 0.5;
+    seq.append_frame(0.1 * static_cast<double>(nf), f);
+    CHECK(seq.has_visible_fraction());
+  }
+}

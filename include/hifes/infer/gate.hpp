@@ -105,7 +105,6 @@ template <typename Scalar>
 struct Gate {
   const TrackSequence<Scalar>& seq;
   const Parameters& params;
-  const std::vector<Observation<Scalar>>& obs;
   std::size_t nf, no;
   // keep[k][n]: the detection of k at n is accepted (only meaningful where recognized).
   std::vector<std::vector<std::uint8_t>> keep;
@@ -131,7 +130,6 @@ struct Gate {
   Gate(const TrackSequence<Scalar>& s, const Parameters& p, bool cached = false)
       : seq(s),
         params(p),
-        obs(s.observations()),
         nf(s.frame_count()),
         no(s.object_count()),
         touched(no, 0),
@@ -146,11 +144,11 @@ struct Gate {
   // keep = recognized, from frame @p from on.
   void keep_from(std::size_t from) {
     for (std::size_t n = from; n < nf; ++n) {
-      for (ObjectIndex k = 0; k < no; ++k) keep[k][n] = obs[n * no + k].recognized ? 1 : 0;
+      for (ObjectIndex k = 0; k < no; ++k) keep[k][n] = seq.row(n)[k].recognized ? 1 : 0;
     }
   }
   Eigen::Vector3d pos(std::size_t n, ObjectIndex k) const {
-    return obs[n * no + k].position.template cast<double>();
+    return seq.row(n)[k].position.template cast<double>();
   }
   double t(std::size_t n) const { return static_cast<double>(seq.times()[n]); }
   void drop(ObjectIndex k, std::size_t n, GateRule r) {
@@ -180,7 +178,7 @@ struct Gate {
       // differ by less than gate_coincide (and a margin) are tested (sweep_pairs()).
       std::fill(shared.begin(), shared.end(), 0);
       detail::sweep_pairs(
-          no, [&](std::size_t k) { return obs[n * no + k].recognized; },
+          no, [&](std::size_t k) { return seq.row(n)[k].recognized; },
           [&](std::size_t k) { return pos(n, k).x(); }, params.gate_coincide * (1.0 + 1e-6), order,
           [&](std::uint32_t a, std::uint32_t b) {
             const double d2 = (pos(n, a) - pos(n, b)).squaredNorm();
@@ -511,7 +509,6 @@ class GateCache {
 template <typename Scalar>
 TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Accepted& accepted) {
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
-  const auto& obs = seq.observations();
   TrackSequence<Scalar> out(seq.object_names());
   for (const auto& p : seq.places()) out.add_place(p.name, p.min, p.max);
   for (const auto& [name, value] : seq.params()) out.set_param(name, value);
@@ -519,7 +516,7 @@ TrackSequence<Scalar> without_dropped(const TrackSequence<Scalar>& seq, const Ac
   std::vector<Observation<Scalar>> f(no);
   for (std::size_t n = 0; n < nf; ++n) {
     for (ObjectIndex k = 0; k < no; ++k)
-      f[k] = accepted[k][n] || !obs[n * no + k].recognized ? obs[n * no + k] : Observation<Scalar>::unseen();
+      f[k] = accepted[k][n] || !seq.row(n)[k].recognized ? seq.row(n)[k] : Observation<Scalar>::unseen();
     out.append_frame(seq.time(n), f);
   }
   return out;

@@ -155,12 +155,11 @@ template <typename Scalar>
   s.ext = ext;
   s.states = raw_states(seq, params, nullptr, ext, storage, accepted);
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
-  const auto& obs = seq.observations();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   s.position.assign(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
   for (std::size_t n = 0; n < nf; ++n) {
     for (std::size_t k = 0; k < no; ++k) {
-      const auto& o = obs[n * no + k];
+      const auto& o = seq.row(n)[k];
       if (o.recognized && (accepted == nullptr || (*accepted)[k][n]))
         s.position[k][n] = o.position.template cast<double>();
     }

@@ -66,12 +66,11 @@ class RawStateCache {
   /// where recognized and accepted, NaN elsewhere), into @p out (resized to the frames; the
   /// frames before @p from untouched). Reads the track of the last update.
   void positions(ObjectIndex k, std::size_t from, std::vector<Eigen::Vector3d>& out) const {
-    const std::size_t nf = st_.frame_count(), no = st_.object_count();
-    const auto& obs = seq_->observations();
+    const std::size_t nf = st_.frame_count();
     const auto& seen = seen_[k];
     out.resize(nf);
     for (std::size_t n = from; n < nf; ++n)
-      out[n] = seen[n] ? Eigen::Vector3d(obs[n * no + k].position.template cast<double>())
+      out[n] = seen[n] ? Eigen::Vector3d(seq_->row(n)[k].position.template cast<double>())
                        : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   }
   /// positions() as sync_final() takes it.
@@ -128,14 +127,12 @@ class RawStateCache {
     const std::size_t cnf = st_.frame_count();
     return valid_ && params == st_.params && ext == st_.ext && storage == storage_ &&
            seq.object_count() == st_.object_count() && seq.frame_count() >= cnf &&
-           static_cast<double>(seq.times()[cnf - 1]) == st_.states.time(cnf - 1) &&
-           seq.observations().size() == seq.frame_count() * seq.object_count();
+           static_cast<double>(seq.times()[cnf - 1]) == st_.states.time(cnf - 1);
   }
 
   static bool seen_in(const TrackSequence<Scalar>& seq, const Accepted* accepted, std::size_t n,
                       ObjectIndex k) {
-    return seq.observations()[n * seq.object_count() + k].recognized &&
-           (accepted == nullptr || (*accepted)[k][n] != 0);
+    return seq.row(n)[k].recognized && (accepted == nullptr || (*accepted)[k][n] != 0);
   }
 
   void rebuild(const TrackSequence<Scalar>& seq, const Parameters& params, const Extensions& ext,
@@ -171,7 +168,6 @@ class RawStateCache {
     valid_ = false;  // until the end: a limit error midway leaves the state to be built anew
     check_inference_size(no, nf);
     check_stored_pairs(st_.states.stored_pair_count(), nf);
-    const auto& obs = seq.observations();
     const auto& times = seq.times();
     for (std::size_t n = cnf; n < nf; ++n) {
       st_.states.append_frame(static_cast<double>(times[n]));
@@ -200,7 +196,7 @@ class RawStateCache {
                                                    acc.begin() + static_cast<std::ptrdiff_t>(cnf), now + n)
                                          .first -
                                      acc.begin());
-        if (n < cnf && obs[n * no + k].recognized) m.push_back(n);
+        if (n < cnf && seq.row(n)[k].recognized) m.push_back(n);
       }
       if (!m.empty()) c = m.front();
       for (std::size_t n = cnf; n < nf && c == nf; ++n) {
@@ -268,7 +264,7 @@ class RawStateCache {
       for (std::size_t i = 0; i < at_.size();) {
         const std::size_t n = at_[i].first, e = i;
         for (; i < at_.size() && at_[i].first == n; ++i) is_changed_[at_[i].second] = 1;
-        const Observation<Scalar>* row = obs.data() + n * no;
+        const Observation<Scalar>* row = seq.row(n);
         for (std::size_t j = e; j < i; ++j) {
           const auto a = static_cast<std::uint32_t>(at_[j].second);
           if (!seen_[a][n]) continue;
@@ -282,7 +278,7 @@ class RawStateCache {
       }
       // The new frames: every pair seen there.
       for (std::size_t n = cnf; n < nf; ++n) {
-        const Observation<Scalar>* row = obs.data() + n * no;
+        const Observation<Scalar>* row = seq.row(n);
         sweep_pairs(
             no, [&](std::size_t k) { return seen_[k][n] != 0; },
             [row](std::size_t k) { return static_cast<double>(row[k].position.x()); }, st_.params.d_near,
@@ -335,8 +331,6 @@ class RawStateCache {
   // S_D and S_H of the stored pair @p ps over [from, to): as raw_states() writes them where both
   // objects are seen, the derived values (Unknown) elsewhere.
   void write_pair(const TrackSequence<Scalar>& seq, PairStates& ps, std::size_t from, std::size_t to) {
-    const std::size_t no = seq.object_count();
-    const auto& obs = seq.observations();
     const ObjectIndex a = ps.pair.first, b = ps.pair.second;
     const double dn2 = st_.params.d_near * st_.params.d_near;
     for (std::size_t n = from; n < to; ++n) {
@@ -345,8 +339,8 @@ class RawStateCache {
         ps.hierarchy.observe(n, Hierarchy::unknown());
         continue;
       }
-      const auto& oa = obs[n * no + a];
-      const auto& ob = obs[n * no + b];
+      const auto& oa = seq.row(n)[a];
+      const auto& ob = seq.row(n)[b];
       const bool is_near =
           (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm() < dn2;
       ps.distance.observe(n, is_near ? Distance::Near : Distance::Far);

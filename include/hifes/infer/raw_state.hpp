@@ -53,8 +53,6 @@ void object_velocities(const TrackSequence<Scalar>& seq, const Parameters& param
                        std::vector<std::size_t>& rec, std::vector<Eigen::Vector3d>& rp,
                        std::vector<double>& rt) {
   const std::size_t nf = seq.frame_count();
-  const std::size_t no = seq.object_count();
-  const auto& obs = seq.observations();
   const auto& times = seq.times();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t n = from; n < nf; ++n) out[n] = Eigen::Vector3d::Constant(nan);
@@ -67,9 +65,9 @@ void object_velocities(const TrackSequence<Scalar>& seq, const Parameters& param
   rp.clear();
   rt.clear();
   for (std::size_t n = first; n < nf; ++n) {
-    if (obs[n * no + k].recognized && (accepted == nullptr || (*accepted)[k][n])) {
+    if (seq.row(n)[k].recognized && (accepted == nullptr || (*accepted)[k][n])) {
       rec.push_back(n);
-      rp.push_back(obs[n * no + k].position.template cast<double>());
+      rp.push_back(seq.row(n)[k].position.template cast<double>());
       rt.push_back(static_cast<double>(times[n]));
     }
   }
@@ -215,10 +213,9 @@ template <typename Scalar>
   params.validate();
   const std::size_t nf = seq.frame_count();
   const std::size_t no = seq.object_count();
-  const auto& obs = seq.observations();
   // Recognized, and (with the gate) its detection accepted.
-  const auto seen = [&obs, no, accepted](std::size_t n, ObjectIndex k) {
-    return obs[n * no + k].recognized && (accepted == nullptr || (*accepted)[k][n]);
+  const auto seen = [&seq, accepted](std::size_t n, ObjectIndex k) {
+    return seq.row(n)[k].recognized && (accepted == nullptr || (*accepted)[k][n]);
   };
   std::vector<double> times(nf);
   for (std::size_t n = 0; n < nf; ++n) times[n] = static_cast<double>(seq.times()[n]);
@@ -240,8 +237,7 @@ template <typename Scalar>
   const double dn2 = params.d_near * params.d_near;
   const auto near = [&](std::size_t n, ObjectIndex a, ObjectIndex b) {
     return seen(n, a) && seen(n, b) &&
-           (obs[n * no + a].position.template cast<double>() -
-            obs[n * no + b].position.template cast<double>())
+           (seq.row(n)[a].position.template cast<double>() - seq.row(n)[b].position.template cast<double>())
                    .squaredNorm() < dn2;
   };
   // Which pairs interact: Near in some frame. The others keep the values StateSet derives from
@@ -252,7 +248,7 @@ template <typename Scalar>
     // Sweep and prune along x: only pairs whose x differ by less than d_near are tested.
     std::vector<std::pair<double, std::uint32_t>> order;
     for (std::size_t n = 0; n < nf; ++n) {
-      const Observation<Scalar>* row = obs.data() + n * no;
+      const Observation<Scalar>* row = seq.row(n);
       detail::sweep_pairs(
           no, [&](std::size_t k) { return seen(n, k); },
           [row](std::size_t k) { return static_cast<double>(row[k].position.x()); }, params.d_near, order,
@@ -279,7 +275,7 @@ template <typename Scalar>
   // Frame by frame (the track is frame-major), every stored pair in pair_index order. S_C and,
   // where either object is unseen, S_D and S_H are already what the StateSet derived.
   for (std::size_t n = 0; n < nf; ++n) {
-    const Observation<Scalar>* row = obs.data() + n * no;
+    const Observation<Scalar>* row = seq.row(n);
     for (const auto& p : pairs) {
       const ObjectIndex a = p.a, b = p.b;
       const auto& oa = row[a];

@@ -165,9 +165,7 @@ class TrackSequence {
     [[nodiscard]] const ObservationType* end() const { return data() + size(); }
 
    private:
-    [[nodiscard]] const ObservationType* data() const {
-      return seq_->obs_.data() + index_ * seq_->names_.size();
-    }
+    [[nodiscard]] const ObservationType* data() const { return seq_->row(index_); }
     const TrackSequence* seq_;
     std::size_t index_;
   };
@@ -215,6 +213,9 @@ class TrackSequence {
       names.push_back(std::move(c));
     }
     names_ = std::move(names);
+    // Frames per chunk: a power of two, chunks of at most 8 MiB (one frame at least; 65,536 frames at most).
+    const std::size_t frame_bytes = std::max<std::size_t>(1, names_.size()) * sizeof(ObservationType);
+    while (shift_ < 16 && (std::size_t{2} << shift_) * frame_bytes <= (std::size_t{1} << 23)) ++shift_;
   }
 
   // --- objects -------------------------------------------------------------------------------
@@ -260,11 +261,17 @@ class TrackSequence {
     check_frame(frame, "at");
     HIFES_REQUIRE(object < names_.size(), "object index " + std::to_string(object) + " out of range (" +
                                               std::to_string(names_.size()) + " objects)");
-    return obs_[frame * names_.size() + object];
+    return row(frame)[object];
   }
-  /// @brief Every observation, frame-major: observations()[frame * object_count() + object],
-  /// for loops over the whole sequence that need no range check per access.
-  [[nodiscard]] const std::vector<ObservationType>& observations() const noexcept { return obs_; }
+  /// @brief The observations of frame @p frame, one per object in object order, contiguous: for
+  /// loops that need no range check per access (unchecked: @p frame < frame_count()).
+  ///
+  /// The frames are stored in chunks of a fixed number of frames (at most 8 MiB each), so a
+  /// sequence that grows frame by frame is never copied as a whole, and two frames' rows are
+  /// not contiguous with each other.
+  [[nodiscard]] const ObservationType* row(std::size_t frame) const noexcept {
+    return chunks_[frame >> shift_].data() + (frame & ((std::size_t{1} << shift_) - 1)) * names_.size();
+  }
   /// @brief A view of frame @p index. @throws InvalidArgument if out of range.
   [[nodiscard]] FrameView frame(std::size_t index) const {
     check_frame(index, "frame");
@@ -299,6 +306,14 @@ class TrackSequence {
           !o.visible_fraction || (*o.visible_fraction >= Scalar(0) && *o.visible_fraction <= Scalar(1)),
           "object '" + names_[k] + "' has a visible fraction outside [0, 1]");
     }
+    const std::size_t per = names_.size() << shift_;  // observations per chunk
+    if (chunks_.empty() || chunks_.back().size() == per) {
+      chunks_.emplace_back();
+      if (chunks_.size() > 1) chunks_.back().reserve(per);  // the first grows with a short sequence
+    }
+    auto& chunk = chunks_.back();
+    if (chunk.size() + names_.size() > chunk.capacity())
+      chunk.reserve(std::min(per, std::max(2 * chunk.capacity(), chunk.size() + names_.size())));
     times_.push_back(time);
     for (const auto& o : observations) {
       ObservationType c = o;
@@ -306,7 +321,7 @@ class TrackSequence {
         c.position.setZero();
         c.visible_fraction.reset();
       }
-      obs_.push_back(c);
+      chunk.push_back(c);
     }
   }
 
@@ -318,21 +333,28 @@ class TrackSequence {
     check_frame(frame, "mask");
     HIFES_REQUIRE(object < names_.size(), "object index " + std::to_string(object) + " out of range (" +
                                               std::to_string(names_.size()) + " objects)");
-    obs_[frame * names_.size() + object] = ObservationType::unseen();
+    mutable_row(frame)[object] = ObservationType::unseen();
   }
   /// @brief Masks every observation of @p frame (the tracker lost the whole frame; its time stays).
   /// @throws InvalidArgument when the frame is out of range.
   void mask_frame(std::size_t frame) {
     check_frame(frame, "mask_frame");
-    for (std::size_t k = 0; k < names_.size(); ++k)
-      obs_[frame * names_.size() + k] = ObservationType::unseen();
+    for (std::size_t k = 0; k < names_.size(); ++k) mutable_row(frame)[k] = ObservationType::unseen();
   }
 
   /// @brief Reserves storage for @p frames frames (a hint, as std::vector::reserve).
   void reserve_frames(std::size_t frames) {
     if (names_.empty() || frames > SequenceLimits::max_observations / names_.size()) return;
     times_.reserve(frames);
-    obs_.reserve(frames * names_.size());
+    chunks_.reserve((frames >> shift_) + 1);
+    if (frames <= times_.size()) return;
+    // The chunk being filled: room for the frames to come, up to its size (later chunks are
+    // allocated whole as they begin).
+    if (chunks_.empty()) chunks_.emplace_back();
+    auto& chunk = chunks_.back();
+    const std::size_t per = names_.size() << shift_;
+    if (chunk.size() < per)
+      chunk.reserve(std::min(per, chunk.size() + (frames - times_.size()) * names_.size()));
   }
 
   // --- places, parameters, frame name --------------------------------------------------------
@@ -383,13 +405,15 @@ class TrackSequence {
 
   /// @brief True when any observation reports a visible fraction.
   [[nodiscard]] bool has_visible_fraction() const {
-    return std::any_of(obs_.begin(), obs_.end(),
-                       [](const ObservationType& o) { return o.visible_fraction.has_value(); });
+    return std::any_of(chunks_.begin(), chunks_.end(), [](const std::vector<ObservationType>& c) {
+      return std::any_of(c.begin(), c.end(),
+                         [](const ObservationType& o) { return o.visible_fraction.has_value(); });
+    });
   }
 
   /// @brief Equal when every field is equal.
   friend bool operator==(const TrackSequence& a, const TrackSequence& b) {
-    return a.names_ == b.names_ && a.times_ == b.times_ && a.obs_ == b.obs_ && a.places_ == b.places_ &&
+    return a.names_ == b.names_ && a.times_ == b.times_ && a.chunks_ == b.chunks_ && a.places_ == b.places_ &&
            a.params_ == b.params_ && a.frame_ == b.frame_;
   }
   /// @brief Not operator==.
@@ -403,9 +427,16 @@ class TrackSequence {
     }
   }
 
+  ObservationType* mutable_row(std::size_t frame) noexcept {
+    return chunks_[frame >> shift_].data() + (frame & ((std::size_t{1} << shift_) - 1)) * names_.size();
+  }
+
   std::vector<std::string> names_;
   std::vector<Scalar> times_;
-  std::vector<ObservationType> obs_;  // frame-major: obs_[frame * object_count() + object]
+  // Frame-major, in chunks of 2^shift_ frames: frame n's object k is
+  // chunks_[n >> shift_][(n mod 2^shift_) * object_count() + k] (row()). Every chunk but the last is full.
+  std::vector<std::vector<ObservationType>> chunks_;
+  unsigned shift_ = 0;
   std::vector<PlaceType> places_;
   std::map<std::string, double> params_;
   std::string frame_;
