@@ -67,11 +67,12 @@ class RawStateCache {
   /// frames before @p from untouched). Reads the track of the last update.
   void positions(ObjectIndex k, std::size_t from, std::vector<Eigen::Vector3d>& out) const {
     const std::size_t nf = st_.frame_count();
-    const auto& seen = seen_[k];
+    const auto& rec = st_.states.objects()[k].recognizability.values();
     out.resize(nf);
     for (std::size_t n = from; n < nf; ++n)
-      out[n] = seen[n] ? Eigen::Vector3d(seq_->row(n)[k].position.template cast<double>())
-                       : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+      out[n] = rec[n] == Recognizability::Rec
+                   ? Eigen::Vector3d(seq_->row(n)[k].position.template cast<double>())
+                   : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   }
   /// positions() as sync_final() takes it.
   [[nodiscard]] PositionFill position_fill() const {
@@ -130,6 +131,11 @@ class RawStateCache {
            static_cast<double>(seq.times()[cnf - 1]) == st_.states.time(cnf - 1);
   }
 
+  // Recognized and accepted at n, as the state has it (its s_V).
+  bool seen(ObjectIndex k, std::size_t n) const {
+    return st_.states.objects()[k].recognizability[n] == Recognizability::Rec;
+  }
+  // The same, from the track and the mask.
   static bool seen_in(const TrackSequence<Scalar>& seq, const Accepted* accepted, std::size_t n,
                       ObjectIndex k) {
     return seq.row(n)[k].recognized && (accepted == nullptr || (*accepted)[k][n] != 0);
@@ -143,10 +149,8 @@ class RawStateCache {
     for (auto& o : st_.occluder) std::vector<std::uint32_t>().swap(o);    // none
     storage_ = storage;
     const std::size_t nf = seq.frame_count(), no = seq.object_count();
-    seen_.assign(no, std::vector<std::uint8_t>(nf, 0));
     acc_.assign(no, std::vector<std::uint8_t>(nf, 1));
     for (ObjectIndex k = 0; k < no; ++k) {
-      for (std::size_t n = 0; n < nf; ++n) seen_[k][n] = seen_in(seq, accepted, n, k) ? 1 : 0;
       if (accepted != nullptr) acc_[k].assign((*accepted)[k].begin(), (*accepted)[k].end());
     }
     for (auto& d : dirty_) d.assign(no, 0);
@@ -172,7 +176,6 @@ class RawStateCache {
     for (std::size_t n = cnf; n < nf; ++n) {
       st_.states.append_frame(static_cast<double>(times[n]));
       for (ObjectIndex k = 0; k < no; ++k) {
-        seen_[k].push_back(0);
       }
     }
     // Per object: the first frame whose detection changed or is new and seen (nf: none), and the
@@ -180,7 +183,7 @@ class RawStateCache {
     changed_.assign(no, nf);
     vfrom_.assign(no, nf);
     mism_.resize(no);
-    std::size_t lo = nf;
+    bool changed_any = false;  // some object changed or is seen in a new frame
     ones_.resize(nf, 1);
     for (ObjectIndex k = 0; k < no; ++k) {
       // The old frames: where the acceptance changed at a recognized frame (the track's old
@@ -211,9 +214,9 @@ class RawStateCache {
       while (v > 0 && st_.states.time(v - 1) >= reach) --v;
       vfrom_[k] = v;
       for (auto& d : dirty_) d[k] = std::min(d[k], v);
-      lo = std::min(lo, c);
+      changed_any = true;
     }
-    if (lo == nf) {  // nothing new is seen, nothing changed
+    if (!changed_any) {  // nothing new is seen, nothing changed
       valid_ = true;
       return true;
     }
@@ -230,7 +233,6 @@ class RawStateCache {
       auto& ok = st_.states.object(k);
       const auto detect = [&](std::size_t n) {
         const bool s = seen_in(seq, accepted, n, k);
-        seen_[k][n] = s ? 1 : 0;
         ok.recognizability.observe(n, s ? Recognizability::Rec : Recognizability::Unrec);
       };
       for (const std::size_t n : mism_[k]) detect(n);  // the old frames whose acceptance changed
@@ -246,9 +248,7 @@ class RawStateCache {
     if (!near_count_.empty()) {
       const double dn2 = st_.params.d_near * st_.params.d_near;
       const auto count = [&](const Observation<Scalar>* row, std::uint32_t a, std::uint32_t b) {
-        if ((row[a].position.template cast<double>() - row[b].position.template cast<double>())
-                .squaredNorm() >= dn2)
-          return;
+        if (!near_detections(row[a], row[b], dn2)) return;
         auto& c = near_count_[pair_index(ObjectPair{a, b}, no)];
         if (c == 0 && !st_.states.is_stored(a, b)) fresh.push_back(pair_index(ObjectPair{a, b}, no));
         ++c;
@@ -267,10 +267,10 @@ class RawStateCache {
         const Observation<Scalar>* row = seq.row(n);
         for (std::size_t j = e; j < i; ++j) {
           const auto a = static_cast<std::uint32_t>(at_[j].second);
-          if (!seen_[a][n]) continue;
+          if (!seen(a, n)) continue;
           for (std::uint32_t b = 0; b < no; ++b) {
             // each pair once: with an unchanged object, or the other changed one after a
-            if (b == a || !seen_[b][n] || (is_changed_[b] && b < a)) continue;
+            if (b == a || !seen(b, n) || (is_changed_[b] && b < a)) continue;
             count(row, std::min(a, b), std::max(a, b));
           }
         }
@@ -280,7 +280,7 @@ class RawStateCache {
       for (std::size_t n = cnf; n < nf; ++n) {
         const Observation<Scalar>* row = seq.row(n);
         sweep_pairs(
-            no, [&](std::size_t k) { return seen_[k][n] != 0; },
+            no, [&](std::size_t k) { return seen(static_cast<ObjectIndex>(k), n); },
             [row](std::size_t k) { return static_cast<double>(row[k].position.x()); }, st_.params.d_near,
             order_, [&](std::uint32_t a, std::uint32_t b) { count(row, a, b); });
       }
@@ -334,15 +334,14 @@ class RawStateCache {
     const ObjectIndex a = ps.pair.first, b = ps.pair.second;
     const double dn2 = st_.params.d_near * st_.params.d_near;
     for (std::size_t n = from; n < to; ++n) {
-      if (!(seen_[a][n] && seen_[b][n])) {
+      if (!(seen(a, n) && seen(b, n))) {
         ps.distance.observe(n, Distance::Unknown);
         ps.hierarchy.observe(n, Hierarchy::unknown());
         continue;
       }
       const auto& oa = seq.row(n)[a];
       const auto& ob = seq.row(n)[b];
-      const bool is_near =
-          (oa.position.template cast<double>() - ob.position.template cast<double>()).squaredNorm() < dn2;
+      const bool is_near = near_detections(oa, ob, dn2);
       ps.distance.observe(n, is_near ? Distance::Near : Distance::Far);
       ps.hierarchy.observe(n, raw_hierarchy(oa, ob, a, b, is_near, st_.params, st_.ext));
     }
@@ -353,12 +352,11 @@ class RawStateCache {
   std::optional<InferenceState> spare_;         // give_spare()
   PairStorage storage_ = PairStorage::Interacting;
   bool valid_ = false;
-  std::vector<std::vector<std::uint8_t>> seen_;  // per object per frame: recognized and accepted
-  std::vector<std::vector<std::uint8_t>> acc_;   // per object per frame: the acceptance (1 without a mask)
-  std::vector<std::uint8_t> ones_;               // scratch: "all accepted"
-  std::vector<std::uint32_t> near_count_;        // per pair index: frames Near (Interacting storage)
-  std::vector<std::size_t> changed_, vfrom_;     // scratch: per object, as in extend()
-  std::vector<Eigen::Vector3d> velocity_;        // scratch: one object's velocities
+  std::vector<std::vector<std::uint8_t>> acc_;  // per object per frame: the acceptance (1 without a mask)
+  std::vector<std::uint8_t> ones_;              // scratch: "all accepted"
+  std::vector<std::uint32_t> near_count_;       // per pair index: frames Near (Interacting storage)
+  std::vector<std::size_t> changed_, vfrom_;    // scratch: per object, as in extend()
+  std::vector<Eigen::Vector3d> velocity_;       // scratch: one object's velocities
   std::vector<std::size_t> rec_;
   std::vector<Eigen::Vector3d> rp_;
   std::vector<double> rt_;

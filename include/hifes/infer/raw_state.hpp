@@ -184,6 +184,15 @@ template <typename Scalar>
                                           PairStorage storage = PairStorage::Interacting);
 
 namespace detail {
+/// Whether two detections are closer than d_near (@p d_near_squared = d_near^2): the raw S_D is
+/// Near there. The one test of raw_states() and RawStateCache.
+template <typename Scalar>
+[[nodiscard]] bool near_detections(const Observation<Scalar>& a, const Observation<Scalar>& b,
+                                   double d_near_squared) {
+  return (a.position.template cast<double>() - b.position.template cast<double>()).squaredNorm() <
+         d_near_squared;
+}
+
 /// S_H as observed of objects @p a and @p b, both seen (observations @p oa, @p ob) and Near or
 /// not (@p is_near): Independent, or with Extensions::partial_occlusion Mutual or One-way.
 template <typename Scalar>
@@ -236,9 +245,7 @@ template <typename Scalar>
   }
   const double dn2 = params.d_near * params.d_near;
   const auto near = [&](std::size_t n, ObjectIndex a, ObjectIndex b) {
-    return seen(n, a) && seen(n, b) &&
-           (seq.row(n)[a].position.template cast<double>() - seq.row(n)[b].position.template cast<double>())
-                   .squaredNorm() < dn2;
+    return seen(n, a) && seen(n, b) && near_detections(seq.row(n)[a], seq.row(n)[b], dn2);
   };
   // Which pairs interact: Near in some frame. The others keep the values StateSet derives from
   // their objects (Far and Independent where both are seen), which is what the loop below would
