@@ -227,11 +227,10 @@ template <typename Scalar>
       ++states->copies;
   } else if (!known) {
     if (cache != nullptr) {
-      std::optional<InferenceState> spare;
-      cache->take_spare(spare);
-      if (spare) r.state = std::move(*spare);
-      r.state = raw_state();  // into the spare's buffers, if one was given
-      cache->complete(r.state);
+      (void)raw_state();  // brought up to date
+      std::optional<InferenceState> copy;
+      cache->copy_into(copy);  // into the spare's buffers, if one was given
+      r.state = std::move(*copy);
     } else {
       r.state = options.gate ? inference_state(seq, options.params, options.ext, options.pair_storage, mask)
                              : make_inference_state(seq, options.params, options.ext, options.pair_storage);

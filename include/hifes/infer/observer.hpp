@@ -645,10 +645,7 @@ class Observer {
       throw;
     }
     restart_ = false;
-    if (end) {  // a spare the evaluation did not need is not kept
-      std::optional<InferenceState> unused;
-      caches_.raw.take_spare(unused);
-    }
+    if (end) caches_.raw.drop_spare();  // a spare the evaluation did not need is not kept
     ks.last = {};
     ks.first = {};
     first_from_.reset();

@@ -91,15 +91,19 @@ class RawStateCache {
       s.occluder[k].assign(st_.frame_count(), no_object);
     }
   }
-  /// A state whose buffers the next copy of the raw state reuses (take_spare()) instead of
+  /// A state whose buffers the next copy of the raw state reuses (copy_into()) instead of
   /// allocating a second state beside the one it replaces (the Observer's result, at the end).
   void give_spare(InferenceState&& s) { spare_ = std::move(s); }
-  /// Moves the spare given into @p out, if @p out is empty and there is one (then `out = raw`
-  /// copies into its buffers).
-  void take_spare(std::optional<InferenceState>& out) {
+  /// @p out = update()'s state, completed (complete()): into @p out's buffers if it holds a
+  /// state, else into the spare's if one was given. The spare is not kept either way.
+  void copy_into(std::optional<InferenceState>& out) {
     if (!out && spare_) out = std::move(spare_);
     spare_.reset();
+    out = st_;
+    complete(*out);
   }
+  /// Forgets the spare, if one was given and not used.
+  void drop_spare() { spare_.reset(); }
   /// Updates that built the state anew (for tests).
   [[nodiscard]] std::size_t rebuilds() const noexcept { return rebuilds_; }
   /// The frames at which the pair {a, b} (a < b) is Near, as counted (Interacting storage; for tests).
@@ -400,9 +404,7 @@ InferenceState& knowledge_on(const InferenceState& raw, RawStateCache<Scalar>& c
       return *start->done;
     }
   }
-  cache.take_spare(scratch);
-  scratch = raw;  // into the spare's buffers, if one was given
-  cache.complete(*scratch);
+  cache.copy_into(scratch);  // raw, completed
   report = run_knowledge(*scratch, rules);
   return *scratch;
 }
