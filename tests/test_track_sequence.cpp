@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "helpers.hpp"
 
+#include <cstring>
+#include <limits>
+#include <optional>
+
 template class hifes::TrackSequence<float>;
 template class hifes::TrackSequence<double>;
 
@@ -32,6 +36,47 @@ TEMPLATE_TEST_CASE("TrackSequence appends frames and gives random access and ite
   CHECK_THROWS_AS(seq.at(0, 2), hifes::InvalidArgument);
 }
 
+TEMPLATE_TEST_CASE("CompactOptional behaves as std::optional in one scalar", "[track_sequence]", float,
+                   double) {
+  using S = TestType;
+  using C = hifes::CompactOptional<S>;
+  static_assert(sizeof(C) == sizeof(S), "one scalar");
+  static_assert(sizeof(hifes::Observation<double>) == 40, "an observation of doubles is 40 bytes");
+  const S nan = std::numeric_limits<S>::quiet_NaN(), inf = std::numeric_limits<S>::infinity();
+  const std::vector<std::optional<S>> values = {
+      std::nullopt, S(0), S(-0.0), S(0.4), S(1), -inf, inf, nan, -nan, std::numeric_limits<S>::denorm_min()};
+  for (const auto& a : values) {
+    const C ca = a;
+    CHECK(ca.has_value() == a.has_value());
+    CHECK(static_cast<bool>(ca) == a.has_value());
+    CHECK((ca == std::nullopt) == !a.has_value());
+    CHECK((ca != std::nullopt) == a.has_value());
+    const std::optional<S> back = ca;
+    CHECK(back.has_value() == a.has_value());
+    if (a) {
+      CHECK(std::memcmp(&*back, &*a, sizeof(S)) == 0);  // the bits, a NaN's sign included
+      const S v = ca.value_or(S(7));
+      CHECK((v == *a || (std::isnan(v) && std::isnan(*a))));
+    } else {
+      CHECK(ca.value_or(S(7)) == S(7));
+      CHECK_THROWS_AS((void)ca.value(), std::bad_optional_access);
+    }
+    for (const auto& b : values) {
+      CHECK((ca == C(b)) == (a == b));
+      CHECK((ca != C(b)) == (a != b));
+    }
+  }
+  C c = S(0.25);
+  CHECK(*c == S(0.25));
+  CHECK(c.value() == S(0.25));
+  c.reset();
+  CHECK_FALSE(c.has_value());
+  c = S(0.5);
+  CHECK(c.has_value());
+  c = std::nullopt;
+  CHECK_FALSE(c);
+}
+
 TEST_CASE("TrackSequence validates its contents and stays unchanged on a bad frame",
           "[track_sequence][errors]") {
   using test::at;
@@ -47,6 +92,9 @@ TEST_CASE("TrackSequence validates its contents and stays unchanged on a bad fra
   auto half = at(0, 0, 0);
   half.visible_fraction = 1.5;
   CHECK_THROWS_AS(seq.append_frame(1.0, {half, gone()}), hifes::InvalidArgument);
+  half.visible_fraction = std::nan("");  // a NaN is a value, not "none": refused with the object's name
+  CHECK_THROWS_WITH(seq.append_frame(1.0, {gone(), half}),
+                    Catch::Matchers::Contains("'b'") && Catch::Matchers::Contains("visible fraction"));
   CHECK(seq.frame_count() == 1);
   try {
     seq.append_frame(0.0, {at(0, 0, 0), gone()});

@@ -12,14 +12,93 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 namespace hifes {
+
+/// @brief std::optional<Scalar>'s interface held in one Scalar (float or double): an empty one
+/// is a NaN with a payload of its own, so any other value, a NaN included, is a value.
+///
+/// Observation's visible fraction is one: an Observation is then 40 bytes rather than 48 (the
+/// track of an hour at 100 objects is 80 MiB less). It converts from a Scalar, std::nullopt and
+/// std::optional<Scalar>, and to std::optional<Scalar>; compares like std::optional (an empty one
+/// equals an empty one, a NaN value equals nothing).
+template <typename Scalar>
+class CompactOptional {
+  static_assert(std::is_same<Scalar, float>::value || std::is_same<Scalar, double>::value,
+                "CompactOptional holds a float or a double");
+  using Bits = std::conditional_t<sizeof(Scalar) == 4, std::uint32_t, std::uint64_t>;
+  // A quiet NaN with a payload arithmetic never makes (it makes the default NaN, or passes one on).
+  static constexpr Bits empty_bits = sizeof(Scalar) == 4 ? Bits(0x7fc0e3f1u) : Bits(0x7ff8e3f1c0de5eedull);
+  static Scalar empty_value() noexcept {
+    Scalar v;
+    std::memcpy(&v, &empty_bits, sizeof v);
+    return v;
+  }
+
+ public:
+  /// @brief The held type.
+  using value_type = Scalar;
+  /// @brief Empty.
+  CompactOptional() noexcept : v_(empty_value()) {}
+  /// @brief Empty.
+  CompactOptional(std::nullopt_t) noexcept : v_(empty_value()) {}  // NOLINT: implicit, as std::optional
+  /// @brief Holding @p v (a NaN is a value: the track's checks refuse it with its place).
+  CompactOptional(Scalar v) noexcept : v_(v) {  // NOLINT: implicit, as std::optional
+    if (is_empty_bits(v_)) v_ = std::numeric_limits<Scalar>::quiet_NaN();
+  }
+  /// @brief Holding what @p o holds, or empty.
+  CompactOptional(const std::optional<Scalar>& o) noexcept  // NOLINT: implicit
+      : CompactOptional(o ? CompactOptional(*o) : CompactOptional()) {}
+
+  /// @brief True when holding a value.
+  [[nodiscard]] bool has_value() const noexcept { return !is_empty_bits(v_); }
+  /// @brief has_value().
+  explicit operator bool() const noexcept { return has_value(); }
+  /// @brief The value (unchecked: has_value()).
+  [[nodiscard]] Scalar operator*() const noexcept { return v_; }
+  /// @brief The value. @throws std::bad_optional_access when empty.
+  [[nodiscard]] Scalar value() const {
+    if (!has_value()) throw std::bad_optional_access();
+    return v_;
+  }
+  /// @brief The value, or @p fallback when empty.
+  [[nodiscard]] Scalar value_or(Scalar fallback) const noexcept { return has_value() ? v_ : fallback; }
+  /// @brief Empties it.
+  void reset() noexcept { v_ = empty_value(); }
+  /// @brief As a std::optional.
+  operator std::optional<Scalar>() const {  // NOLINT: implicit
+    return has_value() ? std::optional<Scalar>(v_) : std::nullopt;
+  }
+
+  /// @brief Both empty, or both holding equal values.
+  friend bool operator==(const CompactOptional& a, const CompactOptional& b) noexcept {
+    return a.has_value() == b.has_value() && (!a.has_value() || a.v_ == b.v_);
+  }
+  /// @brief Not operator==.
+  friend bool operator!=(const CompactOptional& a, const CompactOptional& b) noexcept { return !(a == b); }
+  /// @brief True when empty.
+  friend bool operator==(const CompactOptional& a, std::nullopt_t) noexcept { return !a.has_value(); }
+  /// @brief True when holding a value.
+  friend bool operator!=(const CompactOptional& a, std::nullopt_t) noexcept { return a.has_value(); }
+
+ private:
+  static bool is_empty_bits(Scalar v) noexcept {
+    Bits b;
+    std::memcpy(&b, &v, sizeof b);
+    return b == empty_bits;
+  }
+  Scalar v_;
+};
 
 /// @brief One object in one frame: recognized or not, and where (metres, in the sequence's frame).
 ///
@@ -31,7 +110,7 @@ struct Observation {
   using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
   Vector3 position = Vector3::Zero();  ///< the object's position (m); zero when not recognized
   /// Fraction of the object the tracker saw (0..1), where the tracker reports it (an extension).
-  std::optional<Scalar> visible_fraction;
+  CompactOptional<Scalar> visible_fraction;
   bool recognized = false;  ///< the tracker detected the object in this frame
 
   /// @brief A detection at @p p.
