@@ -429,3 +429,35 @@ TEST_CASE("online: an object out of view holds back its own events until it is s
   CHECK(first_stop);
   CHECK(later_start);
 }
+
+TEST_CASE("online: the per-frame tables grow by a quarter, not by doubling", "[observer]") {
+  // Hundreds of tables doubling leave the allocator holes it keeps (detail/grow.hpp): an
+  // Observer's tables keep at most a quarter more room than they have frames.
+  const auto seq = test::crowd_session(3, 7, 90.0);
+  Observer obs(header_of(seq));
+  std::size_t checked = 0;
+  const auto check = [&](const char* when) {
+    const auto& s = obs.result().state;
+    if (s.frame_count() < 64) return;
+    INFO(when << ", " << s.frame_count() << " frames");
+    const auto within = [](const auto& v) {
+      INFO(v.size() << " used of " << v.capacity());
+      CHECK(4 * v.capacity() <= 5 * v.size());
+    };
+    for (std::size_t k = 0; k < s.object_count(); ++k) {
+      within(s.position[k]);
+      within(s.occluder[k]);
+      within(s.hidden_estimates[k].slot);
+      within(s.states.object(k).recognizability.values());
+      within(s.states.object(k).movement.sources());
+    }
+    ++checked;
+  };
+  for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+    (void)obs.push(seq.time(n), frame_of(seq, n));
+    if (n % 97 == 0) check("pushing");
+  }
+  (void)obs.finish();
+  check("finished");
+  CHECK(checked > 20);
+}

@@ -25,6 +25,7 @@
 /// On a track without false detections the gate drops nothing that changes the result; the
 /// tests compare gated and ungated inference over the paper's tasks and the N-object scenarios.
 
+#include <hifes/detail/grow.hpp>
 #include <hifes/detail/sweep.hpp>
 #include <hifes/infer/knowledge.hpp>
 #include <hifes/infer/parameters.hpp>
@@ -412,8 +413,8 @@ class GateCache {
     g.runs = std::move(runs_);
     g.candidate = std::move(candidate_);
     for (ObjectIndex k = 0; k < no; ++k) {
-      g.keep[k].resize(nf, 0);
-      g.why[k].resize(nf, 0);
+      detail::grow(g.keep[k], nf, 0);
+      detail::grow(g.why[k], nf, 0);
     }
     std::fill(g.touched.begin(), g.touched.end(), old);
     // The last gate's blips are decided anew by this one's rounds.

@@ -4,6 +4,7 @@
 /// @brief The knowledge K1..K5 (paper Sec. IV-D) and K6 (objects hidden from the start) as
 /// separate passes, and the fixpoint driver.
 
+#include <hifes/detail/grow.hpp>
 #include <hifes/infer/extensions.hpp>
 #include <hifes/infer/parameters.hpp>
 #include <hifes/infer/raw_state.hpp>
@@ -430,7 +431,7 @@ inline void estimate_positions(InferenceState& s, std::size_t from = 0) {
   for (std::size_t k = 0; k < no; ++k) {
     auto& h = s.hidden_estimates[k];
     const std::size_t kept = detail::slots_before(h, from);
-    h.slot.resize(nf);
+    detail::grow(h.slot, nf);
     std::fill(h.slot.begin() + static_cast<std::ptrdiff_t>(from), h.slot.end(), InferenceState::no_slot);
     h.at.resize(kept);
     h.origin.resize(kept);
@@ -885,11 +886,12 @@ inline bool sync_final(InferenceState& done, const InferenceState& raw, const st
     if (fill) {
       fill(k, d, done.position[k]);
     } else {
-      done.position[k].resize(nf);
+      detail::grow(done.position[k], nf);
       std::copy(raw.position[k].begin() + static_cast<std::ptrdiff_t>(d), raw.position[k].end(),
                 done.position[k].begin() + static_cast<std::ptrdiff_t>(d));
     }
-    done.occluder[k].resize(nf);  // a raw state has none (it may not even keep the lists: RawStateCache)
+    detail::grow(done.occluder[k],
+                 nf);  // a raw state has none (it may not even keep the lists: RawStateCache)
     std::fill(done.occluder[k].begin() + static_cast<std::ptrdiff_t>(from), done.occluder[k].end(),
               no_object);
     // The estimates: estimate_positions(s, from), the first reader, computes them from `from` on.

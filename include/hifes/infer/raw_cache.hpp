@@ -5,6 +5,7 @@
 /// (detail; the Observer's): each update computes only the frames that new frames or changed
 /// detections reach, and gives what make_inference_state() gives on the whole track, to the bit.
 
+#include <hifes/detail/grow.hpp>
 #include <hifes/detail/sweep.hpp>
 #include <hifes/infer/extensions.hpp>
 #include <hifes/infer/knowledge.hpp>
@@ -68,7 +69,7 @@ class RawStateCache {
   void positions(ObjectIndex k, std::size_t from, std::vector<Eigen::Vector3d>& out) const {
     const std::size_t nf = st_.frame_count();
     const auto& rec = st_.states.objects()[k].recognizability.values();
-    out.resize(nf);
+    detail::grow(out, nf);
     for (std::size_t n = from; n < nf; ++n)
       out[n] = rec[n] == Recognizability::Rec
                    ? Eigen::Vector3d(seq_->row(n)[k].position.template cast<double>())
@@ -209,7 +210,7 @@ class RawStateCache {
       for (std::size_t n = cnf; n < nf && c == nf; ++n) {
         if (seen_in(seq, accepted, n, k)) c = n;
       }
-      acc.resize(nf);
+      detail::grow(acc, nf);
       std::copy(now + h, now + nf, acc.begin() + static_cast<std::ptrdiff_t>(h));
       if (c == nf) continue;
       changed_[k] = c;

@@ -3,6 +3,7 @@
 /// @file
 /// @brief The five state variables of Hi-Fes (paper Sec. IV-A) as types, with provenance per value.
 
+#include <hifes/detail/grow.hpp>
 #include <hifes/errors.hpp>
 
 #include <Eigen/Core>
@@ -180,6 +181,8 @@ class Timeline {
   }
   /// @brief Appends a frame whose value is Unknown (s_V: Unrec, as observed).
   void append_unknown() {
+    detail::reserve_for(values_, values_.size() + 1);
+    detail::reserve_for(sources_, sources_.size() + 1);
     values_.emplace_back();
     sources_.push_back(unknown_source());
   }
