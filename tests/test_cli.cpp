@@ -9,11 +9,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <array>
+#include <cctype>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 namespace {
 
@@ -652,6 +656,48 @@ TEST_CASE("hifes's own PDDL names never clash with the track's: objects named ae
   CHECK_THAT(c.err,
              Contains("t2-clash.csv:") &&
                  Contains("expected an object name that no place has, found 'table', the place of line"));
+}
+
+TEST_CASE("hifes observe - --follow prints an event while its input is still open", "[cli][observer]") {
+  // Live: a tracker's pipe that stays open. The rows up to the frame at which the first line
+  // (an event, a relation, a usage or the goals so far) is certain are written and the pipe left
+  // open: that line must come out before anything more is written (not when the input ends, nor
+  // when a buffer fills).
+  const Run whole = run("observe " + data + "t4.csv --follow");
+  REQUIRE(whole.code == 0);
+  const std::string first_line = whole.out.substr(0, whole.out.find('\n') + 1);
+  const auto first = test::json::parse(first_line);
+  REQUIRE(first["certain_time"].kind == test::json::Value::Number);
+  const double certain = first["certain_time"].num;
+  std::ifstream in(data + "t4.csv");
+  std::string before, after;
+  for (std::string l; std::getline(in, l);) {
+    const bool row = !l.empty() && std::isdigit(static_cast<unsigned char>(l[0])) != 0;
+    (row && std::stod(l) > certain && before.size() > 0 ? after : before) += l + "\n";
+  }
+  REQUIRE_FALSE(after.empty());
+  const std::string out = std::string(HIFES_TEST_TMP) + "/follow_live_" + std::to_string(::getpid()) + ".out";
+  (void)std::signal(SIGPIPE, SIG_IGN);  // a program that died early fails the checks below
+  std::FILE* pipe = ::popen((std::string(HIFES_CLI) + " observe - --follow >" + out).c_str(), "w");
+  REQUIRE(pipe != nullptr);
+  std::fwrite(before.data(), 1, before.size(), pipe);
+  std::fflush(pipe);
+  const auto slurp = [&] {
+    std::ifstream o(out);
+    return std::string((std::istreambuf_iterator<char>(o)), std::istreambuf_iterator<char>());
+  };
+  std::string got;  // waits up to a minute for the first line (a loaded machine)
+  for (int i = 0; i < 3000 && got.find('\n') == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    got = slurp();
+  }
+  CHECK(got.substr(0, got.find('\n') + 1) == first_line);
+  std::fwrite(after.data(), 1, after.size(), pipe);
+  const int status = ::pclose(pipe);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(slurp() == whole.out);  // the rest as from the file
+  std::filesystem::remove(out);
 }
 
 TEST_CASE("hifes observe --follow prints each event as a JSON line, then the result", "[cli][observer]") {

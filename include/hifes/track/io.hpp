@@ -11,6 +11,7 @@
 #include <hifes/track/names.hpp>
 #include <hifes/track/sequence.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstring>
 #include <filesystem>
@@ -111,10 +112,21 @@ class TrackReader {
     if (buf_.empty()) buf_.resize(buffer_bytes);
     std::streamsize got = 0;
     if (on_frame_) {
-      // A live stream (a tracker's pipe): up to the end of the line that has arrived, not a block
-      // that would wait for more lines.
+      // A live stream (a tracker's pipe): what has arrived, up to the end of a line, never a
+      // block that would wait for more lines. What the stream has buffered has arrived (taken
+      // whole: std::cin without sync_with_stdio(false) buffers nothing, so it goes character by
+      // character); past it, one character at a time until a line ends.
       auto* sb = in_.rdbuf();
       while (static_cast<std::size_t>(got) < buf_.size()) {
+        const std::streamsize room = static_cast<std::streamsize>(buf_.size()) - got;
+        const std::streamsize ready = std::min(sb->in_avail(), room);
+        if (ready > 0) {
+          char* at = buf_.data() + got;
+          const std::streamsize n = sb->sgetn(at, ready);
+          got += n;
+          if (n <= 0 || std::memchr(at, '\n', static_cast<std::size_t>(n)) != nullptr) break;
+          continue;
+        }
         const auto c = sb->sbumpc();
         if (c == std::char_traits<char>::eof()) break;
         buf_[static_cast<std::size_t>(got++)] = std::char_traits<char>::to_char_type(c);
