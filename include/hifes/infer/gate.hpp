@@ -122,9 +122,10 @@ struct Gate {
     std::size_t a, b;
   };
   // Per object: its runs in frame order, listed for the frames before stale[k] (list_runs()
-  // brings them up to date); and, per run, whether the blip rule looks at it (a candidate).
+  // brings them up to date); and the indices in runs of those the blip rule looks at (the
+  // candidates), in order: a round reads only them, not every run of the history.
   std::vector<std::vector<Run>> runs;
-  std::vector<std::vector<std::uint8_t>> candidate;
+  std::vector<std::vector<std::size_t>> candidate;
   std::vector<std::size_t> stale;  // per object: the first frame whose keep changed since listed
 
   // Every detection kept. With @p cached, keep and why are left empty (GateCache fills them).
@@ -262,11 +263,12 @@ struct Gate {
         x = next_keep(k, e, 1);
       }
       auto& c = candidate[k];
-      const std::size_t redo = std::min(stay, c.size());
-      c.resize(r.size());
-      for (std::size_t i = redo > 0 ? redo - 1 : 0; i < r.size(); ++i) {
+      const std::size_t from = stay > 0 ? stay - 1 : 0;
+      c.erase(std::lower_bound(c.begin(), c.end(), from), c.end());
+      for (std::size_t i = from; i < r.size(); ++i) {
         const bool short_run = t(r[i].b - 1) - t(r[i].a) <= params.gate_blip;
-        c[i] = short_run && (i + 1 == r.size() || t(r[i + 1].a) - t(r[i].b - 1) >= params.gate_isolation);
+        if (short_run && (i + 1 == r.size() || t(r[i + 1].a) - t(r[i].b - 1) >= params.gate_isolation))
+          c.push_back(i);
       }
       stale[k] = nf;
     }
@@ -276,7 +278,7 @@ struct Gate {
   bool blip_candidate() {
     list_runs();
     for (ObjectIndex k = 0; k < no; ++k) {
-      if (std::find(candidate[k].begin(), candidate[k].end(), 1) != candidate[k].end()) return true;
+      if (!candidate[k].empty()) return true;
     }
     return false;
   }
@@ -297,8 +299,7 @@ struct Gate {
     bool any = false;
     for (ObjectIndex k = 0; k < no; ++k) {
       const auto& r = runs[k];
-      for (std::size_t i = 0; i < r.size(); ++i) {
-        if (!candidate[k][i]) continue;
+      for (const std::size_t i : candidate[k]) {  // drop() leaves runs and candidates as they are
         const std::size_t a = r[i].a, b = r[i].b;
         // The last detection before the run: the end of the run before. (Had that run been
         // dropped this round, it was a candidate, so gate_isolation unseen lies before this one
@@ -498,7 +499,7 @@ class GateCache {
   std::vector<std::vector<std::uint8_t>> keep_, why_;          // the last gate's, after its blip rounds
   std::vector<Drop> blips_;                                    // its blip drops
   std::vector<std::vector<typename Gate<Scalar>::Run>> runs_;  // its runs (Gate::list_runs())
-  std::vector<std::vector<std::uint8_t>> candidate_;           // and which are candidates
+  std::vector<std::vector<std::size_t>> candidate_;            // and which are candidates
   std::vector<std::size_t> stale_;                             // from where they are not listed
   std::vector<Drop> coincide_, speed_;  // the coincide and the speed drops, in report order
   std::vector<Drop> early_;             // both, in report order
