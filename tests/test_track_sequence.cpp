@@ -61,9 +61,21 @@ TEMPLATE_TEST_CASE("CompactOptional behaves as std::optional in one scalar", "[t
       CHECK(ca.value_or(S(7)) == S(7));
       CHECK_THROWS_AS((void)ca.value(), std::bad_optional_access);
     }
+    CHECK((std::nullopt == ca) == !a.has_value());
+    CHECK((std::nullopt != ca) == a.has_value());
     for (const auto& b : values) {
       CHECK((ca == C(b)) == (a == b));
       CHECK((ca != C(b)) == (a != b));
+      CHECK((ca == b) == (a == b));  // beside a std::optional, either way round
+      CHECK((b == ca) == (a == b));
+      CHECK((ca != b) == (a != b));
+      CHECK((b != ca) == (a != b));
+      if (b) {  // beside a value, either way round
+        CHECK((ca == *b) == (a == *b));
+        CHECK((*b == ca) == (a == *b));
+        CHECK((ca != *b) == (a != *b));
+        CHECK((*b != ca) == (a != *b));
+      }
     }
   }
   C c = S(0.25);

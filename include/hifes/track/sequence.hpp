@@ -90,6 +90,33 @@ class CompactOptional {
   friend bool operator==(const CompactOptional& a, std::nullopt_t) noexcept { return !a.has_value(); }
   /// @brief True when holding a value.
   friend bool operator!=(const CompactOptional& a, std::nullopt_t) noexcept { return a.has_value(); }
+  /// @brief True when empty.
+  friend bool operator==(std::nullopt_t, const CompactOptional& a) noexcept { return !a.has_value(); }
+  /// @brief True when holding a value.
+  friend bool operator!=(std::nullopt_t, const CompactOptional& a) noexcept { return a.has_value(); }
+  /// @brief True when holding a value equal to @p v.
+  friend bool operator==(const CompactOptional& a, Scalar v) noexcept { return a.has_value() && a.v_ == v; }
+  /// @brief a == v.
+  friend bool operator==(Scalar v, const CompactOptional& a) noexcept { return a == v; }
+  /// @brief Not operator==.
+  friend bool operator!=(const CompactOptional& a, Scalar v) noexcept { return !(a == v); }
+  /// @brief Not operator==.
+  friend bool operator!=(Scalar v, const CompactOptional& a) noexcept { return !(a == v); }
+  /// @brief As a == b with @p b made a CompactOptional (std's mixed comparison would take an
+  /// empty b as unequal to anything).
+  friend bool operator==(const CompactOptional& a, const std::optional<Scalar>& b) noexcept {
+    return a == CompactOptional(b);
+  }
+  /// @brief b == a.
+  friend bool operator==(const std::optional<Scalar>& b, const CompactOptional& a) noexcept { return a == b; }
+  /// @brief Not operator==.
+  friend bool operator!=(const CompactOptional& a, const std::optional<Scalar>& b) noexcept {
+    return !(a == b);
+  }
+  /// @brief Not operator==.
+  friend bool operator!=(const std::optional<Scalar>& b, const CompactOptional& a) noexcept {
+    return !(a == b);
+  }
 
  private:
   static bool is_empty_bits(Scalar v) noexcept {
