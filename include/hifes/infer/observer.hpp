@@ -526,9 +526,10 @@ class TaskWatch {
 /// detail::learn_task_from()). The same result as observe() of the frames so far, sources
 /// included. What still grows with the stream: the track's storage, a pass over the events and
 /// relations so far, and the frames since an object unseen with nothing hiding it was last seen
-/// (about 0.1 ms a frame at 100 objects, 0.17 ms late in an hour; tests/bench/bench_inference.cpp,
+/// (about 0.1 ms a frame at 100 objects, 0.12 ms late in an hour; tests/bench/bench_inference.cpp,
 /// BM_ObserverPush). Memory: the track, one observe() result and the raw state's timelines (the
-/// raw state keeps no positions: the track has them).
+/// raw state keeps no positions: the track has them), each per-frame table grown by a quarter at
+/// a time; the whole history is kept (0.92 GiB at the peak for the hour at 100 objects).
 template <typename Scalar = double>
 class Observer {
  public:
