@@ -146,6 +146,14 @@ struct InferenceState {
 };
 
 namespace detail {
+/// A raw state's position of @p o: the track's where @p seen (recognized and accepted: s_V is
+/// Rec), NaN elsewhere. The one rule for inference_state() and RawStateCache::positions().
+template <typename Scalar>
+[[nodiscard]] Eigen::Vector3d raw_position(const Observation<Scalar>& o, bool seen) {
+  return seen ? Eigen::Vector3d(o.position.template cast<double>())
+              : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+}
+
 /// make_inference_state() with the detections @p accepted says (all, if null; Accepted).
 template <typename Scalar>
 [[nodiscard]] InferenceState inference_state(const TrackSequence<Scalar>& seq, const Parameters& params,
@@ -156,13 +164,11 @@ template <typename Scalar>
   s.ext = ext;
   s.states = raw_states(seq, params, nullptr, ext, storage, accepted);
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  s.position.assign(no, std::vector<Eigen::Vector3d>(nf, Eigen::Vector3d::Constant(nan)));
+  s.position.assign(no, std::vector<Eigen::Vector3d>(nf));
   for (std::size_t n = 0; n < nf; ++n) {
     for (std::size_t k = 0; k < no; ++k) {
       const auto& o = seq.row(n)[k];
-      if (o.recognized && (accepted == nullptr || (*accepted)[k][n]))
-        s.position[k][n] = o.position.template cast<double>();
+      s.position[k][n] = raw_position(o, o.recognized && (accepted == nullptr || (*accepted)[k][n]));
     }
   }
   s.occluder.assign(no, std::vector<std::uint32_t>(nf, no_object));

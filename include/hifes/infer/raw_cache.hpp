@@ -20,7 +20,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -71,9 +70,7 @@ class RawStateCache {
     const auto& rec = st_.states.objects()[k].recognizability.values();
     detail::grow(out, nf);
     for (std::size_t n = from; n < nf; ++n)
-      out[n] = rec[n] == Recognizability::Rec
-                   ? Eigen::Vector3d(seq_->row(n)[k].position.template cast<double>())
-                   : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+      out[n] = raw_position(seq_->row(n)[k], rec[n] == Recognizability::Rec);
   }
   /// positions() as sync_final() takes it.
   [[nodiscard]] PositionFill position_fill() const {
