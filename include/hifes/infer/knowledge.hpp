@@ -167,8 +167,7 @@ template <typename Scalar>
   s.position.assign(no, std::vector<Eigen::Vector3d>(nf));
   for (std::size_t n = 0; n < nf; ++n) {
     for (std::size_t k = 0; k < no; ++k) {
-      const auto& o = seq.row(n)[k];
-      s.position[k][n] = raw_position(o, o.recognized && (accepted == nullptr || (*accepted)[k][n]));
+      s.position[k][n] = raw_position(seq.row(n)[k], seen_in(seq, accepted, n, k));
     }
   }
   s.occluder.assign(no, std::vector<std::uint32_t>(nf, no_object));
@@ -896,8 +895,8 @@ inline bool sync_final(InferenceState& done, const InferenceState& raw, const st
       std::copy(raw.position[k].begin() + static_cast<std::ptrdiff_t>(d), raw.position[k].end(),
                 done.position[k].begin() + static_cast<std::ptrdiff_t>(d));
     }
-    detail::grow(done.occluder[k],
-                 nf);  // a raw state has none (it may not even keep the lists: RawStateCache)
+    // A raw state has no occluders (it may not even keep the lists: RawStateCache).
+    detail::grow(done.occluder[k], nf);
     std::fill(done.occluder[k].begin() + static_cast<std::ptrdiff_t>(from), done.occluder[k].end(),
               no_object);
     // The estimates: estimate_positions(s, from), the first reader, computes them from `from` on.

@@ -137,11 +137,6 @@ class RawStateCache {
   bool seen(ObjectIndex k, std::size_t n) const {
     return st_.states.objects()[k].recognizability[n] == Recognizability::Rec;
   }
-  // The same, from the track and the mask.
-  static bool seen_in(const TrackSequence<Scalar>& seq, const Accepted* accepted, std::size_t n,
-                      ObjectIndex k) {
-    return seq.row(n)[k].recognized && (accepted == nullptr || (*accepted)[k][n] != 0);
-  }
 
   void rebuild(const TrackSequence<Scalar>& seq, const Parameters& params, const Extensions& ext,
                PairStorage storage, const Accepted* accepted) {

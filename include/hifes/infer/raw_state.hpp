@@ -41,6 +41,14 @@ namespace detail {
 /// gated copy of the track, without making that copy.
 using Accepted = std::vector<std::vector<std::uint8_t>>;
 
+/// True when @p k is seen at frame @p n: recognized, and (with the gate, @p accepted not null)
+/// its detection accepted. A raw state's s_V is Rec exactly there.
+template <typename Scalar>
+[[nodiscard]] bool seen_in(const TrackSequence<Scalar>& seq, const Accepted* accepted, std::size_t n,
+                           ObjectIndex k) {
+  return seq.row(n)[k].recognized && (accepted == nullptr || (*accepted)[k][n] != 0);
+}
+
 /// The velocity estimate of object @p k (estimate_velocities()) at the frames from @p from on,
 /// written into @p out (frame_count() entries; NaN where there is none, entries before @p from
 /// untouched), with the detections @p accepted says (all, if null). It reads only the frames
@@ -65,7 +73,7 @@ void object_velocities(const TrackSequence<Scalar>& seq, const Parameters& param
   rp.clear();
   rt.clear();
   for (std::size_t n = first; n < nf; ++n) {
-    if (seq.row(n)[k].recognized && (accepted == nullptr || (*accepted)[k][n])) {
+    if (seen_in(seq, accepted, n, k)) {
       rec.push_back(n);
       rp.push_back(seq.row(n)[k].position.template cast<double>());
       rt.push_back(static_cast<double>(times[n]));
@@ -222,10 +230,7 @@ template <typename Scalar>
   params.validate();
   const std::size_t nf = seq.frame_count();
   const std::size_t no = seq.object_count();
-  // Recognized, and (with the gate) its detection accepted.
-  const auto seen = [&seq, accepted](std::size_t n, ObjectIndex k) {
-    return seq.row(n)[k].recognized && (accepted == nullptr || (*accepted)[k][n]);
-  };
+  const auto seen = [&seq, accepted](std::size_t n, ObjectIndex k) { return seen_in(seq, accepted, n, k); };
   std::vector<double> times(nf);
   for (std::size_t n = 0; n < nf; ++n) times[n] = static_cast<double>(seq.times()[n]);
   StateSet s(no, std::move(times));
