@@ -5,6 +5,9 @@
 # cores. A crash, a sanitizer report, a timeout or a leak fails the run and leaves the input in
 # build/fuzz/artifacts: add it to tests/fuzz/regressions/<target>/ so that the normal test
 # suite replays it for ever.
+# HIFES_FUZZ_MERGE=1 grows the committed corpus instead: after a clean run, each target merges
+# its working copy back into tests/fuzz/corpus/<target> (libFuzzer -merge=1: only inputs with
+# new coverage are added). How the committed corpus was grown: docs/style.md.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 secs=${1:-50}
@@ -23,6 +26,10 @@ fuzz_one() {
   rm -rf "$work" && mkdir -p "$work" && cp "$root/tests/fuzz/corpus/$t"/* "$work"/
   (cd "$dir" && "$dir/tests/fuzz/hifes_fuzz_$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
       -max_len=4096 -print_final_stats=1 -artifact_prefix="$dir/artifacts/$t-" "$work" 2>"$dir/fuzz-$t.log")
+  if [ "${HIFES_FUZZ_MERGE:-0}" = 1 ]; then
+    "$dir/tests/fuzz/hifes_fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
+        "$root/tests/fuzz/corpus/$t" "$work" 2>>"$dir/fuzz-$t.log"
+  fi
 }
 jobs=$(nproc 2>/dev/null || echo 2)
 targets=(track pddl cli frames script plan)
