@@ -2,12 +2,12 @@
 #include "helpers.hpp"
 #include "planning_problems.hpp"
 
+#include <hifes/detail/random.hpp>
 #include <hifes/plan/planner.hpp>
 #include <hifes/plan/tidy_problem.hpp>
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 namespace {
@@ -127,7 +127,7 @@ TEST_CASE("large tidying problems: 16 and 32 objects, optimal, without sweeping 
 
 TEST_CASE("A* equals breadth-first search on random tidying problems", "[planner][optimal]") {
   const auto domain = hifes::tidy_domain();
-  std::mt19937 rng(42);
+  hifes::detail::Rng rng(42);  // the library's generator: the same problems on every standard library
   for (int trial = 0; trial < 40; ++trial) {
     // 3-5 items with random usages, random start places and random goals among them.
     const int n = 3 + trial % 3;
@@ -144,17 +144,17 @@ TEST_CASE("A* equals breadth-first search on random tidying problems", "[planner
       const std::string o = "o" + std::to_string(i);
       items.push_back(o);
       p.objects.push_back({o, "item", {}, {}});
-      p.init.push_back({"at", {o, rng() % 2 ? "table" : "shelf"}, {}, ""});
+      p.init.push_back({"at", {o, rng.next() % 2 ? "table" : "shelf"}, {}, ""});
       p.init.push_back({"clear", {o}, {}, ""});
       p.init.push_back({"liftable", {o}, {}, ""});
-      const unsigned u = rng() % 4;
+      const auto u = rng.next() % 4;
       if (u == 1) p.init.push_back({"as-mat", {o}, {}, ""}), p.init.push_back({"as-tray", {o}, {}, ""});
       if (u == 2)
         p.init.push_back({"as-storage", {o}, {}, ""}), p.init.push_back({"as-container", {o}, {}, ""});
       if (u == 3) p.init.push_back({"as-mat", {o}, {}, ""}), p.init.push_back({"mat-only", {o}, {}, ""});
     }
     for (int i = 0; i < n; ++i) {
-      const unsigned g = rng() % 4;
+      const auto g = rng.next() % 4;
       const std::string& o = items[static_cast<std::size_t>(i)];
       const std::string& other = items[static_cast<std::size_t>((i + 1) % n)];
       if (g == 0) p.goal.push_back({"at", {o, "shelf"}, {}, ""});
@@ -267,7 +267,7 @@ TEST_CASE(
     "[planner][order]") {
   // The emitter sorts what it writes; a problem written by hand need not be. 50 orders each.
   const auto domain = hifes::tidy_domain();
-  std::mt19937_64 rng(5);
+  hifes::detail::Rng rng(5);
   for (const char* file : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
     INFO(file);
     const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + file);
@@ -278,11 +278,7 @@ TEST_CASE(
     REQUIRE(r0.status == hifes::plan::PlanStatus::Solved);
     for (int k = 0; k < 50; ++k) {
       auto p = problem;
-      // Fisher-Yates with the raw 64-bit draws (std::shuffle differs between standard libraries).
-      const auto shuffle = [&](auto& v) {
-        for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng() % i]);
-      };
-      shuffle(p.objects), shuffle(p.init), shuffle(p.goal);
+      rng.shuffle(p.objects), rng.shuffle(p.init), rng.shuffle(p.goal);
       const auto t = hifes::plan::ground(domain, p);
       const auto res = hifes::plan::astar(t);
       CHECK(res.expanded == r0.expanded);
