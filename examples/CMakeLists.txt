@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The program's commands, compiled once for the program and for the fuzz replay (tests/fuzz).
-# It links the compiled mode where the build has it (the numbered examples below stay header-only,
-# as a user's program starts).
+# It links the compiled mode where the build has it (the numbered examples below are header-only
+# unless HIFES_EXAMPLES_COMPILED, as a user's program starts).
 add_library(hifes_cli_core OBJECT hifes_cli.cpp cli/args.cpp cli/observe.cpp cli/plan.cpp cli/sim.cpp cli/arm.cpp)
 target_link_libraries(hifes_cli_core PUBLIC hifes::hifes $<TARGET_NAME_IF_EXISTS:hifes_compiled>)
 target_include_directories(hifes_cli_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -17,10 +17,9 @@ if(HIFES_INSTALL)
 endif()
 
 # Numbered, self-contained examples; CI builds and runs each. Header-only, as a user's program
-# starts; with HIFES_EXAMPLES_COMPILED they link the compiled mode instead (the sanitizer build
-# of the test command, tests/run.sh: the g++ build compiles them header-only, and under clang
-# the README's example is header-only; example 03 takes 51 s to compile header-only there, 7 s
-# in the compiled mode).
+# starts; with HIFES_EXAMPLES_COMPILED they link the compiled mode instead (both builds of the
+# test command, tests/run.sh, where the README's example and the consumer projects are compiled
+# header-only; example 03 takes 45-51 s to compile header-only, 7-10 s in the compiled mode).
 option(HIFES_EXAMPLES_COMPILED "Link the numbered examples to the compiled mode (hifes::compiled)" OFF)
 file(GLOB _examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
 foreach(src IN LISTS _examples)

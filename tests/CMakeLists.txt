@@ -66,8 +66,8 @@ if(HIFES_TEST_BATCH GREATER 1)
   set_target_properties(hifes_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${HIFES_TEST_BATCH})
 endif()
 # The tests link the compiled mode where it is built: observe(), reproduce() and solve_ik() for
-# double are compiled once for the four batches. The examples, the README's example and the
-# consumer projects are compiled header-only.
+# double are compiled once for the four batches. The README's example and the consumer projects
+# are compiled header-only, and so are the examples unless HIFES_EXAMPLES_COMPILED.
 target_link_libraries(hifes_tests PRIVATE hifes::hifes $<TARGET_NAME_IF_EXISTS:hifes_compiled> hifes_test_options
                                           Catch2::Catch2WithMain)
 target_compile_definitions(hifes_tests PRIVATE

@@ -26,15 +26,18 @@ run() {  # name, then cmake options
   echo "== $name: built in $((t1 - t0)) s, tested in $((SECONDS - t1)) s" >&2
 }
 # Release at -O2 rather than CMake's -O3: the same optimised code paths, a fifth less compile.
-run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG"
+# The numbered examples link the compiled mode in both builds (the same template definitions,
+# instantiated once in hifes::compiled); header-only, each compiler compiles the README's
+# example, the consumer projects and (here) the comparison of the two modes.
+run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" \
+    -DHIFES_EXAMPLES_COMPILED=ON
 # Under the sanitizers the seed sweeps (rendered T1-T4, arm motions) run 3 seeds each and the
 # sampling tests (IK targets, place positions) 3/20 of their samples; the Release run above runs
 # them all.
 export HIFES_SWEEP_SEEDS=3
 # Line tables only, not full debug information: a sanitizer report still names file and line,
 # and the build is an eighth shorter.
-# The numbered examples link the compiled mode here (header-only in the g++ build above), and
-# the comparison of the two modes runs above only: 150 s less compiling.
+# The comparison of the two modes runs above only: 60 s less compiling.
 run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SANITIZE=ON \
     -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_CXX_FLAGS_DEBUG="-gline-tables-only" -DHIFES_HEADER_CHECK=OFF \
     -DHIFES_BUILD_FUZZERS=ON -DHIFES_EXAMPLES_COMPILED=ON -DHIFES_MODE_CHECK=OFF
