@@ -18,6 +18,7 @@
 /// The frame directory's text files are `camera.txt`, `objects.txt` and `frames.txt`.
 /// Code that reads with other limits passes its own InputLimits.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 
@@ -67,7 +68,9 @@ inline constexpr InputLimits kinematics{std::size_t{1} << 40, 4096, "kinematics 
 /// @brief Checks that @p path names a regular file within @p limits; returns its size.
 /// @throws InvalidArgument "PATH: is a directory, expected a file", "...: is not a regular file",
 /// "...: cannot open: REASON"; LimitError "...: N bytes, more than the M a KIND may have".
-inline std::size_t require_regular_file(const std::string& path, const InputLimits& limits) {
+HIFES_INLINE std::size_t require_regular_file(const std::string& path, const InputLimits& limits)
+#if HIFES_BODIES
+{
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(st)) {
@@ -88,19 +91,29 @@ inline std::size_t require_regular_file(const std::string& path, const InputLimi
   }
   return static_cast<std::size_t>(size);
 }
+#else
+    ;
+#endif
 
 /// @brief Opens @p path for reading after require_regular_file().
-inline std::ifstream open_input(const std::string& path, const InputLimits& limits) {
+HIFES_INLINE std::ifstream open_input(const std::string& path, const InputLimits& limits)
+#if HIFES_BODIES
+{
   (void)require_regular_file(path, limits);
   std::ifstream in(path, std::ios::binary);
   if (!in) detail::fail_input(path + ": cannot open: " + std::strerror(errno));
   return in;
 }
+#else
+    ;
+#endif
 
 /// @brief Reads the text file at @p path whole, within @p limits, with CRLF line ends made LF.
 /// @throws InvalidArgument (see require_regular_file), or LimitError at the first line longer
 /// than the limit.
-[[nodiscard]] inline std::string read_text_file(const std::string& path, const InputLimits& limits) {
+[[nodiscard]] HIFES_INLINE std::string read_text_file(const std::string& path, const InputLimits& limits)
+#if HIFES_BODIES
+{
   const std::size_t size = require_regular_file(path, limits);
   std::ifstream in(path, std::ios::binary);
   if (!in) detail::fail_input(path + ": cannot open: " + std::strerror(errno));
@@ -125,6 +138,9 @@ inline std::ifstream open_input(const std::string& path, const InputLimits& limi
   }
   return out;
 }
+#else
+    ;
+#endif
 
 /// @brief Why read_line() stopped.
 enum class LineStatus : std::uint8_t { Line, End, TooLong };
@@ -132,7 +148,9 @@ enum class LineStatus : std::uint8_t { Line, End, TooLong };
 /// @brief Reads one line of @p in into @p line without its line end ("\n" or "\r\n"). A line
 /// longer than @p max_line bytes is TooLong as soon as its byte max_line + 1 is read (the rest
 /// stays unread), so a stream with no line ends (/dev/zero) costs neither time nor memory.
-inline LineStatus read_line(std::istream& in, std::string& line, std::size_t max_line) {
+HIFES_INLINE LineStatus read_line(std::istream& in, std::string& line, std::size_t max_line)
+#if HIFES_BODIES
+{
   line.clear();
   std::streambuf* sb = in.rdbuf();
   if (!sb) return LineStatus::End;
@@ -155,6 +173,9 @@ inline LineStatus read_line(std::istream& in, std::string& line, std::size_t max
   if (line.size() > max_line) return LineStatus::TooLong;
   return LineStatus::Line;
 }
+#else
+    ;
+#endif
 
 /// @brief The finite decimal number @p text spells ("0.25", "-1e3"; no hex, inf or nan), or
 /// nullopt. The same reading as every hifes reader.
@@ -214,12 +235,17 @@ void write_file(const std::string& path, Write&& write) {
 
 /// @brief Makes the directory @p dir with its parents (nothing when it exists).
 /// @throws InvalidArgument "DIR: cannot create the directory: REASON".
-inline void make_directories(const std::string& dir) {
+HIFES_INLINE void make_directories(const std::string& dir)
+#if HIFES_BODIES
+{
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) {
     detail::fail_input(dir + ": cannot create the directory" + (ec ? ": " + ec.message() : std::string()));
   }
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes

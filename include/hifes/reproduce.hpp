@@ -6,6 +6,7 @@
 /// actions, and optionally the arm motion of every step. The command-line `hifes reproduce` is
 /// this call and its writers.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/infer/observe.hpp>
@@ -124,12 +125,17 @@ template <typename Scalar>
 /// `domain.pddl` (tidy_domain_pddl()), `problem.pddl` (Reproduction::problem_pddl) and, when
 /// planned, `plan.txt` in the form VAL reads (plan::write_plan()). Each file is closed and checked.
 /// @throws InvalidArgument naming the file when one cannot be written.
-inline void write_reproduction(const std::string& dir, const Reproduction& r) {
+HIFES_INLINE void write_reproduction(const std::string& dir, const Reproduction& r)
+#if HIFES_BODIES
+{
   write_file(dir + "/domain.pddl", [](std::ostream& o) { o << tidy_domain_pddl(); });
   write_file(dir + "/problem.pddl", [&](std::ostream& o) { o << r.problem_pddl; });
   if (r.planned())
     write_file(dir + "/plan.txt", [&](std::ostream& o) { plan::write_plan(o, r.task, r.plan()); });
 }
+#else
+    ;
+#endif
 
 // The compiled mode (detail/extern_template.hpp).
 HIFES_EXTERN_TEMPLATE(Reproduction reproduce<double>(const TrackSequence<double>&, const PipelineOptions&))

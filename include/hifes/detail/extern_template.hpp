@@ -8,8 +8,9 @@
 /// `hifes::compiled` (a static library) defines `HIFES_EXTERN_TEMPLATES`: the entry points for
 /// `double` listed with this macro are then declared `extern template`, so a unit that calls
 /// them compiles none of the code beneath them, and the library's one unit (where
-/// `HIFES_INSTANTIATE_TEMPLATES` is defined) holds their explicit instantiations. The headers,
-/// and so the behaviour, are the same in both modes. docs/style.md lists the entry points.
+/// `HIFES_INSTANTIATE_TEMPLATES` is defined) holds their explicit instantiations. The non-template
+/// functions are declared only in such a unit (detail/bodies.hpp). The headers, and so the
+/// behaviour, are the same in both modes. docs/style.md lists the entry points.
 
 #if defined(HIFES_INSTANTIATE_TEMPLATES)
 /// @brief In the compiled mode's own unit: an explicit instantiation definition.

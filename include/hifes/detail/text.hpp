@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <hifes/detail/bodies.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,15 +18,22 @@
 namespace hifes::detail {
 
 /// Strips ASCII spaces and tabs at both ends.
-inline std::string_view trim(std::string_view s) {
+HIFES_INLINE std::string_view trim(std::string_view s)
+#if HIFES_BODIES
+{
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
   return s;
 }
+#else
+    ;
+#endif
 
 /// True when @p s is a plain decimal number: [+-] digits [. digits] [e [+-] digits]
 /// (at least one digit in the mantissa). Rejects nan, inf, hex and empty text.
-inline bool is_decimal(std::string_view s) {
+HIFES_INLINE bool is_decimal(std::string_view s)
+#if HIFES_BODIES
+{
   std::size_t i = 0;
   const std::size_t n = s.size();
   if (i < n && (s[i] == '+' || s[i] == '-')) ++i;
@@ -45,10 +53,15 @@ inline bool is_decimal(std::string_view s) {
   }
   return i == n;
 }
+#else
+    ;
+#endif
 
 /// Parses a finite plain decimal number of up to 1024 characters (a value printed with all its
 /// digits, 0.1000...0001, is valid); nullopt for anything else (including overflow).
-inline std::optional<double> parse_decimal(std::string_view s) {
+HIFES_INLINE std::optional<double> parse_decimal(std::string_view s)
+#if HIFES_BODIES
+{
   if (s.size() > 1024) return std::nullopt;
   // Clinger's fast path, for [+-]digits[.digits][e[+-]digits] with at most 15 digits and a
   // power of ten within 10^+-22: the value is m * 10^e or m / 10^-e with both operands exact
@@ -97,6 +110,9 @@ inline std::optional<double> parse_decimal(std::string_view s) {
   if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
+#else
+    ;
+#endif
 
 /// Shortest text that reads back to the same value (std::to_chars, locale independent).
 template <typename T>
@@ -108,11 +124,16 @@ std::string format_number(T v) {
 
 /// @p v rounded to @p decimals (0..9) decimal places, written by format_number(): the text of
 /// std::round(v x 10^decimals) / 10^decimals, the scale an exact power of ten.
-inline std::string format_rounded(double v, int decimals) {
+HIFES_INLINE std::string format_rounded(double v, int decimals)
+#if HIFES_BODIES
+{
   static constexpr double scale[] = {1.0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
   const double s = scale[decimals < 0 ? 0 : decimals > 9 ? 9 : decimals];
   return format_number(std::round(v * s) / s);
 }
+#else
+    ;
+#endif
 
 /// The field of a CSV line, with the 1-based column where it starts.
 struct Field {
@@ -121,7 +142,9 @@ struct Field {
 };
 
 /// Splits on ',' (no quoting: the track format has none), trimming spaces around each field.
-inline void split_fields_into(std::string_view line, std::vector<Field>& out) {
+HIFES_INLINE void split_fields_into(std::string_view line, std::vector<Field>& out)
+#if HIFES_BODIES
+{
   out.clear();
   const char* const base = line.data();
   const char* const end = base + line.size();
@@ -139,14 +162,24 @@ inline void split_fields_into(std::string_view line, std::vector<Field>& out) {
     p = comma + 1;
   }
 }
-inline std::vector<Field> split_fields(std::string_view line) {
+#else
+    ;
+#endif
+HIFES_INLINE std::vector<Field> split_fields(std::string_view line)
+#if HIFES_BODIES
+{
   std::vector<Field> out;
   split_fields_into(line, out);
   return out;
 }
+#else
+    ;
+#endif
 
 /// Splits on runs of spaces and tabs.
-inline std::vector<Field> split_words(std::string_view line, std::size_t first_column = 1) {
+HIFES_INLINE std::vector<Field> split_words(std::string_view line, std::size_t first_column = 1)
+#if HIFES_BODIES
+{
   std::vector<Field> out;
   std::size_t i = 0;
   while (i < line.size()) {
@@ -157,9 +190,14 @@ inline std::vector<Field> split_words(std::string_view line, std::size_t first_c
   }
   return out;
 }
+#else
+    ;
+#endif
 
 /// Quotes a found value for an error message, shortened and with control bytes made visible.
-inline std::string quote(std::string_view s) {
+HIFES_INLINE std::string quote(std::string_view s)
+#if HIFES_BODIES
+{
   std::string out = "'";
   std::size_t n = 0;
   for (char c : s) {
@@ -179,5 +217,8 @@ inline std::string quote(std::string_view s) {
   }
   return out + "'";
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes::detail

@@ -4,6 +4,7 @@
 /// @brief The event extractors of the paper's Sec. IV-B: Eq. 1 (start, stop), Eq. 2 (LOAD, put on)
 /// and Eq. 3 (BOX, put into).
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/infer/knowledge.hpp>
 #include <hifes/infer/state_variables.hpp>
 
@@ -46,22 +47,32 @@ struct Event {
 };
 
 /// @brief Eq. 1: T_start = { T_n | s_M(T_{n-1}) = No, s_M(T_n) = Yes }.
-[[nodiscard]] inline std::vector<std::size_t> start_frames(const Timeline<Movement>& m) {
+[[nodiscard]] HIFES_INLINE std::vector<std::size_t> start_frames(const Timeline<Movement>& m)
+#if HIFES_BODIES
+{
   std::vector<std::size_t> out;
   for (std::size_t n = 1; n < m.size(); ++n) {
     if (m[n - 1] == Movement::No && m[n] == Movement::Yes) out.push_back(n);
   }
   return out;
 }
+#else
+    ;
+#endif
 
 /// @brief Eq. 1 for stops: T_stop = { T_n | s_M(T_{n-1}) = Yes, s_M(T_n) = No }.
-[[nodiscard]] inline std::vector<std::size_t> stop_frames(const Timeline<Movement>& m) {
+[[nodiscard]] HIFES_INLINE std::vector<std::size_t> stop_frames(const Timeline<Movement>& m)
+#if HIFES_BODIES
+{
   std::vector<std::size_t> out;
   for (std::size_t n = 1; n < m.size(); ++n) {
     if (m[n - 1] == Movement::Yes && m[n] == Movement::No) out.push_back(n);
   }
   return out;
 }
+#else
+    ;
+#endif
 
 namespace detail {
 /// Raises @p reach (if not null) to frame @p n: the reach of a computation is the last frame it
@@ -75,20 +86,27 @@ inline void read_up_to(std::size_t* reach, std::size_t n) noexcept {
 /// @brief Eq. 2 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(k) and
 /// S_C(n-1) != Yes (k put ON j).
 /// With @p at, S_D and S_H are read at frame @p at instead (see judged_frame()).
-[[nodiscard]] inline bool is_load(const PairView& p, ObjectIndex k, std::size_t n,
-                                  std::optional<std::size_t> at = std::nullopt) {
+[[nodiscard]] HIFES_INLINE bool is_load(const PairView& p, ObjectIndex k, std::size_t n,
+                                        std::optional<std::size_t> at = std::nullopt)
+#if HIFES_BODIES
+{
   const std::size_t m = at.value_or(n);
   return n >= 1 && p.distance[m] == Distance::Near && p.hierarchy[m].is_one_way(k) &&
          p.co_movement[n - 1] != CoMovement::Yes;
 }
+#else
+    ;
+#endif
 
 /// @brief The frame at which a stop at @p n is judged for pair @p p: @p n, or, where S_D or S_H
 /// is Unknown there (a missed frame), the first frame within gap_max where both are known
 /// again (A2: a miss is short); @p n if there is none.
 /// With @p reach (not null), raised to the last frame read (frame_count() if the reading would
 /// go on past the last frame: the answer may change as frames are added).
-[[nodiscard]] inline std::size_t judged_frame(const StateSet& st, const PairView& p, std::size_t n,
-                                              double gap_max, std::size_t* reach = nullptr) {
+[[nodiscard]] HIFES_INLINE std::size_t judged_frame(const StateSet& st, const PairView& p, std::size_t n,
+                                                    double gap_max, std::size_t* reach = nullptr)
+#if HIFES_BODIES
+{
   const auto known = [&](std::size_t m) {
     return p.distance[m] != Distance::Unknown && p.hierarchy[m] != Hierarchy::unknown();
   };
@@ -102,21 +120,32 @@ inline void read_up_to(std::size_t* reach, std::size_t n) noexcept {
   detail::read_up_to(reach, m);  // the first frame past gap_max, or frame_count()
   return n;
 }
+#else
+    ;
+#endif
 
 /// @brief Eq. 3 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(the other)
 /// and S_C(n-1) != Yes (k put INTO the other).
 /// With @p at, S_D and S_H are read at frame @p at instead (see judged_frame()).
-[[nodiscard]] inline bool is_box(const PairView& p, ObjectIndex k, std::size_t n,
-                                 std::optional<std::size_t> at = std::nullopt) {
+[[nodiscard]] HIFES_INLINE bool is_box(const PairView& p, ObjectIndex k, std::size_t n,
+                                       std::optional<std::size_t> at = std::nullopt)
+#if HIFES_BODIES
+{
   const std::size_t m = at.value_or(n);
   return n >= 1 && p.distance[m] == Distance::Near && p.hierarchy[m].is_one_way(p.pair.other(k)) &&
          p.co_movement[n - 1] != CoMovement::Yes;
 }
+#else
+    ;
+#endif
 
 namespace detail {
 /// The median height of object k over the run of frames, ending before frame @p before, in
 /// which k was seen and observed still (s_M = No, not filled), from 3 frames or more.
-inline std::optional<double> rest_height_before(const InferenceState& s, ObjectIndex k, std::size_t before) {
+HIFES_INLINE std::optional<double> rest_height_before(const InferenceState& s, ObjectIndex k,
+                                                      std::size_t before)
+#if HIFES_BODIES
+{
   const auto& m = s.states.object(k).movement;
   const auto resting = [&](std::size_t n) {
     return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(k, n);
@@ -129,11 +158,16 @@ inline std::optional<double> rest_height_before(const InferenceState& s, ObjectI
   std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
   return z[z.size() / 2];
 }
+#else
+    ;
+#endif
 
 /// The median position of k over the frames from @p from on (at most 15) in which it is seen
 /// and still: where it comes to rest.
-inline std::optional<Eigen::Vector3d> rest_position_from(const InferenceState& s, ObjectIndex k,
-                                                         std::size_t from, std::size_t* reach = nullptr) {
+HIFES_INLINE std::optional<Eigen::Vector3d> rest_position_from(const InferenceState& s, ObjectIndex k,
+                                                               std::size_t from, std::size_t* reach = nullptr)
+#if HIFES_BODIES
+{
   const auto& m = s.states.object(k).movement;
   std::vector<double> x, y, z;
   std::size_t n = from;
@@ -149,13 +183,18 @@ inline std::optional<Eigen::Vector3d> rest_position_from(const InferenceState& s
   };
   return Eigen::Vector3d(med(x), med(y), med(z));
 }
+#else
+    ;
+#endif
 
 /// Confirmation of a visible support by what follows: the next time j moves after frame @p m,
 /// more than a_disp, k moves with it from its start (no start of its own before j's), co-moving
 /// (S_C = Yes where both move) and keeping its offset to j within a_disp / 2 wherever both are
 /// seen: k rode on j, as on a tray.
-inline bool carried_on(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t m,
-                       std::size_t* reach = nullptr) {
+HIFES_INLINE bool carried_on(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t m,
+                             std::size_t* reach = nullptr)
+#if HIFES_BODIES
+{
   const std::size_t nf = s.frame_count();
   const auto& mj = s.states.object(j).movement;
   const auto& mk = s.states.object(k).movement;
@@ -186,6 +225,9 @@ inline bool carried_on(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
   read_up_to(reach, t);
   return together >= 3 && moved > s.params.a_disp;
 }
+#else
+    ;
+#endif
 
 /// Visible support (Extensions::visible_support): k, coming to rest at stop n, rests on top of
 /// j while both are seen: Near, its centre within d_near / 2 of j's sideways and at least
@@ -194,8 +236,10 @@ inline bool carried_on(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
 /// on from above, the two are then carried together (carried_on()). Both at rest: the medians
 /// of their still, seen frames from n on. Not when k already rested so on j before this motion
 /// began (@p before).
-inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t n,
-                       std::size_t before, std::size_t* reach = nullptr) {
+HIFES_INLINE bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t n,
+                             std::size_t before, std::size_t* reach = nullptr)
+#if HIFES_BODIES
+{
   const auto& p = s.states.pair(k, j);
   if (n < 1 || p.co_movement[n - 1] == CoMovement::Yes) return false;
   // judged where both are seen: at n, or (a missed frame) the first such frame within gap_max
@@ -220,6 +264,9 @@ inline bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex j, st
   if (was && (pk->z() - *was >= gap || pj->z() > *was + gap)) return true;
   return carried_on(s, k, j, m, reach);
 }
+#else
+    ;
+#endif
 
 /// What a stop is besides a stop: put on (Eq. 2) or into (Eq. 3) another object.
 struct StopKind {
@@ -229,8 +276,10 @@ struct StopKind {
 /// The stop of k at frame n, classified as extract_events() does; with @p reach (not null),
 /// raised to the last frame the classification reads (frame_count() if it would read on past the
 /// last frame). Everything it reads lies in [before k's motion, reach].
-inline StopKind classify_stop(const InferenceState& s, ObjectIndex k, std::size_t n,
-                              std::size_t* reach = nullptr) {
+HIFES_INLINE StopKind classify_stop(const InferenceState& s, ObjectIndex k, std::size_t n,
+                                    std::size_t* reach = nullptr)
+#if HIFES_BODIES
+{
   read_up_to(reach, n);
   const std::size_t no = s.object_count();
   const auto& m = s.states.object(k).movement;
@@ -266,6 +315,9 @@ inline StopKind classify_stop(const InferenceState& s, ObjectIndex k, std::size_
   if (!load && !box) load = support;
   return {load, box};
 }
+#else
+    ;
+#endif
 }  // namespace detail
 
 namespace detail {
@@ -285,7 +337,10 @@ struct EventCache {
 /// Why a kept event is right: a start or stop at n < from reads s_M at n - 1 and n; a LOAD or BOX,
 /// the stored pairs' values and the estimates up to its reach; and a pair stored since was never
 /// Near before from, which every LOAD, BOX and support needs at a frame it reads.
-inline std::vector<Event> extract_events_from(const InferenceState& s, EventCache& cache, std::size_t from) {
+HIFES_INLINE std::vector<Event> extract_events_from(const InferenceState& s, EventCache& cache,
+                                                    std::size_t from)
+#if HIFES_BODIES
+{
   std::vector<Event> kept, found;
   std::vector<std::size_t> kept_reach, found_reach;
   const auto stop = [&](ObjectIndex k, std::size_t n) {
@@ -351,6 +406,9 @@ inline std::vector<Event> extract_events_from(const InferenceState& s, EventCach
   cache.events = out;
   return out;
 }
+#else
+    ;
+#endif
 }  // namespace detail
 
 /// @brief All events of a state after the knowledge passes, sorted by frame, then type, then object.
@@ -362,9 +420,14 @@ inline std::vector<Event> extract_events_from(const InferenceState& s, EventCach
 /// first frame within gap_max where both are known. A stop that is a LOAD or a BOX is reported
 /// both as the stop and as that event.
 /// @pre estimate_positions() has run on @p s (run_knowledge() does it).
-[[nodiscard]] inline std::vector<Event> extract_events(const InferenceState& s) {
+[[nodiscard]] HIFES_INLINE std::vector<Event> extract_events(const InferenceState& s)
+#if HIFES_BODIES
+{
   detail::EventCache none;
   return detail::extract_events_from(s, none, 0);
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes

@@ -4,6 +4,7 @@
 /// @brief Task goals (at, on, in) and object usages (as-mat?, as-storage?, as-tray?, as-container?)
 /// from the events, the final state and the place regions (paper Sec. III-A, V-B).
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/infer/events.hpp>
 #include <hifes/infer/knowledge.hpp>
@@ -95,8 +96,10 @@ namespace detail {
 // the two move as one (both seen, velocities near v_thr) does not end a relation.
 // Sets @p motion_end to the frame the motion ends at when it does not (so the caller skips it).
 // @p reach (not null) is raised to the last frame read (detail::read_up_to()).
-inline bool moves_away(const InferenceState& s, ObjectIndex o, ObjectIndex c, std::size_t n,
-                       std::size_t& motion_end, std::size_t* reach = nullptr) {
+HIFES_INLINE bool moves_away(const InferenceState& s, ObjectIndex o, ObjectIndex c, std::size_t n,
+                             std::size_t& motion_end, std::size_t* reach = nullptr)
+#if HIFES_BODIES
+{
   const auto& mo = s.states.object(o).movement;
   const Eigen::Vector3d off0 = s.estimate(o, n - 1) - s.estimate(c, n - 1);
   std::size_t m = n;
@@ -113,12 +116,17 @@ inline bool moves_away(const InferenceState& s, ObjectIndex o, ObjectIndex c, st
   motion_end = m;
   return false;
 }
+#else
+    ;
+#endif
 
 // Does carrier c, starting to move at n, leave o behind: is o seen, in that motion or when it
 // ends, with its offset to c changed by more than a_disp? (K5 may have said o rode along while
 // it was still hidden under c; where o is seen again shows it did not.)
-inline bool leaves_behind(const InferenceState& s, ObjectIndex o, ObjectIndex c, std::size_t n,
-                          std::size_t* reach = nullptr) {
+HIFES_INLINE bool leaves_behind(const InferenceState& s, ObjectIndex o, ObjectIndex c, std::size_t n,
+                                std::size_t* reach = nullptr)
+#if HIFES_BODIES
+{
   const auto& mc = s.states.object(c).movement;
   const Eigen::Vector3d off0 = s.estimate(o, n - 1) - s.estimate(c, n - 1);
   std::size_t m = n;
@@ -134,15 +142,20 @@ inline bool leaves_behind(const InferenceState& s, ObjectIndex o, ObjectIndex c,
   read_up_to(reach, m);
   return m < s.frame_count();
 }
+#else
+    ;
+#endif
 
 // Where the relation of o on carrier c, scanned from frame @p n on, ends on its own: the first
 // frame before @p until at which o moves on its own (S_C != Yes, and it moves away from c) or c
 // goes away without it (learn_task()). @return that frame, or nullopt with @p n at the frame to
 // resume from (a later call with a larger @p until goes on as one call would). @p reach: as
 // moves_away().
-inline std::optional<std::size_t> relation_end_from(const InferenceState& s, ObjectIndex o, ObjectIndex c,
-                                                    std::size_t& n, std::size_t until,
-                                                    std::size_t* reach = nullptr) {
+HIFES_INLINE std::optional<std::size_t> relation_end_from(const InferenceState& s, ObjectIndex o,
+                                                          ObjectIndex c, std::size_t& n, std::size_t until,
+                                                          std::size_t* reach = nullptr)
+#if HIFES_BODIES
+{
   const auto& mk = s.states.object(o).movement;
   const auto& mc = s.states.object(c).movement;
   const auto& pc = s.states.pair(o, c).co_movement;
@@ -158,6 +171,9 @@ inline std::optional<std::size_t> relation_end_from(const InferenceState& s, Obj
   }
   return std::nullopt;
 }
+#else
+    ;
+#endif
 
 // A LOAD of c onto o whose c rests at (about) the height it rested at before being picked up
 // did not go onto o but over it: c is a container turned over o, if o fits under it (resting
@@ -165,8 +181,10 @@ inline std::optional<std::size_t> relation_end_from(const InferenceState& s, Obj
 // dishes of one kind nested into each other rest only millimetres higher, and are equally tall.
 // Returns the rise of c when it is such a cover. @p reach (not null) is raised to the last frame
 // read (all it reads before the event lies in the past).
-inline std::optional<double> cover_rise_of(const InferenceState& s, const Event& e,
-                                           std::size_t* reach = nullptr) {
+HIFES_INLINE std::optional<double> cover_rise_of(const InferenceState& s, const Event& e,
+                                                 std::size_t* reach = nullptr)
+#if HIFES_BODIES
+{
   read_up_to(reach, e.frame);
   if (!s.ext.covers || e.type != EventType::Load) return std::nullopt;
   const ObjectIndex c = e.object, o = *e.other;
@@ -186,6 +204,9 @@ inline std::optional<double> cover_rise_of(const InferenceState& s, const Event&
   if (!o_rest || *before - *o_rest < s.params.cover_fit) return std::nullopt;
   return rise;
 }
+#else
+    ;
+#endif
 
 // The relations of learn_task() in event order, each open one ended at the first own move of its
 // object. current[k] is the open relation of k; next[k] remembers how far it has been scanned,
@@ -273,7 +294,9 @@ class RelationTracker {
 
 // Hidden in a container from the start (K6) and taken out: (in k o) held until k was seen
 // coming out above o's centre. It ended, and it shows o's as-storage.
-inline void add_initial_containment(const InferenceState& s, LearnedTask& t) {
+HIFES_INLINE void add_initial_containment(const InferenceState& s, LearnedTask& t)
+#if HIFES_BODIES
+{
   const std::size_t nf = s.frame_count();
   for (ObjectIndex k = 0; k < s.object_count(); ++k) {
     const std::uint32_t o = s.occluder[k][0];
@@ -292,6 +315,9 @@ inline void add_initial_containment(const InferenceState& s, LearnedTask& t) {
     t.relations.push_back(r);
   }
 }
+#else
+    ;
+#endif
 
 // Whether @p r, ending at @p end (none: it holds on), is transient (Extensions::transient): it
 // ended within gap_max of its start.
@@ -341,7 +367,9 @@ struct TaskCache {
 // and as-tray? or as-container? when the carrier moved with S_C = Yes to more than a_disp from
 // where it was at the start while it held. The evidence over the frames before @p from is kept
 // in @p cache (and read from it where it holds the same relation: those frames are final).
-inline void add_usages(const InferenceState& s, LearnedTask& t, TaskCache& cache, std::size_t from) {
+HIFES_INLINE void add_usages(const InferenceState& s, LearnedTask& t, TaskCache& cache, std::size_t from)
+#if HIFES_BODIES
+{
   std::vector<TaskCache::Carry> kept(t.relations.size());
   for (std::size_t i = 0; i < t.relations.size(); ++i) {
     Relation& r = t.relations[i];
@@ -372,6 +400,9 @@ inline void add_usages(const InferenceState& s, LearnedTask& t, TaskCache& cache
   }
   cache.carry = std::move(kept);
 }
+#else
+    ;
+#endif
 
 // The place of @p places that contains @p p, if any (the first).
 template <typename Scalar>

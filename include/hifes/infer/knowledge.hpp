@@ -4,6 +4,7 @@
 /// @brief The knowledge K1..K5 (paper Sec. IV-D) and K6 (objects hidden from the start) as
 /// separate passes, and the fixpoint driver.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/grow.hpp>
 #include <hifes/infer/extensions.hpp>
 #include <hifes/infer/parameters.hpp>
@@ -188,8 +189,10 @@ namespace detail {
 
 /// Sets S_H(front, hidden) = One-way(front) at n, if it is Unknown and the hidden object has no
 /// other occluder at n and the front object is not itself hidden by the hidden one.
-inline bool set_one_way(InferenceState& s, ObjectIndex front, ObjectIndex hidden, std::size_t n,
-                        Source rule) {
+HIFES_INLINE bool set_one_way(InferenceState& s, ObjectIndex front, ObjectIndex hidden, std::size_t n,
+                              Source rule)
+#if HIFES_BODIES
+{
   const std::uint32_t cur = s.occluder[hidden][n];
   if (cur != no_object && cur != front) return false;
   if (s.occluder[front][n] == hidden) return false;
@@ -198,16 +201,26 @@ inline bool set_one_way(InferenceState& s, ObjectIndex front, ObjectIndex hidden
   s.occluder[hidden][n] = static_cast<std::uint32_t>(front);
   return true;
 }
+#else
+    ;
+#endif
 
-inline double distance_at(const InferenceState& s, ObjectIndex a, ObjectIndex b, std::size_t n) {
+HIFES_INLINE double distance_at(const InferenceState& s, ObjectIndex a, ObjectIndex b, std::size_t n)
+#if HIFES_BODIES
+{
   const Eigen::Vector3d d = s.position[a][n] - s.position[b][n];
   return d.allFinite() ? d.norm() : 0.0;  // Near by K3 alone: the continuing occluder comes first
 }
+#else
+    ;
+#endif
 
 /// True when the (a Rec, b Unrec) run starting at n ends, within gap_max, with b seen and a not
 /// (possibly after frames where neither is seen): b was missed, not hidden, and it is a that
 /// vanishes (into b). K1 then leaves the run to the swapped reading.
-inline bool swaps_soon(const InferenceState& s, ObjectIndex a, ObjectIndex b, std::size_t n) {
+HIFES_INLINE bool swaps_soon(const InferenceState& s, ObjectIndex a, ObjectIndex b, std::size_t n)
+#if HIFES_BODIES
+{
   const auto& times = s.states.times();
   const std::size_t nf = s.frame_count();
   std::size_t m = n;
@@ -215,21 +228,32 @@ inline bool swaps_soon(const InferenceState& s, ObjectIndex a, ObjectIndex b, st
   while (m < nf && !s.rec(a, m) && !s.rec(b, m) && times[m] - times[n] <= s.params.gap_max) ++m;
   return m < nf && s.rec(b, m) && !s.rec(a, m) && times[m] - times[n] <= s.params.gap_max;
 }
+#else
+    ;
+#endif
 
 /// True when b, unrecognized at n, is seen again within gap_max of n: a hiding that short, with
 /// nothing carried away or put back in that time, is a missed detection (A2's "nearby time"), and
 /// a put-on or put-into undone within it is no relation either. K1 does not start a run there.
-inline bool reappears_soon(const InferenceState& s, ObjectIndex b, std::size_t n) {
+HIFES_INLINE bool reappears_soon(const InferenceState& s, ObjectIndex b, std::size_t n)
+#if HIFES_BODIES
+{
   const auto& times = s.states.times();
   const std::size_t nf = s.frame_count();
   std::size_t m = n;
   while (m < nf && !s.rec(b, m) && times[m] - times[n] <= s.params.gap_max) ++m;
   return m < nf && s.rec(b, m) && times[m] - times[n] <= s.params.gap_max;
 }
+#else
+    ;
+#endif
 
 /// The last seen position of b, if b is unrecognized at n, was last seen at most gap_max before
 /// n, was not moving then, and nothing hid it since.
-inline std::optional<Eigen::Vector3d> held_position(const InferenceState& s, ObjectIndex b, std::size_t n) {
+HIFES_INLINE std::optional<Eigen::Vector3d> held_position(const InferenceState& s, ObjectIndex b,
+                                                          std::size_t n)
+#if HIFES_BODIES
+{
   const auto& times = s.states.times();
   std::size_t r = n;
   while (r > 0 && !s.rec(b, r - 1)) {
@@ -240,6 +264,9 @@ inline std::optional<Eigen::Vector3d> held_position(const InferenceState& s, Obj
   if (s.states.object(b).movement[r - 1] != Movement::No) return std::nullopt;
   return s.position[b][r - 1];
 }
+#else
+    ;
+#endif
 
 }  // namespace detail
 
@@ -267,7 +294,9 @@ inline std::optional<Eigen::Vector3d> held_position(const InferenceState& s, Obj
 /// @param n the frame
 /// @param earliest if not null, lowered to the earliest frame written (for the driver to revisit).
 /// @return the number of values filled.
-inline std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size_t* earliest = nullptr) {
+HIFES_INLINE std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size_t* earliest = nullptr)
+#if HIFES_BODIES
+{
   if (n == 0) return 0;
   std::size_t filled = 0;
   const std::size_t no = s.object_count();
@@ -337,11 +366,16 @@ inline std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size_t* ea
   }
   return filled;
 }
+#else
+    ;
+#endif
 
 /// @brief K2 at frame n: "if both targets become unrecognizable after One-way visual hierarchy is
 /// detected, the detection of the target in front failed": S_H(n-1) = One-way(f) and both
 /// unrecognized at n give S_H(n) = One-way(f).
-inline std::size_t apply_k2_at(InferenceState& s, std::size_t n) {
+HIFES_INLINE std::size_t apply_k2_at(InferenceState& s, std::size_t n)
+#if HIFES_BODIES
+{
   if (n == 0) return 0;
   std::size_t changed = 0;
   // Only pairs unrecognized both at n can fire, and only stored ones (a derived pair is never
@@ -356,12 +390,17 @@ inline std::size_t apply_k2_at(InferenceState& s, std::size_t n) {
   }
   return changed;
 }
+#else
+    ;
+#endif
 
 /// @brief K3 at frame n: "if One-way visual hierarchy continues after both targets become close,
 /// both continue to be close" (A3): S_H(n) One-way and S_D(n-1) = Near give S_D(n) = Near.
 ///
 /// Applied frame after frame this fills a whole One-way run whose frame before was Near.
-inline std::size_t apply_k3_at(InferenceState& s, std::size_t n) {
+HIFES_INLINE std::size_t apply_k3_at(InferenceState& s, std::size_t n)
+#if HIFES_BODIES
+{
   if (n == 0) return 0;
   std::size_t changed = 0;
   // A pair recognized both at n has its S_D(n) observed, which K3 cannot change: only the pairs
@@ -376,6 +415,9 @@ inline std::size_t apply_k3_at(InferenceState& s, std::size_t n) {
   }
   return changed;
 }
+#else
+    ;
+#endif
 
 namespace detail {
 template <typename F>
@@ -398,12 +440,17 @@ inline std::size_t apply_k3(InferenceState& s) { return detail::sweep(s, apply_k
 namespace detail {
 /// How many of @p h's slots belong to the frames before @p from (slots are given in frame
 /// order): the first slot from @p from on, or all of them. Reads only the frames from it on.
-inline std::size_t slots_before(const InferenceState::HiddenEstimates& h, std::size_t from) {
+HIFES_INLINE std::size_t slots_before(const InferenceState::HiddenEstimates& h, std::size_t from)
+#if HIFES_BODIES
+{
   for (std::size_t n = from; n < h.slot.size(); ++n) {
     if (h.slot[n] != InferenceState::no_slot) return h.slot[n];
   }
   return h.at.size();
 }
+#else
+    ;
+#endif
 }  // namespace detail
 
 /// @brief Computes InferenceState::estimate (and estimate_origin) from the positions, the
@@ -423,7 +470,9 @@ inline std::size_t slots_before(const InferenceState::HiddenEstimates& h, std::s
 /// @p from: the estimates before it are kept (the Observer's evaluations: final there, as an
 /// earlier run left them, every object seen before it); only the frames from it on are
 /// computed. 0, or no estimates yet: all.
-inline void estimate_positions(InferenceState& s, std::size_t from = 0) {
+HIFES_INLINE void estimate_positions(InferenceState& s, std::size_t from = 0)
+#if HIFES_BODIES
+{
   const std::size_t nf = s.frame_count(), no = s.object_count();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (s.hidden_estimates.size() != no) from = 0;
@@ -539,6 +588,9 @@ inline void estimate_positions(InferenceState& s, std::size_t from = 0) {
       set(k, n, s.estimate(k, first), {EstimateKind::First, no_object});
   }
 }
+#else
+    ;
+#endif
 
 /// @brief K6 (objects hidden at the start; the paper's Sec. V-C sketch): "If an unrecognizable
 /// object A becomes recognizable and it is close to another B at that time, A must have been
@@ -550,7 +602,9 @@ inline void estimate_positions(InferenceState& s, std::size_t from = 0) {
 /// sighting within gap_max), if closer than d_near, hid it. Over [0, f),
 /// S_H(b, a) = One-way(b) and S_D(a, b) = Near, both with source K6. estimate_positions() then
 /// puts a at b plus the offset they have at f. Monotone like the others: only Unknown values.
-inline std::size_t apply_k6(InferenceState& s) {
+HIFES_INLINE std::size_t apply_k6(InferenceState& s)
+#if HIFES_BODIES
+{
   std::size_t changed = 0;
   const std::size_t nf = s.frame_count(), no = s.object_count();
   const auto& times = s.states.times();
@@ -590,6 +644,9 @@ inline std::size_t apply_k6(InferenceState& s) {
   }
   return changed;
 }
+#else
+    ;
+#endif
 
 /// @brief K4 (tunnel effect): an object unrecognized over a run, seen before and after, that
 /// nothing hides anywhere in the run, moved (s_M = Yes over the run) if its positions before and
@@ -598,7 +655,9 @@ inline std::size_t apply_k6(InferenceState& s) {
 /// else it did not (No). @return the number of values filled.
 /// @p from: the runs that end before it are left as they are (the frames before it final, as
 /// the Observer's evaluations have them); 0: every run.
-inline std::size_t apply_k4(InferenceState& s, std::size_t from = 0) {
+HIFES_INLINE std::size_t apply_k4(InferenceState& s, std::size_t from = 0)
+#if HIFES_BODIES
+{
   std::size_t changed = 0;
   const std::size_t nf = s.frame_count();
   for (ObjectIndex k = 0; k < s.object_count(); ++k) {
@@ -624,6 +683,9 @@ inline std::size_t apply_k4(InferenceState& s, std::size_t from = 0) {
   }
   return changed;
 }
+#else
+    ;
+#endif
 
 namespace detail {
 /// Calls @p f(front, hidden, n, e, m) for each One-way run [n, e) of the stored pair @p ps (one
@@ -666,7 +728,9 @@ void for_each_k5_run(const InferenceState& s, const PairStates& ps, F&& f, std::
 /// Needs estimate_positions() to have run. Reading: docs/algorithm.md. @return the number of values filled.
 /// @p from: only the frames from it on are filled (those before final, as the Observer's
 /// evaluations have them; the runs that hold it are still read whole); 0: all.
-inline std::size_t apply_k5(InferenceState& s, std::size_t from = 0) {
+HIFES_INLINE std::size_t apply_k5(InferenceState& s, std::size_t from = 0)
+#if HIFES_BODIES
+{
   std::size_t changed = 0;
   // Only stored pairs: a derived pair is never One-way.
   for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
@@ -701,6 +765,9 @@ inline std::size_t apply_k5(InferenceState& s, std::size_t from = 0) {
   }
   return changed;
 }
+#else
+    ;
+#endif
 
 /// @brief What one pass of the fixpoint driver filled (KnowledgeReport::passes, KnowledgeHook).
 struct PassRecord {
@@ -734,7 +801,9 @@ using SourceCounts = std::array<std::size_t, static_cast<std::size_t>(Source::Un
 
 /// Adds to @p by the sources of @p s's values at the frames [from, to): the objects' s_M and the
 /// stored pairs' S_D, S_C and S_H (a derived pair holds only Observed and Unknown values).
-inline void count_sources(const InferenceState& s, std::size_t from, std::size_t to, SourceCounts& by) {
+HIFES_INLINE void count_sources(const InferenceState& s, std::size_t from, std::size_t to, SourceCounts& by)
+#if HIFES_BODIES
+{
   if (from >= to) return;
   const auto count = [&](const std::vector<Source>& sources) {
     // four tallies, summed at the end: consecutive equal sources do not wait on one counter
@@ -756,6 +825,9 @@ inline void count_sources(const InferenceState& s, std::size_t from, std::size_t
     count(p.hierarchy.sources());
   }
 }
+#else
+    ;
+#endif
 
 /// run_knowledge() on a state whose frames before @p from hold what run_knowledge() gives them
 /// already (final: the Observer's settled frames, copied from its last evaluation), and whose
@@ -763,8 +835,8 @@ inline void count_sources(const InferenceState& s, std::size_t from, std::size_t
 /// that began before it whole), and the estimates before it are kept. The same state as
 /// run_knowledge() on the whole (tests/test_observe_cache.cpp); the report's rounds, passes and
 /// values filled are those of the frames swept.
-inline KnowledgeReport run_knowledge_from(InferenceState& s, const KnowledgeSwitches& on,
-                                          const KnowledgeHook& hook, std::size_t from);
+HIFES_INLINE KnowledgeReport run_knowledge_from(InferenceState& s, const KnowledgeSwitches& on,
+                                                const KnowledgeHook& hook, std::size_t from);
 }  // namespace detail
 
 /// @brief Runs K1..K6 until nothing changes.
@@ -789,8 +861,10 @@ inline KnowledgeReport run_knowledge(InferenceState& s, const KnowledgeSwitches&
 }
 
 namespace detail {
-inline KnowledgeReport run_knowledge_from(InferenceState& s, const KnowledgeSwitches& on,
-                                          const KnowledgeHook& hook, std::size_t from) {
+HIFES_INLINE KnowledgeReport run_knowledge_from(InferenceState& s, const KnowledgeSwitches& on,
+                                                const KnowledgeHook& hook, std::size_t from)
+#if HIFES_BODIES
+{
   KnowledgeReport r;
   const auto record = [&](Source rule, std::size_t filled) {
     r.passes.push_back({r.rounds, rule, filled});
@@ -832,6 +906,9 @@ inline KnowledgeReport run_knowledge_from(InferenceState& s, const KnowledgeSwit
   }
   return r;
 }
+#else
+    ;
+#endif
 
 /// Where the knowledge of an Observer's evaluation may start: the state its last evaluation left
 /// (brought up to date in place by run_knowledge_in_place()) and the frame before which that is
@@ -862,8 +939,11 @@ using PositionFill = std::function<void(ObjectIndex, std::size_t, std::vector<Ei
 /// from @p raw.
 /// @return false (and @p done unchanged) when @p raw is not a longer stage of it (other objects,
 /// parameters or frames; other recognizability before @p from).
-inline bool sync_final(InferenceState& done, const InferenceState& raw, const std::vector<std::size_t>& dirty,
-                       std::size_t from, const PositionFill& fill = {}) {
+HIFES_INLINE bool sync_final(InferenceState& done, const InferenceState& raw,
+                             const std::vector<std::size_t>& dirty, std::size_t from,
+                             const PositionFill& fill = {})
+#if HIFES_BODIES
+{
   const std::size_t no = raw.object_count(), nf = raw.frame_count(), old = done.frame_count();
   if (done.object_count() != no || old > nf || from > old || dirty.size() != no ||
       done.position.size() != no || done.occluder.size() != no || !(done.params == raw.params) ||
@@ -922,6 +1002,9 @@ inline bool sync_final(InferenceState& done, const InferenceState& raw, const st
   }
   return true;
 }
+#else
+    ;
+#endif
 
 /// run_knowledge() on the raw state @p raw of a stream, computed in place in @p start.done, the
 /// state of an earlier stage whose frames before start.from are final: sync_final(), then
@@ -933,10 +1016,13 @@ inline bool sync_final(InferenceState& done, const InferenceState& raw, const st
 /// The sweep starts before any K1 bridge or held position that ends at start.from: those are
 /// written back from a later frame, so a sweep that found them already in place would let K2 or
 /// K3 fill the frames after with their own source, before K1 (the same values, another provenance).
-inline std::optional<KnowledgeReport> run_knowledge_in_place(KnowledgeStart& start, const InferenceState& raw,
-                                                             const std::vector<std::size_t>& dirty,
-                                                             const KnowledgeSwitches& on,
-                                                             const PositionFill& fill = {}) {
+HIFES_INLINE std::optional<KnowledgeReport> run_knowledge_in_place(KnowledgeStart& start,
+                                                                   const InferenceState& raw,
+                                                                   const std::vector<std::size_t>& dirty,
+                                                                   const KnowledgeSwitches& on,
+                                                                   const PositionFill& fill = {})
+#if HIFES_BODIES
+{
   start.current = false;
   if (start.done == nullptr) return std::nullopt;
   InferenceState& done = *start.done;
@@ -974,6 +1060,9 @@ inline std::optional<KnowledgeReport> run_knowledge_in_place(KnowledgeStart& sta
   start.current = true;
   return r;
 }
+#else
+    ;
+#endif
 }  // namespace detail
 
 }  // namespace hifes

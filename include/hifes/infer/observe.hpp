@@ -4,6 +4,7 @@
 /// @brief The whole observation phase: track sequence -> state variables -> K1..K6 -> events ->
 /// goals and usages, and their PDDL fact strings.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/extern_template.hpp>
 #include <hifes/infer/events.hpp>
 #include <hifes/infer/extensions.hpp>
@@ -85,8 +86,10 @@ struct ObserveOptions {
 
 /// @brief @p goals as sorted PDDL facts with the names @p objects: "(at dish-green shelf)",
 /// "(on a b)", "(in a b)".
-[[nodiscard]] inline std::vector<std::string> goal_strings(const std::vector<std::string>& objects,
-                                                           const std::vector<Goal>& goals) {
+[[nodiscard]] HIFES_INLINE std::vector<std::string> goal_strings(const std::vector<std::string>& objects,
+                                                                 const std::vector<Goal>& goals)
+#if HIFES_BODIES
+{
   std::vector<std::string> out;
   for (const auto& g : goals) {
     switch (g.kind) {
@@ -102,6 +105,9 @@ struct ObserveOptions {
   std::sort(out.begin(), out.end());
   return out;
 }
+#else
+    ;
+#endif
 
 /// @brief Everything observe() found, including the full state for timelines and explanations.
 struct ObserveResult {

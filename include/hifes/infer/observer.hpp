@@ -5,6 +5,7 @@
 /// goal so far reported as soon as no later frame can change it, and at the end exactly what
 /// observe() gives on the whole stream.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/infer/events.hpp>
 #include <hifes/infer/goals.hpp>
@@ -221,7 +222,9 @@ inline Settled settled_state(const InferenceState& s) { return SettledScan(s).ru
 /// True when no later frame can change event @p e of @p s, given @p settled: everything
 /// deciding it reads (up to its reach: classify_stop()) is final, the movement of its object
 /// and of every object it may be put on or into included.
-inline bool is_certain(const InferenceState& s, const Event& e, const Settled& settled) {
+HIFES_INLINE bool is_certain(const InferenceState& s, const Event& e, const Settled& settled)
+#if HIFES_BODIES
+{
   std::size_t reach = e.frame;
   if (e.type != EventType::Start) (void)classify_stop(s, e.object, e.frame, &reach);
   if (reach >= settled.frame || reach >= settled.movement[e.object]) return false;
@@ -231,6 +234,9 @@ inline bool is_certain(const InferenceState& s, const Event& e, const Settled& s
   }
   return true;
 }
+#else
+    ;
+#endif
 
 /// Which relations, usages and goals of an observed prefix no later frame can change
 /// (Observer). Given the events reported so far, per object x the frame ev[x] before which all

@@ -5,6 +5,7 @@
 /// goals in silence (times in milliseconds, positions in millimetres, observations of a frame in
 /// another object order), objects never seen, a gate that drops much of an object.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/infer/gate.hpp>
 #include <hifes/track/sequence.hpp>
@@ -119,8 +120,10 @@ class RunningMedian {
 
 // The frame period warning: a median period above max_period (times in milliseconds) or below
 // min_period (microseconds, or repeated frames).
-inline void frame_period_warning(std::optional<double> period, double t0, const SanityLimits& lim,
-                                 std::vector<Warning>& out) {
+HIFES_INLINE void frame_period_warning(std::optional<double> period, double t0, const SanityLimits& lim,
+                                       std::vector<Warning>& out)
+#if HIFES_BODIES
+{
   if (!period) return;
   const double median = *period;
   if (median > lim.max_period) {
@@ -135,6 +138,9 @@ inline void frame_period_warning(std::optional<double> period, double t0, const 
                    std::nullopt, 0, t0});
   }
 }
+#else
+    ;
+#endif
 
 // One frame-major pass over the observations (no copy): per object, the extent, the run of
 // implausibly fast frame pairs and the count seen; per pair, the first exchange of positions.

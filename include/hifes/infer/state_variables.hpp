@@ -3,6 +3,7 @@
 /// @file
 /// @brief The five state variables of Hi-Fes (paper Sec. IV-A) as types, with provenance per value.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/grow.hpp>
 #include <hifes/errors.hpp>
 
@@ -279,14 +280,19 @@ class StateSet;
 namespace detail {
 /// S_C from two objects' s_M and velocities (co_movement_of() in raw_state.hpp, which takes the
 /// parameters): the one formula for stored and derived pairs.
-inline CoMovement co_movement_rule(Movement m0, Movement m1, const Eigen::Vector3d& v0,
-                                   const Eigen::Vector3d& v1, double e_a, bool as_printed) noexcept {
+HIFES_INLINE CoMovement co_movement_rule(Movement m0, Movement m1, const Eigen::Vector3d& v0,
+                                         const Eigen::Vector3d& v1, double e_a, bool as_printed) noexcept
+#if HIFES_BODIES
+{
   if (m0 == Movement::Unknown || m1 == Movement::Unknown) return CoMovement::Unknown;
   if (m0 == Movement::No && m1 == Movement::No) return CoMovement::Unknown;
   if (m0 != m1) return CoMovement::No;
   const bool differ = (v0 - v1).norm() >= e_a;
   return differ != as_printed ? CoMovement::No : CoMovement::Yes;
 }
+#else
+    ;
+#endif
 }  // namespace detail
 
 /// @brief A read-only view of one state variable of one pair: a stored Timeline, or, for a pair

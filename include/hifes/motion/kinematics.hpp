@@ -121,41 +121,9 @@ class Chain {
   }
 
   /// @brief Forward kinematics and Jacobian together (the IK inner loop), unchecked sizes.
-  Isometry forward_unchecked(const VectorX& q, Jacobian* J) const {
-    Isometry T = Isometry::Identity();
-    int k = 0;
-    // axes and origins of movable joints, in the root frame
-    Eigen::Matrix<Scalar, 3, Eigen::Dynamic, 0, 3, max_chain_dof> axes(3, dof_), points(3, dof_);
-    JointType types[max_chain_dof];
-    for (std::size_t i = 0; i < joints_.size(); ++i) {
-      const auto& j = joints_[i];
-      T = T * origin_[i];
-      if (j.type == JointType::Fixed) continue;
-      const Vector3 a = T.linear() * j.axis;
-      axes.col(k) = a;
-      points.col(k) = T.translation();
-      if (j.type == JointType::Revolute) {
-        T.linear() = T.linear() * Eigen::AngleAxis<Scalar>(q[k], j.axis).toRotationMatrix();
-      } else {
-        T.translation() += a * q[k];
-      }
-      types[k] = j.type;
-      ++k;
-    }
-    if (J != nullptr) {
-      J->resize(6, dof_);
-      for (int c = 0; c < dof_; ++c) {
-        if (types[c] == JointType::Revolute) {
-          J->template block<3, 1>(0, c) = axes.col(c).cross(T.translation() - points.col(c));
-          J->template block<3, 1>(3, c) = axes.col(c);
-        } else {
-          J->template block<3, 1>(0, c) = axes.col(c);
-          J->template block<3, 1>(3, c).setZero();
-        }
-      }
-    }
-    return T;
-  }
+  /// Defined below the class, not inline, so that a unit of the compiled mode (where
+  /// `Chain<double>` is an `extern template`) does not instantiate it.
+  Isometry forward_unchecked(const VectorX& q, Jacobian* J) const;
 
  private:
   void check(const VectorX& q, const char* where) const {
@@ -177,6 +145,43 @@ class Chain {
   std::vector<Isometry> origin_;
   int dof_ = 0;
 };
+
+template <typename Scalar>
+typename Chain<Scalar>::Isometry Chain<Scalar>::forward_unchecked(const VectorX& q, Jacobian* J) const {
+  Isometry T = Isometry::Identity();
+  int k = 0;
+  // axes and origins of movable joints, in the root frame
+  Eigen::Matrix<Scalar, 3, Eigen::Dynamic, 0, 3, max_chain_dof> axes(3, dof_), points(3, dof_);
+  JointType types[max_chain_dof];
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const auto& j = joints_[i];
+    T = T * origin_[i];
+    if (j.type == JointType::Fixed) continue;
+    const Vector3 a = T.linear() * j.axis;
+    axes.col(k) = a;
+    points.col(k) = T.translation();
+    if (j.type == JointType::Revolute) {
+      T.linear() = T.linear() * Eigen::AngleAxis<Scalar>(q[k], j.axis).toRotationMatrix();
+    } else {
+      T.translation() += a * q[k];
+    }
+    types[k] = j.type;
+    ++k;
+  }
+  if (J != nullptr) {
+    J->resize(6, dof_);
+    for (int c = 0; c < dof_; ++c) {
+      if (types[c] == JointType::Revolute) {
+        J->template block<3, 1>(0, c) = axes.col(c).cross(T.translation() - points.col(c));
+        J->template block<3, 1>(3, c) = axes.col(c);
+      } else {
+        J->template block<3, 1>(0, c) = axes.col(c);
+        J->template block<3, 1>(3, c).setZero();
+      }
+    }
+  }
+  return T;
+}
 
 // The compiled mode (detail/extern_template.hpp).
 HIFES_EXTERN_TEMPLATE(class Chain<double>)

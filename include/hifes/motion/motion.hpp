@@ -10,6 +10,7 @@
 /// stands on the floor (MotionOptions::floor_z), never over a place's footprint; its lifter sets
 /// the height of body_link within the limits of aero.urdf.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/infer/observe.hpp>
 #include <hifes/motion/aero.hpp>
 #include <hifes/motion/ik.hpp>
@@ -231,11 +232,13 @@ struct MotionPlan {
 namespace detail {
 
 /// Least squares over the scene's rest equations (docs/motion.md, "Sizes and surfaces").
-inline void estimate_sizes(MotionScene& scene,
-                           const std::vector<std::pair<std::string, std::string>>& on_start,
-                           const std::vector<std::pair<std::string, std::string>>& on_end,
-                           const std::vector<std::pair<std::string, std::string>>& in_start,
-                           const std::vector<std::pair<std::string, std::string>>& in_end) {
+HIFES_INLINE void estimate_sizes(MotionScene& scene,
+                                 const std::vector<std::pair<std::string, std::string>>& on_start,
+                                 const std::vector<std::pair<std::string, std::string>>& on_end,
+                                 const std::vector<std::pair<std::string, std::string>>& in_start,
+                                 const std::vector<std::pair<std::string, std::string>>& in_end)
+#if HIFES_BODIES
+{
   const Eigen::Index no = static_cast<Eigen::Index>(scene.objects.size()),
                      np = static_cast<Eigen::Index>(scene.places.size());
   std::map<std::string, Eigen::Index> index;
@@ -300,24 +303,39 @@ inline void estimate_sizes(MotionScene& scene,
     scene.objects[static_cast<std::size_t>(k)].half_height = std::clamp(x[k], 0.005, 0.5);
   for (Eigen::Index q = 0; q < np; ++q) scene.places[static_cast<std::size_t>(q)].surface = x[no + q];
 }
+#else
+    ;
+#endif
 
 /// The arm a plan's arm object names: "left-arm" / "right-arm" (two hands; "left-arm-1" when an
 /// object took the name, see tidy_problem); nullopt for "arm".
-inline std::optional<Arm> named_arm(const std::string& n) {
+HIFES_INLINE std::optional<Arm> named_arm(const std::string& n)
+#if HIFES_BODIES
+{
   if (n.rfind("left-arm", 0) == 0) return Arm::Left;
   if (n.rfind("right-arm", 0) == 0) return Arm::Right;
   return std::nullopt;
 }
+#else
+    ;
+#endif
 
-inline double wrap_angle(double a) {
+HIFES_INLINE double wrap_angle(double a)
+#if HIFES_BODIES
+{
   constexpr double pi = 3.14159265358979323846;
   while (a > pi) a -= 2 * pi;
   while (a < -pi) a += 2 * pi;
   return a;
 }
+#else
+    ;
+#endif
 
 /// True when the base's footprint at @p b keeps @p gap from the footprint of @p r (separating axes).
-inline bool footprint_clear(const BasePose& b, const Place<double>& r, double gap) {
+HIFES_INLINE bool footprint_clear(const BasePose& b, const Place<double>& r, double gap)
+#if HIFES_BODIES
+{
   const Eigen::Vector2d fx(std::cos(b.yaw), std::sin(b.yaw)), fy(-fx.y(), fx.x());
   std::array<Eigen::Vector2d, 4> box;
   std::size_t i = 0;
@@ -335,13 +353,18 @@ inline bool footprint_clear(const BasePose& b, const Place<double>& r, double ga
   }
   return false;
 }
+#else
+    ;
+#endif
 
 /// True when the robot at @p b keeps opt.clearance from every place: its upper body (a vertical
 /// cylinder of AeroBase::torso_radius around body_link) from each place's footprint, and its
 /// wheel base from the footprint of each place that reaches lower than the wheel base's top (or
 /// of every place, without opt.base_under_places).
-inline bool clear_of_places(const BasePose& b, const MotionScene& scene, const ScenePlace& also,
-                            const MotionOptions& opt) {
+HIFES_INLINE bool clear_of_places(const BasePose& b, const MotionScene& scene, const ScenePlace& also,
+                                  const MotionOptions& opt)
+#if HIFES_BODIES
+{
   const auto check = [&](const ScenePlace& p) {
     const auto& r = p.region;
     const double dx = std::max({r.min.x() - b.x, 0.0, b.x - r.max.x()}),
@@ -354,11 +377,16 @@ inline bool clear_of_places(const BasePose& b, const MotionScene& scene, const S
     if (!check(p)) return false;
   return check(also);
 }
+#else
+    ;
+#endif
 
 /// Where a step's grasp point may sit in body_link for the base search: forward (m), sideways
 /// toward the arm (m), and above body_link (m). Read off the reach maps of the grasp frame
 /// approaching from above with all three waypoints of a step (docs/motion.md, "Reach").
-inline const std::array<std::array<double, 3>, 10>& stances() {
+HIFES_INLINE const std::array<std::array<double, 3>, 10>& stances()
+#if HIFES_BODIES
+{
   static const std::array<std::array<double, 3>, 10> s = {{{0.25, 0.25, -0.15},
                                                            {0.30, 0.20, -0.10},
                                                            {0.20, 0.40, -0.15},
@@ -371,6 +399,9 @@ inline const std::array<std::array<double, 3>, 10>& stances() {
                                                            {0.10, 0.70, 0.02}}};
   return s;
 }
+#else
+    ;
+#endif
 
 /// Reach envelope of one arm in body_link, measured with the IK (docs/motion.md): how far the
 /// grasp frame, approaching from above, gets from the shoulder, and how far above and below
@@ -381,12 +412,17 @@ struct Envelope {
   static constexpr double lateral = 0.71;  ///< furthest sideways reach of a whole step from body_link
 };
 
-inline bool in_envelope(const Eigen::Vector3d& body_p, Arm arm) {
+HIFES_INLINE bool in_envelope(const Eigen::Vector3d& body_p, Arm arm)
+#if HIFES_BODIES
+{
   const double sy = arm == Arm::Right ? -Envelope::shoulder_y : Envelope::shoulder_y;
   const double h = std::hypot(body_p.x() - Envelope::shoulder_x, body_p.y() - sy);
   const bool side = arm == Arm::Right ? body_p.y() < 0.15 : body_p.y() > -0.15;
   return side && h <= Envelope::radius && body_p.z() <= Envelope::above && body_p.z() >= -Envelope::below;
 }
+#else
+    ;
+#endif
 
 }  // namespace detail
 
@@ -442,9 +478,11 @@ inline std::string rounded_metres(double v) { return format_rounded(v, 3); }
 
 // An unreachable step: status, reason, the previous base (or the origin) and the waypoints with
 // no joints, so that the output says where they were.
-inline StepMotion unreached_step(StepMotion m, ReachStatus why, std::string reason, const StepWaypoints& wp,
-                                 const Eigen::Isometry3d& down, const std::optional<BasePose>& previous,
-                                 const MotionOptions& opt) {
+HIFES_INLINE StepMotion unreached_step(StepMotion m, ReachStatus why, std::string reason,
+                                       const StepWaypoints& wp, const Eigen::Isometry3d& down,
+                                       const std::optional<BasePose>& previous, const MotionOptions& opt)
+#if HIFES_BODIES
+{
   m.status = why;
   m.reason = std::move(reason);
   m.base = previous ? *previous : BasePose{};
@@ -461,6 +499,9 @@ inline StepMotion unreached_step(StepMotion m, ReachStatus why, std::string reas
   }
   return m;
 }
+#else
+    ;
+#endif
 
 // Candidate base poses in the order step_motion() tries them: for each edge of the place, each
 // stance (where the grasp point sits in body_link: forward, sideways to the arm, height) with the
@@ -468,10 +509,12 @@ inline StepMotion unreached_step(StepMotion m, ReachStatus why, std::string reas
 // with the waypoints in the arm's envelope; sorted by base motion from the previous pose (none
 // for the first step), then the nearer edge and the more comfortable stance; the previous pose
 // first when it is usable.
-inline std::vector<BasePose> candidate_bases(const MotionScene& scene, const ScenePlace& place, Arm arm,
-                                             const Eigen::Vector3d& grasp, const StepWaypoints& wp,
-                                             const std::optional<BasePose>& previous,
-                                             const MotionOptions& opt) {
+HIFES_INLINE std::vector<BasePose> candidate_bases(const MotionScene& scene, const ScenePlace& place, Arm arm,
+                                                   const Eigen::Vector3d& grasp, const StepWaypoints& wp,
+                                                   const std::optional<BasePose>& previous,
+                                                   const MotionOptions& opt)
+#if HIFES_BODIES
+{
   const Eigen::Vector2d home = previous ? Eigen::Vector2d(previous->x, previous->y) : Eigen::Vector2d::Zero();
   const double home_yaw = previous ? previous->yaw : 0.0,
                home_h = previous ? previous->height : AeroBase::body_max();
@@ -520,14 +563,19 @@ inline std::vector<BasePose> candidate_bases(const MotionScene& scene, const Sce
   for (const auto& c : cands) out.push_back(c.second);
   return out;
 }
+#else
+    ;
+#endif
 
 // The three waypoints solved with IK from base @p b, each grasp frame approaching from above and
 // turned about the vertical by the first of 0, ±0.5 ... ±2.5, 3.0 rad that IK reaches; stops at
 // the first waypoint none reaches. Counts the IK calls in @p ik_calls.
-inline std::vector<Waypoint> solve_waypoints(const Chain<double>& chain, const BasePose& b,
-                                             const StepWaypoints& wp, const Eigen::Isometry3d& down,
-                                             const Eigen::VectorXd& seed, const MotionOptions& opt,
-                                             int& ik_calls) {
+HIFES_INLINE std::vector<Waypoint> solve_waypoints(const Chain<double>& chain, const BasePose& b,
+                                                   const StepWaypoints& wp, const Eigen::Isometry3d& down,
+                                                   const Eigen::VectorXd& seed, const MotionOptions& opt,
+                                                   int& ik_calls)
+#if HIFES_BODIES
+{
   const std::array<double, 12> turns = {0.0, 0.5, -0.5, 1.0, -1.0, 1.5, -1.5, 2.0, -2.0, 2.5, -2.5, 3.0};
   const Eigen::Isometry3d world_T_body = b.body(opt.floor_z), body_T_world = world_T_body.inverse();
   std::vector<Waypoint> ws;
@@ -549,13 +597,18 @@ inline std::vector<Waypoint> solve_waypoints(const Chain<double>& chain, const B
   }
   return ws;
 }
+#else
+    ;
+#endif
 
 // Why no base pose reached the step, from the geometry: too high, too low, too far in from the
 // place's edges, or (none of these) no IK solution from the @p tried poses.
-inline std::pair<ReachStatus, std::string> why_unreachable(const ScenePlace& place,
-                                                           const Eigen::Vector3d& grasp,
-                                                           const StepWaypoints& wp, int tried,
-                                                           const MotionOptions& opt) {
+HIFES_INLINE std::pair<ReachStatus, std::string> why_unreachable(const ScenePlace& place,
+                                                                 const Eigen::Vector3d& grasp,
+                                                                 const StepWaypoints& wp, int tried,
+                                                                 const MotionOptions& opt)
+#if HIFES_BODIES
+{
   const auto& points = wp.points;
   const double hi = AeroBase::body_max(), lo = AeroBase::body_min();
   const double top = std::max({points[0].z(), points[1].z(), points[2].z()}) - opt.floor_z;
@@ -582,6 +635,9 @@ inline std::pair<ReachStatus, std::string> why_unreachable(const ScenePlace& pla
   return {ReachStatus::NoSolution,
           "no base pose of the " + std::to_string(tried) + " tried lets IK reach all three waypoints"};
 }
+#else
+    ;
+#endif
 
 }  // namespace detail
 
@@ -605,10 +661,13 @@ inline std::pair<ReachStatus, std::string> why_unreachable(const ScenePlace& pla
 /// @param previous the base pose of the previous step, if any
 /// @param seed the arm's joints to start IK from (its last solution, or zeros)
 /// @param opt clearances, search bound and IK settings
-[[nodiscard]] inline StepMotion step_motion(const MotionScene& scene, const ScenePlace& place, StepKind kind,
-                                            Arm arm, const Eigen::Vector3d& grasp, double above_before,
-                                            double above_after, const std::optional<BasePose>& previous,
-                                            const Eigen::VectorXd& seed, const MotionOptions& opt = {}) {
+[[nodiscard]] HIFES_INLINE StepMotion step_motion(const MotionScene& scene, const ScenePlace& place,
+                                                  StepKind kind, Arm arm, const Eigen::Vector3d& grasp,
+                                                  double above_before, double above_after,
+                                                  const std::optional<BasePose>& previous,
+                                                  const Eigen::VectorXd& seed, const MotionOptions& opt = {})
+#if HIFES_BODIES
+{
   HIFES_REQUIRE(grasp.allFinite() && std::isfinite(above_before) && std::isfinite(above_after),
                 "the step's target is not finite");
   StepMotion m;
@@ -642,9 +701,13 @@ inline std::pair<ReachStatus, std::string> why_unreachable(const ScenePlace& pla
       place, grasp, wp, std::min<int>(static_cast<int>(cands.size()), opt.max_bases), opt);
   return detail::unreached_step(m, why, std::move(reason), wp, down, previous, opt);
 }
+#else
+    ;
+#endif
 
 namespace detail {
 
+#if HIFES_BODIES
 // The work of plan_motion(): where each item is as the plan goes, who holds what, and each
 // step's target and motion. Its functions are plan_motion()'s phases: a step's target, its
 // solve, the arm choice and the commit.
@@ -840,6 +903,7 @@ class MotionPlanner {
   std::array<Eigen::VectorXd, 2> last_q_ = {Eigen::VectorXd::Zero(8), Eigen::VectorXd::Zero(8)};
   std::optional<BasePose> base_;
 };
+#endif
 
 }  // namespace detail
 
@@ -854,15 +918,23 @@ class MotionPlanner {
 /// place), on its surface; `place-on-*` on top of the lower object; `put-into-*` inside the
 /// container, on its bottom.
 /// @throws InvalidArgument on an unknown place or item of the plan.
-[[nodiscard]] inline MotionPlan plan_motion(const plan::Task& task, const std::vector<plan::ActionId>& plan,
-                                            const MotionScene& scene, const MotionOptions& opt = {}) {
+[[nodiscard]] HIFES_INLINE MotionPlan plan_motion(const plan::Task& task,
+                                                  const std::vector<plan::ActionId>& plan,
+                                                  const MotionScene& scene, const MotionOptions& opt = {})
+#if HIFES_BODIES
+{
   return detail::MotionPlanner(task, plan, scene, opt).run();
 }
+#else
+    ;
+#endif
 
 /// @brief The motion as text for people: per step its plan line and arm, a `base` line when the
 /// base moves, and each waypoint with its body_link target and joints (or why it is unreachable).
-inline void write_motion_text(std::ostream& out, const plan::Task& task,
-                              const std::vector<plan::ActionId>& plan, const MotionPlan& motion) {
+HIFES_INLINE void write_motion_text(std::ostream& out, const plan::Task& task,
+                                    const std::vector<plan::ActionId>& plan, const MotionPlan& motion)
+#if HIFES_BODIES
+{
   const auto num = [](double v, int digits) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -900,11 +972,16 @@ inline void write_motion_text(std::ostream& out, const plan::Task& task,
     }
   }
 }
+#else
+    ;
+#endif
 
 /// @brief The motion as one JSON object, format "hifes-motion-1" (docs/motion.md, "JSON").
-inline void write_motion_json(std::ostream& out, const plan::Task& task,
-                              const std::vector<plan::ActionId>& plan, const MotionPlan& motion,
-                              const MotionOptions& opt = {}) {
+HIFES_INLINE void write_motion_json(std::ostream& out, const plan::Task& task,
+                                    const std::vector<plan::ActionId>& plan, const MotionPlan& motion,
+                                    const MotionOptions& opt = {})
+#if HIFES_BODIES
+{
   const auto num = [](double v) { return detail::format_number(v); };
   const auto vec = [&](const Eigen::Vector3d& v) {
     return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
@@ -974,5 +1051,8 @@ inline void write_motion_json(std::ostream& out, const plan::Task& task,
   }
   out << "\n  ]\n}\n";
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes

@@ -11,6 +11,7 @@
 ///   IkOptions::position_only. Out: `ok|fail q1 .. qn position_error rotation_error`, the
 ///   joints with 12 decimals, the errors as %.3e. The seed is zero.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>
 #include <hifes/motion/ik.hpp>
@@ -30,8 +31,10 @@ namespace hifes {
 /// @brief FK of every line of @p in (the chain's joints), a pose per line on @p out.
 /// @throws ParseError at a line that is not dof() finite numbers, or has a joint outside its
 ///         limits; LimitError at a line over input_limits::kinematics.
-inline void fk_lines(std::istream& in, std::ostream& out, const Chain<double>& chain,
-                     const std::string& source = "<stdin>") {
+HIFES_INLINE void fk_lines(std::istream& in, std::ostream& out, const Chain<double>& chain,
+                           const std::string& source = "<stdin>")
+#if HIFES_BODIES
+{
   const auto n = static_cast<std::size_t>(chain.dof());
   for_each_number_line(in, source, n, std::to_string(n) + " joint angles in radians",
                        [&](const std::vector<double>& v, std::size_t no) {
@@ -48,13 +51,18 @@ inline void fk_lines(std::istream& in, std::ostream& out, const Chain<double>& c
                          out << buf;
                        });
 }
+#else
+    ;
+#endif
 
 /// @brief IK of every line of @p in (a pose, or a position with IkOptions::position_only),
 /// from the zero seed with @p opt; the answer per line on @p out.
 /// @throws ParseError at a line of the wrong count, a non-finite number or a quaternion that
 ///         is not of unit norm; LimitError at a line over input_limits::kinematics.
-inline void ik_lines(std::istream& in, std::ostream& out, const Chain<double>& chain,
-                     const IkOptions& opt = {}, const std::string& source = "<stdin>") {
+HIFES_INLINE void ik_lines(std::istream& in, std::ostream& out, const Chain<double>& chain,
+                           const IkOptions& opt = {}, const std::string& source = "<stdin>")
+#if HIFES_BODIES
+{
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(chain.dof());
   const char* what = opt.position_only ? "px py pz" : "px py pz qw qx qy qz";
   for_each_number_line(
@@ -80,5 +88,8 @@ inline void ik_lines(std::istream& in, std::ostream& out, const Chain<double>& c
         out << buf;
       });
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes

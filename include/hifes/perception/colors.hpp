@@ -4,6 +4,7 @@
 /// @brief The colours the renderer gives objects (from a colour word in the name), and the
 /// tracker models that match them.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/perception/image.hpp>
 #include <hifes/perception/tracker.hpp>
@@ -33,7 +34,9 @@ inline constexpr NamedColor palette[] = {{"red", {220, 30, 30}},     {"orange", 
                                          {"purple", {140, 50, 200}}, {"pink", {230, 60, 160}}};
 /// Each name's palette index: its first colour word, else the first one no other object uses
 /// (-1 when none is left).
-inline std::vector<int> palette_indices(const std::vector<std::string>& names) {
+HIFES_INLINE std::vector<int> palette_indices(const std::vector<std::string>& names)
+#if HIFES_BODIES
+{
   std::vector<int> which(names.size(), -1);
   for (std::size_t k = 0; k < names.size(); ++k) {
     std::size_t best = std::string::npos;
@@ -49,12 +52,17 @@ inline std::vector<int> palette_indices(const std::vector<std::string>& names) {
   }
   return which;
 }
+#else
+    ;
+#endif
 }  // namespace detail
 
 /// @brief Why the renderer cannot colour @p names so that the tracker tells them apart: the
 /// index of the object concerned and the message, or nullopt when it can (object_colors()).
-[[nodiscard]] inline std::optional<std::pair<std::size_t, std::string>> color_fault(
-    const std::vector<std::string>& names) {
+[[nodiscard]] HIFES_INLINE std::optional<std::pair<std::size_t, std::string>> color_fault(
+    const std::vector<std::string>& names)
+#if HIFES_BODIES
+{
   const auto which = detail::palette_indices(names);
   for (std::size_t k = 0; k < names.size(); ++k) {
     if (which[k] < 0)
@@ -69,17 +77,25 @@ inline std::vector<int> palette_indices(const std::vector<std::string>& names) {
   }
   return std::nullopt;
 }
+#else
+    ;
+#endif
 
 /// @brief The colour the renderer gives an object: from a colour word in its name (red, orange,
 /// yellow, green, cyan, blue, purple, pink), else the first palette colour no other object uses.
 /// @throws InvalidArgument with color_fault()'s message when two objects would share a colour.
-[[nodiscard]] inline std::vector<Rgb> object_colors(const std::vector<std::string>& names) {
+[[nodiscard]] HIFES_INLINE std::vector<Rgb> object_colors(const std::vector<std::string>& names)
+#if HIFES_BODIES
+{
   if (const auto fault = color_fault(names))
     ::hifes::detail::fail_precondition("object_colors", fault->second);
   std::vector<Rgb> out;
   for (int w : detail::palette_indices(names)) out.push_back(detail::palette[w].rgb);
   return out;
 }
+#else
+    ;
+#endif
 
 /// @brief The person's skin, drawn for hands and arms.
 inline constexpr Rgb skin_color{225, 175, 150};
@@ -87,7 +103,9 @@ inline constexpr Rgb skin_color{225, 175, 150};
 /// @brief The tracker's model of an object the renderer draws in @p rgb: hue within 12 degrees,
 /// saturation at least 0.55 (skin and furniture stay below), value at least 0.2; the size gate
 /// from the object's shape (see docs/perception.md).
-[[nodiscard]] inline ObjectModel model_for(const sim::SimObject& o, Rgb rgb) {
+[[nodiscard]] HIFES_INLINE ObjectModel model_for(const sim::SimObject& o, Rgb rgb)
+#if HIFES_BODIES
+{
   float h, s, v;
   rgb_to_hsv(rgb, h, s, v);
   ObjectModel m;
@@ -123,5 +141,8 @@ inline constexpr Rgb skin_color{225, 175, 150};
   m.size.min_area = mm(m.size.min_area);
   return m;
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes::perception

@@ -4,6 +4,7 @@
 /// @brief A generated demonstration drawn frame by frame (DemoRenderer), and written as a frame
 /// directory the tracker reads (render_demonstration(), `hifes render`).
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/random.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>
@@ -261,9 +262,11 @@ inline constexpr std::size_t render_max_frame_pixels = std::size_t{1} << 22;
 /// @throws ParseError at the `object` line of the second of two objects the renderer cannot
 ///         tell apart by colour (color_fault()); LimitError beyond render_max_pixels or
 ///         render_max_frame_pixels; InvalidArgument naming the path when it cannot be written.
-inline std::size_t render_demonstration(const std::string& dir, sim::Script script, std::uint64_t seed,
-                                        const RenderOptions& opt = {},
-                                        const std::string& source = "<script>") {
+HIFES_INLINE std::size_t render_demonstration(const std::string& dir, sim::Script script, std::uint64_t seed,
+                                              const RenderOptions& opt = {},
+                                              const std::string& source = "<script>")
+#if HIFES_BODIES
+{
   script.tracker.dropout = 0.0;
   std::vector<std::string> names;
   for (const auto& o : script.objects) names.push_back(canonical_name(o.name));
@@ -296,5 +299,8 @@ inline std::size_t render_demonstration(const std::string& dir, sim::Script scri
   ::hifes::write_file(dir + "/truth.txt", [&](std::ostream& o) { sim::write_truth(o, demo.truth); });
   return frames.size();
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes::perception

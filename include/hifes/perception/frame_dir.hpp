@@ -7,6 +7,7 @@
 /// pose of that frame) and the PPM / 16-bit PGM images. track_directory() runs the tracker on
 /// it and gives the track sequence that `hifes observe` reads.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/perception/image.hpp>
 #include <hifes/perception/tracker.hpp>
 #include <hifes/track/sequence.hpp>
@@ -35,7 +36,9 @@ struct FrameEntry {
 };
 
 /// @brief The text of an objects file.
-[[nodiscard]] inline std::string format_objects(const ObjectsFile& f) {
+[[nodiscard]] HIFES_INLINE std::string format_objects(const ObjectsFile& f)
+#if HIFES_BODIES
+{
   using ::hifes::detail::format_number;
   std::string s =
       "# hifes objects 1\n# object NAME hue MIN MAX sat MIN MAX val MIN MAX points MIN extent MIN MAX area "
@@ -57,11 +60,16 @@ struct FrameEntry {
   }
   return s;
 }
+#else
+    ;
+#endif
 
 /// @brief Parses an objects file. @throws ParseError naming the line and column of the fault
 /// (unknown keyword, missing or bad number, empty colour model, bad gate, duplicate name).
-[[nodiscard]] inline ObjectsFile parse_objects(const std::string& text,
-                                               const std::string& source = "<objects>") {
+[[nodiscard]] HIFES_INLINE ObjectsFile parse_objects(const std::string& text,
+                                                     const std::string& source = "<objects>")
+#if HIFES_BODIES
+{
   ObjectsFile f;
   using ::hifes::detail::fail_parse;
   detail::for_each_line(text, [&](std::size_t line, const std::vector<::hifes::detail::Field>& w) {
@@ -130,9 +138,14 @@ struct FrameEntry {
   if (f.models.empty()) fail_parse(source, 1, 1, "the objects file models no object");
   return f;
 }
+#else
+    ;
+#endif
 
 /// @brief The text of frames.txt.
-[[nodiscard]] inline std::string format_frames(const std::vector<FrameEntry>& frames) {
+[[nodiscard]] HIFES_INLINE std::string format_frames(const std::vector<FrameEntry>& frames)
+#if HIFES_BODIES
+{
   using ::hifes::detail::format_number;
   std::string s =
       "# hifes frames 1\n# time color depth [x y z qw qx qy qz: this frame's camera pose, else "
@@ -148,12 +161,17 @@ struct FrameEntry {
   }
   return s;
 }
+#else
+    ;
+#endif
 
 /// @brief Parses frames.txt. Times must increase strictly; file names must be plain names in the
 /// directory (no '/', no "..").
 /// @throws ParseError naming the line and column of the fault.
-[[nodiscard]] inline std::vector<FrameEntry> parse_frames(const std::string& text,
-                                                          const std::string& source = "<frames>") {
+[[nodiscard]] HIFES_INLINE std::vector<FrameEntry> parse_frames(const std::string& text,
+                                                                const std::string& source = "<frames>")
+#if HIFES_BODIES
+{
   std::vector<FrameEntry> out;
   using ::hifes::detail::fail_parse;
   detail::for_each_line(text, [&](std::size_t line, const std::vector<::hifes::detail::Field>& w) {
@@ -201,6 +219,9 @@ struct FrameEntry {
   }
   return out;
 }
+#else
+    ;
+#endif
 
 /// @brief A frame directory, read: its camera, objects and frame list.
 struct FrameDirectory {
@@ -233,7 +254,9 @@ struct FrameDirectory {
 
 /// @brief Reads the text files of a frame directory (images are read frame by frame by load()).
 /// @throws InvalidArgument / ParseError naming the file and line.
-[[nodiscard]] inline FrameDirectory read_frame_directory(const std::string& dir) {
+[[nodiscard]] HIFES_INLINE FrameDirectory read_frame_directory(const std::string& dir)
+#if HIFES_BODIES
+{
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
     ::hifes::detail::fail_input(dir + ": is not a frame directory (" +
@@ -249,11 +272,16 @@ struct FrameDirectory {
   d.frames = parse_frames(read_text_file(dir + "/frames.txt", input_limits::frame_text), dir + "/frames.txt");
   return d;
 }
+#else
+    ;
+#endif
 
 /// @brief Writes one frame's images as NNNNNN.ppm and NNNNNN.pgm in @p dir and returns its entry
 /// (with the pose when it differs from @p default_pose).
-inline FrameEntry write_frame(const std::string& dir, std::size_t index, const RgbdFrame& f,
-                              const Eigen::Isometry3d& default_pose) {
+HIFES_INLINE FrameEntry write_frame(const std::string& dir, std::size_t index, const RgbdFrame& f,
+                                    const Eigen::Isometry3d& default_pose)
+#if HIFES_BODIES
+{
   char base[32];
   std::snprintf(base, sizeof base, "%06zu", index);
   FrameEntry e;
@@ -266,20 +294,30 @@ inline FrameEntry write_frame(const std::string& dir, std::size_t index, const R
     e.world_T_camera = f.camera.world_T_camera;
   return e;
 }
+#else
+    ;
+#endif
 
 /// @brief Writes the text files of a frame directory: camera.txt, objects.txt and frames.txt
 /// (the images are written frame by frame with write_frame()).
-inline void write_frame_directory(const std::string& dir, const Camera& camera, const ObjectsFile& objects,
-                                  const std::vector<FrameEntry>& frames) {
+HIFES_INLINE void write_frame_directory(const std::string& dir, const Camera& camera,
+                                        const ObjectsFile& objects, const std::vector<FrameEntry>& frames)
+#if HIFES_BODIES
+{
   detail::write_binary(dir + "/camera.txt", format_camera(camera));
   detail::write_binary(dir + "/objects.txt", format_objects(objects));
   detail::write_binary(dir + "/frames.txt", format_frames(frames));
 }
+#else
+    ;
+#endif
 
 /// @brief Runs @p tracker (made from the directory's models) over every frame of @p d.
 /// @throws InvalidArgument / ParseError on the first bad frame, naming its files.
-[[nodiscard]] inline TrackSequence<double> track_directory(const FrameDirectory& d,
-                                                           const TrackerOptions& opt = {}) {
+[[nodiscard]] HIFES_INLINE TrackSequence<double> track_directory(const FrameDirectory& d,
+                                                                 const TrackerOptions& opt = {})
+#if HIFES_BODIES
+{
   Tracker tracker(d.objects.models, opt);
   auto seq = tracker.make_sequence();
   for (const auto& p : d.objects.places) seq.add_place(p.name, p.min, p.max);
@@ -290,5 +328,8 @@ inline void write_frame_directory(const std::string& dir, const Camera& camera, 
   }
   return seq;
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes::perception

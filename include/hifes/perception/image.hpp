@@ -11,6 +11,7 @@
 /// metres; 0 means no return. NaN, infinite and negative depths are refused, not read as "no
 /// return": a driver that writes NaN for no return must map it to 0 first (see to_depth_image()).
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>
@@ -151,7 +152,9 @@ struct RgbdFrame {
 /// @brief Checks that @p color and @p depth fit @p camera: same size as the intrinsics, every
 /// depth finite and non-negative, focal lengths positive.
 /// @throws InvalidArgument naming the fault (and the first bad pixel).
-inline void check_frame(const ColorImage& color, const DepthImage& depth, const Camera& camera) {
+HIFES_INLINE void check_frame(const ColorImage& color, const DepthImage& depth, const Camera& camera)
+#if HIFES_BODIES
+{
   camera.check();
   const auto& k = camera.intrinsics;
   HIFES_REQUIRE(color.width == k.width && color.height == k.height &&
@@ -174,20 +177,30 @@ inline void check_frame(const ColorImage& color, const DepthImage& depth, const 
     }
   }
 }
+#else
+    ;
+#endif
 
 /// @brief A depth image from a driver's float buffer where NaN or 0 means no return (as ROS's
 /// 32FC1): NaN becomes 0; negative or infinite values are still refused by check_frame().
-[[nodiscard]] inline DepthImage to_depth_image(int width, int height, const float* metres) {
+[[nodiscard]] HIFES_INLINE DepthImage to_depth_image(int width, int height, const float* metres)
+#if HIFES_BODIES
+{
   DepthImage d(width, height);
   for (std::size_t i = 0; i < d.size(); ++i) d.data[i] = std::isnan(metres[i]) ? 0.0f : metres[i];
   return d;
 }
+#else
+    ;
+#endif
 
 namespace detail {
 
 /// Writes @p bytes to the file at @p path, closed and checked.
 /// @throws InvalidArgument "PATH: cannot write: REASON" (a missing folder, a full disk).
-inline void write_binary(const std::string& path, const std::string& bytes) {
+HIFES_INLINE void write_binary(const std::string& path, const std::string& bytes)
+#if HIFES_BODIES
+{
   std::ofstream out(path, std::ios::binary);
   if (!out) ::hifes::detail::fail_input(path + ": cannot write: " + std::strerror(errno));
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
@@ -195,6 +208,9 @@ inline void write_binary(const std::string& path, const std::string& bytes) {
   if (out.fail())
     ::hifes::detail::fail_input(path + ": cannot write (the disk is full or the file was removed)");
 }
+#else
+    ;
+#endif
 
 /// A Netpbm header: magic, width, height, maxval, then exactly one whitespace byte.
 struct PnmHeader {
@@ -206,7 +222,9 @@ struct PnmHeader {
   ::hifes::detail::fail_parse(source, 1, offset + 1, what);
 }
 
-inline PnmHeader parse_pnm_header(const std::string& b, const char* magic, const std::string& source) {
+HIFES_INLINE PnmHeader parse_pnm_header(const std::string& b, const char* magic, const std::string& source)
+#if HIFES_BODIES
+{
   if (b.size() < 2 || b[0] != magic[0] || b[1] != magic[1])
     pnm_fail(source, 0,
              std::string("not a binary ") + (magic[1] == '6' ? "PPM (P6)" : "PGM (P5)") +
@@ -252,12 +270,17 @@ inline PnmHeader parse_pnm_header(const std::string& b, const char* magic, const
   h.raster = i + 1;
   return h;
 }
+#else
+    ;
+#endif
 
 }  // namespace detail
 
 /// @brief Parses a binary PPM (P6, maxval 1..255) held in @p bytes.
 /// @throws ParseError with the byte offset (as line 1, column offset+1) of the fault.
-[[nodiscard]] inline ColorImage parse_ppm(const std::string& bytes, const std::string& source = "<ppm>") {
+[[nodiscard]] HIFES_INLINE ColorImage parse_ppm(const std::string& bytes, const std::string& source = "<ppm>")
+#if HIFES_BODIES
+{
   const auto h = detail::parse_pnm_header(bytes, "P6", source);
   if (h.maxval > 255)
     detail::pnm_fail(source, h.raster - 1,
@@ -282,12 +305,17 @@ inline PnmHeader parse_pnm_header(const std::string& b, const char* magic, const
     img.data[i] = Rgb{scale(p[3 * i]), scale(p[3 * i + 1]), scale(p[3 * i + 2])};
   return img;
 }
+#else
+    ;
+#endif
 
 /// @brief Parses a binary PGM (P5) of depth in millimetres (maxval up to 65535, big-endian
 /// 16-bit samples when maxval > 255); 0 is no return.
 /// @throws ParseError with the byte offset of the fault.
-[[nodiscard]] inline DepthImage parse_depth_pgm(const std::string& bytes,
-                                                const std::string& source = "<pgm>") {
+[[nodiscard]] HIFES_INLINE DepthImage parse_depth_pgm(const std::string& bytes,
+                                                      const std::string& source = "<pgm>")
+#if HIFES_BODIES
+{
   const auto h = detail::parse_pnm_header(bytes, "P5", source);
   const std::size_t n = static_cast<std::size_t>(h.width) * static_cast<std::size_t>(h.height);
   const std::size_t bps = h.maxval > 255 ? 2 : 1;
@@ -310,9 +338,14 @@ inline PnmHeader parse_pnm_header(const std::string& b, const char* magic, const
   }
   return img;
 }
+#else
+    ;
+#endif
 
 /// @brief The bytes of a binary PPM (P6, maxval 255).
-[[nodiscard]] inline std::string format_ppm(const ColorImage& img) {
+[[nodiscard]] HIFES_INLINE std::string format_ppm(const ColorImage& img)
+#if HIFES_BODIES
+{
   std::string out = "P6\n" + std::to_string(img.width) + " " + std::to_string(img.height) + "\n255\n";
   const std::size_t head = out.size();
   out.resize(head + 3 * img.size());
@@ -323,10 +356,15 @@ inline PnmHeader parse_pnm_header(const std::string& b, const char* magic, const
   }
   return out;
 }
+#else
+    ;
+#endif
 
 /// @brief The bytes of a 16-bit binary PGM of @p depth in millimetres (rounded; 0 stays 0).
 /// @throws InvalidArgument on a depth that is not finite, negative, or beyond 65.535 m.
-[[nodiscard]] inline std::string format_depth_pgm(const DepthImage& depth) {
+[[nodiscard]] HIFES_INLINE std::string format_depth_pgm(const DepthImage& depth)
+#if HIFES_BODIES
+{
   std::string out = "P5\n" + std::to_string(depth.width) + " " + std::to_string(depth.height) + "\n65535\n";
   const std::size_t head = out.size();
   out.resize(head + 2 * depth.size());
@@ -341,11 +379,16 @@ inline PnmHeader parse_pnm_header(const std::string& b, const char* magic, const
   }
   return out;
 }
+#else
+    ;
+#endif
 
 namespace detail {
 /// Reads a PNM file whole, after its header: an image over max_image_pixels is refused
 /// (LimitError) from the first KiB, before its raster is read.
-inline std::string read_pnm(const std::string& path, const char* magic) {
+HIFES_INLINE std::string read_pnm(const std::string& path, const char* magic)
+#if HIFES_BODIES
+{
   std::ifstream in = open_input(path, input_limits::image);
   std::string head(1024, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
@@ -361,6 +404,9 @@ inline std::string read_pnm(const std::string& path, const char* magic) {
   ss << head << in.rdbuf();
   return ss.str();
 }
+#else
+    ;
+#endif
 }  // namespace detail
 
 /// @brief Reads a PPM file. @throws InvalidArgument / ParseError; LimitError over max_image_pixels.
@@ -383,7 +429,9 @@ inline void write_depth_pgm(const std::string& path, const DepthImage& d) {
 // --- the camera file ------------------------------------------------------------------------
 
 /// @brief The text of a camera file (docs/perception.md): intrinsics and world_T_camera.
-[[nodiscard]] inline std::string format_camera(const Camera& c) {
+[[nodiscard]] HIFES_INLINE std::string format_camera(const Camera& c)
+#if HIFES_BODIES
+{
   const auto& k = c.intrinsics;
   const Eigen::Quaterniond q(c.world_T_camera.linear());
   const Eigen::Vector3d t = c.world_T_camera.translation();
@@ -399,11 +447,16 @@ inline void write_depth_pgm(const std::string& path, const DepthImage& d) {
        format_number(q.z()) + "  # quaternion w x y z\n";
   return s;
 }
+#else
+    ;
+#endif
 
 namespace detail {
 /// Numbers after a keyword on one line of a text file; errors name the line and column.
-inline std::vector<double> numbers(const std::vector<::hifes::detail::Field>& w, std::size_t first,
-                                   std::size_t count, const std::string& source, std::size_t line) {
+HIFES_INLINE std::vector<double> numbers(const std::vector<::hifes::detail::Field>& w, std::size_t first,
+                                         std::size_t count, const std::string& source, std::size_t line)
+#if HIFES_BODIES
+{
   if (w.size() != first + count)
     ::hifes::detail::fail_parse(source, line, w.empty() ? 1 : w[0].column,
                                 "'" + std::string(w[0].text) + "' takes " + std::to_string(count) +
@@ -420,6 +473,9 @@ inline std::vector<double> numbers(const std::vector<::hifes::detail::Field>& w,
   }
   return out;
 }
+#else
+    ;
+#endif
 
 /// Lines without comments ('#' to the end of the line) and blank lines, numbered from 1.
 template <typename F>
@@ -443,7 +499,10 @@ void for_each_line(const std::string& text, F&& f) {
 /// @brief Parses a camera file. Every key (width, height, fx, fy, cx, cy, position,
 /// orientation) must appear exactly once; the orientation is normalised (it must not be zero).
 /// @throws ParseError naming the line and column of the fault.
-[[nodiscard]] inline Camera parse_camera(const std::string& text, const std::string& source = "<camera>") {
+[[nodiscard]] HIFES_INLINE Camera parse_camera(const std::string& text,
+                                               const std::string& source = "<camera>")
+#if HIFES_BODIES
+{
   Camera c;
   std::vector<std::string> seen;
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
@@ -497,6 +556,9 @@ void for_each_line(const std::string& text, F&& f) {
   c.world_T_camera.translation() = t;
   return c;
 }
+#else
+    ;
+#endif
 
 /// @brief Reads a camera file. @throws InvalidArgument / ParseError.
 [[nodiscard]] inline Camera read_camera(const std::string& path) {

@@ -4,6 +4,7 @@
 /// @brief Pictures of frames: a PNG encoder (fixed-code deflate, no zlib) and an SVG of a colour
 /// frame with the tracker's detections drawn over it (docs/perception.md shows one).
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/input.hpp>
 #include <hifes/perception/frame_dir.hpp>
 #include <hifes/perception/image.hpp>
@@ -23,7 +24,9 @@ namespace detail {
 
 /// Deflate (RFC 1951) with the fixed Huffman codes and greedy LZ77 matching over a 32 KiB window
 /// (hash chains of 3-byte prefixes): small, dependency-free, and plenty for rendered frames.
-inline std::string deflate_fixed(const std::string& in) {
+HIFES_INLINE std::string deflate_fixed(const std::string& in)
+#if HIFES_BODIES
+{
   // Over 80 lines: the bit writer, the RFC's length and distance tables and the matcher share
   // the output state; the tables are data, not steps.
   std::string out;
@@ -110,12 +113,17 @@ inline std::string deflate_fixed(const std::string& in) {
   if (nbits > 0) out.push_back(static_cast<char>(acc & 0xff));
   return out;
 }
+#else
+    ;
+#endif
 
 }  // namespace detail
 
 /// @brief The bytes of a PNG of @p img (8-bit RGB; per row the None, Sub or Up filter with the
 /// smallest sum, then deflate with fixed codes: no zlib needed).
-[[nodiscard]] inline std::string format_png(const ColorImage& img) {
+[[nodiscard]] HIFES_INLINE std::string format_png(const ColorImage& img)
+#if HIFES_BODIES
+{
   static const auto crc_table = [] {
     std::array<std::uint32_t, 256> t{};
     for (std::uint32_t n = 0; n < 256; ++n) {
@@ -177,9 +185,14 @@ inline std::string deflate_fixed(const std::string& in) {
   chunk("IEND", "");
   return out;
 }
+#else
+    ;
+#endif
 
 /// @brief Base64 of @p bytes (RFC 4648, padded).
-[[nodiscard]] inline std::string base64(const std::string& bytes) {
+[[nodiscard]] HIFES_INLINE std::string base64(const std::string& bytes)
+#if HIFES_BODIES
+{
   static const char* const abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((bytes.size() + 2) / 3 * 4);
@@ -195,20 +208,31 @@ inline std::string deflate_fixed(const std::string& in) {
   }
   return out;
 }
+#else
+    ;
+#endif
 
 /// @brief Writes the base64 of @p bytes (RFC 4648, padded) to @p out, 48 KiB at a time.
-inline void write_base64(std::ostream& out, const std::string& bytes) {
+HIFES_INLINE void write_base64(std::ostream& out, const std::string& bytes)
+#if HIFES_BODIES
+{
   constexpr std::size_t piece = 3 * 16384;
   for (std::size_t at = 0; at < bytes.size(); at += piece) out << base64(bytes.substr(at, piece));
 }
+#else
+    ;
+#endif
 
 /// @brief An SVG of @p frame's colour image with each model's largest cluster boxed: a solid box,
 /// a cross at the centroid's pixel and "name (x, y, z)" for a recognized object; a dashed box
 /// and the reason for one the gate refused.
 ///
 /// Written to @p os as it is made: the frame's PNG is held once, its base64 never whole.
-inline void write_detections_svg(std::ostream& os, const RgbdFrame& frame, const std::vector<Detection>& d,
-                                 const std::vector<ObjectModel>& models) {
+HIFES_INLINE void write_detections_svg(std::ostream& os, const RgbdFrame& frame,
+                                       const std::vector<Detection>& d,
+                                       const std::vector<ObjectModel>& models)
+#if HIFES_BODIES
+{
   HIFES_REQUIRE(d.size() == models.size(), "detections_svg: one detection per model");
   const int W = frame.color.width, H = frame.color.height;
   const int legend = 16 * static_cast<int>(models.size()) + 10;
@@ -258,22 +282,32 @@ inline void write_detections_svg(std::ostream& os, const RgbdFrame& frame, const
   s += "</svg>\n";
   os << s;
 }
+#else
+    ;
+#endif
 
 /// @brief The SVG of write_detections_svg() as a string.
-[[nodiscard]] inline std::string detections_svg(const RgbdFrame& frame, const std::vector<Detection>& d,
-                                                const std::vector<ObjectModel>& models) {
+[[nodiscard]] HIFES_INLINE std::string detections_svg(const RgbdFrame& frame, const std::vector<Detection>& d,
+                                                      const std::vector<ObjectModel>& models)
+#if HIFES_BODIES
+{
   std::ostringstream os;
   write_detections_svg(os, frame, d, models);
   return os.str();
 }
+#else
+    ;
+#endif
 
 /// @brief Writes to @p path the SVG of the tracker's detections in frame @p index of @p dir
 /// (write_detections_svg()): what `hifes track --svg` shows. The tracker's per-pixel buffers
 /// are freed before the picture is written.
 /// @throws InvalidArgument when @p index is not below the frames listed, or @p path cannot be
 ///         written; what FrameDirectory::load() throws for a bad image.
-inline void write_frame_detections_svg(const std::string& path, const FrameDirectory& dir,
-                                       std::size_t index) {
+HIFES_INLINE void write_frame_detections_svg(const std::string& path, const FrameDirectory& dir,
+                                             std::size_t index)
+#if HIFES_BODIES
+{
   HIFES_REQUIRE(index < dir.frames.size(), "expected a frame index below " +
                                                std::to_string(dir.frames.size()) +
                                                " (the frames listed), got " + std::to_string(index));
@@ -286,5 +320,8 @@ inline void write_frame_detections_svg(const std::string& path, const FrameDirec
   ::hifes::write_file(path,
                       [&](std::ostream& os) { write_detections_svg(os, f, found, dir.objects.models); });
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes::perception

@@ -9,6 +9,7 @@
 /// from the table with its lifter lowered and looks between the table and the shelf
 /// (docs/perception.md). While the script's tracker model has a frame-out, the neck yaws away.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/motion/aero.hpp>
 #include <hifes/perception/image.hpp>
@@ -38,7 +39,10 @@ struct AeroView {
 
 /// @brief The camera of Aero's head for @p view, with @p extra_yaw added to the neck yaw (to look
 /// away). Neck angles are clamped to their limits. @throws InvalidArgument on a non-finite view.
-[[nodiscard]] inline Camera aero_camera(const AeroView& view, const Intrinsics& k, double extra_yaw = 0.0) {
+[[nodiscard]] HIFES_INLINE Camera aero_camera(const AeroView& view, const Intrinsics& k,
+                                              double extra_yaw = 0.0)
+#if HIFES_BODIES
+{
   HIFES_REQUIRE(view.body.allFinite() && std::isfinite(view.neck_y) && std::isfinite(view.neck_p) &&
                     std::isfinite(view.neck_r) && std::isfinite(extra_yaw) &&
                     (!view.look_at || view.look_at->allFinite()),
@@ -70,6 +74,9 @@ struct AeroView {
   c.world_T_camera = world_T_body * head.forward(q);
   return c;
 }
+#else
+    ;
+#endif
 
 /// @brief A solid of the scene.
 struct Solid {

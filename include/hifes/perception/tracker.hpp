@@ -22,6 +22,7 @@
 /// voxels of TrackerOptions::cluster_distance that touch (26-neighbours), joined as above, and the apparent
 /// area is the occupied voxels times the voxel face (an estimate; the gate's area is ignored when 0).
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/perception/image.hpp>
 #include <hifes/track/names.hpp>
@@ -71,7 +72,9 @@ struct HsvRange {
 };
 
 /// @brief The hue (degrees), saturation and value of an 8-bit color.
-inline void rgb_to_hsv(Rgb c, float& h, float& s, float& v) noexcept {
+HIFES_INLINE void rgb_to_hsv(Rgb c, float& h, float& s, float& v) noexcept
+#if HIFES_BODIES
+{
   const int mx = std::max({c.r, c.g, c.b}), mn = std::min({c.r, c.g, c.b});
   const int d = mx - mn;
   v = static_cast<float>(mx) * (1.0f / 255.0f);
@@ -91,6 +94,9 @@ inline void rgb_to_hsv(Rgb c, float& h, float& s, float& v) noexcept {
   h = 60.0f * x;
   if (h < 0.0f) h += 360.0f;
 }
+#else
+    ;
+#endif
 
 /// @brief The size gate of an object's cluster.
 struct SizeGate {
@@ -143,7 +149,9 @@ enum class Rejection : std::uint8_t {
 };
 
 /// @brief The name of a Rejection as reports and JSON print it.
-[[nodiscard]] inline const char* to_string(Rejection r) noexcept {
+[[nodiscard]] HIFES_INLINE const char* to_string(Rejection r) noexcept
+#if HIFES_BODIES
+{
   switch (r) {
     case Rejection::None: return "recognized";
     case Rejection::NoPoints: return "no points of its color";
@@ -156,6 +164,9 @@ enum class Rejection : std::uint8_t {
   }
   return "?";
 }
+#else
+    ;
+#endif
 
 /// @brief One object in one frame: what the largest cluster of its color was, and the verdict.
 struct Detection {

@@ -13,6 +13,7 @@
 /// check that an explicit permutation maps one onto the other, so the reduction is exact and the
 /// plan found is optimal. The search stores concrete states, so the plan needs no mapping back.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>
@@ -118,24 +119,39 @@ struct IdsHash {
 };
 using FactSet = std::unordered_set<std::vector<std::uint32_t>, IdsHash>;
 
-inline std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+HIFES_INLINE std::uint64_t mix(std::uint64_t h, std::uint64_t v)
+#if HIFES_BODIES
+{
   h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
   h *= 0xbf58476d1ce4e5b9ULL;
   return h ^ (h >> 31);
 }
+#else
+    ;
+#endif
 
 /// Colour refinement's step: @p seed folded with the sorted signature @p sig (sorted in place).
-inline std::uint64_t fold_sorted(std::uint64_t seed, std::vector<std::uint64_t>& sig) {
+HIFES_INLINE std::uint64_t fold_sorted(std::uint64_t seed, std::vector<std::uint64_t>& sig)
+#if HIFES_BODIES
+{
   std::sort(sig.begin(), sig.end());
   for (auto x : sig) seed = mix(seed, x);
   return seed;
 }
+#else
+    ;
+#endif
 
 /// The number of distinct colours.
-inline std::size_t distinct_colours(std::vector<std::uint64_t> c) {
+HIFES_INLINE std::size_t distinct_colours(std::vector<std::uint64_t> c)
+#if HIFES_BODIES
+{
   std::sort(c.begin(), c.end());
   return static_cast<std::size_t>(std::unique(c.begin(), c.end()) - c.begin());
 }
+#else
+    ;
+#endif
 
 [[noreturn]] inline void fail_grounding(const pddl::Domain& d, const pddl::Action* a,
                                         const std::string& what) {
@@ -167,17 +183,24 @@ struct Schema {
 };
 constexpr std::uint32_t object_bit = 0x80000000u;
 
-inline void instantiate(const Schema::A& a, const std::vector<std::uint32_t>& binding,
-                        std::vector<std::uint32_t>& out) {
+HIFES_INLINE void instantiate(const Schema::A& a, const std::vector<std::uint32_t>& binding,
+                              std::vector<std::uint32_t>& out)
+#if HIFES_BODIES
+{
   out.clear();
   out.push_back(a.pred);
   for (auto x : a.args) out.push_back(x & object_bit ? x & ~object_bit : binding[x]);
 }
+#else
+    ;
+#endif
 
 /// True when swapping objects x and y maps every fact of @p s touching them into @p s.
-inline bool swap_preserves(const FactSet& s,
-                           const std::vector<std::vector<const std::vector<std::uint32_t>*>>& touching,
-                           std::uint32_t x, std::uint32_t y, std::size_t& budget) {
+HIFES_INLINE bool swap_preserves(const FactSet& s,
+                                 const std::vector<std::vector<const std::vector<std::uint32_t>*>>& touching,
+                                 std::uint32_t x, std::uint32_t y, std::size_t& budget)
+#if HIFES_BODIES
+{
   std::vector<std::uint32_t> m;
   for (auto o : {x, y}) {
     for (const auto* f : touching[o]) {
@@ -190,15 +213,21 @@ inline bool swap_preserves(const FactSet& s,
   }
   return true;
 }
+#else
+    ;
+#endif
 
 /// Interchangeable objects: colour refinement over the init and goal facts (at most 32 rounds)
 /// proposes classes, and
 /// a transposition is kept only when it maps the init and the goal onto themselves (checked on the
 /// facts touching the two objects). Transpositions that hold compose, so each object is checked
 /// against one representative of each group found so far in its colour. Constants are never merged.
-inline std::vector<std::uint32_t> interchangeable(std::size_t n, const std::vector<std::string>& types,
-                                                  const std::vector<bool>& constant, const FactSet& init,
-                                                  const FactSet& goal, std::size_t budget) {
+HIFES_INLINE std::vector<std::uint32_t> interchangeable(std::size_t n, const std::vector<std::string>& types,
+                                                        const std::vector<bool>& constant,
+                                                        const FactSet& init, const FactSet& goal,
+                                                        std::size_t budget)
+#if HIFES_BODIES
+{
   std::vector<std::vector<const std::vector<std::uint32_t>*>> touch_init(n), touch_goal(n);
   for (const auto& f : init)
     for (std::size_t i = 1; i < f.size(); ++i)
@@ -250,10 +279,15 @@ inline std::vector<std::uint32_t> interchangeable(std::size_t n, const std::vect
   }
   return cls;
 }
+#else
+    ;
+#endif
 
 /// True when @p d has exactly the actions of hifes's tidying domain (names, parameter types,
 /// preconditions and effects up to the names of the variables).
-inline bool is_tidy_domain(const pddl::Domain& d) {
+HIFES_INLINE bool is_tidy_domain(const pddl::Domain& d)
+#if HIFES_BODIES
+{
   static const pddl::Domain tidy = tidy_domain();
   if (d.actions.size() != tidy.actions.size()) return false;
   const auto shape = [](const pddl::Action& a) {
@@ -284,7 +318,11 @@ inline bool is_tidy_domain(const pddl::Domain& d) {
   }
   return true;
 }
+#else
+    ;
+#endif
 
+#if HIFES_BODIES
 /// The work of ground(), one phase a function, in the order ground() calls them. Objects,
 /// predicates, facts and schemas are numbered first; then bindings are enumerated, the fluent
 /// facts they mention interned, relaxed reachability decides which actions are live, and the
@@ -662,6 +700,7 @@ class Grounder {
   std::vector<bool> reached_, live_;
   std::vector<FactId> canon_;  // interned id -> canonical fact id (none: not reached)
 };
+#endif
 
 }  // namespace detail
 
@@ -672,21 +711,31 @@ class Grounder {
 /// each binding examined counts against GroundingLimits::max_bindings, and the ground actions and
 /// their atoms are counted before they are built. The result is canonical (see Task).
 /// @throws ParseError at the action's `file:line:column` when it exceeds @p limits.
-[[nodiscard]] inline Task ground(const pddl::Domain& domain, const pddl::Problem& problem,
-                                 const GroundingLimits& limits = {}) {
+[[nodiscard]] HIFES_INLINE Task ground(const pddl::Domain& domain, const pddl::Problem& problem,
+                                       const GroundingLimits& limits = {})
+#if HIFES_BODIES
+{
   return detail::Grounder(domain, problem, limits).run();
 }
+#else
+    ;
+#endif
 
 /// @brief Reads the domain file @p domain_path and the problem file @p problem_path (each within
 /// input_limits::pddl) and grounds them: the task `hifes plan` and `hifes validate` work on.
 /// @throws InvalidArgument for a file that cannot be read, ParseError at `file:line:column` of a
 /// malformed one, LimitError beyond the input or grounding limits.
-[[nodiscard]] inline Task read_task(const std::string& domain_path, const std::string& problem_path,
-                                    const GroundingLimits& limits = {}) {
+[[nodiscard]] HIFES_INLINE Task read_task(const std::string& domain_path, const std::string& problem_path,
+                                          const GroundingLimits& limits = {})
+#if HIFES_BODIES
+{
   const auto domain = pddl::parse_domain(read_text_file(domain_path, input_limits::pddl), domain_path);
   return ground(domain,
                 pddl::parse_problem(read_text_file(problem_path, input_limits::pddl), domain, problem_path),
                 limits);
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes::plan

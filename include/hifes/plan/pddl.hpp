@@ -10,6 +10,7 @@
 /// Names are case-insensitive and kept lower case; `;` starts a comment. Anything else is refused
 /// with `source:line:column: expected ..., found ...`.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/errors.hpp>
 
 #include <algorithm>
@@ -187,12 +188,17 @@ class Lexer {
   bool have_ = false;
 };
 
-inline bool valid_name(const std::string& s) {
+HIFES_INLINE bool valid_name(const std::string& s)
+#if HIFES_BODIES
+{
   if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) return false;
   return std::all_of(s.begin(), s.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
   });
 }
+#else
+    ;
+#endif
 inline bool valid_variable(const std::string& s) {
   return s.size() >= 2 && s[0] == '?' && valid_name(s.substr(1));
 }
@@ -528,7 +534,9 @@ class Parser {
   Lexer lx_;
 };
 
-inline void write_atom(std::string& out, const Atom& a, bool upper = false) {
+HIFES_INLINE void write_atom(std::string& out, const Atom& a, bool upper = false)
+#if HIFES_BODIES
+{
   out += '(';
   out += a.predicate;
   for (const auto& x : a.args) out += ' ' + x;
@@ -537,7 +545,12 @@ inline void write_atom(std::string& out, const Atom& a, bool upper = false) {
     std::transform(out.begin(), out.end(), out.begin(),
                    [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
 }
-inline std::string typed(const std::vector<TypedName>& v) {
+#else
+    ;
+#endif
+HIFES_INLINE std::string typed(const std::vector<TypedName>& v)
+#if HIFES_BODIES
+{
   std::string out;
   for (std::size_t i = 0; i < v.size(); ++i) {
     out += (i ? " " : "") + v[i].name;
@@ -545,7 +558,12 @@ inline std::string typed(const std::vector<TypedName>& v) {
   }
   return out;
 }
-inline void write_comment(std::string& out, const std::string& c, const std::string& indent) {
+#else
+    ;
+#endif
+HIFES_INLINE void write_comment(std::string& out, const std::string& c, const std::string& indent)
+#if HIFES_BODIES
+{
   if (c.empty()) return;
   std::size_t b = 0;
   while (b <= c.size()) {
@@ -555,6 +573,9 @@ inline void write_comment(std::string& out, const std::string& c, const std::str
     b = e + 1;
   }
 }
+#else
+    ;
+#endif
 
 }  // namespace detail
 
@@ -569,7 +590,9 @@ inline void write_comment(std::string& out, const std::string& c, const std::str
 }
 
 /// @brief Writes @p d as PDDL that standard tools (Fast Downward, FF, VAL) read.
-[[nodiscard]] inline std::string to_pddl(const Domain& d) {
+[[nodiscard]] HIFES_INLINE std::string to_pddl(const Domain& d)
+#if HIFES_BODIES
+{
   std::string out;
   detail::write_comment(out, d.comment, "");
   out += "(define (domain " + d.name + ")\n  (:requirements";
@@ -604,9 +627,14 @@ inline void write_comment(std::string& out, const std::string& c, const std::str
   out += ")\n";
   return out;
 }
+#else
+    ;
+#endif
 
 /// @brief Writes @p p as PDDL; each fact's comment follows it on its line.
-[[nodiscard]] inline std::string to_pddl(const Problem& p) {
+[[nodiscard]] HIFES_INLINE std::string to_pddl(const Problem& p)
+#if HIFES_BODIES
+{
   std::string out;
   detail::write_comment(out, p.comment, "");
   out += "(define (problem " + p.name + ")\n  (:domain " + p.domain + ")\n  (:objects";
@@ -629,5 +657,8 @@ inline void write_comment(std::string& out, const std::string& c, const std::str
   out += "\n  ))\n)\n";
   return out;
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes::pddl

@@ -7,6 +7,7 @@
 /// Ties: among equal f, the lower h first, then the state generated last. The search stops at a
 /// budget of time, memory and expansions (PlannerOptions) and then reports what it proved.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/plan/grounding.hpp>
 #include <hifes/plan/heuristics.hpp>
 
@@ -69,7 +70,9 @@ struct PlannerOptions {
 /// @brief For people: where a search that reached its budget stopped and what it proved,
 /// "the search stopped at its time limit (60.00 s, 312 MiB, 1200000 states expanded, 900000
 /// stored): every plan has at least 14 actions, none was found". Empty unless LimitReached.
-[[nodiscard]] inline std::string limit_reason(const PlanResult& r) {
+[[nodiscard]] HIFES_INLINE std::string limit_reason(const PlanResult& r)
+#if HIFES_BODIES
+{
   if (r.status != PlanStatus::LimitReached) return {};
   char secs[32];
   std::snprintf(secs, sizeof secs, "%.2f", r.seconds);
@@ -78,10 +81,15 @@ struct PlannerOptions {
          " states expanded, " + std::to_string(r.stored) + " stored): every plan has at least " +
          std::to_string(r.lower_bound) + " actions, none was found";
 }
+#else
+    ;
+#endif
 
 /// @brief A* for a plan with the fewest actions (see the file comment for the heuristic and the
 /// symmetry reduction). Optimal when it returns Solved.
-inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
+HIFES_INLINE PlanResult astar(const Task& task, const PlannerOptions& opt = {})
+#if HIFES_BODIES
+{
   // One function of about 115 lines: the node store, the open list and the budget are the
   // search's state, read by every exit (solved, a limit, unsolvable); the state space, its
   // heuristics and the symmetry test are their own (detail::StateSpace, detail::TidyBound).
@@ -199,10 +207,15 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
   }
   return finish(PlanStatus::Unsolvable, nullptr);
 }
+#else
+    ;
+#endif
 
 /// @brief Why no plan exists, for people: the goal facts that can never hold (or never together),
 /// or that the search exhausted every state reachable from the initial state.
-[[nodiscard]] inline std::string unsolvable_reason(const Task& task, const PlanResult& r) {
+[[nodiscard]] HIFES_INLINE std::string unsolvable_reason(const Task& task, const PlanResult& r)
+#if HIFES_BODIES
+{
   if (!task.unreachable_goals.empty()) {
     std::string s;
     for (const auto& g : task.unreachable_goals) {
@@ -215,9 +228,14 @@ inline PlanResult astar(const Task& task, const PlannerOptions& opt = {}) {
   if (r.expanded == 0) return "the goal is unreachable even ignoring delete effects";
   return "the search exhausted every reachable state (" + std::to_string(r.stored) + " states)";
 }
+#else
+    ;
+#endif
 
 /// @brief Breadth-first search over concrete states: the reference for optimal plan lengths.
-inline PlanResult breadth_first(const Task& task, std::size_t max_states = 5'000'000) {
+HIFES_INLINE PlanResult breadth_first(const Task& task, std::size_t max_states = 5'000'000)
+#if HIFES_BODIES
+{
   PlanResult r;
   if (task.trivially_unsolvable) {
     r.status = PlanStatus::Unsolvable;
@@ -259,5 +277,8 @@ inline PlanResult breadth_first(const Task& task, std::size_t max_states = 5'000
   r.status = PlanStatus::Unsolvable;
   return r;
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes::plan

@@ -4,6 +4,7 @@
 /// @brief The Hi-Fes tidying domain (paper Sec. III-A) in typed STRIPS, as text and parsed. It
 /// needs only the PDDL reader, so the planner can recognise it (see plan::TaskStructure).
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/plan/pddl.hpp>
 
 #include <cstdint>
@@ -19,7 +20,9 @@ enum class Hands : std::uint8_t { OneObject, TwoObjects };
 /// A learned usage, and only a learned usage, enables stacking (as-mat), putting into
 /// (as-storage) and carrying together (as-tray, as-container): an object can be held when it is
 /// `liftable`, which loading deletes unless the carrier is a tray or a container.
-inline const char* tidy_domain_pddl() {
+HIFES_INLINE const char* tidy_domain_pddl()
+#if HIFES_BODIES
+{
   // Over 80 lines: it is the domain's PDDL text, one literal.
   return R"PDDL(; The Hi-Fes tidying domain (Nagahama & Yamazaki, Sec. III-A), written by hifes.
 ; Usages are static facts learned from a demonstration. PDDL forbids '?' in names, so the
@@ -103,6 +106,9 @@ inline const char* tidy_domain_pddl() {
 )
 )PDDL";
 }
+#else
+    ;
+#endif
 
 /// @brief The tidying domain, parsed.
 [[nodiscard]] inline pddl::Domain tidy_domain() {

@@ -4,6 +4,7 @@
 /// @brief The reproduction phase (paper Sec. III-A, V): the tidying domain, the PDDL problem from
 /// learned goals and usages plus an initial state, and plans in the paper's form.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/infer/observe.hpp>
@@ -129,9 +130,11 @@ inline void add_fact(std::vector<pddl::Atom>& v, std::string pred, std::vector<s
 
 // The facts of each item in the initial state: clear, liftable (nothing rests on or in it, or it
 // was used as a tray or container), its usages, and mat-only / storage-only.
-inline void add_item_facts(const ObserveResult& r, const std::set<std::string>& items,
-                           const std::set<std::string>& loaded, const std::set<std::string>& filled,
-                           std::vector<pddl::Atom>& init) {
+HIFES_INLINE void add_item_facts(const ObserveResult& r, const std::set<std::string>& items,
+                                 const std::set<std::string>& loaded, const std::set<std::string>& filled,
+                                 std::vector<pddl::Atom>& init)
+#if HIFES_BODIES
+{
   LearnedUsages learned(r);
   auto& usage = learned.by_kind;
   const auto fact = [&init](std::string pred, const std::string& o, std::string why) {
@@ -152,12 +155,17 @@ inline void add_item_facts(const ObserveResult& r, const std::set<std::string>& 
       fact("storage-only", o, "as-storage without as-container");
   }
 }
+#else
+    ;
+#endif
 
 // hifes's own symbols, the robot and its arms, never clash with the track's names: "aero"
 // becomes "aero-1" when an object or a place is called aero, and so for the arms.
-inline std::pair<std::string, std::vector<std::string>> own_symbols(const std::set<std::string>& items,
-                                                                    const std::set<std::string>& places,
-                                                                    const ReproduceOptions& opt) {
+HIFES_INLINE std::pair<std::string, std::vector<std::string>> own_symbols(const std::set<std::string>& items,
+                                                                          const std::set<std::string>& places,
+                                                                          const ReproduceOptions& opt)
+#if HIFES_BODIES
+{
   std::set<std::string> taken = items;
   taken.insert(places.begin(), places.end());
   const auto own = [&](const std::string& base) {
@@ -174,6 +182,9 @@ inline std::pair<std::string, std::vector<std::string>> own_symbols(const std::s
     arms.push_back(own("left-arm")), arms.push_back(own("right-arm"));
   return {robot, arms};
 }
+#else
+    ;
+#endif
 
 }  // namespace detail
 
@@ -253,8 +264,10 @@ template <typename Scalar>
 /// nullopt when every goal fact of @p task can be reached, ignoring delete effects (a plan may
 /// still not exist then, which the search tells). For each unreachable goal the message names the
 /// usage its action needs: `(on o u)` needs `(as-mat u)`, `(in o u)` needs `(as-storage u)`.
-[[nodiscard]] inline std::optional<std::string> why_unplannable(const plan::Task& task,
-                                                                const ObserveResult& r) {
+[[nodiscard]] HIFES_INLINE std::optional<std::string> why_unplannable(const plan::Task& task,
+                                                                      const ObserveResult& r)
+#if HIFES_BODIES
+{
   if (task.unreachable_goals.empty()) return std::nullopt;
   const auto usages = r.usage_strings();
   const auto has = [&](const std::string& fact) {
@@ -279,13 +292,21 @@ template <typename Scalar>
   }
   return msg;
 }
+#else
+    ;
+#endif
 
 /// @brief A plan step in the paper's form: "(HOLD AERO DISH-GREEN ARM TABLE)".
-[[nodiscard]] inline std::string paper_form(const plan::GroundAction& a) {
+[[nodiscard]] HIFES_INLINE std::string paper_form(const plan::GroundAction& a)
+#if HIFES_BODIES
+{
   std::string s = a.text();
   std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
   return s;
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes

@@ -3,6 +3,7 @@
 /// @file
 /// @brief Checking a plan against a grounded task; reading and writing plan files.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/plan/grounding.hpp>
 #include <hifes/plan/heuristics.hpp>
 
@@ -35,7 +36,9 @@ struct [[nodiscard]] Validation {
 };
 
 /// @brief Simulates @p plan from the initial state: every precondition must hold, and the goal at the end.
-inline Validation validate(const Task& task, const std::vector<ActionId>& plan) {
+HIFES_INLINE Validation validate(const Task& task, const std::vector<ActionId>& plan)
+#if HIFES_BODIES
+{
   detail::StateSpace sp(task);
   auto s = sp.make(task.init);
   for (std::size_t i = 0; i < plan.size(); ++i) {
@@ -58,11 +61,16 @@ inline Validation validate(const Task& task, const std::vector<ActionId>& plan) 
   if (task.trivially_unsolvable) return {false, plan.size(), "a goal fact can never hold"};
   return {true, plan.size(), "valid"};
 }
+#else
+    ;
+#endif
 
 /// @brief Reads a plan, one "(action arg ...)" per line (';' comments, VAL's format), into action
 /// ids. @throws ParseError naming the line of an unknown or inapplicable-by-grounding action.
-inline std::vector<ActionId> parse_plan(const Task& task, const std::string& text,
-                                        const std::string& source = "<plan>") {
+HIFES_INLINE std::vector<ActionId> parse_plan(const Task& task, const std::string& text,
+                                              const std::string& source = "<plan>")
+#if HIFES_BODIES
+{
   std::map<std::string, ActionId> by_text;
   for (ActionId a = 0; a < task.actions.size(); ++a) by_text[task.actions[a].text()] = a;
   std::vector<ActionId> out;
@@ -97,13 +105,21 @@ inline std::vector<ActionId> parse_plan(const Task& task, const std::string& tex
   }
   return out;
 }
+#else
+    ;
+#endif
 
 /// @brief Writes @p plan as a plan file: one ground action per line, "(hold aero cup arm table)",
 /// then "; cost = N (unit cost)", the form VAL and parse_plan() read.
-inline void write_plan(std::ostream& out, const Task& task, const std::vector<ActionId>& plan) {
+HIFES_INLINE void write_plan(std::ostream& out, const Task& task, const std::vector<ActionId>& plan)
+#if HIFES_BODIES
+{
   for (const auto a : plan) out << task.actions[a].text() << '\n';
   out << "; cost = " << plan.size() << " (unit cost)\n";
 }
+#else
+    ;
+#endif
 
 /// @brief Reads the plan file @p path (within input_limits::plan) with parse_plan().
 [[nodiscard]] inline std::vector<ActionId> read_plan_file(const Task& task, const std::string& path) {

@@ -4,6 +4,7 @@
 /// @brief The state table of an observation: the five state variables of every object and pair
 /// at every frame, each value marked with the rule that filled it (`hifes states`).
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/infer/observe.hpp>
 
@@ -18,7 +19,9 @@ namespace hifes {
 /// then per object its recognizability and movement, per pair its distance, co-movement and
 /// visual hierarchy (with the front object in parentheses when one-way). A value filled by a rule
 /// is followed by the rule in brackets, "Moving[K1]"; observed and unknown values have no mark.
-inline void write_state_table(std::ostream& out, const ObserveResult& r) {
+HIFES_INLINE void write_state_table(std::ostream& out, const ObserveResult& r)
+#if HIFES_BODIES
+{
   const auto& st = r.state.states;
   const auto mark = [](Source s) {
     return s == Source::Observed || s == Source::Unknown ? std::string()
@@ -48,5 +51,8 @@ inline void write_state_table(std::ostream& out, const ObserveResult& r) {
     out << '\n';
   }
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes

@@ -6,6 +6,7 @@
 /// rule are lighter, hatched and labelled with the rule; events are marked; goals and usages are
 /// written beneath. No drawing library is needed.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/infer/observe.hpp>
 
@@ -32,7 +33,9 @@ struct TimelineOptions {
 
 namespace detail {
 
-inline std::string xml_escape(const std::string& s) {
+HIFES_INLINE std::string xml_escape(const std::string& s)
+#if HIFES_BODIES
+{
   std::string o;
   for (char c : s) {
     switch (c) {
@@ -45,12 +48,20 @@ inline std::string xml_escape(const std::string& s) {
   }
   return o;
 }
+#else
+    ;
+#endif
 
-inline std::string fmt(double v) {
+HIFES_INLINE std::string fmt(double v)
+#if HIFES_BODIES
+{
   char b[32];
   std::snprintf(b, sizeof b, "%.1f", v);
   return b;
 }
+#else
+    ;
+#endif
 
 struct Cell {
   std::string colour;
@@ -87,17 +98,24 @@ struct TimelineLayout {
   }
 };
 
-inline std::string object_colour(std::size_t k) {
+HIFES_INLINE std::string object_colour(std::size_t k)
+#if HIFES_BODIES
+{
   static const char* palette[] = {"#2e7d32", "#ef6c00", "#1565c0", "#8e24aa",
                                   "#c62828", "#00838f", "#6d4c41", "#558b2f"};
   return palette[k % 8];
 }
+#else
+    ;
+#endif
 
 inline double text_width(const std::string& t) { return 7.2 * static_cast<double>(t.size()); }
 
 // The rows: per object recognizability and movement; per pair shown, distance, co-movement and
 // hierarchy.
-inline std::vector<Row> timeline_rows(const ObserveResult& r, const TimelineOptions& opt) {
+HIFES_INLINE std::vector<Row> timeline_rows(const ObserveResult& r, const TimelineOptions& opt)
+#if HIFES_BODIES
+{
   const auto& st = r.state.states;
   const std::size_t nf = st.frame_count(), no = st.object_count();
   const auto obj_colour = object_colour;
@@ -150,6 +168,9 @@ inline std::vector<Row> timeline_rows(const ObserveResult& r, const TimelineOpti
   }
   return rows;
 }
+#else
+    ;
+#endif
 
 // An event's label under the rows: right of its line (left of it near the right edge), on the
 // first text line where it does not overlap an earlier label.
@@ -161,7 +182,10 @@ struct Label {
 };
 
 // The labels of the LOAD and BOX events, and the number of text lines they take.
-inline std::vector<Label> event_labels(const ObserveResult& r, const TimelineLayout& g, std::size_t* levels) {
+HIFES_INLINE std::vector<Label> event_labels(const ObserveResult& r, const TimelineLayout& g,
+                                             std::size_t* levels)
+#if HIFES_BODIES
+{
   const auto text_w = text_width;
   const auto x_of = [&](double t) { return g.x_of(t); };
   std::vector<Label> labels;
@@ -181,9 +205,14 @@ inline std::vector<Label> event_labels(const ObserveResult& r, const TimelineLay
   *levels = level_end.size();
   return labels;
 }
+#else
+    ;
+#endif
 
 // The legend, from @p legend_y down; @p end_y is set to its last line's y.
-inline std::string timeline_legend(const ObserveResult& r, double width, double legend_y, double* end_y) {
+HIFES_INLINE std::string timeline_legend(const ObserveResult& r, double width, double legend_y, double* end_y)
+#if HIFES_BODIES
+{
   const auto text_w = text_width;
   const auto obj_colour = object_colour;
   const std::size_t no = r.objects.size();
@@ -247,9 +276,14 @@ inline std::string timeline_legend(const ObserveResult& r, double width, double 
   *end_y = ly;
   return legend.str();
 }
+#else
+    ;
+#endif
 
 // The time axis: its ticks and their times.
-inline void write_time_axis(std::ostream& out, const TimelineLayout& g) {
+HIFES_INLINE void write_time_axis(std::ostream& out, const TimelineLayout& g)
+#if HIFES_BODIES
+{
   const double t0 = g.t0, t1 = g.t1, top = g.top, rows_h = g.rows_h, left = g.left;
   const auto x_of = [&](double t) { return g.x_of(t); };
   // Ticks every 0.5, 1 or 5 s up to a minute, then 1, 2, 5 or 10 times a power of ten (at most 40
@@ -272,9 +306,14 @@ inline void write_time_axis(std::ostream& out, const TimelineLayout& g) {
   out << "<text x=\"" << fmt(left - 8) << "\" y=\"" << fmt(top - 10)
       << "\" text-anchor=\"end\">time [s]</text>\n</g>\n";
 }
+#else
+    ;
+#endif
 
 // The rows: runs of equal value and source, hatched and labelled where a rule filled them.
-inline void write_rows(std::ostream& out, const TimelineLayout& g, const std::vector<Row>& rows) {
+HIFES_INLINE void write_rows(std::ostream& out, const TimelineLayout& g, const std::vector<Row>& rows)
+#if HIFES_BODIES
+{
   const auto& st = g.st;
   const double top = g.top, row_h = g.row_h, gap = g.gap, left = g.left, plot_w = g.plot_w();
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -310,10 +349,15 @@ inline void write_rows(std::ostream& out, const TimelineLayout& g, const std::ve
         << fmt(row_h) << "\" fill=\"none\" stroke=\"#9e9e9e\" stroke-width=\"0.5\"/></g>\n";
   }
 }
+#else
+    ;
+#endif
 
 // The gate's dropped detections, the events' lines and their labels.
-inline void write_events(std::ostream& out, const ObserveResult& r, const TimelineLayout& g,
-                         const std::vector<Label>& labels) {
+HIFES_INLINE void write_events(std::ostream& out, const ObserveResult& r, const TimelineLayout& g,
+                               const std::vector<Label>& labels)
+#if HIFES_BODIES
+{
   const double top = g.top, row_h = g.row_h, gap = g.gap, rows_h = g.rows_h;
   const auto x_of = [&](double t) { return g.x_of(t); };
   // Detections the gate dropped: a red tick on the object's recognizability row.
@@ -349,10 +393,15 @@ inline void write_events(std::ostream& out, const ObserveResult& r, const Timeli
   }
   out << "</g>\n";
 }
+#else
+    ;
+#endif
 
 // The goals, usages and warnings beneath the picture, from @p text_y.
-inline void write_result(std::ostream& out, const ObserveResult& r, double text_y,
-                         const std::vector<std::string>& goals, const std::vector<std::string>& usages) {
+HIFES_INLINE void write_result(std::ostream& out, const ObserveResult& r, double text_y,
+                               const std::vector<std::string>& goals, const std::vector<std::string>& usages)
+#if HIFES_BODIES
+{
   // Goals and usages.
   out << "<g class=\"result\"><text x=\"10\" y=\"" << fmt(text_y)
       << "\" font-weight=\"bold\">Task goal</text>\n";
@@ -372,11 +421,17 @@ inline void write_result(std::ostream& out, const ObserveResult& r, double text_
     }
   }
 }
+#else
+    ;
+#endif
 
 }  // namespace detail
 
 /// @brief Writes the timeline of @p r as SVG to @p out.
-inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const TimelineOptions& opt = {}) {
+HIFES_INLINE void write_timeline_svg(std::ostream& out, const ObserveResult& r,
+                                     const TimelineOptions& opt = {})
+#if HIFES_BODIES
+{
   using detail::fmt;
   using detail::xml_escape;
   const auto rows = detail::timeline_rows(r, opt);
@@ -412,5 +467,8 @@ inline void write_timeline_svg(std::ostream& out, const ObserveResult& r, const 
   detail::write_result(out, r, text_y, goals, usages);
   out << "</g>\n</svg>\n";
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes

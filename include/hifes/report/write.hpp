@@ -3,6 +3,7 @@
 /// @file
 /// @brief Reports of an observation: the JSON object of `hifes observe --json`, and text for people.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/infer/observe.hpp>
 #include <hifes/infer/observer.hpp>
@@ -18,7 +19,9 @@
 namespace hifes {
 
 namespace detail {
-inline std::string json_string(std::string_view s) {
+HIFES_INLINE std::string json_string(std::string_view s)
+#if HIFES_BODIES
+{
   std::string out = "\"";
   for (char c : s) {
     switch (c) {
@@ -40,17 +43,30 @@ inline std::string json_string(std::string_view s) {
   }
   return out + "\"";
 }
+#else
+    ;
+#endif
 /// Seconds with two decimals, for people.
-inline std::string seconds(double t) {
+HIFES_INLINE std::string seconds(double t)
+#if HIFES_BODIES
+{
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", t);
   return buf;
 }
-inline void json_list(std::ostream& out, const std::vector<std::string>& items) {
+#else
+    ;
+#endif
+HIFES_INLINE void json_list(std::ostream& out, const std::vector<std::string>& items)
+#if HIFES_BODIES
+{
   out << '[';
   for (std::size_t i = 0; i < items.size(); ++i) out << (i ? ", " : "") << json_string(items[i]);
   out << ']';
 }
+#else
+    ;
+#endif
 }  // namespace detail
 
 /// @brief Writes one JSON object, format "hifes-observe-2" (docs/json.md): objects, events (type,
@@ -59,7 +75,9 @@ inline void json_list(std::ostream& out, const std::vector<std::string>& items) 
 /// ended, covered, transient, initial), initial (facts that held at the first frame), dropped
 /// (the gate's drops: object, frame, time, rule) and warnings (code, message, object, frame,
 /// time; null where they do not apply).
-inline void write_json(std::ostream& out, const ObserveResult& r) {
+HIFES_INLINE void write_json(std::ostream& out, const ObserveResult& r)
+#if HIFES_BODIES
+{
   const auto num = [](double v) { return detail::format_number(v); };
   const auto name_or_null = [&](const std::optional<std::size_t>& k) {
     return k ? detail::json_string(r.objects[*k]) : std::string("null");
@@ -115,12 +133,17 @@ inline void write_json(std::ostream& out, const ObserveResult& r) {
   }
   out << "]}\n";
 }
+#else
+    ;
+#endif
 
 /// @brief Writes one event of an Observer as one line of JSON, format "hifes-event-1"
 /// (docs/json.md): type, object, other or null, frame, time, and the frame and time at which it
 /// became certain. @p objects are the object names (Observer::track().object_names()).
-inline void write_json_event(std::ostream& out, const std::vector<std::string>& objects,
-                             const CertainEvent& c) {
+HIFES_INLINE void write_json_event(std::ostream& out, const std::vector<std::string>& objects,
+                                   const CertainEvent& c)
+#if HIFES_BODIES
+{
   const Event& e = c.event;
   out << "{\"format\": \"hifes-event-1\", \"type\": \"" << to_string(e.type)
       << "\", \"object\": " << detail::json_string(objects.at(e.object))
@@ -129,6 +152,9 @@ inline void write_json_event(std::ostream& out, const std::vector<std::string>& 
       << ", \"certain_frame\": " << c.certain_at
       << ", \"certain_time\": " << detail::format_number(c.certain_time) << "}\n";
 }
+#else
+    ;
+#endif
 
 /// @brief Writes what the last Observer::push() or finish() made certain (Observer::changes()),
 /// one line of JSON each (docs/json.md): the events ("hifes-event-1"), each relation begun and
@@ -180,7 +206,9 @@ void write_json_changes(std::ostream& out, const Observer<Scalar>& obs) {
 }
 
 /// @brief Writes the goals and usages for a person to read, with the paper's `as-mat?` spelling.
-inline void write_text(std::ostream& out, const ObserveResult& r) {
+HIFES_INLINE void write_text(std::ostream& out, const ObserveResult& r)
+#if HIFES_BODIES
+{
   out << "objects: ";
   for (std::size_t i = 0; i < r.objects.size(); ++i) out << (i ? ", " : "") << r.objects[i];
   out << "\nframes: " << r.state.frame_count() << " (" << detail::seconds(r.state.states.times().front())
@@ -217,6 +245,9 @@ inline void write_text(std::ostream& out, const ObserveResult& r) {
   if (u.empty()) out << "  (none)\n";
   for (const auto& s : u) out << "  " << s << "\n";
 }
+#else
+    ;
+#endif
 
 namespace detail {
 inline std::string at_frame(const ObserveResult& r, std::size_t n) {
@@ -228,17 +259,24 @@ std::string valued(const T& t, std::size_t n) {
   const std::string v = to_string(t[n]);
   return v == "Unknown" ? v + " (no rule filled it)" : v + " (" + to_string(t.source(n)) + ")";
 }
-inline std::string valued(const PairTimelineView<Hierarchy>& t, std::size_t n,
-                          const std::vector<std::string>& names) {
+HIFES_INLINE std::string valued(const PairTimelineView<Hierarchy>& t, std::size_t n,
+                                const std::vector<std::string>& names)
+#if HIFES_BODIES
+{
   const Hierarchy h = t[n];
   return std::string(h.is_one_way() ? "One-way(" + names[h.front] + ")" : to_string(h.kind)) + " (" +
          to_string(t.source(n)) + ")";
 }
+#else
+    ;
+#endif
 
 // The evidence of a relation: the event (Eq. 2 or 3, or a cover) and the state variables that
 // made it, then how it ended.
-inline void write_relation_evidence(std::ostream& out, const ObserveResult& r, const Relation& rel,
-                                    const char* indent) {
+HIFES_INLINE void write_relation_evidence(std::ostream& out, const ObserveResult& r, const Relation& rel,
+                                          const char* indent)
+#if HIFES_BODIES
+{
   const auto& st = r.state.states;
   const auto& names = r.objects;
   const std::size_t n = rel.start_frame;
@@ -276,9 +314,14 @@ inline void write_relation_evidence(std::ostream& out, const ObserveResult& r, c
     out << indent << "  held to the end: " << names[k] << " never moved on its own afterwards\n";
   }
 }
+#else
+    ;
+#endif
 
 // Where object k is at the end, for its (at k place) goal, and how that is known.
-inline void write_at_evidence(std::ostream& out, const ObserveResult& r, const Goal& g) {
+HIFES_INLINE void write_at_evidence(std::ostream& out, const ObserveResult& r, const Goal& g)
+#if HIFES_BODIES
+{
   const auto& st = r.state.states;
   const auto& names = r.objects;
   const std::size_t last = st.frame_count() - 1;
@@ -298,11 +341,16 @@ inline void write_at_evidence(std::ostream& out, const ObserveResult& r, const G
     out << "  not seen: at its last estimated position\n";
   }
 }
+#else
+    ;
+#endif
 }  // namespace detail
 
 /// @brief Writes, for each goal and usage, the chain of evidence: the event, its frame and time,
 /// the state values it rests on, and for each filled value the rule that filled it.
-inline void write_explanation(std::ostream& out, const ObserveResult& r) {
+HIFES_INLINE void write_explanation(std::ostream& out, const ObserveResult& r)
+#if HIFES_BODIES
+{
   using detail::at_frame;
   using detail::valued;
   const auto& st = r.state.states;
@@ -343,6 +391,9 @@ inline void write_explanation(std::ostream& out, const ObserveResult& r) {
     }
   }
 }
+#else
+    ;
+#endif
 
 namespace detail {
 // What `--why` asks: the predicate, its objects, the canonical fact and the first object's index.
@@ -356,7 +407,9 @@ struct WhyQuery {
 }
 
 // The index of object @p n of @p r; InvalidArgument naming the objects if there is none.
-inline std::size_t why_object(const ObserveResult& r, const std::string& fact, const std::string& n) {
+HIFES_INLINE std::size_t why_object(const ObserveResult& r, const std::string& fact, const std::string& n)
+#if HIFES_BODIES
+{
   for (std::size_t k = 0; k < r.objects.size(); ++k) {
     if (r.objects[k] == n) return k;
   }
@@ -364,10 +417,15 @@ inline std::size_t why_object(const ObserveResult& r, const std::string& fact, c
   for (const auto& o : r.objects) all += (all.empty() ? "" : ", ") + o;
   why_fail(fact, "unknown object '" + n + "' (objects: " + all + ")");
 }
+#else
+    ;
+#endif
 
 // Reads @p fact ("(on cup tray)", any case, "?" allowed after a usage). Unknown objects are
 // reported later, by why_object(), after "was not learned".
-inline WhyQuery parse_why(const std::string& fact) {
+HIFES_INLINE WhyQuery parse_why(const std::string& fact)
+#if HIFES_BODIES
+{
   WhyQuery q;
   std::string text = fact;
   for (auto& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -386,9 +444,14 @@ inline WhyQuery parse_why(const std::string& fact) {
   q.canonical = "(" + pred + " " + q.a + (q.b.empty() ? "" : " " + q.b) + ")";
   return q;
 }
+#else
+    ;
+#endif
 
 // Why object k (named a) is not at the place asked: where it ends, or its carrier.
-inline void why_not_at(std::ostream& out, const ObserveResult& r, std::size_t k, const std::string& a) {
+HIFES_INLINE void why_not_at(std::ostream& out, const ObserveResult& r, std::size_t k, const std::string& a)
+#if HIFES_BODIES
+{
   const auto& st = r.state.states;
   const std::vector<std::string>& names = r.objects;
   const std::size_t last = st.frame_count() - 1;
@@ -410,10 +473,15 @@ inline void why_not_at(std::ostream& out, const ObserveResult& r, std::size_t k,
     return std::string("in no place");
   }() << "\n";
 }
+#else
+    ;
+#endif
 
 // The relations of @p kind with carrier @p j (and object @p o when given), ended or not.
-inline std::vector<std::size_t> related(const ObserveResult& r, RelationKind kind,
-                                        std::optional<std::size_t> o, std::size_t j) {
+HIFES_INLINE std::vector<std::size_t> related(const ObserveResult& r, RelationKind kind,
+                                              std::optional<std::size_t> o, std::size_t j)
+#if HIFES_BODIES
+{
   std::vector<std::size_t> out_rel;
   for (std::size_t i = 0; i < r.task.relations.size(); ++i) {
     const auto& rel = r.task.relations[i];
@@ -421,9 +489,14 @@ inline std::vector<std::size_t> related(const ObserveResult& r, RelationKind kin
   }
   return out_rel;
 }
+#else
+    ;
+#endif
 
 // A relation as a person reads it: the fact, its frames, and whether it was transient.
-inline std::string describe_relation(const ObserveResult& r, const Relation& rel) {
+HIFES_INLINE std::string describe_relation(const ObserveResult& r, const Relation& rel)
+#if HIFES_BODIES
+{
   const std::vector<std::string>& names = r.objects;
   std::ostringstream d;
   d << "(" << (rel.kind == RelationKind::On ? "on " : "in ") << names[rel.object] << " " << names[rel.carrier]
@@ -432,10 +505,15 @@ inline std::string describe_relation(const ObserveResult& r, const Relation& rel
   if (rel.transient) d << ", transient (ended within gap_max: a missed detection, no usage)";
   return d.str();
 }
+#else
+    ;
+#endif
 
 // Eq. 2 (put on) or Eq. 3 (@p into) at the stops of object @p o with @p j, the closest stop:
 // each condition, met or not, and what it needed.
-inline std::string why_stop(const ObserveResult& r, std::size_t o, std::size_t j, bool into) {
+HIFES_INLINE std::string why_stop(const ObserveResult& r, std::size_t o, std::size_t j, bool into)
+#if HIFES_BODIES
+{
   const auto& st = r.state.states;
   const std::vector<std::string>& names = r.objects;
   std::ostringstream d;
@@ -496,9 +574,15 @@ inline std::string why_stop(const ObserveResult& r, std::size_t o, std::size_t j
   }
   return d.str();
 }
+#else
+    ;
+#endif
 
 // Why (on|in a b) was not learned: its relations that ended, or the stops that came closest.
-inline void why_not_relation(std::ostream& out, const ObserveResult& r, const WhyQuery& q, std::size_t j) {
+HIFES_INLINE void why_not_relation(std::ostream& out, const ObserveResult& r, const WhyQuery& q,
+                                   std::size_t j)
+#if HIFES_BODIES
+{
   const std::size_t k = q.k;
   const std::string &a = q.a, &b = q.b;
   const RelationKind kind = q.pred == "on" ? RelationKind::On : RelationKind::In;
@@ -519,9 +603,14 @@ inline void why_not_relation(std::ostream& out, const ObserveResult& r, const Wh
     }
   }
 }
+#else
+    ;
+#endif
 
 // Why a usage of object k was not learned: no relation to show it, or it was never moved.
-inline void why_not_usage(std::ostream& out, const ObserveResult& r, const WhyQuery& q) {
+HIFES_INLINE void why_not_usage(std::ostream& out, const ObserveResult& r, const WhyQuery& q)
+#if HIFES_BODIES
+{
   const auto& st = r.state.states;
   const std::vector<std::string>& names = r.objects;
   const std::size_t k = q.k;
@@ -564,6 +653,9 @@ inline void why_not_usage(std::ostream& out, const ObserveResult& r, const WhyQu
     }
   }
 }
+#else
+    ;
+#endif
 }  // namespace detail
 
 /// @brief "Why not": for a goal or usage fact the user expected, "(on cup tray)", "(as-mat tray)"
@@ -572,7 +664,9 @@ inline void why_not_usage(std::ostream& out, const ObserveResult& r, const WhyQu
 /// support, or a cover) came closest, each condition with its value, the rule that filled it or
 /// the rule that would have; for at, where the object ended; for a usage, the relation it needs.
 /// @throws InvalidArgument on a malformed fact or an unknown object, with the fact quoted.
-inline std::string why_not(const ObserveResult& r, const std::string& fact) {
+HIFES_INLINE std::string why_not(const ObserveResult& r, const std::string& fact)
+#if HIFES_BODIES
+{
   detail::WhyQuery q = detail::parse_why(fact);
   const auto goals = r.goal_strings();
   const auto usages = r.usage_strings();
@@ -592,5 +686,8 @@ inline std::string why_not(const ObserveResult& r, const std::string& fact) {
     detail::why_not_usage(out, r, q);
   return out.str();
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes

@@ -12,6 +12,7 @@
 /// dropped frames. Everything random comes from one seed through a portable generator, so a seed
 /// gives the same demonstration on every platform.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/random.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
@@ -35,7 +36,9 @@ namespace hifes::sim {
 enum class Shape : std::uint8_t { Dish, Box, Toy, Cup };
 
 /// @brief The name of a Shape as reports and JSON print it.
-[[nodiscard]] inline const char* to_string(Shape s) noexcept {
+[[nodiscard]] HIFES_INLINE const char* to_string(Shape s) noexcept
+#if HIFES_BODIES
+{
   switch (s) {
     case Shape::Dish: return "dish";
     case Shape::Box: return "box";
@@ -44,6 +47,9 @@ enum class Shape : std::uint8_t { Dish, Box, Toy, Cup };
   }
   return "?";
 }
+#else
+    ;
+#endif
 
 /// @brief A rigid object: a solid of the given radius (half-width for a box) and height (m),
 /// whose tracked position is its centre.
@@ -132,13 +138,18 @@ struct GroundTruth {
 
 /// @brief Writes the goals and usages of @p truth as two comment lines of the track format:
 /// "# truth goals: (at cup shelf) ..." and "# truth usages: (as-mat tray) ...".
-inline void write_truth(std::ostream& out, const GroundTruth& truth) {
+HIFES_INLINE void write_truth(std::ostream& out, const GroundTruth& truth)
+#if HIFES_BODIES
+{
   out << "# truth goals:";
   for (const auto& g : truth.goals) out << ' ' << g;
   out << "\n# truth usages:";
   for (const auto& u : truth.usages) out << ' ' << u;
   out << '\n';
 }
+#else
+    ;
+#endif
 
 /// @brief A generated demonstration: what the tracker reported and what really happened.
 struct Demonstration {
@@ -158,15 +169,22 @@ namespace detail {
 
 using ::hifes::detail::Rng;
 
-inline double smoothstep(double x) {
+HIFES_INLINE double smoothstep(double x)
+#if HIFES_BODIES
+{
   x = std::clamp(x, 0.0, 1.0);
   return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
 }
+#else
+    ;
+#endif
 
 /// Pick-carry-place path: rise, traverse and descend overlap, so the speed never drops to zero
 /// inside the motion; the ends are vertical (into a box, onto a stack).
-inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double clearance,
-                            double tau) {
+HIFES_INLINE Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double clearance,
+                                  double tau)
+#if HIFES_BODIES
+{
   const double s = smoothstep(tau);
   const double top = std::max(p0.z(), p1.z()) + clearance;
   const double h = smoothstep((s - 0.2) / 0.6);
@@ -175,6 +193,9 @@ inline Eigen::Vector3d path(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
   p.z() = s < 0.5 ? p0.z() + (top - p0.z()) * up : top + (p1.z() - top) * down;
   return p;
 }
+#else
+    ;
+#endif
 
 /// A script that cannot be played as written: what is wrong, and in which object, action or
 /// frame-out (its index), so a reader can name the line.
@@ -189,7 +210,9 @@ struct ScriptFault {
 /// itself, or into a cycle (a put that would make an object rest, at the end of a chain, on itself).
 /// With @p within_duration false, actions and frame-outs may run past the duration (code that
 /// plays the first seconds of a script); a script file must keep them inside.
-inline std::optional<ScriptFault> script_fault(const Script& script, bool within_duration = true) {
+HIFES_INLINE std::optional<ScriptFault> script_fault(const Script& script, bool within_duration = true)
+#if HIFES_BODIES
+{
   using In = ScriptFault::In;
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < script.objects.size(); ++i) {
@@ -266,12 +289,17 @@ inline std::optional<ScriptFault> script_fault(const Script& script, bool within
   }
   return std::nullopt;
 }
+#else
+    ;
+#endif
 
 }  // namespace detail
 
 /// @brief The range of the script setting @p setting ("duration", "rate", "jitter", "frame-drop",
 /// "noise", "dropout"): nullopt when @p v is in it (or the setting has none), else the message.
-inline std::optional<std::string> setting_fault(const std::string& setting, double v) {
+HIFES_INLINE std::optional<std::string> setting_fault(const std::string& setting, double v)
+#if HIFES_BODIES
+{
   const auto in = [&](bool ok, const char* range) -> std::optional<std::string> {
     if (ok) return std::nullopt;
     return "expected " + setting + " in " + range + ", found " + ::hifes::detail::format_number(v);
@@ -283,10 +311,15 @@ inline std::optional<std::string> setting_fault(const std::string& setting, doub
   if (setting == "dropout") return in(v >= 0.0 && v <= 1.0, "[0, 1]");
   return std::nullopt;
 }
+#else
+    ;
+#endif
 
 /// @brief The observations @p script would generate beyond GeneratorLimits: nullopt within them, else
 /// the message (duration, rate and object count are in it).
-inline std::optional<std::string> size_fault(const Script& script) {
+HIFES_INLINE std::optional<std::string> size_fault(const Script& script)
+#if HIFES_BODIES
+{
   const double frames = std::floor(script.duration * script.tracker.rate_hz) + 1.0;
   const double n = frames * static_cast<double>(script.objects.size());
   if (n <= static_cast<double>(GeneratorLimits::max_observations)) return std::nullopt;
@@ -296,10 +329,15 @@ inline std::optional<std::string> size_fault(const Script& script) {
          fmt(script.tracker.rate_hz) + " Hz x " + std::to_string(script.objects.size()) +
          " objects = " + fmt(n);
 }
+#else
+    ;
+#endif
 
 namespace detail {
 /// The checks of generate() that need no object index, in the order generate() reports them.
-inline void check_playable(const Script& script) {
+HIFES_INLINE void check_playable(const Script& script)
+#if HIFES_BODIES
+{
   const auto& tm = script.tracker;
   HIFES_REQUIRE(!script.objects.empty(), "a script needs at least one object");
   const std::pair<const char*, double> settings[] = {
@@ -317,6 +355,9 @@ inline void check_playable(const Script& script) {
     ::hifes::detail::fail_precondition("generate", fault->what);
   if (const auto fault = size_fault(script)) ::hifes::detail::fail_limit("script", 0, 0, *fault);
 }
+#else
+    ;
+#endif
 
 /// The physical scene of a demonstration being played: where each object is, what it rests on
 /// or in, how far it sank into that, and which containers are turned over. generate() moves it
@@ -456,7 +497,9 @@ struct Stage {
 };
 
 /// The goals of the script's end state (@p stage after the last frame) in @p truth.
-inline void truth_goals(const Stage& stage, GroundTruth& truth) {
+HIFES_INLINE void truth_goals(const Stage& stage, GroundTruth& truth)
+#if HIFES_BODIES
+{
   const auto& names = stage.names;
   for (std::size_t k = 0; k < stage.size(); ++k) {
     if (stage.parent[k] >= 0) {
@@ -472,12 +515,17 @@ inline void truth_goals(const Stage& stage, GroundTruth& truth) {
     }
   }
 }
+#else
+    ;
+#endif
 
 /// The usages in @p truth, from replaying the attachments of the actions (in @p order) from the
 /// relations at the start (@p par, @p kind): put-on -> as-mat, put-into -> as-storage, a move of
 /// a carrier with something resting on / in it -> as-tray / as-container.
-inline void truth_usages(const Stage& stage, const std::vector<std::size_t>& order, std::vector<int> par,
-                         std::vector<ActionKind> kind, GroundTruth& truth) {
+HIFES_INLINE void truth_usages(const Stage& stage, const std::vector<std::size_t>& order,
+                               std::vector<int> par, std::vector<ActionKind> kind, GroundTruth& truth)
+#if HIFES_BODIES
+{
   const auto& script = stage.script;
   const auto& names = stage.names;
   const std::size_t no = stage.size();
@@ -533,6 +581,9 @@ inline void truth_usages(const Stage& stage, const std::vector<std::size_t>& ord
     }
   }
 }
+#else
+    ;
+#endif
 }  // namespace detail
 
 /// @brief Plays @p script with the randomness of @p seed.
@@ -541,7 +592,9 @@ inline void truth_usages(const Stage& stage, const std::vector<std::size_t>& ord
 ///         a setting out of its range (setting_fault), a fault of detail::script_fault
 ///         (an object put on itself, a cycle, a reversed frame-out, a cover that does not fit);
 ///         LimitError beyond GeneratorLimits (size_fault).
-[[nodiscard]] inline Demonstration generate(const Script& script, std::uint64_t seed) {
+[[nodiscard]] HIFES_INLINE Demonstration generate(const Script& script, std::uint64_t seed)
+#if HIFES_BODIES
+{
   // Over 80 lines: one loop over the frames with the state it moves (the Stage, the actions under
   // way, the tracker's bursts and its random numbers, drawn in one order).
   detail::check_playable(script);
@@ -684,5 +737,8 @@ inline void truth_usages(const Stage& stage, const std::vector<std::size_t>& ord
   truth.usages.erase(std::unique(truth.usages.begin(), truth.usages.end()), truth.usages.end());
   return demo;
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes::sim

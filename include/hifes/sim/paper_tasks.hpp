@@ -6,6 +6,7 @@
 /// World frame: x forward from the robot, y left, z up, metres. The table top is at z = 0.70,
 /// the shelf board at z = 1.00, both inside the camera's view region.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/sim/demonstration.hpp>
 #include <hifes/sim/script_io.hpp>
 
@@ -22,7 +23,9 @@ struct PaperTaskOptions {
 };
 
 /// @brief The scene of every paper task: table and shelf regions and the camera's view.
-[[nodiscard]] inline Script paper_scene(const PaperTaskOptions& opt) {
+[[nodiscard]] HIFES_INLINE Script paper_scene(const PaperTaskOptions& opt)
+#if HIFES_BODIES
+{
   Script s;
   s.places.push_back({"table", Eigen::Vector3d(0.25, -0.55, 0.65), Eigen::Vector3d(0.95, 0.55, 0.95)});
   s.places.push_back({"shelf", Eigen::Vector3d(0.30, 0.85, 0.95), Eigen::Vector3d(0.95, 1.55, 1.30)});
@@ -33,6 +36,9 @@ struct PaperTaskOptions {
   s.tracker.view_max = Eigen::Vector3d(1.2, 1.8, 1.8);
   return s;
 }
+#else
+    ;
+#endif
 
 /// @brief Task @p n of the paper (1..4). @throws InvalidArgument for any other number.
 ///
@@ -40,7 +46,9 @@ struct PaperTaskOptions {
 /// - T2: the orange dish is stacked on the green one, and the stack is carried to the shelf.
 /// - T3: the penguin and the box are carried to the shelf, one after the other.
 /// - T4: the penguin is put into the box, and the box is carried to the shelf.
-[[nodiscard]] inline Script paper_task(int n, const PaperTaskOptions& opt = {}) {
+[[nodiscard]] HIFES_INLINE Script paper_task(int n, const PaperTaskOptions& opt = {})
+#if HIFES_BODIES
+{
   HIFES_REQUIRE(n >= 1 && n <= 4, "the paper has tasks 1 to 4, got " + std::to_string(n));
   Script s = paper_scene(opt);
   const auto dish = [](const char* name, double x, double y) {
@@ -87,17 +95,25 @@ struct PaperTaskOptions {
   }
   return s;
 }
+#else
+    ;
+#endif
 
 /// @brief The script @p what names: "t1".."t4" (either case) are the paper's tasks
 /// (paper_task()), anything else a script file (read_script_file()). Without
 /// PaperTaskOptions::frame_out a file's frame-outs are dropped too.
 /// @throws ParseError (and what read_script_file() throws) on a bad file.
-[[nodiscard]] inline Script load_script(const std::string& what, const PaperTaskOptions& opt = {}) {
+[[nodiscard]] HIFES_INLINE Script load_script(const std::string& what, const PaperTaskOptions& opt = {})
+#if HIFES_BODIES
+{
   if (what.size() == 2 && (what[0] == 't' || what[0] == 'T') && what[1] >= '1' && what[1] <= '4')
     return paper_task(what[1] - '0', opt);
   Script script = read_script_file(what);
   if (!opt.frame_out) script.tracker.frame_outs.clear();
   return script;
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes::sim

@@ -4,6 +4,7 @@
 /// @brief The demonstration script file format (docs/simulation.md): a line per setting, object,
 /// place or action, read with errors that name the line and the column.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>
@@ -18,6 +19,7 @@
 namespace hifes::sim {
 
 namespace detail {
+#if HIFES_BODIES
 // The script reader: one line at a time, each fault at its line and column.
 class ScriptReader {
  public:
@@ -206,6 +208,7 @@ class ScriptReader {
   std::vector<std::size_t> object_lines_, action_lines_, frame_out_lines_;  // for script_fault()
   std::size_t size_line_ = 1;  // the later of the duration and rate lines, for size_fault()
 };
+#endif
 }  // namespace detail
 
 /// @brief Reads a script. @throws ParseError naming source:line:column (a setting out of its
@@ -228,14 +231,24 @@ class ScriptReader {
 /// frame-out FROM TO
 /// visible-fraction 0|1   # report how much of each object is seen (a track-format extension)
 /// ```
-inline Script read_script(std::istream& in, const std::string& source = "<stream>") {
+HIFES_INLINE Script read_script(std::istream& in, const std::string& source = "<stream>")
+#if HIFES_BODIES
+{
   return detail::ScriptReader(in, source).read();
 }
+#else
+    ;
+#endif
 
 /// @brief Reads the script file at @p path. @throws ParseError, or InvalidArgument if unreadable.
-inline Script read_script_file(const std::string& path) {
+HIFES_INLINE Script read_script_file(const std::string& path)
+#if HIFES_BODIES
+{
   std::ifstream in = open_input(path, input_limits::script);
   return read_script(in, path);
 }
+#else
+    ;
+#endif
 
 }  // namespace hifes::sim

@@ -3,6 +3,7 @@
 /// @file
 /// @brief TrackSequence: what an object tracker saw, frame by frame, plus the places and parameters.
 
+#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/track/names.hpp>
@@ -201,8 +202,10 @@ struct InferenceLimits {
 /// @brief @throws LimitError if @p objects x @p frames exceed InferenceLimits (its pairs, or its
 /// objects x frames), located at @p source and @p line (the track file and the row that went
 /// beyond; line 0: the whole input).
-inline void check_inference_size(std::size_t objects, std::size_t frames,
-                                 const std::string& source = "inference", std::size_t line = 0) {
+HIFES_INLINE void check_inference_size(std::size_t objects, std::size_t frames,
+                                       const std::string& source = "inference", std::size_t line = 0)
+#if HIFES_BODIES
+{
   const std::size_t pairs = objects > 1 ? objects * (objects - 1) / 2 : 0;
   if (pairs > InferenceLimits::max_pairs) {
     detail::fail_limit(source, line, 0,
@@ -217,11 +220,16 @@ inline void check_inference_size(std::size_t objects, std::size_t frames,
                            std::to_string(objects) + " objects x " + std::to_string(frames) + " frames");
   }
 }
+#else
+    ;
+#endif
 
 /// @brief @throws LimitError if @p stored pairs (those whose objects come within d_near, or every
 /// pair with PairStorage::All) x @p frames exceed InferenceLimits::max_pair_frames.
-inline void check_stored_pairs(std::size_t stored, std::size_t frames,
-                               const std::string& source = "inference") {
+HIFES_INLINE void check_stored_pairs(std::size_t stored, std::size_t frames,
+                                     const std::string& source = "inference")
+#if HIFES_BODIES
+{
   if (stored != 0 && frames > InferenceLimits::max_pair_frames / stored) {
     detail::fail_limit(source, 0, 0,
                        "expected at most " + std::to_string(InferenceLimits::max_pair_frames) +
@@ -230,6 +238,9 @@ inline void check_stored_pairs(std::size_t stored, std::size_t frames,
                            " frames (a pair is stored when its objects come within d_near)");
   }
 }
+#else
+    ;
+#endif
 
 /// @brief The tracker's output: named objects, timed frames, and per object per frame an Observation.
 ///
