@@ -6,6 +6,7 @@
 /// observe() gives on the whole stream.
 
 #include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/infer/events.hpp>
 #include <hifes/infer/goals.hpp>
@@ -100,6 +101,7 @@ inline EventKey event_key(const Event& e) {
   return {e.frame, static_cast<int>(e.type), e.object, e.other.value_or(no_object)};
 }
 
+#if HIFES_BODIES
 /// How far the state of an observed prefix is final (Settled). What may still change, rule by
 /// rule (docs/algorithm.md, "Online"):
 /// - everything in the last `tail` seconds: 2 v_window (the velocities, so s_M and S_C), gap_max
@@ -215,9 +217,17 @@ class SettledScan {
   const Parameters& p_;
   double tail_;
 };
+#endif
 
 /// How far the state @p s of an observed prefix is final (SettledScan).
-inline Settled settled_state(const InferenceState& s) { return SettledScan(s).run(); }
+HIFES_INLINE Settled settled_state(const InferenceState& s)
+#if HIFES_BODIES
+{
+  return SettledScan(s).run();
+}
+#else
+    ;
+#endif
 
 /// True when no later frame can change event @p e of @p s, given @p settled: everything
 /// deciding it reads (up to its reach: classify_stop()) is final, the movement of its object
@@ -326,39 +336,7 @@ class TaskWatch {
 
   // The end of the stream: everything in @p t (observe() of the whole stream) is certain now.
   void finish(const LearnedTask& t, std::size_t now, double at, std::vector<CertainRelation>& relations,
-              std::vector<CertainUsage>& usages, ObserverChanges& ch) {
-    for (const Relation& r : t.relations) {
-      auto it = entries_.find(key_of(r));
-      if (it == entries_.end()) {
-        Entry e;
-        e.index = relations.size();
-        CertainRelation cr;
-        cr.certain_at = now, cr.certain_time = at;
-        relations.push_back(cr);
-        ch.relations_begun.push_back(e.index);
-        it = entries_.emplace(key_of(r), e).first;
-      }
-      CertainRelation& cr = relations[it->second.index];
-      cr.relation = r;
-      if (!cr.ended) {
-        cr.ended = true, cr.ended_at = now, cr.ended_time = at;
-        ch.relations_ended.push_back(it->second.index);
-      }
-    }
-    for (const Usage& u : t.usages) {
-      Entry& e = entries_.at(key_of(t.relations[u.relation]));
-      const bool carry = u.kind == UsageKind::Tray || u.kind == UsageKind::Container;
-      bool& reported = carry ? e.carry_reported : e.base_reported;
-      if (reported) continue;
-      reported = true;
-      report(usages, ch, {u.kind, u.object, e.index, u.frame}, now, at);
-    }
-    std::vector<Goal> goals = t.goals;
-    for (Goal& g : goals) {
-      if (g.relation) g.relation = entries_.at(key_of(t.relations[*g.relation])).index;
-    }
-    set_goals(std::move(goals), now, ch);
-  }
+              std::vector<CertainUsage>& usages, ObserverChanges& ch);
 
   const std::vector<Goal>& goals() const { return goals_; }
   std::optional<std::size_t> goal_frame() const { return goal_frame_; }
@@ -378,18 +356,7 @@ class TaskWatch {
   };
 
   // Per object, the least ev over the objects connected to it by stored pairs (union-find).
-  std::vector<std::size_t> component_frontier(const InferenceState& s, const std::vector<std::size_t>& ev) {
-    parent_.resize(s.object_count());
-    for (std::size_t k = 0; k < parent_.size(); ++k) parent_[k] = static_cast<ObjectIndex>(k);
-    for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
-      const auto& p = s.states.stored_at(i).pair;
-      const ObjectIndex a = find(p.first), b = find(p.second);
-      if (a != b) parent_[a] = b;
-    }
-    std::vector<std::size_t> out(s.object_count(), std::numeric_limits<std::size_t>::max());
-    for (ObjectIndex k = 0; k < s.object_count(); ++k) out[find(k)] = std::min(out[find(k)], ev[k]);
-    return out;
-  }
+  std::vector<std::size_t> component_frontier(const InferenceState& s, const std::vector<std::size_t>& ev);
   ObjectIndex find(ObjectIndex k) {
     while (parent_[k] != k) k = parent_[k] = parent_[parent_[k]];
     return k;
@@ -397,86 +364,18 @@ class TaskWatch {
 
   // Has @p r begun for certain (its event reported, a cover told)? @p h: o's and c's bound.
   static bool begins(const InferenceState& s, const Relation& r, const Settled& settled,
-                     const std::set<EventKey>& reported, std::size_t h) {
-    if (r.initial) return r.end_frame && *r.end_frame < h;  // its end, the first sighting, is final
-    Event e;
-    e.type = r.kind == RelationKind::On || r.covered ? EventType::Load : EventType::Box;
-    e.object = r.covered ? r.carrier : r.object;
-    e.other = r.covered ? r.object : r.carrier;
-    e.frame = r.start_frame;
-    if (reported.count(event_key(e)) == 0) return false;
-    std::size_t reach = e.frame;
-    (void)cover_rise_of(s, e, &reach);
-    return reach < std::min(settled.frame, settled.movement[e.object]);
-  }
+                     const std::set<EventKey>& reported, std::size_t h);
 
   // Is the end of @p r (observe()'s on the prefix) final? Steps the end scan on while its reads
   // are final (before @p h); the events that could replace it are final before @p frontier.
   static bool end_certain(const InferenceState& s, const Relation& r, Entry& e, std::size_t h,
-                          std::size_t frontier, std::size_t nf) {
-    const std::size_t until = r.end_frame ? *r.end_frame + 1 : nf;
-    constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
-    std::size_t found = none;  // the end the scan found, with final reads
-    std::size_t n = e.scan;
-    while (n < until) {
-      const std::size_t n0 = n;
-      std::size_t reach = 0;
-      const auto end = relation_end_from(s, r.object, r.carrier, n, n0 + 1, &reach);
-      if (reach >= h) {
-        n = n0;
-        break;
-      }
-      if (end) {
-        found = *end;
-        break;
-      }
-    }
-    e.scan = n;
-    if (!r.end_frame || *r.end_frame >= frontier) return false;
-    return found != none ? found == *r.end_frame : n > *r.end_frame;
-  }
+                          std::size_t frontier, std::size_t nf);
 
   // The usages @p r shows, as far as certain: as-mat / as-storage once it cannot be transient,
   // as-tray / as-container once the frames it surely holds show the carrying.
   void usages_of(const InferenceState& s, const Relation& r, Entry& e, CertainRelation& cr, std::size_t hold,
                  std::size_t h, std::size_t now, double at, std::vector<CertainUsage>& usages,
-                 ObserverChanges& ch) {
-    const auto& times = s.states.times();
-    if (!e.base_done) {
-      const bool lasting =
-          !s.ext.transient || (cr.ended && !cr.relation.transient) ||
-          (!cr.ended && hold < times.size() && times[hold] - times[r.start_frame] >= s.params.gap_max);
-      if (cr.ended && cr.relation.transient) {
-        e.base_done = e.carry_done = e.done = true;
-        return;
-      }
-      if (!lasting) return;
-      e.base_done = e.base_reported = true;
-      report(usages, ch,
-             {r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, e.index,
-              r.start_frame},
-             now, at);
-    }
-    if (!e.carry_done) {
-      const std::size_t end = cr.ended ? cr.relation.end_frame.value_or(times.size()) : hold;
-      const std::size_t upto = std::min(end, h);
-      if (e.carried_scan < upto) {
-        e.carry.scan(s, r, e.carried_scan, upto);
-        e.carried_scan = upto;
-      }
-      if (e.carry.shows(s.params)) {
-        e.carry_done = e.carry_reported = true;
-        cr.relation.carried_frame = e.carry.carried;
-        report(usages, ch,
-               {r.kind == RelationKind::On ? UsageKind::Tray : UsageKind::Container, r.carrier, e.index,
-                *e.carry.carried},
-               now, at);
-      } else if (cr.ended && e.carried_scan >= end) {
-        e.carry_done = true;
-      }
-    }
-    e.done = cr.ended && e.base_done && e.carry_done;
-  }
+                 ObserverChanges& ch);
 
   static void report(std::vector<CertainUsage>& usages, ObserverChanges& ch, const Usage& u, std::size_t now,
                      double at) {
@@ -484,20 +383,152 @@ class TaskWatch {
     usages.push_back({u, now, at});
   }
 
-  void set_goals(std::vector<Goal> goals, std::size_t frame, ObserverChanges& ch) {
-    const auto fact = [](const Goal& g) { return std::make_tuple(g.kind, g.object, g.other, g.place); };
-    bool same = goal_frame_.has_value() && goals.size() == goals_.size();
-    for (std::size_t i = 0; same && i < goals.size(); ++i) same = fact(goals[i]) == fact(goals_[i]);
-    ch.goals = ch.goals || !same;
-    goals_ = std::move(goals);
-    goal_frame_ = frame;
-  }
+  void set_goals(std::vector<Goal> goals, std::size_t frame, ObserverChanges& ch);
 
   std::map<Key, Entry> entries_;
   std::vector<ObjectIndex> parent_;
   std::vector<Goal> goals_;
   std::optional<std::size_t> goal_frame_;
 };
+
+#if HIFES_BODIES
+HIFES_INLINE void TaskWatch::finish(const LearnedTask& t, std::size_t now, double at,
+                                    std::vector<CertainRelation>& relations,
+                                    std::vector<CertainUsage>& usages, ObserverChanges& ch) {
+  for (const Relation& r : t.relations) {
+    auto it = entries_.find(key_of(r));
+    if (it == entries_.end()) {
+      Entry e;
+      e.index = relations.size();
+      CertainRelation cr;
+      cr.certain_at = now, cr.certain_time = at;
+      relations.push_back(cr);
+      ch.relations_begun.push_back(e.index);
+      it = entries_.emplace(key_of(r), e).first;
+    }
+    CertainRelation& cr = relations[it->second.index];
+    cr.relation = r;
+    if (!cr.ended) {
+      cr.ended = true, cr.ended_at = now, cr.ended_time = at;
+      ch.relations_ended.push_back(it->second.index);
+    }
+  }
+  for (const Usage& u : t.usages) {
+    Entry& e = entries_.at(key_of(t.relations[u.relation]));
+    const bool carry = u.kind == UsageKind::Tray || u.kind == UsageKind::Container;
+    bool& reported = carry ? e.carry_reported : e.base_reported;
+    if (reported) continue;
+    reported = true;
+    report(usages, ch, {u.kind, u.object, e.index, u.frame}, now, at);
+  }
+  std::vector<Goal> goals = t.goals;
+  for (Goal& g : goals) {
+    if (g.relation) g.relation = entries_.at(key_of(t.relations[*g.relation])).index;
+  }
+  set_goals(std::move(goals), now, ch);
+}
+
+HIFES_INLINE std::vector<std::size_t> TaskWatch::component_frontier(const InferenceState& s,
+                                                                    const std::vector<std::size_t>& ev) {
+  parent_.resize(s.object_count());
+  for (std::size_t k = 0; k < parent_.size(); ++k) parent_[k] = static_cast<ObjectIndex>(k);
+  for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
+    const auto& p = s.states.stored_at(i).pair;
+    const ObjectIndex a = find(p.first), b = find(p.second);
+    if (a != b) parent_[a] = b;
+  }
+  std::vector<std::size_t> out(s.object_count(), std::numeric_limits<std::size_t>::max());
+  for (ObjectIndex k = 0; k < s.object_count(); ++k) out[find(k)] = std::min(out[find(k)], ev[k]);
+  return out;
+}
+
+HIFES_INLINE bool TaskWatch::begins(const InferenceState& s, const Relation& r, const Settled& settled,
+                                    const std::set<EventKey>& reported, std::size_t h) {
+  if (r.initial) return r.end_frame && *r.end_frame < h;  // its end, the first sighting, is final
+  Event e;
+  e.type = r.kind == RelationKind::On || r.covered ? EventType::Load : EventType::Box;
+  e.object = r.covered ? r.carrier : r.object;
+  e.other = r.covered ? r.object : r.carrier;
+  e.frame = r.start_frame;
+  if (reported.count(event_key(e)) == 0) return false;
+  std::size_t reach = e.frame;
+  (void)cover_rise_of(s, e, &reach);
+  return reach < std::min(settled.frame, settled.movement[e.object]);
+}
+
+HIFES_INLINE bool TaskWatch::end_certain(const InferenceState& s, const Relation& r, Entry& e, std::size_t h,
+                                         std::size_t frontier, std::size_t nf) {
+  const std::size_t until = r.end_frame ? *r.end_frame + 1 : nf;
+  constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+  std::size_t found = none;  // the end the scan found, with final reads
+  std::size_t n = e.scan;
+  while (n < until) {
+    const std::size_t n0 = n;
+    std::size_t reach = 0;
+    const auto end = relation_end_from(s, r.object, r.carrier, n, n0 + 1, &reach);
+    if (reach >= h) {
+      n = n0;
+      break;
+    }
+    if (end) {
+      found = *end;
+      break;
+    }
+  }
+  e.scan = n;
+  if (!r.end_frame || *r.end_frame >= frontier) return false;
+  return found != none ? found == *r.end_frame : n > *r.end_frame;
+}
+
+HIFES_INLINE void TaskWatch::usages_of(const InferenceState& s, const Relation& r, Entry& e,
+                                       CertainRelation& cr, std::size_t hold, std::size_t h, std::size_t now,
+                                       double at, std::vector<CertainUsage>& usages, ObserverChanges& ch) {
+  const auto& times = s.states.times();
+  if (!e.base_done) {
+    const bool lasting =
+        !s.ext.transient || (cr.ended && !cr.relation.transient) ||
+        (!cr.ended && hold < times.size() && times[hold] - times[r.start_frame] >= s.params.gap_max);
+    if (cr.ended && cr.relation.transient) {
+      e.base_done = e.carry_done = e.done = true;
+      return;
+    }
+    if (!lasting) return;
+    e.base_done = e.base_reported = true;
+    report(
+        usages, ch,
+        {r.kind == RelationKind::On ? UsageKind::Mat : UsageKind::Storage, r.carrier, e.index, r.start_frame},
+        now, at);
+  }
+  if (!e.carry_done) {
+    const std::size_t end = cr.ended ? cr.relation.end_frame.value_or(times.size()) : hold;
+    const std::size_t upto = std::min(end, h);
+    if (e.carried_scan < upto) {
+      e.carry.scan(s, r, e.carried_scan, upto);
+      e.carried_scan = upto;
+    }
+    if (e.carry.shows(s.params)) {
+      e.carry_done = e.carry_reported = true;
+      cr.relation.carried_frame = e.carry.carried;
+      report(usages, ch,
+             {r.kind == RelationKind::On ? UsageKind::Tray : UsageKind::Container, r.carrier, e.index,
+              *e.carry.carried},
+             now, at);
+    } else if (cr.ended && e.carried_scan >= end) {
+      e.carry_done = true;
+    }
+  }
+  e.done = cr.ended && e.base_done && e.carry_done;
+}
+
+HIFES_INLINE void TaskWatch::set_goals(std::vector<Goal> goals, std::size_t frame, ObserverChanges& ch) {
+  const auto fact = [](const Goal& g) { return std::make_tuple(g.kind, g.object, g.other, g.place); };
+  bool same = goal_frame_.has_value() && goals.size() == goals_.size();
+  for (std::size_t i = 0; same && i < goals.size(); ++i) same = fact(goals[i]) == fact(goals_[i]);
+  ch.goals = ch.goals || !same;
+  goals_ = std::move(goals);
+  goal_frame_ = frame;
+}
+#endif
 }  // namespace detail
 
 /// @brief Observes a demonstration while it happens.
@@ -621,106 +652,9 @@ class Observer {
   [[nodiscard]] bool finished() const noexcept { return finished_; }
 
  private:
-  std::vector<CertainEvent> evaluate(bool end) {
-    // The knowledge runs from the frames the last evaluation settled (not at the end: there it
-    // runs whole, so that the result is observe()'s in every field).
-    // That state is brought up to date in place and moved into the new result (no copy).
-    auto& ks = caches_.states;
-    ks.last = {};
-    ks.first = {};
-    if (evaluated_ && !end && !restart_) {
-      ks.last.done = &result_.state;
-      ks.last.from = settled_.all();
-      ks.last.filled = result_.knowledge.filled;
-      if (first_from_) {  // the last gate's first round, kept (its own settled frame)
-        ks.first.done = &ks.round1;
-        ks.first.from = *first_from_;
-        ks.first.filled = ks.round1_report.filled;
-        ks.first.slot = 1;
-      }
-    }
-    // At the end the knowledge runs whole on a copy of the raw state: into the last state's
-    // buffers, not beside them (a strict refusal is to leave the result as it was).
-    if (end && !options_.observe.strict) caches_.raw.give_spare(std::move(result_.state));
-    try {
-      result_ = detail::observe_with(seq_, options_.observe, &caches_);
-    } catch (...) {
-      // The state may be part-way updated: the next evaluation computes everything anew.
-      caches_ = {};
-      first_from_.reset();
-      restart_ = true;
-      throw;
-    }
-    restart_ = false;
-    if (end) caches_.raw.drop_spare();  // a spare the evaluation did not need is not kept
-    ks.last = {};
-    ks.first = {};
-    first_from_.reset();
-    if (ks.keep_round1 && !end) {
-      first_from_ = detail::settled_state(ks.round1).all();
-    } else {
-      ks.round1 = {};  // not needed: the next first round starts from the final state
-    }
-    ++evaluations_;
-    evaluated_ = true;
-    const std::size_t nf = seq_.frame_count();
-    last_evaluation_ = static_cast<double>(seq_.times().back());
-    if (end) {
-      settled_.frame = nf;
-      settled_.movement.assign(seq_.object_count(), nf);
-    } else {
-      settled_ = detail::settled_state(result_.state);
-    }
-    std::vector<CertainEvent> out;
-    std::size_t stop_frame = nf, stop_object = 0;  // the stop last judged (a Load or Box follows it)
-    bool stop_certain = false;
-    // The events before reported_before_ were all reported (sorted by frame: skipped).
-    const auto first = std::lower_bound(result_.events.begin(), result_.events.end(), reported_before_,
-                                        [](const Event& e, std::size_t f) { return e.frame < f; });
-    for (auto it = first; it != result_.events.end(); ++it) {
-      const Event& e = *it;
-      if (!end && e.frame >= settled_.frame) break;  // sorted by frame: nothing later is certain
-      if (reported_.count(detail::event_key(e)) != 0) continue;
-      if (!end) {
-        bool certain = false;
-        if (e.type == EventType::Start) {
-          certain = detail::is_certain(result_.state, e, settled_);
-        } else {
-          if (e.frame != stop_frame || e.object != stop_object) {
-            stop_certain = detail::is_certain(result_.state, e, settled_);
-            stop_frame = e.frame, stop_object = e.object;
-          }
-          certain = stop_certain;
-        }
-        if (!certain) continue;
-      }
-      reported_.insert(detail::event_key(e));
-      out.push_back({e, nf - 1, last_evaluation_});
-    }
-    events_.insert(events_.end(), out.begin(), out.end());
-    changes_.events = out;
-    if (end) {
-      task_.finish(result_.task, nf - 1, last_evaluation_, relations_, usages_, changes_);
-    } else {
-      // ev[x]: x's events before it are final (its movement is) and reported (Settled, TaskWatch).
-      std::vector<std::size_t> ev(seq_.object_count());
-      for (ObjectIndex k = 0; k < ev.size(); ++k) ev[k] = std::min(settled_.frame, settled_.movement[k]);
-      std::size_t unreported = settled_.all();  // the first frame with an event not reported, or less
-      const std::size_t ev_max = *std::max_element(ev.begin(), ev.end());  // no later event lowers ev
-      for (auto it = first; it != result_.events.end(); ++it) {
-        const Event& e = *it;
-        if (e.frame >= unreported && e.frame >= ev_max) break;
-        if (reported_.count(detail::event_key(e)) != 0) continue;
-        ev[e.object] = std::min(ev[e.object], e.frame);
-        unreported = std::min(unreported, e.frame);
-      }
-      // The events before it are final (the state is, before settled_.all()) and reported.
-      reported_before_ = std::max(reported_before_, unreported);
-      task_.update(result_.state, result_.task, settled_, reported_, ev, seq_.places(), nf - 1,
-                   last_evaluation_, relations_, usages_, changes_);
-    }
-    return out;
-  }
+  // One evaluation: observe() of the frames so far, then what became certain. Defined below the
+  // class, not inline, so that the compiled mode's `extern template` covers it.
+  std::vector<CertainEvent> evaluate(bool end);
 
   ObserverOptions options_;
   TrackSequence<Scalar> seq_;
@@ -740,5 +674,110 @@ class Observer {
   bool restart_ = false;                   // an evaluation threw: the next one starts from nothing kept
   std::optional<std::size_t> first_from_;  // the settled frame of the kept first-round state
 };
+
+template <typename Scalar>
+std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
+  // The knowledge runs from the frames the last evaluation settled (not at the end: there it
+  // runs whole, so that the result is observe()'s in every field).
+  // That state is brought up to date in place and moved into the new result (no copy).
+  auto& ks = caches_.states;
+  ks.last = {};
+  ks.first = {};
+  if (evaluated_ && !end && !restart_) {
+    ks.last.done = &result_.state;
+    ks.last.from = settled_.all();
+    ks.last.filled = result_.knowledge.filled;
+    if (first_from_) {  // the last gate's first round, kept (its own settled frame)
+      ks.first.done = &ks.round1;
+      ks.first.from = *first_from_;
+      ks.first.filled = ks.round1_report.filled;
+      ks.first.slot = 1;
+    }
+  }
+  // At the end the knowledge runs whole on a copy of the raw state: into the last state's
+  // buffers, not beside them (a strict refusal is to leave the result as it was).
+  if (end && !options_.observe.strict) caches_.raw.give_spare(std::move(result_.state));
+  try {
+    result_ = detail::observe_with(seq_, options_.observe, &caches_);
+  } catch (...) {
+    // The state may be part-way updated: the next evaluation computes everything anew.
+    caches_ = {};
+    first_from_.reset();
+    restart_ = true;
+    throw;
+  }
+  restart_ = false;
+  if (end) caches_.raw.drop_spare();  // a spare the evaluation did not need is not kept
+  ks.last = {};
+  ks.first = {};
+  first_from_.reset();
+  if (ks.keep_round1 && !end) {
+    first_from_ = detail::settled_state(ks.round1).all();
+  } else {
+    ks.round1 = {};  // not needed: the next first round starts from the final state
+  }
+  ++evaluations_;
+  evaluated_ = true;
+  const std::size_t nf = seq_.frame_count();
+  last_evaluation_ = static_cast<double>(seq_.times().back());
+  if (end) {
+    settled_.frame = nf;
+    settled_.movement.assign(seq_.object_count(), nf);
+  } else {
+    settled_ = detail::settled_state(result_.state);
+  }
+  std::vector<CertainEvent> out;
+  std::size_t stop_frame = nf, stop_object = 0;  // the stop last judged (a Load or Box follows it)
+  bool stop_certain = false;
+  // The events before reported_before_ were all reported (sorted by frame: skipped).
+  const auto first = std::lower_bound(result_.events.begin(), result_.events.end(), reported_before_,
+                                      [](const Event& e, std::size_t f) { return e.frame < f; });
+  for (auto it = first; it != result_.events.end(); ++it) {
+    const Event& e = *it;
+    if (!end && e.frame >= settled_.frame) break;  // sorted by frame: nothing later is certain
+    if (reported_.count(detail::event_key(e)) != 0) continue;
+    if (!end) {
+      bool certain = false;
+      if (e.type == EventType::Start) {
+        certain = detail::is_certain(result_.state, e, settled_);
+      } else {
+        if (e.frame != stop_frame || e.object != stop_object) {
+          stop_certain = detail::is_certain(result_.state, e, settled_);
+          stop_frame = e.frame, stop_object = e.object;
+        }
+        certain = stop_certain;
+      }
+      if (!certain) continue;
+    }
+    reported_.insert(detail::event_key(e));
+    out.push_back({e, nf - 1, last_evaluation_});
+  }
+  events_.insert(events_.end(), out.begin(), out.end());
+  changes_.events = out;
+  if (end) {
+    task_.finish(result_.task, nf - 1, last_evaluation_, relations_, usages_, changes_);
+  } else {
+    // ev[x]: x's events before it are final (its movement is) and reported (Settled, TaskWatch).
+    std::vector<std::size_t> ev(seq_.object_count());
+    for (ObjectIndex k = 0; k < ev.size(); ++k) ev[k] = std::min(settled_.frame, settled_.movement[k]);
+    std::size_t unreported = settled_.all();  // the first frame with an event not reported, or less
+    const std::size_t ev_max = *std::max_element(ev.begin(), ev.end());  // no later event lowers ev
+    for (auto it = first; it != result_.events.end(); ++it) {
+      const Event& e = *it;
+      if (e.frame >= unreported && e.frame >= ev_max) break;
+      if (reported_.count(detail::event_key(e)) != 0) continue;
+      ev[e.object] = std::min(ev[e.object], e.frame);
+      unreported = std::min(unreported, e.frame);
+    }
+    // The events before it are final (the state is, before settled_.all()) and reported.
+    reported_before_ = std::max(reported_before_, unreported);
+    task_.update(result_.state, result_.task, settled_, reported_, ev, seq_.places(), nf - 1,
+                 last_evaluation_, relations_, usages_, changes_);
+  }
+  return out;
+}
+
+// The compiled mode (detail/extern_template.hpp).
+HIFES_EXTERN_TEMPLATE(class Observer<double>)
 
 }  // namespace hifes
