@@ -96,6 +96,18 @@ if(TARGET hifes_compiled AND HIFES_MODE_CHECK)
   endforeach()
   target_link_libraries(hifes_mode_compiled PRIVATE hifes_compiled)
   file(GLOB _shipped_tracks ${PROJECT_SOURCE_DIR}/examples/data/t*.csv)
+  # The compiled mode's units compile no body of a long non-template function
+  # (detail/bodies.hpp): one unit as two objects, -O0 so header-only emits what it calls.
+  foreach(mode header_only compiled)
+    add_library(hifes_decl_${mode} OBJECT declarations_check.cpp)
+    target_link_libraries(hifes_decl_${mode} PRIVATE hifes::hifes hifes_test_options)
+    target_compile_options(hifes_decl_${mode} PRIVATE -O0)
+  endforeach()
+  target_compile_definitions(hifes_decl_compiled PRIVATE HIFES_EXTERN_TEMPLATES)
+  add_test(NAME compiled_mode_declares_bodies_only
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DHEADER_ONLY=$<TARGET_OBJECTS:hifes_decl_header_only>"
+                   "-DCOMPILED=$<TARGET_OBJECTS:hifes_decl_compiled>"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/declarations_check.cmake)
   add_test(NAME compiled_mode_same_output_as_header_only
            COMMAND ${CMAKE_COMMAND} -DHEADER_ONLY=$<TARGET_FILE:hifes_mode_header_only>
                    -DCOMPILED=$<TARGET_FILE:hifes_mode_compiled> "-DTRACKS=${_shipped_tracks}"
