@@ -97,7 +97,7 @@ if(TARGET hifes_compiled AND HIFES_MODE_CHECK)
   target_link_libraries(hifes_mode_compiled PRIVATE hifes_compiled)
   file(GLOB _shipped_tracks ${PROJECT_SOURCE_DIR}/examples/data/t*.csv)
   # The compiled mode's units compile no body of a long non-template function
-  # (detail/bodies.hpp): one unit as two objects, -O0 so header-only emits what it calls.
+  # (detail/extern_template.hpp): one unit as two objects, -O0 so header-only emits what it calls.
   foreach(mode header_only compiled)
     add_library(hifes_decl_${mode} OBJECT declarations_check.cpp)
     target_link_libraries(hifes_decl_${mode} PRIVATE hifes::hifes hifes_test_options)

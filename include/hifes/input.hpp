@@ -18,7 +18,7 @@
 /// The frame directory's text files are `camera.txt`, `objects.txt` and `frames.txt`.
 /// Code that reads with other limits passes its own InputLimits.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 

@@ -6,7 +6,6 @@
 /// actions, and optionally the arm motion of every step. The command-line `hifes reproduce` is
 /// this call and its writers.
 
-#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/infer/observe.hpp>

@@ -4,7 +4,7 @@
 /// @brief The event extractors of the paper's Sec. IV-B: Eq. 1 (start, stop), Eq. 2 (LOAD, put on)
 /// and Eq. 3 (BOX, put into).
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/infer/knowledge.hpp>
 #include <hifes/infer/state_variables.hpp>
 

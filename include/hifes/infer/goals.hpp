@@ -4,7 +4,7 @@
 /// @brief Task goals (at, on, in) and object usages (as-mat?, as-storage?, as-tray?, as-container?)
 /// from the events, the final state and the place regions (paper Sec. III-A, V-B).
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/infer/events.hpp>
 #include <hifes/infer/knowledge.hpp>

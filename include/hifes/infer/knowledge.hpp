@@ -4,7 +4,7 @@
 /// @brief The knowledge K1..K5 (paper Sec. IV-D) and K6 (objects hidden from the start) as
 /// separate passes, and the fixpoint driver.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/grow.hpp>
 #include <hifes/infer/extensions.hpp>
 #include <hifes/infer/parameters.hpp>

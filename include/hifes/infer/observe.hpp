@@ -4,7 +4,6 @@
 /// @brief The whole observation phase: track sequence -> state variables -> K1..K6 -> events ->
 /// goals and usages, and their PDDL fact strings.
 
-#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/extern_template.hpp>
 #include <hifes/infer/events.hpp>
 #include <hifes/infer/extensions.hpp>

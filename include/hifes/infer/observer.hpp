@@ -5,7 +5,6 @@
 /// goal so far reported as soon as no later frame can change it, and at the end exactly what
 /// observe() gives on the whole stream.
 
-#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/infer/events.hpp>

@@ -5,7 +5,7 @@
 /// goals in silence (times in milliseconds, positions in millimetres, observations of a frame in
 /// another object order), objects never seen, a gate that drops much of an object.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/infer/gate.hpp>
 #include <hifes/track/sequence.hpp>

@@ -3,7 +3,7 @@
 /// @file
 /// @brief The five state variables of Hi-Fes (paper Sec. IV-A) as types, with provenance per value.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/grow.hpp>
 #include <hifes/errors.hpp>
 

@@ -10,7 +10,7 @@
 /// stands on the floor (MotionOptions::floor_z), never over a place's footprint; its lifter sets
 /// the height of body_link within the limits of aero.urdf.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/infer/observe.hpp>
 #include <hifes/motion/aero.hpp>
 #include <hifes/motion/ik.hpp>

@@ -11,7 +11,7 @@
 ///   IkOptions::position_only. Out: `ok|fail q1 .. qn position_error rotation_error`, the
 ///   joints with 12 decimals, the errors as %.3e. The seed is zero.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>
 #include <hifes/motion/ik.hpp>

@@ -4,7 +4,7 @@
 /// @brief The colours the renderer gives objects (from a colour word in the name), and the
 /// tracker models that match them.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/perception/image.hpp>
 #include <hifes/perception/tracker.hpp>

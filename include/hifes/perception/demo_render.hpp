@@ -4,7 +4,7 @@
 /// @brief A generated demonstration drawn frame by frame (DemoRenderer), and written as a frame
 /// directory the tracker reads (render_demonstration(), `hifes render`).
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/random.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>

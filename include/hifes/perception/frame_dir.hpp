@@ -7,7 +7,7 @@
 /// pose of that frame) and the PPM / 16-bit PGM images. track_directory() runs the tracker on
 /// it and gives the track sequence that `hifes observe` reads.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/perception/image.hpp>
 #include <hifes/perception/tracker.hpp>
 #include <hifes/track/sequence.hpp>

@@ -11,7 +11,7 @@
 /// metres; 0 means no return. NaN, infinite and negative depths are refused, not read as "no
 /// return": a driver that writes NaN for no return must map it to 0 first (see to_depth_image()).
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>

@@ -4,7 +4,7 @@
 /// @brief Pictures of frames: a PNG encoder (fixed-code deflate, no zlib) and an SVG of a colour
 /// frame with the tracker's detections drawn over it (docs/perception.md shows one).
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/input.hpp>
 #include <hifes/perception/frame_dir.hpp>
 #include <hifes/perception/image.hpp>

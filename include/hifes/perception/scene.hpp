@@ -9,7 +9,7 @@
 /// from the table with its lifter lowered and looks between the table and the shelf
 /// (docs/perception.md). While the script's tracker model has a frame-out, the neck yaws away.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/motion/aero.hpp>
 #include <hifes/perception/image.hpp>

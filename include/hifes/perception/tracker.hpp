@@ -22,7 +22,7 @@
 /// voxels of TrackerOptions::cluster_distance that touch (26-neighbours), joined as above, and the apparent
 /// area is the occupied voxels times the voxel face (an estimate; the gate's area is ignored when 0).
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/perception/image.hpp>
 #include <hifes/track/names.hpp>

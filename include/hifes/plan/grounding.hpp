@@ -13,7 +13,7 @@
 /// check that an explicit permutation maps one onto the other, so the reduction is exact and the
 /// plan found is optimal. The search stores concrete states, so the plan needs no mapping back.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>

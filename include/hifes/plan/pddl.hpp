@@ -10,7 +10,7 @@
 /// Names are case-insensitive and kept lower case; `;` starts a comment. Anything else is refused
 /// with `source:line:column: expected ..., found ...`.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 
 #include <algorithm>

@@ -7,7 +7,7 @@
 /// Ties: among equal f, the lower h first, then the state generated last. The search stops at a
 /// budget of time, memory and expansions (PlannerOptions) and then reports what it proved.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/plan/grounding.hpp>
 #include <hifes/plan/heuristics.hpp>
 

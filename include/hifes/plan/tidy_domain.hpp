@@ -4,7 +4,7 @@
 /// @brief The Hi-Fes tidying domain (paper Sec. III-A) in typed STRIPS, as text and parsed. It
 /// needs only the PDDL reader, so the planner can recognise it (see plan::TaskStructure).
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/plan/pddl.hpp>
 
 #include <cstdint>

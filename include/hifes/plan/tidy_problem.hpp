@@ -4,7 +4,7 @@
 /// @brief The reproduction phase (paper Sec. III-A, V): the tidying domain, the PDDL problem from
 /// learned goals and usages plus an initial state, and plans in the paper's form.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/infer/observe.hpp>

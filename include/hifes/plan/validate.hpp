@@ -3,7 +3,7 @@
 /// @file
 /// @brief Checking a plan against a grounded task; reading and writing plan files.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/plan/grounding.hpp>
 #include <hifes/plan/heuristics.hpp>
 

@@ -4,7 +4,7 @@
 /// @brief The state table of an observation: the five state variables of every object and pair
 /// at every frame, each value marked with the rule that filled it (`hifes states`).
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/infer/observe.hpp>
 

@@ -6,7 +6,7 @@
 /// rule are lighter, hatched and labelled with the rule; events are marked; goals and usages are
 /// written beneath. No drawing library is needed.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/infer/observe.hpp>
 

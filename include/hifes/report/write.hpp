@@ -3,7 +3,7 @@
 /// @file
 /// @brief Reports of an observation: the JSON object of `hifes observe --json`, and text for people.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/infer/observe.hpp>
 #include <hifes/infer/observer.hpp>

@@ -12,7 +12,7 @@
 /// dropped frames. Everything random comes from one seed through a portable generator, so a seed
 /// gives the same demonstration on every platform.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/random.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>

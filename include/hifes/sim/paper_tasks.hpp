@@ -6,7 +6,7 @@
 /// World frame: x forward from the robot, y left, z up, metres. The table top is at z = 0.70,
 /// the shelf board at z = 1.00, both inside the camera's view region.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/sim/demonstration.hpp>
 #include <hifes/sim/script_io.hpp>
 

@@ -4,7 +4,7 @@
 /// @brief The demonstration script file format (docs/simulation.md): a line per setting, object,
 /// place or action, read with errors that name the line and the column.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/detail/text.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/input.hpp>

@@ -3,7 +3,7 @@
 /// @file
 /// @brief Object and place names: valid PDDL names, compared case-insensitively, kept lower case.
 
-#include <hifes/detail/bodies.hpp>
+#include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 
 #include <string>

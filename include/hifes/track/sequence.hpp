@@ -3,7 +3,6 @@
 /// @file
 /// @brief TrackSequence: what an object tracker saw, frame by frame, plus the places and parameters.
 
-#include <hifes/detail/bodies.hpp>
 #include <hifes/detail/extern_template.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/track/names.hpp>
