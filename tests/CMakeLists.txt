@@ -49,6 +49,13 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp CONTENT "${
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/README.md)
 add_executable(hifes_readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
 target_link_libraries(hifes_readme_example PRIVATE hifes::hifes hifes_test_options)
+# Header-only, as the README shows it; the sanitizer build of the test command links the compiled
+# mode instead (30 s less compiling there): the g++ build compiles it header-only, and clang sees
+# every header's bodies with warnings as errors in hifes::compiled's unit.
+option(HIFES_README_EXAMPLE_COMPILED "Link the README's example to hifes::compiled (tests/run.sh's sanitizer build)" OFF)
+if(HIFES_README_EXAMPLE_COMPILED)
+  target_link_libraries(hifes_readme_example PRIVATE hifes_compiled)
+endif()
 add_test(NAME readme_example COMMAND hifes_readme_example)
 set_tests_properties(readme_example PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
@@ -56,34 +63,63 @@ file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp
 if(NOT TARGET hifes-cli)  # the command-line tests need the program (HIFES_BUILD_EXAMPLES)
   list(FILTER _test_sources EXCLUDE REGEX "test_cli\\.cpp$")
 endif()
+# The test files whose cases spend their run time in hifes::compiled's code or in the program
+# (test_cli), not in templates of their own, are a second program, hifes_tests_light, so that
+# HIFES_TESTS_LIGHT_OPTIONS can compile them with less optimisation: the sanitizer build of the
+# test command compiles them at -O0, in less than half the time, and they run as fast (measured
+# file by file under the sanitizers; the other files ran 2 to 40 times longer at -O0). A program
+# of its own, because one link keeps one copy of each inline function: mixed in one program,
+# the -O0 copies would serve the optimised code too (the gate cache's tests ran 10 times longer).
+set(_light_test_names cli demonstration events extensions goals kinematics knowledge pddl raw_state
+                      state_variables timeline_svg track_io)
+set(_light_test_sources)
+foreach(n IN LISTS _light_test_names)
+  if("${CMAKE_CURRENT_SOURCE_DIR}/test_${n}.cpp" IN_LIST _test_sources)  # test_cli needs the program
+    list(APPEND _light_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_${n}.cpp)
+  endif()
+endforeach()
+list(REMOVE_ITEM _test_sources ${_light_test_sources})
 add_executable(hifes_tests ${_test_sources})
+add_executable(hifes_tests_light ${_light_test_sources})
+set(HIFES_TESTS_LIGHT_OPTIONS "" CACHE STRING "compile options added to hifes_tests_light's files (tests/run.sh: -O0 under the sanitizers)")
+if(HIFES_TESTS_LIGHT_OPTIONS)
+  separate_arguments(_light_opts UNIX_COMMAND "${HIFES_TESTS_LIGHT_OPTIONS}")
+  target_compile_options(hifes_tests_light PRIVATE ${_light_opts})
+endif()
 # The test files are compiled in batches (a unity build): what they share, the library's
 # templates and inline functions, is compiled once per batch instead of once per file. Names
 # private to a test file must differ from those of the other files (a file's anonymous
 # namespace is shared by its batch). HIFES_TEST_BATCH=1 compiles them one by one.
-set(HIFES_TEST_BATCH 7 CACHE STRING "test files per translation unit of hifes_tests (1: no unity build)")
-if(HIFES_TEST_BATCH GREATER 1)
-  set_target_properties(hifes_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${HIFES_TEST_BATCH})
-endif()
+# HIFES_TEST_BATCH is the most files in a batch; a program's files are spread evenly over its batches.
+set(HIFES_TEST_BATCH 8 CACHE STRING "test files per translation unit of hifes_tests (1: no unity build)")
 # The tests link the compiled mode where it is built: observe(), reproduce() and solve_ik() for
-# double are compiled once for the four batches. The README's example and the consumer projects
-# are compiled header-only, and so are the examples unless HIFES_EXAMPLES_COMPILED.
-target_link_libraries(hifes_tests PRIVATE hifes::hifes $<TARGET_NAME_IF_EXISTS:hifes_compiled> hifes_test_options
-                                          Catch2::Catch2WithMain)
-target_compile_definitions(hifes_tests PRIVATE
-  HIFES_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HIFES_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-if(TARGET hifes-cli)
-  target_compile_definitions(hifes_tests PRIVATE HIFES_CLI="$<TARGET_FILE:hifes-cli>")
-  add_dependencies(hifes_tests hifes-cli)
-endif()
+# double are compiled once for the batches. The README's example and the consumer projects are
+# compiled header-only, and so are the examples unless HIFES_EXAMPLES_COMPILED.
+foreach(tgt hifes_tests hifes_tests_light)
+  if(HIFES_TEST_BATCH GREATER 1)
+    get_target_property(_files ${tgt} SOURCES)
+    list(LENGTH _files _n)
+    math(EXPR _batches "(${_n} + ${HIFES_TEST_BATCH} - 1) / ${HIFES_TEST_BATCH}")
+    math(EXPR _size "(${_n} + ${_batches} - 1) / ${_batches}")
+    set_target_properties(${tgt} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${_size})
+  endif()
+  target_link_libraries(${tgt} PRIVATE hifes::hifes $<TARGET_NAME_IF_EXISTS:hifes_compiled> hifes_test_options
+                                       Catch2::Catch2WithMain)
+  target_compile_definitions(${tgt} PRIVATE
+    HIFES_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HIFES_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  if(TARGET hifes-cli)
+    target_compile_definitions(${tgt} PRIVATE HIFES_CLI="$<TARGET_FILE:hifes-cli>")
+    add_dependencies(${tgt} hifes-cli)
+  endif()
+  # --warn NoTests: a test whose name ctest mangles (a ";" splits it) fails instead of running nothing.
+  catch_discover_tests(${tgt} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} EXTRA_ARGS --warn NoTests)
+endforeach()
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 if(TARGET hifes-cli)
   # Every command on hostile inputs: the documented exit status, a located message, no signal
   # (tests/hostile/run.sh; with --measure, by hand, also time and memory: docs/reliability.md).
   add_test(NAME hostile_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run.sh $<TARGET_FILE:hifes-cli>)
 endif()
-# --warn NoTests: a test whose name ctest mangles (a ";" splits it) fails instead of running nothing.
-catch_discover_tests(hifes_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} EXTRA_ARGS --warn NoTests)
 
 # The compiled mode gives what header-only gives, on the shipped tracks. Off in the sanitizer
 # build of the test command (tests/run.sh): the g++ build compares the two modes, and the

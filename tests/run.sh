@@ -37,10 +37,13 @@ run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RE
 export HIFES_SWEEP_SEEDS=3
 # Line tables only, not full debug information: a sanitizer report still names file and line,
 # and the build is an eighth shorter.
-# The comparison of the two modes runs above only: 60 s less compiling.
+# The comparison of the two modes runs above only: 60 s less compiling. The README's example links
+# the compiled mode here (header-only above), and the test files whose cases run hifes::compiled's
+# code or the program are compiled at -O0 (tests/CMakeLists.txt): 25 and 60 s less compiling.
 run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SANITIZE=ON \
     -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_CXX_FLAGS_DEBUG="-gline-tables-only" -DHIFES_HEADER_CHECK=OFF \
-    -DHIFES_BUILD_FUZZERS=ON -DHIFES_EXAMPLES_COMPILED=ON -DHIFES_MODE_CHECK=OFF
+    -DHIFES_BUILD_FUZZERS=ON -DHIFES_EXAMPLES_COMPILED=ON -DHIFES_MODE_CHECK=OFF \
+    -DHIFES_README_EXAMPLE_COMPILED=ON -DHIFES_TESTS_LIGHT_OPTIONS=-O0
 unset HIFES_SWEEP_SEEDS
 # The fuzz targets (libFuzzer, built above with the sanitizers), 30 s each, one per core; a
 # finding fails CI. Each starts from its committed corpus (tests/fuzz/corpus, grown by longer

@@ -29,7 +29,8 @@ endif()
 set(_fuzz_targets track pddl cli frames script plan)
 foreach(t IN LISTS _fuzz_targets)
   add_library(hifes_fuzz_obj_${t} OBJECT fuzz_${t}.cpp)
-  target_link_libraries(hifes_fuzz_obj_${t} PUBLIC hifes::hifes hifes_test_options hifes_fuzz_options)
+  target_link_libraries(hifes_fuzz_obj_${t} PUBLIC hifes::hifes $<TARGET_NAME_IF_EXISTS:hifes_compiled>
+                                                   hifes_test_options hifes_fuzz_options)
   set(_objs hifes_fuzz_obj_${t})
   if(t STREQUAL "cli")  # the program's commands: the objects the program is built from, if built
     if(TARGET hifes_cli_core)
