@@ -32,9 +32,12 @@ run() {  # name, then cmake options
 run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" \
     -DHIFES_EXAMPLES_COMPILED=ON
 # Under the sanitizers the seed sweeps (rendered T1-T4, arm motions) run 3 seeds each and the
-# sampling tests (IK targets, place positions) 3/20 of their samples; the Release run above runs
-# them all.
+# sampling tests (IK targets, place positions, the planner's renamings, the cache tests' hostile
+# streams) 3/20 of their samples; the Release run above runs them all.
 export HIFES_SWEEP_SEEDS=3
+# lld, where installed, links the sanitizer build's two dozen programs in about half the time.
+lld=()
+if command -v ld.lld >/dev/null 2>&1; then lld=(-DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld); fi
 # Line tables only, not full debug information: a sanitizer report still names file and line,
 # and the build is an eighth shorter.
 # The comparison of the two modes runs above only: 60 s less compiling. The README's example links
@@ -43,7 +46,7 @@ export HIFES_SWEEP_SEEDS=3
 run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SANITIZE=ON \
     -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_CXX_FLAGS_DEBUG="-gline-tables-only" -DHIFES_HEADER_CHECK=OFF \
     -DHIFES_BUILD_FUZZERS=ON -DHIFES_EXAMPLES_COMPILED=ON -DHIFES_MODE_CHECK=OFF \
-    -DHIFES_README_EXAMPLE_COMPILED=ON -DHIFES_TESTS_LIGHT_OPTIONS=-O0
+    -DHIFES_README_EXAMPLE_COMPILED=ON -DHIFES_TESTS_LIGHT_OPTIONS=-O0 "${lld[@]}"
 unset HIFES_SWEEP_SEEDS
 # The fuzz targets (libFuzzer, built above with the sanitizers), 30 s each, one per core; a
 # finding fails CI. Each starts from its committed corpus (tests/fuzz/corpus, grown by longer

@@ -196,11 +196,13 @@ test::Seq glimpse_stream(double hz) {
   });
 }
 
-// The hostile streams at 2-30 Hz, three seeds each: @p fn(name, seed, stream).
+// The hostile streams at 2-30 Hz, three seeds each (one under the sanitizers, test::sweep_share):
+// @p fn(name, seed, stream).
 template <typename F>
 void for_each_hostile_stream(F fn) {
+  const auto seeds = static_cast<std::uint64_t>(test::sweep_share(3));
   for (double hz : {2.0, 7.0, 15.0, 30.0}) {
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) fn(hz, seed, hostile_stream(hz, seed));
+    for (std::uint64_t seed = 1; seed <= seeds; ++seed) fn(hz, seed, hostile_stream(hz, seed));
   }
 }
 

@@ -7,6 +7,7 @@
 #include <hifes/plan/tidy_domain.hpp>
 
 #include "catch.hpp"
+#include "helpers.hpp"
 #include "planning_problems.hpp"
 
 #include <algorithm>
@@ -91,7 +92,7 @@ TEST_CASE("object names do not decide the work: 20 random renamings of each fami
   for (auto f : test::all_families) {
     for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
       const int optimal = test::optimal_length(f, 16, hands);
-      for (int k = 0; k < 20; ++k) {
+      for (int k = 0; k < test::sweep_share(20); ++k) {  // 3 under the sanitizers
         INFO(test::family_name(f) << (hands == hifes::Hands::TwoObjects ? " two hands" : "") << " renaming "
                                   << k);
         const auto t =
