@@ -50,7 +50,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 add_executable(hifes_readme_example ${CMAKE_CURRENT_BINARY_DIR}/readme_example.cpp)
 target_link_libraries(hifes_readme_example PRIVATE hifes::hifes hifes_test_options)
 # Header-only, as the README shows it; the sanitizer build of the test command links the compiled
-# mode instead (30 s less compiling there): the g++ build compiles it header-only, and clang sees
+# mode instead (29 core-seconds less compiling there): the g++ build compiles it header-only, and clang sees
 # every header's bodies with warnings as errors in hifes::compiled's unit.
 option(HIFES_README_EXAMPLE_COMPILED "Link the README's example to hifes::compiled (tests/run.sh's sanitizer build)" OFF)
 if(HIFES_README_EXAMPLE_COMPILED)
@@ -91,10 +91,11 @@ endif()
 # private to a test file must differ from those of the other files (a file's anonymous
 # namespace is shared by its batch). HIFES_TEST_BATCH=1 compiles them one by one.
 # HIFES_TEST_BATCH is the most files in a batch; a program's files are spread evenly over its batches.
-set(HIFES_TEST_BATCH 8 CACHE STRING "test files per translation unit of hifes_tests (1: no unity build)")
+set(HIFES_TEST_BATCH 8 CACHE STRING "most test files per translation unit of the test programs (1: no unity build)")
 # The tests link the compiled mode where it is built: observe(), reproduce() and solve_ik() for
-# double are compiled once for the batches. The README's example and the consumer projects are
-# compiled header-only, and so are the examples unless HIFES_EXAMPLES_COMPILED.
+# double are compiled once for the batches. The consumer projects are compiled header-only, and
+# so are the README's example and the examples unless HIFES_README_EXAMPLE_COMPILED and
+# HIFES_EXAMPLES_COMPILED.
 foreach(tgt hifes_tests hifes_tests_light)
   if(HIFES_TEST_BATCH GREATER 1)
     get_target_property(_files ${tgt} SOURCES)

@@ -42,7 +42,8 @@ if command -v ld.lld >/dev/null 2>&1; then lld=(-DCMAKE_EXE_LINKER_FLAGS=-fuse-l
 # and the build is an eighth shorter.
 # The comparison of the two modes runs above only: 60 s less compiling. The README's example links
 # the compiled mode here (header-only above), and the test files whose cases run hifes::compiled's
-# code or the program are compiled at -O0 (tests/CMakeLists.txt): 25 and 60 s less compiling.
+# code or the program are compiled at -O0 (tests/CMakeLists.txt): 29 core-seconds less compiling,
+# and the first such batch 17.8 s instead of 39.5 s (docs/style.md).
 run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SANITIZE=ON \
     -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_CXX_FLAGS_DEBUG="-gline-tables-only" -DHIFES_HEADER_CHECK=OFF \
     -DHIFES_BUILD_FUZZERS=ON -DHIFES_EXAMPLES_COMPILED=ON -DHIFES_MODE_CHECK=OFF \

@@ -3,12 +3,13 @@
 /// @file
 /// @brief Internal text helpers: strict decimal numbers, field splitting, shortest round-trip output.
 
+#include <hifes/detail/extern_template.hpp>
+
 #include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <hifes/detail/extern_template.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
