@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -66,24 +67,32 @@ namespace detail {
 template <typename Scalar, typename Matrix, typename Vector>
 void cholesky_solve(Matrix& H, Vector& x, int n) {
   using std::sqrt;
+  // On the coefficients themselves (column-major, H(i, j) = h[j * ld + i]): the same operations
+  // in the same order as through Eigen's operator(), which a build without inlining (the
+  // sanitizer tests at -O1, a user's debug build) calls a function for each.
+  static_assert(!Matrix::IsRowMajor, "cholesky_solve: a column-major matrix");
+  Scalar* const h = H.data();
+  Scalar* const v = x.data();
+  const std::ptrdiff_t ld = H.outerStride();
+  const auto at = [h, ld](int i, int j) -> Scalar& { return h[j * ld + i]; };
   for (int j = 0; j < n; ++j) {
-    Scalar d = H(j, j);
-    for (int k = 0; k < j; ++k) d -= H(j, k) * H(j, k);
+    Scalar d = at(j, j);
+    for (int k = 0; k < j; ++k) d -= at(j, k) * at(j, k);
     d = sqrt(d);
-    H(j, j) = d;
+    at(j, j) = d;
     for (int i = j + 1; i < n; ++i) {
-      Scalar v = H(i, j);
-      for (int k = 0; k < j; ++k) v -= H(i, k) * H(j, k);
-      H(i, j) = v / d;
+      Scalar s = at(i, j);
+      for (int k = 0; k < j; ++k) s -= at(i, k) * at(j, k);
+      at(i, j) = s / d;
     }
   }
   for (int i = 0; i < n; ++i) {  // L y = g
-    for (int k = 0; k < i; ++k) x[i] -= H(i, k) * x[k];
-    x[i] /= H(i, i);
+    for (int k = 0; k < i; ++k) v[i] -= at(i, k) * v[k];
+    v[i] /= at(i, i);
   }
   for (int i = n - 1; i >= 0; --i) {  // L^T x = y
-    for (int k = i + 1; k < n; ++k) x[i] -= H(k, i) * x[k];
-    x[i] /= H(i, i);
+    for (int k = i + 1; k < n; ++k) v[i] -= at(k, i) * v[k];
+    v[i] /= at(i, i);
   }
 }
 
@@ -119,15 +128,23 @@ template <typename Scalar, typename MatrixMN, typename MatrixNN, typename Vector
 void damped_step(const MatrixMN& Jw, const VectorM& e, Scalar lambda, const VectorX& q, const VectorX& lo,
                  const VectorX& hi, int m, int n, MatrixMN& Ja, MatrixNN& H, VectorN& dqn, VectorX& dq) {
   Ja = Jw;
+  // The products on the coefficients themselves (column-major, as cholesky_solve()).
+  static_assert(!MatrixMN::IsRowMajor && !MatrixNN::IsRowMajor, "damped_step: column-major matrices");
+  const Scalar* const a = Ja.data();
+  const Scalar* const ev = e.data();
+  Scalar* const hv = H.data();
+  const std::ptrdiff_t lda = Ja.outerStride(), ldh = H.outerStride();
   for (int pass = 0; pass < 2; ++pass) {
     for (int i = 0; i < n; ++i) {  // H = Ja^T Ja + lambda I (lower triangle), dqn = Ja^T e
+      const Scalar* const ai = a + i * lda;
       for (int j = 0; j <= i; ++j) {
+        const Scalar* const aj = a + j * lda;
         Scalar h = i == j ? lambda : Scalar(0);
-        for (int k = 0; k < m; ++k) h += Ja(k, i) * Ja(k, j);
-        H(i, j) = h;
+        for (int k = 0; k < m; ++k) h += ai[k] * aj[k];
+        hv[j * ldh + i] = h;
       }
       Scalar g = 0;
-      for (int k = 0; k < m; ++k) g += Ja(k, i) * e[k];
+      for (int k = 0; k < m; ++k) g += ai[k] * ev[k];
       dqn[i] = g;
     }
     cholesky_solve<Scalar>(H, dqn, n);
