@@ -140,12 +140,13 @@ class Renderer {
       }
       const auto channel = [&](std::uint8_t c) {
         const double x = c * shade + (opt_.color_noise > 0 ? opt_.color_noise * gauss(rng) : 0.0);
-        return static_cast<std::uint8_t>(std::clamp(std::lround(x), 0L, 255L));
+        return static_cast<std::uint8_t>(std::clamp(round_half_away(std::clamp(x, -1.0, 256.0)), 0LL, 255LL));
       };
       out.frame.color.data[i] = Rgb{channel(sol.color.r), channel(sol.color.g), channel(sol.color.b)};
       const double zn = opt_.depth_noise > 0 ? z + opt_.depth_noise * z * z * gauss(rng) : z;
-      out.frame.depth.data[i] =
-          static_cast<float>(std::round(std::max(zn, opt_.near_clip) * 1000.0) / 1000.0);  // millimetres
+      const double mm = std::max(zn, opt_.near_clip) * 1000.0;  // > 0
+      const double mm_round = mm < 1e15 ? static_cast<double>(round_half_away(mm)) : std::round(mm);
+      out.frame.depth.data[i] = static_cast<float>(mm_round / 1000.0);  // millimetres
       if (sol.object >= 0 && static_cast<std::size_t>(sol.object) < objects) {
         out.object_at[i] = static_cast<std::int16_t>(sol.object);
         ++out.visible_pixels[static_cast<std::size_t>(sol.object)];
@@ -187,6 +188,17 @@ class Renderer {
           if (h < t[i]) t[i] = h, sid[i] = id;
         }
     }
+  }
+
+  /// std::llround(@p x) for |x| < 2^52 (the caller keeps it so): the truncation, then half away
+  /// from zero (x minus its truncation is exact). The four values of a pixel (three channels,
+  /// the depth) went through libm's lround() and round(): a tenth of render()'s time.
+  static long long round_half_away(double x) noexcept {
+    const auto t = static_cast<long long>(x);
+    const double f = x - static_cast<double>(t);
+    // Without branches: which way a pixel rounds is a coin toss, and a mispredicted branch for
+    // each of the four values made render() twice as slow as the libm calls.
+    return t + static_cast<long long>(f >= 0.5) - static_cast<long long>(f <= -0.5);
   }
 
   /// An approximately Gaussian number (sum of four uniforms, unit variance): cheap and portable.
