@@ -259,14 +259,19 @@ template <typename Scalar>
   if (storage == PairStorage::Interacting) {
     // Sweep and prune along x: only pairs whose x differ by less than d_near are tested.
     std::vector<std::pair<double, std::uint32_t>> order;
+    std::size_t found = 0;  // pairs found Near so far: each is stored for every frame
     for (std::size_t n = 0; n < nf; ++n) {
       const Observation<Scalar>* row = seq.row(n);
       detail::sweep_pairs(
           no, [&](std::size_t k) { return seen(n, k); },
           [row](std::size_t k) { return static_cast<double>(row[k].position.x()); }, params.d_near, order,
           [&](std::uint32_t a, std::uint32_t b) {
-            if (near(n, a, b)) interacts[pair_index(ObjectPair{a, b}, no)] = 1;
+            if (!near(n, a, b)) return;
+            auto& flag = interacts[pair_index(ObjectPair{a, b}, no)];
+            found += flag == 0;
+            flag = 1;
           });
+      check_stored_pairs(found, nf);  // refused at the frame that shows it, not after the last
     }
   }
   struct Stored {
