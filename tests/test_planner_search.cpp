@@ -110,9 +110,16 @@ TEST_CASE("object names do not decide the work: 20 random renamings of each fami
 TEST_CASE("the four families at 32 objects, both object orders, one and two hands: optimal in closed form",
           "[planner][optimal]") {
   const auto domain = hifes::tidy_domain();
+  // Under the sanitizers (test::sweep_share) each family runs one of the four settings, the
+  // families together all four; the Release run runs all sixteen.
+  const bool all = test::sweep_share(4) == 4;
+  int family = 0, runs = 0;
   for (auto f : test::all_families) {
+    int setting = 0;
     for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
       for (bool string_order : {false, true}) {
+        if (!all && setting++ != family % 4) continue;
+        ++runs;
         INFO(test::family_name(f) << (hands == hifes::Hands::TwoObjects ? " two hands" : "")
                                   << (string_order ? " string order" : ""));
         const auto t = hifes::plan::ground(domain, test::tidy_family(f, 32, hands, string_order));
@@ -125,7 +132,9 @@ TEST_CASE("the four families at 32 objects, both object orders, one and two hand
         CHECK(hifes::plan::validate(t, r.plan).valid);
       }
     }
+    ++family;
   }
+  CHECK(runs == (all ? 16 : 4));
 }
 
 TEST_CASE("the tidy bound never overestimates: every reachable state of 200 random tidying problems",
