@@ -4,7 +4,7 @@
 # the whole suite twice: g++ with warnings as errors, and clang with warnings as errors plus the
 # address and undefined-behaviour sanitizers. The ctest suites include the header
 # self-containment check, the README example, the examples and the three consumer projects.
-# Then the six fuzz targets, built in the sanitizer build, run for 30 s each from their
+# Then the six fuzz targets, built in the sanitizer build, run for 15 s each from their
 # committed corpus (HIFES_FUZZ_SECONDS), one per core. Before all, the format check (tests/format.sh).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -49,10 +49,10 @@ run clang-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DHIFES_SAN
     -DHIFES_BUILD_FUZZERS=ON -DHIFES_EXAMPLES_COMPILED=ON -DHIFES_MODE_CHECK=OFF \
     -DHIFES_README_EXAMPLE_COMPILED=ON -DHIFES_TESTS_LIGHT_OPTIONS=-O0 "${lld[@]}"
 unset HIFES_SWEEP_SEEDS
-# The fuzz targets (libFuzzer, built above with the sanitizers), 30 s each, one per core; a
+# The fuzz targets (libFuzzer, built above with the sanitizers), 15 s each, one per core; a
 # finding fails CI. Each starts from its committed corpus (tests/fuzz/corpus, grown by longer
-# runs), where 30 s reach more coverage than 60 s from a handful of seeds did (docs/style.md).
+# runs), whose replay alone covers more edges than 30 s from the corpus before did (docs/style.md).
 t0=$SECONDS
-bash "$root/tests/fuzz/run.sh" "${HIFES_FUZZ_SECONDS:-30}" "$root/build/ci-clang-asan"
+bash "$root/tests/fuzz/run.sh" "${HIFES_FUZZ_SECONDS:-15}" "$root/build/ci-clang-asan"
 echo "== fuzzing: $((SECONDS - t0)) s" >&2
 echo "== all suites passed in $SECONDS s" >&2
