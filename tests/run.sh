@@ -33,7 +33,8 @@ run gcc -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RE
     -DHIFES_EXAMPLES_COMPILED=ON
 # Under the sanitizers the seed sweeps (rendered T1-T4, arm motions) run 3 seeds each and the
 # sampling tests (IK targets, place positions, the planner's renamings, the cache tests' hostile
-# streams) 3/20 of their samples; the Release run above runs them all.
+# streams) 3/20 of their samples, the planner's 32-object families 4 of their 16 settings; the
+# Release run above runs them all.
 export HIFES_SWEEP_SEEDS=3
 # lld, where installed, links the sanitizer build's two dozen programs in about half the time.
 lld=()

@@ -79,27 +79,24 @@ TEST_CASE("stored pairs x frames: refused at the frame whose Near pairs go beyon
   // frame 20: the message counts the pairs found by then, not those the whole track would store.
   std::vector<std::string> names;
   for (int k = 0; k < 500; ++k) names.push_back("o" + std::to_string(k));
-  hifes::TrackSequence<double> seq(names);
-  std::vector<hifes::Observation<double>> frame(500);
-  for (int n = 0; n < 900; ++n) {
-    for (int k = 0; k < 500; ++k) {
-      const bool crowded = (n >= 20 && k < 400) || n >= 30;
-      frame[static_cast<std::size_t>(k)] =
-          hifes::Observation<double>::seen({crowded ? 0.00001 * k : 0.5 * k, 0.0, 0.7});
+  // The track where object k at frame n stands in the crowd when crowded(n, k), else 0.5 m apart.
+  const auto track = [&names](auto crowded) {
+    hifes::TrackSequence<double> seq(names);
+    std::vector<hifes::Observation<double>> frame(names.size());
+    for (int n = 0; n < 900; ++n) {
+      for (int k = 0; k < 500; ++k)
+        frame[static_cast<std::size_t>(k)] =
+            hifes::Observation<double>::seen({crowded(n, k) ? 0.00001 * k : 0.5 * k, 0.0, 0.7});
+      seq.append_frame(0.1 * n, frame);
     }
-    seq.append_frame(0.1 * n, frame);
-  }
-  CHECK_THROWS_WITH(hifes::compute_raw_states(seq, hifes::Parameters{}),
-                    Contains("found 79800 stored pairs x 900 frames"));
+    return seq;
+  };
+  CHECK_THROWS_WITH(
+      hifes::compute_raw_states(track([](int n, int k) { return (n >= 20 && k < 400) || n >= 30; }),
+                                hifes::Parameters{}),
+      Contains("found 79800 stored pairs x 900 frames"));
   // Crowded only from frame 30 on, all 500 at once: the whole count.
-  hifes::TrackSequence<double> late(names);
-  for (int n = 0; n < 900; ++n) {
-    for (int k = 0; k < 500; ++k)
-      frame[static_cast<std::size_t>(k)] =
-          hifes::Observation<double>::seen({n >= 30 ? 0.00001 * k : 0.5 * k, 0.0, 0.7});
-    late.append_frame(0.1 * n, frame);
-  }
-  CHECK_THROWS_WITH(hifes::compute_raw_states(late, hifes::Parameters{}),
+  CHECK_THROWS_WITH(hifes::compute_raw_states(track([](int n, int) { return n >= 30; }), hifes::Parameters{}),
                     Contains("found 124750 stored pairs x 900 frames"));
 }
 

@@ -262,6 +262,7 @@ template <typename Scalar>
     std::size_t found = 0;  // pairs found Near so far: each is stored for every frame
     for (std::size_t n = 0; n < nf; ++n) {
       const Observation<Scalar>* row = seq.row(n);
+      const std::size_t before = found;
       detail::sweep_pairs(
           no, [&](std::size_t k) { return seen(n, k); },
           [row](std::size_t k) { return static_cast<double>(row[k].position.x()); }, params.d_near, order,
@@ -271,7 +272,8 @@ template <typename Scalar>
             found += flag == 0;
             flag = 1;
           });
-      check_stored_pairs(found, nf);  // refused at the frame that shows it, not after the last
+      // Refused at the frame that shows it, not after the last; checked only when the count grew.
+      if (found != before) check_stored_pairs(found, nf);
     }
   }
   struct Stored {
