@@ -152,6 +152,54 @@ inline Seq hand_track(const HandScene& sc, std::size_t* rest_frame = nullptr) {
   return s;
 }
 
+/// A stack of dishes built where the first one lies, written by hand: @p names[0] stays on the
+/// table; from 1 s, every 3 s the next one is lifted, brought across and put on the one before,
+/// which is hidden from then on (the camera looks from above). The dishes start 0.25 m apart on
+/// the table, each @p height thick. Objects are listed in @p order (indices into @p names;
+/// empty: as named).
+inline Seq stack_track(const std::vector<std::string>& names, double hz, std::vector<std::size_t> order = {},
+                       double height = 0.02, double noise = 0.001) {
+  const std::size_t n = names.size();
+  if (order.empty())
+    for (std::size_t k = 0; k < n; ++k) order.push_back(k);
+  std::vector<std::string> listed;
+  for (auto k : order) listed.push_back(names[k]);
+  Seq s(listed);
+  s.add_place("table", {0.25, -0.55, 0.65}, {0.95, 0.55, 0.95});
+  s.add_place("shelf", {0.30, 0.85, 0.95}, {0.95, 1.55, 1.30});
+  const double table = 0.70;
+  std::vector<Eigen::Vector3d> start;
+  for (std::size_t k = 0; k < n; ++k)
+    start.emplace_back(0.55, -0.40 + 0.25 * static_cast<double>(k), table + 0.5 * height);
+  const double duration = 3.0 * static_cast<double>(n) + 2.0;
+  const int frames = static_cast<int>(duration * hz) + 1;
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / hz;
+    std::vector<Eigen::Vector3d> at(start);
+    std::vector<bool> seen(n, true);
+    for (std::size_t k = 1; k < n; ++k) {
+      const double t0 = 1.0 + 3.0 * static_cast<double>(k - 1);
+      const double up = ramp(t, t0, t0 + 0.6), across = ramp(t, t0 + 0.4, t0 + 1.6),
+                   down = ramp(t, t0 + 1.4, t0 + 2.0);
+      const Eigen::Vector3d rest = start[0] + Eigen::Vector3d(0, 0, height * static_cast<double>(k));
+      Eigen::Vector3d p = start[k] + across * (rest - start[k]);
+      p.z() = (1.0 - down) * (start[k].z() + 0.15 * up) + down * rest.z();
+      at[k] = p;
+      // the one below is hidden once this one is within 1 cm sideways and 2 cm above its rest
+      if ((p - rest).head<2>().norm() < 0.01 && p.z() - rest.z() < 0.02) seen[k - 1] = false;
+    }
+    std::vector<Obs> f;
+    for (auto k : order) {
+      const auto h = [&](std::uint64_t c) {
+        return hand_noise(3 * (static_cast<std::uint64_t>(i) * n + k) + c);
+      };
+      f.push_back(seen[k] ? Obs::seen(at[k] + noise * Eigen::Vector3d(h(0), h(1), h(2))) : Obs::unseen());
+    }
+    s.append_frame(t, f);
+  }
+  return s;
+}
+
 /// @p seq rebuilt frame by frame with @p edit(frame, time, observations) applied to each frame
 /// (its time and observations may be changed): units and order mistakes made to order.
 template <typename F>

@@ -44,6 +44,7 @@ inline hifes::pddl::Problem tidy_family(Family f, int n, hifes::Hands hands = hi
   const auto item = [&](const std::string& name) {
     p.objects.push_back({name, "item", {}, {}});
     p.init.push_back({"at", {name, "table"}, {}, ""});
+    p.init.push_back({"stands", {name, "table"}, {}, ""});
     p.init.push_back({"clear", {name}, {}, ""});
     p.init.push_back({"liftable", {name}, {}, ""});
   };

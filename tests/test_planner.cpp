@@ -144,7 +144,9 @@ TEST_CASE("A* equals breadth-first search on random tidying problems", "[planner
       const std::string o = "o" + std::to_string(i);
       items.push_back(o);
       p.objects.push_back({o, "item", {}, {}});
-      p.init.push_back({"at", {o, rng.next() % 2 ? "table" : "shelf"}, {}, ""});
+      const std::string place = rng.next() % 2 ? "table" : "shelf";
+      p.init.push_back({"at", {o, place}, {}, ""});
+      p.init.push_back({"stands", {o, place}, {}, ""});
       p.init.push_back({"clear", {o}, {}, ""});
       p.init.push_back({"liftable", {o}, {}, ""});
       const auto u = rng.next() % 4;

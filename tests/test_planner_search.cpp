@@ -54,6 +54,46 @@ std::string plan_lines(const hifes::plan::Task& t, const hifes::plan::PlanResult
   return s;
 }
 
+/// Exhaustively, the true distance to the goal of every reachable state of @p t (breadth-first
+/// search backwards over the whole reachable graph) against the tidy bound there: fails at the
+/// first state where the bound is larger. Adds the states compared and those where it is exact.
+void bound_never_overestimates(const hifes::plan::Task& t, std::size_t& states, std::size_t& exact) {
+  hifes::plan::detail::StateSpace sp(t);
+  hifes::plan::detail::TidyBound bound(t);
+  REQUIRE(bound.enabled());
+  using Bits = hifes::plan::detail::StateSpace::Bits;
+  std::vector<Bits> all{sp.make(t.init)};
+  std::map<Bits, std::size_t> id{{all[0], 0}};
+  std::vector<std::vector<std::size_t>> pred(1);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    for (const auto& a : t.actions) {
+      if (!sp.applicable(all[i], a)) continue;
+      auto s = sp.apply(all[i], a);
+      auto [it, fresh] = id.emplace(s, all.size());
+      if (fresh) all.push_back(std::move(s)), pred.emplace_back();
+      pred[it->second].push_back(i);
+    }
+  }
+  std::vector<int> dist(all.size(), -1);
+  std::vector<std::size_t> queue;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (sp.goal(all[i])) dist[i] = 0, queue.push_back(i);
+  for (std::size_t q = 0; q < queue.size(); ++q)
+    for (auto j : pred[queue[q]])
+      if (dist[j] < 0) dist[j] = dist[queue[q]] + 1, queue.push_back(j);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (dist[i] < 0) continue;
+    const int h = bound(all[i]);
+    ++states;
+    exact += h == dist[i];
+    if (h > dist[i]) {
+      std::string facts;
+      for (hifes::plan::FactId f = 0; f < t.fact_count(); ++f)
+        if (sp.test(all[i], f)) facts += " " + t.fact_text(f);
+      FAIL("bound " << h << " > distance " << dist[i] << " in" << facts);
+    }
+  }
+}
 }  // namespace
 
 TEST_CASE(
@@ -167,7 +207,9 @@ TEST_CASE("the tidy bound never overestimates: every reachable state of 200 rand
       const std::string o = "o" + std::to_string(i);
       items.push_back(o);
       p.objects.push_back({o, "item", {}, {}});
-      p.init.push_back({"at", {o, places[rng.next() % 3]}, {}, ""});
+      const std::string& place = places[rng.next() % 3];
+      p.init.push_back({"at", {o, place}, {}, ""});
+      p.init.push_back({"stands", {o, place}, {}, ""});
       p.init.push_back({"clear", {o}, {}, ""});
       p.init.push_back({"liftable", {o}, {}, ""});
       const auto u = rng.next() % 5;
@@ -189,44 +231,89 @@ TEST_CASE("the tidy bound never overestimates: every reachable state of 200 rand
     }
     const auto t = hifes::plan::ground(domain, p);
     if (t.trivially_unsolvable) continue;
-    hifes::plan::detail::StateSpace sp(t);
-    hifes::plan::detail::TidyBound bound(t);
-    REQUIRE(bound.enabled());
-    using Bits = hifes::plan::detail::StateSpace::Bits;
-    std::vector<Bits> all{sp.make(t.init)};
-    std::map<Bits, std::size_t> id{{all[0], 0}};
-    std::vector<std::vector<std::size_t>> pred(1);
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      for (const auto& a : t.actions) {
-        if (!sp.applicable(all[i], a)) continue;
-        auto s = sp.apply(all[i], a);
-        auto [it, fresh] = id.emplace(s, all.size());
-        if (fresh) all.push_back(std::move(s)), pred.emplace_back();
-        pred[it->second].push_back(i);
-      }
-    }
-    std::vector<int> dist(all.size(), -1);
-    std::vector<std::size_t> queue;
-    for (std::size_t i = 0; i < all.size(); ++i)
-      if (sp.goal(all[i])) dist[i] = 0, queue.push_back(i);
-    for (std::size_t q = 0; q < queue.size(); ++q)
-      for (auto j : pred[queue[q]])
-        if (dist[j] < 0) dist[j] = dist[queue[q]] + 1, queue.push_back(j);
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      if (dist[i] < 0) continue;
-      const int h = bound(all[i]);
-      ++states;
-      exact += h == dist[i];
-      if (h > dist[i]) {
-        std::string facts;
-        for (hifes::plan::FactId f = 0; f < t.fact_count(); ++f)
-          if (sp.test(all[i], f)) facts += " " + t.fact_text(f);
-        FAIL("trial " << trial << ": bound " << h << " > distance " << dist[i] << " in" << facts);
-      }
-    }
+    INFO("trial " << trial);
+    bound_never_overestimates(t, states, exact);
   }
   CHECK(states > 50'000);
   CHECK(exact * 4 > states);  // and it is not trivially low: exact on more than a quarter of them
+}
+
+namespace {
+
+/// @p n mat-only dishes on the table (o0 at the bottom of the goal's stack, at @p bottom), the
+/// robot at the table; with @p shuffled, a random place for each and usages mixing in trays.
+hifes::pddl::Problem mat_stack(int n, const std::string& bottom, hifes::Hands hands,
+                               Rng* shuffled = nullptr) {
+  hifes::pddl::Problem p;
+  p.name = "mats";
+  p.domain = "hifes-tidy";
+  p.objects = {{"aero", "robot", {}, {}}, {"table", "place", {}, {}}, {"shelf", "place", {}, {}}};
+  if (hands == hifes::Hands::TwoObjects)
+    p.objects.push_back({"left-arm", "arm", {}, {}}), p.objects.push_back({"right-arm", "arm", {}, {}});
+  else
+    p.objects.push_back({"arm", "arm", {}, {}});
+  for (const auto& o : p.objects)
+    if (o.type == "arm") p.init.push_back({"free", {o.name}, {}, ""});
+  const auto place = [&] {
+    return shuffled && shuffled->next() % 2 ? std::string("shelf") : std::string("table");
+  };
+  p.init.push_back({"robot-at", {"aero", place()}, {}, ""});
+  for (int i = 0; i < n; ++i) {
+    const std::string o = "o" + std::to_string(i), at = place();
+    p.objects.push_back({o, "item", {}, {}});
+    p.init.push_back({"at", {o, at}, {}, ""});
+    p.init.push_back({"stands", {o, at}, {}, ""});
+    p.init.push_back({"clear", {o}, {}, ""});
+    p.init.push_back({"liftable", {o}, {}, ""});
+    if (i + 1 == n) continue;  // the top one is no mat
+    p.init.push_back({"as-mat", {o}, {}, ""});
+    if (shuffled && shuffled->next() % 4 == 0)
+      p.init.push_back({"as-tray", {o}, {}, ""});
+    else
+      p.init.push_back({"mat-only", {o}, {}, ""});
+  }
+  p.goal.push_back({"at", {"o0", bottom}, {}, ""});
+  for (int i = 1; i < n; ++i)
+    p.goal.push_back({"on", {"o" + std::to_string(i), "o" + std::to_string(i - 1)}, {}, ""});
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("stacks of mats: built from the bottom up where they stand, or carried one by one, optimal",
+          "[planner][optimal][stack]") {
+  // Mats are never carried loaded: each dish is picked up and put on the one below, which stands
+  // at its place. Where it stands: 2 (n - 1) actions. On the shelf: every dish carried on its
+  // own, n pick-ups, n releases, and a walk of 2 A - 1 moves for A arrivals (n with one object
+  // per trip, ceil(n / 2) with two hands).
+  const auto domain = hifes::tidy_domain();
+  for (int n = 2; n <= 6; ++n) {
+    for (auto hands : {hifes::Hands::OneObject, hifes::Hands::TwoObjects}) {
+      for (const std::string bottom : {"table", "shelf"}) {
+        INFO(n << " on the " << bottom << (hands == hifes::Hands::TwoObjects ? ", two hands" : ""));
+        const auto t = hifes::plan::ground(domain, mat_stack(n, bottom, hands));
+        REQUIRE(t.structure == hifes::plan::TaskStructure::Tidy);
+        const auto r = hifes::plan::astar(t);
+        REQUIRE(r.status == PlanStatus::Solved);
+        CHECK(hifes::plan::validate(t, r.plan).valid);
+        const int arrivals = hands == hifes::Hands::TwoObjects ? (n + 1) / 2 : n;
+        CHECK(static_cast<int>(r.plan.size()) ==
+              (bottom == "table" ? 2 * (n - 1) : 2 * n + 2 * arrivals - 1));
+        if (n <= 4) CHECK(hifes::plan::breadth_first(t).plan.size() == r.plan.size());
+      }
+    }
+  }
+  // The bound, state by state, on stacks from random places with trays among the mats.
+  Rng rng(7);
+  std::size_t states = 0, exact = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    INFO("trial " << trial);
+    const auto hands = trial % 3 == 0 ? hifes::Hands::TwoObjects : hifes::Hands::OneObject;
+    const auto p = mat_stack(3 + trial % 2, rng.next() % 2 ? "shelf" : "table", hands, &rng);
+    INFO(hifes::pddl::to_pddl(p));
+    bound_never_overestimates(hifes::plan::ground(domain, p), states, exact);
+  }
+  CHECK(states > 5'000);
 }
 
 TEST_CASE("A* with the tidy bound equals breadth-first search on the pairs family, one and two hands",
@@ -279,6 +366,28 @@ std::string grounding_error(const std::string& domain_text, const std::string& p
 }
 
 }  // namespace
+
+TEST_CASE("a hifes-tidy problem with (at o p) but no (stands o p) is refused at the fact's line and column",
+          "[planner][stack]") {
+  // Written for the domain before `stands`, it would plan, longer, with nothing to say why.
+  std::string text = hifes::pddl::to_pddl(test::tidy_family(test::Family::Pairs, 2));
+  const std::string stands = "(stands tray-1 table)";
+  const auto at = text.find(stands);
+  REQUIRE(at != std::string::npos);
+  text.erase(at, stands.size());
+  const auto domain = hifes::tidy_domain();
+  const auto p = hifes::pddl::parse_problem(text, domain, "old.pddl");
+  std::size_t line = 1, column = 1;
+  const auto fact = text.find("(at tray-1 table)");
+  REQUIRE(fact != std::string::npos);
+  for (std::size_t i = 0; i < fact; ++i) text[i] == '\n' ? (++line, column = 1) : ++column;
+  CHECK_THROWS_WITH(hifes::plan::ground(domain, p),
+                    "old.pddl:" + std::to_string(line) + ":" + std::to_string(column) +
+                        ": expected (stands o p) beside each (at o p) of the initial state of a hifes-tidy "
+                        "problem, found (at tray-1 table) alone");
+  // With it, the same problem grounds.
+  CHECK_NOTHROW(hifes::plan::ground(domain, test::tidy_family(test::Family::Pairs, 2)));
+}
 
 TEST_CASE("grounding that would run away is refused at the action's file:line:column", "[planner][limits]") {
   using Catch::Matchers::Contains;

@@ -9,8 +9,11 @@
 #include "hand_tracks.hpp"
 #include "helpers.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 #include <string>
 
@@ -66,6 +69,50 @@ TEST_CASE("reproduce() on hand-written tracks: a stack at 10 and 30 Hz is planne
     // the plan ends with the learned goals true: the last state satisfies every goal of the task
     CHECK(hifes::plan::validate(r.task, r.plan()).valid);
     CHECK_FALSE(r.plan().empty());
+  }
+}
+
+TEST_CASE("reproduce() on hand-written stacks of three and four dishes built where they stand, any order",
+          "[reproduce][stack]") {
+  // Dishes never carried together are mats, not trays: the robot builds the stack from the
+  // bottom up, each dish onto the one below, which stands on the table (no plan existed for three
+  // before the domain's `stands`).
+  const std::vector<std::string> names{"plate", "bowl", "saucer", "cup"};
+  const auto upper = [](std::string s) {
+    for (auto& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return s;
+  };
+  for (const std::size_t n : {std::size_t{3}, std::size_t{4}}) {
+    const std::vector<std::string> dishes(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(n));
+    std::vector<std::string> goals{"(at plate table)"}, usages;
+    for (std::size_t k = 1; k < n; ++k) {
+      goals.push_back("(on " + dishes[k] + " " + dishes[k - 1] + ")");
+      usages.push_back("(as-mat " + dishes[k - 1] + ")");
+    }
+    std::sort(goals.begin(), goals.end());
+    std::sort(usages.begin(), usages.end());
+    for (double hz : {10.0, 30.0}) {
+      std::vector<std::size_t> order(n);
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      for (bool reversed : {false, true}) {
+        if (reversed) std::reverse(order.begin(), order.end());
+        INFO(n << " dishes at " << hz << " Hz" << (reversed ? ", listed top first" : ""));
+        const auto seq = test::stack_track(dishes, hz, order);
+        const auto r = hifes::reproduce(seq);
+        CHECK(r.observed.goal_strings() == goals);
+        CHECK(r.observed.usage_strings() == usages);
+        REQUIRE(r.planned());
+        CHECK(hifes::plan::validate(r.task, r.plan()).valid);
+        // each dish but the bottom one picked up and put on the one below, bottom first
+        std::vector<std::string> expected;
+        for (std::size_t k = 1; k < n; ++k) {
+          expected.push_back("(HOLD AERO " + upper(dishes[k]) + " ARM TABLE)");
+          expected.push_back("(PLACE-ON-MAT AERO " + upper(dishes[k]) + " ARM " + upper(dishes[k - 1]) +
+                             " TABLE)");
+        }
+        CHECK(r.steps() == expected);
+      }
+    }
   }
 }
 

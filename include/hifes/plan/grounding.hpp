@@ -333,6 +333,8 @@ class Grounder {
       : domain_(domain), problem_(problem), limits_(limits) {}
 
   Task run() {
+    const bool tidy = is_tidy_domain(domain_);
+    if (tidy) check_stands();
     number_objects();
     number_predicates();
     ground_facts();
@@ -345,7 +347,7 @@ class Grounder {
     goal_mutexes();
     t_.object_class = interchangeable(t_.objects.size(), t_.object_type, constant_, init_all_, goal_all_,
                                       limits_.max_symmetry_checks);
-    t_.structure = is_tidy_domain(domain_) ? TaskStructure::Tidy : TaskStructure::General;
+    t_.structure = tidy ? TaskStructure::Tidy : TaskStructure::General;
     return std::move(t_);
   }
 
@@ -383,6 +385,25 @@ class Grounder {
 
   std::uint32_t pred_rank(const std::string& p) const {
     return static_cast<std::uint32_t>(std::lower_bound(preds_.begin(), preds_.end(), p) - preds_.begin());
+  }
+
+  // On the tidying domain every (at o p) of the initial state comes with (stands o p), as every
+  // action that sets the one sets the other: without it, o could not be stacked on (a problem
+  // written for the domain before `stands` was added would plan longer, silently).
+  void check_stands() const {
+    std::set<std::vector<std::string>> stands;
+    for (const auto& at : problem_.init)
+      if (at.predicate == "stands") stands.insert(at.args);
+    for (const auto& at : problem_.init) {
+      if (at.predicate != "at" || stands.count(at.args)) continue;
+      const std::string fact =
+          "(at " + (at.args.empty() ? "" : at.args[0]) + (at.args.size() > 1 ? " " + at.args[1] : "") + ")";
+      ::hifes::detail::fail_parse(problem_.source.empty() ? "<problem>" : problem_.source, at.where.line,
+                                  at.where.column,
+                                  "expected (stands o p) beside each (at o p) of the initial state of a "
+                                  "hifes-tidy problem, found " +
+                                      fact + " alone");
+    }
   }
 
   Key ground_atom(const pddl::Atom& at) const {

@@ -369,9 +369,11 @@ class StateSpace {
 ///
 /// Items: an item whose goal (at/on/in with it first) is false needs a pick-up (unless held) and a
 /// release. An item y with a false goal (on x y) or (in x y) must rest at a place when x is put on
-/// it (every such action needs (at y p)); if y does not rest at a place now it needs a release at a
-/// place first, and, when its own goal is on or in another item, one more pick-up and release
-/// after that. These are actions moving that item, so they add up over items.
+/// it (every such action needs (at y p)), or, when y is mat-only, stand at one (place-on-mat needs
+/// (stands y p): at p, or on a mat-only item that stands there); if y does not now, it needs a
+/// release first, and, when its own goal is on or in another item, one more pick-up and release
+/// after that, unless y is mat-only and its goal is on a mat-only item (released there, it stands).
+/// These are actions moving that item, so they add up over items.
 ///
 /// Trips: units must arrive at a place q. A unit is an item whose only goal is (at x q), or the
 /// set of items whose only goal is on or in the same item z whose only goal, (at z q), holds, when the item
@@ -415,6 +417,19 @@ class TidyBound {
         kind_[f] = In, a_[f] = item_[x[0]], b_[f] = item_[x[1]];
       else if (p == "holding")
         kind_[f] = Holding, a_[f] = item_[x[1]];
+      else if (p == "stands")
+        kind_[f] = Stands, a_[f] = item_[x[0]];
+    }
+    // The mat-only items: putting something on one needs it to stand at a place (place-on-mat),
+    // not to rest there directly. mat-only is static, so not among the task's facts: the items
+    // some place-on-mat puts something on.
+    mat_only_.assign(items_, false);
+    std::map<std::string, std::uint32_t> id;
+    for (std::uint32_t o = 0; o < no; ++o) id.emplace(t.objects[o], o);
+    for (const auto& a : t.actions) {
+      if (a.name != "place-on-mat" || a.args.size() != 5) continue;
+      const auto it = id.find(a.args[3]);
+      if (it != id.end() && item_[it->second] != none) mat_only_[item_[it->second]] = true;
     }
     // The invariants the bound relies on, checked on the initial state (the actions keep them):
     // the robot at one place; each item at one place, on or in one item, or held; no cycle.
@@ -443,6 +458,11 @@ class TidyBound {
       if (kind_[g] == On || kind_[g] == In)
         ++other_goals[a_[g]], has_onin_[a_[g]] = true, carrier_goals_.push_back(g);
     }
+    // An item to go on a mat-only item may be released there and stand at once: no release
+    // elsewhere first (a stack of mats is built from the bottom up).
+    onto_mat_.assign(items_, false);
+    for (FactId g : t.goal)
+      if (kind_[g] == On && mat_only_[a_[g]] && mat_only_[b_[g]]) onto_mat_[a_[g]] = true;
     keyed_.assign(items_, none);
     keyed_on_.assign(items_, false);
     for (std::uint32_t x = 0; x < items_; ++x) {
@@ -464,12 +484,13 @@ class TidyBound {
     std::fill(must_rest_.begin(), must_rest_.end(), false);
     must_rest_.resize(items_, false);
     for (FactId g : carrier_goals_)
-      if (!test(s, g) && d.place[b_[g]] == none) must_rest_[b_[g]] = true;
+      if (!test(s, g) && d.place[b_[g]] == none && !(mat_only_[b_[g]] && d.stands[b_[g]]))
+        must_rest_[b_[g]] = true;
     int need = 0;
     for (std::uint32_t x = 0; x < items_; ++x) {
       const int pick = d.held[x] ? 0 : 1;
       if (must_rest_[x]) {
-        need += pick + 1 + (has_onin_[x] ? 2 : 0);
+        need += pick + 1 + (has_onin_[x] && !onto_mat_[x] ? 2 : 0);
       } else if (std::any_of(goal_facts_[x].begin(), goal_facts_[x].end(),
                              [&](FactId g) { return !test(s, g); })) {
         need += pick + 1;
@@ -517,12 +538,13 @@ class TidyBound {
   }
 
  private:
-  enum Kind : std::uint8_t { Other, RobotAt, At, On, In, Holding };
+  enum Kind : std::uint8_t { Other, RobotAt, At, On, In, Holding, Stands };
   static constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
   struct Decoded {
     std::uint32_t robot = none;
     std::vector<std::uint32_t> place, parent;
     std::vector<bool> held, on;  // on: the parent is below (on), not around (in)
+    std::vector<bool> stands;    // (stands x p) for some place p
   };
   static bool test(const std::vector<std::uint64_t>& b, FactId f) { return (b[f >> 6] >> (f & 63)) & 1u; }
   [[nodiscard]] std::vector<std::uint64_t> make_bits(const std::vector<FactId>& facts) const {
@@ -533,7 +555,7 @@ class TidyBound {
   void decode(const std::vector<std::uint64_t>& s, Decoded& d) const {
     d.robot = none;
     d.place.assign(items_, none), d.parent.assign(items_, none), d.held.assign(items_, false),
-        d.on.assign(items_, false);
+        d.on.assign(items_, false), d.stands.assign(items_, false);
     for (std::size_t w = 0; w < s.size(); ++w) {
       for (std::uint64_t bits = s[w]; bits != 0; bits &= bits - 1) {
         const auto f = static_cast<FactId>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits)));
@@ -543,6 +565,7 @@ class TidyBound {
           case On: d.parent[a_[f]] = b_[f], d.on[a_[f]] = true; break;
           case In: d.parent[a_[f]] = b_[f]; break;
           case Holding: d.held[a_[f]] = true; break;
+          case Stands: d.stands[a_[f]] = true; break;
           case Other: break;
         }
       }
@@ -557,10 +580,11 @@ class TidyBound {
   std::vector<std::vector<FactId>> goal_facts_;
   std::vector<std::uint32_t> own_;  // the place of an item's only goal (at x q)
   std::vector<bool> has_onin_;
-  std::vector<FactId> carrier_goals_;  // goal facts (on x y) and (in x y)
-  std::vector<std::uint32_t> keyed_;   // the carrier of an item's only goal (on/in x z)
-  std::vector<bool> keyed_on_;         // that goal is (on x z)
-  std::vector<std::uint8_t> away_;     // per carrier: 1 a child to come, 2 one to come on it
+  std::vector<bool> mat_only_, onto_mat_;  // per item: static mat-only; its goal is on a mat-only item
+  std::vector<FactId> carrier_goals_;      // goal facts (on x y) and (in x y)
+  std::vector<std::uint32_t> keyed_;       // the carrier of an item's only goal (on/in x z)
+  std::vector<bool> keyed_on_;             // that goal is (on x z)
+  std::vector<std::uint8_t> away_;         // per carrier: 1 a child to come, 2 one to come on it
   std::vector<std::uint64_t> key_seen_;
   std::uint64_t stamp_ = 0;
   Decoded d_;

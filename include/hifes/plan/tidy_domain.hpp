@@ -38,6 +38,9 @@ HIFES_INLINE const char* tidy_domain_pddl()
     (robot-at ?r - robot ?p - place)
     ; an item resting directly at a place (an item on or in another has no place of its own)
     (at ?o - item ?p - place)
+    ; the item stands at the place: resting there directly, or on a mat-only item that stands
+    ; there (a loaded mat-only item cannot be lifted, so the stack below stays where it is)
+    (stands ?o - item ?p - place)
     (on ?o - item ?u - item)
     (in ?o - item ?u - item)
     ; nothing rests on the item
@@ -58,7 +61,7 @@ HIFES_INLINE const char* tidy_domain_pddl()
   (:action hold
     :parameters (?r - robot ?o - item ?a - arm ?p - place)
     :precondition (and (robot-at ?r ?p) (at ?o ?p) (liftable ?o) (free ?a))
-    :effect (and (holding ?a ?o) (not (at ?o ?p)) (not (free ?a))))
+    :effect (and (holding ?a ?o) (not (at ?o ?p)) (not (stands ?o ?p)) (not (free ?a))))
 
   (:action move
     :parameters (?r - robot ?from - place ?to - place)
@@ -68,7 +71,7 @@ HIFES_INLINE const char* tidy_domain_pddl()
   (:action place
     :parameters (?r - robot ?o - item ?a - arm ?p - place)
     :precondition (and (robot-at ?r ?p) (holding ?a ?o))
-    :effect (and (at ?o ?p) (free ?a) (not (holding ?a ?o))))
+    :effect (and (at ?o ?p) (stands ?o ?p) (free ?a) (not (holding ?a ?o))))
 
   ; stacking on a learned tray: it stays liftable, and carries the load along
   (:action place-on-obj
@@ -76,11 +79,13 @@ HIFES_INLINE const char* tidy_domain_pddl()
     :precondition (and (robot-at ?r ?p) (holding ?a ?o) (at ?u ?p) (clear ?u) (as-mat ?u) (as-tray ?u))
     :effect (and (on ?o ?u) (free ?a) (not (holding ?a ?o)) (not (clear ?u))))
 
-  ; stacking on a learned mat that is no tray: it can no longer be lifted
+  ; stacking on a learned mat that is no tray: it can no longer be lifted, and what is put on it
+  ; stands where it stands (so mats are stacked from the bottom up)
   (:action place-on-mat
     :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
-    :precondition (and (robot-at ?r ?p) (holding ?a ?o) (at ?u ?p) (clear ?u) (mat-only ?u))
-    :effect (and (on ?o ?u) (free ?a) (not (holding ?a ?o)) (not (clear ?u)) (not (liftable ?u))))
+    :precondition (and (robot-at ?r ?p) (holding ?a ?o) (stands ?u ?p) (clear ?u) (mat-only ?u))
+    :effect (and (on ?o ?u) (stands ?o ?p) (free ?a) (not (holding ?a ?o)) (not (clear ?u))
+                 (not (liftable ?u))))
 
   ; putting into a learned container: it stays liftable, and carries its content along
   (:action put-into-obj
@@ -96,8 +101,9 @@ HIFES_INLINE const char* tidy_domain_pddl()
 
   (:action take-from-obj
     :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)
-    :precondition (and (robot-at ?r ?p) (at ?u ?p) (on ?o ?u) (liftable ?o) (free ?a))
-    :effect (and (holding ?a ?o) (clear ?u) (liftable ?u) (not (on ?o ?u)) (not (free ?a))))
+    :precondition (and (robot-at ?r ?p) (stands ?u ?p) (on ?o ?u) (liftable ?o) (free ?a))
+    :effect (and (holding ?a ?o) (clear ?u) (liftable ?u) (not (on ?o ?u)) (not (stands ?o ?p))
+                 (not (free ?a))))
 
   (:action take-out-of-obj
     :parameters (?r - robot ?o - item ?a - arm ?u - item ?p - place)

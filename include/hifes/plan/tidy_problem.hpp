@@ -159,6 +159,41 @@ HIFES_INLINE void add_item_facts(const ObserveResult& r, const std::set<std::str
     ;
 #endif
 
+// The `stands` facts of the initial state: an item at a place stands there, and so does an item
+// on a mat-only item that stands there (the domain's place-on-mat keeps this; a tray, which can
+// be carried with its load, gives its load no place).
+HIFES_INLINE void add_stands_facts(const ObserveResult& r, const TidyState& start,
+                                   std::vector<pddl::Atom>& init)
+#if HIFES_BODIES
+{
+  LearnedUsages learned(r);
+  const auto& mats = learned.by_kind[UsageKind::Mat];
+  const auto& trays = learned.by_kind[UsageKind::Tray];
+  const auto mat_only = [&](const std::string& o) { return mats.count(o) != 0 && trays.count(o) == 0; };
+  std::map<std::string, std::string> stands(start.at.begin(), start.at.end());
+  // Down each chain of mat-only supports to an item at a place; a cycle (which the planner's
+  // invariants refuse) ends after as many steps as there are items.
+  for (const auto& [o, below] : start.on) {
+    std::string u = below;
+    for (std::size_t steps = 0; steps <= start.on.size(); ++steps) {
+      if (!mat_only(u)) break;
+      if (const auto at = start.at.find(u); at != start.at.end()) {
+        stands.emplace(o, at->second);
+        break;
+      }
+      const auto next = start.on.find(u);
+      if (next == start.on.end()) break;
+      u = next->second;
+    }
+  }
+  for (const auto& [o, pl] : stands)
+    add_fact(init, "stands", {o, pl},
+             start.at.count(o) ? "it rests there" : "on a stack of mats that rests there");
+}
+#else
+    ;
+#endif
+
 // hifes's own symbols, the robot and its arms, never clash with the track's names: "aero"
 // becomes "aero-1" when an object or a place is called aero, and so for the arms.
 HIFES_INLINE std::pair<std::string, std::vector<std::string>> own_symbols(const std::set<std::string>& items,
@@ -244,6 +279,7 @@ template <typename Scalar>
     filled.insert(u);
   }
   detail::add_item_facts(r, items, loaded, filled, p.init);
+  detail::add_stands_facts(r, start, p.init);
   for (const auto& g : r.task.goals) {
     const std::string o = r.objects[g.object];
     if (g.kind == GoalKind::At) {
