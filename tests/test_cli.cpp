@@ -202,6 +202,16 @@ TEST_CASE("hifes reproduce --motion prints joint targets or says unreachable", "
   const Run plan = run("plan " + out_dir + "/domain.pddl " + out_dir + "/problem.pddl");
   CHECK(plan.code == 0);
   CHECK(plan.out == files.out);
+  // With no plan (here the memory budget spent), the domain and the problem are written, and the
+  // earlier run's plan.txt is gone: it was another problem's.
+  const Run spent = run("reproduce " + data + "t2.csv --memory-limit 0.001 --out " + out_dir);
+  CHECK(spent.code == 3);
+  CHECK(spent.out.empty());
+  CHECK_THAT(spent.err, Catch::Matchers::Contains("memory limit"));
+  CHECK_FALSE(std::filesystem::exists(out_dir + "/plan.txt"));
+  const Run again = run("plan " + out_dir + "/domain.pddl " + out_dir + "/problem.pddl");
+  CHECK(again.code == 0);
+  CHECK(again.out == run("reproduce " + data + "t2.csv").out);
   // A directory that cannot be made fails before anything is printed.
   const Run bad = run("reproduce " + data + "t1.csv --out " + data + "t1.csv/sub");
   CHECK(bad.code == 2);

@@ -50,12 +50,13 @@ int cmd_reproduce(Args& args) {
   opt.observe = observe_options(f, seq);
   opt.problem.hands = two_hands ? hifes::Hands::TwoObjects : hifes::Hands::OneObject;
   const auto r = hifes::reproduce(seq, opt);
+  // The files first, whatever the answer (nothing is printed before what can fail): with no plan,
+  // the domain and the problem, to read or to give another planner.
+  if (out_dir) hifes::write_reproduction(*out_dir, r);
   using S = hifes::PipelineStatus;
   if (r.status == S::Unplannable) return no_plan(false, "no plan: " + r.why);
   if (r.status == S::Unsolvable) return no_plan(false, "no plan exists: " + r.why);
   if (r.status == S::LimitReached) return no_plan(true, r.why);
-  if (out_dir)
-    hifes::write_reproduction(*out_dir, r);  // the files first: nothing is printed before what can fail
   if (f.json)
     hifes::write_motion_json(std::cout, r.task, r.plan(), *r.motion);
   else if (r.motion)

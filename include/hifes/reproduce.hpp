@@ -17,6 +17,7 @@
 #include <hifes/track/sequence.hpp>
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
@@ -122,15 +123,23 @@ template <typename Scalar>
 
 /// @brief Writes the planning files of @p r into the directory @p dir (which must exist):
 /// `domain.pddl` (tidy_domain_pddl()), `problem.pddl` (Reproduction::problem_pddl) and, when
-/// planned, `plan.txt` in the form VAL reads (plan::write_plan()). Each file is closed and checked.
-/// @throws InvalidArgument naming the file when one cannot be written.
+/// planned, `plan.txt` in the form VAL reads (plan::write_plan()); when not, a `plan.txt` already
+/// there is removed (it was another problem's). Each file is closed and checked.
+/// @throws InvalidArgument naming the file when one cannot be written (or an old plan removed).
 HIFES_INLINE void write_reproduction(const std::string& dir, const Reproduction& r)
 #if HIFES_BODIES
 {
   write_file(dir + "/domain.pddl", [](std::ostream& o) { o << tidy_domain_pddl(); });
   write_file(dir + "/problem.pddl", [&](std::ostream& o) { o << r.problem_pddl; });
-  if (r.planned())
-    write_file(dir + "/plan.txt", [&](std::ostream& o) { plan::write_plan(o, r.task, r.plan()); });
+  const std::string plan_file = dir + "/plan.txt";
+  if (r.planned()) {
+    write_file(plan_file, [&](std::ostream& o) { plan::write_plan(o, r.task, r.plan()); });
+  } else {
+    // An earlier run's plan is not this problem's.
+    std::error_code ec;
+    std::filesystem::remove(plan_file, ec);
+    if (ec) detail::fail_input(plan_file + ": cannot remove the earlier plan: " + ec.message());
+  }
 }
 #else
     ;
