@@ -251,7 +251,8 @@ TEST_CASE("an object hidden in a box from the start and taken out shows the box'
 }
 
 TEST_CASE(
-    "sanity warnings: milliseconds, millimetres, another object order, never seen, and strict refuses each",
+    "sanity warnings: milliseconds, millimetres, another object order, never seen, strict refuses each, and "
+    "an object that ends in no place is said",
     "[wild][warnings]") {
   HandScene sc;
   const auto good = test::hand_track(sc);
@@ -284,6 +285,24 @@ TEST_CASE(
   for (const auto* bad : {&ms, &mm, &swapped, &never}) {
     CHECK_THROWS_WITH(hifes::observe(*bad, strict), Catch::Matchers::StartsWith("strict: "));
   }
+  // The stack lifted out of every place as the recording ends (the upper one seen rising, the
+  // lower one still hidden under it: it rises with it, K5): the lower one has no goal, and a
+  // warning says so (not refused by strict: it is about the outcome, not the input).
+  const std::size_t nf = good.frame_count();
+  const auto held = rebuilt([nf](std::size_t n, double&, auto& f) {
+    if (n + 30 > nf && f[1].recognized) f[1].position.z() += 0.02 * static_cast<double>(n + 30 - nf);
+  });
+  const auto rh = hifes::observe(held);
+  REQUIRE(rh.warnings.size() == 1);
+  const auto& w = rh.warnings.front();
+  CHECK(w.code == hifes::WarningCode::NoPlace);
+  CHECK(w.object == std::optional<std::size_t>(0));
+  CHECK(w.frame == std::optional<std::size_t>(nf - 1));
+  CHECK_THAT(w.message,
+             Catch::Matchers::StartsWith("object '" + rh.objects[0] + "' ends in no place (estimated at ("));
+  CHECK(rh.goal_strings() == std::vector<std::string>{"(on " + rh.objects[1] + " " + rh.objects[0] + ")"});
+  CHECK(rh.task.unplaced == std::vector<hifes::ObjectIndex>{0});
+  CHECK_NOTHROW(hifes::observe(held, strict));
   // No warning on any shipped or generated demonstration.
   for (const char* f : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
     CHECK(hifes::observe(hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f))

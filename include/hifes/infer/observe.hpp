@@ -40,6 +40,7 @@ struct ObserveOptions {
   /// Apply the track's `# param` lines (TrackSequence::params()) under the explicit ones.
   bool track_params = true;
   /// Refuse a track with any sanity warning (sanity_warnings()): InvalidArgument with its message.
+  /// The no-place warning, about the outcome (an object that ends in no place), is not refused.
   bool strict = false;
   /// Which pairs the state stores (StateSet): those whose objects come within d_near (the
   /// default), or all (the dense representation: the same result, more memory).
@@ -167,6 +168,34 @@ template <typename Scalar>
 }
 
 namespace detail {
+/// A warning for each object that ends in no place (LearnedTask::unplaced): without one, its
+/// goal would be missing with nothing said.
+HIFES_INLINE void add_unplaced_warnings(ObserveResult& r)
+#if HIFES_BODIES
+{
+  const auto& s = r.state;
+  if (s.frame_count() == 0) return;
+  const std::size_t last = s.frame_count() - 1;
+  const double t = s.states.time(last);
+  for (const ObjectIndex o : r.task.unplaced) {
+    const Eigen::Vector3d p = s.estimate(o, last);
+    const bool seen = s.states.object(o).recognizability[last] == Recognizability::Rec;
+    std::string where = "no position";
+    if (p.allFinite())
+      where = std::string(seen ? "seen" : "estimated") + " at (" + format_rounded(p.x(), 3) + ", " +
+              format_rounded(p.y(), 3) + ", " + format_rounded(p.z(), 3) + ") m";
+    r.warnings.push_back({WarningCode::NoPlace,
+                          "object '" + r.objects[o] + "' ends in no place (" + where +
+                              " at the last frame, " + format_rounded(t, 2) +
+                              " s) and on or in nothing: it has no goal (still held when the recording "
+                              "ended, or a place the track does not declare)",
+                          o, last, t});
+  }
+}
+#else
+    ;
+#endif
+
 /// What observe_with() keeps between the Observer's evaluations of a growing track.
 template <typename Scalar>
 struct ObserveCache {
@@ -267,6 +296,7 @@ template <typename Scalar>
     r.events = extract_events(r.state);
     r.task = learn_task(r.state, r.events, seq.places());
   }
+  add_unplaced_warnings(r);
   return r;
 }
 }  // namespace detail

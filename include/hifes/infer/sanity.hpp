@@ -24,12 +24,15 @@ namespace hifes {
 
 /// @brief What a warning is about.
 enum class WarningCode : std::uint8_t {
-  FramePeriod,       ///< the median frame period is above 1 s or below 1 ms
-  Speed,             ///< an object moves faster than a hand carries anything, for several frames
-  Extent,            ///< a position or a place lies farther than 50 m from the origin
-  GateDrops,         ///< the detection gate dropped more than a quarter of an object's detections
-  NeverRecognized,   ///< an object is never seen
-  SwappedIdentities  ///< two objects exchange positions between two frames
+  FramePeriod,        ///< the median frame period is above 1 s or below 1 ms
+  Speed,              ///< an object moves faster than a hand carries anything, for several frames
+  Extent,             ///< a position or a place lies farther than 50 m from the origin
+  GateDrops,          ///< the detection gate dropped more than a quarter of an object's detections
+  NeverRecognized,    ///< an object is never seen
+  SwappedIdentities,  ///< two objects exchange positions between two frames
+  /// an object ends outside every place, on or in nothing: it gets no goal (about the outcome,
+  /// not the input: ObserveOptions::strict does not refuse it)
+  NoPlace
 };
 
 /// @brief The name of a WarningCode as reports and JSON print it.
@@ -41,6 +44,7 @@ enum class WarningCode : std::uint8_t {
     case WarningCode::GateDrops: return "gate-drops";
     case WarningCode::NeverRecognized: return "never-recognized";
     case WarningCode::SwappedIdentities: return "swapped-identities";
+    case WarningCode::NoPlace: return "no-place";
   }
   return "?";
 }
