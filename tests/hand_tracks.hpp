@@ -152,14 +152,26 @@ inline Seq hand_track(const HandScene& sc, std::size_t* rest_frame = nullptr) {
   return s;
 }
 
-/// A stack of dishes built where the first one lies, written by hand: @p names[0] stays on the
-/// table; from 1 s, every 3 s the next one is lifted, brought across and put on the one before,
-/// which is hidden from then on (the camera looks from above). The dishes start 0.25 m apart on
-/// the table, each @p height thick. Objects are listed in @p order (indices into @p names;
-/// empty: as named).
-inline Seq stack_track(const std::vector<std::string>& names, double hz, std::vector<std::size_t> order = {},
-                       double height = 0.02, double noise = 0.001) {
+/// How stack_track() builds its stack.
+struct StackScene {
+  double hz = 30.0;
+  std::vector<std::size_t>
+      order;             // the objects' order in the track (indices into the names; empty: as named)
+  double height = 0.02;  // each item's thickness (m)
+  double noise = 0.001;  // m, per axis
+  bool bottom_seen =
+      false;           // the bottom one stays seen under the next (a tray larger than what is put on it)
+  bool carry = false;  // then the whole stack is carried to the shelf, by the bottom one
+};
+
+/// A stack built where the first item lies, written by hand: @p names[0] stays on the table;
+/// from 1 s, every 3 s the next item is lifted, brought across and put on the one before, which
+/// is hidden from then on (the camera looks from above; StackScene::bottom_seen keeps the first
+/// one seen). The items start 0.25 m apart on the table. With StackScene::carry, the stack is then
+/// carried to the shelf in 3 s.
+inline Seq stack_track(const std::vector<std::string>& names, const StackScene& sc = {}) {
   const std::size_t n = names.size();
+  std::vector<std::size_t> order = sc.order;
   if (order.empty())
     for (std::size_t k = 0; k < n; ++k) order.push_back(k);
   std::vector<std::string> listed;
@@ -167,33 +179,41 @@ inline Seq stack_track(const std::vector<std::string>& names, double hz, std::ve
   Seq s(listed);
   s.add_place("table", {0.25, -0.55, 0.65}, {0.95, 0.55, 0.95});
   s.add_place("shelf", {0.30, 0.85, 0.95}, {0.95, 1.55, 1.30});
-  const double table = 0.70;
+  const double table = 0.70, built = 3.0 * static_cast<double>(n - 1) + 1.0;
   std::vector<Eigen::Vector3d> start;
   for (std::size_t k = 0; k < n; ++k)
-    start.emplace_back(0.55, -0.40 + 0.25 * static_cast<double>(k), table + 0.5 * height);
-  const double duration = 3.0 * static_cast<double>(n) + 2.0;
-  const int frames = static_cast<int>(duration * hz) + 1;
+    start.emplace_back(0.55, -0.40 + 0.25 * static_cast<double>(k), table + 0.5 * sc.height);
+  const Eigen::Vector3d shelf(0.60, 1.15, 1.01 + 0.5 * sc.height);
+  const double duration = built + (sc.carry ? 5.0 : 2.0);
+  const int frames = static_cast<int>(duration * sc.hz) + 1;
   for (int i = 0; i < frames; ++i) {
-    const double t = i / hz;
+    const double t = i / sc.hz;
     std::vector<Eigen::Vector3d> at(start);
     std::vector<bool> seen(n, true);
     for (std::size_t k = 1; k < n; ++k) {
       const double t0 = 1.0 + 3.0 * static_cast<double>(k - 1);
       const double up = ramp(t, t0, t0 + 0.6), across = ramp(t, t0 + 0.4, t0 + 1.6),
                    down = ramp(t, t0 + 1.4, t0 + 2.0);
-      const Eigen::Vector3d rest = start[0] + Eigen::Vector3d(0, 0, height * static_cast<double>(k));
+      const Eigen::Vector3d rest = start[0] + Eigen::Vector3d(0, 0, sc.height * static_cast<double>(k));
       Eigen::Vector3d p = start[k] + across * (rest - start[k]);
       p.z() = (1.0 - down) * (start[k].z() + 0.15 * up) + down * rest.z();
       at[k] = p;
       // the one below is hidden once this one is within 1 cm sideways and 2 cm above its rest
-      if ((p - rest).head<2>().norm() < 0.01 && p.z() - rest.z() < 0.02) seen[k - 1] = false;
+      if ((p - rest).head<2>().norm() < 0.01 && p.z() - rest.z() < 0.02 && (k > 1 || !sc.bottom_seen))
+        seen[k - 1] = false;
+    }
+    if (sc.carry) {  // up 0.3 m, across to the shelf, down onto it
+      const double c = ramp(t, built + 0.5, built + 3.5);
+      Eigen::Vector3d d = c * (shelf - start[0]);
+      d.z() += 0.3 * std::sin(3.14159265358979 * c);
+      for (auto& p : at) p += d;
     }
     std::vector<Obs> f;
     for (auto k : order) {
       const auto h = [&](std::uint64_t c) {
         return hand_noise(3 * (static_cast<std::uint64_t>(i) * n + k) + c);
       };
-      f.push_back(seen[k] ? Obs::seen(at[k] + noise * Eigen::Vector3d(h(0), h(1), h(2))) : Obs::unseen());
+      f.push_back(seen[k] ? Obs::seen(at[k] + sc.noise * Eigen::Vector3d(h(0), h(1), h(2))) : Obs::unseen());
     }
     s.append_frame(t, f);
   }

@@ -143,6 +143,21 @@ TEST_CASE("every departure has a switch that works: turning it off changes the o
     ended_without += outcome(d.track, without("moves-away")).goals != d.truth.goals;
   }
   CHECK(ended_without > 0);
+  // k1_above: a plate on a tray vanishes under the bowl coming down on it; the tray under it is
+  // nearer, but cannot hide it from above. hidden_load: then carried, the hidden plate moves with
+  // the bowl and the bowl with the tray: the tray carried it (as-tray).
+  for (double hz : {10.0, 30.0}) {
+    INFO(hz << " Hz");
+    test::StackScene st;
+    st.hz = hz, st.bottom_seen = true, st.carry = true;
+    const auto tray = test::stack_track({"tray", "plate", "bowl"}, st);
+    const Facts usages{"(as-mat plate)", "(as-mat tray)", "(as-tray plate)", "(as-tray tray)"};
+    CHECK(outcome(tray).goals == Facts{"(at tray shelf)", "(on bowl plate)", "(on plate tray)"});
+    CHECK(outcome(tray).usages == usages);
+    CHECK(outcome(tray, without("k1-above")).goals ==
+          Facts{"(at tray shelf)", "(on bowl tray)", "(on plate tray)"});
+    CHECK(outcome(tray, without("hidden-load")).usages == Facts(usages.begin(), usages.end() - 1));
+  }
 }
 
 TEST_CASE("switches of K1 and K4's extensions: each changes what its rule fills",

@@ -97,7 +97,9 @@ TEST_CASE("reproduce() on hand-written stacks of three and four dishes built whe
       for (bool reversed : {false, true}) {
         if (reversed) std::reverse(order.begin(), order.end());
         INFO(n << " dishes at " << hz << " Hz" << (reversed ? ", listed top first" : ""));
-        const auto seq = test::stack_track(dishes, hz, order);
+        test::StackScene sc;
+        sc.hz = hz, sc.order = order;
+        const auto seq = test::stack_track(dishes, sc);
         const auto r = hifes::reproduce(seq);
         CHECK(r.observed.goal_strings() == goals);
         CHECK(r.observed.usage_strings() == usages);
@@ -112,6 +114,35 @@ TEST_CASE("reproduce() on hand-written stacks of three and four dishes built whe
         }
         CHECK(r.steps() == expected);
       }
+    }
+  }
+}
+
+TEST_CASE("reproduce() on hand-written tracks: a dish on a dish on a tray, the tray carried: both are trays",
+          "[reproduce][stack]") {
+  // The dish on the tray is hidden under the one on it while the tray is carried: it moves with
+  // its occluder (K5), which moves with the tray, so the tray carried it (moves_with()).
+  const std::vector<std::string> names{"tray", "plate", "bowl"};
+  for (double hz : {10.0, 30.0}) {
+    for (bool reversed : {false, true}) {
+      INFO(hz << " Hz" << (reversed ? ", listed top first" : ""));
+      test::StackScene sc;
+      sc.hz = hz, sc.bottom_seen = true, sc.carry = true;
+      if (reversed) sc.order = {2, 1, 0};
+      const auto r = hifes::reproduce(test::stack_track(names, sc));
+      CHECK(r.observed.goal_strings() ==
+            std::vector<std::string>{"(at tray shelf)", "(on bowl plate)", "(on plate tray)"});
+      CHECK(r.observed.usage_strings() ==
+            std::vector<std::string>{"(as-mat plate)", "(as-mat tray)", "(as-tray plate)", "(as-tray tray)"});
+      REQUIRE(r.planned());
+      // the stack built top down on the table (the bowl on the plate, the plate with it onto the
+      // tray), then carried once
+      std::vector<std::string> expected{
+          "(HOLD AERO BOWL ARM TABLE)",  "(PLACE-ON-OBJ AERO BOWL ARM PLATE TABLE)",
+          "(HOLD AERO PLATE ARM TABLE)", "(PLACE-ON-OBJ AERO PLATE ARM TRAY TABLE)",
+          "(HOLD AERO TRAY ARM TABLE)",  "(MOVE AERO TABLE SHELF)",
+          "(PLACE AERO TRAY ARM SHELF)"};
+      CHECK(r.steps() == expected);
     }
   }
 }

@@ -30,6 +30,10 @@ struct Extensions {
   /// K1 starts no run that, within gap_max, ends with the hidden object seen and the front one
   /// not (a swap: the box missed while the penguin goes in); the swapped reading takes it.
   bool k1_swap = true;
+  /// K1's N-object choice: of the objects that could hide the vanishing one, the nearest of those
+  /// not under it (centre lower by support_gap or more: a tray cannot hide the plate on it from a
+  /// camera above the table), the nearest of all only when every one is under it.
+  bool k1_above = true;
   /// K4 also gives Yes when the object moved both at the frame before and at the frame after the
   /// run (a short miss in mid-motion, A4), whatever the displacement across it.
   bool k4_through = true;
@@ -53,6 +57,10 @@ struct Extensions {
   /// that motion, with its offset to the carrier changed by more than a_disp (a cup lifted off
   /// the ball it covered, which is seen again where it was).
   bool carrier_leaves = true;
+  /// As-tray / as-container: where S_C(load, carrier) is Unknown because the load is hidden, the
+  /// load moves with the carrier if it moves with its occluder (S_C = Yes: K5) and that one with
+  /// the carrier, down a stack (a dish hidden under the dish on it, on a carried tray).
+  bool hidden_load = true;
   /// S_C as the formula of Sec. IV-D-1 is printed (No when both move with ||v0 - v1|| < E_a,
   /// Yes when they differ by at least E_a). Off in both modes: the paper's prose ("co-movement")
   /// and its results need the opposite, which hifes computes (docs/algorithm.md).
@@ -66,6 +74,7 @@ struct Extensions {
     e.k1_held = false;
     e.k1_missed = false;
     e.k1_swap = false;
+    e.k1_above = false;
     e.k4_through = false;
     e.judged_frame = false;
     e.covers = false;
@@ -73,6 +82,7 @@ struct Extensions {
     e.transient = false;
     e.moves_away = false;
     e.carrier_leaves = false;
+    e.hidden_load = false;
     e.co_movement_as_printed = false;
     return e;
   }
@@ -81,7 +91,8 @@ struct Extensions {
   friend constexpr bool operator==(const Extensions& a, const Extensions& b) noexcept {
     return a.partial_occlusion == b.partial_occlusion && a.k1_bridge == b.k1_bridge &&
            a.k1_held == b.k1_held && a.k1_missed == b.k1_missed && a.k1_swap == b.k1_swap &&
-           a.k4_through == b.k4_through && a.judged_frame == b.judged_frame && a.covers == b.covers &&
+           a.k1_above == b.k1_above && a.hidden_load == b.hidden_load && a.k4_through == b.k4_through &&
+           a.judged_frame == b.judged_frame && a.covers == b.covers &&
            a.visible_support == b.visible_support && a.transient == b.transient &&
            a.moves_away == b.moves_away && a.carrier_leaves == b.carrier_leaves &&
            a.co_movement_as_printed == b.co_movement_as_printed;
@@ -104,6 +115,7 @@ struct Extensions {
                  : eq(name, "k1_held")                ? &k1_held
                  : eq(name, "k1_missed")              ? &k1_missed
                  : eq(name, "k1_swap")                ? &k1_swap
+                 : eq(name, "k1_above")               ? &k1_above
                  : eq(name, "k4_through")             ? &k4_through
                  : eq(name, "judged_frame")           ? &judged_frame
                  : eq(name, "covers")                 ? &covers
@@ -111,6 +123,7 @@ struct Extensions {
                  : eq(name, "transient")              ? &transient
                  : eq(name, "moves_away")             ? &moves_away
                  : eq(name, "carrier_leaves")         ? &carrier_leaves
+                 : eq(name, "hidden_load")            ? &hidden_load
                  : eq(name, "co_movement_as_printed") ? &co_movement_as_printed
                                                       : nullptr;
     if (slot == nullptr) return false;
@@ -119,9 +132,8 @@ struct Extensions {
   }
   /// @brief The names set() knows, for messages.
   static constexpr const char* names =
-      "partial-occlusion, k1-bridge, k1-held, k1-missed, k1-swap, k4-through, judged-frame, covers, "
-      "visible-support, transient, "
-      "moves-away, carrier-leaves, co-movement-as-printed";
+      "partial-occlusion, k1-bridge, k1-held, k1-missed, k1-swap, k1-above, k4-through, judged-frame, "
+      "covers, visible-support, transient, moves-away, carrier-leaves, hidden-load, co-movement-as-printed";
 };
 
 }  // namespace hifes

@@ -325,17 +325,37 @@ inline bool is_transient(const InferenceState& s, const Relation& r, std::option
   return s.ext.transient && end && s.states.time(*end) - s.states.time(r.start_frame) < s.params.gap_max;
 }
 
+/// Whether @p k moves with @p j at frame @p n: S_C(k, j) = Yes, or (Extensions::hidden_load), where
+/// it is Unknown, @p k is hidden by an occluder it moves with (S_C = Yes: K5) that moves with @p j,
+/// down a stack (a dish under the dish stacked on it, on a tray that is carried). Unchecked:
+/// k != j, both objects of @p s, n a frame of it.
+HIFES_INLINE bool moves_with(const InferenceState& s, ObjectIndex k, ObjectIndex j, std::size_t n)
+#if HIFES_BODIES
+{
+  for (std::size_t steps = 0; steps <= s.object_count(); ++steps) {  // an occluder cycle ends here
+    const CoMovement c = s.states.pair(k, j).co_movement[n];
+    if (c != CoMovement::Unknown || !s.ext.hidden_load) return c == CoMovement::Yes;
+    const ObjectIndex f = s.occluder[k][n];
+    if (f == no_object || f == j || s.states.pair(k, f).co_movement[n] != CoMovement::Yes) return false;
+    k = f;
+  }
+  return false;
+}
+#else
+    ;
+#endif
+
 // What shows a carrier carrying the object of @p r, read frame by frame from its start: the
-// first frame it moved with S_C = Yes, and how far it moved from where it was at the start.
+// first frame it moved with the object moving with it (moves_with()), and how far it moved from
+// where it was at the start.
 struct CarryEvidence {
   std::optional<std::size_t> carried;  // the first carried frame
   double moved = 0.0;                  // the carrier's furthest distance from its start (m)
   // Reads frames [from, to) (@p from where the last call stopped).
   void scan(const InferenceState& s, const Relation& r, std::size_t from, std::size_t to) {
     const auto& mj = s.states.object(r.carrier).movement;
-    const auto& pc = s.states.pair(r.object, r.carrier).co_movement;
     for (std::size_t n = from; n < to; ++n) {
-      if (!carried && mj[n] == Movement::Yes && pc[n] == CoMovement::Yes) carried = n;
+      if (!carried && mj[n] == Movement::Yes && moves_with(s, r.object, r.carrier, n)) carried = n;
       moved = std::max(moved, (s.estimate(r.carrier, n) - s.estimate(r.carrier, r.start_frame)).norm());
     }
   }

@@ -277,7 +277,8 @@ HIFES_INLINE std::optional<Eigen::Vector3d> held_position(const InferenceState& 
 /// - continuation: if the occluder f of b at n-1 is recognized at n, S_H(f, b)(n) = One-way(f)
 ///   (the hiding continues until b appears again);
 /// - start: among the objects a recognized at n that start an (a Rec, b Unrec) run at n and were
-///   Near b at the frame r before it, the nearest at r hides b: S_H(a, b)(n) = One-way(a).
+///   Near b at the frame r before it, the nearest at r hides b: S_H(a, b)(n) = One-way(a)
+///   (k1_above: the nearest of those not under b, if any).
 ///
 /// Its extensions, each with its switch in InferenceState::ext (docs/algorithm.md):
 /// - k1_bridge: frames where a was missed (at most gap_max, A2's "nearby time") may lie between r
@@ -290,6 +291,8 @@ HIFES_INLINE std::optional<Eigen::Vector3d> held_position(const InferenceState& 
 /// - k1_swap: a run that, within gap_max, ends with b seen and a not does not start: b was
 ///   missed while a went into it.
 /// - k1_missed: nor does one in which b is seen again within gap_max: b was missed, not hidden.
+/// - k1_above: an a whose centre is at least support_gap lower than b's (at r; b's held position)
+///   is chosen only when every candidate is: from above, a tray cannot hide the plate on it.
 /// @param s the state to fill
 /// @param n the frame
 /// @param earliest if not null, lowered to the earliest frame written (for the driver to revisit).
@@ -318,13 +321,14 @@ HIFES_INLINE std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size
     if (x.k1_missed && detail::reappears_soon(s, b, n)) continue;
     ObjectIndex best = no;
     std::size_t best_r = 0;
-    bool best_held = false;
+    bool best_held = false, best_under = false;
     double best_d = std::numeric_limits<double>::infinity();
     for (ObjectIndex a = 0; a < no; ++a) {
       if (a == b || !s.rec(a, n) || (x.k1_swap && detail::swaps_soon(s, a, b, n))) continue;
       std::size_t r = n - 1;
       double d = std::numeric_limits<double>::infinity();
       bool held = false;
+      Eigen::Vector3d pb = s.position[b][r];  // b where it was judged close
       if (!(s.rec(a, n - 1) && !s.rec(b, n - 1))) {
         // an (a Rec, b Unrec) run starts at n; with the bridge, look back over frames where a was missed
         while (x.k1_bridge && r > 0 && !s.rec(a, r) && times[n] - times[r - 1] <= s.params.gap_max &&
@@ -339,11 +343,19 @@ HIFES_INLINE std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size
         if (const auto pos = detail::held_position(s, b, n)) {
           const double dh = std::min(s.rec(a, n - 1) ? (s.position[a][n - 1] - *pos).norm() : d,
                                      (s.position[a][n] - *pos).norm());
-          if (dh < s.params.d_near) d = dh, r = n - 1, held = true;
+          if (dh < s.params.d_near) d = dh, r = n - 1, held = true, pb = *pos;
         }
       }
       if (d == std::numeric_limits<double>::infinity()) continue;
-      if (best == no || d < best_d) best = a, best_d = d, best_r = r, best_held = held;
+      // k1_above: a candidate under b (lower by support_gap) comes after every other
+      bool under = false;
+      if (x.k1_above) {
+        if (!held) pb = s.position[b][r];
+        const Eigen::Vector3d pa = s.rec(a, r) ? s.position[a][r] : s.position[a][n];
+        under = pa.allFinite() && pb.allFinite() && pa.z() <= pb.z() - s.params.support_gap;
+      }
+      if (best == no || (best_under && !under) || (best_under == under && d < best_d))
+        best = a, best_d = d, best_r = r, best_held = held, best_under = under;
     }
     if (best == no) continue;
     auto& pair = s.states.stored_pair(best, b);

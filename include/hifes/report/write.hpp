@@ -641,14 +641,15 @@ HIFES_INLINE void why_not_usage(std::ostream& out, const ObserveResult& r, const
       bool with = false;
       const std::size_t end = rel.end_frame ? *rel.end_frame : st.frame_count();
       for (std::size_t n = rel.start_frame; n < end; ++n) {
-        with |= st.object(k).movement[n] == Movement::Yes &&
-                st.pair(rel.object, k).co_movement[n] == CoMovement::Yes;
+        with |= st.object(k).movement[n] == Movement::Yes && moves_with(r.state, rel.object, k, n);
         moved = std::max(moved, (r.state.estimate(k, n) - r.state.estimate(k, rel.start_frame)).norm());
       }
       char buf[200];
-      std::snprintf(buf, sizeof buf,
-                    "  while it held, %s moved %.3f m (needs > a_disp = %.3f) and %s with S_C = Yes\n",
-                    a.c_str(), moved, r.state.params.a_disp, with ? "moved" : "never moved");
+      std::snprintf(
+          buf, sizeof buf,
+          "  while it held, %s moved %.3f m (needs > a_disp = %.3f) and %s with S_C = Yes (its load's, "
+          "or that of what hides its load and moves with it)\n",
+          a.c_str(), moved, r.state.params.a_disp, with ? "moved" : "never moved");
       out << buf;
     }
   }
