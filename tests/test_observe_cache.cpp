@@ -425,6 +425,12 @@ TEST_CASE("raw cache: the observer's result at every evaluation is observe() of 
   streams.emplace_back("T3", hifes::sim::generate(hifes::sim::paper_task(3, po), 1).track);
   streams.emplace_back("stack of three", hifes::sim::generate(test::stack_of_three(po), 2).track);
   streams.emplace_back("T4 carried unseen", hifes::sim::generate(test::t4_carried_unseen(po), 3).track);
+  test::HandScene slow;  // a hand too slow to be seen moving: a slow-motion warning
+  slow.come = 12.0, slow.carry = false, slow.duration = 16.0;
+  streams.emplace_back("a slow hand", test::hand_track(slow));
+  test::StackScene st;  // a stack on a carried tray (k1_above, hidden_load)
+  st.hz = 15.0, st.bottom_seen = true, st.carry = true;
+  streams.emplace_back("a stack on a carried tray", test::stack_track({"tray", "plate", "bowl"}, st));
   for (const auto& [f, seq] : streams) {
     hifes::ObserverOptions every_frame;
     every_frame.period = 0.0;

@@ -251,8 +251,8 @@ TEST_CASE("an object hidden in a box from the start and taken out shows the box'
 }
 
 TEST_CASE(
-    "sanity warnings: milliseconds, millimetres, another object order, never seen, strict refuses each, and "
-    "an object that ends in no place is said",
+    "sanity warnings: milliseconds, millimetres, another object order, never seen, a hand too slow, strict "
+    "refuses each, and an object that ends in no place is said",
     "[wild][warnings]") {
   HandScene sc;
   const auto good = test::hand_track(sc);
@@ -303,6 +303,25 @@ TEST_CASE(
   CHECK(rh.goal_strings() == std::vector<std::string>{"(on " + rh.objects[1] + " " + rh.objects[0] + ")"});
   CHECK(rh.task.unplaced == std::vector<hifes::ObjectIndex>{0});
   CHECK_NOTHROW(hifes::observe(held, strict));
+  // A hand too slow to be seen moving (12 s to bring the dish over, 0.05 m/s at most): no event,
+  // so the goal is wrong, and a warning says why; refused by strict; with v_thr lowered, right.
+  HandScene slow_scene;
+  slow_scene.come = 12.0, slow_scene.carry = false, slow_scene.duration = 16.0;
+  const auto slow = test::hand_track(slow_scene);
+  const auto rs = hifes::observe(slow);
+  REQUIRE(rs.warnings.size() == 1);
+  CHECK(rs.warnings.front().code == hifes::WarningCode::SlowMotion);
+  CHECK(rs.warnings.front().object == std::optional<std::size_t>(1));
+  CHECK_THAT(rs.warnings.front().message, Catch::Matchers::Contains("without moving at v_thr (0.08 m/s)"));
+  CHECK(rs.events.empty());
+  CHECK_THROWS_WITH(hifes::observe(slow, strict),
+                    Catch::Matchers::StartsWith("strict: object 'dish-orange' is seen"));
+  hifes::ObserveOptions lower;
+  lower.params.v_thr = 0.03;
+  const auto rl = hifes::observe(slow, lower);
+  CHECK(rl.warnings.empty());
+  CHECK(rl.goal_strings() ==
+        std::vector<std::string>{"(at dish-green table)", "(on dish-orange dish-green)"});
   // No warning on any shipped or generated demonstration.
   for (const char* f : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
     CHECK(hifes::observe(hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f))

@@ -17,6 +17,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,8 +41,9 @@ struct ObserveOptions {
   KnowledgeHook hook{};
   /// Apply the track's `# param` lines (TrackSequence::params()) under the explicit ones.
   bool track_params = true;
-  /// Refuse a track with any sanity warning (sanity_warnings()): InvalidArgument with its message.
-  /// The no-place warning, about the outcome (an object that ends in no place), is not refused.
+  /// Refuse a track with any sanity warning (sanity_warnings(), and slow motion): InvalidArgument
+  /// with its message. The no-place warning, about the outcome (an object that ends in no place),
+  /// is not refused.
   bool strict = false;
   /// Which pairs the state stores (StateSet): those whose objects come within d_near (the
   /// default), or all (the dense representation: the same result, more memory).
@@ -196,6 +199,76 @@ HIFES_INLINE void add_unplaced_warnings(ObserveResult& r)
     ;
 #endif
 
+/// The slow-motion scan of one object (WarningCode::SlowMotion): its first run of frames without
+/// s_M = Yes over which it is seen more than a_disp from where the run first saw it.
+struct SlowScan {
+  bool open = false;      // in a run without s_M = Yes
+  std::size_t start = 0;  // its first frame
+  Eigen::Vector3d first = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::optional<std::size_t> found;  // the frame where it was seen beyond a_disp (the run: start)
+  double distance = 0.0;             // how far from the first seen position, there (m)
+  void step(const InferenceState& s, ObjectIndex k, std::size_t n) {
+    if (found) return;
+    if (s.states.object(k).movement[n] == Movement::Yes) {
+      open = false;
+      return;
+    }
+    if (!open)
+      open = true, start = n, first = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    if (!s.rec(k, n)) return;
+    const Eigen::Vector3d& p = s.position[k][n];
+    if (!first.allFinite()) {
+      first = p;
+      return;
+    }
+    const double d = (p - first).norm();
+    if (d > s.params.a_disp) found = n, distance = d;
+  }
+};
+
+/// What the slow-motion scan keeps between the Observer's evaluations: each object's scan over
+/// the frames before `scanned` (final ones).
+struct SlowCache {
+  std::vector<SlowScan> scan;
+  std::vector<std::size_t> scanned;
+};
+
+/// A warning for each object that moved too slowly to be seen moving (SlowScan), the frames
+/// before @p from read from @p cache (if not null; they are final). @return whether any was added.
+HIFES_INLINE bool add_slow_motion_warnings(ObserveResult& r, SlowCache* cache, std::size_t from)
+#if HIFES_BODIES
+{
+  const auto& s = r.state;
+  const std::size_t no = s.object_count(), nf = s.frame_count();
+  SlowCache fresh;
+  SlowCache& c = cache != nullptr ? *cache : fresh;
+  if (c.scan.size() != no) c.scan.assign(no, {}), c.scanned.assign(no, 0);
+  bool added = false;
+  for (ObjectIndex k = 0; k < no; ++k) {
+    if (c.scanned[k] > from) c.scan[k] = {}, c.scanned[k] = 0;  // no longer final: anew
+    const std::size_t fin = cache != nullptr ? std::min(from, nf) : 0;
+    for (std::size_t n = c.scanned[k]; n < fin; ++n) c.scan[k].step(s, k, n);
+    c.scanned[k] = std::max(c.scanned[k], fin);
+    SlowScan t = c.scan[k];
+    for (std::size_t n = c.scanned[k]; n < nf; ++n) t.step(s, k, n);
+    if (!t.found) continue;
+    const double t0 = s.states.time(t.start), t1 = s.states.time(*t.found);
+    r.warnings.push_back({WarningCode::SlowMotion,
+                          "object '" + r.objects[k] + "' is seen " + format_rounded(t.distance, 3) +
+                              " m from where it was at " + format_rounded(t0, 2) + " s by " +
+                              format_rounded(t1, 2) + " s without moving at v_thr (" +
+                              format_number(s.params.v_thr) +
+                              " m/s) or faster: a motion that slow is not seen as one, and no event came of "
+                              "it; a lower v_thr (--v-thr) sees it",
+                          k, *t.found, t1});
+    added = true;
+  }
+  return added;
+}
+#else
+    ;
+#endif
+
 /// What observe_with() keeps between the Observer's evaluations of a growing track.
 template <typename Scalar>
 struct ObserveCache {
@@ -204,6 +277,7 @@ struct ObserveCache {
   SanityCache<Scalar> sanity;  ///< the sanity scan and the median frame period
   EventCache events;           ///< the last evaluation's events and what each read
   TaskCache task;              ///< the relation tracker and carrying evidence over final frames
+  SlowCache slow;              ///< the slow-motion scan over final frames
   /// Where the knowledge may start: the last evaluation's state (brought up to date in place and
   /// moved into the result), its settled frame and its values filled, and its gate's first round
   /// (set by the Observer before each evaluation; none at the end, which runs it whole).
@@ -295,6 +369,15 @@ template <typename Scalar>
   } else {
     r.events = extract_events(r.state);
     r.task = learn_task(r.state, r.events, seq.places());
+  }
+  // Warnings that need the state: slow motion (about the input, so refused by strict), and an
+  // object that ends in no place (about the outcome: not refused).
+  const std::size_t before = r.warnings.size();
+  if (add_slow_motion_warnings(r, caches != nullptr ? &caches->slow : nullptr, from) && options.strict) {
+    std::string msg = "strict: " + r.warnings[before].message;
+    if (r.warnings.size() > before + 1)
+      msg += " (and " + std::to_string(r.warnings.size() - before - 1) + " more warnings)";
+    throw InvalidArgument(msg);
   }
   add_unplaced_warnings(r);
   return r;

@@ -30,6 +30,9 @@ enum class WarningCode : std::uint8_t {
   GateDrops,          ///< the detection gate dropped more than a quarter of an object's detections
   NeverRecognized,    ///< an object is never seen
   SwappedIdentities,  ///< two objects exchange positions between two frames
+  /// an object is seen more than a_disp from where it was without moving at v_thr or faster in
+  /// between: its motion was too slow to be seen as motion (no event came of it)
+  SlowMotion,
   /// an object ends outside every place, on or in nothing: it gets no goal (about the outcome,
   /// not the input: ObserveOptions::strict does not refuse it)
   NoPlace
@@ -44,6 +47,7 @@ enum class WarningCode : std::uint8_t {
     case WarningCode::GateDrops: return "gate-drops";
     case WarningCode::NeverRecognized: return "never-recognized";
     case WarningCode::SwappedIdentities: return "swapped-identities";
+    case WarningCode::SlowMotion: return "slow-motion";
     case WarningCode::NoPlace: return "no-place";
   }
   return "?";
