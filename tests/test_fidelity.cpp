@@ -143,6 +143,17 @@ TEST_CASE("every departure has a switch that works: turning it off changes the o
     ended_without += outcome(d.track, without("moves-away")).goals != d.truth.goals;
   }
   CHECK(ended_without > 0);
+  // late_hiding: a careful hand (7 s to bring the dish over): its speed falls below v_thr a
+  // moment before it covers the lower one, so at the stop both are still seen.
+  for (double hz : {10.0, 15.0}) {
+    INFO(hz << " Hz, a careful hand");
+    test::HandScene careful;
+    careful.hz = hz, careful.come = 7.0, careful.carry = false, careful.duration = 11.0;
+    const auto seq = test::hand_track(careful);
+    CHECK(outcome(seq).goals == Facts{"(at dish-green table)", "(on dish-orange dish-green)"});
+    CHECK(outcome(seq, without("late-hiding")).goals ==
+          Facts{"(at dish-green table)", "(at dish-orange table)"});
+  }
   // k1_above: a plate on a tray vanishes under the bowl coming down on it; the tray under it is
   // nearer, but cannot hide it from above. hidden_load: then carried, the hidden plate moves with
   // the bowl and the bowl with the tray: the tray carried it (as-tray).

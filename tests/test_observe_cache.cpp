@@ -425,6 +425,9 @@ TEST_CASE("raw cache: the observer's result at every evaluation is observe() of 
   streams.emplace_back("T3", hifes::sim::generate(hifes::sim::paper_task(3, po), 1).track);
   streams.emplace_back("stack of three", hifes::sim::generate(test::stack_of_three(po), 2).track);
   streams.emplace_back("T4 carried unseen", hifes::sim::generate(test::t4_carried_unseen(po), 3).track);
+  test::HandScene careful;  // a careful hand: the hiding a moment after the stop (late_hiding)
+  careful.come = 7.0, careful.carry = false, careful.duration = 11.0;
+  streams.emplace_back("a careful hand", test::hand_track(careful));
   test::HandScene slow;  // a hand too slow to be seen moving: a slow-motion warning
   slow.come = 12.0, slow.carry = false, slow.duration = 16.0;
   streams.emplace_back("a slow hand", test::hand_track(slow));

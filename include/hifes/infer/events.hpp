@@ -124,6 +124,33 @@ inline void read_up_to(std::size_t* reach, std::size_t n) noexcept {
     ;
 #endif
 
+/// @brief Extensions::late_hiding: for a stop of @p k at @p n judged at @p at where the pair is
+/// Near and both are seen (S_H Independent), the first frame within gap_max of @p n, while @p k
+/// stays at rest (s_M not Yes), at which the pair is Near and One-way: k came to rest on or in
+/// the other just after its speed fell below v_thr (a slow, careful placing), and the hiding
+/// began there. nullopt if there is none. @p reach as judged_frame().
+[[nodiscard]] HIFES_INLINE std::optional<std::size_t> late_hiding(const StateSet& st, const PairView& p,
+                                                                  ObjectIndex k, std::size_t n,
+                                                                  std::size_t at, double gap_max,
+                                                                  std::size_t* reach = nullptr)
+#if HIFES_BODIES
+{
+  if (p.distance[at] != Distance::Near || p.hierarchy[at] != Hierarchy::independent()) return std::nullopt;
+  const auto& mk = st.object(k).movement;
+  std::size_t m = at + 1;
+  for (; m < st.frame_count() && st.time(m) - st.time(n) <= gap_max && mk[m] != Movement::Yes; ++m) {
+    if (p.distance[m] == Distance::Near && p.hierarchy[m].is_one_way()) {
+      detail::read_up_to(reach, m);
+      return m;
+    }
+  }
+  detail::read_up_to(reach, m);  // the first frame past the window, k's next motion, or frame_count()
+  return std::nullopt;
+}
+#else
+    ;
+#endif
+
 /// @brief Eq. 3 for one pair at a stop frame n of k: S_D(n) = Near, S_H(n) = One-way(the other)
 /// and S_C(n-1) != Yes (k put INTO the other).
 /// With @p at, S_D and S_H are read at frame @p at instead (see judged_frame()).
@@ -293,10 +320,13 @@ HIFES_INLINE StopKind classify_stop(const InferenceState& s, ObjectIndex k, std:
     // A pair that is not stored never comes within d_near: no LOAD, BOX or support.
     if (j == k || !s.states.is_stored(k, j)) continue;
     const auto& pj = s.states.pair(k, j);
-    const std::optional<std::size_t> at =
+    std::optional<std::size_t> at =
         s.ext.judged_frame
             ? std::optional<std::size_t>(judged_frame(s.states, pj, n, s.params.gap_max, reach))
             : std::nullopt;
+    if (s.ext.late_hiding)
+      if (const auto late = late_hiding(s.states, pj, k, n, at.value_or(n), s.params.gap_max, reach))
+        at = late;
     const double d = s.has_estimates() ? (s.estimate(k, n) - s.estimate(j, n)).norm() : 0.0;
     // A One-way seen through partial occlusion (both recognized) is a put-on or put-into only
     // if the pair was not already so before k's motion began: two objects carried together,

@@ -40,6 +40,10 @@ struct Extensions {
   /// Eq. 2 and Eq. 3 read S_D and S_H at the first frame within gap_max of the stop where both
   /// are known (judged_frame()), where they are Unknown at the stop itself (a missed frame).
   bool judged_frame = true;
+  /// Eq. 2 and Eq. 3 read S_D and S_H at the first frame within gap_max of the stop, while the
+  /// object stays at rest, where the pair becomes One-way, when at the stop it was Near with both
+  /// seen: a slow placing whose last centimetres fall below v_thr (late_hiding()).
+  bool late_hiding = true;
   /// A LOAD of a container that comes to rest at its previous resting height, over an object
   /// that fits under it, is a cover: (in object container), not (on container object).
   bool covers = true;
@@ -77,6 +81,7 @@ struct Extensions {
     e.k1_above = false;
     e.k4_through = false;
     e.judged_frame = false;
+    e.late_hiding = false;
     e.covers = false;
     e.visible_support = false;
     e.transient = false;
@@ -91,8 +96,8 @@ struct Extensions {
   friend constexpr bool operator==(const Extensions& a, const Extensions& b) noexcept {
     return a.partial_occlusion == b.partial_occlusion && a.k1_bridge == b.k1_bridge &&
            a.k1_held == b.k1_held && a.k1_missed == b.k1_missed && a.k1_swap == b.k1_swap &&
-           a.k1_above == b.k1_above && a.hidden_load == b.hidden_load && a.k4_through == b.k4_through &&
-           a.judged_frame == b.judged_frame && a.covers == b.covers &&
+           a.k1_above == b.k1_above && a.hidden_load == b.hidden_load && a.late_hiding == b.late_hiding &&
+           a.k4_through == b.k4_through && a.judged_frame == b.judged_frame && a.covers == b.covers &&
            a.visible_support == b.visible_support && a.transient == b.transient &&
            a.moves_away == b.moves_away && a.carrier_leaves == b.carrier_leaves &&
            a.co_movement_as_printed == b.co_movement_as_printed;
@@ -118,6 +123,7 @@ struct Extensions {
                  : eq(name, "k1_above")               ? &k1_above
                  : eq(name, "k4_through")             ? &k4_through
                  : eq(name, "judged_frame")           ? &judged_frame
+                 : eq(name, "late_hiding")            ? &late_hiding
                  : eq(name, "covers")                 ? &covers
                  : eq(name, "visible_support")        ? &visible_support
                  : eq(name, "transient")              ? &transient
@@ -133,7 +139,8 @@ struct Extensions {
   /// @brief The names set() knows, for messages.
   static constexpr const char* names =
       "partial-occlusion, k1-bridge, k1-held, k1-missed, k1-swap, k1-above, k4-through, judged-frame, "
-      "covers, visible-support, transient, moves-away, carrier-leaves, hidden-load, co-movement-as-printed";
+      "late-hiding, covers, visible-support, transient, moves-away, carrier-leaves, hidden-load, "
+      "co-movement-as-printed";
 };
 
 }  // namespace hifes
