@@ -118,6 +118,33 @@ TEST_CASE("reproduce() on hand-written stacks of three and four dishes built whe
   }
 }
 
+TEST_CASE("tidy_problem from a start already stacked: what rests on a stack of mats stands at its place",
+          "[reproduce][stack]") {
+  // Learned from a hand-written stack of three: plate, bowl and saucer are mats, no trays.
+  const auto seq = test::stack_track({"plate", "bowl", "saucer"});
+  const auto r = hifes::observe(seq);
+  REQUIRE(r.usage_strings() == std::vector<std::string>{"(as-mat bowl)", "(as-mat plate)"});
+  // From code: the bowl already on the plate, the saucer on the shelf, the robot at the table.
+  hifes::TidyState start;
+  start.at = {{"plate", "table"}, {"saucer", "shelf"}};
+  start.on = {{"bowl", "plate"}};
+  start.robot_at = "table";
+  const auto problem = hifes::tidy_problem(r, seq, start);
+  const auto text = hifes::pddl::to_pddl(problem);
+  CHECK_THAT(text, Catch::Matchers::Contains("(stands bowl table)") &&
+                       Catch::Matchers::Contains("on a stack of mats that rests there"));
+  const auto task = hifes::plan::ground(hifes::tidy_domain(), problem);
+  const auto res = hifes::plan::astar(task);
+  REQUIRE(res.status == hifes::plan::PlanStatus::Solved);
+  // fetch the saucer and put it on the bowl where the stack stands (without the bowl's stands,
+  // the bowl would have to be taken off and put back first: 6)
+  std::vector<std::string> steps;
+  for (auto a : res.plan) steps.push_back(hifes::paper_form(task.actions[a]));
+  CHECK(steps == std::vector<std::string>{"(MOVE AERO TABLE SHELF)", "(HOLD AERO SAUCER ARM SHELF)",
+                                          "(MOVE AERO SHELF TABLE)",
+                                          "(PLACE-ON-MAT AERO SAUCER ARM BOWL TABLE)"});
+}
+
 TEST_CASE("reproduce() on hand-written tracks: a dish on a dish on a tray, the tray carried: both are trays",
           "[reproduce][stack]") {
   // The dish on the tray is hidden under the one on it while the tray is carried: it moves with
