@@ -265,6 +265,22 @@ TEST_CASE("motion: an unreachable target says why: too high, too deep, through t
     REQUIRE(m->waypoints.size() == 3);
     for (const auto& w : m->waypoints) CHECK_FALSE(w.ik.ok());  // no joints claimed
   }
+  // A put-into whose pre-place must clear a tall box's rim (0.2 m above the place point), 0.4 m in
+  // from every edge: no candidate base keeps all three points in the arm's reach, and the reason
+  // says so (not "0 tried"); with a pre-place 0.06 m above, the same point is reached.
+  hifes::MotionScene table;
+  table.places.push_back({hifes::Place<double>{"table", {0.20, -0.60, 0.60}, {1.00, 0.60, 0.90}}, 0.69});
+  const Eigen::Vector3d in_box(0.6, -0.2, 0.786);
+  const auto rim = hifes::step_motion(table, table.places[0], hifes::StepKind::Place, hifes::Arm::Left,
+                                      in_box, 0.20, 0.08, std::nullopt, zero);
+  CHECK(rim.status == hifes::ReachStatus::NoSolution);
+  CHECK(
+      rim.reason ==
+      "no base pose clear of the places keeps all three waypoints (0.786 to 0.986 m above the floor) within "
+      "the arm's reach at a body height the lifter can take");
+  CHECK(hifes::step_motion(table, table.places[0], hifes::StepKind::Place, hifes::Arm::Left, in_box, 0.06,
+                           0.08, std::nullopt, zero)
+            .reachable());
   // Near the edge of the same deep table it is reachable.
   const auto edge = hifes::step_motion(scene, deep, hifes::StepKind::Place, hifes::Arm::Right,
                                        {0.45, 0.0, 0.72}, 0.06, 0.08, std::nullopt, zero);

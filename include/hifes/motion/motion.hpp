@@ -632,6 +632,11 @@ HIFES_INLINE std::pair<ReachStatus, std::string> why_unreachable(const ScenePlac
     return {ReachStatus::TooDeep, "too far inside " + place.region.name + ": " + rounded_metres(depth) +
                                       " m from its nearest edge; the arm reaches " +
                                       rounded_metres(max_depth) + " m in from an edge"};
+  if (tried == 0)  // every candidate pose failed before IK: none keeps the three points in reach
+    return {ReachStatus::NoSolution,
+            "no base pose clear of the places keeps all three waypoints (" + rounded_metres(bottom) + " to " +
+                rounded_metres(top) +
+                " m above the floor) within the arm's reach at a body height the lifter " + "can take"};
   return {ReachStatus::NoSolution,
           "no base pose of the " + std::to_string(tried) + " tried lets IK reach all three waypoints"};
 }
