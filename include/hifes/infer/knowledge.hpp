@@ -328,7 +328,7 @@ HIFES_INLINE std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size
       std::size_t r = n - 1;
       double d = std::numeric_limits<double>::infinity();
       bool held = false;
-      Eigen::Vector3d pb = s.position[b][r];  // b where it was judged close
+      Eigen::Vector3d held_at = Eigen::Vector3d::Zero();  // b's held position, when judged from it
       if (!(s.rec(a, n - 1) && !s.rec(b, n - 1))) {
         // an (a Rec, b Unrec) run starts at n; with the bridge, look back over frames where a was missed
         while (x.k1_bridge && r > 0 && !s.rec(a, r) && times[n] - times[r - 1] <= s.params.gap_max &&
@@ -343,14 +343,14 @@ HIFES_INLINE std::size_t apply_k1_at(InferenceState& s, std::size_t n, std::size
         if (const auto pos = detail::held_position(s, b, n)) {
           const double dh = std::min(s.rec(a, n - 1) ? (s.position[a][n - 1] - *pos).norm() : d,
                                      (s.position[a][n] - *pos).norm());
-          if (dh < s.params.d_near) d = dh, r = n - 1, held = true, pb = *pos;
+          if (dh < s.params.d_near) d = dh, r = n - 1, held = true, held_at = *pos;
         }
       }
       if (d == std::numeric_limits<double>::infinity()) continue;
       // k1_above: a candidate under b (lower by support_gap) comes after every other
       bool under = false;
       if (x.k1_above) {
-        if (!held) pb = s.position[b][r];
+        const Eigen::Vector3d pb = held ? held_at : s.position[b][r];  // b where judged close
         const Eigen::Vector3d pa = s.rec(a, r) ? s.position[a][r] : s.position[a][n];
         under = pa.allFinite() && pb.allFinite() && pa.z() <= pb.z() - s.params.support_gap;
       }

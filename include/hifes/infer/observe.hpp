@@ -207,9 +207,9 @@ struct SlowScan {
   Eigen::Vector3d first = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   std::optional<std::size_t> found;  // the frame where it was seen beyond a_disp (the run: start)
   double distance = 0.0;             // how far from the first seen position, there (m)
-  void step(const InferenceState& s, ObjectIndex k, std::size_t n) {
+  void step(const InferenceState& s, const Timeline<Movement>& moving, ObjectIndex k, std::size_t n) {
     if (found) return;
-    if (s.states.object(k).movement[n] == Movement::Yes) {
+    if (moving[n] == Movement::Yes) {
       open = false;
       return;
     }
@@ -244,13 +244,14 @@ HIFES_INLINE bool add_slow_motion_warnings(ObserveResult& r, SlowCache* cache, s
   SlowCache& c = cache != nullptr ? *cache : fresh;
   if (c.scan.size() != no) c.scan.assign(no, {}), c.scanned.assign(no, 0);
   bool added = false;
+  const std::size_t fin = cache != nullptr ? std::min(from, nf) : 0;  // final frames: kept
   for (ObjectIndex k = 0; k < no; ++k) {
+    const auto& moving = s.states.object(k).movement;
     if (c.scanned[k] > from) c.scan[k] = {}, c.scanned[k] = 0;  // no longer final: anew
-    const std::size_t fin = cache != nullptr ? std::min(from, nf) : 0;
-    for (std::size_t n = c.scanned[k]; n < fin; ++n) c.scan[k].step(s, k, n);
+    for (std::size_t n = c.scanned[k]; n < fin; ++n) c.scan[k].step(s, moving, k, n);
     c.scanned[k] = std::max(c.scanned[k], fin);
     SlowScan t = c.scan[k];
-    for (std::size_t n = c.scanned[k]; n < nf; ++n) t.step(s, k, n);
+    for (std::size_t n = c.scanned[k]; n < nf; ++n) t.step(s, moving, k, n);
     if (!t.found) continue;
     const double t0 = s.states.time(t.start), t1 = s.states.time(*t.found);
     r.warnings.push_back({WarningCode::SlowMotion,
@@ -345,12 +346,15 @@ template <typename Scalar>
     }
   }
   if (options.keep_raw) r.raw = r.state;
-  r.warnings = caches != nullptr ? caches->sanity.warnings(seq, r.gate) : sanity_warnings(seq, r.gate);
-  if (options.strict && !r.warnings.empty()) {
-    std::string msg = "strict: " + r.warnings.front().message;
-    if (r.warnings.size() > 1) msg += " (and " + std::to_string(r.warnings.size() - 1) + " more warnings)";
+  // strict: the refusal, with the first of the warnings from @p first on
+  const auto refuse = [&r](std::size_t first) {
+    std::string msg = "strict: " + r.warnings[first].message;
+    const std::size_t more = r.warnings.size() - first - 1;
+    if (more > 0) msg += " (and " + std::to_string(more) + " more warnings)";
     throw InvalidArgument(msg);
-  }
+  };
+  r.warnings = caches != nullptr ? caches->sanity.warnings(seq, r.gate) : sanity_warnings(seq, r.gate);
+  if (options.strict && !r.warnings.empty()) refuse(0);
   // The events and the task go on from the last evaluation's where the knowledge did (in its
   // final state: the frames before its start are that state's).
   std::size_t from = 0;
@@ -373,12 +377,8 @@ template <typename Scalar>
   // Warnings that need the state: slow motion (about the input, so refused by strict), and an
   // object that ends in no place (about the outcome: not refused).
   const std::size_t before = r.warnings.size();
-  if (add_slow_motion_warnings(r, caches != nullptr ? &caches->slow : nullptr, from) && options.strict) {
-    std::string msg = "strict: " + r.warnings[before].message;
-    if (r.warnings.size() > before + 1)
-      msg += " (and " + std::to_string(r.warnings.size() - before - 1) + " more warnings)";
-    throw InvalidArgument(msg);
-  }
+  if (add_slow_motion_warnings(r, caches != nullptr ? &caches->slow : nullptr, from) && options.strict)
+    refuse(before);
   add_unplaced_warnings(r);
   return r;
 }

@@ -130,12 +130,11 @@ inline void add_fact(std::vector<pddl::Atom>& v, std::string pred, std::vector<s
 
 // The facts of each item in the initial state: clear, liftable (nothing rests on or in it, or it
 // was used as a tray or container), its usages, and mat-only / storage-only.
-HIFES_INLINE void add_item_facts(const ObserveResult& r, const std::set<std::string>& items,
+HIFES_INLINE void add_item_facts(LearnedUsages& learned, const std::set<std::string>& items,
                                  const std::set<std::string>& loaded, const std::set<std::string>& filled,
                                  std::vector<pddl::Atom>& init)
 #if HIFES_BODIES
 {
-  LearnedUsages learned(r);
   auto& usage = learned.by_kind;
   const auto fact = [&init](std::string pred, const std::string& o, std::string why) {
     add_fact(init, std::move(pred), {o}, std::move(why));
@@ -162,11 +161,10 @@ HIFES_INLINE void add_item_facts(const ObserveResult& r, const std::set<std::str
 // The `stands` facts of the initial state: an item at a place stands there, and so does an item
 // on a mat-only item that stands there (the domain's place-on-mat keeps this; a tray, which can
 // be carried with its load, gives its load no place).
-HIFES_INLINE void add_stands_facts(const ObserveResult& r, const TidyState& start,
+HIFES_INLINE void add_stands_facts(LearnedUsages& learned, const TidyState& start,
                                    std::vector<pddl::Atom>& init)
 #if HIFES_BODIES
 {
-  LearnedUsages learned(r);
   const auto& mats = learned.by_kind[UsageKind::Mat];
   const auto& trays = learned.by_kind[UsageKind::Tray];
   const auto mat_only = [&](const std::string& o) { return mats.count(o) != 0 && trays.count(o) == 0; };
@@ -278,8 +276,9 @@ template <typename Scalar>
     fact(p.init, "in", {o, u}, why("(in " + o + " " + u + ")", "given"));
     filled.insert(u);
   }
-  detail::add_item_facts(r, items, loaded, filled, p.init);
-  detail::add_stands_facts(r, start, p.init);
+  detail::LearnedUsages learned(r);  // for both: the usage facts and what stands where
+  detail::add_item_facts(learned, items, loaded, filled, p.init);
+  detail::add_stands_facts(learned, start, p.init);
   for (const auto& g : r.task.goals) {
     const std::string o = r.objects[g.object];
     if (g.kind == GoalKind::At) {

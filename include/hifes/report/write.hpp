@@ -637,13 +637,11 @@ HIFES_INLINE void why_not_usage(std::ostream& out, const ObserveResult& r, const
     const auto& rel = r.task.relations[i];
     out << "  " << describe_relation(r, rel) << "\n";
     if (pred == "as-tray" || pred == "as-container") {
-      double moved = 0.0;
-      bool with = false;
-      const std::size_t end = rel.end_frame ? *rel.end_frame : st.frame_count();
-      for (std::size_t n = rel.start_frame; n < end; ++n) {
-        with |= st.object(k).movement[n] == Movement::Yes && moves_with(r.state, rel.object, k, n);
-        moved = std::max(moved, (r.state.estimate(k, n) - r.state.estimate(k, rel.start_frame)).norm());
-      }
+      // what learn_task() reads (add_usages())
+      CarryEvidence carry;
+      carry.scan(r.state, rel, rel.start_frame, rel.end_frame ? *rel.end_frame : st.frame_count());
+      const double moved = carry.moved;
+      const bool with = carry.carried.has_value();
       char buf[200];
       std::snprintf(
           buf, sizeof buf,
