@@ -13,3 +13,9 @@ if(HIFES_SANITIZE)
                          -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(hifes_test_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
+# Released frames (an Observer with release_history) are never read again: with this, a read of
+# one aborts instead of reading freed memory (detail::FrameVector). On for the tests and examples.
+option(HIFES_CHECK_FRAMES "Abort on a read of a released frame in tests and examples" ON)
+if(HIFES_CHECK_FRAMES)
+  target_compile_definitions(hifes_test_options INTERFACE HIFES_CHECK_FRAMES)
+endif()

@@ -78,7 +78,7 @@ std::size_t check_stream(const std::string& name, const test::Seq& seq, bool chu
     if (n % every != 0 && n + 1 != seq.frame_count()) continue;
     std::optional<Accepted> mask;
     if (churn && rng.uniform() < 0.7) {
-      mask = Accepted(no, std::vector<std::uint8_t>(n + 1, 1));
+      mask = Accepted(no, hifes::detail::FrameVector<std::uint8_t>(n + 1, 1));
       // Mostly near the end, as the gate's decisions change, sometimes anywhere.
       for (int d = 0; d < 3; ++d) {
         const std::size_t back = rng.uniform() < 0.8 ? rng.next() % 20 : rng.next() % (n + 1);
@@ -371,7 +371,7 @@ TEST_CASE("raw cache: a gate dropping a pair's only Near frame unstores it, by b
   hifes::detail::RawStateCache<double> cache;
   const auto& first = cache.update(seq, {}, {}, hifes::PairStorage::Interacting, nullptr);
   CHECK(first.states.is_stored(0, 1));
-  Accepted mask(no, std::vector<std::uint8_t>(nf, 1));
+  Accepted mask(no, hifes::detail::FrameVector<std::uint8_t>(nf, 1));
   mask[1][3] = 0;
   auto second = cache.update(seq, {}, {}, hifes::PairStorage::Interacting, &mask);
   cache.complete(second);
@@ -399,7 +399,7 @@ TEST_CASE("raw cache: a pair's Near frames are counted once, whatever else chang
   const auto storage = hifes::PairStorage::Interacting;
   hifes::detail::RawStateCache<double> cache;
   (void)cache.update(seq, {}, {}, storage, nullptr);
-  Accepted mask(3, std::vector<std::uint8_t>(nf, 1));
+  Accepted mask(3, hifes::detail::FrameVector<std::uint8_t>(nf, 1));
   mask[2][1] = 0;
   (void)cache.update(seq, {}, {}, storage, &mask);
   mask[2][1] = 1;
@@ -631,7 +631,7 @@ std::size_t check_knowledge_from(const std::string& name, const test::Seq& seq, 
     }
     // A mask that keeps the last stage's and drops a few new detections.
     const auto mask = [&]() {
-      Accepted m(no, std::vector<std::uint8_t>(n2, 1));
+      Accepted m(no, hifes::detail::FrameVector<std::uint8_t>(n2, 1));
       for (std::size_t k = 0; k < no && last; ++k)
         std::copy((*last)[k].begin(), (*last)[k].end(), m[k].begin());
       for (int d = 0; d < 2 && n2 > n1; ++d) m[rng.next() % no][n1 + rng.next() % (n2 - n1)] = 0;

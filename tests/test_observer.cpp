@@ -4,6 +4,7 @@
 // the state before the settled frame is already the final one at every evaluation.
 #include "hand_tracks.hpp"
 #include "helpers.hpp"
+#include "online_streams.hpp"
 #include "scenarios.hpp"
 
 #include <hifes/infer/observer.hpp>
@@ -239,34 +240,14 @@ Streamed check_online(const std::string& name, const test::Seq& seq, hifes::Obse
   return st;
 }
 
-std::vector<std::pair<std::string, test::Seq>> demonstrations(std::uint64_t seeds) {
-  std::vector<std::pair<std::string, test::Seq>> out;
-  hifes::sim::PaperTaskOptions po;  // frame-outs and drop-outs
-  for (std::uint64_t seed = 0; seed < seeds; ++seed) {
-    for (int t = 1; t <= 4; ++t) {
-      out.emplace_back("T" + std::to_string(t) + " seed " + std::to_string(seed),
-                       hifes::sim::generate(hifes::sim::paper_task(t, po), seed).track);
-    }
-    const std::pair<const char*, hifes::sim::Script (*)(const hifes::sim::PaperTaskOptions&)> kinds[] = {
-        {"stack of three", test::stack_of_three},
-        {"two carriers", test::two_carriers},
-        {"passing by", test::passing_by},
-        {"into and out", test::into_and_out},
-        {"T4 carried unseen", test::t4_carried_unseen}};
-    for (const auto& [kind, make] : kinds)
-      out.emplace_back(std::string(kind) + " seed " + std::to_string(seed),
-                       hifes::sim::generate(make(po), seed).track);
-  }
-  return out;
-}
-
 }  // namespace
 
 TEST_CASE("online: every generated demonstration streamed gives observe() at the end and nothing taken back",
           "[observer][n-objects]") {
   // Every scenario kind with frame-outs and drop-outs, 50 seeds each (fewer under the sanitizers).
   std::size_t early = 0, all = 0, relations_early = 0, relations = 0, usages_early = 0, usages = 0;
-  for (const auto& [name, seq] : demonstrations(static_cast<std::uint64_t>(test::sweep_share(50)))) {
+  for (const auto& [name, seq] :
+       test::online_demonstrations(static_cast<std::uint64_t>(test::sweep_share(50)))) {
     const auto st = check_online(name, seq);
     const auto fin = hifes::observe(seq);
     early += st.reported_early;
@@ -310,16 +291,7 @@ TEST_CASE("online: the hand-written scenes streamed give observe(), lifted off o
 
 TEST_CASE("online: the shipped tracks streamed give observe(), every frame and with the paper's method",
           "[observer]") {
-  for (const char* f : {"t1.csv", "t2.csv", "t3.csv", "t4.csv"}) {
-    const auto seq = hifes::read_track_file(std::string(HIFES_SOURCE_DIR) + "/examples/data/" + f);
-    (void)check_online(f, seq);
-    hifes::ObserverOptions every_frame;
-    every_frame.period = 0.0;
-    (void)check_online(std::string(f) + ", every frame", seq, every_frame);
-    hifes::ObserverOptions paper;
-    paper.observe = hifes::ObserveOptions::paper();
-    (void)check_online(std::string(f) + ", the paper's method", seq, paper);
-  }
+  for (const auto& st : test::shipped_streams()) (void)check_online(st.name, st.track, st.options);
   (void)check_online("long session", hifes::sim::generate(test::long_session(8, 60.0), 2).track);
 }
 

@@ -71,6 +71,8 @@ hifes::ObserveOptions observe_options(const ObserveFlags& f, const hifes::TrackS
 namespace {
 // observe --follow: the track read as it arrives, each event printed as a JSON line as soon as
 // it is certain (hifes::Observer), then the result of the whole stream as without --follow.
+// The observer releases the history it no longer reads (ObserverOptions::release_history; not
+// with --strict), so a tracker may pipe rows for as long as it runs.
 struct OutputGone {};  // standard output can no longer be written (a reader gone): stop reading
 
 int follow(const ObserveFlags& f) {
@@ -88,6 +90,7 @@ int follow(const ObserveFlags& f) {
     if (!obs) {
       hifes::ObserverOptions options;
       options.observe = observe_options(f, header);
+      options.release_history = !options.observe.strict;
       obs.emplace(header, options);
     }
     (void)obs->push(time, frame);
@@ -95,6 +98,8 @@ int follow(const ObserveFlags& f) {
   };
   hifes::TrackReadOptions options;
   options.within_inference_limits = true;
+  // The frames: the observer refuses what it cannot hold (those it holds); with --strict, all.
+  options.count_frames = f.strict;
   try {
     if (*f.file == "-") {
       (void)hifes::read_track_frames<double>(std::cin, "<stdin>", on_frame, options);

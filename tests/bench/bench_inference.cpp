@@ -213,6 +213,61 @@ void BM_ObserverPush(benchmark::State& state) {
   state.counters["peak_MiB_after_batch"] = peak_mib();
 }
 
+/// The online observer on the crowded room of BM_ObserverPush, its frames made as they are pushed
+/// (the track is never held whole: what the process holds is the observer's), keeping its
+/// history or releasing it (ObserverOptions::release_history; @p release = state.range(2)).
+/// Counters: the cost of a frame, the frames held at the end, the process's peak memory before
+/// the observer (the generator's) and after. Run each alone (--benchmark_filter): the peak is the
+/// process's.
+void BM_ObserverStream(benchmark::State& state) {
+  const int objects = static_cast<int>(state.range(0)), still = objects - 10;
+  const double seconds = static_cast<double>(state.range(1));
+  const bool release = state.range(2) != 0;
+  const auto demo = hifes::sim::generate(test::long_session(10, seconds), 7);
+  std::vector<std::string> names = demo.track.object_names();
+  for (int k = 0; k < still; ++k) names.push_back("still-" + std::to_string(k));
+  hifes::TrackSequence<double> header(names);
+  for (const auto& p : demo.track.places()) header.add_place(p.name, p.min, p.max);
+  const std::size_t nf = demo.track.frame_count(), ni = demo.track.object_count();
+  std::vector<hifes::Observation<double>> row(names.size());
+  const double before = peak_mib();  // the generator's
+  double total = 0.0;
+  std::size_t held = 0, reported = 0;
+  for (auto _ : state) {
+    hifes::ObserverOptions options;
+    options.release_history = release;
+    hifes::Observer<double> obs(header, options);
+    total = 0.0;
+    for (std::size_t n = 0; n < nf; ++n) {
+      const auto f = demo.track.frame(n);
+      std::copy(f.begin(), f.end(), row.begin());
+      for (int k = 0; k < still; ++k) {  // as test::crowd_session()
+        const std::uint64_t i = (static_cast<std::uint64_t>(n) * 131 + static_cast<std::uint64_t>(k)) * 4;
+        auto& o = row[ni + static_cast<std::size_t>(k)];
+        if (test::hand_noise(i) > 0.96) {
+          o = hifes::Observation<double>::unseen();
+          continue;
+        }
+        const Eigen::Vector3d home(0.5 * (k % 20), 5.0 + 0.5 * (k / 20), 0.71);
+        o = hifes::Observation<double>::seen(home + 0.001 * Eigen::Vector3d(test::hand_noise(i + 1),
+                                                                            test::hand_noise(i + 2),
+                                                                            test::hand_noise(i + 3)));
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      reported += obs.push(f.time(), row).size();
+      total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    reported += obs.finish().size();
+    held = nf - obs.first_held_frame();
+    benchmark::DoNotOptimize(reported);
+  }
+  state.counters["frames"] = static_cast<double>(nf);
+  state.counters["frames_held"] = static_cast<double>(held);
+  state.counters["us_per_frame"] = 1e6 * total / static_cast<double>(nf);
+  state.counters["peak_MiB_generator"] = before;
+  state.counters["peak_MiB"] = peak_mib();
+}
+
 void BM_Observe(benchmark::State& state) { observe_bench(state, true); }
 /// The paper's method alone: what the detection gate costs.
 void BM_ObserveNoGate(benchmark::State& state) { observe_bench(state, false); }
@@ -244,6 +299,15 @@ BENCHMARK(BM_ObserverPush)
     ->Args({100, 600})
     ->Args({100, 3600})
     ->Args({500, 600})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+
+// Issue 17's endless stream: the hour at 100 objects kept whole against released (run each alone).
+BENCHMARK(BM_ObserverStream)
+    ->Args({100, 600, 0})
+    ->Args({100, 600, 1})
+    ->Args({100, 3600, 0})
+    ->Args({100, 3600, 1})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

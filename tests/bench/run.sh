@@ -7,7 +7,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 bash "$root/cmake/install-deps.sh" bench
 dir="$root/build/bench"
 cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHIFES_BUILD_BENCHMARKS=ON \
-      -DHIFES_BUILD_TESTS=OFF -DHIFES_BUILD_EXAMPLES=ON >/dev/null
+      -DHIFES_BUILD_TESTS=OFF -DHIFES_BUILD_EXAMPLES=ON -DHIFES_CHECK_FRAMES=OFF >/dev/null
 cmake --build "$dir" --target hifes_bench_inference hifes_bench_planner hifes_bench_ik hifes_bench_perception hifes_bench_motion hifes_robustness hifes-cli
 "$dir/tests/bench/hifes_bench_inference" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true "$@"
 "$dir/tests/bench/hifes_bench_planner"

@@ -3,6 +3,8 @@
 /// @file
 /// @brief detail::grow(): a per-frame table that grows by a quarter, not by doubling.
 
+#include <hifes/detail/frame_vector.hpp>
+
 #include <algorithm>
 #include <cstddef>
 
@@ -19,6 +21,12 @@ namespace hifes::detail {
 template <typename Vector>
 void reserve_for(Vector& v, std::size_t n) {
   if (n > v.capacity()) v.reserve(std::max(n, v.capacity() + v.capacity() / 4));
+}
+/// reserve_for() of a table whose first frames may be released: grown by a quarter of what it
+/// holds (not of its frame numbers, which grow with the stream).
+template <typename T>
+void reserve_for(FrameVector<T>& v, std::size_t n) {
+  v.reserve_held(n);
 }
 /// v.resize(n) with the capacity grown by reserve_for().
 template <typename Vector>

@@ -167,8 +167,10 @@ inline void read_up_to(std::size_t* reach, std::size_t n) noexcept {
 #endif
 
 namespace detail {
-/// The median height of object k over the run of frames, ending before frame @p before, in
-/// which k was seen and observed still (s_M = No, not filled), from 3 frames or more.
+/// The median height of object k over the last frames (at most 15, at least 3) of the run,
+/// ending before frame @p before, in which k was seen and observed still (s_M = No, not
+/// filled): where it rested. (At most 15, as rest_position_from(): it reads a bounded stretch of
+/// the past, which an Observer on an endless stream needs to release the rest.)
 HIFES_INLINE std::optional<double> rest_height_before(const InferenceState& s, ObjectIndex k,
                                                       std::size_t before)
 #if HIFES_BODIES
@@ -180,10 +182,28 @@ HIFES_INLINE std::optional<double> rest_height_before(const InferenceState& s, O
   std::size_t b = before;
   while (b > 0 && !resting(b - 1)) --b;
   std::vector<double> z;
-  while (b > 0 && resting(b - 1)) z.push_back(s.position[k][--b].z());
+  while (z.size() < 15 && b > 0 && resting(b - 1)) z.push_back(s.position[k][--b].z());
   if (z.size() < 3) return std::nullopt;  // never seen at rest before
   std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
   return z[z.size() / 2];
+}
+#else
+    ;
+#endif
+
+/// The first frame rest_height_before(s, k, @p before) reads (not before s.first_frame()).
+HIFES_INLINE std::size_t rest_reads_from(const InferenceState& s, ObjectIndex k, std::size_t before)
+#if HIFES_BODIES
+{
+  const auto& m = s.states.object(k).movement;
+  const auto resting = [&](std::size_t n) {
+    return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(k, n);
+  };
+  const std::size_t lo = s.first_frame();
+  std::size_t b = std::min(before, s.frame_count());
+  while (b > lo && !resting(b - 1)) --b;
+  for (std::size_t z = 0; b > lo && resting(b - 1) && z < 15; ++z) --b;
+  return b > 0 ? b - 1 : 0;  // and the frame before, which ends the run
 }
 #else
     ;
@@ -290,6 +310,21 @@ HIFES_INLINE bool is_support(const InferenceState& s, ObjectIndex k, ObjectIndex
   const auto was = rest_height_before(s, k, n);
   if (was && (pk->z() - *was >= gap || pj->z() > *was + gap)) return true;
   return carried_on(s, k, j, m, reach);
+}
+#else
+    ;
+#endif
+
+/// The first frame classify_stop(s, k, @p n) reads (not before s.first_frame()): the frame before
+/// k's motion that ends at n began, and where k rested before it.
+HIFES_INLINE std::size_t stop_reads_from(const InferenceState& s, ObjectIndex k, std::size_t n)
+#if HIFES_BODIES
+{
+  const auto& m = s.states.object(k).movement;
+  const std::size_t lo = s.first_frame();
+  std::size_t began = std::min(n, s.frame_count());
+  while (began > lo && m[began - 1] != Movement::No) --began;
+  return std::min(began > 0 ? began - 1 : 0, rest_reads_from(s, k, n));
 }
 #else
     ;

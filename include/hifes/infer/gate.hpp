@@ -108,8 +108,8 @@ struct Gate {
   const Parameters& params;
   std::size_t nf, no;
   // keep[k][n]: the detection of k at n is accepted (only meaningful where recognized).
-  std::vector<std::vector<std::uint8_t>> keep;
-  std::vector<std::vector<std::uint8_t>> why;  // GateRule + 1 where dropped, else 0
+  Accepted keep;
+  Accepted why;  // GateRule + 1 where dropped, else 0
   bool dropped_any = false;
   // A dropped detection: (frame, object), in the report's order.
   using Drop = std::pair<std::size_t, ObjectIndex>;
@@ -127,6 +127,9 @@ struct Gate {
   std::vector<std::vector<Run>> runs;
   std::vector<std::vector<std::size_t>> candidate;
   std::vector<std::size_t> stale;  // per object: the first frame whose keep changed since listed
+  // Per object: the runs that begin before it are no candidates any more (decided for good:
+  // GateCache::fix_decided()); empty: none.
+  std::vector<std::size_t> settled_runs;
 
   // Every detection kept. With @p cached, keep and why are left empty (GateCache fills them).
   Gate(const TrackSequence<Scalar>& s, const Parameters& p, bool cached = false)
@@ -139,8 +142,8 @@ struct Gate {
         candidate(no),
         stale(no, cached ? nf : 0) {
     if (cached) return;
-    keep.assign(no, std::vector<std::uint8_t>(nf, 0));
-    why.assign(no, std::vector<std::uint8_t>(nf, 0));
+    keep.assign(no, FrameVector<std::uint8_t>(nf, 0));
+    why.assign(no, FrameVector<std::uint8_t>(nf, 0));
     keep_from(0);
   }
   // keep = recognized, from frame @p from on.
@@ -266,6 +269,7 @@ struct Gate {
       const std::size_t from = stay > 0 ? stay - 1 : 0;
       c.erase(std::lower_bound(c.begin(), c.end(), from), c.end());
       for (std::size_t i = from; i < r.size(); ++i) {
+        if (k < settled_runs.size() && r[i].a < settled_runs[k]) continue;
         const bool short_run = t(r[i].b - 1) - t(r[i].a) <= params.gate_blip;
         if (short_run && (i + 1 == r.size() || t(r[i + 1].a) - t(r[i].b - 1) >= params.gate_isolation))
           c.push_back(i);
@@ -286,9 +290,11 @@ struct Gate {
   // The first frame from @p n on at which keep[k] is @p v (keep holds only 0 and 1), or nf.
   std::size_t next_keep(ObjectIndex k, std::size_t n, int v) const {
     if (n >= nf) return nf;
-    const auto* row = keep[k].data();
-    const void* p = std::memchr(row + n, v, nf - n);
-    return p == nullptr ? nf : static_cast<std::size_t>(static_cast<const std::uint8_t*>(p) - row);
+    const std::size_t first = keep[k].first();
+    HIFES_FRAME_CHECK(n >= first);
+    const auto* row = keep[k].data();  // frame `first`
+    const void* p = std::memchr(row + (n - first), v, nf - n);
+    return p == nullptr ? nf : first + static_cast<std::size_t>(static_cast<const std::uint8_t*>(p) - row);
   }
 
   // One round of the blip rule, with the knowledge @p st on what is kept so far: drops the short,
@@ -391,14 +397,17 @@ class GateCache {
                       g.t(frames_ - 1) == last_time_;
     valid_ = false;  // until keep(): the masks are the gate's
     if (!same) {
-      g.keep.assign(no, std::vector<std::uint8_t>(nf, 0));
-      g.why.assign(no, std::vector<std::uint8_t>(nf, 0));
+      g.keep.assign(no, FrameVector<std::uint8_t>(nf, 0));
+      g.why.assign(no, FrameVector<std::uint8_t>(nf, 0));
       g.keep_from(0);
       last_.assign(no, std::nullopt);
       if (g.params.gate_coincide > 0.0) g.coincide_from(0, last_);
       g.speed();
       coincide_.clear();
       speed_.clear();
+      fixed_.clear();
+      committed_.clear();
+      settled_runs_.clear();
       for (const Drop& d : g.coincide_and_speed_drops())
         (is(g, d, GateRule::Speed) ? speed_ : coincide_).push_back(d);
       finish(g);
@@ -413,17 +422,21 @@ class GateCache {
     g.why = std::move(why_);
     g.runs = std::move(runs_);
     g.candidate = std::move(candidate_);
+    g.settled_runs = settled_runs_;
     for (ObjectIndex k = 0; k < no; ++k) {
       detail::grow(g.keep[k], nf, 0);
       detail::grow(g.why[k], nf, 0);
     }
     std::fill(g.touched.begin(), g.touched.end(), old);
-    // The last gate's blips are decided anew by this one's rounds.
+    // The last gate's blips are decided anew by this one's rounds (but those of the candidates
+    // released: fixed).
     for (const auto& [n, k] : blips_) {
       g.keep[k][n] = 1;
       g.why[k][n] = 0;
       g.touched[k] = std::min(g.touched[k], n);
     }
+    const auto blip = static_cast<std::uint8_t>(static_cast<int>(GateRule::Blip) + 1);
+    for (const auto& [n, k] : fixed_) g.keep[k][n] = 0, g.why[k][n] = blip;
     // Coincide: the frames before are final; the new ones decided from the objects' last accepted.
     g.keep_from(old);
     if (g.params.gate_coincide > 0.0) g.coincide_from(old, last_);
@@ -461,14 +474,106 @@ class GateCache {
     why_ = std::move(g.why);
     runs_ = std::move(g.runs);
     candidate_ = std::move(g.candidate);
+    fix_decided(g);
     stale_ = g.stale;
     any_ = g.dropped_any;
     touched_ = g.touched;
     valid_ = true;
   }
 
-  // The coincide and speed drops of the last coincide_and_speed(), in report order.
+  // The coincide and speed drops of the last coincide_and_speed(), in report order (from the
+  // first frame held on: the drops before are committed()).
   [[nodiscard]] const std::vector<Drop>& early() const noexcept { return early_; }
+  // The drops at the frames released (drop_before()), in report order: final.
+  [[nodiscard]] const std::vector<DroppedDetection>& committed() const noexcept { return committed_; }
+
+  // The first frame the next gate may read: each blip candidate still read (not decided for
+  // good: fix_decided()) is read from the frame before it (its isolation, the estimate before it).
+  [[nodiscard]] std::size_t horizon(std::size_t final) const {
+    std::size_t h = final;
+    for (std::size_t k = 0; k < candidate_.size() && k < runs_.size(); ++k) {
+      const auto& r = runs_[k];
+      for (const std::size_t i : candidate_[k]) {
+        const std::size_t a = r[i].a, before = i > 0 ? r[i - 1].b - 1 : a;
+        h = std::min({h, before, a > 0 ? a - 1 : 0});
+      }
+    }
+    return h;
+  }
+  // The candidates before the state's settled frame @p final are read by the blip rounds no more
+  // (their drops, if any, fixed_) once their decision can no longer change, what the next
+  // sustained sighting tells: it has begun before @p final and is longer than gate_blip there
+  // (every other thing the decision reads lies before it, final).
+  void set_final(std::size_t final) { final_ = final; }
+
+  // Releases the frames before @p n (at most the frames decided), as horizon() allows: their
+  // drops become committed() (positions from @p seq), the candidates before them are dropped
+  // (decided for good), and the masks and the runs before them released.
+  template <typename Track>
+  void drop_before(std::size_t n, const Track& seq) {
+    if (!valid_) return;
+    n = std::min(n, frames_);
+    std::vector<Drop> old;  // the drops before n, in report order
+    const auto take = [&](std::vector<Drop>& v) {
+      const auto e = std::lower_bound(v.begin(), v.end(), Drop{n, 0});
+      old.insert(old.end(), v.begin(), e);
+      v.erase(v.begin(), e);
+    };
+    // The candidates that would read a released frame (decided for good: horizon()) are read no
+    // more; their blip drops from n on stay as they are (fixed_).
+    std::sort(blips_.begin(), blips_.end());
+    for (std::size_t k = 0; k < runs_.size(); ++k) {
+      const auto& r = runs_[k];
+      auto& c = candidate_[k];
+      std::vector<std::size_t> stay;
+      for (const std::size_t i : c) {
+        const std::size_t a = r[i].a, before = i > 0 ? r[i - 1].b - 1 : a;
+        if (a > n && before >= n) {
+          stay.push_back(i);
+          continue;
+        }
+        settled_runs_.resize(candidate_.size(), 0);
+        settled_runs_[k] = std::max(settled_runs_[k], r[i].b);
+        for (auto it = blips_.begin(); it != blips_.end();) {
+          if (it->second == k && it->first >= std::max(a, n) && it->first < r[i].b) {
+            fixed_.push_back(*it);
+            it = blips_.erase(it);
+          } else {
+            ++it;
+          }
+        }
+      }
+      c = std::move(stay);
+    }
+    std::sort(fixed_.begin(), fixed_.end());
+    take(coincide_);
+    take(speed_);
+    take(blips_);
+    take(fixed_);
+    std::sort(old.begin(), old.end());
+    for (const auto& [f, k] : old) {
+      committed_.push_back({k, f, static_cast<double>(seq.times()[f]),
+                            seq.row(f)[k].position.template cast<double>(),
+                            static_cast<GateRule>(why_[k][f] - 1)});
+    }
+    merge_early();
+    for (std::size_t k = 0; k < keep_.size(); ++k) {
+      keep_[k].drop_before(n);
+      why_[k].drop_before(n);
+    }
+    for (std::size_t k = 0; k < runs_.size(); ++k) {
+      auto& r = runs_[k];
+      auto& c = candidate_[k];
+      // The first run kept: the one before the first candidate kept, or before the first run
+      // that reaches n.
+      std::size_t first = 0;
+      while (first < r.size() && r[first].b < n) ++first;
+      if (!c.empty()) first = std::min(first, c.front());
+      const std::size_t cut = first > 0 ? first - 1 : 0;
+      for (auto& i : c) i -= cut;
+      r.erase(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(cut));
+    }
+  }
   // The accepted detections the last gate gave back, or null when it dropped none.
   [[nodiscard]] const Accepted* mask() const noexcept { return valid_ && any_ ? &keep_ : nullptr; }
   // Per object, the first frame of mask() the raw state has not read (RawStateCache::update()'s hint).
@@ -481,9 +586,53 @@ class GateCache {
     return g.why[d.second][d.first] == static_cast<int>(r) + 1;
   }
 
+  // early_: the coincide, speed and fixed drops, in report order.
+  void merge_early() {
+    std::vector<Drop> cs(coincide_.size() + speed_.size());
+    std::merge(coincide_.begin(), coincide_.end(), speed_.begin(), speed_.end(), cs.begin());
+    early_.resize(cs.size() + fixed_.size());
+    std::merge(cs.begin(), cs.end(), fixed_.begin(), fixed_.end(), early_.begin());
+  }
+
+  // Takes the candidates decided for good (set_final()) out of the rounds, their drops kept.
+  void fix_decided(const Gate<Scalar>& g) {
+    bool any = false;
+    for (std::size_t k = 0; k < candidate_.size() && k < runs_.size(); ++k) {
+      const auto& r = runs_[k];
+      auto& c = candidate_[k];
+      std::vector<std::size_t> stay;
+      for (const std::size_t i : c) {
+        bool decided = false;
+        for (std::size_t j = i + 1; j < r.size() && !decided && r[j].a < final_; ++j) {
+          const std::size_t end = std::min(r[j].b, final_);
+          decided = end > r[j].a && g.t(end - 1) - g.t(r[j].a) > params_.gate_blip;
+        }
+        if (!decided) {
+          stay.push_back(i);
+          continue;
+        }
+        settled_runs_.resize(candidate_.size(), 0);
+        settled_runs_[k] = std::max(settled_runs_[k], r[i].b);
+        for (auto it = blips_.begin(); it != blips_.end();) {
+          if (it->second == k && it->first >= r[i].a && it->first < r[i].b) {
+            fixed_.push_back(*it);
+            it = blips_.erase(it);
+            any = true;
+          } else {
+            ++it;
+          }
+        }
+      }
+      c = std::move(stay);
+    }
+    if (any) {
+      std::sort(fixed_.begin(), fixed_.end());
+      merge_early();
+    }
+  }
+
   void finish(Gate<Scalar>& g) {
-    early_.resize(coincide_.size() + speed_.size());
-    std::merge(coincide_.begin(), coincide_.end(), speed_.begin(), speed_.end(), early_.begin());
+    merge_early();
     g.dropped.clear();  // the blip rounds record theirs from here
     g.dropped_any = !early_.empty();
     frames_ = g.nf;
@@ -496,15 +645,19 @@ class GateCache {
   double last_time_ = 0.0;  // the time of the last of them
   Parameters params_;
   std::vector<std::optional<Eigen::Vector3d>> last_;           // coincide: each object's last accepted
-  std::vector<std::vector<std::uint8_t>> keep_, why_;          // the last gate's, after its blip rounds
+  Accepted keep_, why_;                                        // the last gate's, after its blip rounds
   std::vector<Drop> blips_;                                    // its blip drops
   std::vector<std::vector<typename Gate<Scalar>::Run>> runs_;  // its runs (Gate::list_runs())
   std::vector<std::vector<std::size_t>> candidate_;            // and which are candidates
   std::vector<std::size_t> stale_;                             // from where they are not listed
-  std::vector<Drop> coincide_, speed_;  // the coincide and the speed drops, in report order
-  std::vector<Drop> early_;             // both, in report order
-  std::vector<std::size_t> touched_;    // see touched()
-  bool any_ = false;                    // the last gate dropped any
+  std::vector<Drop> coincide_, speed_;       // the coincide and the speed drops, in report order
+  std::vector<Drop> early_;                  // both, in report order
+  std::vector<DroppedDetection> committed_;  // the drops at released frames (drop_before())
+  std::vector<Drop> fixed_;  // blip drops of candidates read no more (fix_decided()), in report order
+  std::size_t final_ = 0;    // set_final()
+  std::vector<std::size_t> settled_runs_;  // Gate::settled_runs
+  std::vector<std::size_t> touched_;       // see touched()
+  bool any_ = false;                       // the last gate dropped any
 };
 
 /// @p seq with the detections that @p accepted drops made unrecognized (Accepted).
@@ -541,7 +694,7 @@ template <typename Scalar>
                                                     PairStorage storage, RawStateCache<Scalar>* cache,
                                                     GateCache<Scalar>* decided, KnowledgeStates* states) {
   params.validate();
-  check_inference_size(seq.object_count(), seq.frame_count());
+  check_inference_size(seq.object_count(), seq.frame_count() - seq.first_held_frame());
   Gate<Scalar> g(seq, params, decided != nullptr);  // GateCache keeps its own masks
   if (decided != nullptr) {
     decided->coincide_and_speed(g);
@@ -574,8 +727,8 @@ template <typename Scalar>
     const bool dropped = g.blip_round(*st);
     if (round == 0 && states != nullptr && cache != nullptr) {
       // A first round that drops: its knowledge is where the next evaluation's first round starts.
-      states->keep_round1 = dropped;
-      if (dropped) {
+      states->keep_round1 = dropped && !states->no_round1;
+      if (states->keep_round1) {
         if (st != &states->round1) {
           states->round1 = *st;  // once: it is brought up to date in place from then on
           cache->clear_dirty(1);
@@ -591,8 +744,10 @@ template <typename Scalar>
       break;
     }
   }
-  if (report != nullptr)
+  if (report != nullptr) {
+    if (decided != nullptr) report->dropped = decided->committed();  // those before released frames
     g.report_to(report, decided != nullptr ? decided->early() : g.coincide_and_speed_drops());
+  }
   if (decided != nullptr) {
     decided->keep(g);
     return std::nullopt;

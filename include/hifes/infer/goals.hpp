@@ -208,6 +208,20 @@ HIFES_INLINE std::optional<double> cover_rise_of(const InferenceState& s, const 
     ;
 #endif
 
+// The first frame cover_rise_of(s, @p e) reads (events.hpp: rest_reads_from()).
+HIFES_INLINE std::size_t cover_reads_from(const InferenceState& s, const Event& e)
+#if HIFES_BODIES
+{
+  if (!s.ext.covers || e.type != EventType::Load || !e.other) return e.frame;
+  const ObjectIndex c = e.object, o = *e.other;
+  std::size_t hid = std::min(e.frame, s.frame_count() - 1);
+  while (hid > s.first_frame() && !s.rec(o, hid)) --hid;
+  return std::min({rest_reads_from(s, c, e.frame), hid, rest_reads_from(s, o, hid + 1)});
+}
+#else
+    ;
+#endif
+
 // The relations of learn_task() in event order, each open one ended at the first own move of its
 // object. current[k] is the open relation of k; next[k] remembers how far it has been scanned,
 // so each frame is looked at once over all events.
@@ -349,14 +363,17 @@ HIFES_INLINE bool moves_with(const InferenceState& s, ObjectIndex k, ObjectIndex
 // first frame it moved with the object moving with it (moves_with()), and how far it moved from
 // where it was at the start.
 struct CarryEvidence {
-  std::optional<std::size_t> carried;  // the first carried frame
-  double moved = 0.0;                  // the carrier's furthest distance from its start (m)
-  // Reads frames [from, to) (@p from where the last call stopped).
+  std::optional<std::size_t> carried;    // the first carried frame
+  double moved = 0.0;                    // the carrier's furthest distance from its start (m)
+  std::optional<Eigen::Vector3d> start;  // the carrier's estimate at the start, once read
+  // Reads frames [from, to) (@p from where the last call stopped; the start frame at the first).
   void scan(const InferenceState& s, const Relation& r, std::size_t from, std::size_t to) {
+    if (from >= to) return;
     const auto& mj = s.states.object(r.carrier).movement;
+    if (!start) start = s.estimate(r.carrier, r.start_frame);
     for (std::size_t n = from; n < to; ++n) {
       if (!carried && mj[n] == Movement::Yes && moves_with(s, r.object, r.carrier, n)) carried = n;
-      moved = std::max(moved, (s.estimate(r.carrier, n) - s.estimate(r.carrier, r.start_frame)).norm());
+      moved = std::max(moved, (s.estimate(r.carrier, n) - *start).norm());
     }
   }
   // As-tray / as-container: carried with it, more than a_disp.
@@ -381,6 +398,10 @@ struct TaskCache {
     CarryEvidence evidence;               ///< what those frames show
   };
   std::vector<Carry> carry;  ///< per relation index
+  /// The relations of objects hidden from the start (add_initial_containment()), as found while
+  /// the state held frame 0: final once every object was seen, and kept for a state whose
+  /// history is released (InferenceState::first_frame() > 0).
+  std::vector<Relation> initial;
 };
 
 // The usages each relation shows: as-mat? or as-storage? of its carrier unless it is transient,
@@ -503,7 +524,8 @@ namespace detail {
 /// the relations go on from the tracker @p cache kept (its reads all before @p from, and the
 /// events before it the same: each read only final frames), the carrying evidence from the
 /// frames it covered. @p cache then holds this call's tracker before the first event that reads
-/// from @p from on (or from itself), and the evidence up to @p from. @p from = 0: all anew.
+/// from @p from on (or from itself), or, where that one reads on past @p from (a motion going on
+/// there), the tracker it started from; and the evidence up to @p from. @p from = 0: all anew.
 template <typename Scalar>
 [[nodiscard]] LearnedTask learn_task_from(const InferenceState& s, const std::vector<Event>& events,
                                           const std::vector<std::size_t>& event_reach,
@@ -515,8 +537,9 @@ template <typename Scalar>
   relations.watch(&reach);
   if (event_reach.size() != events.size()) from = 0;
   std::size_t begin = 0;  // the first event to take in
-  if (from > 0 && cache.at > 0 && cache.at <= from && cache.reach < from &&
-      cache.current.size() == s.object_count()) {
+  const bool loaded = from > 0 && cache.at > 0 && cache.at <= from && cache.reach < from &&
+                      cache.current.size() == s.object_count();
+  if (loaded) {
     relations.load(cache.relations, cache.current, cache.next);
     reach = cache.reach;
     begin =
@@ -529,7 +552,9 @@ template <typename Scalar>
   for (std::size_t i = begin; i < events.size() && events[i].frame < keep_at; ++i) {
     if (event_reach[i] >= from) keep_at = events[i].frame;
   }
-  cache.at = 0;
+  // The tracker loaded stays kept unless this call keeps a later one: it is as good a start for
+  // a later call (its reads lie before this `from`, so before a later one).
+  if (!loaded) cache.at = 0;
   const auto keep = [&]() {
     relations.close_ended(keep_at);  // what one later call would do first (resumable)
     if (keep_at == 0 || reach >= from) return;
@@ -545,7 +570,13 @@ template <typename Scalar>
   }
   if (!kept) keep();
   relations.close_ended(s.frame_count());  // the relations still open, then the carrying evidence of each
-  detail::add_initial_containment(s, t);
+  if (s.first_frame() == 0) {
+    const std::size_t n0 = t.relations.size();
+    detail::add_initial_containment(s, t);
+    cache.initial.assign(t.relations.begin() + static_cast<std::ptrdiff_t>(n0), t.relations.end());
+  } else {
+    t.relations.insert(t.relations.end(), cache.initial.begin(), cache.initial.end());
+  }
   detail::add_usages(s, t, cache, from);
   if (s.frame_count() > 0) t.goals = goals_at(s, t, places, s.frame_count() - 1, &t.unplaced);
   return t;

@@ -98,17 +98,17 @@ struct InferenceState {
   /// The departures from the paper's text in force (raw S_H, K1's and K4's extensions).
   Extensions ext;
   /// Observed positions (m), NaN where unrecognized: position[k][n].
-  std::vector<std::vector<Eigen::Vector3d>> position;
+  std::vector<detail::FrameVector<Eigen::Vector3d>> position;
   /// The object hiding k at frame n, or no_object.
-  std::vector<std::vector<std::uint32_t>> occluder;
+  std::vector<detail::FrameVector<std::uint32_t>> occluder;
   /// The estimates where an object is unrecognized, written by estimate_positions() (read them
   /// with estimate()): per object, each frame's slot in `at` and `origin`, or no_slot where the
   /// object is recognized (there its estimate is its position, observed). So the estimates cost 4
   /// bytes per object and frame, and 32 more per unrecognized one.
   struct HiddenEstimates {
-    std::vector<std::uint32_t> slot;     ///< per frame: the index in at and origin, or no_slot
-    std::vector<Eigen::Vector3d> at;     ///< the estimates of the unrecognized frames, in frame order
-    std::vector<EstimateOrigin> origin;  ///< where each came from
+    detail::FrameVector<std::uint32_t> slot;     ///< per frame: the index in at and origin, or no_slot
+    detail::FrameVector<Eigen::Vector3d> at;     ///< the estimates of the unrecognized frames, in frame order
+    detail::FrameVector<EstimateOrigin> origin;  ///< where each came from
   };
   /// @brief The slot of a recognized frame in HiddenEstimates.
   static constexpr std::uint32_t no_slot = std::numeric_limits<std::uint32_t>::max();
@@ -138,6 +138,26 @@ struct InferenceState {
 
   /// @brief Frames of the sequence.
   [[nodiscard]] std::size_t frame_count() const noexcept { return states.frame_count(); }
+  /// @brief The first frame whose values are held (0 unless drop_before() released history).
+  [[nodiscard]] std::size_t first_frame() const noexcept { return states.first_frame(); }
+  /// @brief Releases every per-frame value before frame @p n (at most frame_count()): the
+  /// states, positions, occluders and estimates; their frame numbers stay (an Observer on an
+  /// endless stream, Observer::history()). Nothing may read them afterwards.
+  void drop_before(std::size_t n) {
+    n = std::min(n, frame_count());
+    if (n <= first_frame()) return;
+    states.drop_before(n);
+    for (auto& p : position) p.drop_before(n);
+    for (auto& o : occluder) o.drop_before(n);
+    for (auto& h : hidden_estimates) {
+      std::uint32_t s = no_slot;  // the first slot still used
+      for (std::size_t f = n; f < h.slot.size() && s == no_slot; ++f) s = h.slot[f];
+      const std::size_t keep = s == no_slot ? h.at.size() : s;
+      h.slot.drop_before(n);
+      h.at.drop_before(keep);
+      h.origin.drop_before(keep);
+    }
+  }
   /// @brief Objects of the sequence.
   [[nodiscard]] std::size_t object_count() const noexcept { return states.object_count(); }
   /// @brief Whether k is recognized at n. Unchecked: k < object_count(), n < frame_count().
@@ -165,13 +185,13 @@ template <typename Scalar>
   s.ext = ext;
   s.states = raw_states(seq, params, nullptr, ext, storage, accepted);
   const std::size_t nf = seq.frame_count(), no = seq.object_count();
-  s.position.assign(no, std::vector<Eigen::Vector3d>(nf));
+  s.position.assign(no, detail::FrameVector<Eigen::Vector3d>(nf));
   for (std::size_t n = 0; n < nf; ++n) {
     for (std::size_t k = 0; k < no; ++k) {
       s.position[k][n] = raw_position(seq.row(n)[k], seen_in(seq, accepted, n, k));
     }
   }
-  s.occluder.assign(no, std::vector<std::uint32_t>(nf, no_object));
+  s.occluder.assign(no, detail::FrameVector<std::uint32_t>(nf, no_object));
   return s;
 }
 }  // namespace detail
@@ -580,8 +600,10 @@ HIFES_INLINE void estimate_positions(InferenceState& s, std::size_t from = 0)
     for (const ObjectIndex k : hidden) visit(k);
   }
   // Hidden from the start (K6): the hidden object is where its occluder is, plus the offset they
-  // have when it first appears.
-  for (ObjectIndex k = 0; k < no; ++k) {
+  // have when it first appears. (With history released, every object was first seen before
+  // `from`: these and the first estimates below are final; knowledge_horizon().)
+  const bool whole = s.first_frame() == 0;
+  for (ObjectIndex k = 0; k < no && whole; ++k) {
     std::size_t f = 0;
     while (f < nf && !s.rec(k, f)) ++f;
     if (f == 0 || f == nf || f < from || s.occluder[k][f - 1] == no_object) continue;
@@ -592,7 +614,7 @@ HIFES_INLINE void estimate_positions(InferenceState& s, std::size_t from = 0)
       if (s.estimate(o, n).allFinite()) set(k, n, s.estimate(o, n) + off, {EstimateKind::K6, o});
     }
   }
-  for (ObjectIndex k = 0; k < no; ++k) {
+  for (ObjectIndex k = 0; k < no && whole; ++k) {
     std::size_t first = 0;
     while (first < nf && !s.estimate(k, first).allFinite()) ++first;
     if (first < from) continue;  // the frames before it were given it already
@@ -620,6 +642,9 @@ HIFES_INLINE std::size_t apply_k6(InferenceState& s)
   std::size_t changed = 0;
   const std::size_t nf = s.frame_count(), no = s.object_count();
   const auto& times = s.states.times();
+  // History released (drop_before()): only after every object was seen (knowledge_horizon()), so
+  // every first sighting and all K6 writes lie before it, final.
+  if (s.first_frame() > 0) return 0;
   for (ObjectIndex a = 0; a < no; ++a) {
     std::size_t f = 0;
     while (f < nf && !s.rec(a, f)) ++f;
@@ -817,7 +842,7 @@ HIFES_INLINE void count_sources(const InferenceState& s, std::size_t from, std::
 #if HIFES_BODIES
 {
   if (from >= to) return;
-  const auto count = [&](const std::vector<Source>& sources) {
+  const auto count = [&](const auto& sources) {
     // four tallies, summed at the end: consecutive equal sources do not wait on one counter
     std::array<SourceCounts, 4> lane{};
     std::size_t i = from;
@@ -937,7 +962,7 @@ struct KnowledgeStart {
 
 /// Writes an object's positions from a frame on: fill(k, from, out) resizes out to the frames and
 /// writes out[n] for n >= from (RawStateCache::position_fill()).
-using PositionFill = std::function<void(ObjectIndex, std::size_t, std::vector<Eigen::Vector3d>&)>;
+using PositionFill = std::function<void(ObjectIndex, std::size_t, FrameVector<Eigen::Vector3d>&)>;
 
 /// Brings @p done, the state run_knowledge() left for an earlier stage of a stream, to the raw
 /// state @p raw of this stage (inference_state()), keeping done's values before @p from (final
@@ -1063,6 +1088,9 @@ HIFES_INLINE std::optional<KnowledgeReport> run_knowledge_in_place(KnowledgeStar
     start.resolved = true;
     if (start.done == nullptr) return std::nullopt;
   }
+  HIFES_REQUIRE(start.from >= done.first_frame(),
+                "run_knowledge_in_place: the knowledge would start at frame " + std::to_string(start.from) +
+                    ", before the frames held (from " + std::to_string(done.first_frame()) + ")");
   if (!sync_final(done, raw, dirty, start.from, fill)) return std::nullopt;
   KnowledgeReport r = run_knowledge_from(done, on, {}, start.from);
   for (std::size_t i = 0; i < start.prefix.size(); ++i) {
@@ -1071,6 +1099,58 @@ HIFES_INLINE std::optional<KnowledgeReport> run_knowledge_in_place(KnowledgeStar
   }
   start.current = true;
   return r;
+}
+#else
+    ;
+#endif
+
+/// The first frame that the knowledge brought up to date in place from @p from
+/// (run_knowledge_in_place() on @p s, whose frames before @p from are final, with any frames
+/// after) may read: the frames before it may be released (InferenceState::drop_before()) and it
+/// gives the same state from there on. What it reads before @p from:
+/// - the start's walk back over K1's bridge and held positions (at most gap_max), and K1 there
+///   (gap_max further back, and the frame before);
+/// - K4: an unseen run holding one of those frames, back to the frame before it (the position it
+///   compares with); K5: a One-way run holding one, back to the frame before it (its start, and
+///   where the front is still);
+/// - K6 and the first estimates read from frame 0 until every object has been seen: 0 until then
+///   (an object not yet seen holds the whole history), and @p s.first_frame() is then 0.
+/// Later starts only read from later frames: every run holding a frame from the result on holds
+/// the result, or began after it.
+HIFES_INLINE std::size_t knowledge_horizon(const InferenceState& s, std::size_t from)
+#if HIFES_BODIES
+{
+  const std::size_t nf = s.frame_count(), no = s.object_count();
+  from = std::min(from, nf);
+  if (from == 0) return 0;
+  if (s.first_frame() == 0) {  // every object seen before `from`
+    for (ObjectIndex k = 0; k < no; ++k) {
+      std::size_t f = 0;
+      while (f < from && !s.rec(k, f)) ++f;
+      if (f >= from) return 0;
+    }
+  }
+  const auto& times = s.states.times();
+  std::size_t h = from - 1;
+  while (h > s.first_frame() && times[from - 1] - times[h - 1] <= 2.0 * s.params.gap_max) --h;
+  if (h > s.first_frame()) --h;
+  for (bool lowered = true; lowered && h > s.first_frame();) {
+    lowered = false;
+    for (ObjectIndex k = 0; k < no; ++k) {
+      std::size_t n = h;
+      while (n > s.first_frame() && !s.rec(k, n)) --n;
+      if (n < h) h = n, lowered = true;
+    }
+    for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
+      const auto& hh = s.states.stored_at(i).hierarchy;
+      if (!hh[h].is_one_way()) continue;
+      const ObjectIndex front = hh[h].front;
+      std::size_t n = h;
+      while (n > s.first_frame() && hh[n].is_one_way(front)) --n;
+      if (n < h) h = n, lowered = true;
+    }
+  }
+  return h;
 }
 #else
     ;

@@ -32,6 +32,13 @@ struct ObserverOptions {
   /// Stream time (s) between two evaluations of what has become certain; 0: after every frame.
   /// A smaller period reports events sooner (by at most this much) and costs more.
   double period = 0.5;
+  /// Release the history no later evaluation reads (Observer::first_held_frame()): memory that
+  /// stays bounded on an endless stream whose objects are each seen again now and then (an
+  /// object out of sight, or hidden, holds the history from where it vanished). The events,
+  /// relations, usages, goals and warnings stay those of observe() on the whole stream; result()'s
+  /// state then holds the frames from its first_frame() on. Not with ObserveOptions::strict (a
+  /// refusal mid-stream leaves an evaluation that could only start again from the first frame).
+  bool release_history = false;
 };
 
 /// @brief An event with the frame at which the observer knew it for certain.
@@ -121,8 +128,11 @@ class SettledScan {
         p_(s.params),
         tail_(2.0 * p_.v_window + p_.gap_max + p_.gate_blip + p_.gate_isolation) {}
 
-  Settled run() const {
+  // @p read_from (if not null): the first frame the scan read (walk_back()'s; the K5 runs it reads
+  // are knowledge_horizon()'s).
+  Settled run(std::size_t* read_from = nullptr) const {
     const std::size_t nf = s_.frame_count();
+    read_from_ = nf;
     Settled out;
     out.movement.assign(s_.object_count(), nf);
     if (nf == 0) return out;
@@ -142,6 +152,7 @@ class SettledScan {
     // follows the one above).
     while (k5_pass(out)) {
     }
+    if (read_from != nullptr) *read_from = read_from_;
     return out;
   }
 
@@ -163,11 +174,18 @@ class SettledScan {
         if (!hidden && x > 0 && (e == nf || in_tail(e))) movement = std::min(movement, x);
         continue;
       }
-      std::size_t s0 = x;  // the seen run [s0, x)
-      while (s0 > 0 && s_.rec(k, s0 - 1)) --s0;
-      if (times_[x - 1] - times_[s0] > p_.gate_blip && !in_tail(s0)) break;
+      // The seen run [s0, x), walked back only as far as it takes to know it is long and began
+      // before the tail (it then stops the walk): what it reads of an always seen object is bounded.
+      std::size_t s0 = x - 1;  // seen (the loop above)
+      const auto stops = [&] { return times_[x - 1] - times_[s0] > p_.gate_blip && !in_tail(s0); };
+      while (s0 > 0 && s_.rec(k, s0 - 1) && !stops()) --s0;
+      if (stops()) {
+        read_from_ = std::min(read_from_, s0);
+        break;
+      }
       earliest = x = s0;
     }
+    if (x == 0) read_from_ = 0;
     return x == 0 ? 0 : earliest;  // not yet seen outside the tail: K6 and its first estimates
   }
 
@@ -215,14 +233,16 @@ class SettledScan {
   const std::vector<double>& times_;
   const Parameters& p_;
   double tail_;
+  mutable std::size_t read_from_ = 0;  // run()'s read_from
 };
 #endif
 
-/// How far the state @p s of an observed prefix is final (SettledScan).
-HIFES_INLINE Settled settled_state(const InferenceState& s)
+/// How far the state @p s of an observed prefix is final (SettledScan); @p read_from (if not
+/// null): the first frame it read.
+HIFES_INLINE Settled settled_state(const InferenceState& s, std::size_t* read_from = nullptr)
 #if HIFES_BODIES
 {
-  return SettledScan(s).run();
+  return SettledScan(s).run(read_from);
 }
 #else
     ;
@@ -318,7 +338,8 @@ class TaskWatch {
     }
     // An object hidden from the start (K6) holds an initial relation only if it comes out
     // above its container: until that is final, no goal (it would hold from frame 0).
-    for (ObjectIndex k = 0; k < s.object_count() && g0 > 0; ++k) {
+    // (With history released every object was seen before it: none is.)
+    for (ObjectIndex k = 0; k < s.object_count() && g0 > 0 && s.first_frame() == 0; ++k) {
       const std::uint32_t o = s.occluder[k][0];
       if (o == no_object || s.rec(k, 0) || s.states.pair(k, o).hierarchy.source(0) != Source::K6) continue;
       std::size_t f = 0;
@@ -339,6 +360,34 @@ class TaskWatch {
 
   const std::vector<Goal>& goals() const { return goals_; }
   std::optional<std::size_t> goal_frame() const { return goal_frame_; }
+
+  // The first frame a later update() may read of @p s for the relations of @p t (@p relations:
+  // the observer's): of one not yet begun, what tells its cover (cover_reads_from()) and the frame
+  // before it (a goal there); of one begun and not done, the frame before its end scan's next
+  // step (moves_away() reads it) and its carrying evidence's (its start, until read).
+  std::size_t horizon(const InferenceState& s, const LearnedTask& t,
+                      const std::vector<CertainRelation>& relations) const {
+    std::size_t h = s.frame_count();
+    const auto before = [](std::size_t n) { return n > 0 ? n - 1 : 0; };
+    for (const Relation& r : t.relations) {
+      const auto it = entries_.find(key_of(r));
+      if (it == entries_.end()) {
+        if (r.initial) continue;  // its end, a first sighting, is all it reads (final: every object was seen)
+        Event e;
+        e.type = r.kind == RelationKind::On || r.covered ? EventType::Load : EventType::Box;
+        e.object = r.covered ? r.carrier : r.object;
+        e.other = r.covered ? r.object : r.carrier;
+        e.frame = r.start_frame;
+        h = std::min({h, cover_reads_from(s, e), before(r.start_frame)});
+        continue;
+      }
+      const Entry& e = it->second;
+      if (e.done) continue;
+      if (!relations[e.index].ended) h = std::min(h, before(e.scan));
+      if (!e.carry_done) h = std::min(h, e.carry.start ? before(e.carried_scan) : r.start_frame);
+    }
+    return h;
+  }
 
  private:
   using Key = std::tuple<std::size_t, int, ObjectIndex, ObjectIndex, bool, bool>;
@@ -565,7 +614,9 @@ HIFES_INLINE void TaskWatch::set_goals(std::vector<Goal> goals, std::size_t fram
 /// (about 0.1 ms a frame at 100 objects, 0.12 ms late in an hour; tests/bench/bench_inference.cpp,
 /// BM_ObserverPush). Memory: the track, one observe() result and the raw state's timelines (the
 /// raw state keeps no positions: the track has them), each per-frame table grown by a quarter at
-/// a time; the whole history is kept (0.92 GiB at the peak for the hour at 100 objects).
+/// a time: the whole history (0.92 GiB at the peak for the hour at 100 objects), or, with
+/// ObserverOptions::release_history, only the frames a later evaluation may read
+/// (first_held_frame(); docs/algorithm.md, "An endless stream").
 template <typename Scalar = double>
 class Observer {
  public:
@@ -577,9 +628,14 @@ class Observer {
   /// @throws InvalidArgument if @p options.period is negative or not finite.
   explicit Observer(const TrackSequence<Scalar>& header, ObserverOptions options = {})
       : options_(std::move(options)), seq_(header.header()) {
+    caches_.states.no_round1 = options_.release_history;
     if (!(options_.period >= 0.0) || !std::isfinite(options_.period))
       throw InvalidArgument("Observer: expected a period >= 0 s, got " +
                             detail::format_number(options_.period));
+    if (options_.release_history && options_.observe.strict)
+      throw InvalidArgument(
+          "Observer: release_history cannot go with strict (a refusal mid-stream would need the history "
+          "released to evaluate again)");
     for (const auto frame : header) {
       std::vector<ObservationType> obs(frame.begin(), frame.end());
       (void)push(frame.time(), obs);
@@ -594,6 +650,10 @@ class Observer {
   /// from nothing kept; until then result()'s state may be part-way brought up to date).
   std::vector<CertainEvent> push(Scalar time, const std::vector<ObservationType>& frame) {
     if (finished_) throw InvalidArgument("Observer::push: the stream has ended (finish() was called)");
+    if (broken_)
+      throw InvalidArgument(
+          "Observer::push: an evaluation failed after history was released; the stream "
+          "cannot go on");
     seq_.append_frame(time, frame);
     changes_ = {};
     const double t = static_cast<double>(time);
@@ -607,6 +667,7 @@ class Observer {
   std::vector<CertainEvent> finish() {
     if (finished_) throw InvalidArgument("Observer::finish: the stream has ended already");
     if (seq_.empty()) throw InvalidArgument("Observer::finish: no frame was pushed");
+    if (broken_) throw InvalidArgument("Observer::finish: an evaluation failed after history was released");
     changes_ = {};
     auto out = evaluate(true);
     finished_ = true;
@@ -649,11 +710,20 @@ class Observer {
   [[nodiscard]] const TrackSequence<Scalar>& track() const noexcept { return seq_; }
   /// @brief True after finish().
   [[nodiscard]] bool finished() const noexcept { return finished_; }
+  /// @brief The first frame whose history is held (ObserverOptions::release_history; 0 without):
+  /// the frames before it were released, their observations and state variables (their times
+  /// stay). No later evaluation reads them (detail::knowledge_horizon() and the others: horizon()).
+  [[nodiscard]] std::size_t first_held_frame() const noexcept { return released_; }
 
  private:
   // One evaluation: observe() of the frames so far, then what became certain. Defined below the
   // class, not inline, so that the compiled mode's `extern template` covers it.
   std::vector<CertainEvent> evaluate(bool end);
+  // The first frame the next evaluation may read (release_history): the least of what each stage
+  // reads before the frames it computes anew. @p read_from: the settled scan's.
+  std::size_t horizon(std::size_t read_from) const;
+  // Releases the history before @p h in the state, the caches and the track.
+  void release(std::size_t h);
 
   ObserverOptions options_;
   TrackSequence<Scalar> seq_;
@@ -671,6 +741,8 @@ class Observer {
   double last_evaluation_ = 0.0;
   bool evaluated_ = false, finished_ = false;
   bool restart_ = false;                   // an evaluation threw: the next one starts from nothing kept
+  bool broken_ = false;                    // ... after history was released: it cannot
+  std::size_t released_ = 0;               // the history before this frame is released
   std::optional<std::size_t> first_from_;  // the settled frame of the kept first-round state
 };
 
@@ -682,7 +754,8 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
   auto& ks = caches_.states;
   ks.last = {};
   ks.first = {};
-  if (evaluated_ && !end && !restart_) {
+  // With history released the end too runs in place: a whole run would read it.
+  if (evaluated_ && (!end || released_ > 0) && !restart_) {
     ks.last.done = &result_.state;
     ks.last.from = settled_.all();
     ks.last.filled = result_.knowledge.filled;
@@ -695,14 +768,17 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
   }
   // At the end the knowledge runs whole on a copy of the raw state: into the last state's
   // buffers, not beside them (a strict refusal is to leave the result as it was).
-  if (end && !options_.observe.strict) caches_.raw.give_spare(std::move(result_.state));
+  if (end && released_ == 0 && !options_.observe.strict) caches_.raw.give_spare(std::move(result_.state));
   try {
     result_ = detail::observe_with(seq_, options_.observe, &caches_);
   } catch (...) {
-    // The state may be part-way updated: the next evaluation computes everything anew.
+    // The state may be part-way updated: the next evaluation computes everything anew (not
+    // possible once history is released).
     caches_ = {};
+    caches_.states.no_round1 = options_.release_history;
     first_from_.reset();
     restart_ = true;
+    broken_ = released_ > 0;
     throw;
   }
   restart_ = false;
@@ -719,11 +795,12 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
   evaluated_ = true;
   const std::size_t nf = seq_.frame_count();
   last_evaluation_ = static_cast<double>(seq_.times().back());
+  std::size_t read_from = 0;  // the first frame the settled scan read
   if (end) {
     settled_.frame = nf;
     settled_.movement.assign(seq_.object_count(), nf);
   } else {
-    settled_ = detail::settled_state(result_.state);
+    settled_ = detail::settled_state(result_.state, &read_from);
   }
   std::vector<CertainEvent> out;
   std::size_t stop_frame = nf, stop_object = 0;  // the stop last judged (a Load or Box follows it)
@@ -772,8 +849,76 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
     reported_before_ = std::max(reported_before_, unreported);
     task_.update(result_.state, result_.task, settled_, reported_, ev, seq_.places(), nf - 1,
                  last_evaluation_, relations_, usages_, changes_);
+    caches_.gate.set_final(settled_.all());
+    if (options_.release_history) {
+      // Released now and then, a quarter of the history held at a time: each release moves what
+      // is held (O(held)), so a frame costs O(1) of it on average.
+      const std::size_t h = horizon(read_from);
+      if (h >= released_ + std::max<std::size_t>(64, (nf - released_) / 4)) release(h);
+    }
   }
   return out;
+}
+
+template <typename Scalar>
+std::size_t Observer<Scalar>::horizon(std::size_t read_from) const {
+  const InferenceState& s = result_.state;
+  const std::size_t nf = s.frame_count(), fin = settled_.all();
+  if (fin == 0 || nf == 0) return released_;
+  // The knowledge from the settled frame (and the gate's kept first round from its own), and the
+  // next settled scan.
+  std::size_t h = std::min(detail::knowledge_horizon(s, fin), read_from);
+  if (first_from_) h = std::min(h, detail::knowledge_horizon(caches_.states.round1, *first_from_));
+  // The gate's blip candidates not decided for good.
+  h = std::min(h, caches_.gate.horizon(fin));
+  // The events: a stop classified again (unreported, or read past the next start: within
+  // 2 gap_max before the settled frame, where the knowledge may start) and each object's next
+  // stop (from where its s_M may still change); a LOAD taken in again (a cover).
+  std::size_t lo = fin;
+  while (lo > s.first_frame() && s.states.time(fin - 1) - s.states.time(lo - 1) <= 2.0 * s.params.gap_max)
+    --lo;
+  const auto& events = result_.events;
+  const auto& reach = caches_.events.reach;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const Event& e = events[i];
+    const bool again = (i < reach.size() && reach[i] >= lo) || e.frame >= reported_before_ ||
+                       e.frame >= caches_.task.at || reported_.count(detail::event_key(e)) == 0;
+    if (!again) continue;
+    if (e.type == EventType::Stop) h = std::min(h, detail::stop_reads_from(s, e.object, e.frame));
+    if (e.type == EventType::Load) h = std::min(h, detail::cover_reads_from(s, e));
+  }
+  for (ObjectIndex k = 0; k < s.object_count(); ++k) {
+    const std::size_t m = std::min(settled_.frame, settled_.movement[k]);
+    h = std::min(h, detail::stop_reads_from(s, k, m));
+    std::size_t u = nf;  // a later cover over k, hidden since u (its rest before)
+    while (u > s.first_frame() && !s.rec(k, u - 1)) --u;
+    h = std::min(h, detail::rest_reads_from(s, k, u));
+  }
+  // The relation tracker kept (its open relations' next steps) and the observer's own.
+  for (ObjectIndex k = 0; k < caches_.task.current.size(); ++k) {
+    if (!caches_.task.current[k]) continue;
+    const Relation& r = caches_.task.relations[*caches_.task.current[k]];
+    const std::size_t n = std::max(caches_.task.next[k], r.start_frame + 1);
+    h = std::min(h, n - 1);
+  }
+  for (const auto& c : caches_.task.carry) {
+    if (!c.evidence.start && c.scanned == c.start) h = std::min(h, c.start);
+  }
+  h = std::min(h, task_.horizon(s, result_.task, relations_));
+  // The goals (the frame before the first not final) and the slow-motion scan.
+  h = std::min({h, fin - 1, reported_before_ > 0 ? reported_before_ - 1 : 0});
+  for (const std::size_t n : caches_.slow.scanned) h = std::min(h, n);
+  return std::max(h, released_);
+}
+
+template <typename Scalar>
+void Observer<Scalar>::release(std::size_t h) {
+  result_.state.drop_before(h);
+  caches_.raw.drop_before(h);
+  caches_.gate.drop_before(h, seq_);
+  if (first_from_) caches_.states.round1.drop_before(h);
+  seq_.release_before(h);
+  released_ = h;
 }
 
 // The compiled mode (detail/extern_template.hpp).

@@ -21,6 +21,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -65,7 +67,7 @@ class RawStateCache {
   /// The positions of @p k from frame @p from on, as inference_state() has them (the track's
   /// where recognized and accepted, NaN elsewhere), into @p out (resized to the frames; the
   /// frames before @p from untouched). Reads the track of the last update.
-  void positions(ObjectIndex k, std::size_t from, std::vector<Eigen::Vector3d>& out) const {
+  void positions(ObjectIndex k, std::size_t from, FrameVector<Eigen::Vector3d>& out) const {
     const std::size_t nf = st_.frame_count();
     const auto& rec = st_.states.objects()[k].recognizability.values();
     detail::grow(out, nf);
@@ -74,19 +76,20 @@ class RawStateCache {
   }
   /// positions() as sync_final() takes it.
   [[nodiscard]] PositionFill position_fill() const {
-    return [this](ObjectIndex k, std::size_t from, std::vector<Eigen::Vector3d>& out) {
+    return [this](ObjectIndex k, std::size_t from, FrameVector<Eigen::Vector3d>& out) {
       positions(k, from, out);
     };
   }
   /// The positions and occluders of @p s (a copy of update()'s state): then it is
   /// inference_state()'s.
   void complete(InferenceState& s) const {
-    const std::size_t no = st_.object_count();
+    const std::size_t no = st_.object_count(), first = st_.first_frame();
     s.position.resize(no);
     s.occluder.resize(no);
     for (ObjectIndex k = 0; k < no; ++k) {
-      positions(k, 0, s.position[k]);
-      s.occluder[k].assign(st_.frame_count(), no_object);
+      s.position[k].assign(first, first, Eigen::Vector3d::Zero());
+      positions(k, first, s.position[k]);
+      s.occluder[k].assign(first, st_.frame_count(), no_object);
     }
   }
   /// A state whose buffers the next copy of the raw state reuses (copy_into()) instead of
@@ -102,6 +105,13 @@ class RawStateCache {
   }
   /// Forgets the spare, if one was given and not used.
   void drop_spare() { spare_.reset(); }
+  /// Releases the frames before @p n (InferenceState::drop_before(), the acceptance masks): what an
+  /// Observer keeping only the history it may read calls. Afterwards the state is never built
+  /// anew (that reads every frame): an update that would is refused (LogicError).
+  void drop_before(std::size_t n) {
+    st_.drop_before(n);
+    for (auto& a : acc_) a.drop_before(st_.first_frame());
+  }
   /// Updates that built the state anew (for tests).
   [[nodiscard]] std::size_t rebuilds() const noexcept { return rebuilds_; }
   /// The frames at which the pair {a, b} (a < b) is Near, as counted (Interacting storage; for tests).
@@ -140,15 +150,18 @@ class RawStateCache {
 
   void rebuild(const TrackSequence<Scalar>& seq, const Parameters& params, const Extensions& ext,
                PairStorage storage, const Accepted* accepted) {
+    if (st_.first_frame() > 0)
+      throw std::logic_error("RawStateCache: the raw state would be built anew, but frames before " +
+                             std::to_string(st_.first_frame()) + " were released");
     valid_ = false;
     st_ = inference_state(seq, params, ext, storage, accepted);
-    for (auto& p : st_.position) std::vector<Eigen::Vector3d>().swap(p);  // the track has them
-    for (auto& o : st_.occluder) std::vector<std::uint32_t>().swap(o);    // none
+    for (auto& p : st_.position) FrameVector<Eigen::Vector3d>().swap(p);  // the track has them
+    for (auto& o : st_.occluder) FrameVector<std::uint32_t>().swap(o);    // none
     storage_ = storage;
     const std::size_t nf = seq.frame_count(), no = seq.object_count();
-    acc_.assign(no, std::vector<std::uint8_t>(nf, 1));
+    acc_.assign(no, FrameVector<std::uint8_t>(nf, 1));
     for (ObjectIndex k = 0; k < no; ++k) {
-      if (accepted != nullptr) acc_[k].assign((*accepted)[k].begin(), (*accepted)[k].end());
+      if (accepted != nullptr) acc_[k] = (*accepted)[k];
     }
     for (auto& d : dirty_) d.assign(no, 0);
     near_count_.assign(storage == PairStorage::Interacting ? st_.states.pair_count() : 0, 0);
@@ -166,9 +179,10 @@ class RawStateCache {
   bool extend(const TrackSequence<Scalar>& seq, const Accepted* accepted,
               const std::vector<std::size_t>* hint) {
     const std::size_t nf = seq.frame_count(), no = seq.object_count(), cnf = st_.frame_count();
+    const std::size_t f0 = st_.first_frame();  // the frames before were released (drop_before())
     valid_ = false;  // until the end: a limit error midway leaves the state to be built anew
-    check_inference_size(no, nf);
-    check_stored_pairs(st_.states.stored_pair_count(), nf);
+    check_inference_size(no, nf - f0);
+    check_stored_pairs(st_.states.stored_pair_count(), nf - f0);
     const auto& times = seq.times();
     for (std::size_t n = cnf; n < nf; ++n) {
       st_.states.append_frame(static_cast<double>(times[n]));
@@ -181,21 +195,23 @@ class RawStateCache {
     vfrom_.assign(no, nf);
     mism_.resize(no);
     bool changed_any = false;  // some object changed or is seen in a new frame
-    ones_.resize(nf, 1);
+    ones_.resize(nf - f0, 1);
     for (ObjectIndex k = 0; k < no; ++k) {
       // The old frames: where the acceptance changed at a recognized frame (the track's old
-      // frames never change), found by comparing the masks, which are contiguous; from the hint.
+      // frames never change), found by comparing the masks, which are contiguous (from frame
+      // f0, where both begin); from the hint.
       std::size_t c = nf;
       auto& acc = acc_[k];
+      HIFES_ASSERT(acc.first() == f0 && (accepted == nullptr || (*accepted)[k].first() == f0));
       const std::uint8_t* now = accepted != nullptr ? (*accepted)[k].data() : ones_.data();
-      const std::size_t h = hint != nullptr && hint->size() == no ? std::min((*hint)[k], cnf) : 0;
+      const std::size_t h =
+          std::max(f0, hint != nullptr && hint->size() == no ? std::min((*hint)[k], cnf) : std::size_t{0});
       auto& m = mism_[k];
       m.clear();
       for (std::size_t n = h; n < cnf; ++n) {
-        n = static_cast<std::size_t>(std::mismatch(acc.begin() + static_cast<std::ptrdiff_t>(n),
-                                                   acc.begin() + static_cast<std::ptrdiff_t>(cnf), now + n)
-                                         .first -
-                                     acc.begin());
+        const std::uint8_t* a = acc.data();  // frame f0
+        n = f0 +
+            static_cast<std::size_t>(std::mismatch(a + (n - f0), a + (cnf - f0), now + (n - f0)).first - a);
         if (n < cnf && seq.row(n)[k].recognized) m.push_back(n);
       }
       if (!m.empty()) c = m.front();
@@ -203,12 +219,12 @@ class RawStateCache {
         if (seen_in(seq, accepted, n, k)) c = n;
       }
       detail::grow(acc, nf);
-      std::copy(now + h, now + nf, acc.begin() + static_cast<std::ptrdiff_t>(h));
+      std::copy(now + (h - f0), now + (nf - f0), acc.data() + (h - f0));
       if (c == nf) continue;
       changed_[k] = c;
       std::size_t v = c;
       const double reach = st_.states.time(c) - 2.0 * st_.params.v_window;
-      while (v > 0 && st_.states.time(v - 1) >= reach) --v;
+      while (v > f0 && st_.states.time(v - 1) >= reach) --v;
       vfrom_[k] = v;
       for (auto& d : dirty_) d[k] = std::min(d[k], v);
       changed_any = true;
@@ -234,7 +250,7 @@ class RawStateCache {
       };
       for (const std::size_t n : mism_[k]) detect(n);  // the old frames whose acceptance changed
       for (std::size_t n = std::max(changed_[k], cnf); n < nf; ++n) detect(n);
-      velocity_.resize(nf);
+      velocity_.assign(vfrom_[k], nf, Eigen::Vector3d::Zero());
       object_velocities(seq, st_.params, accepted, k, vfrom_[k], velocity_, rec_, rp_, rt_);
       for (std::size_t n = vfrom_[k]; n < nf; ++n)
         ok.movement.observe(n, movement_of(velocity_[n], st_.params));
@@ -301,11 +317,11 @@ class RawStateCache {
     }
     std::sort(fresh.begin(), fresh.end());
     fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
-    check_stored_pairs(st_.states.stored_pair_count() + fresh.size(), nf);
+    check_stored_pairs(st_.states.stored_pair_count() + fresh.size(), nf - f0);
     for (const std::size_t index : fresh) {
       const PairView any = st_.states.pair_at(index);
       PairStates& ps = st_.states.stored_pair(any.pair.first, any.pair.second);  // its derived values
-      write_pair(seq, ps, 0, nf);
+      write_pair(seq, ps, f0, nf);
     }
     valid_ = true;
     return true;
@@ -349,11 +365,11 @@ class RawStateCache {
   std::optional<InferenceState> spare_;         // give_spare()
   PairStorage storage_ = PairStorage::Interacting;
   bool valid_ = false;
-  std::vector<std::vector<std::uint8_t>> acc_;  // per object per frame: the acceptance (1 without a mask)
-  std::vector<std::uint8_t> ones_;              // scratch: "all accepted"
-  std::vector<std::uint32_t> near_count_;       // per pair index: frames Near (Interacting storage)
-  std::vector<std::size_t> changed_, vfrom_;    // scratch: per object, as in extend()
-  std::vector<Eigen::Vector3d> velocity_;       // scratch: one object's velocities
+  Accepted acc_;                              // per object per frame: the acceptance (1 without a mask)
+  std::vector<std::uint8_t> ones_;            // scratch: "all accepted"
+  std::vector<std::uint32_t> near_count_;     // per pair index: frames Near (Interacting storage)
+  std::vector<std::size_t> changed_, vfrom_;  // scratch: per object, as in extend()
+  FrameVector<Eigen::Vector3d> velocity_;     // scratch: one object's velocities, from vfrom_ on
   std::vector<std::size_t> rec_;
   std::vector<Eigen::Vector3d> rp_;
   std::vector<double> rt_;
@@ -372,11 +388,14 @@ class RawStateCache {
 /// those detections before its settled frame; starting from it would mean a copy and the
 /// knowledge of the whole stream, at every evaluation of a stream with a blip).
 struct KnowledgeStates {
-  KnowledgeStart last;               ///< the last evaluation's final state (set by the Observer)
-  KnowledgeStart first;              ///< its first round's state (done = &round1) while kept, else none
-  InferenceState round1;             ///< that state
-  KnowledgeReport round1_report;     ///< its report (the values filled)
-  bool keep_round1 = false;          ///< this evaluation's first round dropped blips: round1 holds it
+  KnowledgeStart last;            ///< the last evaluation's final state (set by the Observer)
+  KnowledgeStart first;           ///< its first round's state (done = &round1) while kept, else none
+  InferenceState round1;          ///< that state
+  KnowledgeReport round1_report;  ///< its report (the values filled)
+  bool keep_round1 = false;       ///< this evaluation's first round dropped blips: round1 holds it
+  /// Never keep round1 (an Observer releasing history: its first round starts from `last`, in
+  /// place, as the candidates decided for good keep their drops: GateCache::fix_decided()).
+  bool no_round1 = false;
   InferenceState* result = nullptr;  ///< this evaluation's final knowledge, where it ran in place
   std::size_t copies = 0;            ///< knowledge runs on a copy (a statistic)
 };
@@ -397,6 +416,9 @@ InferenceState& knowledge_on(const InferenceState& raw, RawStateCache<Scalar>& c
       return *start->done;
     }
   }
+  if (raw.first_frame() > 0)
+    throw std::logic_error("knowledge_on: the knowledge could not run in place, and frames before " +
+                           std::to_string(raw.first_frame()) + " were released");
   cache.copy_into(scratch);  // raw, completed
   report = run_knowledge(*scratch, rules);
   return *scratch;

@@ -39,7 +39,7 @@ namespace detail {
 /// Per object per frame: 1 where a detection is accepted, 0 where the detection gate dropped it
 /// (Gate::keep). The inference reads a dropped detection as unrecognized, as it would in the
 /// gated copy of the track, without making that copy.
-using Accepted = std::vector<std::vector<std::uint8_t>>;
+using Accepted = std::vector<FrameVector<std::uint8_t>>;
 
 /// True when @p k is seen at frame @p n: recognized, and (with the gate, @p accepted not null)
 /// its detection accepted. A raw state's s_V is Rec exactly there.
@@ -55,11 +55,10 @@ template <typename Scalar>
 /// from the first within twice the window before @p from: the velocities of a last stretch of
 /// frames, as new frames arrive, are those of the whole sequence, to the bit (the same sums in
 /// the same order). @p rec, @p rp and @p rt are scratch space.
-template <typename Scalar>
+template <typename Scalar, typename Out>
 void object_velocities(const TrackSequence<Scalar>& seq, const Parameters& params, const Accepted* accepted,
-                       ObjectIndex k, std::size_t from, std::vector<Eigen::Vector3d>& out,
-                       std::vector<std::size_t>& rec, std::vector<Eigen::Vector3d>& rp,
-                       std::vector<double>& rt) {
+                       ObjectIndex k, std::size_t from, Out& out, std::vector<std::size_t>& rec,
+                       std::vector<Eigen::Vector3d>& rp, std::vector<double>& rt) {
   const std::size_t nf = seq.frame_count();
   const auto& times = seq.times();
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -4,6 +4,7 @@
 /// @brief The five state variables of Hi-Fes (paper Sec. IV-A) as types, with provenance per value.
 
 #include <hifes/detail/extern_template.hpp>
+#include <hifes/detail/frame_vector.hpp>
 #include <hifes/detail/grow.hpp>
 #include <hifes/errors.hpp>
 
@@ -143,6 +144,9 @@ class Timeline {
   Timeline() = default;
   /// @brief @p frames values, all Unknown (s_V: all Unrec, as observed).
   explicit Timeline(std::size_t frames) : values_(frames), sources_(frames, unknown_source()) {}
+  /// @brief Frames @p first .. @p frames - 1, all Unknown; the frames before are released (first()).
+  Timeline(std::size_t first, std::size_t frames)
+      : values_(first, frames, V{}), sources_(first, frames, unknown_source()) {}
   /// @brief The source of a value never set: Unknown, or Observed for s_V (which has no Unknown).
   [[nodiscard]] static constexpr Source unknown_source() noexcept {
     return detail::is_unknown_value(V{}) ? Source::Unknown : Source::Observed;
@@ -156,6 +160,8 @@ class Timeline {
   [[nodiscard]] const V& at(std::size_t n) const {
     HIFES_REQUIRE(n < values_.size(), "frame " + std::to_string(n) + " out of range (" +
                                           std::to_string(values_.size()) + " frames)");
+    HIFES_REQUIRE(n >= first(), "frame " + std::to_string(n) + " was released (the frames held begin at " +
+                                    std::to_string(first()) + ")");
     return values_[n];
   }
   /// @brief Where the value at frame @p n came from: Observed, the rule that filled it, or
@@ -190,23 +196,29 @@ class Timeline {
   /// @brief Copies the values and sources of the first @p count frames of @p o (both have at
   /// least that many; unchecked).
   void assign_prefix(const Timeline& o, std::size_t count) noexcept {
-    std::copy(o.values_.begin(), o.values_.begin() + static_cast<std::ptrdiff_t>(count), values_.begin());
-    std::copy(o.sources_.begin(), o.sources_.begin() + static_cast<std::ptrdiff_t>(count), sources_.begin());
+    for (std::size_t n = std::max(first(), o.first()); n < count; ++n)
+      values_[n] = o.values_[n], sources_[n] = o.sources_[n];
   }
   /// @brief Takes the size of @p o and its values and sources from frame @p from on (the frames
   /// before keep theirs; unchecked: from <= size() and from <= o.size()).
   void assign_from(const Timeline& o, std::size_t from) {
     values_.resize(o.values_.size());
     sources_.resize(o.sources_.size());
-    std::copy(o.values_.begin() + static_cast<std::ptrdiff_t>(from), o.values_.end(),
-              values_.begin() + static_cast<std::ptrdiff_t>(from));
-    std::copy(o.sources_.begin() + static_cast<std::ptrdiff_t>(from), o.sources_.end(),
-              sources_.begin() + static_cast<std::ptrdiff_t>(from));
+    const std::size_t n0 = std::max({from, first(), o.first()}), count = o.size() - std::min(n0, o.size());
+    std::copy_n(o.values_.data() + (n0 - o.first()), count, values_.data() + (n0 - first()));
+    std::copy_n(o.sources_.data() + (n0 - o.first()), count, sources_.data() + (n0 - first()));
+  }
+  /// @brief The first frame held: the frames before were released (drop_before()).
+  [[nodiscard]] std::size_t first() const noexcept { return values_.first(); }
+  /// @brief Releases the frames before @p n (an Observer's history; their numbers stay).
+  void drop_before(std::size_t n) {
+    values_.drop_before(n);
+    sources_.drop_before(n);
   }
   /// @brief The values, one per frame.
-  [[nodiscard]] const std::vector<V>& values() const noexcept { return values_; }
+  [[nodiscard]] const detail::FrameVector<V>& values() const noexcept { return values_; }
   /// @brief The sources, one per frame.
-  [[nodiscard]] const std::vector<Source>& sources() const noexcept { return sources_; }
+  [[nodiscard]] const detail::FrameVector<Source>& sources() const noexcept { return sources_; }
 
   /// @brief Equal when every field is equal.
   friend bool operator==(const Timeline& a, const Timeline& b) {
@@ -216,8 +228,8 @@ class Timeline {
   friend bool operator!=(const Timeline& a, const Timeline& b) { return !(a == b); }
 
  private:
-  std::vector<V> values_;
-  std::vector<Source> sources_;
+  detail::FrameVector<V> values_;
+  detail::FrameVector<Source> sources_;
 };
 
 /// @brief An unordered pair of distinct objects, stored with first < second.
@@ -416,6 +428,28 @@ class StateSet {
   [[nodiscard]] const std::vector<double>& times() const noexcept { return times_; }
   /// @brief The time of frame @p n (s; unchecked).
   [[nodiscard]] double time(std::size_t n) const noexcept { return times_[n]; }
+  /// @brief The first frame whose values are held: those before were released (drop_before();
+  /// their times are kept).
+  [[nodiscard]] std::size_t first_frame() const noexcept { return first_; }
+  /// @brief Releases the values of the frames before @p n (at most frame_count()): an Observer
+  /// keeping only the history it may still read. Frame numbers, times and pairs stay; the values
+  /// before first_frame() are not to be read.
+  void drop_before(std::size_t n) {
+    n = std::min(n, times_.size());
+    if (n <= first_) return;
+    first_ = n;
+    for (auto& o : objects_) o.recognizability.drop_before(n), o.movement.drop_before(n);
+    for (std::size_t i = 0; i < store_.size(); ++i) {
+      store_[i].distance.drop_before(n);
+      store_[i].co_movement.drop_before(n);
+      store_[i].hierarchy.drop_before(n);
+    }
+    for (auto& m : moving_) {
+      m.erase(m.begin(), std::lower_bound(m.begin(), m.end(), n, [](const MovingVelocity& v, std::size_t f) {
+                return v.frame < f;
+              }));
+    }
+  }
 
   /// @brief The per-object states of @p k. @throws std::out_of_range if k >= object_count().
   [[nodiscard]] ObjectStates& object(ObjectIndex k) { return objects_.at(k); }
@@ -502,6 +536,16 @@ class StateSet {
   /// @throws InvalidArgument unless set_velocities() was called, @p k is an object and
   /// @p velocity has frame_count() entries.
   void set_velocities(ObjectIndex k, std::size_t from, const std::vector<Eigen::Vector3d>& velocity) {
+    set_velocities_from(k, from, velocity);
+  }
+  /// @brief set_velocities(k, from, velocity) from a table of the frames from @p from on.
+  void set_velocities(ObjectIndex k, std::size_t from, const detail::FrameVector<Eigen::Vector3d>& velocity) {
+    set_velocities_from(k, from, velocity);
+  }
+
+ private:
+  template <typename Table>
+  void set_velocities_from(ObjectIndex k, std::size_t from, const Table& velocity) {
     HIFES_REQUIRE(
         moving_.size() == objects_.size() && k < objects_.size() && velocity.size() == times_.size(),
         "set_velocities(k, from, v): expected set_velocities() first, an object and " +
@@ -514,6 +558,8 @@ class StateSet {
       if (observed_movement(k, n) == Movement::Yes) m.push_back({static_cast<std::uint32_t>(n), velocity[n]});
     }
   }
+
+ public:
   /// @brief Takes the velocities of @p k from frame @p from on from @p o (a StateSet of the same
   /// objects and S_C formula, as set_velocities() left them there). @return false, and nothing
   /// changed, when either has no velocities, @p k is not an object of both, or the formulas differ.
@@ -544,10 +590,12 @@ class StateSet {
   /// @brief Equal times, and every value and its source equal, for objects and every pair
   /// (stored or derived alike).
   friend bool operator==(const StateSet& a, const StateSet& b) {
-    if (a.times_ != b.times_ || a.objects_ != b.objects_ || a.slot_.size() != b.slot_.size()) return false;
+    if (a.times_ != b.times_ || a.first_ != b.first_ || a.objects_ != b.objects_ ||
+        a.slot_.size() != b.slot_.size())
+      return false;
     for (std::size_t i = 0; i < a.slot_.size(); ++i) {
       const PairView pa = a.pair_at(i), pb = b.pair_at(i);
-      for (std::size_t n = 0; n < a.times_.size(); ++n) {
+      for (std::size_t n = a.first_; n < a.times_.size(); ++n) {
         if (pa.distance[n] != pb.distance[n] || pa.distance.source(n) != pb.distance.source(n) ||
             pa.co_movement[n] != pb.co_movement[n] || pa.co_movement.source(n) != pb.co_movement.source(n) ||
             pa.hierarchy[n] != pb.hierarchy[n] || pa.hierarchy.source(n) != pb.hierarchy.source(n))
@@ -604,9 +652,10 @@ class StateSet {
   void store(std::size_t index) {
     const ObjectPair p = pair_of_index(index);
     const std::size_t nf = times_.size();
-    PairStates ps{p, Timeline<Distance>(nf), Timeline<CoMovement>(nf), Timeline<Hierarchy>(nf)};
+    PairStates ps{p, Timeline<Distance>(first_, nf), Timeline<CoMovement>(first_, nf),
+                  Timeline<Hierarchy>(first_, nf)};
     const PairView derived(*this, p);
-    for (std::size_t n = 0; n < nf; ++n) {
+    for (std::size_t n = first_; n < nf; ++n) {
       ps.distance.observe(n, derived.distance[n]);
       ps.co_movement.observe(n, derived.co_movement[n]);
       ps.hierarchy.observe(n, derived.hierarchy[n]);
@@ -621,6 +670,7 @@ class StateSet {
   }
 
   std::vector<double> times_;
+  std::size_t first_ = 0;  // the first frame whose values are held (drop_before())
   std::vector<ObjectStates> objects_;
   std::vector<std::uint32_t> slot_;   // per pair_index: its index in store_, or no_slot (derived)
   detail::PairStore store_;           // the stored pairs, in the order they were stored

@@ -40,6 +40,12 @@ struct TrackReadOptions {
   /// track too large to observe ends there instead of being read whole first. (How many pairs
   /// the inference stores is known only once it reads the positions: check_stored_pairs().)
   bool within_inference_limits = false;
+  /// Count the frames against SequenceLimits::max_observations (frames x objects) and, with
+  /// within_inference_limits, the inference's objects x frames. False only for
+  /// read_track_frames() handing each frame on to a consumer that holds some of them (an
+  /// Observer releasing its history: `hifes observe --follow`), which refuses what it holds
+  /// beyond those limits itself.
+  bool count_frames = true;
 };
 
 namespace detail {
@@ -444,12 +450,14 @@ class TrackReader {
                          "), found none");
       }
     }
-    if ((frames_read() + 1) * seq_.object_count() > SequenceLimits::max_observations) {
+    if (options_.count_frames &&
+        (frames_read() + 1) * seq_.object_count() > SequenceLimits::max_observations) {
       fail_at_limit(column, "expected at most " + std::to_string(SequenceLimits::max_observations) +
                                 " observations (frames x objects), found more");
     }
     if (options_.within_inference_limits)
-      check_inference_size(seq_.object_count(), frames_read() + 1, source_, frame_line_);
+      check_inference_size(seq_.object_count(), options_.count_frames ? frames_read() + 1 : 1, source_,
+                           frame_line_);
     if (on_frame_) {
       on_frame_(seq_, frame_time_, current_);
       ++frames_;

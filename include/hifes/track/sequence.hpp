@@ -4,6 +4,7 @@
 /// @brief TrackSequence: what an object tracker saw, frame by frame, plus the places and parameters.
 
 #include <hifes/detail/extern_template.hpp>
+#include <hifes/detail/frame_vector.hpp>
 #include <hifes/errors.hpp>
 #include <hifes/track/names.hpp>
 
@@ -367,7 +368,9 @@ class TrackSequence {
   [[nodiscard]] bool empty() const noexcept { return times_.empty(); }
   /// @brief The time of @p frame (s). @throws InvalidArgument if out of range.
   [[nodiscard]] Scalar time(std::size_t frame) const {
-    check_frame(frame, "time");
+    if (frame >= times_.size())  // a released frame's time is kept
+      detail::fail_precondition("time", "frame index " + std::to_string(frame) + " out of range (" +
+                                            std::to_string(times_.size()) + " frames)");
     return times_[frame];
   }
   /// @brief The time of every frame (s), increasing.
@@ -386,6 +389,7 @@ class TrackSequence {
   /// sequence that grows frame by frame is never copied as a whole, and two frames' rows are
   /// not contiguous with each other.
   [[nodiscard]] const ObservationType* row(std::size_t frame) const noexcept {
+    HIFES_FRAME_CHECK(frame >= first_held_frame());
     return chunks_[frame >> shift_].data() + (frame & ((std::size_t{1} << shift_) - 1)) * names_.size();
   }
   /// @brief A view of frame @p index. @throws InvalidArgument if out of range.
@@ -412,7 +416,7 @@ class TrackSequence {
                                                             " observations (one per object), got " +
                                                             std::to_string(observations.size()));
     HIFES_REQUIRE(
-        (times_.size() + 1) * names_.size() <= SequenceLimits::max_observations,
+        (times_.size() + 1 - first_held_frame()) * names_.size() <= SequenceLimits::max_observations,
         "sequence would exceed " + std::to_string(SequenceLimits::max_observations) + " observations");
     for (std::size_t k = 0; k < observations.size(); ++k) {
       const auto& o = observations[k];
@@ -441,10 +445,25 @@ class TrackSequence {
     }
   }
 
+  /// @brief Releases the observations of the frames before @p frame, in whole chunks of frames
+  /// (at most 8 MiB each; the chunk being filled is kept): for a stream that never ends (an
+  /// Observer keeping only the history it may still read). Their times stay; their
+  /// observations may not be read any more (at(), frame() and mask() refuse them; row() must not
+  /// be given them); SequenceLimits count the frames held.
+  void release_before(std::size_t frame) {
+    const std::size_t c = std::min(frame, times_.size()) >> shift_;
+    for (std::size_t i = released_; i < c && i + 1 < chunks_.size(); ++i) {
+      std::vector<ObservationType>().swap(chunks_[i]);
+      released_ = i + 1;
+    }
+  }
+  /// @brief The first frame whose observations are held (0 unless release_before() released some).
+  [[nodiscard]] std::size_t first_held_frame() const noexcept { return released_ << shift_; }
+
   /// @brief Masks one observation: @p object becomes unrecognized in @p frame (a missed
   /// detection), as if the tracker had not reported it. For studies and tests that edit a
   /// sequence in place (the places, parameters and other observations are kept).
-  /// @throws InvalidArgument when the frame or the object is out of range.
+  /// @throws InvalidArgument when the frame or the object is out of range (or released).
   void mask(std::size_t frame, std::size_t object) {
     check_frame(frame, "mask");
     HIFES_REQUIRE(object < names_.size(), "object index " + std::to_string(object) + " out of range (" +
@@ -541,6 +560,11 @@ class TrackSequence {
       detail::fail_precondition(where, "frame index " + std::to_string(frame) + " out of range (" +
                                            std::to_string(times_.size()) + " frames)");
     }
+    if (frame < first_held_frame()) {
+      detail::fail_precondition(where, "frame " + std::to_string(frame) +
+                                           " was released (the observations held begin at frame " +
+                                           std::to_string(first_held_frame()) + ")");
+    }
   }
 
   ObservationType* mutable_row(std::size_t frame) noexcept {
@@ -553,6 +577,7 @@ class TrackSequence {
   // chunks_[n >> shift_][(n mod 2^shift_) * object_count() + k] (row()). Every chunk but the last is full.
   std::vector<std::vector<ObservationType>> chunks_;
   unsigned shift_ = 0;
+  std::size_t released_ = 0;  // chunks released (release_before())
   std::vector<PlaceType> places_;
   std::map<std::string, double> params_;
   std::string frame_;

@@ -1,0 +1,218 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The online observer releasing its history (ObserverOptions::release_history): the same reports,
+// at the same frames, as an observer that keeps everything; at the end observe()'s events, task,
+// warnings and gate report, and its state on every frame still held; and the frames held stay
+// bounded on a stream that goes on. The tests build with HIFES_CHECK_FRAMES: a read of a released
+// frame aborts.
+#include "hand_tracks.hpp"
+#include "helpers.hpp"
+#include "online_streams.hpp"
+#include "scenarios.hpp"
+
+#include <hifes/infer/observer.hpp>
+#include <hifes/sim/paper_tasks.hpp>
+
+#include <sstream>
+
+namespace {
+
+std::vector<hifes::Observation<double>> history_frame(const test::Seq& seq, std::size_t n) {
+  const auto f = seq.frame(n);
+  return {f.begin(), f.end()};
+}
+
+std::string relation_text(const hifes::Relation& r) {
+  std::ostringstream o;
+  o << static_cast<int>(r.kind) << " " << r.object << " " << r.carrier << " " << r.start_frame << "-"
+    << (r.end_frame ? static_cast<long>(*r.end_frame) : -1L) << " carried "
+    << (r.carried_frame ? static_cast<long>(*r.carried_frame) : -1L) << (r.transient ? " transient" : "")
+    << (r.initial ? " initial" : "") << (r.covered ? " covered" : "") << " rise " << r.rise << "; ";
+  return o.str();
+}
+
+// Everything of a result but its state and knowledge report, as text.
+std::string outcome_text(const hifes::ObserveResult& r) {
+  std::ostringstream o;
+  for (const auto& e : r.events)
+    o << hifes::to_string(e.type) << " " << e.object << " " << (e.other ? static_cast<long>(*e.other) : -1L)
+      << " " << e.frame << "; ";
+  o << "\n";
+  for (const auto& x : r.task.relations) o << relation_text(x);
+  o << "\n";
+  for (const auto& u : r.task.usages)
+    o << hifes::to_string(u.kind) << " " << u.object << " " << u.relation << " " << u.frame << "; ";
+  o << "\n";
+  for (const auto& g : r.goal_strings()) o << g << " ";
+  for (const auto k : r.task.unplaced) o << "unplaced " << k << " ";
+  o << "\n";
+  for (const auto& w : r.warnings) o << static_cast<int>(w.code) << " " << w.message << "\n";
+  for (const auto& d : r.gate.dropped)
+    o << "dropped " << d.object << " " << d.frame << " " << static_cast<int>(d.rule) << " " << d.position.x()
+      << "; ";
+  return o.str();
+}
+
+// The frames of @p got's state from its first frame on that differ from @p want's: values and
+// sources of every state variable, occluders, estimates.
+std::string held_differences(const hifes::InferenceState& got, const hifes::InferenceState& want) {
+  std::ostringstream out;
+  if (got.frame_count() != want.frame_count()) return "frame counts differ";
+  const std::size_t f = got.first_frame();
+  for (std::size_t k = 0; k < want.object_count(); ++k) {
+    const auto &a = got.states.object(k), &b = want.states.object(k);
+    for (std::size_t n = f; n < want.frame_count(); ++n) {
+      if (a.recognizability[n] != b.recognizability[n] || a.movement[n] != b.movement[n] ||
+          a.movement.source(n) != b.movement.source(n) || got.occluder[k][n] != want.occluder[k][n] ||
+          !test::same_position(got.estimate(k, n), want.estimate(k, n)) ||
+          !(got.estimate_origin(k, n) == want.estimate_origin(k, n)))
+        out << "object " << k << " at frame " << n << "; ";
+    }
+  }
+  for (std::size_t i = 0; i < want.states.stored_pair_count(); ++i) {
+    const auto& q = want.states.stored_at(i);
+    const auto p = got.states.pair(q.pair.first, q.pair.second);
+    for (std::size_t n = f; n < want.frame_count(); ++n) {
+      if (p.distance[n] != q.distance[n] || p.distance.source(n) != q.distance.source(n) ||
+          p.hierarchy[n] != q.hierarchy[n] || p.hierarchy.source(n) != q.hierarchy.source(n) ||
+          p.co_movement[n] != q.co_movement[n] || p.co_movement.source(n) != q.co_movement.source(n))
+        out << "pair " << q.pair.first << "-" << q.pair.second << " at frame " << n << "; ";
+    }
+  }
+  return out.str().substr(0, 600);
+}
+
+struct HistoryRun {
+  std::size_t released = 0;   // the first frame held at the end
+  std::size_t most_held = 0;  // the most frames held after an evaluation
+};
+
+// Streams @p seq through two observers, one releasing its history, and checks that they report
+// the same at every push, and observe() at the end.
+HistoryRun check_release(const std::string& name, const test::Seq& seq, hifes::ObserverOptions options = {}) {
+  INFO(name);
+  hifes::ObserverOptions released = options;
+  released.release_history = true;
+  hifes::Observer<double> keep(seq.header(), options), drop(seq.header(), released);
+  HistoryRun run;
+  for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+    const auto f = history_frame(seq, n);
+    const auto a = keep.push(seq.time(n), f);
+    const auto b = drop.push(seq.time(n), f);
+    INFO("frame " << n);
+    REQUIRE(a == b);
+    REQUIRE(keep.relations().size() == drop.relations().size());
+    REQUIRE(keep.usages().size() == drop.usages().size());
+    REQUIRE(keep.goal_frame() == drop.goal_frame());
+    REQUIRE(keep.settled_frame() == drop.settled_frame());
+    run.most_held = std::max(run.most_held, n + 1 - drop.first_held_frame());
+  }
+  (void)keep.finish();
+  (void)drop.finish();
+  const auto fin = hifes::observe(seq, options.observe);
+  CHECK(keep.events() == drop.events());
+  for (std::size_t i = 0; i < keep.relations().size(); ++i) {
+    const auto &x = keep.relations()[i], &y = drop.relations()[i];
+    CHECK(relation_text(x.relation) == relation_text(y.relation));
+    CHECK(x.certain_at == y.certain_at);
+    CHECK(x.ended_at == y.ended_at);
+  }
+  for (std::size_t i = 0; i < keep.usages().size(); ++i) {
+    CHECK(keep.usages()[i].certain_at == drop.usages()[i].certain_at);
+    CHECK(keep.usages()[i].usage.kind == drop.usages()[i].usage.kind);
+  }
+  CHECK(outcome_text(drop.result()) == outcome_text(fin));
+  CHECK(held_differences(drop.result().state, fin.state).empty());
+  CHECK(drop.result().state.first_frame() == drop.first_held_frame());
+  CHECK(drop.result().knowledge.filled == fin.knowledge.filled);
+  run.released = drop.first_held_frame();
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("online with release_history: every demonstration reports as keeping all and ends as observe()",
+          "[observer][history]") {
+  std::size_t released = 0, streams = 0;
+  for (const auto& [name, seq] :
+       test::online_demonstrations(static_cast<std::uint64_t>(test::sweep_share(20)))) {
+    released += check_release(name, seq).released > 0;
+    ++streams;
+  }
+  WARN("history released in " << released << " of " << streams << " streams");
+}
+
+TEST_CASE("online with release_history: hand-written and shipped tracks, every frame and the paper's method",
+          "[observer][history]") {
+  for (auto bring : {test::Bring::On, test::Bring::Over, test::Bring::Into}) {
+    for (double hz : {2.0, 15.0, 30.0}) {
+      for (const bool lift_off : {false, true}) {
+        test::HandScene sc;
+        sc.hz = hz;
+        sc.bring = bring;
+        sc.dropped = 4;
+        sc.miss_at_stop = true;
+        sc.visible_fraction = bring == test::Bring::Into;
+        sc.lift_off = lift_off && bring != test::Bring::Into;
+        (void)check_release("hand scene at " + std::to_string(hz) + " Hz", test::hand_track(sc));
+        sc.lower = "zz-lower";
+        sc.upper = "aa-upper";
+        (void)check_release("hand scene, names swapped", test::hand_track(sc));
+      }
+    }
+  }
+  for (const std::size_t n : {std::size_t{3}, std::size_t{4}}) {
+    test::StackScene st;
+    st.carry = n == 4;
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < n; ++i) names.push_back("dish-" + std::to_string(i));
+    (void)check_release("a stack of " + std::to_string(n), test::stack_track(names, st));
+  }
+  for (const auto& st : test::shipped_streams()) (void)check_release(st.name, st.track, st.options);
+}
+
+TEST_CASE("online with release_history: the frames held stay bounded while the stream goes on",
+          "[observer][history]") {
+  // Dishes stacked, carried and unstacked in turn for ten minutes, beside objects that stand
+  // apart, missed 2 % of their frames (test::crowd_session()): every hiding ends.
+  const auto seq = test::crowd_session(4, 6, 600.0);
+  const auto run = check_release("ten minutes", seq);
+  // At 30 Hz: a few rule windows, each round (9 s) and one release step.
+  CHECK(run.most_held < 3000);
+  CHECK(run.released + 3000 > seq.frame_count());
+  WARN("held at most " << run.most_held << " of " << seq.frame_count() << " frames");
+}
+
+TEST_CASE("online with release_history: what holds the history, and what is refused", "[observer][history]") {
+  // A dish stacked on another for good: the lower one stays hidden, and K5 reads its hiding
+  // from where it began: nothing before it is released.
+  test::StackScene st;
+  const auto stacked = test::stack_track({"a", "b"}, st);
+  hifes::ObserverOptions o;
+  o.release_history = true;
+  hifes::Observer<double> obs(stacked.header(), o);
+  for (std::size_t n = 0; n < stacked.frame_count(); ++n)
+    (void)obs.push(stacked.time(n), history_frame(stacked, n));
+  std::size_t hidden_from = stacked.frame_count();
+  const auto& s = obs.result().state;
+  for (std::size_t n = s.first_frame(); n < s.frame_count(); ++n) {
+    if (s.occluder[0][n] != hifes::no_object || s.occluder[1][n] != hifes::no_object) {
+      hidden_from = n;
+      break;
+    }
+  }
+  CHECK(obs.first_held_frame() < hidden_from);
+  // An object never seen holds all of it (K6 reads from the first frame until it appears).
+  test::Seq never({"seen", "unseen"});
+  for (int n = 0; n < 3000; ++n)
+    never.append_frame(
+        0.1 * n, {hifes::Observation<double>::seen({0.1, 0.2, 0.7}), hifes::Observation<double>::unseen()});
+  hifes::Observer<double> all(never.header(), o);
+  for (std::size_t n = 0; n < never.frame_count(); ++n)
+    (void)all.push(never.time(n), history_frame(never, n));
+  CHECK(all.first_held_frame() == 0);
+  // Not with strict.
+  hifes::ObserverOptions strict = o;
+  strict.observe.strict = true;
+  CHECK_THROWS_WITH(hifes::Observer<double>(never.header(), strict),
+                    Catch::Contains("release_history cannot go with strict"));
+}
