@@ -182,25 +182,58 @@ TEST_CASE("online with release_history: the frames held stay bounded while the s
   WARN("held at most " << run.most_held << " of " << seq.frame_count() << " frames");
 }
 
-TEST_CASE("online with release_history: what holds the history, and what is refused", "[observer][history]") {
-  // A dish stacked on another for good: the lower one stays hidden, and K5 reads its hiding
-  // from where it began: nothing before it is released.
+// @p seq, then @p frames more of its last frame at 30 Hz, 1 mm of noise on what is seen: a scene
+// left as it is.
+test::Seq left_as_is(const test::Seq& seq, std::size_t frames) {
+  test::Seq out = seq.header();
+  for (std::size_t f = 0; f < seq.frame_count(); ++f) out.append_frame(seq.time(f), history_frame(seq, f));
+  const auto last = history_frame(seq, seq.frame_count() - 1);
+  for (std::size_t f = 0; f < frames; ++f) {
+    auto row = last;
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      if (row[k].recognized) row[k].position.x() += 0.001 * test::hand_noise(31 * f + k);
+    }
+    out.append_frame(seq.time(seq.frame_count() - 1) + static_cast<double>(f + 1) / 30.0, row);
+  }
+  return out;
+}
+
+TEST_CASE("online with release_history: what stays hidden for good, then minutes at rest, holds no history",
+          "[observer][history]") {
+  // A dish on a dish, in both object orders, and a toy put into a box that is carried to the
+  // shelf (hand-written), then five minutes more of the same view at 30 Hz: K4, K5 and the settled
+  // scan read the hidden runs from where they began, from what release kept of them
+  // (InferenceState::ReleasedUnseen, ReleasedOneWay).
+  std::vector<std::pair<std::string, test::Seq>> scenes;
+  for (const bool reversed : {false, true}) {
+    test::StackScene st;
+    if (reversed) st.order = {1, 0};
+    scenes.emplace_back(std::string("a dish on a dish") + (reversed ? ", reversed" : ""),
+                        test::stack_track({"dish-0", "dish-1"}, st));
+  }
+  test::HandScene box;
+  box.bring = test::Bring::Into;
+  box.visible_fraction = true;
+  scenes.emplace_back("a toy in a box, carried", test::hand_track(box));
+  for (const auto& [name, scene] : scenes) {
+    const auto seq = left_as_is(scene, 9000);
+    const auto run = check_release(name, seq);
+    CHECK(run.released > scene.frame_count());  // past the hidings
+    CHECK(run.most_held < 3000);
+  }
+  // Three dishes: the middle one, hidden under the top one as it comes to rest, seems to move
+  // with it for a frame or two, less than a_disp; whether the bottom one moved then K5 tells only
+  // when the middle one moves more than a_disp or the run ends. Until then the history from there
+  // is held (the same reports either way).
   test::StackScene st;
-  const auto stacked = test::stack_track({"a", "b"}, st);
+  const auto three = left_as_is(test::stack_track({"dish-0", "dish-1", "dish-2"}, st), 3000);
+  const auto run = check_release("three dishes", three);
+  CHECK(run.released < three.frame_count() / 2);
+}
+
+TEST_CASE("online with release_history: what holds the history, and what is refused", "[observer][history]") {
   hifes::ObserverOptions o;
   o.release_history = true;
-  hifes::Observer<double> obs(stacked.header(), o);
-  for (std::size_t n = 0; n < stacked.frame_count(); ++n)
-    (void)obs.push(stacked.time(n), history_frame(stacked, n));
-  std::size_t hidden_from = stacked.frame_count();
-  const auto& s = obs.result().state;
-  for (std::size_t n = s.first_frame(); n < s.frame_count(); ++n) {
-    if (s.occluder[0][n] != hifes::no_object || s.occluder[1][n] != hifes::no_object) {
-      hidden_from = n;
-      break;
-    }
-  }
-  CHECK(obs.first_held_frame() < hidden_from);
   // An object never seen holds all of it (K6 reads from the first frame until it appears).
   test::Seq never({"seen", "unseen"});
   for (int n = 0; n < 3000; ++n)

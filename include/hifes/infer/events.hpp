@@ -167,48 +167,6 @@ inline void read_up_to(std::size_t* reach, std::size_t n) noexcept {
 #endif
 
 namespace detail {
-/// The median height of object k over the last frames (at most 15, at least 3) of the run,
-/// ending before frame @p before, in which k was seen and observed still (s_M = No, not
-/// filled): where it rested. (At most 15, as rest_position_from(): it reads a bounded stretch of
-/// the past, which an Observer on an endless stream needs to release the rest.)
-HIFES_INLINE std::optional<double> rest_height_before(const InferenceState& s, ObjectIndex k,
-                                                      std::size_t before)
-#if HIFES_BODIES
-{
-  const auto& m = s.states.object(k).movement;
-  const auto resting = [&](std::size_t n) {
-    return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(k, n);
-  };
-  std::size_t b = before;
-  while (b > 0 && !resting(b - 1)) --b;
-  std::vector<double> z;
-  while (z.size() < 15 && b > 0 && resting(b - 1)) z.push_back(s.position[k][--b].z());
-  if (z.size() < 3) return std::nullopt;  // never seen at rest before
-  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
-  return z[z.size() / 2];
-}
-#else
-    ;
-#endif
-
-/// The first frame rest_height_before(s, k, @p before) reads (not before s.first_frame()).
-HIFES_INLINE std::size_t rest_reads_from(const InferenceState& s, ObjectIndex k, std::size_t before)
-#if HIFES_BODIES
-{
-  const auto& m = s.states.object(k).movement;
-  const auto resting = [&](std::size_t n) {
-    return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(k, n);
-  };
-  const std::size_t lo = s.first_frame();
-  std::size_t b = std::min(before, s.frame_count());
-  while (b > lo && !resting(b - 1)) --b;
-  for (std::size_t z = 0; b > lo && resting(b - 1) && z < 15; ++z) --b;
-  return b > 0 ? b - 1 : 0;  // and the frame before, which ends the run
-}
-#else
-    ;
-#endif
-
 /// The median position of k over the frames from @p from on (at most 15) in which it is seen
 /// and still: where it comes to rest.
 HIFES_INLINE std::optional<Eigen::Vector3d> rest_position_from(const InferenceState& s, ObjectIndex k,

@@ -197,10 +197,12 @@ HIFES_INLINE std::optional<double> cover_rise_of(const InferenceState& s, const 
   if (!after) return std::nullopt;
   const double rise = after->z() - *before;
   if (std::abs(rise) >= s.params.cover_rise) return std::nullopt;
-  // o where it rested before it was hidden
+  // o where it rested before it was hidden (before the frames held, as the frames released had it)
+  const std::size_t lo = s.first_frame();
   std::size_t hid = e.frame;
-  while (hid > 0 && !s.rec(o, hid)) --hid;
-  const auto o_rest = rest_height_before(s, o, hid + 1);
+  while (hid > lo && !s.rec(o, hid)) --hid;
+  const auto* released = hid == lo && lo > 0 && !s.rec(o, hid) ? s.released_run(o) : nullptr;
+  const auto o_rest = released != nullptr ? released->rest : rest_height_before(s, o, hid + 1);
   if (!o_rest || *before - *o_rest < s.params.cover_fit) return std::nullopt;
   return rise;
 }
@@ -214,8 +216,11 @@ HIFES_INLINE std::size_t cover_reads_from(const InferenceState& s, const Event& 
 {
   if (!s.ext.covers || e.type != EventType::Load || !e.other) return e.frame;
   const ObjectIndex c = e.object, o = *e.other;
+  const std::size_t lo = s.first_frame();
   std::size_t hid = std::min(e.frame, s.frame_count() - 1);
-  while (hid > s.first_frame() && !s.rec(o, hid)) --hid;
+  while (hid > lo && !s.rec(o, hid)) --hid;
+  if (hid == lo && lo > 0 && !s.rec(o, hid) && s.released_run(o) != nullptr)
+    return rest_reads_from(s, c, e.frame);  // o's rest before it: the frames released gave it
   return std::min({rest_reads_from(s, c, e.frame), hid, rest_reads_from(s, o, hid + 1)});
 }
 #else

@@ -133,6 +133,46 @@ struct InferenceState {
     const auto& h = hidden_estimates[k];
     return h.slot[n] == no_slot ? EstimateOrigin{EstimateKind::Observed, no_object} : h.origin[h.slot[n]];
   }
+  /// @brief What the frames released (detail::release_state()) held that the rules still read,
+  /// of an object unseen at first_frame() since before it (K4, the settled scan, the rest before).
+  struct ReleasedUnseen {
+    bool open = false;           ///< unseen from `start` through first_frame() at least
+    std::size_t start = 0;       ///< the run's first frame
+    bool hidden = false;         ///< something hid it in [start, first_frame())
+    bool seen_long = false;      ///< the seen run before it lasted more than gate_blip
+    std::optional<double> rest;  ///< detail::rest_height_before() of it at `start`
+  };
+  /// @brief ... of a One-way run holding first_frame() that began before it (K5).
+  struct ReleasedOneWay {
+    bool open = false;                               ///< One-way(front) from `start` through first_frame()
+    ObjectIndex front = 0;                           ///< its front object
+    std::size_t start = 0;                           ///< its first frame
+    std::optional<std::size_t> m;                    ///< the first frame the front was still, if released
+    Eigen::Vector3d at_m = Eigen::Vector3d::Zero();  ///< the front's estimate there
+    double moved = 0.0;                 ///< the front's farthest estimate from at_m over [m, first_frame())
+    bool settled = true;                ///< the front seen or still at every frame of [m, first_frame())
+    std::optional<std::size_t> moving;  ///< the first frame of [m, first_frame()) the front was not still
+  };
+  /// Per object (empty: nothing released).
+  std::vector<ReleasedUnseen> released_unseen;
+  /// Per stored pair, by pair_index() (empty: nothing released).
+  std::vector<std::pair<std::size_t, ReleasedOneWay>> released_one_way;
+  /// @brief The released part of @p k's unseen run holding first_frame(), if any.
+  [[nodiscard]] const ReleasedUnseen* released_run(ObjectIndex k) const noexcept {
+    return first_frame() > 0 && k < released_unseen.size() && released_unseen[k].open ? &released_unseen[k]
+                                                                                      : nullptr;
+  }
+  /// @brief The released part of the One-way(@p front) run of the pair {a, b} holding first_frame().
+  [[nodiscard]] const ReleasedOneWay* released_one_way_run(ObjectIndex a, ObjectIndex b,
+                                                           ObjectIndex front) const noexcept {
+    if (first_frame() == 0) return nullptr;
+    const std::size_t i = pair_index(ObjectPair{std::min(a, b), std::max(a, b)}, object_count());
+    for (const auto& [j, r] : released_one_way) {
+      if (j == i && r.open && r.front == front) return &r;
+    }
+    return nullptr;
+  }
+
   /// @brief True once estimate_positions() has run.
   [[nodiscard]] bool has_estimates() const noexcept { return !hidden_estimates.empty(); }
 
@@ -697,9 +737,15 @@ HIFES_INLINE std::size_t apply_k4(InferenceState& s, std::size_t from = 0)
 {
   std::size_t changed = 0;
   const std::size_t nf = s.frame_count();
+  const std::size_t lo = std::max<std::size_t>(s.first_frame(), 1);  // frames held (drop_before())
   for (ObjectIndex k = 0; k < s.object_count(); ++k) {
-    std::size_t n = std::min(std::max<std::size_t>(from, 1), nf);
-    while (n > 1 && !s.rec(k, n - 1)) --n;  // the start of the unseen run that holds `from`
+    std::size_t n = std::min(std::max(from, lo), nf);
+    while (n > lo && !s.rec(k, n - 1)) --n;  // the start of the unseen run that holds `from`
+    if (n == lo && n < nf && !s.rec(k, n) && s.released_run(k) != nullptr) {
+      // a run begun before the frames held, released only where something hid it: K4 leaves it
+      while (n < nf && !s.rec(k, n)) ++n;
+      ++n;
+    }
     while (n < nf) {
       if (s.rec(k, n) || !s.rec(k, n - 1)) {
         ++n;
@@ -725,17 +771,19 @@ HIFES_INLINE std::size_t apply_k4(InferenceState& s, std::size_t from = 0)
 #endif
 
 namespace detail {
-/// Calls @p f(front, hidden, n, e, m) for each One-way run [n, e) of the stored pair @p ps (one
-/// front throughout), m being its first frame at which the front is still (s_M = No), e if none:
-/// the runs K5 reads (apply_k5(), and the Observer's settled_state()).
+/// Calls @p f(front, hidden, n, e, m, released) for each One-way run [n, e) of the stored pair
+/// @p ps (one front throughout), m being its first frame at which the front is still (s_M = No), e
+/// if none: the runs K5 reads (apply_k5(), and the Observer's settled_state()). @p released: the
+/// part of the run before the frames held, if it began before them (InferenceState::ReleasedOneWay;
+/// else null): what f reads there.
 template <typename F>
 void for_each_k5_run(const InferenceState& s, const PairStates& ps, F&& f, std::size_t from = 0) {
-  const std::size_t nf = s.frame_count();
-  std::size_t n = std::min(from, nf);
+  const std::size_t nf = s.frame_count(), lo = s.first_frame();
+  std::size_t n = std::min(std::max(from, lo), nf);
   // The run that holds `from` (from its start); the runs that end before it are not visited.
   if (n < nf && ps.hierarchy[n].is_one_way()) {
     const ObjectIndex front = ps.hierarchy[n].front;
-    while (n > 0 && ps.hierarchy[n - 1].is_one_way(front)) --n;
+    while (n > lo && ps.hierarchy[n - 1].is_one_way(front)) --n;
   }
   while (n < nf) {
     const Hierarchy h = ps.hierarchy[n];
@@ -747,9 +795,15 @@ void for_each_k5_run(const InferenceState& s, const PairStates& ps, F&& f, std::
     std::size_t e = n;
     while (e < nf && ps.hierarchy[e].is_one_way(a)) ++e;
     const auto& ma = s.states.object(a).movement;
+    const InferenceState::ReleasedOneWay* released =
+        n == lo ? s.released_one_way_run(ps.pair.first, ps.pair.second, a) : nullptr;
     std::size_t m = n;
-    while (m < e && ma[m] != Movement::No) ++m;
-    f(a, b, n, e, m);
+    if (released != nullptr && released->m) {
+      m = *released->m;
+    } else {
+      while (m < e && ma[m] != Movement::No) ++m;
+    }
+    f(a, b, released != nullptr ? released->start : n, e, m, released);
     n = e;
   }
 }
@@ -774,7 +828,8 @@ HIFES_INLINE std::size_t apply_k5(InferenceState& s, std::size_t from = 0)
     auto& ps = s.states.stored_at(i);
     detail::for_each_k5_run(
         s, ps,
-        [&](ObjectIndex a, ObjectIndex b, std::size_t, std::size_t e, std::size_t m) {
+        [&](ObjectIndex a, ObjectIndex b, std::size_t, std::size_t e, std::size_t m,
+            const InferenceState::ReleasedOneWay* released) {
           if (m == e) return;
           const auto& ma = s.states.object(a).movement;
           double moved = 0.0;
@@ -783,8 +838,15 @@ HIFES_INLINE std::size_t apply_k5(InferenceState& s, std::size_t from = 0)
           // round), "A did not move" is left to a later round, which sees A's estimate
           // follow its own carrier.
           bool settled = true;
-          for (std::size_t t = m; t < e; ++t) {
-            const double d = (s.estimate(a, t) - s.estimate(a, m)).norm();
+          std::size_t t0 = m;  // (the frames released: what they showed)
+          Eigen::Vector3d at_m = Eigen::Vector3d::Zero();
+          if (released != nullptr && m < s.first_frame()) {
+            at_m = released->at_m, moved = released->moved, settled = released->settled, t0 = s.first_frame();
+          } else {
+            at_m = s.estimate(a, m);
+          }
+          for (std::size_t t = t0; t < e; ++t) {
+            const double d = (s.estimate(a, t) - at_m).norm();
             if (d > moved) moved = d;
             settled &= s.rec(a, t) || ma[t] == Movement::No;
           }
@@ -1104,6 +1166,186 @@ HIFES_INLINE std::optional<KnowledgeReport> run_knowledge_in_place(KnowledgeStar
     ;
 #endif
 
+/// The median height of object k over the last frames (at most 15, at least 3) of the run,
+/// ending before frame @p before, in which k was seen and observed still (s_M = No, not
+/// filled): where it rested. (At most 15, as rest_position_from(): it reads a bounded stretch of
+/// the past, which an Observer on an endless stream needs to release the rest.)
+HIFES_INLINE std::optional<double> rest_height_before(const InferenceState& s, ObjectIndex k,
+                                                      std::size_t before)
+#if HIFES_BODIES
+{
+  const auto& m = s.states.object(k).movement;
+  const auto resting = [&](std::size_t n) {
+    return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(k, n);
+  };
+  const std::size_t lo = s.first_frame();  // the frames held (drop_before())
+  std::size_t b = before;
+  while (b > lo && !resting(b - 1)) --b;
+  if (b == lo && lo > 0 && b < s.frame_count() && !s.rec(k, b)) {
+    // in an unseen run begun before the frames held: the rest before it, as the frames released had it
+    if (const auto* released = s.released_run(k)) return released->rest;
+  }
+  std::vector<double> z;
+  while (z.size() < 15 && b > 0 && resting(b - 1)) z.push_back(s.position[k][--b].z());
+  if (z.size() < 3) return std::nullopt;  // never seen at rest before
+  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+  return z[z.size() / 2];
+}
+#else
+    ;
+#endif
+
+/// The first frame rest_height_before(s, k, @p before) reads (not before s.first_frame()).
+HIFES_INLINE std::size_t rest_reads_from(const InferenceState& s, ObjectIndex k, std::size_t before)
+#if HIFES_BODIES
+{
+  const auto& m = s.states.object(k).movement;
+  const auto resting = [&](std::size_t n) {
+    return m[n] == Movement::No && m.source(n) == Source::Observed && s.rec(k, n);
+  };
+  const std::size_t lo = s.first_frame();
+  std::size_t b = std::min(before, s.frame_count());
+  while (b > lo && !resting(b - 1)) --b;
+  if (b == lo && lo > 0 && b < s.frame_count() && !s.rec(k, b) && s.released_run(k) != nullptr)
+    return before;  // what it reads before the frames held, the frames released gave (ReleasedUnseen::rest)
+  for (std::size_t z = 0; b > lo && resting(b - 1) && z < 15; ++z) --b;
+  return b > 0 ? b - 1 : 0;  // and the frame before, which ends the run
+}
+#else
+    ;
+#endif
+
+/// What the frames of k's unseen run holding @p h would leave to InferenceState::ReleasedUnseen
+/// were they released (release_state()): from where it began, whether something hid it in it,
+/// whether the seen run before it lasted more than gate_blip, and the rest before it.
+HIFES_INLINE InferenceState::ReleasedUnseen released_unseen_at(const InferenceState& s, ObjectIndex k,
+                                                               std::size_t h, bool with_rest = true)
+#if HIFES_BODIES
+{
+  const std::size_t first = s.first_frame();
+  InferenceState::ReleasedUnseen r;
+  r.open = true;
+  std::size_t x = h;
+  while (x > first && !s.rec(k, x - 1)) --x;
+  for (std::size_t t = x; t < h && !r.hidden; ++t) r.hidden = s.occluder[k][t] != no_object;
+  if (const auto* old = x == first && first > 0 && !s.rec(k, first) ? s.released_run(k) : nullptr) {
+    r.start = old->start, r.hidden = r.hidden || old->hidden, r.seen_long = old->seen_long,
+    r.rest = old->rest;
+    return r;
+  }
+  r.start = x;
+  if (x > first) {
+    const auto& times = s.states.times();
+    std::size_t s0 = x - 1;  // the seen run before, walked back as far as it takes
+    while (s0 > first && s.rec(k, s0 - 1) && times[x - 1] - times[s0] <= s.params.gate_blip) --s0;
+    r.seen_long = times[x - 1] - times[s0] > s.params.gate_blip;
+    if (with_rest) r.rest = rest_height_before(s, k, x);
+  }
+  return r;
+}
+#else
+    ;
+#endif
+
+/// Whether the history may be released inside @p k's unseen run holding @p h: K4 and the settled
+/// scan leave a run that something hides in to K5 and stop at a seen run longer than gate_blip
+/// before it, a later stop of k reads back only to its last motion (k is still here) and the
+/// rest before the run: all of it kept by InferenceState::ReleasedUnseen.
+HIFES_INLINE bool released_unseen_ok(const InferenceState& s, ObjectIndex k, std::size_t h)
+#if HIFES_BODIES
+{
+  if (s.states.object(k).movement[h] != Movement::No) return false;
+  const auto r = released_unseen_at(s, k, h, false);
+  if (!r.hidden || !r.seen_long || r.start == 0) return false;
+  // the rest before it lies in the frames held (or was kept)
+  return r.start < s.first_frame() || rest_reads_from(s, k, r.start) >= s.first_frame();
+}
+#else
+    ;
+#endif
+
+/// What the frames of the One-way(@p front) run of @p ps holding @p h would leave to
+/// InferenceState::ReleasedOneWay were they released.
+HIFES_INLINE InferenceState::ReleasedOneWay released_one_way_at(const InferenceState& s, const PairStates& ps,
+                                                                ObjectIndex front, std::size_t h)
+#if HIFES_BODIES
+{
+  const std::size_t first = s.first_frame();
+  InferenceState::ReleasedOneWay r;
+  std::size_t x = h;
+  while (x > first && ps.hierarchy[x - 1].is_one_way(front)) --x;
+  const auto* old =
+      x == first && first > 0 ? s.released_one_way_run(ps.pair.first, ps.pair.second, front) : nullptr;
+  if (old != nullptr) {
+    r = *old;
+  } else {
+    r.start = x;
+  }
+  r.open = true;
+  r.front = front;
+  const auto& ma = s.states.object(front).movement;
+  std::size_t t = old != nullptr ? first : x;
+  if (!r.m) {
+    while (t < h && ma[t] != Movement::No) ++t;
+    if (t < h) r.m = t, r.at_m = s.estimate(front, t);
+  }
+  if (r.m) {
+    for (std::size_t u = std::max(*r.m, t); u < h; ++u) {
+      r.moved = std::max(r.moved, (s.estimate(front, u) - r.at_m).norm());
+      r.settled = r.settled && (s.rec(front, u) || ma[u] == Movement::No);
+      if (!r.moving && ma[u] != Movement::No) r.moving = u;
+    }
+  }
+  return r;
+}
+#else
+    ;
+#endif
+
+/// Whether the history may be released inside that run: K5 reads the front's moves from where
+/// it was still, which InferenceState::ReleasedOneWay keeps; the settled scan reads where it
+/// first moved after, unless it moved more than a_disp (decided): so not while it has moved
+/// less.
+HIFES_INLINE bool released_one_way_ok(const InferenceState& s, const PairStates& ps, ObjectIndex front,
+                                      std::size_t h)
+#if HIFES_BODIES
+{
+  const auto r = released_one_way_at(s, ps, front, h);
+  return !r.m || !r.moving || r.moved > s.params.a_disp;
+}
+#else
+    ;
+#endif
+
+/// Releases the frames of @p s before @p n (InferenceState::drop_before()), keeping what the runs
+/// that hold @p n showed before it (InferenceState::ReleasedUnseen, ReleasedOneWay): an Observer's
+/// history, released up to the horizon knowledge_horizon() and the others allow.
+HIFES_INLINE void release_state(InferenceState& s, std::size_t n)
+#if HIFES_BODIES
+{
+  n = std::min(n, s.frame_count());
+  if (n <= s.first_frame()) return;
+  std::vector<InferenceState::ReleasedUnseen> unseen(s.object_count());
+  for (ObjectIndex k = 0; k < s.object_count(); ++k) {
+    if (!s.rec(k, n)) unseen[k] = released_unseen_at(s, k, n);
+  }
+  std::vector<std::pair<std::size_t, InferenceState::ReleasedOneWay>> one_way;
+  for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
+    const PairStates& ps = s.states.stored_at(i);
+    if (ps.hierarchy[n].is_one_way())
+      one_way.emplace_back(pair_index(ps.pair, s.object_count()),
+                           released_one_way_at(s, ps, ps.hierarchy[n].front, n));
+  }
+  s.released_unseen = std::move(unseen);
+  s.released_one_way = std::move(one_way);
+  s.drop_before(n);
+}
+#else
+    ;
+#endif
+
+HIFES_INLINE std::size_t releasable_at_or_before(const InferenceState& s, std::size_t h);
+
 /// The first frame that the knowledge brought up to date in place from @p from
 /// (run_knowledge_in_place() on @p s, whose frames before @p from are final, with any frames
 /// after) may read: the frames before it may be released (InferenceState::drop_before()) and it
@@ -1131,23 +1373,39 @@ HIFES_INLINE std::size_t knowledge_horizon(const InferenceState& s, std::size_t 
     }
   }
   const auto& times = s.states.times();
+  const std::size_t first = s.first_frame();
   std::size_t h = from - 1;
-  while (h > s.first_frame() && times[from - 1] - times[h - 1] <= 2.0 * s.params.gap_max) --h;
-  if (h > s.first_frame()) --h;
-  for (bool lowered = true; lowered && h > s.first_frame();) {
+  while (h > first && times[from - 1] - times[h - 1] <= 2.0 * s.params.gap_max) --h;
+  if (h > first) --h;
+  return releasable_at_or_before(s, h);
+}
+#else
+    ;
+#endif
+
+/// The latest frame at or before @p h at which the history of @p s may be released as far as its
+/// runs go: one that holds it is released into only where what reads it later reads what
+/// release_state() keeps (released_unseen_ok(), released_one_way_ok()); else before the run.
+HIFES_INLINE std::size_t releasable_at_or_before(const InferenceState& s, std::size_t h)
+#if HIFES_BODIES
+{
+  const std::size_t first = s.first_frame(), no = s.object_count();
+  h = std::min(h, s.frame_count() > 0 ? s.frame_count() - 1 : 0);
+  for (bool lowered = true; lowered && h > first;) {
     lowered = false;
     for (ObjectIndex k = 0; k < no; ++k) {
       std::size_t n = h;
-      while (n > s.first_frame() && !s.rec(k, n)) --n;
-      if (n < h) h = n, lowered = true;
+      while (n > first && !s.rec(k, n)) --n;
+      if (n < h && !released_unseen_ok(s, k, h)) h = n, lowered = true;
     }
     for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
-      const auto& hh = s.states.stored_at(i).hierarchy;
+      const auto& ps = s.states.stored_at(i);
+      const auto& hh = ps.hierarchy;
       if (!hh[h].is_one_way()) continue;
       const ObjectIndex front = hh[h].front;
       std::size_t n = h;
-      while (n > s.first_frame() && hh[n].is_one_way(front)) --n;
-      if (n < h) h = n, lowered = true;
+      while (n > first && hh[n].is_one_way(front)) --n;
+      if (n < h && !released_one_way_ok(s, ps, front, h)) h = n, lowered = true;
     }
   }
   return h;

@@ -33,11 +33,12 @@ struct ObserverOptions {
   /// A smaller period reports events sooner (by at most this much) and costs more.
   double period = 0.5;
   /// Release the history no later evaluation reads (Observer::first_held_frame()): memory that
-  /// stays bounded on an endless stream whose objects are each seen again now and then (an
-  /// object out of sight, or hidden, holds the history from where it vanished). The events,
-  /// relations, usages, goals and warnings stay those of observe() on the whole stream; result()'s
-  /// state then holds the frames from its first_frame() on. Not with ObserveOptions::strict (a
-  /// refusal mid-stream leaves an evaluation that could only start again from the first frame).
+  /// stays bounded on an endless stream, but where an object out of view with nothing hiding it,
+  /// or one not yet seen, holds the history from where it vanished (docs/algorithm.md, "An
+  /// endless stream"). The events, relations, usages, goals and warnings stay those of observe() on the
+  /// whole stream; result()'s state then holds the frames from its first_frame() on. Not with
+  /// ObserveOptions::strict (a refusal mid-stream leaves an evaluation that could only start again
+  /// from the first frame).
   bool release_history = false;
 };
 
@@ -129,10 +130,14 @@ class SettledScan {
         tail_(2.0 * p_.v_window + p_.gap_max + p_.gate_blip + p_.gate_isolation) {}
 
   // @p read_from (if not null): the first frame the scan read (walk_back()'s; the K5 runs it reads
-  // are knowledge_horizon()'s).
-  Settled run(std::size_t* read_from = nullptr) const {
+  // are knowledge_horizon()'s), but for the seen runs it stopped at right before a run in which
+  // something hid the object: those in @p hidden_reads (object, first frame read), if not null
+  // (released into that run, the scan reads what release_state() kept of it instead).
+  Settled run(std::size_t* read_from = nullptr,
+              std::vector<std::pair<ObjectIndex, std::size_t>>* hidden_reads = nullptr) const {
     const std::size_t nf = s_.frame_count();
     read_from_ = nf;
+    hidden_reads_.clear();
     Settled out;
     out.movement.assign(s_.object_count(), nf);
     if (nf == 0) return out;
@@ -152,6 +157,11 @@ class SettledScan {
     // follows the one above).
     while (k5_pass(out)) {
     }
+    if (hidden_reads != nullptr) {
+      *hidden_reads = hidden_reads_;
+    } else {
+      for (const auto& [k, n] : hidden_reads_) read_from_ = std::min(read_from_, n);
+    }
     if (read_from != nullptr) *read_from = read_from_;
     return out;
   }
@@ -165,13 +175,21 @@ class SettledScan {
   std::size_t walk_back(ObjectIndex k, std::size_t& movement) const {
     const std::size_t nf = s_.frame_count();
     std::size_t x = nf, earliest = nf;
+    bool after_hidden = false;  // the last run walked was unseen, with something hiding k in it
     while (x > 0) {
       if (!s_.rec(k, x - 1)) {
         const std::size_t e = x;  // an unseen run [x, e), open or before a seen run that may change
-        while (x > 0 && !s_.rec(k, x - 1)) --x;
-        bool hidden = false;  // K4 leaves a run in which something hides k to K5
+        const std::size_t lo = s_.first_frame();
+        while (x > lo && !s_.rec(k, x - 1)) --x;
+        // begun before the frames held: what the frames released showed of it
+        const InferenceState::ReleasedUnseen* released = x == lo ? s_.released_run(k) : nullptr;
+        bool hidden =
+            released != nullptr && released->hidden;  // K4 leaves a run in which something hides k to K5
         for (std::size_t t = x; t < e && !hidden; ++t) hidden = s_.occluder[k][t] != no_object;
-        if (!hidden && x > 0 && (e == nf || in_tail(e))) movement = std::min(movement, x);
+        const std::size_t start = released != nullptr ? released->start : x;
+        if (!hidden && start > 0 && (e == nf || in_tail(e))) movement = std::min(movement, start);
+        if (released != nullptr && released->seen_long) break;  // the seen run before it stops the walk
+        after_hidden = hidden;
         continue;
       }
       // The seen run [s0, x), walked back only as far as it takes to know it is long and began
@@ -180,9 +198,13 @@ class SettledScan {
       const auto stops = [&] { return times_[x - 1] - times_[s0] > p_.gate_blip && !in_tail(s0); };
       while (s0 > 0 && s_.rec(k, s0 - 1) && !stops()) --s0;
       if (stops()) {
-        read_from_ = std::min(read_from_, s0);
+        if (after_hidden)
+          hidden_reads_.emplace_back(k, s0);
+        else
+          read_from_ = std::min(read_from_, s0);
         break;
       }
+      after_hidden = false;
       earliest = x = s0;
     }
     if (x == 0) read_from_ = 0;
@@ -207,20 +229,25 @@ class SettledScan {
       const std::size_t lo = std::min({mov[ps.pair.first], mov[ps.pair.second], out.frame});
       for_each_k5_run(
           s_, ps,
-          [&](ObjectIndex a, ObjectIndex b, std::size_t n, std::size_t e, std::size_t m) {
+          [&](ObjectIndex a, ObjectIndex b, std::size_t n, std::size_t e, std::size_t m,
+              const InferenceState::ReleasedOneWay* released) {
             const std::size_t final_a = mov[a];               // a's movement and estimate are final before it
             if (final_a < e) lower(b, std::max(n, final_a));  // b's estimate follows a's
             if (m == e) return;                               // K5 fills from m
-            double moved = 0.0;
-            for (std::size_t t = m; t < std::min(e, final_a); ++t)
-              moved = std::max(moved, (s_.estimate(a, t) - s_.estimate(a, m)).norm());
+            // (the frames released, before the first held: what they showed)
+            const bool before = released != nullptr && m < s_.first_frame();
+            double moved = before ? released->moved : 0.0;
+            const Eigen::Vector3d at_m = before ? released->at_m : s_.estimate(a, m);
+            for (std::size_t t = before ? s_.first_frame() : m; t < std::min(e, final_a); ++t)
+              moved = std::max(moved, (s_.estimate(a, t) - at_m).norm());
             const bool open = e == nf || in_tail(e) || e >= out.frame;
             // Moved more than a_disp: decided, b moves as a does (final where a's
             // movement is). Else, undecided: final only where a is still (K5 gives No
             // there either way).
             if (moved > p_.a_disp || (!open && final_a >= e)) return;
             const auto& ma = s_.states.object(a).movement;
-            std::size_t t = m;
+            if (before && released->moving) return lower(b, *released->moving);
+            std::size_t t = before ? s_.first_frame() : m;
             while (t < std::min(e, final_a) && ma[t] == Movement::No) ++t;
             lower(b, t);
           },
@@ -233,16 +260,18 @@ class SettledScan {
   const std::vector<double>& times_;
   const Parameters& p_;
   double tail_;
-  mutable std::size_t read_from_ = 0;  // run()'s read_from
+  mutable std::size_t read_from_ = 0;                                      // run()'s read_from
+  mutable std::vector<std::pair<ObjectIndex, std::size_t>> hidden_reads_;  // and its hidden_reads
 };
 #endif
 
-/// How far the state @p s of an observed prefix is final (SettledScan); @p read_from (if not
-/// null): the first frame it read.
-HIFES_INLINE Settled settled_state(const InferenceState& s, std::size_t* read_from = nullptr)
+/// How far the state @p s of an observed prefix is final (SettledScan); @p read_from and
+/// @p hidden_reads (if not null): the first frame it read (SettledScan::run()).
+HIFES_INLINE Settled settled_state(const InferenceState& s, std::size_t* read_from = nullptr,
+                                   std::vector<std::pair<ObjectIndex, std::size_t>>* hidden_reads = nullptr)
 #if HIFES_BODIES
 {
-  return SettledScan(s).run(read_from);
+  return SettledScan(s).run(read_from, hidden_reads);
 }
 #else
     ;
@@ -724,6 +753,8 @@ class Observer {
   std::size_t horizon(std::size_t read_from) const;
   // Releases the history before @p h in the state, the caches and the track.
   void release(std::size_t h);
+  std::vector<std::pair<ObjectIndex, std::size_t>>
+      hidden_reads_;  // the last settled scan's (SettledScan::run())
 
   ObserverOptions options_;
   TrackSequence<Scalar> seq_;
@@ -800,7 +831,7 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
     settled_.frame = nf;
     settled_.movement.assign(seq_.object_count(), nf);
   } else {
-    settled_ = detail::settled_state(result_.state, &read_from);
+    settled_ = detail::settled_state(result_.state, &read_from, &hidden_reads_);
   }
   std::vector<CertainEvent> out;
   std::size_t stop_frame = nf, stop_object = 0;  // the stop last judged (a Load or Box follows it)
@@ -877,6 +908,14 @@ std::size_t Observer<Scalar>::horizon(std::size_t read_from) const {
   std::size_t lo = fin;
   while (lo > s.first_frame() && s.states.time(fin - 1) - s.states.time(lo - 1) <= 2.0 * s.params.gap_max)
     --lo;
+  // What is read before an unseen run in which something hides an object (the rest before it,
+  // the scan's stop before it) is read only if the history is not released into that run (then
+  // release_state() keeps it): (object, first frame read), checked once h is known.
+  std::vector<std::pair<ObjectIndex, std::size_t>> conditional = hidden_reads_;
+  const auto unseen_from = [&](ObjectIndex k, std::size_t n) {  // the start of k's unseen run holding n-1
+    while (n > s.first_frame() && !s.rec(k, n - 1)) --n;
+    return n;
+  };
   const auto& events = result_.events;
   const auto& reach = caches_.events.reach;
   for (std::size_t i = 0; i < events.size(); ++i) {
@@ -885,14 +924,25 @@ std::size_t Observer<Scalar>::horizon(std::size_t read_from) const {
                        e.frame >= caches_.task.at || reported_.count(detail::event_key(e)) == 0;
     if (!again) continue;
     if (e.type == EventType::Stop) h = std::min(h, detail::stop_reads_from(s, e.object, e.frame));
-    if (e.type == EventType::Load) h = std::min(h, detail::cover_reads_from(s, e));
+    if (e.type == EventType::Load && e.other) {
+      const ObjectIndex o = *e.other;  // the cover's reads of o, before o's hiding, as below
+      const std::size_t u = unseen_from(o, std::min(e.frame + 1, nf)), r = detail::cover_reads_from(s, e);
+      h = std::min(h, detail::rest_reads_from(s, e.object, e.frame));
+      if (u <= e.frame && r <= u && unseen_from(o, nf) == u)
+        conditional.emplace_back(o, r);
+      else
+        h = std::min(h, r);
+    }
   }
   for (ObjectIndex k = 0; k < s.object_count(); ++k) {
     const std::size_t m = std::min(settled_.frame, settled_.movement[k]);
-    h = std::min(h, detail::stop_reads_from(s, k, m));
-    std::size_t u = nf;  // a later cover over k, hidden since u (its rest before)
-    while (u > s.first_frame() && !s.rec(k, u - 1)) --u;
-    h = std::min(h, detail::rest_reads_from(s, k, u));
+    const std::size_t u = unseen_from(k, nf);  // unseen since u (nf: seen at the end)
+    // its next stop, and a later cover over it (its rest before u)
+    const std::size_t r = std::min(detail::stop_reads_from(s, k, m), detail::rest_reads_from(s, k, u));
+    if (u < nf && r <= u)
+      conditional.emplace_back(k, r);
+    else
+      h = std::min(h, r);
   }
   // The relation tracker kept (its open relations' next steps) and the observer's own.
   for (ObjectIndex k = 0; k < caches_.task.current.size(); ++k) {
@@ -908,12 +958,21 @@ std::size_t Observer<Scalar>::horizon(std::size_t read_from) const {
   // The goals (the frame before the first not final) and the slow-motion scan.
   h = std::min({h, fin - 1, reported_before_ > 0 ? reported_before_ - 1 : 0});
   for (const std::size_t n : caches_.slow.scanned) h = std::min(h, n);
+  // Where a run that holds h is released into, what reads it later must find what release keeps,
+  // and the settled scan's stop before a hidden run is read only if h is not released into it.
+  for (std::size_t last = h + 1; h != last && h > released_;) {
+    last = h;
+    h = detail::releasable_at_or_before(s, h);
+    for (const auto& [k, n] : conditional) {
+      if (!(h > n && !s.rec(k, h) && detail::released_unseen_ok(s, k, h))) h = std::min(h, n);
+    }
+  }
   return std::max(h, released_);
 }
 
 template <typename Scalar>
 void Observer<Scalar>::release(std::size_t h) {
-  result_.state.drop_before(h);
+  detail::release_state(result_.state, h);  // what the runs that hold h showed before it, kept
   caches_.raw.drop_before(h);
   caches_.gate.drop_before(h, seq_);
   if (first_from_) caches_.states.round1.drop_before(h);
