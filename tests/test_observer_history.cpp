@@ -221,14 +221,16 @@ TEST_CASE("online with release_history: what stays hidden for good, then minutes
     CHECK(run.released > scene.frame_count());  // past the hidings
     CHECK(run.most_held < 3000);
   }
-  // Three dishes: the middle one, hidden under the top one as it comes to rest, seems to move
-  // with it for a frame or two, less than a_disp; whether the bottom one moved then K5 tells only
-  // when the middle one moves more than a_disp or the run ends. Until then the history from there
-  // is held (the same reports either way).
-  test::StackScene st;
-  const auto three = left_as_is(test::stack_track({"dish-0", "dish-1", "dish-2"}, st), 3000);
-  const auto run = check_release("three dishes", three);
-  CHECK(run.released < three.frame_count() / 2);
+  // Three and four dishes: the middle ones hidden under the next one while it still comes to rest,
+  // with no s_M there (K5 fills from where the front is still); K5 gives the ones below nothing
+  // there whatever follows, so that does not hold the history either.
+  for (const std::size_t n : {std::size_t{3}, std::size_t{4}}) {
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < n; ++i) names.push_back("dish-" + std::to_string(i));
+    const auto stack = test::stack_track(names, test::StackScene{});
+    const auto run = check_release(std::to_string(n) + " dishes", left_as_is(stack, 3000));
+    CHECK(run.released > stack.frame_count());
+  }
 }
 
 TEST_CASE("online with release_history: what holds the history, and what is refused", "[observer][history]") {

@@ -149,9 +149,10 @@ struct InferenceState {
     std::size_t start = 0;                           ///< its first frame
     std::optional<std::size_t> m;                    ///< the first frame the front was still, if released
     Eigen::Vector3d at_m = Eigen::Vector3d::Zero();  ///< the front's estimate there
-    double moved = 0.0;                 ///< the front's farthest estimate from at_m over [m, first_frame())
-    bool settled = true;                ///< the front seen or still at every frame of [m, first_frame())
-    std::optional<std::size_t> moving;  ///< the first frame of [m, first_frame()) the front was not still
+    double moved = 0.0;                  ///< the front's farthest estimate from at_m over [m, first_frame())
+    bool settled = true;                 ///< the front seen or still at every frame of [m, first_frame())
+    std::optional<std::size_t> moving;   ///< the first frame of [m, first_frame()) the front moved (s_M Yes)
+    std::optional<std::size_t> unknown;  ///< ... and the first its s_M was Unknown
   };
   /// Per object (empty: nothing released).
   std::vector<ReleasedUnseen> released_unseen;
@@ -1293,7 +1294,8 @@ HIFES_INLINE InferenceState::ReleasedOneWay released_one_way_at(const InferenceS
     for (std::size_t u = std::max(*r.m, t); u < h; ++u) {
       r.moved = std::max(r.moved, (s.estimate(front, u) - r.at_m).norm());
       r.settled = r.settled && (s.rec(front, u) || ma[u] == Movement::No);
-      if (!r.moving && ma[u] != Movement::No) r.moving = u;
+      if (!r.moving && ma[u] == Movement::Yes) r.moving = u;
+      if (!r.unknown && ma[u] == Movement::Unknown) r.unknown = u;
     }
   }
   return r;
@@ -1311,7 +1313,7 @@ HIFES_INLINE bool released_one_way_ok(const InferenceState& s, const PairStates&
 #if HIFES_BODIES
 {
   const auto r = released_one_way_at(s, ps, front, h);
-  return !r.m || !r.moving || r.moved > s.params.a_disp;
+  return !r.m || r.moved > s.params.a_disp || (!r.moving && (!r.unknown || !r.settled));
 }
 #else
     ;

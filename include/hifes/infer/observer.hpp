@@ -236,19 +236,31 @@ class SettledScan {
             if (m == e) return;                               // K5 fills from m
             // (the frames released, before the first held: what they showed)
             const bool before = released != nullptr && m < s_.first_frame();
+            const auto& ma = s_.states.object(a).movement;
             double moved = before ? released->moved : 0.0;
+            // K5's `settled` (a seen or still at every frame of the run) false for good
+            bool unsettled = before && !released->settled;
             const Eigen::Vector3d at_m = before ? released->at_m : s_.estimate(a, m);
-            for (std::size_t t = before ? s_.first_frame() : m; t < std::min(e, final_a); ++t)
+            for (std::size_t t = before ? s_.first_frame() : m; t < std::min(e, final_a); ++t) {
               moved = std::max(moved, (s_.estimate(a, t) - at_m).norm());
+              unsettled = unsettled || (!s_.rec(a, t) && ma[t] != Movement::No);
+            }
             const bool open = e == nf || in_tail(e) || e >= out.frame;
             // Moved more than a_disp: decided, b moves as a does (final where a's
             // movement is). Else, undecided: final only where a is still (K5 gives No
-            // there either way).
+            // there either way), and where a's s_M is Unknown once `settled` is false for
+            // good (K5 gives nothing there either way).
             if (moved > p_.a_disp || (!open && final_a >= e)) return;
-            const auto& ma = s_.states.object(a).movement;
-            if (before && released->moving) return lower(b, *released->moving);
+            if (before) {
+              std::optional<std::size_t> first = released->moving;  // the first such frame released
+              if (!unsettled && released->unknown && (!first || *released->unknown < *first))
+                first = released->unknown;
+              if (first) return lower(b, *first);
+            }
             std::size_t t = before ? s_.first_frame() : m;
-            while (t < std::min(e, final_a) && ma[t] == Movement::No) ++t;
+            while (t < std::min(e, final_a) &&
+                   (ma[t] == Movement::No || (unsettled && ma[t] == Movement::Unknown)))
+              ++t;
             lower(b, t);
           },
           lo > 0 ? lo - 1 : 0);
