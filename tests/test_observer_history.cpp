@@ -182,6 +182,38 @@ TEST_CASE("online with release_history: the frames held stay bounded while the s
   WARN("held at most " << run.most_held << " of " << seq.frame_count() << " frames");
 }
 
+TEST_CASE("online with release_history: a crowd missed somewhere at every frame stays bounded",
+          "[observer][history]") {
+  // Two minutes of a room with 40 objects standing apart, each missed a fifth of its frames (1-3
+  // frames at a time): about eight are unseen at any frame, hardly a frame has none. An unseen run
+  // that ended before anything reads does not hold the history (it held it all: each run sent the
+  // release to the frame before it, and that frame lay in another run).
+  const auto crowd = test::crowd_session(4, 40, 120.0);
+  const std::size_t still_from = crowd.object_count() - 40;
+  test::Seq seq = crowd.header();
+  std::size_t unseen = 0, clear = 0;
+  std::vector<std::size_t> missed_until(crowd.object_count(), 0);  // per object: missed before it
+  for (std::size_t n = 0; n < crowd.frame_count(); ++n) {
+    auto row = history_frame(crowd, n);
+    std::size_t here = 0;
+    for (std::size_t k = still_from; k < row.size(); ++k) {
+      const std::uint64_t i = 977 * n + 13 * k;
+      // a run of 1-3 missed frames begins at a tenth of the frames
+      if (n >= missed_until[k] && test::hand_noise(i) > 0.8) missed_until[k] = n + 1 + i % 3;
+      if (n < missed_until[k] || !row[k].recognized) row[k] = hifes::Observation<double>::unseen(), ++here;
+    }
+    unseen += here;
+    clear += here == 0;
+    seq.append_frame(crowd.time(n), row);
+  }
+  INFO("unseen " << unseen << " of " << 40 * seq.frame_count() << ", frames with none " << clear);
+  REQUIRE(unseen > 6 * seq.frame_count());  // more than six a frame
+  REQUIRE(clear < seq.frame_count() / 1000);
+  const auto run = check_release("a crowd often missed", seq);
+  CHECK(run.most_held < 1000);
+  CHECK(run.released + 1000 > seq.frame_count());
+}
+
 // @p seq, then @p frames more of its last frame at 30 Hz, 1 mm of noise on what is seen: a scene
 // left as it is.
 test::Seq left_as_is(const test::Seq& seq, std::size_t frames) {

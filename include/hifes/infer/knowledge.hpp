@@ -1346,7 +1346,8 @@ HIFES_INLINE void release_state(InferenceState& s, std::size_t n)
     ;
 #endif
 
-HIFES_INLINE std::size_t releasable_at_or_before(const InferenceState& s, std::size_t h);
+HIFES_INLINE std::size_t releasable_at_or_before(const InferenceState& s, std::size_t h,
+                                                 std::optional<std::size_t> reads_from = std::nullopt);
 
 /// The first frame that the knowledge brought up to date in place from @p from
 /// (run_knowledge_in_place() on @p s, whose frames before @p from are final, with any frames
@@ -1388,16 +1389,25 @@ HIFES_INLINE std::size_t knowledge_horizon(const InferenceState& s, std::size_t 
 /// The latest frame at or before @p h at which the history of @p s may be released as far as its
 /// runs go: one that holds it is released into only where what reads it later reads what
 /// release_state() keeps (released_unseen_ok(), released_one_way_ok()); else before the run.
-HIFES_INLINE std::size_t releasable_at_or_before(const InferenceState& s, std::size_t h)
+/// Nothing reads before @p reads_from (default @p h) but what walks back over a run holding a frame
+/// it reads: an unseen run that ended before it (its object seen again since) is read by nothing
+/// later, and is released into. (Else, in a crowd with a few objects missed at every frame, each
+/// run would send the frame before the next one, down to a frame at which nothing is missed.)
+HIFES_INLINE std::size_t releasable_at_or_before(const InferenceState& s, std::size_t h,
+                                                 std::optional<std::size_t> reads_from)
 #if HIFES_BODIES
 {
   const std::size_t first = s.first_frame(), no = s.object_count();
   h = std::min(h, s.frame_count() > 0 ? s.frame_count() - 1 : 0);
+  const std::size_t read = std::min(reads_from.value_or(h), s.frame_count());
   for (bool lowered = true; lowered && h > first;) {
     lowered = false;
     for (ObjectIndex k = 0; k < no; ++k) {
-      std::size_t n = h;
+      if (s.rec(k, h)) continue;
+      std::size_t n = h, e = h + 1;
       while (n > first && !s.rec(k, n)) --n;
+      while (e < read && !s.rec(k, e)) ++e;
+      if (e < read) continue;  // seen again before anything reads
       if (n < h && !released_unseen_ok(s, k, h)) h = n, lowered = true;
     }
     for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {

@@ -972,9 +972,10 @@ std::size_t Observer<Scalar>::horizon(std::size_t read_from) const {
   for (const std::size_t n : caches_.slow.scanned) h = std::min(h, n);
   // Where a run that holds h is released into, what reads it later must find what release keeps,
   // and the settled scan's stop before a hidden run is read only if h is not released into it.
+  const std::size_t reads_from = h;  // what the stages above read
   for (std::size_t last = h + 1; h != last && h > released_;) {
     last = h;
-    h = detail::releasable_at_or_before(s, h);
+    h = detail::releasable_at_or_before(s, h, reads_from);
     for (const auto& [k, n] : conditional) {
       if (!(h > n && !s.rec(k, h) && detail::released_unseen_ok(s, k, h))) h = std::min(h, n);
     }
