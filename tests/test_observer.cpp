@@ -402,6 +402,50 @@ TEST_CASE("online: an object out of view holds back its own events until it is s
   CHECK(later_start);
 }
 
+TEST_CASE("online: an object out of view for a minute holds back its own values only", "[observer]") {
+  // A cup at rest is lifted out of view at 5 s and comes back at 65 s, 0.4 m away, where it was,
+  // or never; a plate slides twice meanwhile, a dish stands apart. K4 decides the cup's s_M over
+  // the minute only when it is seen again: until then the cup's own events wait (Settled::all()
+  // stays at its vanishing), but the knowledge goes on in place from the others' settled frame
+  // (Settled::knowledge) and fills the cup's run whole when it ends, as observe() does
+  // (test::away_for_a_minute(); with the history released: tests/test_observer_history.cpp).
+  for (const int back : {0, 1, 2}) {  // moved, in place, never
+    std::size_t gone = 0, mid = 0;
+    const auto seq = test::away_for_a_minute(back, &gone, &mid);
+    const std::string name = back == 0 ? "moved" : back == 1 ? "in place" : "never back";
+    (void)check_online("cup out of view for a minute, " + name, seq);
+    Observer obs(header_of(seq));
+    double plate_started = -1.0;
+    for (std::size_t n = 0; n <= mid; ++n) {
+      for (const auto& c : obs.push(seq.time(n), frame_of(seq, n))) {
+        if (c.event.object == 1 && c.event.type == hifes::EventType::Start && plate_started < 0.0)
+          plate_started = c.certain_time;
+      }
+    }
+    INFO(name << ": the cup vanished at frame " << gone << "; at 50 s settled " << obs.settled().frame
+              << ", all " << obs.settled_frame() << ", knowledge " << obs.settled().knowledge);
+    CHECK(obs.settled_frame() <= gone);               // the cup's values wait
+    CHECK(obs.settled().reset[0] == gone);            // from its vanishing on
+    CHECK(obs.settled().knowledge > gone + 30 * 15);  // the knowledge does not
+    CHECK(plate_started > 20.0);                      // the plate's events are reported
+    CHECK(plate_started < 30.0);
+    // Around its return (K4 fills the minute before the knowledge's start) each evaluation's
+    // result is observe() of the frames so far: the state and the values filled by each rule.
+    test::Seq prefix = header_of(seq);
+    for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+      prefix.append_frame(seq.time(n), frame_of(seq, n));
+      const std::size_t evaluations = obs.evaluations();
+      if (n > mid) (void)obs.push(seq.time(n), frame_of(seq, n));
+      if (n <= mid || obs.evaluations() == evaluations || seq.time(n) < 64.0 || seq.time(n) > 68.0) continue;
+      const auto want = hifes::observe(prefix);
+      INFO("at " << seq.time(n) << " s");
+      CHECK(obs.result().knowledge.filled == want.knowledge.filled);
+      CHECK(obs.result().state.states == want.state.states);
+      CHECK(obs.result().events == want.events);
+    }
+  }
+}
+
 TEST_CASE("online: the per-frame tables grow by a quarter, not by doubling", "[observer]") {
   // Hundreds of tables doubling leave the allocator holes it keeps (detail/grow.hpp): an
   // Observer's tables keep at most a quarter more room than they have frames.

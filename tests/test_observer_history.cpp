@@ -214,6 +214,14 @@ TEST_CASE("online with release_history: a crowd missed somewhere at every frame 
   CHECK(run.released + 1000 > seq.frame_count());
 }
 
+TEST_CASE("online with release_history: an object out of view for a minute, filled whole when it is back",
+          "[observer][history]") {
+  // The knowledge goes on in place past the cup's vanishing and fills its minute unseen when it
+  // is seen again (Settled::reset): the same reports, state and values filled as keeping all.
+  for (const int back : {0, 1, 2})
+    (void)check_release("away for a minute, " + std::to_string(back), test::away_for_a_minute(back));
+}
+
 // @p seq, then @p frames more of its last frame at 30 Hz, 1 mm of noise on what is seen: a scene
 // left as it is.
 test::Seq left_as_is(const test::Seq& seq, std::size_t frames) {

@@ -360,10 +360,27 @@ struct EventCache {
 /// Why a kept event is right: a start or stop at n < from reads s_M at n - 1 and n; a LOAD or BOX,
 /// the stored pairs' values and the estimates up to its reach; and a pair stored since was never
 /// Near before from, which every LOAD, BOX and support needs at a frame it reads.
+/// @p object_from (if not null): per object, a frame at or before @p from before which its s_M is
+/// final (Settled::reset: an open unseen run K4 fills whole when it ends): its transitions are
+/// found anew from there, and a stop of an object stored with it is classified anew if it read
+/// from there on.
 HIFES_INLINE std::vector<Event> extract_events_from(const InferenceState& s, EventCache& cache,
-                                                    std::size_t from)
+                                                    std::size_t from,
+                                                    const std::vector<std::size_t>* object_from = nullptr)
 #if HIFES_BODIES
 {
+  const std::size_t no = s.object_count();
+  if (object_from != nullptr && object_from->size() != no) object_from = nullptr;
+  // own[k]: k's transitions before it kept; keep[k]: k's stops that read only frames before it kept
+  std::vector<std::size_t> own(no, from), keep(no, from);
+  if (object_from != nullptr) {
+    for (ObjectIndex k = 0; k < no; ++k) own[k] = keep[k] = std::min(from, (*object_from)[k]);
+    for (std::size_t i = 0; i < s.states.stored_pair_count(); ++i) {
+      const auto [a, b] = s.states.stored_at(i).pair;
+      keep[a] = std::min(keep[a], own[b]);
+      keep[b] = std::min(keep[b], own[a]);
+    }
+  }
   std::vector<Event> kept, found;
   std::vector<std::size_t> kept_reach, found_reach;
   const auto stop = [&](ObjectIndex k, std::size_t n) {
@@ -378,8 +395,8 @@ HIFES_INLINE std::vector<Event> extract_events_from(const InferenceState& s, Eve
   if (from > 0 && cache.reach.size() == cache.events.size()) {
     for (std::size_t i = 0; i < cache.events.size(); ++i) {
       const Event& e = cache.events[i];
-      if (e.frame >= from) continue;  // found anew below
-      if (cache.reach[i] < from) {
+      if (e.frame >= own[e.object]) continue;  // found anew below
+      if (cache.reach[i] < (e.type == EventType::Start ? own[e.object] : keep[e.object])) {
         kept.push_back(e);
         kept_reach.push_back(cache.reach[i]);
       } else if (e.type == EventType::Stop) {
@@ -387,11 +404,11 @@ HIFES_INLINE std::vector<Event> extract_events_from(const InferenceState& s, Eve
       }
     }
   } else {
-    from = 0;
+    std::fill(own.begin(), own.end(), 0);
   }
   for (ObjectIndex k = 0; k < s.object_count(); ++k) {
     const auto& m = s.states.object(k).movement;
-    for (std::size_t n = std::max<std::size_t>(from, 1); n < m.size(); ++n) {
+    for (std::size_t n = std::max<std::size_t>(own[k], 1); n < m.size(); ++n) {
       if (m[n - 1] == Movement::No && m[n] == Movement::Yes) {
         found.push_back({EventType::Start, k, std::nullopt, n, s.states.time(n)});
         found_reach.push_back(n);

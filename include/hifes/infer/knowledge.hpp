@@ -1014,8 +1014,11 @@ HIFES_INLINE KnowledgeReport run_knowledge_from(InferenceState& s, const Knowled
 /// (brought up to date in place by run_knowledge_in_place()) and the frame before which that is
 /// final (its Settled::all()); none: from the start.
 struct KnowledgeStart {
-  InferenceState* done = nullptr;                     ///< the last evaluation's state, or null
-  std::size_t from = 0;                               ///< frames before it are final in it
+  InferenceState* done = nullptr;  ///< the last evaluation's state, or null
+  std::size_t from = 0;            ///< frames before it are final in it
+  /// Per object (or empty): s_M reset and filled anew from here where before `from` (an open
+  /// unseen run K4 decides at its end: Settled::reset); the events and the task go on from there.
+  std::vector<std::size_t> movement_from;
   std::array<std::size_t, filling_sources> filled{};  ///< its values filled (KnowledgeReport::filled)
   bool resolved = false;  ///< `from` walked back and `prefix` counted (at the first run)
   SourceCounts prefix{};  ///< the sources of done's values before `from`
@@ -1041,7 +1044,8 @@ using PositionFill = std::function<void(ObjectIndex, std::size_t, FrameVector<Ei
 /// parameters or frames; other recognizability before @p from).
 HIFES_INLINE bool sync_final(InferenceState& done, const InferenceState& raw,
                              const std::vector<std::size_t>& dirty, std::size_t from,
-                             const PositionFill& fill = {})
+                             const PositionFill& fill = {},
+                             const std::vector<std::size_t>* movement_from = nullptr)
 #if HIFES_BODIES
 {
   const std::size_t no = raw.object_count(), nf = raw.frame_count(), old = done.frame_count();
@@ -1067,7 +1071,8 @@ HIFES_INLINE bool sync_final(InferenceState& done, const InferenceState& raw,
     const std::size_t d = first(k);
     auto& o = done.states.object(k);
     o.recognizability.assign_from(raw.states.object(k).recognizability, d);
-    o.movement.assign_from(raw.states.object(k).movement, from);
+    o.movement.assign_from(raw.states.object(k).movement,
+                           movement_from != nullptr ? std::min(from, (*movement_from)[k]) : from);
     if (fill) {
       fill(k, d, done.position[k]);
     } else {
@@ -1154,8 +1159,32 @@ HIFES_INLINE std::optional<KnowledgeReport> run_knowledge_in_place(KnowledgeStar
   HIFES_REQUIRE(start.from >= done.first_frame(),
                 "run_knowledge_in_place: the knowledge would start at frame " + std::to_string(start.from) +
                     ", before the frames held (from " + std::to_string(done.first_frame()) + ")");
-  if (!sync_final(done, raw, dirty, start.from, fill)) return std::nullopt;
+  // Objects whose s_M is reset from before `from` (an open unseen run, filled whole by K4 when it
+  // ends): the counts of their values there, before and after, keep `prefix` done's.
+  const auto& mf = start.movement_from;
+  const bool early = mf.size() == done.object_count() &&
+                     std::any_of(mf.begin(), mf.end(), [&](std::size_t f) { return f < start.from; });
+  const auto count_early = [&](SourceCounts& by) {
+    for (ObjectIndex k = 0; early && k < mf.size(); ++k) {
+      const auto& m = done.states.object(k).movement;
+      for (std::size_t t = mf[k]; t < start.from; ++t) ++by[static_cast<std::size_t>(m.source(t))];
+    }
+  };
+  if (early) {
+    for (const std::size_t f : mf) {
+      HIFES_REQUIRE(f >= done.first_frame(), "run_knowledge_in_place: s_M would be reset from frame " +
+                                                 std::to_string(f) + ", before the frames held (from " +
+                                                 std::to_string(done.first_frame()) + ")");
+    }
+  }
+  SourceCounts before{};
+  count_early(before);
+  if (!sync_final(done, raw, dirty, start.from, fill, early ? &mf : nullptr)) return std::nullopt;
   KnowledgeReport r = run_knowledge_from(done, on, {}, start.from);
+  SourceCounts after{};
+  count_early(after);
+  for (std::size_t i = 0; i < start.prefix.size(); ++i)
+    start.prefix[i] = start.prefix[i] + after[i] - before[i];
   for (std::size_t i = 0; i < start.prefix.size(); ++i) {
     const auto src = static_cast<Source>(i);
     if (src != Source::Observed && src != Source::Unknown) r.filled[fill_index(src)] += start.prefix[i];

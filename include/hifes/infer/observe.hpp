@@ -234,8 +234,10 @@ struct SlowCache {
 };
 
 /// A warning for each object that moved too slowly to be seen moving (SlowScan), the frames
-/// before @p from read from @p cache (if not null; they are final). @return whether any was added.
-HIFES_INLINE bool add_slow_motion_warnings(ObserveResult& r, SlowCache* cache, std::size_t from)
+/// before @p from (before min(from, (*object_from)[k]) for object k, if given: Settled::reset)
+/// read from @p cache (if not null; they are final). @return whether any was added.
+HIFES_INLINE bool add_slow_motion_warnings(ObserveResult& r, SlowCache* cache, std::size_t from,
+                                           const std::vector<std::size_t>* object_from = nullptr)
 #if HIFES_BODIES
 {
   const auto& s = r.state;
@@ -243,11 +245,13 @@ HIFES_INLINE bool add_slow_motion_warnings(ObserveResult& r, SlowCache* cache, s
   SlowCache fresh;
   SlowCache& c = cache != nullptr ? *cache : fresh;
   if (c.scan.size() != no) c.scan.assign(no, {}), c.scanned.assign(no, 0);
+  if (object_from != nullptr && object_from->size() != no) object_from = nullptr;
   bool added = false;
-  const std::size_t fin = cache != nullptr ? std::min(from, nf) : 0;  // final frames: kept
   for (ObjectIndex k = 0; k < no; ++k) {
+    const std::size_t from_k = object_from != nullptr ? std::min(from, (*object_from)[k]) : from;
+    const std::size_t fin = cache != nullptr ? std::min(from_k, nf) : 0;  // final frames: kept
     const auto& moving = s.states.object(k).movement;
-    if (c.scanned[k] > from) c.scan[k] = {}, c.scanned[k] = 0;  // no longer final: anew
+    if (c.scanned[k] > from_k) c.scan[k] = {}, c.scanned[k] = 0;  // no longer final: anew
     for (std::size_t n = c.scanned[k]; n < fin; ++n) c.scan[k].step(s, moving, k, n);
     c.scanned[k] = std::max(c.scanned[k], fin);
     SlowScan t = c.scan[k];
@@ -358,8 +362,12 @@ template <typename Scalar>
   // The events and the task go on from the last evaluation's where the knowledge did (in its
   // final state: the frames before its start are that state's).
   std::size_t from = 0;
+  std::vector<std::size_t> object_from;  // per object, where its own s_M is final (KnowledgeStart)
   if (states != nullptr && states->result != nullptr) {
-    if (states->result == states->last.done) from = states->last.from;
+    if (states->result == states->last.done) {
+      from = states->last.from;
+      object_from = states->last.movement_from;
+    }
     if (states->result == &states->round1) caches->raw.merge_dirty();  // it is the final state now
     r.state = std::move(*states->result);  // in place, on this very track, with these rules
   } else if (done) {
@@ -368,8 +376,14 @@ template <typename Scalar>
     r.knowledge = run_knowledge(r.state, options.rules, options.hook);
   }
   if (caches != nullptr) {
-    r.events = extract_events_from(r.state, caches->events, from);
-    r.task = learn_task_from(r.state, r.events, caches->events.reach, seq.places(), caches->task, from);
+    const auto* per = object_from.size() == r.state.object_count() ? &object_from : nullptr;
+    r.events = extract_events_from(r.state, caches->events, from, per);
+    // the relation tracker from where every object's s_M is final
+    std::size_t task_from = from;
+    if (per != nullptr) {
+      for (const std::size_t f : object_from) task_from = std::min(task_from, f);
+    }
+    r.task = learn_task_from(r.state, r.events, caches->events.reach, seq.places(), caches->task, task_from);
   } else {
     r.events = extract_events(r.state);
     r.task = learn_task(r.state, r.events, seq.places());
@@ -377,7 +391,9 @@ template <typename Scalar>
   // Warnings that need the state: slow motion (about the input, so refused by strict), and an
   // object that ends in no place (about the outcome: not refused).
   const std::size_t before = r.warnings.size();
-  if (add_slow_motion_warnings(r, caches != nullptr ? &caches->slow : nullptr, from) && options.strict)
+  if (add_slow_motion_warnings(r, caches != nullptr ? &caches->slow : nullptr, from,
+                               object_from.size() == r.state.object_count() ? &object_from : nullptr) &&
+      options.strict)
     refuse(before);
   add_unplaced_warnings(r);
   return r;

@@ -93,6 +93,12 @@ struct Settled {
   /// Per object: its s_M and estimate, and S_C of its pairs, are final before
   /// min(frame, movement[k]) (and S_C before the smaller of its two objects').
   std::vector<std::size_t> movement;
+  /// Where the knowledge may start in place (the next evaluation's): every value is final before
+  /// it but, per object, s_M from reset[k] on (reset[k] < knowledge: an unseen run that nothing
+  /// hides and that goes on at the last frame, K4's to decide when the object is seen again; the
+  /// knowledge resets and fills it whole, rather than start before it).
+  std::size_t knowledge = 0;
+  std::vector<std::size_t> reset;  ///< per object, as above (knowledge where none)
   /// @brief The frame before which every value is final: the least of all.
   [[nodiscard]] std::size_t all() const noexcept {
     std::size_t f = frame;
@@ -139,12 +145,15 @@ class SettledScan {
     read_from_ = nf;
     hidden_reads_.clear();
     Settled out;
-    out.movement.assign(s_.object_count(), nf);
+    const std::size_t no = s_.object_count();
+    out.movement.assign(no, nf);
+    out.reset.assign(no, nf);
+    out.knowledge = nf;
     if (nf == 0) return out;
     std::size_t frame = static_cast<std::size_t>(
         std::upper_bound(times_.begin(), times_.end(), times_.back() - tail_) - times_.begin());
-    for (ObjectIndex k = 0; k < s_.object_count(); ++k)
-      frame = std::min(frame, walk_back(k, out.movement[k]));
+    std::vector<std::size_t> open(no, nf);  // per object: the start of its open run that nothing hides
+    for (ObjectIndex k = 0; k < no; ++k) frame = std::min(frame, walk_back(k, out.movement[k], open[k]));
     // K1's bridge and held position write up to gap_max before the frame they start at.
     if (frame < nf) {
       const double from = times_[frame];
@@ -153,10 +162,16 @@ class SettledScan {
     }
     out.frame = frame;
     for (auto& m : out.movement) m = std::min(m, frame);
+    // `own`: the bounds but for each object's own open run (what the knowledge needs to start from)
+    std::vector<std::size_t> own = out.movement;
+    for (ObjectIndex k = 0; k < no; ++k) out.movement[k] = std::min(out.movement[k], open[k]);
     // K5 and the estimates of hidden objects, until nothing changes (a stack: the one below
-    // follows the one above).
-    while (k5_pass(out)) {
+    // follows the one above, and an object hidden by one in an open run follows it).
+    while (k5_pass(out, own)) {
     }
+    out.knowledge = frame;
+    for (const std::size_t m : own) out.knowledge = std::min(out.knowledge, m);
+    for (ObjectIndex k = 0; k < no; ++k) out.reset[k] = std::min(out.knowledge, open[k]);
     if (hidden_reads != nullptr) {
       *hidden_reads = hidden_reads_;
     } else {
@@ -171,8 +186,9 @@ class SettledScan {
 
   // The first frame of object k that may change, walking back from the end over unseen runs and
   // the seen runs that may yet be dropped as a blip (short) or that began in the tail; lowers
-  // @p movement to an unseen run that K4 decides only at its end.
-  std::size_t walk_back(ObjectIndex k, std::size_t& movement) const {
+  // @p movement to an unseen run that K4 decides only at its end, ended in the tail, and sets
+  // @p open to one that goes on at the last frame.
+  std::size_t walk_back(ObjectIndex k, std::size_t& movement, std::size_t& open) const {
     const std::size_t nf = s_.frame_count();
     std::size_t x = nf, earliest = nf;
     bool after_hidden = false;  // the last run walked was unseen, with something hiding k in it
@@ -187,7 +203,10 @@ class SettledScan {
             released != nullptr && released->hidden;  // K4 leaves a run in which something hides k to K5
         for (std::size_t t = x; t < e && !hidden; ++t) hidden = s_.occluder[k][t] != no_object;
         const std::size_t start = released != nullptr ? released->start : x;
-        if (!hidden && start > 0 && (e == nf || in_tail(e))) movement = std::min(movement, start);
+        if (!hidden && start > 0 && e == nf && start >= lo)
+          open = start;  // all of it Unknown, as K4 leaves it until k is seen again
+        else if (!hidden && start > 0 && (e == nf || in_tail(e)))
+          movement = std::min(movement, start);
         if (released != nullptr && released->seen_long) break;  // the seen run before it stops the walk
         after_hidden = hidden;
         continue;
@@ -213,11 +232,13 @@ class SettledScan {
 
   // One pass over the One-way runs: lowers the hidden object's movement bound where K5 is not
   // yet decided or its estimate follows a front that may change. True if anything was lowered.
-  bool k5_pass(Settled& out) const {
+  // @p own: the bounds without the objects' own open runs, lowered alike.
+  bool k5_pass(Settled& out, std::vector<std::size_t>& own) const {
     const std::size_t nf = s_.frame_count();
     auto& mov = out.movement;
     bool changed = false;
     const auto lower = [&](ObjectIndex k, std::size_t n) {
+      own[k] = std::min(own[k], n);
       if (n < mov[k]) mov[k] = n, changed = true;
     };
     for (std::size_t i = 0; i < s_.states.stored_pair_count(); ++i) {
@@ -787,6 +808,7 @@ class Observer {
   bool broken_ = false;                    // ... after history was released: it cannot
   std::size_t released_ = 0;               // the history before this frame is released
   std::optional<std::size_t> first_from_;  // the settled frame of the kept first-round state
+  Settled first_settled_;                  // ... and all its settled scan said, while kept
 };
 
 template <typename Scalar>
@@ -800,11 +822,13 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
   // With history released the end too runs in place: a whole run would read it.
   if (evaluated_ && (!end || released_ > 0) && !restart_) {
     ks.last.done = &result_.state;
-    ks.last.from = settled_.all();
+    ks.last.from = settled_.knowledge;
+    ks.last.movement_from = settled_.reset;
     ks.last.filled = result_.knowledge.filled;
     if (first_from_) {  // the last gate's first round, kept (its own settled frame)
       ks.first.done = &ks.round1;
-      ks.first.from = *first_from_;
+      ks.first.from = first_settled_.knowledge;
+      ks.first.movement_from = first_settled_.reset;
       ks.first.filled = ks.round1_report.filled;
       ks.first.slot = 1;
     }
@@ -830,7 +854,8 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
   ks.first = {};
   first_from_.reset();
   if (ks.keep_round1 && !end) {
-    first_from_ = detail::settled_state(ks.round1).all();
+    first_settled_ = detail::settled_state(ks.round1);
+    first_from_ = first_settled_.all();
   } else {
     ks.round1 = {};  // not needed: the next first round starts from the final state
   }
@@ -840,8 +865,9 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
   last_evaluation_ = static_cast<double>(seq_.times().back());
   std::size_t read_from = 0;  // the first frame the settled scan read
   if (end) {
-    settled_.frame = nf;
+    settled_.frame = settled_.knowledge = nf;
     settled_.movement.assign(seq_.object_count(), nf);
+    settled_.reset.assign(seq_.object_count(), nf);
   } else {
     settled_ = detail::settled_state(result_.state, &read_from, &hidden_reads_);
   }
