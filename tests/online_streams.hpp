@@ -63,8 +63,11 @@ inline std::vector<ShippedStream> shipped_streams() {
 
 /// A cup at rest lifted out of view at 5 s, seen again at 65 s 0.4 m away (@p back 0), where it
 /// was (1), or never (2); a plate slides 0.3 m at 20 s and again at 40 s, a dish stands apart;
-/// 15 Hz, 75 s, 1 mm of noise. @p gone: the cup's first frame unseen; @p mid: the frame at 50 s.
-inline Seq away_for_a_minute(int back, std::size_t* gone = nullptr, std::size_t* mid = nullptr) {
+/// 15 Hz, 75 s, 1 mm of noise. @p blink: the tracker misses the cup for a frame 0.2 s before it
+/// goes (its last sighting then a run short enough for a blip, but not isolated before).
+/// @p gone: the cup's first frame unseen; @p mid: the frame at 50 s.
+inline Seq away_for_a_minute(int back, bool blink = false, std::size_t* gone = nullptr,
+                             std::size_t* mid = nullptr) {
   using O = hifes::Observation<double>;
   Seq seq({"cup", "plate", "dish"});
   for (int i = 0; i <= 75 * 15; ++i) {
@@ -72,7 +75,7 @@ inline Seq away_for_a_minute(int back, std::size_t* gone = nullptr, std::size_t*
     const std::uint64_t u = 3 * static_cast<std::uint64_t>(i);
     const Eigen::Vector3d noise(0.001 * hand_noise(u), 0.001 * hand_noise(u + 1), 0.0);
     const double slide = 0.3 * std::clamp(t - 20.0, 0.0, 1.0) + 0.3 * std::clamp(t - 40.0, 0.0, 1.0);
-    const bool seen = t < 5.0 || (t >= 65.0 && back < 2);
+    const bool seen = (t < 5.0 && !(blink && i == 72)) || (t >= 65.0 && back < 2);
     const Eigen::Vector3d cup =
         (t >= 65.0 && back == 0 ? Eigen::Vector3d(0.4, 0.0, 0.75) : Eigen::Vector3d(0.0, 0.0, 0.75)) + noise;
     if (gone != nullptr && t < 5.0) *gone = seq.frame_count() + 1;

@@ -409,10 +409,17 @@ TEST_CASE("online: an object out of view for a minute holds back its own values 
   // stays at its vanishing), but the knowledge goes on in place from the others' settled frame
   // (Settled::knowledge) and fills the cup's run whole when it ends, as observe() does
   // (test::away_for_a_minute(); with the history released: tests/test_observer_history.cpp).
-  for (const int back : {0, 1, 2}) {  // moved, in place, never
+  // With a blink (missed for a frame just before it goes), its last sighting could be a blip but
+  // for what came before it: the scan sees that and holds back nothing else (it held back every
+  // object's values from there).
+  for (const int back : {0, 1, 2, 3, 4}) {  // moved, in place, never; never and in place, with a blink
     std::size_t gone = 0, mid = 0;
-    const auto seq = test::away_for_a_minute(back, &gone, &mid);
-    const std::string name = back == 0 ? "moved" : back == 1 ? "in place" : "never back";
+    const bool blink = back > 2;
+    const auto seq = test::away_for_a_minute(back == 3 ? 2 : back == 4 ? 1 : back, blink, &gone, &mid);
+    const std::string name = std::string(back == 0                ? "moved"
+                                         : back == 1 || back == 4 ? "in place"
+                                                                  : "never back") +
+                             (blink ? ", with a blink" : "");
     (void)check_online("cup out of view for a minute, " + name, seq);
     Observer obs(header_of(seq));
     double plate_started = -1.0;

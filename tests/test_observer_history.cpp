@@ -218,8 +218,11 @@ TEST_CASE("online with release_history: an object out of view for a minute, fill
           "[observer][history]") {
   // The knowledge goes on in place past the cup's vanishing and fills its minute unseen when it
   // is seen again (Settled::reset): the same reports, state and values filled as keeping all.
-  for (const int back : {0, 1, 2})
-    (void)check_release("away for a minute, " + std::to_string(back), test::away_for_a_minute(back));
+  for (const int back : {0, 1, 2}) {
+    for (const bool blink : {false, true})
+      (void)check_release("away for a minute, " + std::to_string(back) + (blink ? ", blink" : ""),
+                          test::away_for_a_minute(back, blink));
+  }
 }
 
 // @p seq, then @p frames more of its last frame at 30 Hz, 1 mm of noise on what is seen: a scene

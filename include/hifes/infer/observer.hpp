@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -121,7 +122,8 @@ inline EventKey event_key(const Event& e) {
 ///   (K1's look-ahead, the gate's speed rule), gate_blip + gate_isolation (the blip rule), and
 ///   gap_max before the earliest change (K1's bridge writes back that far);
 /// - per object, a seen run that may still be dropped as a blip (short, with only unseen or
-///   recent frames after it), and what lies after it; everything of an object not yet seen
+///   recent frames after it, and not sure to be found not isolated before it), and what lies
+///   after it; everything of an object not yet seen
 ///   outside the tail (K6 decides its hiding at its first sighting);
 /// - movement: an unseen run that nothing hides, open or ended in the tail (K4 decides it at
 ///   its end); in a One-way run, the hidden object's values from the first frame at which K5 is
@@ -129,8 +131,12 @@ inline EventKey event_key(const Event& e) {
 ///   final); the estimates of objects hidden by one whose estimate may change.
 class SettledScan {
  public:
-  explicit SettledScan(const InferenceState& s)
-      : s_(s),
+  // @p near_detection(k, n): whether another object's detection in the track at frame n lies
+  // within d_near of k (the blip rule's premise; none: the scan assumes one may).
+  explicit SettledScan(const InferenceState& s,
+                       std::function<bool(ObjectIndex, std::size_t)> near_detection = {})
+      : near_(std::move(near_detection)),
+        s_(s),
         times_(s.states.times()),
         p_(s.params),
         tail_(2.0 * p_.v_window + p_.gap_max + p_.gate_blip + p_.gate_isolation) {}
@@ -184,6 +190,29 @@ class SettledScan {
  private:
   bool in_tail(std::size_t n) const { return times_.back() - times_[n] < tail_; }
 
+  // Whether k's short seen run from @p a may yet be dropped as a blip. Not if the gate's blip rule
+  // can never find it isolated before: the detection before it less than gate_isolation earlier,
+  // in a seen run that is long and before the tail (final: no blip either), nothing hiding k in
+  // between, and no other object detected within d_near of k there (near_detection_; without it,
+  // any may be). Else it may (it waits for k's next sustained sighting).
+  bool may_be_blip(ObjectIndex k, std::size_t a) const {
+    const std::size_t lo = s_.first_frame();
+    if (!near_ || a <= lo || in_tail(a)) return true;
+    std::size_t b = a;  // the unseen frames [b, a) before it
+    while (b > lo && !s_.rec(k, b - 1)) --b;
+    if (b <= lo || b == a || times_[a] - times_[b - 1] >= p_.gate_isolation) return true;
+    for (std::size_t t = b; t < a; ++t) {
+      if (s_.occluder[k][t] != no_object) return true;
+    }
+    std::size_t q = b - 1;  // the seen run [q, b) before, as far as the walk goes on it
+    const auto stops = [&] { return times_[b - 1] - times_[q] > p_.gate_blip && !in_tail(q); };
+    while (q > lo && !stops() && s_.rec(k, q - 1)) --q;
+    if (!stops()) return true;
+    if (near_(k, b - 1)) return true;
+    read_from_ = std::min(read_from_, q);
+    return false;
+  }
+
   // The first frame of object k that may change, walking back from the end over unseen runs and
   // the seen runs that may yet be dropped as a blip (short) or that began in the tail; lowers
   // @p movement to an unseen run that K4 decides only at its end, ended in the tail, and sets
@@ -215,7 +244,7 @@ class SettledScan {
       // before the tail (it then stops the walk): what it reads of an always seen object is bounded.
       std::size_t s0 = x - 1;  // seen (the loop above)
       const auto stops = [&] { return times_[x - 1] - times_[s0] > p_.gate_blip && !in_tail(s0); };
-      while (s0 > 0 && s_.rec(k, s0 - 1) && !stops()) --s0;
+      while (s0 > 0 && !stops() && s_.rec(k, s0 - 1)) --s0;  // (read back only until it stops)
       if (stops()) {
         if (after_hidden)
           hidden_reads_.emplace_back(k, s0);
@@ -224,6 +253,10 @@ class SettledScan {
         break;
       }
       after_hidden = false;
+      if (!may_be_blip(k, s0)) {
+        x = s0;  // short, but never a blip: final as it is
+        continue;
+      }
       earliest = x = s0;
     }
     if (x == 0) read_from_ = 0;
@@ -289,6 +322,7 @@ class SettledScan {
     return changed;
   }
 
+  std::function<bool(ObjectIndex, std::size_t)> near_;
   const InferenceState& s_;
   const std::vector<double>& times_;
   const Parameters& p_;
@@ -300,11 +334,13 @@ class SettledScan {
 
 /// How far the state @p s of an observed prefix is final (SettledScan); @p read_from and
 /// @p hidden_reads (if not null): the first frame it read (SettledScan::run()).
+/// @p near_detection: as in SettledScan.
 HIFES_INLINE Settled settled_state(const InferenceState& s, std::size_t* read_from = nullptr,
-                                   std::vector<std::pair<ObjectIndex, std::size_t>>* hidden_reads = nullptr)
+                                   std::vector<std::pair<ObjectIndex, std::size_t>>* hidden_reads = nullptr,
+                                   std::function<bool(ObjectIndex, std::size_t)> near_detection = {})
 #if HIFES_BODIES
 {
-  return SettledScan(s).run(read_from, hidden_reads);
+  return SettledScan(s, std::move(near_detection)).run(read_from, hidden_reads);
 }
 #else
     ;
@@ -784,6 +820,21 @@ class Observer {
   // The first frame the next evaluation may read (release_history): the least of what each stage
   // reads before the frames it computes anew. @p read_from: the settled scan's.
   std::size_t horizon(std::size_t read_from) const;
+  // For the settled scan: whether another object's detection in the track at frame n lies within
+  // d_near of k's position in the state (SettledScan).
+  std::function<bool(ObjectIndex, std::size_t)> near_detection() const {
+    return [this](ObjectIndex k, std::size_t n) {
+      const InferenceState& s = result_.state;
+      const auto row = seq_.frame(n);
+      const Eigen::Vector3d at = s.position[k][n];
+      for (ObjectIndex j = 0; j < row.size(); ++j) {
+        if (j != k && row[j].recognized &&
+            (row[j].position.template cast<double>() - at).norm() < s.params.d_near)
+          return true;
+      }
+      return false;
+    };
+  }
   // Releases the history before @p h in the state, the caches and the track.
   void release(std::size_t h);
   std::vector<std::pair<ObjectIndex, std::size_t>>
@@ -854,7 +905,7 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
   ks.first = {};
   first_from_.reset();
   if (ks.keep_round1 && !end) {
-    first_settled_ = detail::settled_state(ks.round1);
+    first_settled_ = detail::settled_state(ks.round1, nullptr, nullptr, near_detection());
     first_from_ = first_settled_.all();
   } else {
     ks.round1 = {};  // not needed: the next first round starts from the final state
@@ -869,7 +920,7 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
     settled_.movement.assign(seq_.object_count(), nf);
     settled_.reset.assign(seq_.object_count(), nf);
   } else {
-    settled_ = detail::settled_state(result_.state, &read_from, &hidden_reads_);
+    settled_ = detail::settled_state(result_.state, &read_from, &hidden_reads_, near_detection());
   }
   std::vector<CertainEvent> out;
   std::size_t stop_frame = nf, stop_object = 0;  // the stop last judged (a Load or Box follows it)
