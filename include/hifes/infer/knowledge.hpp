@@ -741,6 +741,11 @@ HIFES_INLINE std::size_t apply_k4(InferenceState& s, std::size_t from = 0)
   const std::size_t lo = std::max<std::size_t>(s.first_frame(), 1);  // frames held (drop_before())
   for (ObjectIndex k = 0; k < s.object_count(); ++k) {
     std::size_t n = std::min(std::max(from, lo), nf);
+    if (n > lo && !s.rec(k, n - 1)) {  // an unseen run holds `from`: nothing to fill if it goes on to the end
+      std::size_t e = n;
+      while (e < nf && !s.rec(k, e)) ++e;
+      if (e == nf) continue;  // (so an object out of view costs no walk back over its absence)
+    }
     while (n > lo && !s.rec(k, n - 1)) --n;  // the start of the unseen run that holds `from`
     if (n == lo && n < nf && !s.rec(k, n) && s.released_run(k) != nullptr) {
       // a run begun before the frames held, released only where something hid it: K4 leaves it
