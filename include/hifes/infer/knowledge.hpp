@@ -1188,9 +1188,8 @@ HIFES_INLINE std::optional<KnowledgeReport> run_knowledge_in_place(KnowledgeStar
   KnowledgeReport r = run_knowledge_from(done, on, {}, start.from);
   SourceCounts after{};
   count_early(after);
-  for (std::size_t i = 0; i < start.prefix.size(); ++i)
-    start.prefix[i] = start.prefix[i] + after[i] - before[i];
   for (std::size_t i = 0; i < start.prefix.size(); ++i) {
+    start.prefix[i] = start.prefix[i] + after[i] - before[i];
     const auto src = static_cast<Source>(i);
     if (src != Source::Observed && src != Source::Unknown) r.filled[fill_index(src)] += start.prefix[i];
   }

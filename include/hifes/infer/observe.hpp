@@ -362,11 +362,12 @@ template <typename Scalar>
   // The events and the task go on from the last evaluation's where the knowledge did (in its
   // final state: the frames before its start are that state's).
   std::size_t from = 0;
-  std::vector<std::size_t> object_from;  // per object, where its own s_M is final (KnowledgeStart)
+  // per object, where its own s_M is final (KnowledgeStart::movement_from), if given
+  const std::vector<std::size_t>* object_from = nullptr;
   if (states != nullptr && states->result != nullptr) {
     if (states->result == states->last.done) {
       from = states->last.from;
-      object_from = states->last.movement_from;
+      if (!states->last.movement_from.empty()) object_from = &states->last.movement_from;
     }
     if (states->result == &states->round1) caches->raw.merge_dirty();  // it is the final state now
     r.state = std::move(*states->result);  // in place, on this very track, with these rules
@@ -376,12 +377,11 @@ template <typename Scalar>
     r.knowledge = run_knowledge(r.state, options.rules, options.hook);
   }
   if (caches != nullptr) {
-    const auto* per = object_from.size() == r.state.object_count() ? &object_from : nullptr;
-    r.events = extract_events_from(r.state, caches->events, from, per);
+    r.events = extract_events_from(r.state, caches->events, from, object_from);
     // the relation tracker from where every object's s_M is final
     std::size_t task_from = from;
-    if (per != nullptr) {
-      for (const std::size_t f : object_from) task_from = std::min(task_from, f);
+    if (object_from != nullptr) {
+      for (const std::size_t f : *object_from) task_from = std::min(task_from, f);
     }
     r.task = learn_task_from(r.state, r.events, caches->events.reach, seq.places(), caches->task, task_from);
   } else {
@@ -391,8 +391,7 @@ template <typename Scalar>
   // Warnings that need the state: slow motion (about the input, so refused by strict), and an
   // object that ends in no place (about the outcome: not refused).
   const std::size_t before = r.warnings.size();
-  if (add_slow_motion_warnings(r, caches != nullptr ? &caches->slow : nullptr, from,
-                               object_from.size() == r.state.object_count() ? &object_from : nullptr) &&
+  if (add_slow_motion_warnings(r, caches != nullptr ? &caches->slow : nullptr, from, object_from) &&
       options.strict)
     refuse(before);
   add_unplaced_warnings(r);

@@ -189,6 +189,10 @@ class SettledScan {
 
  private:
   bool in_tail(std::size_t n) const { return times_.back() - times_[n] < tail_; }
+  // Whether the seen run [first, last] is long (no blip) and began before the tail: it stops a walk.
+  bool long_before_tail(std::size_t first, std::size_t last) const {
+    return times_[last] - times_[first] > p_.gate_blip && !in_tail(first);
+  }
 
   // Whether k's short seen run from @p a may yet be dropped as a blip. Not if the gate's blip rule
   // can never find it isolated before: the detection before it less than gate_isolation earlier,
@@ -205,7 +209,7 @@ class SettledScan {
       if (s_.occluder[k][t] != no_object) return true;
     }
     std::size_t q = b - 1;  // the seen run [q, b) before, as far as the walk goes on it
-    const auto stops = [&] { return times_[b - 1] - times_[q] > p_.gate_blip && !in_tail(q); };
+    const auto stops = [&] { return long_before_tail(q, b - 1); };
     while (q > lo && !stops() && s_.rec(k, q - 1)) --q;
     if (!stops()) return true;
     if (near_(k, b - 1)) return true;
@@ -243,7 +247,7 @@ class SettledScan {
       // The seen run [s0, x), walked back only as far as it takes to know it is long and began
       // before the tail (it then stops the walk): what it reads of an always seen object is bounded.
       std::size_t s0 = x - 1;  // seen (the loop above)
-      const auto stops = [&] { return times_[x - 1] - times_[s0] > p_.gate_blip && !in_tail(s0); };
+      const auto stops = [&] { return long_before_tail(s0, x - 1); };
       while (s0 > 0 && !stops() && s_.rec(k, s0 - 1)) --s0;  // (read back only until it stops)
       if (stops()) {
         if (after_hidden)
@@ -855,11 +859,10 @@ class Observer {
   std::size_t evaluations_ = 0;
   double last_evaluation_ = 0.0;
   bool evaluated_ = false, finished_ = false;
-  bool restart_ = false;                   // an evaluation threw: the next one starts from nothing kept
-  bool broken_ = false;                    // ... after history was released: it cannot
-  std::size_t released_ = 0;               // the history before this frame is released
-  std::optional<std::size_t> first_from_;  // the settled frame of the kept first-round state
-  Settled first_settled_;                  // ... and all its settled scan said, while kept
+  bool restart_ = false;                  // an evaluation threw: the next one starts from nothing kept
+  bool broken_ = false;                   // ... after history was released: it cannot
+  std::size_t released_ = 0;              // the history before this frame is released
+  std::optional<Settled> first_settled_;  // the settled scan of the kept first-round state
 };
 
 template <typename Scalar>
@@ -876,10 +879,10 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
     ks.last.from = settled_.knowledge;
     ks.last.movement_from = settled_.reset;
     ks.last.filled = result_.knowledge.filled;
-    if (first_from_) {  // the last gate's first round, kept (its own settled frame)
+    if (first_settled_) {  // the last gate's first round, kept (its own settled frame)
       ks.first.done = &ks.round1;
-      ks.first.from = first_settled_.knowledge;
-      ks.first.movement_from = first_settled_.reset;
+      ks.first.from = first_settled_->knowledge;
+      ks.first.movement_from = first_settled_->reset;
       ks.first.filled = ks.round1_report.filled;
       ks.first.slot = 1;
     }
@@ -894,7 +897,7 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
     // possible once history is released).
     caches_ = {};
     caches_.states.no_round1 = options_.release_history;
-    first_from_.reset();
+    first_settled_.reset();
     restart_ = true;
     broken_ = released_ > 0;
     throw;
@@ -903,10 +906,9 @@ std::vector<CertainEvent> Observer<Scalar>::evaluate(bool end) {
   if (end) caches_.raw.drop_spare();  // a spare the evaluation did not need is not kept
   ks.last = {};
   ks.first = {};
-  first_from_.reset();
+  first_settled_.reset();
   if (ks.keep_round1 && !end) {
     first_settled_ = detail::settled_state(ks.round1, nullptr, nullptr, near_detection());
-    first_from_ = first_settled_.all();
   } else {
     ks.round1 = {};  // not needed: the next first round starts from the final state
   }
@@ -988,7 +990,8 @@ std::size_t Observer<Scalar>::horizon(std::size_t read_from) const {
   // The knowledge from the settled frame (and the gate's kept first round from its own), and the
   // next settled scan.
   std::size_t h = std::min(detail::knowledge_horizon(s, fin), read_from);
-  if (first_from_) h = std::min(h, detail::knowledge_horizon(caches_.states.round1, *first_from_));
+  if (first_settled_)
+    h = std::min(h, detail::knowledge_horizon(caches_.states.round1, first_settled_->all()));
   // The gate's blip candidates not decided for good.
   h = std::min(h, caches_.gate.horizon(fin));
   // The events: a stop classified again (unreported, or read past the next start: within
@@ -1065,7 +1068,7 @@ void Observer<Scalar>::release(std::size_t h) {
   detail::release_state(result_.state, h);  // what the runs that hold h showed before it, kept
   caches_.raw.drop_before(h);
   caches_.gate.drop_before(h, seq_);
-  if (first_from_) caches_.states.round1.drop_before(h);
+  if (first_settled_) caches_.states.round1.drop_before(h);
   seq_.release_before(h);
   released_ = h;
 }
