@@ -87,4 +87,29 @@ inline Seq away_for_a_minute(int back, bool blink = false, std::size_t* gone = n
   return seq;
 }
 
+/// At 10 Hz, objects not in name order: a mug missed for a frame at 7.7 s, seen 0.2 s more and
+/// then out of view until 50 s (back 0.5 m away); a bowl lifted onto a plate at 20 s, the plate
+/// hidden under it from 21 s; an apple apart; 2 mm of noise, 120 s.
+inline Seq bowl_on_plate_mug_away() {
+  using O = hifes::Observation<double>;
+  Seq seq({"zz-mug", "bowl", "apple", "plate"});
+  for (int i = 0; i <= 1200; ++i) {
+    const double t = i / 10.0;
+    const auto noise = [&](std::uint64_t j) {
+      const std::uint64_t u = 8 * static_cast<std::uint64_t>(i) + 2 * j;
+      return Eigen::Vector3d(0.002 * hand_noise(u), 0.002 * hand_noise(u + 1), 0.0);
+    };
+    const double s = std::clamp(t - 20.0, 0.0, 1.0);
+    const double lift = s > 0.0 && s < 1.0 ? 0.08 * (1.0 - std::abs(2.0 * s - 1.0)) : 0.0;
+    const bool mug_seen = (t < 8.0 && i != 77) || t >= 50.0;
+    seq.append_frame(
+        t, {mug_seen ? O::seen(Eigen::Vector3d(t < 50.0 ? 0.2 : 0.7, 0.1, 0.75) + noise(0)) : O::unseen(),
+            O::seen(Eigen::Vector3d(1.2 + 0.4 * s, 0.5, 0.75 + 0.04 * s + lift) + noise(1)),
+            O::seen(Eigen::Vector3d(2.0, 1.2, 0.74) + noise(2)),
+            t < 21.0 ? O::seen(Eigen::Vector3d(1.6, 0.5, 0.74) + noise(3)) : O::unseen()});
+  }
+  seq.add_place("table", Eigen::Vector3d(-1.0, -1.0, 0.6), Eigen::Vector3d(3.0, 2.0, 0.9));
+  return seq;
+}
+
 }  // namespace test

@@ -453,6 +453,21 @@ TEST_CASE("online: an object out of view for a minute holds back its own values 
   }
 }
 
+TEST_CASE("online: a bowl put on a plate is reported while a mug missed before it left is away",
+          "[observer]") {
+  const auto seq = test::bowl_on_plate_mug_away();
+  (void)check_online("a bowl on a plate, a mug away", seq);
+  Observer obs(header_of(seq));
+  double load = -1.0;
+  for (std::size_t n = 0; n < seq.frame_count(); ++n) {
+    for (const auto& c : obs.push(seq.time(n), frame_of(seq, n))) {
+      if (c.event.type == hifes::EventType::Load && c.event.object == 1) load = c.certain_time;
+    }
+  }
+  CHECK(load > 21.0);
+  CHECK(load < 30.0);  // not at 50 s, when the mug is seen again
+}
+
 TEST_CASE("online: the per-frame tables grow by a quarter, not by doubling", "[observer]") {
   // Hundreds of tables doubling leave the allocator holes it keeps (detail/grow.hpp): an
   // Observer's tables keep at most a quarter more room than they have frames.

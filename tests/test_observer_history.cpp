@@ -223,6 +223,9 @@ TEST_CASE("online with release_history: an object out of view for a minute, fill
       (void)check_release("away for a minute, " + std::to_string(back) + (blink ? ", blink" : ""),
                           test::away_for_a_minute(back, blink));
   }
+  // Seen again, the mug lowers the knowledge's start to where it vanished: the slow-motion scans
+  // of the others go on from their final frames (they started anew, from released frames).
+  (void)check_release("a bowl on a plate, a mug away", test::bowl_on_plate_mug_away());
 }
 
 // @p seq, then @p frames more of its last frame at 30 Hz, 1 mm of noise on what is seen: a scene

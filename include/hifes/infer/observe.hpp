@@ -251,7 +251,10 @@ HIFES_INLINE bool add_slow_motion_warnings(ObserveResult& r, SlowCache* cache, s
     const std::size_t from_k = object_from != nullptr ? std::min(from, (*object_from)[k]) : from;
     const std::size_t fin = cache != nullptr ? std::min(from_k, nf) : 0;  // final frames: kept
     const auto& moving = s.states.object(k).movement;
-    if (c.scanned[k] > from_k) c.scan[k] = {}, c.scanned[k] = 0;  // no longer final: anew
+    // The frames before scanned[k] were final when scanned (before k's bound then), so they are
+    // for good, even where this evaluation's bound lies before them (an object seen again lowers
+    // the knowledge's start to where it vanished): the scan goes on, it does not start anew (from
+    // frames that may be released).
     for (std::size_t n = c.scanned[k]; n < fin; ++n) c.scan[k].step(s, moving, k, n);
     c.scanned[k] = std::max(c.scanned[k], fin);
     SlowScan t = c.scan[k];
